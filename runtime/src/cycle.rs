@@ -1,0 +1,376 @@
+//! The control cycle of one robot (SPEC §3): sense → PAM → GM → high-level
+//! step → HBM step → camera control → CM → (TCM, telemetry with later
+//! issues). One [`Controller::cycle`] per period; it never blocks on disk
+//! or network, and a script error is data, never a panic.
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::body::{Body, WalkLimits};
+use crate::cm::{Applied, Commander, SetPoints};
+use crate::field::FieldConfig;
+use crate::game::{RefereeInfo, Team};
+use crate::geometry::to_degrees_normalized;
+use crate::gm::{GlobalMap, GmConfig, GsView};
+use crate::lua::chaos::{BallView, BehaviorInfo, ChaosInputs, ChaosOutputs};
+use crate::lua::{HostError, LuaHost, LuaLimits, ScriptError, ScriptEvent, ScriptStore};
+use crate::objects::ObjectId;
+use crate::pam::{CameraControl, CameraControlConfig, HeadDecision, Lps, LpsConfig, LpoSource, LpoView, Needs};
+use crate::role::Role;
+
+/// Everything that configures one robot's control software.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ControllerConfig {
+    /// Control period, ms.
+    pub period_ms: u64,
+    /// The low-level behavior run when no high-level script selects one.
+    pub behavior: String,
+    /// A high-level script run first each cycle; it selects the low-level
+    /// behavior with `chaos.setBehavior(name)`.
+    pub high_level: Option<String>,
+    pub id: u32,
+    pub team: Team,
+    /// SPL player number (1 = goalkeeper).
+    pub player: u8,
+    /// Seed of the robot's own randomness (the localisation filter).
+    pub seed: u64,
+    pub field: FieldConfig,
+    pub lps: LpsConfig,
+    pub gm: GmConfig,
+    pub camera: CameraControlConfig,
+    /// Half the camera's field of view, degrees (for `trackLandMarks`).
+    pub half_fov_deg: f64,
+    pub walk: WalkLimits,
+    pub lua: LuaLimits,
+}
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        Self {
+            period_ms: 100,
+            behavior: "lookball".into(),
+            high_level: None,
+            id: 0,
+            team: Team::Home,
+            player: 2,
+            seed: 1,
+            field: FieldConfig::default(),
+            lps: LpsConfig::default(),
+            gm: GmConfig::default(),
+            camera: CameraControlConfig::default(),
+            half_fov_deg: 28.5,
+            walk: WalkLimits::default(),
+            lua: LuaLimits::default(),
+        }
+    }
+}
+
+/// One LPO as the trace and telemetry carry it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LpsEntry {
+    pub object: ObjectId,
+    #[serde(flatten)]
+    pub view: LpoView,
+    pub need: f64,
+    pub source: LpoSource,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BallEntry {
+    pub x: f64,
+    pub y: f64,
+    pub quality: f64,
+    pub source: String,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BallVelEntry {
+    pub vx: f64,
+    pub vy: f64,
+}
+
+/// Everything about one cycle: the content of a `--trace` line and, later,
+/// of a telemetry frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CycleRecord {
+    pub cycle: u64,
+    pub t_ms: u64,
+    pub behavior: String,
+    pub hfsm_path: Option<String>,
+    pub game_state: String,
+    pub role: Role,
+    pub lps: Vec<LpsEntry>,
+    pub fixation: Option<ObjectId>,
+    pub scanning: bool,
+    /// Head pan, degrees.
+    pub head_pan: f64,
+    pub gs: GsView,
+    pub ball: BallEntry,
+    pub ball_vel: BallVelEntry,
+    /// What the behaviors asked for.
+    pub setpoints: SetPoints,
+    /// What the commander applied.
+    pub applied: Applied,
+    pub errors: Vec<ScriptError>,
+    pub script_events: Vec<ScriptEvent>,
+    pub log: Vec<String>,
+    pub lua_instructions: u64,
+    pub cycle_us: u64,
+}
+
+/// The activation of a behavior: when it started and how often it ran.
+#[derive(Debug, Clone, PartialEq)]
+struct Activation {
+    name: String,
+    since_ms: u64,
+    runs: u64,
+}
+
+impl Activation {
+    fn select(slot: &mut Option<Activation>, name: &str, now_ms: u64) -> BehaviorInfo {
+        if slot.as_ref().is_none_or(|a| a.name != name) {
+            *slot = Some(Activation {
+                name: name.to_owned(),
+                since_ms: now_ms,
+                runs: 0,
+            });
+        }
+        let a = slot.as_mut().map_or((0, true), |a| {
+            let info = (now_ms.saturating_sub(a.since_ms), a.runs == 0);
+            a.runs += 1;
+            info
+        });
+        BehaviorInfo {
+            timer_ms: a.0,
+            is_new: a.1,
+        }
+    }
+}
+
+pub struct Controller {
+    pub config: ControllerConfig,
+    lps: Lps,
+    gm: GlobalMap,
+    camera: CameraControl,
+    cm: Commander,
+    host: LuaHost,
+    low_level: Option<Activation>,
+    high_level: Option<Activation>,
+    referee: RefereeInfo,
+    role: Role,
+    role_since_ms: u64,
+    cycles: u64,
+    script_errors: u64,
+    ball_seen_cycles: u64,
+}
+
+impl Controller {
+    pub fn new(config: ControllerConfig, store: ScriptStore) -> Result<Self, HostError> {
+        let host = LuaHost::new(store, config.lua)?;
+        Ok(Self {
+            lps: Lps::new(config.lps),
+            gm: GlobalMap::new(config.gm, config.field.clone(), config.seed),
+            camera: CameraControl::new(config.camera),
+            cm: Commander::new(config.walk),
+            host,
+            low_level: None,
+            high_level: None,
+            referee: RefereeInfo::default(),
+            role: Role::for_player(config.player),
+            role_since_ms: 0,
+            cycles: 0,
+            script_errors: 0,
+            ball_seen_cycles: 0,
+            config,
+        })
+    }
+
+    pub fn lps(&self) -> &Lps {
+        &self.lps
+    }
+
+    pub fn gm(&self) -> &GlobalMap {
+        &self.gm
+    }
+
+    pub fn host(&self) -> &LuaHost {
+        &self.host
+    }
+
+    pub fn host_mut(&mut self) -> &mut LuaHost {
+        &mut self.host
+    }
+
+    pub fn cycles(&self) -> u64 {
+        self.cycles
+    }
+
+    pub fn script_errors(&self) -> u64 {
+        self.script_errors
+    }
+
+    pub fn ball_seen_cycles(&self) -> u64 {
+        self.ball_seen_cycles
+    }
+
+    /// Run `name` as the low-level behavior from the next cycle on.
+    pub fn set_behavior(&mut self, name: &str) {
+        name.clone_into(&mut self.config.behavior);
+    }
+
+    fn chaos_inputs(&self, now_ms: u64) -> ChaosInputs {
+        let started = self.lps.started_ms();
+        let lost = self.camera.config.lost_below;
+        let gs = self.gm.state();
+        ChaosInputs {
+            now_ms,
+            lps: ObjectId::ALL.map(|o| self.lps.get(o).view(now_ms, started)),
+            expected: ObjectId::ALL.map(|o| self.lps.get(o).is_expected(lost)),
+            gs: gs.pose_view(),
+            ball: BallView {
+                x: gs.ball.x,
+                y: gs.ball.y,
+                quality: gs.ball_quality,
+                source: gs.ball_source.name(),
+            },
+            ball_vel: (gs.ball_velocity.x, gs.ball_velocity.y),
+            mates: Vec::new(),
+            game_state: self.referee.lua_state(),
+            role: Some(self.role),
+            role_since_ms: self.role_since_ms,
+            my_id: self.config.id,
+            head_reach_deg: self.camera.config.pan_limit_deg + self.config.half_fov_deg,
+        }
+    }
+
+    /// Run one script; errors are collected and counted.
+    fn run_script(&mut self, name: &str, info: BehaviorInfo, errors: &mut Vec<ScriptError>, events: &mut Vec<ScriptEvent>) -> bool {
+        self.host.set_behavior_info(info);
+        let (result, event) = self.host.run(name);
+        events.extend(event);
+        match result {
+            Ok(()) => true,
+            Err(e) => {
+                errors.push(e);
+                false
+            }
+        }
+    }
+
+    /// One control cycle against `body`.
+    pub fn cycle(&mut self, body: &mut dyn Body) -> CycleRecord {
+        let started = Instant::now();
+        // 1. Sense.
+        let sense = body.sense();
+        let now = sense.time_ms;
+        if let Some(r) = sense.referee {
+            self.referee = r;
+        }
+        let mut errors = Vec::new();
+        let mut events = self.host.apply_changes();
+        // 2. PAM.
+        self.lps.update(now, sense.odometry, &sense.detections);
+        // 3. GM, then GM predictions for what the LPS does not know.
+        self.gm.update(now, sense.odometry, &sense.detections, &self.lps);
+        let gm = &self.gm;
+        self.lps.fill_predictions(|o| gm.predict(o));
+        if self.lps.get(ObjectId::Ball).seen {
+            self.ball_seen_cycles += 1;
+        }
+        // 4.–5. High-level step, then the selected low-level behavior.
+        self.host.begin_cycle(self.chaos_inputs(now));
+        let mut ok = true;
+        let mut needs = Needs::default();
+        let mut hfsm_path = None;
+        let mut behavior = self.config.behavior.clone();
+        if let Some(high) = self.config.high_level.clone() {
+            let info = Activation::select(&mut self.high_level, &high, now);
+            ok = self.run_script(&high, info, &mut errors, &mut events);
+            let out = self.host.take_outputs();
+            needs.merge(&out.needs);
+            hfsm_path = out.hfsm_path;
+            if let Some(b) = out.behavior {
+                behavior = b;
+            }
+        }
+        let mut out = ChaosOutputs::default();
+        if ok {
+            let info = Activation::select(&mut self.low_level, &behavior, now);
+            ok = self.run_script(&behavior, info, &mut errors, &mut events);
+            out = self.host.take_outputs();
+        }
+        let setpoints = SetPoints {
+            vlin: out.vlin.unwrap_or(0.0),
+            vlat: out.vlat.unwrap_or(0.0),
+            vrot: out.vrot.unwrap_or(0.0),
+            kick: out.kick,
+        };
+        if ok {
+            needs.merge(&out.needs);
+        }
+        let mut log = out.log;
+        for e in &events {
+            if let ScriptEvent::Rejected { error } = e {
+                log.push(format!("rejected new version: {error}"));
+            }
+        }
+        self.script_errors += errors.len() as u64
+            + events.iter().filter(|e| matches!(e, ScriptEvent::Rejected { .. })).count() as u64;
+        // 6. Camera control.
+        let head: HeadDecision = self.camera.decide(&needs, &self.lps, sense.head_pan);
+        // 7. CM: a failed cycle stops the robot walking for that cycle.
+        let period_s = self.config.period_ms as f64 / 1000.0;
+        let actuation = if ok {
+            self.cm.command(&setpoints, &self.referee, sense.kicking.is_some(), period_s, head.pan_target)
+        } else {
+            self.cm.halt(head.pan_target)
+        };
+        body.actuate(&actuation);
+        self.cycles += 1;
+        let gs = self.gm.state();
+        let started_ms = self.lps.started_ms();
+        CycleRecord {
+            cycle: self.cycles,
+            t_ms: now,
+            behavior,
+            hfsm_path,
+            game_state: self.referee.state_name().to_owned(),
+            role: self.role,
+            lps: ObjectId::ALL
+                .iter()
+                .map(|&o| {
+                    let lpo = self.lps.get(o);
+                    LpsEntry {
+                        object: o,
+                        view: lpo.view(now, started_ms),
+                        need: needs.get(o),
+                        source: lpo.source,
+                    }
+                })
+                .collect(),
+            fixation: head.fixation,
+            scanning: head.scanning,
+            head_pan: to_degrees_normalized(sense.head_pan),
+            gs: gs.pose_view(),
+            ball: BallEntry {
+                x: gs.ball.x,
+                y: gs.ball.y,
+                quality: gs.ball_quality,
+                source: gs.ball_source.name().to_owned(),
+            },
+            ball_vel: BallVelEntry {
+                vx: gs.ball_velocity.x,
+                vy: gs.ball_velocity.y,
+            },
+            setpoints,
+            applied: self.cm.last(),
+            errors,
+            script_events: events,
+            log,
+            lua_instructions: self.host.instructions_used(),
+            cycle_us: started.elapsed().as_micros() as u64,
+        }
+    }
+}

@@ -1,0 +1,457 @@
+//! Self-localisation with a Monte Carlo filter over the field: odometry
+//! prediction, landmark and net observations (range and bearing), augmented
+//! resampling with sensor resetting for kidnapping.
+
+use serde::{Deserialize, Serialize};
+
+use crate::body::Detection;
+use crate::field::FieldConfig;
+use crate::geometry::{Motion, Point, Pose, normalize_angle};
+use crate::objects::ObjectId;
+use crate::rng::Rng;
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MclConfig {
+    pub particles: usize,
+    /// Motion noise: relative sd of translation and rotation, plus absolute
+    /// sd per cycle (mm, degrees).
+    pub trans_sd_rel: f64,
+    pub rot_sd_rel: f64,
+    pub trans_sd_abs: f64,
+    pub rot_sd_abs_deg: f64,
+    /// Observation model: range sd = base + rel * rho + quad * rho²; bearing sd.
+    pub rho_sd_base: f64,
+    pub rho_sd_rel: f64,
+    pub rho_sd_quad: f64,
+    pub bearing_sd_deg: f64,
+    /// Floor of an observation's likelihood (robustness to outliers).
+    pub likelihood_floor: f64,
+    /// Averaging rates of the long- and short-term observation likelihood
+    /// (augmented MCL): random particles are injected when the short-term
+    /// one falls below the long-term one.
+    pub alpha_slow: f64,
+    pub alpha_fast: f64,
+    /// Particles within this distance (mm) of the estimate form the cluster.
+    pub cluster_radius: f64,
+    /// Share of resampled particles moved onto an observation's ring.
+    pub local_reset: f64,
+}
+
+impl Default for MclConfig {
+    fn default() -> Self {
+        Self {
+            particles: 600,
+            trans_sd_rel: 0.12,
+            rot_sd_rel: 0.12,
+            trans_sd_abs: 6.0,
+            rot_sd_abs_deg: 0.8,
+            rho_sd_base: 30.0,
+            rho_sd_rel: 0.06,
+            rho_sd_quad: 2.0e-5,
+            bearing_sd_deg: 4.0,
+            likelihood_floor: 0.02,
+            alpha_slow: 0.01,
+            alpha_fast: 0.2,
+            cluster_radius: 500.0,
+            local_reset: 0.05,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Particle {
+    pose: Pose,
+    weight: f64,
+}
+
+/// The filter's summary: estimate, standard deviations, quality.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PoseEstimate {
+    pub pose: Pose,
+    /// Standard deviations: mm, mm, radians.
+    pub sx: f64,
+    pub sy: f64,
+    pub stheta: f64,
+    /// In [0, 1]: share of the belief in the estimate's cluster, lowered by
+    /// its spread.
+    pub quality: f64,
+}
+
+pub struct Mcl {
+    pub config: MclConfig,
+    field: FieldConfig,
+    particles: Vec<Particle>,
+    rng: Rng,
+    w_slow: f64,
+    w_fast: f64,
+    estimate: PoseEstimate,
+}
+
+impl Mcl {
+    pub fn new(config: MclConfig, field: FieldConfig, seed: u64) -> Self {
+        let mut mcl = Self {
+            config,
+            field,
+            particles: Vec::new(),
+            rng: Rng::fork(seed, "mcl"),
+            w_slow: 0.0,
+            w_fast: 0.0,
+            estimate: PoseEstimate {
+                pose: Pose::default(),
+                sx: 0.0,
+                sy: 0.0,
+                stheta: 0.0,
+                quality: 0.0,
+            },
+        };
+        mcl.spread_uniformly();
+        mcl
+    }
+
+    pub fn estimate(&self) -> PoseEstimate {
+        self.estimate
+    }
+
+    /// Forget everything: particles uniformly over the field.
+    pub fn spread_uniformly(&mut self) {
+        let n = self.config.particles.max(1);
+        self.particles = (0..n)
+            .map(|_| Particle {
+                pose: self.random_pose(),
+                weight: 1.0 / n as f64,
+            })
+            .collect();
+        self.refresh_estimate();
+    }
+
+    fn random_pose(&mut self) -> Pose {
+        let (hx, hy) = (self.field.half_length(), self.field.half_width());
+        Pose::new(
+            self.rng.uniform(-hx, hx),
+            self.rng.uniform(-hy, hy),
+            self.rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+        )
+    }
+
+    fn rho_sd(&self, rho: f64) -> f64 {
+        let c = &self.config;
+        c.rho_sd_base + c.rho_sd_rel * rho + c.rho_sd_quad * rho * rho
+    }
+
+    /// Move every particle by the odometry, with noise.
+    pub fn predict(&mut self, odometry: Motion) {
+        let c = self.config;
+        let dist = odometry.dx.hypot(odometry.dy);
+        let moving = dist > 1e-6 || odometry.dtheta.abs() > 1e-9;
+        for p in &mut self.particles {
+            let noisy = if moving {
+                Motion::new(
+                    odometry.dx + self.rng.normal(0.0, c.trans_sd_rel * odometry.dx.abs() + c.trans_sd_abs),
+                    odometry.dy + self.rng.normal(0.0, c.trans_sd_rel * odometry.dy.abs() + c.trans_sd_abs),
+                    odometry.dtheta
+                        + self.rng.normal(
+                            0.0,
+                            c.rot_sd_rel * odometry.dtheta.abs()
+                                + c.rot_sd_abs_deg.to_radians()
+                                + 0.02 * dist / 1000.0,
+                        ),
+                )
+            } else {
+                // Standing still: a little jitter keeps the cloud alive.
+                Motion::new(
+                    self.rng.normal(0.0, c.trans_sd_abs / 2.0),
+                    self.rng.normal(0.0, c.trans_sd_abs / 2.0),
+                    self.rng.normal(0.0, c.rot_sd_abs_deg.to_radians() / 4.0),
+                )
+            };
+            p.pose = p.pose.compose(noisy);
+        }
+    }
+
+    /// Weight the particles by the landmark observations of this cycle,
+    /// resample, and refresh the estimate.
+    pub fn observe(&mut self, detections: &[Detection]) {
+        let marks: Vec<(Detection, Point<crate::geometry::Field>)> = detections
+            .iter()
+            .filter_map(|d| self.field.landmark_position(d.object).map(|at| (*d, at)))
+            .collect();
+        if marks.is_empty() {
+            self.refresh_estimate();
+            return;
+        }
+        let bearing_sd = self.config.bearing_sd_deg.to_radians();
+        let floor = self.config.likelihood_floor;
+        let (bx, by) = (self.field.boundary_x(), self.field.boundary_y());
+        let sds: Vec<f64> = marks.iter().map(|(d, _)| self.rho_sd(d.rho)).collect();
+        let mut weighted_likelihood = 0.0;
+        let mut total = 0.0;
+        for p in &mut self.particles {
+            let mut l = 1.0;
+            for ((det, at), sd) in marks.iter().zip(&sds) {
+                let rel = p.pose.to_robot(*at);
+                let dr = (rel.norm() - det.rho) / sd;
+                let db = normalize_angle(rel.bearing() - det.theta) / bearing_sd;
+                l *= floor + (1.0 - floor) * (-0.5 * (dr * dr + db * db)).exp();
+            }
+            if p.pose.x.abs() > bx || p.pose.y.abs() > by {
+                l *= 1e-3;
+            }
+            weighted_likelihood += p.weight * l;
+            p.weight *= l;
+            total += p.weight;
+        }
+        // Average likelihood per observation, for the augmented-MCL rates.
+        let w_avg = weighted_likelihood.powf(1.0 / marks.len() as f64);
+        if self.w_slow == 0.0 {
+            self.w_slow = w_avg;
+            self.w_fast = w_avg;
+        } else {
+            self.w_slow += self.config.alpha_slow * (w_avg - self.w_slow);
+            self.w_fast += self.config.alpha_fast * (w_avg - self.w_fast);
+        }
+        if total <= 0.0 || !total.is_finite() {
+            self.spread_uniformly();
+            return;
+        }
+        for p in &mut self.particles {
+            p.weight /= total;
+        }
+        let n_eff = 1.0 / self.particles.iter().map(|p| p.weight * p.weight).sum::<f64>();
+        if n_eff < 0.5 * self.particles.len() as f64 || self.w_fast < self.w_slow * 0.9 {
+            self.resample(&marks);
+        }
+        self.refresh_estimate();
+    }
+
+    /// Low-variance resampling; a share of the particles (when the recent
+    /// likelihood dropped) is replaced by poses consistent with one of this
+    /// cycle's observations (sensor resetting).
+    fn resample(&mut self, marks: &[(Detection, Point<crate::geometry::Field>)]) {
+        let n = self.particles.len();
+        let inject = if self.w_slow > 0.0 {
+            (1.0 - self.w_fast / self.w_slow).clamp(0.0, 0.5)
+        } else {
+            0.0
+        };
+        let step = 1.0 / n as f64;
+        let mut u = self.rng.uniform(0.0, step);
+        let mut c = self.particles[0].weight;
+        let mut i = 0;
+        let mut next = Vec::with_capacity(n);
+        for _ in 0..n {
+            if self.rng.chance(inject) {
+                let (det, at) = marks[self.rng.index(marks.len())];
+                next.push(Particle {
+                    pose: self.pose_from_observation(det, at),
+                    weight: step,
+                });
+                continue;
+            }
+            while u > c && i + 1 < n {
+                i += 1;
+                c += self.particles[i].weight;
+            }
+            u += step;
+            let mut pose = self.particles[i].pose;
+            if self.rng.chance(self.config.local_reset) {
+                let (det, at) = marks[self.rng.index(marks.len())];
+                pose = self.pose_corrected_by(pose, det, at);
+            }
+            next.push(Particle { pose, weight: step });
+        }
+        self.particles = next;
+    }
+
+    /// `pose` moved onto the ring of poses from which `det` sees the
+    /// landmark at `at` (the nearest such pose, with observation noise):
+    /// a local proposal that keeps the cloud from settling next to the truth.
+    fn pose_corrected_by(&mut self, pose: Pose, det: Detection, at: Point<crate::geometry::Field>) -> Pose {
+        let away = pose.position() - at;
+        let d = away.norm();
+        if d < 1.0 {
+            return pose;
+        }
+        let rho = self.rng.normal(det.rho, self.rho_sd(det.rho)).max(50.0);
+        let pos = at + away.scale(rho / d);
+        let towards = (at - pos).bearing();
+        let theta = towards - det.theta + self.rng.normal(0.0, self.config.bearing_sd_deg.to_radians());
+        Pose::new(pos.x, pos.y, normalize_angle(theta))
+    }
+
+    /// A random pose from which `det` would see the landmark at `at`.
+    fn pose_from_observation(&mut self, det: Detection, at: Point<crate::geometry::Field>) -> Pose {
+        let rho = self.rng.normal(det.rho, self.rho_sd(det.rho)).max(50.0);
+        let alpha = self.rng.uniform(-std::f64::consts::PI, std::f64::consts::PI);
+        let pos = at + Point::from_polar(rho, alpha);
+        let towards = (at - pos).bearing();
+        let theta = towards - det.theta + self.rng.normal(0.0, self.config.bearing_sd_deg.to_radians());
+        Pose::new(pos.x, pos.y, normalize_angle(theta))
+    }
+
+    fn refresh_estimate(&mut self) {
+        let mean_of = |ps: &[&Particle]| {
+            let (mut w, mut x, mut y, mut s, mut c) = (0.0, 0.0, 0.0, 0.0, 0.0);
+            for p in ps {
+                w += p.weight;
+                x += p.weight * p.pose.x;
+                y += p.weight * p.pose.y;
+                s += p.weight * p.pose.theta.sin();
+                c += p.weight * p.pose.theta.cos();
+            }
+            if w <= 0.0 {
+                return None;
+            }
+            Some((Pose::new(x / w, y / w, s.atan2(c)), w))
+        };
+        let all: Vec<&Particle> = self.particles.iter().collect();
+        let Some((mut mean, _)) = mean_of(&all) else {
+            return;
+        };
+        let radius = self.config.cluster_radius;
+        // Mean shift towards the densest cluster.
+        let mut cluster = all.clone();
+        for _ in 0..4 {
+            let near: Vec<&Particle> = self
+                .particles
+                .iter()
+                .filter(|p| p.pose.position().distance(mean.position()) < radius)
+                .collect();
+            if near.is_empty() {
+                // The mean fell between clusters: restart at the heaviest particle.
+                let best = self.particles.iter().max_by(|a, b| a.weight.total_cmp(&b.weight));
+                if let Some(b) = best {
+                    mean = b.pose;
+                }
+                continue;
+            }
+            if let Some((m, _)) = mean_of(&near) {
+                mean = m;
+            }
+            cluster = near;
+        }
+        let (mut w, mut vx, mut vy, mut vt) = (0.0, 0.0, 0.0, 0.0);
+        for p in &cluster {
+            w += p.weight;
+            vx += p.weight * (p.pose.x - mean.x).powi(2);
+            vy += p.weight * (p.pose.y - mean.y).powi(2);
+            vt += p.weight * normalize_angle(p.pose.theta - mean.theta).powi(2);
+        }
+        let total: f64 = self.particles.iter().map(|p| p.weight).sum();
+        let cluster_spread = if w > 0.0 {
+            ((vx + vy) / w).sqrt()
+        } else {
+            f64::INFINITY
+        };
+        let cluster_st = if w > 0.0 { (vt / w).sqrt() } else { std::f64::consts::PI };
+        // The reported deviations are those of the whole belief around the
+        // estimate, so a split belief shows as large uncertainty.
+        let (mut ax, mut ay, mut at) = (0.0, 0.0, 0.0);
+        for p in &self.particles {
+            ax += p.weight * (p.pose.x - mean.x).powi(2);
+            ay += p.weight * (p.pose.y - mean.y).powi(2);
+            at += p.weight * normalize_angle(p.pose.theta - mean.theta).powi(2);
+        }
+        let (sx, sy, st) = if total > 0.0 {
+            ((ax / total).sqrt(), (ay / total).sqrt(), (at / total).sqrt())
+        } else {
+            (f64::from(u16::MAX), f64::from(u16::MAX), std::f64::consts::PI)
+        };
+        let share = if total > 0.0 { w / total } else { 0.0 };
+        let quality = share / (1.0 + (cluster_spread / 250.0).powi(2)) / (1.0 + (cluster_st.to_degrees() / 15.0).powi(2));
+        self.estimate = PoseEstimate {
+            pose: mean,
+            sx,
+            sy,
+            stheta: st,
+            quality: quality.clamp(0.0, 1.0),
+        };
+    }
+
+    /// Particle poses, for drawing.
+    pub fn particle_poses(&self) -> impl Iterator<Item = Pose> + '_ {
+        self.particles.iter().map(|p| p.pose)
+    }
+}
+
+/// Is `object` one the filter uses?
+pub fn is_landmark(object: ObjectId) -> bool {
+    object.is_static()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::camera::CameraConfig;
+
+    /// Feed the filter perfect odometry and simulated observations from a
+    /// robot turning on the spot at `truth`.
+    fn localise(truth: Pose, cycles: usize, seed: u64) -> PoseEstimate {
+        let field = FieldConfig::default();
+        let cam = CameraConfig::default();
+        let mut rng = Rng::new(seed);
+        let mut mcl = Mcl::new(MclConfig::default(), field.clone(), seed);
+        let mut pose = truth;
+        let turn = Motion::new(0.0, 0.0, 12f64.to_radians());
+        for _ in 0..cycles {
+            pose = pose.compose(turn);
+            mcl.predict(turn);
+            let objects: Vec<_> = ObjectId::LANDMARKS
+                .iter()
+                .map(|&o| (o, field.landmark_position(o).unwrap()))
+                .collect();
+            let dets = cam.detect(&mut rng, pose, 0.0, &objects);
+            mcl.observe(&dets);
+        }
+        let mut e = mcl.estimate();
+        e.pose = Pose::new(e.pose.x - pose.x, e.pose.y - pose.y, normalize_angle(e.pose.theta - pose.theta));
+        e
+    }
+
+    #[test]
+    fn converges_from_a_uniform_start() {
+        for seed in 1..=10 {
+            let err = localise(Pose::new(-1200.0, 600.0, 0.4), 120, seed);
+            let dist = err.pose.x.hypot(err.pose.y);
+            assert!(dist < 150.0, "seed {seed}: error {dist} mm");
+            assert!(err.pose.theta.abs() < 8f64.to_radians(), "seed {seed}: {}", err.pose.theta);
+            assert!(err.quality > 0.5, "seed {seed}: quality {}", err.quality);
+        }
+    }
+
+    #[test]
+    fn quality_is_low_before_any_observation() {
+        let mcl = Mcl::new(MclConfig::default(), FieldConfig::default(), 1);
+        assert!(mcl.estimate().quality < 0.05, "{}", mcl.estimate().quality);
+        assert!(mcl.estimate().sx > 1000.0);
+    }
+
+    #[test]
+    fn recovers_after_being_kidnapped() {
+        let field = FieldConfig::default();
+        let cam = CameraConfig::default();
+        let mut rng = Rng::new(4);
+        let mut mcl = Mcl::new(MclConfig::default(), field.clone(), 4);
+        let objects: Vec<_> = ObjectId::LANDMARKS
+            .iter()
+            .map(|&o| (o, field.landmark_position(o).unwrap()))
+            .collect();
+        let turn = Motion::new(0.0, 0.0, 12f64.to_radians());
+        let mut pose = Pose::new(1000.0, -500.0, 0.0);
+        for _ in 0..100 {
+            pose = pose.compose(turn);
+            mcl.predict(turn);
+            mcl.observe(&cam.detect(&mut rng, pose, 0.0, &objects));
+        }
+        // Carried to the other half without odometry.
+        pose = Pose::new(-1500.0, 800.0, 2.0);
+        for _ in 0..250 {
+            pose = pose.compose(turn);
+            mcl.predict(turn);
+            mcl.observe(&cam.detect(&mut rng, pose, 0.0, &objects));
+        }
+        let e = mcl.estimate();
+        let dist = (e.pose.x - pose.x).hypot(e.pose.y - pose.y);
+        assert!(dist < 300.0, "error after kidnap {dist} mm");
+    }
+}

@@ -1,0 +1,26 @@
+//! ThinkingCap robot runtime: the control architecture of a four-legged
+//! soccer robot (Herrero Pérez & Martínez Barberá, 2007) with behaviors in
+//! Lua, replaced while the robot runs.
+//!
+//! One control cycle ([`cycle::Controller`]) runs sense → [`pam`] (LPS) →
+//! [`gm`] (global state) → high-level step → HBM step → camera control →
+//! [`cm`] against a [`body::Body`]; the default body is the 2D simulated
+//! field of [`sim`]. The [`lua`] host gives behaviors the `chaos` library.
+//!
+//! Depends on `mlua` (vendored Lua 5.4), `notify`, `serde`; never on egui.
+
+pub mod body;
+pub mod cm;
+pub mod cycle;
+pub mod field;
+pub mod fsutil;
+pub mod game;
+pub mod geometry;
+pub mod gm;
+pub mod lua;
+pub mod objects;
+pub mod pam;
+pub mod rng;
+pub mod role;
+pub mod runner;
+pub mod sim;

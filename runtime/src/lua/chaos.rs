@@ -1,0 +1,459 @@
+//! `chaos` — the ThinkingCap library of SPEC §4.1, with the paper's names,
+//! fields, constants and units. Every function is also a global of the
+//! same name and every constant a global too, so behaviors written as the
+//! paper writes them (with or without the `chaos.` prefix) run unchanged.
+//!
+//! The library reads and writes a [`ChaosState`] kept in the Lua state's
+//! app data: the controller fills the inputs before a cycle's scripts run
+//! and takes the outputs afterwards.
+
+use mlua::{Lua, Table, Value, Variadic};
+
+use crate::body::Kick;
+use crate::game::{GameState, PENALIZED_LUA};
+use crate::gm::GsView;
+use crate::lua::globals::{GlobalType, GlobalValue, Globals};
+use crate::objects::ObjectId;
+use crate::pam::{LpoView, Needs};
+use crate::role::Role;
+
+/// The global ball in API units.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BallView {
+    pub x: f64,
+    pub y: f64,
+    pub quality: f64,
+    pub source: &'static str,
+}
+
+/// A teammate as `chaos.getMates()` reports it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MateView {
+    pub id: u32,
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    pub role: i64,
+    pub ball_x: f64,
+    pub ball_y: f64,
+    pub age: u64,
+}
+
+/// What the scripts can read this cycle.
+#[derive(Debug, Clone, Default)]
+pub struct ChaosInputs {
+    pub now_ms: u64,
+    pub lps: [LpoView; ObjectId::COUNT],
+    /// Whether each LPO has a usable position (perceived or predicted).
+    pub expected: [bool; ObjectId::COUNT],
+    pub gs: GsView,
+    pub ball: BallView,
+    /// Ball velocity, field frame, mm/s.
+    pub ball_vel: (f64, f64),
+    pub mates: Vec<MateView>,
+    /// `getCurrentState()`'s value.
+    pub game_state: i64,
+    pub role: Option<Role>,
+    /// Robot time when the role was assigned, ms.
+    pub role_since_ms: u64,
+    pub my_id: u32,
+    /// Landmarks within this bearing (degrees) can be fixated by the head.
+    pub head_reach_deg: f64,
+}
+
+/// What the scripts asked for this cycle.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ChaosOutputs {
+    pub vlin: Option<f64>,
+    pub vlat: Option<f64>,
+    pub vrot: Option<f64>,
+    pub kick: Option<Kick>,
+    pub needs: Needs,
+    pub behavior: Option<String>,
+    pub hfsm_path: Option<String>,
+    pub log: Vec<String>,
+}
+
+/// `getBehaviorInfo()`: ms since activation and whether this is the first run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BehaviorInfo {
+    pub timer_ms: u64,
+    pub is_new: bool,
+}
+
+/// Lines kept per cycle from `print`/`chaos.log` (the rest are counted).
+pub const LOG_LINES_PER_CYCLE: usize = 64;
+
+/// The state the library works on.
+#[derive(Debug, Clone, Default)]
+pub struct ChaosState {
+    pub inputs: ChaosInputs,
+    pub outputs: ChaosOutputs,
+    pub behavior_info: BehaviorInfo,
+    /// Typed globals; survive script reloads.
+    pub globals: Globals,
+    /// Ball booking (single-robot semantics until team communication).
+    pub ball_booked: bool,
+    pub log_dropped: u64,
+}
+
+impl ChaosState {
+    fn log(&mut self, line: String) {
+        if self.outputs.log.len() < LOG_LINES_PER_CYCLE {
+            self.outputs.log.push(line);
+        } else {
+            self.log_dropped += 1;
+        }
+    }
+}
+
+/// An error raised by a library function, located at the calling line.
+fn api_error(lua: &Lua, msg: impl Into<String>) -> mlua::Error {
+    let msg = msg.into();
+    let at = lua.inspect_stack(1, |d| {
+        let src = d.source().short_src.map(std::borrow::Cow::into_owned);
+        (src, d.current_line())
+    });
+    match at {
+        Some((Some(src), Some(line))) => mlua::Error::runtime(format!("{src}:{line}: {msg}")),
+        _ => mlua::Error::runtime(msg),
+    }
+}
+
+fn as_integer(v: &Value) -> Option<i64> {
+    match v {
+        Value::Integer(i) => Some(*i),
+        Value::Number(n) if n.is_finite() && n.fract() == 0.0 => Some(*n as i64),
+        _ => None,
+    }
+}
+
+fn as_number(v: &Value) -> Option<f64> {
+    match v {
+        Value::Integer(i) => Some(*i as f64),
+        Value::Number(n) => Some(*n),
+        _ => None,
+    }
+}
+
+fn object_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<ObjectId> {
+    as_integer(v).and_then(ObjectId::from_lua_index).ok_or_else(|| {
+        api_error(
+            lua,
+            format!("{func}: unknown object {v:?} (use BALL, NET1, NET2, LM1, LM2, LM3 or LM4)"),
+        )
+    })
+}
+
+fn number_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<f64> {
+    match as_number(v) {
+        Some(n) if n.is_finite() => Ok(n),
+        Some(n) => Err(api_error(lua, format!("{func}: expected a finite number, got {n}"))),
+        None => Err(api_error(
+            lua,
+            format!("{func}: expected a number, got {}", v.type_name()),
+        )),
+    }
+}
+
+fn with_state<R>(lua: &Lua, f: impl FnOnce(&mut ChaosState) -> R) -> mlua::Result<R> {
+    let mut state = lua
+        .app_data_mut::<ChaosState>()
+        .ok_or_else(|| mlua::Error::runtime("chaos: library state missing"))?;
+    Ok(f(&mut state))
+}
+
+fn lpo_table(lua: &Lua, v: &LpoView) -> mlua::Result<Table> {
+    let t = lua.create_table_with_capacity(0, 7)?;
+    t.set("rho", v.rho)?;
+    t.set("theta", v.theta)?;
+    t.set("anchoring", v.anchoring)?;
+    t.set("seen", v.seen)?;
+    t.set("age", v.age)?;
+    t.set("x", v.x)?;
+    t.set("y", v.y)?;
+    Ok(t)
+}
+
+/// The constants, as (name, value).
+pub fn constants() -> Vec<(&'static str, i64)> {
+    let mut c: Vec<(&'static str, i64)> = ObjectId::ALL.iter().map(|o| (o.name(), o.lua_index())).collect();
+    c.extend(Kick::ALL.iter().map(|k| (k.name(), k.lua_value())));
+    c.push(("KICK_NONE", 0));
+    c.extend(GlobalType::ALL.iter().map(|t| (t.name(), *t as i64)));
+    c.extend(GameState::ALL.iter().map(|s| (s.name(), s.lua_value())));
+    c.push(("PENALIZED", PENALIZED_LUA));
+    c.extend(Role::ALL.iter().map(|r| (r.constant(), r.lua_value())));
+    c
+}
+
+/// Install `chaos`, its global aliases, the constants and `print` into `lua`.
+pub fn install(lua: &Lua) -> mlua::Result<()> {
+    lua.set_app_data(ChaosState::default());
+    let chaos = lua.create_table()?;
+    let globals = lua.globals();
+    for (name, value) in constants() {
+        chaos.set(name, value)?;
+        globals.set(name, value)?;
+    }
+
+    let mut functions: Vec<(&str, mlua::Function)> = Vec::new();
+
+    // --- Data access -----------------------------------------------------
+    functions.push((
+        "lps_getLpo",
+        lua.create_function(|lua, index: Value| {
+            let object = object_arg(lua, "lps_getLpo", &index)?;
+            let view = with_state(lua, |s| s.inputs.lps[object.index()])?;
+            lpo_table(lua, &view)
+        })?,
+    ));
+    functions.push((
+        "gsGetMyPos",
+        lua.create_function(|lua, ()| {
+            let g = with_state(lua, |s| s.inputs.gs)?;
+            let t = lua.create_table_with_capacity(0, 7)?;
+            t.set("x", g.x)?;
+            t.set("y", g.y)?;
+            t.set("theta", g.theta)?;
+            t.set("quality", g.quality)?;
+            t.set("sx", g.sx)?;
+            t.set("sy", g.sy)?;
+            t.set("stheta", g.stheta)?;
+            Ok(t)
+        })?,
+    ));
+    functions.push((
+        "getGlobalBall",
+        lua.create_function(|lua, ()| {
+            let b = with_state(lua, |s| s.inputs.ball)?;
+            let t = lua.create_table_with_capacity(0, 4)?;
+            t.set("x", b.x)?;
+            t.set("y", b.y)?;
+            t.set("quality", b.quality)?;
+            t.set("source", b.source)?;
+            Ok(t)
+        })?,
+    ));
+    functions.push((
+        "getBallVel",
+        lua.create_function(|lua, ()| {
+            let (vx, vy) = with_state(lua, |s| s.inputs.ball_vel)?;
+            let t = lua.create_table_with_capacity(0, 2)?;
+            t.set("vx", vx)?;
+            t.set("vy", vy)?;
+            Ok(t)
+        })?,
+    ));
+    functions.push((
+        "getMates",
+        lua.create_function(|lua, ()| {
+            let mates = with_state(lua, |s| s.inputs.mates.clone())?;
+            let arr = lua.create_table_with_capacity(mates.len(), 0)?;
+            for (i, m) in mates.iter().enumerate() {
+                let t = lua.create_table_with_capacity(0, 8)?;
+                t.set("id", m.id)?;
+                t.set("x", m.x)?;
+                t.set("y", m.y)?;
+                t.set("theta", m.theta)?;
+                t.set("role", m.role)?;
+                t.set("ballX", m.ball_x)?;
+                t.set("ballY", m.ball_y)?;
+                t.set("age", m.age)?;
+                arr.set(i + 1, t)?;
+            }
+            Ok(arr)
+        })?,
+    ));
+
+    // --- Control actions -------------------------------------------------
+    for (name, pick) in [
+        ("setVlin", 0_usize),
+        ("setVlat", 1),
+        ("setVrot", 2),
+    ] {
+        functions.push((
+            name,
+            lua.create_function(move |lua, v: Value| {
+                let v = number_arg(lua, name, &v)?;
+                with_state(lua, |s| {
+                    let slot = match pick {
+                        0 => &mut s.outputs.vlin,
+                        1 => &mut s.outputs.vlat,
+                        _ => &mut s.outputs.vrot,
+                    };
+                    *slot = Some(v);
+                })
+            })?,
+        ));
+    }
+    functions.push((
+        "setKick",
+        lua.create_function(|lua, id: Value| {
+            let kick = match as_integer(&id) {
+                Some(0) => None,
+                Some(k) => Some(Kick::from_lua(k).ok_or_else(|| {
+                    api_error(lua, format!("setKick: unknown kick {k} (use KICK_FORWARD, KICK_HEAD, KICK_ARMS, KICK_LEFT, KICK_RIGHT or KICK_NONE)"))
+                })?),
+                None => return Err(api_error(lua, format!("setKick: expected a kick constant, got {}", id.type_name()))),
+            };
+            with_state(lua, |s| s.outputs.kick = kick)
+        })?,
+    ));
+    functions.push((
+        "setNeeded",
+        lua.create_function(|lua, (index, value): (Value, Value)| {
+            let object = object_arg(lua, "setNeeded", &index)?;
+            let v = number_arg(lua, "setNeeded", &value)?;
+            with_state(lua, |s| s.outputs.needs.assert(object, v))
+        })?,
+    ));
+    functions.push((
+        "trackLandMarks",
+        lua.create_function(|lua, ()| with_state(lua, track_landmarks))?,
+    ));
+    functions.push((
+        "setBehavior",
+        lua.create_function(|lua, name: Value| {
+            let Value::String(name) = name else {
+                return Err(api_error(lua, format!("setBehavior: expected a behavior name, got {}", name.type_name())));
+            };
+            let name = name.to_string_lossy();
+            with_state(lua, |s| s.outputs.behavior = Some(name))
+        })?,
+    ));
+
+    // --- Coordination ----------------------------------------------------
+    functions.push((
+        "getRole",
+        lua.create_function(|lua, ()| {
+            let (role, since, now) = with_state(lua, |s| (s.inputs.role, s.inputs.role_since_ms, s.inputs.now_ms))?;
+            let t = lua.create_table_with_capacity(0, 3)?;
+            match role {
+                Some(r) => {
+                    t.set("role", r.lua_value())?;
+                    t.set("name", r.name())?;
+                }
+                None => {
+                    t.set("role", 0)?;
+                    t.set("name", "none")?;
+                }
+            }
+            t.set("since", now.saturating_sub(since))?;
+            Ok(t)
+        })?,
+    ));
+    functions.push((
+        "bookBall",
+        lua.create_function(|lua, ()| {
+            with_state(lua, |s| {
+                s.ball_booked = true;
+                true
+            })
+        })?,
+    ));
+    functions.push((
+        "releaseBookedBall",
+        lua.create_function(|lua, ()| with_state(lua, |s| s.ball_booked = false))?,
+    ));
+    functions.push((
+        "haveBookedBall",
+        lua.create_function(|lua, ()| {
+            let (booked, me) = with_state(lua, |s| (s.ball_booked, s.inputs.my_id))?;
+            let t = lua.create_table_with_capacity(0, 2)?;
+            t.set("booked", booked)?;
+            if booked {
+                t.set("owner", me)?;
+            }
+            Ok(t)
+        })?,
+    ));
+
+    // --- Persistence -----------------------------------------------------
+    functions.push((
+        "getBehaviorInfo",
+        lua.create_function(|lua, ()| {
+            let info = with_state(lua, |s| s.behavior_info)?;
+            let t = lua.create_table_with_capacity(0, 2)?;
+            t.set("timer", info.timer_ms)?;
+            t.set("isNew", i64::from(info.is_new))?;
+            Ok(t)
+        })?,
+    ));
+    functions.push((
+        "setGlobal",
+        lua.create_function(|lua, (key, ty, value): (Value, Value, Value)| {
+            let Value::String(key) = key else {
+                return Err(api_error(lua, format!("setGlobal: the key must be a string, got {}", key.type_name())));
+            };
+            let key = key.to_string_lossy();
+            let ty = as_integer(&ty).and_then(GlobalType::from_lua).ok_or_else(|| {
+                api_error(lua, format!("setGlobal(\"{key}\"): unknown type {ty:?} (use STRING, INTEGER or FLOAT)"))
+            })?;
+            let result = with_state(lua, |s| s.globals.set(&key, ty, &value))?;
+            result.map_err(|msg| api_error(lua, msg))
+        })?,
+    ));
+    functions.push((
+        "getGlobal",
+        lua.create_function(|lua, key: String| {
+            let v = with_state(lua, |s| s.globals.get(&key).cloned())?;
+            Ok(match v {
+                None => Value::Nil,
+                Some(GlobalValue::Integer(i)) => Value::Integer(i),
+                Some(GlobalValue::Float(f)) => Value::Number(f),
+                Some(GlobalValue::String(s)) => Value::String(lua.create_string(&s)?),
+            })
+        })?,
+    ));
+    functions.push((
+        "getCurrentState",
+        lua.create_function(|lua, ()| with_state(lua, |s| s.inputs.game_state))?,
+    ));
+
+    // --- Beyond the paper -----------------------------------------------
+    functions.push((
+        "setHfsmState",
+        lua.create_function(|lua, path: String| with_state(lua, |s| s.outputs.hfsm_path = Some(path)))?,
+    ));
+    let log = lua.create_function(|lua, args: Variadic<Value>| {
+        let mut parts = Vec::with_capacity(args.len());
+        for a in args.iter() {
+            parts.push(match a {
+                Value::String(s) => s.to_string_lossy(),
+                other => other.to_string()?,
+            });
+        }
+        with_state(lua, |s| s.log(parts.join("\t")))
+    })?;
+    functions.push(("log", log.clone()));
+    globals.set("print", log)?;
+
+    for (name, f) in functions {
+        chaos.set(name, f.clone())?;
+        globals.set(name, f)?;
+    }
+    globals.set("chaos", chaos)?;
+    Ok(())
+}
+
+/// `trackLandMarks()`: needs for the two landmarks most useful for
+/// localisation — the least recently seen among those the head can reach
+/// (or whose position is unknown, which makes the camera scan) — growing
+/// with the time since they were seen, up to 0.9.
+fn track_landmarks(s: &mut ChaosState) {
+    let reach = s.inputs.head_reach_deg;
+    let mut candidates: Vec<(ObjectId, u64)> = ObjectId::LANDMARKS
+        .iter()
+        .filter_map(|&o| {
+            let v = &s.inputs.lps[o.index()];
+            let usable = !s.inputs.expected[o.index()] || v.theta.abs() <= reach;
+            usable.then_some((o, v.age))
+        })
+        .collect();
+    candidates.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    for &(o, age) in candidates.iter().take(2) {
+        let need = 0.9 * (age as f64 / 4000.0).min(1.0);
+        s.outputs.needs.assert(o, need);
+    }
+}

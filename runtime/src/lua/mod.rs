@@ -1,0 +1,19 @@
+//! The Lua host (SPEC §4): a sandboxed Lua 5.4 state per robot with the
+//! `chaos` library, per-cycle instruction/wall-time budgets and a memory
+//! limit, the three loading strategies with hot replacement, and typed
+//! persistent globals.
+
+pub mod chaos;
+pub mod error;
+pub mod globals;
+pub mod host;
+pub mod limits;
+pub mod sandbox;
+pub mod scripts;
+pub mod watch;
+
+pub use chaos::{BehaviorInfo, ChaosInputs, ChaosOutputs};
+pub use error::{ScriptError, ScriptErrorKind};
+pub use host::{HostError, LuaHost};
+pub use limits::LuaLimits;
+pub use scripts::{LoadStrategy, ScriptEvent, ScriptStore};

@@ -1,0 +1,323 @@
+//! Behavior scripts and the paper's three loading strategies (§3.2):
+//! `reload` reads and interprets the file on every call, `source` keeps the
+//! source in memory and interprets it on every call, `bytecode` compiles
+//! once and runs the compiled function on every call.
+//!
+//! Whatever the strategy, replacement is atomic: a new version (changed on
+//! disk, or pushed through [`ScriptStore::replace`]) that does not compile
+//! is rejected and the last good version keeps running.
+
+use std::collections::HashMap;
+use std::fmt;
+use std::hash::{Hash, Hasher};
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+use std::sync::Arc;
+
+use mlua::chunk::ChunkMode;
+use serde::{Deserialize, Serialize};
+
+use crate::fsutil::write_atomic;
+use crate::lua::error::{ScriptError, ScriptErrorKind};
+use crate::lua::watch::{FileChange, ScriptWatcher};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum LoadStrategy {
+    Reload,
+    Source,
+    #[default]
+    Bytecode,
+}
+
+impl LoadStrategy {
+    pub const ALL: [LoadStrategy; 3] = [LoadStrategy::Reload, LoadStrategy::Source, LoadStrategy::Bytecode];
+
+    pub const fn name(self) -> &'static str {
+        match self {
+            LoadStrategy::Reload => "reload",
+            LoadStrategy::Source => "source",
+            LoadStrategy::Bytecode => "bytecode",
+        }
+    }
+}
+
+impl fmt::Display for LoadStrategy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for LoadStrategy {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| format!("unknown script cache '{s}' (use reload, source or bytecode)"))
+    }
+}
+
+/// Something that happened to a script outside a call.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+pub enum ScriptEvent {
+    /// A new version is in place.
+    Replaced { name: String, version: u32 },
+    /// A new version was refused; the old one keeps running.
+    Rejected { error: ScriptError },
+    /// The file vanished from disk; the cached version keeps running.
+    Removed { name: String },
+}
+
+/// A stable content hash (FNV-1a over the bytes), used for change detection
+/// and reported to the studio.
+pub fn content_hash(source: &str) -> u64 {
+    let mut h = FnvHasher(0xcbf2_9ce4_8422_2325);
+    source.hash(&mut h);
+    h.finish()
+}
+
+struct FnvHasher(u64);
+impl Hasher for FnvHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = (self.0 ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
+
+struct Entry {
+    /// The last version that compiled.
+    source: Arc<str>,
+    hash: u64,
+    /// The compiled chunk (`bytecode` strategy only).
+    function: Option<mlua::Function>,
+    /// Hash of the last rejected content, so it is reported once.
+    rejected: Option<u64>,
+    version: u32,
+}
+
+pub struct ScriptStore {
+    dir: PathBuf,
+    strategy: LoadStrategy,
+    entries: HashMap<String, Entry>,
+    watcher: Option<ScriptWatcher>,
+}
+
+/// Is `name` a valid behavior name (a file name, not a path)?
+pub fn valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= 64
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+/// The chunk name used in error messages for `name`.
+pub fn chunk_name(name: &str) -> String {
+    format!("{name}.lua")
+}
+
+impl ScriptStore {
+    pub fn new(dir: impl Into<PathBuf>, strategy: LoadStrategy) -> Self {
+        Self {
+            dir: dir.into(),
+            strategy,
+            entries: HashMap::new(),
+            watcher: None,
+        }
+    }
+
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    pub fn strategy(&self) -> LoadStrategy {
+        self.strategy
+    }
+
+    pub fn path_of(&self, name: &str) -> PathBuf {
+        self.dir.join(chunk_name(name))
+    }
+
+    /// Start watching the directory for changes (needed for `source` and
+    /// `bytecode`; `reload` reads the file on every call anyway).
+    pub fn watch(&mut self) -> notify::Result<()> {
+        self.watcher = Some(ScriptWatcher::start(&self.dir)?);
+        Ok(())
+    }
+
+    pub fn is_watching(&self) -> bool {
+        self.watcher.is_some()
+    }
+
+    /// The current (last good) source of a loaded behavior.
+    pub fn source_of(&self, name: &str) -> Option<Arc<str>> {
+        self.entries.get(name).map(|e| Arc::clone(&e.source))
+    }
+
+    pub fn version_of(&self, name: &str) -> Option<u32> {
+        self.entries.get(name).map(|e| e.version)
+    }
+
+    /// Behavior names of the `.lua` files in the directory, sorted.
+    pub fn names_on_disk(&self) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(&self.dir)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .filter_map(|e| crate::lua::watch::behavior_name(&e.path()))
+            .filter(|n| valid_name(n))
+            .collect();
+        names.sort();
+        names
+    }
+
+    fn file_label(&self, name: &str) -> String {
+        self.path_of(name).display().to_string()
+    }
+
+    fn compile(&self, lua: &mlua::Lua, name: &str, source: &str) -> Result<mlua::Function, ScriptError> {
+        let chunk = chunk_name(name);
+        lua.load(source)
+            .set_name(format!("@{chunk}"))
+            .set_mode(ChunkMode::Text)
+            .into_function()
+            .map_err(|e| ScriptError::from_lua(&e, Some(ScriptErrorKind::Syntax), name, Some(self.file_label(name)), &chunk))
+    }
+
+    fn read(&self, name: &str) -> Result<String, ScriptError> {
+        if !valid_name(name) {
+            return Err(ScriptError::new(
+                ScriptErrorKind::Io,
+                name,
+                None,
+                format!("'{name}' is not a behavior name (letters, digits, '_' and '-' only)"),
+            ));
+        }
+        let path = self.path_of(name);
+        std::fs::read_to_string(&path).map_err(|e| {
+            ScriptError::new(
+                ScriptErrorKind::Io,
+                name,
+                Some(self.file_label(name)),
+                format!("cannot read behavior '{name}': {e} (is it in {}?)", self.dir.display()),
+            )
+        })
+    }
+
+    fn install(&mut self, lua: &mlua::Lua, name: &str, source: String) -> Result<u32, ScriptError> {
+        let function = self.compile(lua, name, &source)?;
+        let keep = matches!(self.strategy, LoadStrategy::Bytecode).then_some(function);
+        let version = self.entries.get(name).map_or(1, |e| e.version + 1);
+        self.entries.insert(
+            name.to_owned(),
+            Entry {
+                hash: content_hash(&source),
+                source: source.into(),
+                function: keep,
+                rejected: None,
+                version,
+            },
+        );
+        Ok(version)
+    }
+
+    /// A new version offered for `name` (from disk or a push): install it,
+    /// or reject it and keep the old one. `None` when nothing changed.
+    fn offer(&mut self, lua: &mlua::Lua, name: &str, source: String) -> Option<ScriptEvent> {
+        let hash = content_hash(&source);
+        let entry = self.entries.get(name)?;
+        if entry.hash == hash || entry.rejected == Some(hash) {
+            return None;
+        }
+        Some(match self.install(lua, name, source) {
+            Ok(version) => ScriptEvent::Replaced {
+                name: name.to_owned(),
+                version,
+            },
+            Err(error) => {
+                if let Some(e) = self.entries.get_mut(name) {
+                    e.rejected = Some(hash);
+                }
+                ScriptEvent::Rejected { error }
+            }
+        })
+    }
+
+    /// The function to call for one run of `name`, per the strategy, and
+    /// any event the call caused (a rejected new version under `reload`).
+    pub fn chunk(&mut self, lua: &mlua::Lua, name: &str) -> Result<(mlua::Function, Option<ScriptEvent>), ScriptError> {
+        if !self.entries.contains_key(name) {
+            let source = self.read(name)?;
+            self.install(lua, name, source)?;
+        }
+        let mut event = None;
+        if self.strategy == LoadStrategy::Reload {
+            // Read and interpret on every call.
+            match self.read(name) {
+                Ok(source) => event = self.offer(lua, name, source),
+                Err(_) => {
+                    // Vanished or unreadable: keep running the last good one.
+                }
+            }
+        }
+        let entry = self
+            .entries
+            .get(name)
+            .ok_or_else(|| ScriptError::new(ScriptErrorKind::Io, name, None, "behavior not loaded"))?;
+        let function = match &entry.function {
+            Some(f) => f.clone(),
+            None => {
+                let source = Arc::clone(&entry.source);
+                self.compile(lua, name, &source)?
+            }
+        };
+        Ok((function, event))
+    }
+
+    /// Apply file changes reported by the watcher (non-blocking).
+    pub fn apply_changes(&mut self, lua: &mlua::Lua) -> Vec<ScriptEvent> {
+        let changes: Vec<FileChange> = self.watcher.as_ref().map(ScriptWatcher::drain).unwrap_or_default();
+        let mut events = Vec::new();
+        for change in changes {
+            if self.strategy == LoadStrategy::Reload {
+                continue; // the next call reads the file anyway
+            }
+            match change.content {
+                Some(source) => events.extend(self.offer(lua, &change.name, source)),
+                None if self.entries.contains_key(&change.name) && !self.path_of(&change.name).exists() => {
+                    events.push(ScriptEvent::Removed { name: change.name });
+                }
+                None => {}
+            }
+        }
+        events
+    }
+
+    /// Replace `name` with `source` (a network push): compiled first; on
+    /// success written to the behaviors directory atomically and used from
+    /// the next call. On failure nothing changes.
+    pub fn replace(&mut self, lua: &mlua::Lua, name: &str, source: &str) -> Result<u32, ScriptError> {
+        if !valid_name(name) {
+            return Err(ScriptError::new(
+                ScriptErrorKind::Io,
+                name,
+                None,
+                format!("'{name}' is not a behavior name (letters, digits, '_' and '-' only)"),
+            ));
+        }
+        self.compile(lua, name, source)?;
+        write_atomic(&self.path_of(name), source.as_bytes()).map_err(|e| {
+            ScriptError::new(
+                ScriptErrorKind::Io,
+                name,
+                Some(self.file_label(name)),
+                format!("cannot write behavior '{name}': {e}"),
+            )
+        })?;
+        self.install(lua, name, source.to_owned())
+    }
+}

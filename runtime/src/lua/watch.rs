@@ -1,0 +1,102 @@
+//! Watching the behaviors directory: a change of `<name>.lua` on disk is
+//! read (after a short quiet period, so a file being written is not read
+//! half-way) on a background thread and handed to the control loop through
+//! a channel; the loop never touches the disk for it.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
+use std::time::Duration;
+
+use notify::{EventKind, RecursiveMode, Watcher};
+
+/// A behavior file changed on disk.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FileChange {
+    pub name: String,
+    /// The new content; `None` when the file was removed or unreadable.
+    pub content: Option<String>,
+}
+
+/// Keeps the OS watcher alive; changes arrive on [`ScriptWatcher::changes`].
+pub struct ScriptWatcher {
+    _watcher: notify::RecommendedWatcher,
+    changes: Receiver<FileChange>,
+}
+
+/// The behavior name of a path, if it is a `.lua` file (not a temp file).
+pub fn behavior_name(path: &Path) -> Option<String> {
+    if path.extension()? != "lua" {
+        return None;
+    }
+    let stem = path.file_stem()?.to_str()?;
+    (!stem.starts_with('.')).then(|| stem.to_owned())
+}
+
+const QUIET: Duration = Duration::from_millis(30);
+
+impl ScriptWatcher {
+    pub fn start(dir: &Path) -> notify::Result<Self> {
+        let (raw_tx, raw_rx) = mpsc::channel::<PathBuf>();
+        let mut watcher = notify::recommended_watcher(move |res: notify::Result<notify::Event>| {
+            if let Ok(event) = res
+                && matches!(
+                    event.kind,
+                    EventKind::Create(_) | EventKind::Modify(_) | EventKind::Remove(_) | EventKind::Any
+                )
+            {
+                for p in event.paths {
+                    let _ = raw_tx.send(p);
+                }
+            }
+        })?;
+        watcher.watch(dir, RecursiveMode::NonRecursive)?;
+        let (tx, changes) = mpsc::channel();
+        std::thread::Builder::new()
+            .name("script-watch".into())
+            .spawn(move || {
+                let mut pending = BTreeSet::new();
+                loop {
+                    match raw_rx.recv_timeout(QUIET) {
+                        Ok(p) => {
+                            pending.insert(p);
+                        }
+                        Err(RecvTimeoutError::Timeout) => {
+                            for p in std::mem::take(&mut pending) {
+                                if let Some(name) = behavior_name(&p) {
+                                    let content = std::fs::read_to_string(&p).ok();
+                                    if tx.send(FileChange { name, content }).is_err() {
+                                        return;
+                                    }
+                                }
+                            }
+                        }
+                        Err(RecvTimeoutError::Disconnected) => return,
+                    }
+                }
+            })
+            .map_err(|e| notify::Error::generic(&e.to_string()))?;
+        Ok(Self {
+            _watcher: watcher,
+            changes,
+        })
+    }
+
+    /// Changes that arrived since the last call, without blocking.
+    pub fn drain(&self) -> Vec<FileChange> {
+        self.changes.try_iter().collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_of_behavior_files() {
+        assert_eq!(behavior_name(Path::new("/x/lookball.lua")), Some("lookball".into()));
+        assert_eq!(behavior_name(Path::new("/x/.lookball.lua.tmp1")), None);
+        assert_eq!(behavior_name(Path::new("/x/.hidden.lua")), None);
+        assert_eq!(behavior_name(Path::new("/x/README.md")), None);
+    }
+}

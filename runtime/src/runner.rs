@@ -1,0 +1,333 @@
+//! Running one controlled robot in the simulated world: headless as fast as
+//! the CPU allows, or in real time; writing the trace; the run's summary.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+
+use crate::cycle::{Controller, ControllerConfig, CycleRecord};
+use crate::geometry::{Field, Point, Pose, to_degrees_normalized};
+use crate::lua::{HostError, LoadStrategy, ScriptStore};
+use crate::sim::{SimConfig, World, WorldEvent};
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimRunConfig {
+    pub seconds: f64,
+    pub seed: u64,
+    pub realtime: bool,
+    pub behaviors_dir: PathBuf,
+    pub strategy: LoadStrategy,
+    /// Watch the behaviors directory for changes.
+    pub watch: bool,
+    pub controller: ControllerConfig,
+    pub sim: SimConfig,
+    pub robot_start: Pose,
+    pub ball_start: Point<Field>,
+    /// Echo Lua `print`s and script errors to stderr.
+    pub echo_log: bool,
+}
+
+impl Default for SimRunConfig {
+    fn default() -> Self {
+        Self {
+            seconds: 30.0,
+            seed: 1,
+            realtime: false,
+            behaviors_dir: PathBuf::from("behaviors"),
+            strategy: LoadStrategy::Bytecode,
+            watch: true,
+            controller: ControllerConfig::default(),
+            sim: SimConfig::default(),
+            robot_start: Pose::new(-1500.0, -600.0, 0.0),
+            ball_start: Point::new(0.0, 0.0),
+            echo_log: false,
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Host(#[from] HostError),
+    #[error("cannot watch the behaviors directory {dir}: {source}")]
+    Watch { dir: String, source: notify::Error },
+    #[error("behaviors directory {0} does not exist (pass --behaviors DIR)")]
+    NoBehaviors(String),
+    #[error("cannot write the trace {path}: {source}")]
+    Trace { path: String, source: std::io::Error },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PoseOut {
+    pub x: f64,
+    pub y: f64,
+    /// Degrees.
+    pub theta: f64,
+}
+
+impl From<Pose> for PoseOut {
+    fn from(p: Pose) -> Self {
+        Self {
+            x: p.x,
+            y: p.y,
+            theta: to_degrees_normalized(p.theta),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct XY {
+    pub x: f64,
+    pub y: f64,
+}
+
+/// Ground truth of the simulator, added to trace lines.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Truth {
+    pub robot: PoseOut,
+    pub ball: XY,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Goals {
+    pub home: u32,
+    pub away: u32,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Final {
+    pub robot: PoseOut,
+    pub ball: XY,
+    pub estimate: PoseOut,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct CycleTimes {
+    pub median: u64,
+    pub max: u64,
+}
+
+/// The one JSON line `robot sim` prints at the end.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    pub behavior: String,
+    pub seed: u64,
+    pub script_cache: LoadStrategy,
+    pub cycles: u64,
+    pub sim_seconds: f64,
+    pub wall_seconds: f64,
+    pub script_errors: u64,
+    pub ball_seen_cycles: u64,
+    pub goals: Goals,
+    pub kicks: u64,
+    pub kicks_hit: u64,
+    #[serde(rename = "final")]
+    pub final_state: Final,
+    pub cycle_us: CycleTimes,
+}
+
+#[derive(Serialize)]
+struct TraceLine<'a> {
+    #[serde(flatten)]
+    record: &'a CycleRecord,
+    truth: Truth,
+}
+
+pub struct SimRunner {
+    pub config: SimRunConfig,
+    world: World,
+    controller: Controller,
+    robot: usize,
+    trace: Option<(String, BufWriter<File>)>,
+    cycle_us: Vec<u64>,
+    kicks: u64,
+    kicks_hit: u64,
+    started: Instant,
+    last_echoed_error: Option<String>,
+}
+
+impl SimRunner {
+    pub fn new(mut config: SimRunConfig) -> Result<Self, RunError> {
+        if !config.behaviors_dir.is_dir() {
+            return Err(RunError::NoBehaviors(config.behaviors_dir.display().to_string()));
+        }
+        let mut world = World::new(config.sim.clone(), config.seed);
+        config.controller.seed = config.seed;
+        config.controller.field = config.sim.field.clone();
+        config.controller.half_fov_deg = config.sim.camera.fov_deg / 2.0;
+        config.controller.camera.pan_limit_deg = config.sim.camera.pan_limit_deg;
+        let robot = world.add_robot(config.controller.team, config.controller.player, config.robot_start);
+        world.place_ball(config.ball_start);
+        let mut store = ScriptStore::new(&config.behaviors_dir, config.strategy);
+        if config.watch {
+            store.watch().map_err(|source| RunError::Watch {
+                dir: config.behaviors_dir.display().to_string(),
+                source,
+            })?;
+        }
+        let controller = Controller::new(config.controller.clone(), store)?;
+        Ok(Self {
+            config,
+            world,
+            controller,
+            robot,
+            trace: None,
+            cycle_us: Vec::new(),
+            kicks: 0,
+            kicks_hit: 0,
+            started: Instant::now(),
+            last_echoed_error: None,
+        })
+    }
+
+    /// Write one JSON line per cycle to `path`.
+    pub fn trace_to(&mut self, path: &std::path::Path) -> Result<(), RunError> {
+        let label = path.display().to_string();
+        let f = File::create(path).map_err(|source| RunError::Trace {
+            path: label.clone(),
+            source,
+        })?;
+        self.trace = Some((label, BufWriter::new(f)));
+        Ok(())
+    }
+
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    pub fn world_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
+
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
+    pub fn controller_mut(&mut self) -> &mut Controller {
+        &mut self.controller
+    }
+
+    pub fn truth(&self) -> Truth {
+        let r = &self.world.robots[self.robot];
+        Truth {
+            robot: r.pose.into(),
+            ball: XY {
+                x: self.world.ball.position.x,
+                y: self.world.ball.position.y,
+            },
+        }
+    }
+
+    /// One control cycle, then physics for one period.
+    pub fn step(&mut self) -> Result<CycleRecord, RunError> {
+        let record = {
+            let mut body = self.world.body(self.robot);
+            self.controller.cycle(&mut body)
+        };
+        self.cycle_us.push(record.cycle_us);
+        if self.config.echo_log {
+            self.echo(&record);
+        }
+        if let Some((label, w)) = &mut self.trace {
+            let line = TraceLine {
+                record: &record,
+                truth: Truth {
+                    robot: self.world.robots[self.robot].pose.into(),
+                    ball: XY {
+                        x: self.world.ball.position.x,
+                        y: self.world.ball.position.y,
+                    },
+                },
+            };
+            let res = serde_json::to_writer(&mut *w, &line)
+                .map_err(std::io::Error::other)
+                .and_then(|()| w.write_all(b"\n"));
+            if let Err(source) = res {
+                return Err(RunError::Trace {
+                    path: label.clone(),
+                    source,
+                });
+            }
+        }
+        self.world.advance(self.config.controller.period_ms as f64 / 1000.0);
+        for e in self.world.take_events() {
+            if let WorldEvent::Kick { hit, .. } = e {
+                self.kicks += 1;
+                self.kicks_hit += u64::from(hit);
+            }
+        }
+        Ok(record)
+    }
+
+    fn echo(&mut self, record: &CycleRecord) {
+        let t = record.t_ms as f64 / 1000.0;
+        for line in &record.log {
+            eprintln!("[{t:8.1}s {}] {line}", record.behavior);
+        }
+        for e in &record.errors {
+            let text = e.to_string();
+            if self.last_echoed_error.as_deref() != Some(&text) {
+                eprintln!("[{t:8.1}s {}] script error: {text}", record.behavior);
+                self.last_echoed_error = Some(text);
+            }
+        }
+    }
+
+    /// Run for the configured time, calling `observe` after every cycle.
+    pub fn run(&mut self, mut observe: impl FnMut(&CycleRecord, &World)) -> Result<Summary, RunError> {
+        self.started = Instant::now();
+        let period = Duration::from_millis(self.config.controller.period_ms);
+        let cycles = (self.config.seconds * 1000.0 / self.config.controller.period_ms as f64).round() as u64;
+        for k in 0..cycles {
+            let record = self.step()?;
+            observe(&record, &self.world);
+            if self.config.realtime {
+                let due = self.started + period * (k as u32 + 1);
+                if let Some(wait) = due.checked_duration_since(Instant::now()) {
+                    std::thread::sleep(wait);
+                }
+            }
+        }
+        if let Some((label, w)) = &mut self.trace {
+            w.flush().map_err(|source| RunError::Trace {
+                path: label.clone(),
+                source,
+            })?;
+        }
+        Ok(self.summary())
+    }
+
+    pub fn summary(&self) -> Summary {
+        let mut times = self.cycle_us.clone();
+        times.sort_unstable();
+        let median = times.get(times.len() / 2).copied().unwrap_or(0);
+        let max = times.last().copied().unwrap_or(0);
+        let gs = self.controller.gm().state();
+        let truth = self.truth();
+        Summary {
+            behavior: self.config.controller.behavior.clone(),
+            seed: self.config.seed,
+            script_cache: self.config.strategy,
+            cycles: self.controller.cycles(),
+            sim_seconds: self.world.time_s(),
+            wall_seconds: self.started.elapsed().as_secs_f64(),
+            script_errors: self.controller.script_errors(),
+            ball_seen_cycles: self.controller.ball_seen_cycles(),
+            goals: Goals {
+                home: self.world.referee.home_score,
+                away: self.world.referee.away_score,
+            },
+            kicks: self.kicks,
+            kicks_hit: self.kicks_hit,
+            final_state: Final {
+                robot: truth.robot,
+                ball: truth.ball,
+                estimate: gs.pose.pose.into(),
+            },
+            cycle_us: CycleTimes { median, max },
+        }
+    }
+}

@@ -1,0 +1,13 @@
+//! The 2D simulated field that plays the robot's body (no AIBO at hand):
+//! field geometry, ball physics, omnidirectional walkers with kicks, a
+//! pan-only camera, noisy odometry and a referee. Seeded; runs as fast as
+//! the CPU allows or in real time (see [`crate::runner`]).
+
+pub mod ball;
+pub mod camera;
+pub mod kick;
+pub mod referee;
+pub mod walker;
+pub mod world;
+
+pub use world::{SimBody, SimConfig, World, WorldEvent};
