@@ -36,7 +36,13 @@ pub enum Kick {
 }
 
 impl Kick {
-    pub const ALL: [Kick; 5] = [Kick::Forward, Kick::Head, Kick::Arms, Kick::Left, Kick::Right];
+    pub const ALL: [Kick; 5] = [
+        Kick::Forward,
+        Kick::Head,
+        Kick::Arms,
+        Kick::Left,
+        Kick::Right,
+    ];
 
     pub const fn lua_value(self) -> i64 {
         self as i64
@@ -72,7 +78,7 @@ pub struct Sensation {
     /// The kick in progress, if any (walking is suspended meanwhile).
     pub kicking: Option<Kick>,
     /// The simulator's own referee. A real body returns `None`; the
-    /// GameController then supplies the game state.
+    /// `GameController` then supplies the game state.
     pub referee: Option<RefereeInfo>,
 }
 

@@ -67,7 +67,9 @@ impl Commander {
         } else {
             (0.0, 0.0, 0.0)
         };
-        let ramp = |from: f64, to: f64, acc: f64| from + (to - from).clamp(-acc * period_s, acc * period_s);
+        let ramp = |from: f64, to: f64, acc: f64| {
+            from + (to - from).clamp(-acc * period_s, acc * period_s)
+        };
         let applied = Applied {
             vlin: ramp(self.last.vlin, tx, l.acc_forward),
             vlat: ramp(self.last.vlat, ty, l.acc_lateral),
@@ -116,7 +118,11 @@ mod tests {
             kick: None,
         };
         let first = cm.command(&sp, &playing(), false, 0.1, 0.0);
-        assert!((first.vlin - 70.0).abs() < 1e-9, "acceleration limit: {}", first.vlin);
+        assert!(
+            (first.vlin - 70.0).abs() < 1e-9,
+            "acceleration limit: {}",
+            first.vlin
+        );
         let mut a = first;
         for _ in 0..20 {
             a = cm.command(&sp, &playing(), false, 0.1, 0.0);

@@ -13,10 +13,12 @@ use crate::field::FieldConfig;
 use crate::game::{RefereeInfo, Team};
 use crate::geometry::to_degrees_normalized;
 use crate::gm::{GlobalMap, GmConfig, GsView};
-use crate::lua::chaos::{BallView, BehaviorInfo, ChaosInputs, ChaosOutputs};
+use crate::lua::chaos::{BallView, BehaviorInfo, ChaosInputs};
 use crate::lua::{HostError, LuaHost, LuaLimits, ScriptError, ScriptEvent, ScriptStore};
 use crate::objects::ObjectId;
-use crate::pam::{CameraControl, CameraControlConfig, HeadDecision, Lps, LpsConfig, LpoSource, LpoView, Needs};
+use crate::pam::{
+    CameraControl, CameraControlConfig, HeadDecision, LpoSource, LpoView, Lps, LpsConfig, Needs,
+};
 use crate::role::Role;
 
 /// Everything that configures one robot's control software.
@@ -118,6 +120,18 @@ pub struct CycleRecord {
     pub log: Vec<String>,
     pub lua_instructions: u64,
     pub cycle_us: u64,
+}
+
+/// The outcome of the behavior steps of one cycle.
+#[derive(Debug, Default)]
+struct BehaviorPass {
+    ok: bool,
+    behavior: String,
+    hfsm_path: Option<String>,
+    needs: Needs,
+    setpoints: SetPoints,
+    errors: Vec<ScriptError>,
+    log: Vec<String>,
 }
 
 /// The activation of a behavior: when it started and how often it ran.
@@ -246,7 +260,13 @@ impl Controller {
     }
 
     /// Run one script; errors are collected and counted.
-    fn run_script(&mut self, name: &str, info: BehaviorInfo, errors: &mut Vec<ScriptError>, events: &mut Vec<ScriptEvent>) -> bool {
+    fn run_script(
+        &mut self,
+        name: &str,
+        info: BehaviorInfo,
+        errors: &mut Vec<ScriptError>,
+        events: &mut Vec<ScriptEvent>,
+    ) -> bool {
         self.host.set_behavior_info(info);
         let (result, event) = self.host.run(name);
         events.extend(event);
@@ -259,6 +279,44 @@ impl Controller {
         }
     }
 
+    /// Steps 4–5: the high-level script (if any) selects the low-level
+    /// behavior, which then runs. Outputs of a failed script are dropped.
+    fn run_behaviors(&mut self, now: u64, events: &mut Vec<ScriptEvent>) -> BehaviorPass {
+        let mut pass = BehaviorPass {
+            ok: true,
+            behavior: self.config.behavior.clone(),
+            ..BehaviorPass::default()
+        };
+        if let Some(high) = self.config.high_level.clone() {
+            let info = Activation::select(&mut self.high_level, &high, now);
+            pass.ok = self.run_script(&high, info, &mut pass.errors, events);
+            let out = self.host.take_outputs();
+            pass.needs.merge(&out.needs);
+            pass.hfsm_path = out.hfsm_path;
+            pass.log = out.log;
+            if let Some(b) = out.behavior {
+                pass.behavior = b;
+            }
+        }
+        if pass.ok {
+            let behavior = pass.behavior.clone();
+            let info = Activation::select(&mut self.low_level, &behavior, now);
+            pass.ok = self.run_script(&behavior, info, &mut pass.errors, events);
+            let out = self.host.take_outputs();
+            pass.setpoints = SetPoints {
+                vlin: out.vlin.unwrap_or(0.0),
+                vlat: out.vlat.unwrap_or(0.0),
+                vrot: out.vrot.unwrap_or(0.0),
+                kick: out.kick,
+            };
+            if pass.ok {
+                pass.needs.merge(&out.needs);
+            }
+            pass.log.extend(out.log);
+        }
+        pass
+    }
+
     /// One control cycle against `body`.
     pub fn cycle(&mut self, body: &mut dyn Body) -> CycleRecord {
         let started = Instant::now();
@@ -268,12 +326,12 @@ impl Controller {
         if let Some(r) = sense.referee {
             self.referee = r;
         }
-        let mut errors = Vec::new();
         let mut events = self.host.apply_changes();
         // 2. PAM.
         self.lps.update(now, sense.odometry, &sense.detections);
         // 3. GM, then GM predictions for what the LPS does not know.
-        self.gm.update(now, sense.odometry, &sense.detections, &self.lps);
+        self.gm
+            .update(now, sense.odometry, &sense.detections, &self.lps);
         let gm = &self.gm;
         self.lps.fill_predictions(|o| gm.predict(o));
         if self.lps.get(ObjectId::Ball).seen {
@@ -281,61 +339,53 @@ impl Controller {
         }
         // 4.–5. High-level step, then the selected low-level behavior.
         self.host.begin_cycle(self.chaos_inputs(now));
-        let mut ok = true;
-        let mut needs = Needs::default();
-        let mut hfsm_path = None;
-        let mut behavior = self.config.behavior.clone();
-        if let Some(high) = self.config.high_level.clone() {
-            let info = Activation::select(&mut self.high_level, &high, now);
-            ok = self.run_script(&high, info, &mut errors, &mut events);
-            let out = self.host.take_outputs();
-            needs.merge(&out.needs);
-            hfsm_path = out.hfsm_path;
-            if let Some(b) = out.behavior {
-                behavior = b;
-            }
-        }
-        let mut out = ChaosOutputs::default();
-        if ok {
-            let info = Activation::select(&mut self.low_level, &behavior, now);
-            ok = self.run_script(&behavior, info, &mut errors, &mut events);
-            out = self.host.take_outputs();
-        }
-        let setpoints = SetPoints {
-            vlin: out.vlin.unwrap_or(0.0),
-            vlat: out.vlat.unwrap_or(0.0),
-            vrot: out.vrot.unwrap_or(0.0),
-            kick: out.kick,
-        };
-        if ok {
-            needs.merge(&out.needs);
-        }
-        let mut log = out.log;
+        let mut pass = self.run_behaviors(now, &mut events);
         for e in &events {
             if let ScriptEvent::Rejected { error } = e {
-                log.push(format!("rejected new version: {error}"));
+                pass.log.push(format!("rejected new version: {error}"));
             }
         }
-        self.script_errors += errors.len() as u64
-            + events.iter().filter(|e| matches!(e, ScriptEvent::Rejected { .. })).count() as u64;
+        let rejections = events
+            .iter()
+            .filter(|e| matches!(e, ScriptEvent::Rejected { .. }))
+            .count();
+        self.script_errors += (pass.errors.len() + rejections) as u64;
         // 6. Camera control.
-        let head: HeadDecision = self.camera.decide(&needs, &self.lps, sense.head_pan);
+        let head = self.camera.decide(&pass.needs, &self.lps, sense.head_pan);
         // 7. CM: a failed cycle stops the robot walking for that cycle.
         let period_s = self.config.period_ms as f64 / 1000.0;
-        let actuation = if ok {
-            self.cm.command(&setpoints, &self.referee, sense.kicking.is_some(), period_s, head.pan_target)
+        let actuation = if pass.ok {
+            self.cm.command(
+                &pass.setpoints,
+                &self.referee,
+                sense.kicking.is_some(),
+                period_s,
+                head.pan_target,
+            )
         } else {
             self.cm.halt(head.pan_target)
         };
         body.actuate(&actuation);
         self.cycles += 1;
+        self.record(now, sense.head_pan, head, pass, events, started)
+    }
+
+    fn record(
+        &self,
+        now: u64,
+        head_pan: f64,
+        head: HeadDecision,
+        pass: BehaviorPass,
+        events: Vec<ScriptEvent>,
+        started: Instant,
+    ) -> CycleRecord {
         let gs = self.gm.state();
         let started_ms = self.lps.started_ms();
         CycleRecord {
             cycle: self.cycles,
             t_ms: now,
-            behavior,
-            hfsm_path,
+            behavior: pass.behavior,
+            hfsm_path: pass.hfsm_path,
             game_state: self.referee.state_name().to_owned(),
             role: self.role,
             lps: ObjectId::ALL
@@ -345,14 +395,14 @@ impl Controller {
                     LpsEntry {
                         object: o,
                         view: lpo.view(now, started_ms),
-                        need: needs.get(o),
+                        need: pass.needs.get(o),
                         source: lpo.source,
                     }
                 })
                 .collect(),
             fixation: head.fixation,
             scanning: head.scanning,
-            head_pan: to_degrees_normalized(sense.head_pan),
+            head_pan: to_degrees_normalized(head_pan),
             gs: gs.pose_view(),
             ball: BallEntry {
                 x: gs.ball.x,
@@ -364,11 +414,11 @@ impl Controller {
                 vx: gs.ball_velocity.x,
                 vy: gs.ball_velocity.y,
             },
-            setpoints,
+            setpoints: pass.setpoints,
             applied: self.cm.last(),
-            errors,
+            errors: pass.errors,
             script_events: events,
-            log,
+            log: pass.log,
             lua_instructions: self.host.instructions_used(),
             cycle_us: started.elapsed().as_micros() as u64,
         }

@@ -149,7 +149,10 @@ mod tests {
         assert_eq!((f.length, f.width, f.goal_width), (5400.0, 3600.0, 800.0));
         let lm1 = f.landmark_position(ObjectId::Lm1).unwrap();
         assert_eq!(lm1.x, 1350.0);
-        assert!(lm1.y > f.half_width(), "beacons stand outside the side lines");
+        assert!(
+            lm1.y > f.half_width(),
+            "beacons stand outside the side lines"
+        );
         assert_eq!(f.landmark_position(ObjectId::Net1).unwrap().x, 2700.0);
         assert!(f.landmark_position(ObjectId::Ball).is_none());
         assert_eq!(f.lines().len(), 11);

@@ -1,8 +1,8 @@
-//! Game state as the referee (the simulator's own, or the GameController) sees it.
+//! Game state as the referee (the simulator's own, or the `GameController`) sees it.
 
 use serde::{Deserialize, Serialize};
 
-/// The RoboCup game states; the discriminants are the GameController's state
+/// The `RoboCup` game states; the discriminants are the `GameController`'s state
 /// byte and the Lua constants (`INITIAL` = 0 … `STANDBY` = 5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
 #[serde(rename_all = "SCREAMING_SNAKE_CASE")]

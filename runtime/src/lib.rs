@@ -1,4 +1,4 @@
-//! ThinkingCap robot runtime: the control architecture of a four-legged
+//! `ThinkingCap` robot runtime: the control architecture of a four-legged
 //! soccer robot (Herrero Pérez & Martínez Barberá, 2007) with behaviors in
 //! Lua, replaced while the robot runs.
 //!
@@ -23,4 +23,8 @@ pub mod pam;
 pub mod rng;
 pub mod role;
 pub mod runner;
+pub mod scenario;
 pub mod sim;
+
+#[cfg(test)]
+pub(crate) mod testutil;

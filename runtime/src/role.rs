@@ -13,7 +13,12 @@ pub enum Role {
 }
 
 impl Role {
-    pub const ALL: [Role; 4] = [Role::Goalkeeper, Role::Attacker, Role::Defender, Role::Supporter];
+    pub const ALL: [Role; 4] = [
+        Role::Goalkeeper,
+        Role::Attacker,
+        Role::Defender,
+        Role::Supporter,
+    ];
 
     pub const fn lua_value(self) -> i64 {
         self as i64
@@ -40,6 +45,10 @@ impl Role {
 
     /// The role a lone robot plays: player 1 keeps goal, anyone else attacks.
     pub fn for_player(player: u8) -> Role {
-        if player == 1 { Role::Goalkeeper } else { Role::Attacker }
+        if player == 1 {
+            Role::Goalkeeper
+        } else {
+            Role::Attacker
+        }
     }
 }

@@ -57,7 +57,10 @@ pub enum RunError {
     #[error("behaviors directory {0} does not exist (pass --behaviors DIR)")]
     NoBehaviors(String),
     #[error("cannot write the trace {path}: {source}")]
-    Trace { path: String, source: std::io::Error },
+    Trace {
+        path: String,
+        source: std::io::Error,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -152,14 +155,20 @@ pub struct SimRunner {
 impl SimRunner {
     pub fn new(mut config: SimRunConfig) -> Result<Self, RunError> {
         if !config.behaviors_dir.is_dir() {
-            return Err(RunError::NoBehaviors(config.behaviors_dir.display().to_string()));
+            return Err(RunError::NoBehaviors(
+                config.behaviors_dir.display().to_string(),
+            ));
         }
         let mut world = World::new(config.sim.clone(), config.seed);
         config.controller.seed = config.seed;
         config.controller.field = config.sim.field.clone();
         config.controller.half_fov_deg = config.sim.camera.fov_deg / 2.0;
         config.controller.camera.pan_limit_deg = config.sim.camera.pan_limit_deg;
-        let robot = world.add_robot(config.controller.team, config.controller.player, config.robot_start);
+        let robot = world.add_robot(
+            config.controller.team,
+            config.controller.player,
+            config.robot_start,
+        );
         world.place_ball(config.ball_start);
         let mut store = ScriptStore::new(&config.behaviors_dir, config.strategy);
         if config.watch {
@@ -221,8 +230,10 @@ impl SimRunner {
         }
     }
 
-    /// One control cycle, then physics for one period.
-    pub fn step(&mut self) -> Result<CycleRecord, RunError> {
+    /// One control cycle, then physics for one period. Returns the cycle's
+    /// record and the ground truth at the time the cycle sensed.
+    pub fn step(&mut self) -> Result<(CycleRecord, Truth), RunError> {
+        let truth = self.truth();
         let record = {
             let mut body = self.world.body(self.robot);
             self.controller.cycle(&mut body)
@@ -234,13 +245,7 @@ impl SimRunner {
         if let Some((label, w)) = &mut self.trace {
             let line = TraceLine {
                 record: &record,
-                truth: Truth {
-                    robot: self.world.robots[self.robot].pose.into(),
-                    ball: XY {
-                        x: self.world.ball.position.x,
-                        y: self.world.ball.position.y,
-                    },
-                },
+                truth,
             };
             let res = serde_json::to_writer(&mut *w, &line)
                 .map_err(std::io::Error::other)
@@ -252,14 +257,15 @@ impl SimRunner {
                 });
             }
         }
-        self.world.advance(self.config.controller.period_ms as f64 / 1000.0);
+        self.world
+            .advance(self.config.controller.period_ms as f64 / 1000.0);
         for e in self.world.take_events() {
             if let WorldEvent::Kick { hit, .. } = e {
                 self.kicks += 1;
                 self.kicks_hit += u64::from(hit);
             }
         }
-        Ok(record)
+        Ok((record, truth))
     }
 
     fn echo(&mut self, record: &CycleRecord) {
@@ -276,14 +282,19 @@ impl SimRunner {
         }
     }
 
-    /// Run for the configured time, calling `observe` after every cycle.
-    pub fn run(&mut self, mut observe: impl FnMut(&CycleRecord, &World)) -> Result<Summary, RunError> {
+    /// Run for the configured time, calling `observe` after every cycle
+    /// with its record and the ground truth when it sensed.
+    pub fn run(
+        &mut self,
+        mut observe: impl FnMut(&CycleRecord, &Truth),
+    ) -> Result<Summary, RunError> {
         self.started = Instant::now();
         let period = Duration::from_millis(self.config.controller.period_ms);
-        let cycles = (self.config.seconds * 1000.0 / self.config.controller.period_ms as f64).round() as u64;
+        let cycles =
+            (self.config.seconds * 1000.0 / self.config.controller.period_ms as f64).round() as u64;
         for k in 0..cycles {
-            let record = self.step()?;
-            observe(&record, &self.world);
+            let (record, truth) = self.step()?;
+            observe(&record, &truth);
             if self.config.realtime {
                 let due = self.started + period * (k as u32 + 1);
                 if let Some(wait) = due.checked_duration_since(Instant::now()) {

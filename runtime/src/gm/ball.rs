@@ -118,7 +118,11 @@ mod tests {
         for k in 0..10 {
             let t = k * 100;
             let ball_world = Point::<Robot>::new(1000.0 + 0.5 * t as f64, 0.0);
-            let odo = if k == 0 { Motion::ZERO } else { Motion::new(0.0, 0.0, turn) };
+            let odo = if k == 0 {
+                Motion::ZERO
+            } else {
+                Motion::new(0.0, 0.0, turn)
+            };
             if k > 0 {
                 heading += turn;
             }
@@ -135,7 +139,11 @@ mod tests {
         bv.update(0, Motion::ZERO, Some(Point::new(800.0, 100.0)));
         assert_eq!(bv.velocity(), Point::default());
         for k in 1..6 {
-            bv.update(k * 100, Motion::new(50.0, 0.0, 0.0), Some(Point::new(800.0 - 50.0 * k as f64, 100.0)));
+            bv.update(
+                k * 100,
+                Motion::new(50.0, 0.0, 0.0),
+                Some(Point::new(800.0 - 50.0 * k as f64, 100.0)),
+            );
         }
         assert!(bv.velocity().norm() < 1e-6, "{:?}", bv.velocity());
     }

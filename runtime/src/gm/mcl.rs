@@ -130,7 +130,8 @@ impl Mcl {
         Pose::new(
             self.rng.uniform(-hx, hx),
             self.rng.uniform(-hy, hy),
-            self.rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+            self.rng
+                .uniform(-std::f64::consts::PI, std::f64::consts::PI),
         )
     }
 
@@ -147,8 +148,14 @@ impl Mcl {
         for p in &mut self.particles {
             let noisy = if moving {
                 Motion::new(
-                    odometry.dx + self.rng.normal(0.0, c.trans_sd_rel * odometry.dx.abs() + c.trans_sd_abs),
-                    odometry.dy + self.rng.normal(0.0, c.trans_sd_rel * odometry.dy.abs() + c.trans_sd_abs),
+                    odometry.dx
+                        + self
+                            .rng
+                            .normal(0.0, c.trans_sd_rel * odometry.dx.abs() + c.trans_sd_abs),
+                    odometry.dy
+                        + self
+                            .rng
+                            .normal(0.0, c.trans_sd_rel * odometry.dy.abs() + c.trans_sd_abs),
                     odometry.dtheta
                         + self.rng.normal(
                             0.0,
@@ -217,7 +224,12 @@ impl Mcl {
         for p in &mut self.particles {
             p.weight /= total;
         }
-        let n_eff = 1.0 / self.particles.iter().map(|p| p.weight * p.weight).sum::<f64>();
+        let n_eff = 1.0
+            / self
+                .particles
+                .iter()
+                .map(|p| p.weight * p.weight)
+                .sum::<f64>();
         if n_eff < 0.5 * self.particles.len() as f64 || self.w_fast < self.w_slow * 0.9 {
             self.resample(&marks);
         }
@@ -266,7 +278,12 @@ impl Mcl {
     /// `pose` moved onto the ring of poses from which `det` sees the
     /// landmark at `at` (the nearest such pose, with observation noise):
     /// a local proposal that keeps the cloud from settling next to the truth.
-    fn pose_corrected_by(&mut self, pose: Pose, det: Detection, at: Point<crate::geometry::Field>) -> Pose {
+    fn pose_corrected_by(
+        &mut self,
+        pose: Pose,
+        det: Detection,
+        at: Point<crate::geometry::Field>,
+    ) -> Pose {
         let away = pose.position() - at;
         let d = away.norm();
         if d < 1.0 {
@@ -275,17 +292,25 @@ impl Mcl {
         let rho = self.rng.normal(det.rho, self.rho_sd(det.rho)).max(50.0);
         let pos = at + away.scale(rho / d);
         let towards = (at - pos).bearing();
-        let theta = towards - det.theta + self.rng.normal(0.0, self.config.bearing_sd_deg.to_radians());
+        let theta = towards - det.theta
+            + self
+                .rng
+                .normal(0.0, self.config.bearing_sd_deg.to_radians());
         Pose::new(pos.x, pos.y, normalize_angle(theta))
     }
 
     /// A random pose from which `det` would see the landmark at `at`.
     fn pose_from_observation(&mut self, det: Detection, at: Point<crate::geometry::Field>) -> Pose {
         let rho = self.rng.normal(det.rho, self.rho_sd(det.rho)).max(50.0);
-        let alpha = self.rng.uniform(-std::f64::consts::PI, std::f64::consts::PI);
+        let alpha = self
+            .rng
+            .uniform(-std::f64::consts::PI, std::f64::consts::PI);
         let pos = at + Point::from_polar(rho, alpha);
         let towards = (at - pos).bearing();
-        let theta = towards - det.theta + self.rng.normal(0.0, self.config.bearing_sd_deg.to_radians());
+        let theta = towards - det.theta
+            + self
+                .rng
+                .normal(0.0, self.config.bearing_sd_deg.to_radians());
         Pose::new(pos.x, pos.y, normalize_angle(theta))
     }
 
@@ -319,7 +344,10 @@ impl Mcl {
                 .collect();
             if near.is_empty() {
                 // The mean fell between clusters: restart at the heaviest particle.
-                let best = self.particles.iter().max_by(|a, b| a.weight.total_cmp(&b.weight));
+                let best = self
+                    .particles
+                    .iter()
+                    .max_by(|a, b| a.weight.total_cmp(&b.weight));
                 if let Some(b) = best {
                     mean = b.pose;
                 }
@@ -343,7 +371,11 @@ impl Mcl {
         } else {
             f64::INFINITY
         };
-        let cluster_st = if w > 0.0 { (vt / w).sqrt() } else { std::f64::consts::PI };
+        let cluster_st = if w > 0.0 {
+            (vt / w).sqrt()
+        } else {
+            std::f64::consts::PI
+        };
         // The reported deviations are those of the whole belief around the
         // estimate, so a split belief shows as large uncertainty.
         let (mut ax, mut ay, mut at) = (0.0, 0.0, 0.0);
@@ -353,12 +385,22 @@ impl Mcl {
             at += p.weight * normalize_angle(p.pose.theta - mean.theta).powi(2);
         }
         let (sx, sy, st) = if total > 0.0 {
-            ((ax / total).sqrt(), (ay / total).sqrt(), (at / total).sqrt())
+            (
+                (ax / total).sqrt(),
+                (ay / total).sqrt(),
+                (at / total).sqrt(),
+            )
         } else {
-            (f64::from(u16::MAX), f64::from(u16::MAX), std::f64::consts::PI)
+            (
+                f64::from(u16::MAX),
+                f64::from(u16::MAX),
+                std::f64::consts::PI,
+            )
         };
         let share = if total > 0.0 { w / total } else { 0.0 };
-        let quality = share / (1.0 + (cluster_spread / 250.0).powi(2)) / (1.0 + (cluster_st.to_degrees() / 15.0).powi(2));
+        let quality = share
+            / (1.0 + (cluster_spread / 250.0).powi(2))
+            / (1.0 + (cluster_st.to_degrees() / 15.0).powi(2));
         self.estimate = PoseEstimate {
             pose: mean,
             sx,
@@ -404,7 +446,11 @@ mod tests {
             mcl.observe(&dets);
         }
         let mut e = mcl.estimate();
-        e.pose = Pose::new(e.pose.x - pose.x, e.pose.y - pose.y, normalize_angle(e.pose.theta - pose.theta));
+        e.pose = Pose::new(
+            e.pose.x - pose.x,
+            e.pose.y - pose.y,
+            normalize_angle(e.pose.theta - pose.theta),
+        );
         e
     }
 
@@ -414,7 +460,11 @@ mod tests {
             let err = localise(Pose::new(-1200.0, 600.0, 0.4), 120, seed);
             let dist = err.pose.x.hypot(err.pose.y);
             assert!(dist < 150.0, "seed {seed}: error {dist} mm");
-            assert!(err.pose.theta.abs() < 8f64.to_radians(), "seed {seed}: {}", err.pose.theta);
+            assert!(
+                err.pose.theta.abs() < 8f64.to_radians(),
+                "seed {seed}: {}",
+                err.pose.theta
+            );
             assert!(err.quality > 0.5, "seed {seed}: quality {}", err.quality);
         }
     }

@@ -130,7 +130,11 @@ impl GlobalMap {
         let seen = ball.seen.then_some(ball.position);
         self.ball_velocity.update(time_ms, odometry, seen);
         let (position, quality, source) = if ball.anchoring > 0.0 {
-            (pose.pose.to_field(ball.position), ball.anchoring * pose.quality, BallSource::Own)
+            (
+                pose.pose.to_field(ball.position),
+                ball.anchoring * pose.quality,
+                BallSource::Own,
+            )
         } else {
             (self.state.ball, 0.0, BallSource::None)
         };
@@ -149,7 +153,8 @@ impl GlobalMap {
     pub fn predict(&self, object: ObjectId) -> Option<Point<Robot>> {
         let pose: Pose = self.state.pose.pose;
         if let Some(at) = self.field.landmark_position(object) {
-            return (self.state.pose.quality >= self.config.predict_min_quality).then(|| pose.to_robot(at));
+            return (self.state.pose.quality >= self.config.predict_min_quality)
+                .then(|| pose.to_robot(at));
         }
         (self.state.ball_source == BallSource::Team).then(|| pose.to_robot(self.state.ball))
     }

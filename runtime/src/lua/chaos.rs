@@ -1,4 +1,4 @@
-//! `chaos` — the ThinkingCap library of SPEC §4.1, with the paper's names,
+//! `chaos` — the `ThinkingCap` library of SPEC §4.1, with the paper's names,
 //! fields, constants and units. Every function is also a global of the
 //! same name and every constant a global too, so behaviors written as the
 //! paper writes them (with or without the `chaos.` prefix) run unchanged.
@@ -107,6 +107,9 @@ impl ChaosState {
     }
 }
 
+/// The library's functions, by name.
+type Registry = Vec<(&'static str, mlua::Function)>;
+
 /// An error raised by a library function, located at the calling line.
 fn api_error(lua: &Lua, msg: impl Into<String>) -> mlua::Error {
     let msg = msg.into();
@@ -137,18 +140,25 @@ fn as_number(v: &Value) -> Option<f64> {
 }
 
 fn object_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<ObjectId> {
-    as_integer(v).and_then(ObjectId::from_lua_index).ok_or_else(|| {
-        api_error(
-            lua,
-            format!("{func}: unknown object {v:?} (use BALL, NET1, NET2, LM1, LM2, LM3 or LM4)"),
-        )
-    })
+    as_integer(v)
+        .and_then(ObjectId::from_lua_index)
+        .ok_or_else(|| {
+            api_error(
+                lua,
+                format!(
+                    "{func}: unknown object {v:?} (use BALL, NET1, NET2, LM1, LM2, LM3 or LM4)"
+                ),
+            )
+        })
 }
 
 fn number_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<f64> {
     match as_number(v) {
         Some(n) if n.is_finite() => Ok(n),
-        Some(n) => Err(api_error(lua, format!("{func}: expected a finite number, got {n}"))),
+        Some(n) => Err(api_error(
+            lua,
+            format!("{func}: expected a finite number, got {n}"),
+        )),
         None => Err(api_error(
             lua,
             format!("{func}: expected a number, got {}", v.type_name()),
@@ -177,7 +187,10 @@ fn lpo_table(lua: &Lua, v: &LpoView) -> mlua::Result<Table> {
 
 /// The constants, as (name, value).
 pub fn constants() -> Vec<(&'static str, i64)> {
-    let mut c: Vec<(&'static str, i64)> = ObjectId::ALL.iter().map(|o| (o.name(), o.lua_index())).collect();
+    let mut c: Vec<(&'static str, i64)> = ObjectId::ALL
+        .iter()
+        .map(|o| (o.name(), o.lua_index()))
+        .collect();
     c.extend(Kick::ALL.iter().map(|k| (k.name(), k.lua_value())));
     c.push(("KICK_NONE", 0));
     c.extend(GlobalType::ALL.iter().map(|t| (t.name(), *t as i64)));
@@ -197,9 +210,28 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
         globals.set(name, value)?;
     }
 
-    let mut functions: Vec<(&str, mlua::Function)> = Vec::new();
+    let mut functions: Registry = Vec::new();
+    data_access(lua, &mut functions)?;
+    control_actions(lua, &mut functions)?;
+    coordination(lua, &mut functions)?;
+    persistence(lua, &mut functions)?;
+    beyond_the_paper(lua, &mut functions)?;
+    let print = functions
+        .iter()
+        .find(|(n, _)| *n == "log")
+        .map(|(_, f)| f.clone())
+        .ok_or_else(|| mlua::Error::runtime("chaos: log missing"))?;
+    globals.set("print", print)?;
+    for (name, f) in functions {
+        chaos.set(name, f.clone())?;
+        globals.set(name, f)?;
+    }
+    globals.set("chaos", chaos)?;
+    Ok(())
+}
 
-    // --- Data access -----------------------------------------------------
+/// Data access.
+fn data_access(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
     functions.push((
         "lps_getLpo",
         lua.create_function(|lua, index: Value| {
@@ -265,13 +297,12 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
             Ok(arr)
         })?,
     ));
+    Ok(())
+}
 
-    // --- Control actions -------------------------------------------------
-    for (name, pick) in [
-        ("setVlin", 0_usize),
-        ("setVlat", 1),
-        ("setVrot", 2),
-    ] {
+/// Control actions.
+fn control_actions(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
+    for (name, pick) in [("setVlin", 0_usize), ("setVlat", 1), ("setVrot", 2)] {
         functions.push((
             name,
             lua.create_function(move |lua, v: Value| {
@@ -316,29 +347,32 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
         "setBehavior",
         lua.create_function(|lua, name: Value| {
             let Value::String(name) = name else {
-                return Err(api_error(lua, format!("setBehavior: expected a behavior name, got {}", name.type_name())));
+                return Err(api_error(
+                    lua,
+                    format!(
+                        "setBehavior: expected a behavior name, got {}",
+                        name.type_name()
+                    ),
+                ));
             };
             let name = name.to_string_lossy();
             with_state(lua, |s| s.outputs.behavior = Some(name))
         })?,
     ));
+    Ok(())
+}
 
-    // --- Coordination ----------------------------------------------------
+/// Coordination.
+fn coordination(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
     functions.push((
         "getRole",
         lua.create_function(|lua, ()| {
-            let (role, since, now) = with_state(lua, |s| (s.inputs.role, s.inputs.role_since_ms, s.inputs.now_ms))?;
+            let (role, since, now) = with_state(lua, |s| {
+                (s.inputs.role, s.inputs.role_since_ms, s.inputs.now_ms)
+            })?;
             let t = lua.create_table_with_capacity(0, 3)?;
-            match role {
-                Some(r) => {
-                    t.set("role", r.lua_value())?;
-                    t.set("name", r.name())?;
-                }
-                None => {
-                    t.set("role", 0)?;
-                    t.set("name", "none")?;
-                }
-            }
+            t.set("role", role.map_or(0, Role::lua_value))?;
+            t.set("name", role.map_or("none", Role::name))?;
             t.set("since", now.saturating_sub(since))?;
             Ok(t)
         })?,
@@ -368,8 +402,11 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
             Ok(t)
         })?,
     ));
+    Ok(())
+}
 
-    // --- Persistence -----------------------------------------------------
+/// Persistence.
+fn persistence(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
     functions.push((
         "getBehaviorInfo",
         lua.create_function(|lua, ()| {
@@ -410,30 +447,35 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
         "getCurrentState",
         lua.create_function(|lua, ()| with_state(lua, |s| s.inputs.game_state))?,
     ));
+    Ok(())
+}
 
-    // --- Beyond the paper -----------------------------------------------
+/// Beyond the paper.
+fn beyond_the_paper(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
     functions.push((
         "setHfsmState",
-        lua.create_function(|lua, path: String| with_state(lua, |s| s.outputs.hfsm_path = Some(path)))?,
+        lua.create_function(|lua, path: String| {
+            with_state(lua, |s| s.outputs.hfsm_path = Some(path))
+        })?,
     ));
     let log = lua.create_function(|lua, args: Variadic<Value>| {
         let mut parts = Vec::with_capacity(args.len());
         for a in args.iter() {
-            parts.push(match a {
-                Value::String(s) => s.to_string_lossy(),
-                other => other.to_string()?,
+            // Numbers as Lua's tostring writes them ("0.0" for a float zero).
+            let text = match a {
+                Value::Integer(_) | Value::Number(_) | Value::String(_) => {
+                    lua.coerce_string(a.clone())?.map(|s| s.to_string_lossy())
+                }
+                _ => None,
+            };
+            parts.push(match text {
+                Some(t) => t,
+                None => a.to_string()?,
             });
         }
         with_state(lua, |s| s.log(parts.join("\t")))
     })?;
     functions.push(("log", log.clone()));
-    globals.set("print", log)?;
-
-    for (name, f) in functions {
-        chaos.set(name, f.clone())?;
-        globals.set(name, f)?;
-    }
-    globals.set("chaos", chaos)?;
     Ok(())
 }
 

@@ -49,7 +49,12 @@ impl fmt::Display for ScriptError {
 }
 
 impl ScriptError {
-    pub fn new(kind: ScriptErrorKind, behavior: &str, file: Option<String>, message: impl Into<String>) -> Self {
+    pub fn new(
+        kind: ScriptErrorKind,
+        behavior: &str,
+        file: Option<String>,
+        message: impl Into<String>,
+    ) -> Self {
         Self {
             kind,
             behavior: behavior.to_owned(),
@@ -72,7 +77,11 @@ impl ScriptError {
         let (kind, text, traceback) = flatten(err);
         let kind = kind_hint.unwrap_or(kind);
         let (line, message) = split_location(&text, chunk_name);
-        let line = line.or_else(|| traceback.as_deref().and_then(|t| first_line_in(t, chunk_name)));
+        let line = line.or_else(|| {
+            traceback
+                .as_deref()
+                .and_then(|t| first_line_in(t, chunk_name))
+        });
         Self {
             kind,
             behavior: behavior.to_owned(),
@@ -87,7 +96,9 @@ impl ScriptError {
 /// The innermost message, the kind it implies, and the traceback.
 fn flatten(err: &mlua::Error) -> (ScriptErrorKind, String, Option<String>) {
     match err {
-        mlua::Error::SyntaxError { message, .. } => (ScriptErrorKind::Syntax, message.clone(), None),
+        mlua::Error::SyntaxError { message, .. } => {
+            (ScriptErrorKind::Syntax, message.clone(), None)
+        }
         mlua::Error::MemoryError(m) => (ScriptErrorKind::Memory, m.clone(), None),
         mlua::Error::RuntimeError(m) => {
             let (msg, tb) = match m.split_once("\nstack traceback:") {
@@ -137,7 +148,10 @@ mod tests {
 
     #[test]
     fn splits_chunk_line_message() {
-        let (line, msg) = split_location("lookball.lua:12: attempt to index a nil value", "lookball.lua");
+        let (line, msg) = split_location(
+            "lookball.lua:12: attempt to index a nil value",
+            "lookball.lua",
+        );
         assert_eq!(line, Some(12));
         assert_eq!(msg, "attempt to index a nil value");
         let (line, _) = split_location("[string \"x.lua\"]:3: 'end' expected", "x.lua");

@@ -47,7 +47,9 @@ impl Globals {
     /// Store `value` under `key` as `ty`, checking the value fits the type.
     pub fn set(&mut self, key: &str, ty: GlobalType, value: &mlua::Value) -> Result<(), String> {
         let stored = match (ty, value) {
-            (GlobalType::String, mlua::Value::String(s)) => GlobalValue::String(s.to_string_lossy()),
+            (GlobalType::String, mlua::Value::String(s)) => {
+                GlobalValue::String(s.to_string_lossy())
+            }
             (GlobalType::Integer, mlua::Value::Integer(i)) => GlobalValue::Integer(*i),
             (GlobalType::Integer, mlua::Value::Number(n))
                 if n.is_finite() && n.fract() == 0.0 && n.abs() < 9.0e15 =>

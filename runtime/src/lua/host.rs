@@ -72,7 +72,10 @@ impl LuaHost {
             Err(e) => return (Err(e), None),
         };
         let result = function.call::<()>(()).map_err(|e| {
-            let tripped = self.lua.app_data_ref::<CycleBudget>().and_then(|b| b.tripped);
+            let tripped = self
+                .lua
+                .app_data_ref::<CycleBudget>()
+                .and_then(|b| b.tripped);
             let file = Some(self.store.path_of(name).display().to_string());
             let err = ScriptError::from_lua(&e, tripped, name, file, &chunk_name(name));
             if err.kind == ScriptErrorKind::Memory {

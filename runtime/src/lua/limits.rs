@@ -92,12 +92,19 @@ pub fn install_hook(lua: &mlua::Lua, interval: u32) -> mlua::Result<()> {
     let n = u64::from(interval);
     lua.set_hook(
         mlua::HookTriggers::new().every_nth_instruction(interval),
-        move |lua, _debug| {
+        move |lua, debug| {
             let verdict = lua
                 .app_data_mut::<CycleBudget>()
                 .and_then(|mut b| b.charge(n).map(|k| b.message(k)));
             match verdict {
-                Some(msg) => Err(mlua::Error::runtime(msg)),
+                Some(msg) => {
+                    // Say where the script was when it was stopped.
+                    let src = debug.source().short_src.map(std::borrow::Cow::into_owned);
+                    Err(mlua::Error::runtime(match (src, debug.current_line()) {
+                        (Some(src), Some(line)) => format!("{src}:{line}: {msg}"),
+                        _ => msg,
+                    }))
+                }
                 None => Ok(mlua::VmState::Continue),
             }
         },

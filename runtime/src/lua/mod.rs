@@ -12,6 +12,9 @@ pub mod sandbox;
 pub mod scripts;
 pub mod watch;
 
+#[cfg(test)]
+mod tests;
+
 pub use chaos::{BehaviorInfo, ChaosInputs, ChaosOutputs};
 pub use error::{ScriptError, ScriptErrorKind};
 pub use host::{HostError, LuaHost};

@@ -1,7 +1,8 @@
 //! The sandboxed Lua state (SPEC §4): base library without `dofile` and
 //! `loadfile`, `load` restricted to text chunks, `collectgarbage` limited to
 //! harmless options; `math`, `string`, `table`, `utf8`; no `io`, `os`,
-//! `debug`, `package`/`require`. `print` is redirected by the host.
+//! `debug`, `package`/`require`. `print` is redirected by the host; `pcall`
+//! and `xpcall` cannot swallow the abort of a tripped budget.
 
 use mlua::{Lua, LuaOptions, StdLib};
 
@@ -9,7 +10,15 @@ use crate::lua::limits::{CycleBudget, LuaLimits, install_hook};
 
 /// Lua source run once at start-up to narrow the base library.
 const NARROW_BASE: &str = r#"
-local raw_load, raw_collect = load, collectgarbage
+local budget_tripped = ...
+local raw_load, raw_collect, raw_pcall, raw_xpcall, raw_error = load, collectgarbage, pcall, xpcall, error
+-- A script cannot catch the abort of a tripped budget.
+local function rethrow(ok, ...)
+  if not ok and budget_tripped() then raw_error((...), 0) end
+  return ok, ...
+end
+pcall = function(f, ...) return rethrow(raw_pcall(f, ...)) end
+xpcall = function(f, handler, ...) return rethrow(raw_xpcall(f, handler, ...)) end
 dofile, loadfile = nil, nil
 load = function(chunk, chunkname, _mode, env)
   return raw_load(chunk, chunkname, "t", env)
@@ -30,7 +39,14 @@ pub fn new_state(limits: LuaLimits) -> mlua::Result<Lua> {
         StdLib::MATH | StdLib::STRING | StdLib::TABLE | StdLib::UTF8,
         LuaOptions::default(),
     )?;
-    lua.load(NARROW_BASE).set_name("=sandbox").exec()?;
+    let tripped = lua.create_function(|lua, ()| {
+        Ok(lua
+            .app_data_ref::<CycleBudget>()
+            .is_some_and(|b| b.tripped.is_some()))
+    })?;
+    lua.load(NARROW_BASE)
+        .set_name("=sandbox")
+        .call::<()>(tripped)?;
     lua.set_memory_limit(limits.memory_bytes)?;
     lua.set_app_data(CycleBudget::new(limits));
     install_hook(&lua, limits.hook_interval)?;

@@ -31,7 +31,11 @@ pub enum LoadStrategy {
 }
 
 impl LoadStrategy {
-    pub const ALL: [LoadStrategy; 3] = [LoadStrategy::Reload, LoadStrategy::Source, LoadStrategy::Bytecode];
+    pub const ALL: [LoadStrategy; 3] = [
+        LoadStrategy::Reload,
+        LoadStrategy::Source,
+        LoadStrategy::Bytecode,
+    ];
 
     pub const fn name(self) -> &'static str {
         match self {
@@ -112,7 +116,9 @@ pub struct ScriptStore {
 pub fn valid_name(name: &str) -> bool {
     !name.is_empty()
         && name.len() <= 64
-        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
 /// The chunk name used in error messages for `name`.
@@ -179,13 +185,26 @@ impl ScriptStore {
         self.path_of(name).display().to_string()
     }
 
-    fn compile(&self, lua: &mlua::Lua, name: &str, source: &str) -> Result<mlua::Function, ScriptError> {
+    fn compile(
+        &self,
+        lua: &mlua::Lua,
+        name: &str,
+        source: &str,
+    ) -> Result<mlua::Function, ScriptError> {
         let chunk = chunk_name(name);
         lua.load(source)
             .set_name(format!("@{chunk}"))
             .set_mode(ChunkMode::Text)
             .into_function()
-            .map_err(|e| ScriptError::from_lua(&e, Some(ScriptErrorKind::Syntax), name, Some(self.file_label(name)), &chunk))
+            .map_err(|e| {
+                ScriptError::from_lua(
+                    &e,
+                    Some(ScriptErrorKind::Syntax),
+                    name,
+                    Some(self.file_label(name)),
+                    &chunk,
+                )
+            })
     }
 
     fn read(&self, name: &str) -> Result<String, ScriptError> {
@@ -203,7 +222,10 @@ impl ScriptStore {
                 ScriptErrorKind::Io,
                 name,
                 Some(self.file_label(name)),
-                format!("cannot read behavior '{name}': {e} (is it in {}?)", self.dir.display()),
+                format!(
+                    "cannot read behavior '{name}': {e} (is it in {}?)",
+                    self.dir.display()
+                ),
             )
         })
     }
@@ -249,7 +271,11 @@ impl ScriptStore {
 
     /// The function to call for one run of `name`, per the strategy, and
     /// any event the call caused (a rejected new version under `reload`).
-    pub fn chunk(&mut self, lua: &mlua::Lua, name: &str) -> Result<(mlua::Function, Option<ScriptEvent>), ScriptError> {
+    pub fn chunk(
+        &mut self,
+        lua: &mlua::Lua,
+        name: &str,
+    ) -> Result<(mlua::Function, Option<ScriptEvent>), ScriptError> {
         if !self.entries.contains_key(name) {
             let source = self.read(name)?;
             self.install(lua, name, source)?;
@@ -257,30 +283,30 @@ impl ScriptStore {
         let mut event = None;
         if self.strategy == LoadStrategy::Reload {
             // Read and interpret on every call.
-            match self.read(name) {
-                Ok(source) => event = self.offer(lua, name, source),
-                Err(_) => {
-                    // Vanished or unreadable: keep running the last good one.
-                }
+            // Vanished or unreadable: keep running the last good one.
+            if let Ok(source) = self.read(name) {
+                event = self.offer(lua, name, source);
             }
         }
-        let entry = self
-            .entries
-            .get(name)
-            .ok_or_else(|| ScriptError::new(ScriptErrorKind::Io, name, None, "behavior not loaded"))?;
-        let function = match &entry.function {
-            Some(f) => f.clone(),
-            None => {
-                let source = Arc::clone(&entry.source);
-                self.compile(lua, name, &source)?
-            }
+        let entry = self.entries.get(name).ok_or_else(|| {
+            ScriptError::new(ScriptErrorKind::Io, name, None, "behavior not loaded")
+        })?;
+        let function = if let Some(f) = &entry.function {
+            f.clone()
+        } else {
+            let source = Arc::clone(&entry.source);
+            self.compile(lua, name, &source)?
         };
         Ok((function, event))
     }
 
     /// Apply file changes reported by the watcher (non-blocking).
     pub fn apply_changes(&mut self, lua: &mlua::Lua) -> Vec<ScriptEvent> {
-        let changes: Vec<FileChange> = self.watcher.as_ref().map(ScriptWatcher::drain).unwrap_or_default();
+        let changes: Vec<FileChange> = self
+            .watcher
+            .as_ref()
+            .map(ScriptWatcher::drain)
+            .unwrap_or_default();
         let mut events = Vec::new();
         for change in changes {
             if self.strategy == LoadStrategy::Reload {
@@ -288,7 +314,9 @@ impl ScriptStore {
             }
             match change.content {
                 Some(source) => events.extend(self.offer(lua, &change.name, source)),
-                None if self.entries.contains_key(&change.name) && !self.path_of(&change.name).exists() => {
+                None if self.entries.contains_key(&change.name)
+                    && !self.path_of(&change.name).exists() =>
+                {
                     events.push(ScriptEvent::Removed { name: change.name });
                 }
                 None => {}
@@ -300,7 +328,12 @@ impl ScriptStore {
     /// Replace `name` with `source` (a network push): compiled first; on
     /// success written to the behaviors directory atomically and used from
     /// the next call. On failure nothing changes.
-    pub fn replace(&mut self, lua: &mlua::Lua, name: &str, source: &str) -> Result<u32, ScriptError> {
+    pub fn replace(
+        &mut self,
+        lua: &mlua::Lua,
+        name: &str,
+        source: &str,
+    ) -> Result<u32, ScriptError> {
         if !valid_name(name) {
             return Err(ScriptError::new(
                 ScriptErrorKind::Io,

@@ -38,18 +38,22 @@ const QUIET: Duration = Duration::from_millis(30);
 impl ScriptWatcher {
     pub fn start(dir: &Path) -> notify::Result<Self> {
         let (raw_tx, raw_rx) = mpsc::channel::<PathBuf>();
-        let mut watcher = notify::recommended_watcher(move |res: notify::Result<notify::Event>| {
-            if let Ok(event) = res
-                && matches!(
-                    event.kind,
-                    EventKind::Create(_) | EventKind::Modify(_) | EventKind::Remove(_) | EventKind::Any
-                )
-            {
-                for p in event.paths {
-                    let _ = raw_tx.send(p);
+        let mut watcher =
+            notify::recommended_watcher(move |res: notify::Result<notify::Event>| {
+                if let Ok(event) = res
+                    && matches!(
+                        event.kind,
+                        EventKind::Create(_)
+                            | EventKind::Modify(_)
+                            | EventKind::Remove(_)
+                            | EventKind::Any
+                    )
+                {
+                    for p in event.paths {
+                        let _ = raw_tx.send(p);
+                    }
                 }
-            }
-        })?;
+            })?;
         watcher.watch(dir, RecursiveMode::NonRecursive)?;
         let (tx, changes) = mpsc::channel();
         std::thread::Builder::new()
@@ -94,7 +98,10 @@ mod tests {
 
     #[test]
     fn names_of_behavior_files() {
-        assert_eq!(behavior_name(Path::new("/x/lookball.lua")), Some("lookball".into()));
+        assert_eq!(
+            behavior_name(Path::new("/x/lookball.lua")),
+            Some("lookball".into())
+        );
         assert_eq!(behavior_name(Path::new("/x/.lookball.lua.tmp1")), None);
         assert_eq!(behavior_name(Path::new("/x/.hidden.lua")), None);
         assert_eq!(behavior_name(Path::new("/x/README.md")), None);

@@ -119,7 +119,15 @@ mod tests {
         let mut order: Vec<_> = seen.to_vec();
         order.sort_by_key(|&(_, t)| t);
         for (o, t) in order {
-            lps.update(t, Motion::ZERO, &[Detection { object: o, rho: 1000.0, theta: 0.3 }]);
+            lps.update(
+                t,
+                Motion::ZERO,
+                &[Detection {
+                    object: o,
+                    rho: 1000.0,
+                    theta: 0.3,
+                }],
+            );
         }
         lps.update(now, Motion::ZERO, &[]);
         lps
@@ -137,7 +145,14 @@ mod tests {
 
     #[test]
     fn tie_goes_to_the_least_recently_seen() {
-        let lps = lps_with(&[(ObjectId::Lm1, 500), (ObjectId::Lm2, 100), (ObjectId::Lm3, 300)], 600);
+        let lps = lps_with(
+            &[
+                (ObjectId::Lm1, 500),
+                (ObjectId::Lm2, 100),
+                (ObjectId::Lm3, 300),
+            ],
+            600,
+        );
         let cc = CameraControl::new(CameraControlConfig::default());
         let mut needs = Needs::default();
         for o in [ObjectId::Lm1, ObjectId::Lm2, ObjectId::Lm3] {

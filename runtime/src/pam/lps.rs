@@ -158,12 +158,25 @@ mod tests {
     #[test]
     fn anchoring_is_one_on_perception_and_decays_per_class() {
         let mut lps = Lps::new(LpsConfig::default());
-        lps.update(0, Motion::ZERO, &[det(ObjectId::Ball, 1000.0, 0.0), det(ObjectId::Lm1, 0.0, 2000.0)]);
+        lps.update(
+            0,
+            Motion::ZERO,
+            &[
+                det(ObjectId::Ball, 1000.0, 0.0),
+                det(ObjectId::Lm1, 0.0, 2000.0),
+            ],
+        );
         assert_eq!(lps.get(ObjectId::Ball).anchoring, 1.0);
         assert!(lps.get(ObjectId::Ball).seen);
         lps.update(1000, Motion::ZERO, &[]);
-        assert!(close(lps.get(ObjectId::Ball).anchoring, 0.5), "ball half-life 1 s");
-        assert!(close(lps.get(ObjectId::Lm1).anchoring, 0.5_f64.powf(0.25)), "beacon half-life 4 s");
+        assert!(
+            close(lps.get(ObjectId::Ball).anchoring, 0.5),
+            "ball half-life 1 s"
+        );
+        assert!(
+            close(lps.get(ObjectId::Lm1).anchoring, 0.5_f64.powf(0.25)),
+            "beacon half-life 4 s"
+        );
         assert!(!lps.get(ObjectId::Ball).seen);
         lps.update(2000, Motion::ZERO, &[]);
         assert!(close(lps.get(ObjectId::Ball).anchoring, 0.25));
@@ -219,11 +232,22 @@ mod tests {
     #[test]
     fn predictions_fill_unknown_and_faded_static_objects_but_not_the_seen_ball() {
         let mut lps = Lps::new(LpsConfig::default());
-        lps.update(0, Motion::ZERO, &[det(ObjectId::Ball, 800.0, 0.0), det(ObjectId::Lm2, 100.0, 100.0)]);
+        lps.update(
+            0,
+            Motion::ZERO,
+            &[
+                det(ObjectId::Ball, 800.0, 0.0),
+                det(ObjectId::Lm2, 100.0, 100.0),
+            ],
+        );
         lps.update(20_000, Motion::ZERO, &[]);
         lps.fill_predictions(|_| Some(Point::new(5.0, 5.0)));
         assert_eq!(lps.get(ObjectId::Net1).source, LpoSource::Predicted);
-        assert_eq!(lps.get(ObjectId::Lm2).source, LpoSource::Predicted, "faded beacon");
+        assert_eq!(
+            lps.get(ObjectId::Lm2).source,
+            LpoSource::Predicted,
+            "faded beacon"
+        );
         assert_eq!(lps.get(ObjectId::Ball).source, LpoSource::Perceived);
         assert_eq!(lps.get(ObjectId::Ball).position, Point::new(800.0, 0.0));
     }

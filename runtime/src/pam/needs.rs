@@ -11,7 +11,11 @@ impl Needs {
     /// Assert a need in [0, 1] (clamped; NaN counts as 0); the strongest
     /// assertion of the cycle wins.
     pub fn assert(&mut self, object: ObjectId, value: f64) {
-        let v = if value.is_nan() { 0.0 } else { value.clamp(0.0, 1.0) };
+        let v = if value.is_nan() {
+            0.0
+        } else {
+            value.clamp(0.0, 1.0)
+        };
         let slot = &mut self.0[object.index()];
         *slot = slot.max(v);
     }

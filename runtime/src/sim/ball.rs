@@ -131,11 +131,11 @@ impl Ball {
         let (bx, by) = (field.boundary_x() - r, field.boundary_y() - r);
         if self.position.x > bx || self.position.x < -bx {
             self.position.x = self.position.x.clamp(-bx, bx);
-            self.velocity.x = -e * self.velocity.x;
+            self.velocity.x *= -e;
         }
         if self.position.y > by || self.position.y < -by {
             self.position.y = self.position.y.clamp(-by, by);
-            self.velocity.y = -e * self.velocity.y;
+            self.velocity.y *= -e;
         }
         for wall in walls {
             if let Some((n, depth)) = wall.contact(self.position, r) {
@@ -170,7 +170,11 @@ mod tests {
         roll(&mut ball, 10.0);
         assert_eq!(ball.velocity.norm(), 0.0);
         // v²/(2a) without damping would be 1250 mm; damping shortens it.
-        assert!(ball.position.x > 700.0 && ball.position.x < 1250.0, "{}", ball.position.x);
+        assert!(
+            ball.position.x > 700.0 && ball.position.x < 1250.0,
+            "{}",
+            ball.position.x
+        );
     }
 
     #[test]

@@ -95,7 +95,8 @@ impl CameraConfig {
                 continue;
             }
             let rho_sd = self.rho_sd_base + self.rho_sd_rel * d + self.rho_sd_quad * d * d;
-            let theta_sd = (self.theta_sd_base_deg + self.theta_sd_per_m_deg * d / 1000.0).to_radians();
+            let theta_sd =
+                (self.theta_sd_base_deg + self.theta_sd_per_m_deg * d / 1000.0).to_radians();
             out.push(Detection {
                 object,
                 rho: rng.normal(d, rho_sd).max(1.0),
@@ -136,15 +137,18 @@ mod tests {
         let mut rng = Rng::new(3);
         let pose = Pose::new(0.0, 0.0, 0.0);
         let objects = [
-            (ObjectId::Ball, Point::new(1000.0, 0.0)),  // ahead
-            (ObjectId::Net1, Point::new(0.0, 2000.0)),  // 90° left
-            (ObjectId::Lm1, Point::new(9000.0, 0.0)),   // out of range
+            (ObjectId::Ball, Point::new(1000.0, 0.0)), // ahead
+            (ObjectId::Net1, Point::new(0.0, 2000.0)), // 90° left
+            (ObjectId::Lm1, Point::new(9000.0, 0.0)),  // out of range
         ];
         let ahead = cam.detect(&mut rng, pose, 0.0, &objects);
         assert_eq!(ahead.len(), 1);
         assert_eq!(ahead[0].object, ObjectId::Ball);
         let left = cam.detect(&mut rng, pose, 90f64.to_radians(), &objects);
-        assert_eq!(left.iter().map(|d| d.object).collect::<Vec<_>>(), vec![ObjectId::Net1]);
+        assert_eq!(
+            left.iter().map(|d| d.object).collect::<Vec<_>>(),
+            vec![ObjectId::Net1]
+        );
     }
 
     #[test]

@@ -68,7 +68,14 @@ pub struct Walker {
 }
 
 impl Walker {
-    pub fn new(id: u32, team: Team, player: u8, pose: Pose, rng: &mut Rng, noise: &OdometryNoise) -> Self {
+    pub fn new(
+        id: u32,
+        team: Team,
+        player: u8,
+        pose: Pose,
+        rng: &mut Rng,
+        noise: &OdometryNoise,
+    ) -> Self {
         let b = noise.max_bias;
         Self {
             id,
@@ -111,8 +118,12 @@ impl Walker {
         } else {
             let wmax = limits.max_rotation_deg.to_radians();
             (
-                self.command.vlin.clamp(-limits.max_forward, limits.max_forward),
-                self.command.vlat.clamp(-limits.max_lateral, limits.max_lateral),
+                self.command
+                    .vlin
+                    .clamp(-limits.max_forward, limits.max_forward),
+                self.command
+                    .vlat
+                    .clamp(-limits.max_lateral, limits.max_lateral),
                 self.command.vrot.clamp(-wmax, wmax),
             )
         };
@@ -176,7 +187,14 @@ mod tests {
 
     fn walker() -> Walker {
         let mut rng = Rng::new(1);
-        Walker::new(0, Team::Home, 2, Pose::default(), &mut rng, &OdometryNoise::default())
+        Walker::new(
+            0,
+            Team::Home,
+            2,
+            Pose::default(),
+            &mut rng,
+            &OdometryNoise::default(),
+        )
     }
 
     #[test]
@@ -188,7 +206,11 @@ mod tests {
             ..Actuation::default()
         });
         w.step_walk(&limits, 0.1);
-        assert!((w.vx - 70.0).abs() < 1e-9, "accelerates at 700 mm/s²: {}", w.vx);
+        assert!(
+            (w.vx - 70.0).abs() < 1e-9,
+            "accelerates at 700 mm/s²: {}",
+            w.vx
+        );
         for _ in 0..50 {
             w.step_walk(&limits, 0.1);
         }

@@ -52,8 +52,16 @@ impl Default for SimConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "event", rename_all = "snake_case")]
 pub enum WorldEvent {
-    Goal { team: Team, time_ms: u64 },
-    Kick { robot: u32, kick: crate::body::Kick, hit: bool, time_ms: u64 },
+    Goal {
+        team: Team,
+        time_ms: u64,
+    },
+    Kick {
+        robot: u32,
+        kick: crate::body::Kick,
+        hit: bool,
+        time_ms: u64,
+    },
 }
 
 pub struct World {
@@ -92,7 +100,14 @@ impl World {
     /// Add a robot; returns its index (also its id).
     pub fn add_robot(&mut self, team: Team, player: u8, pose: Pose) -> usize {
         let id = self.robots.len();
-        let walker = Walker::new(id as u32, team, player, pose, &mut self.rng_robots, &self.config.odometry);
+        let walker = Walker::new(
+            id as u32,
+            team,
+            player,
+            pose,
+            &mut self.rng_robots,
+            &self.config.odometry,
+        );
         self.robots.push(walker);
         id
     }
@@ -152,7 +167,8 @@ impl World {
                                 .rng_kick
                                 .normal(spec.direction_deg, spec.direction_sd_deg)
                                 .to_radians();
-                        let speed = spec.speed * (1.0 + self.rng_kick.normal(0.0, spec.speed_sd)).max(0.1);
+                        let speed =
+                            spec.speed * (1.0 + self.rng_kick.normal(0.0, spec.speed_sd)).max(0.1);
                         self.ball.velocity = Point::from_polar(speed, dir);
                     }
                     self.events.push(WorldEvent::Kick {
@@ -164,7 +180,8 @@ impl World {
                 }
             }
         }
-        self.ball.step(&self.config.ball, &self.config.field, &self.walls, dt);
+        self.ball
+            .step(&self.config.ball, &self.config.field, &self.walls, dt);
         self.collide_robots_with_ball();
         self.collide_robots();
         self.check_goal(time_ms);
@@ -194,7 +211,8 @@ impl World {
                 self.ball.velocity = self.ball.velocity - n.scale((1.0 + e) * vn);
             }
             self.ball.position = walker.pose.position() + n.scale(r_sum);
-            self.ball.bounce_off_walls(&self.config.ball, &self.config.field, &self.walls);
+            self.ball
+                .bounce_off_walls(&self.config.ball, &self.config.field, &self.walls);
             // If a wall holds the ball, the body stops against it instead.
             let d2 = self.ball.position - walker.pose.position();
             let dist2 = d2.norm();
@@ -278,10 +296,10 @@ impl Body for SimBody<'_> {
         let w = &mut *self.world;
         let time_ms = w.time_ms();
         let walker = &mut w.robots[self.index];
-        let detections = w
-            .config
-            .camera
-            .detect(&mut w.rng_camera, walker.pose, walker.head.pan, &objects);
+        let detections =
+            w.config
+                .camera
+                .detect(&mut w.rng_camera, walker.pose, walker.head.pan, &objects);
         let odometry = walker.take_odometry(&mut w.rng_odometry, &w.config.odometry);
         Sensation {
             time_ms,
@@ -318,7 +336,11 @@ mod tests {
             ..Actuation::default()
         });
         w.advance(3.0);
-        assert!(w.ball.position.x > 500.0, "ball dribbled to {:?}", w.ball.position);
+        assert!(
+            w.ball.position.x > 500.0,
+            "ball dribbled to {:?}",
+            w.ball.position
+        );
         let gap = w.ball.position.distance(w.robots[0].pose.position());
         assert!(gap >= 110.0 + 42.5 - 1.0, "no overlap: {gap}");
     }
@@ -333,7 +355,11 @@ mod tests {
         });
         w.advance(4.0);
         let events = w.take_events();
-        assert!(events.iter().any(|e| matches!(e, WorldEvent::Kick { hit: true, .. })));
+        assert!(
+            events
+                .iter()
+                .any(|e| matches!(e, WorldEvent::Kick { hit: true, .. }))
+        );
         assert!(w.ball.position.x > 1500.0, "{:?}", w.ball.position);
         assert!(w.ball.position.y.abs() < 400.0);
     }
@@ -350,7 +376,10 @@ mod tests {
             });
             for _ in 0..200 {
                 w.step();
-                if w.take_events().iter().any(|e| matches!(e, WorldEvent::Kick { hit: true, .. })) {
+                if w.take_events()
+                    .iter()
+                    .any(|e| matches!(e, WorldEvent::Kick { hit: true, .. }))
+                {
                     return w.ball.velocity;
                 }
             }
@@ -361,11 +390,18 @@ mod tests {
         let arms = launch(Kick::Arms);
         let left = launch(Kick::Left);
         let right = launch(Kick::Right);
-        assert!(fwd.norm() > head.norm() && head.norm() > arms.norm(), "{fwd:?} {head:?} {arms:?}");
+        assert!(
+            fwd.norm() > head.norm() && head.norm() > arms.norm(),
+            "{fwd:?} {head:?} {arms:?}"
+        );
         assert!(fwd.x > 0.0 && fwd.y.abs() < 0.3 * fwd.x);
-        assert!(left.y > 0.8 * left.norm() && right.y < -0.8 * right.norm(), "side kicks: {left:?} {right:?}");
+        assert!(
+            left.y > 0.8 * left.norm() && right.y < -0.8 * right.norm(),
+            "side kicks: {left:?} {right:?}"
+        );
     }
 
+    #[test]
     fn a_kick_misses_a_ball_out_of_reach() {
         let mut w = world_with_robot(Pose::new(0.0, 0.0, 0.0));
         w.place_ball(Point::new(600.0, 0.0));
@@ -374,7 +410,11 @@ mod tests {
             ..Actuation::default()
         });
         w.advance(2.0);
-        assert!(w.take_events().iter().any(|e| matches!(e, WorldEvent::Kick { hit: false, .. })));
+        assert!(
+            w.take_events()
+                .iter()
+                .any(|e| matches!(e, WorldEvent::Kick { hit: false, .. }))
+        );
         assert_eq!(w.ball.position, Point::new(600.0, 0.0));
     }
 
@@ -443,7 +483,10 @@ mod tests {
             });
         }
         w.advance(5.0);
-        let d = w.robots[0].pose.position().distance(w.robots[1].pose.position());
+        let d = w.robots[0]
+            .pose
+            .position()
+            .distance(w.robots[1].pose.position());
         assert!(d >= 219.0, "{d}");
     }
 }

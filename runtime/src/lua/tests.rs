@@ -1,0 +1,631 @@
+//! Behaviour of the Lua host through the real control cycle: the paper's
+//! behaviors, the sandbox limits, the loading strategies, persistence.
+
+use std::fmt::Write as _;
+use std::time::{Duration, Instant};
+
+use crate::cycle::CycleRecord;
+use crate::geometry::{Point, Pose};
+use crate::lua::{LoadStrategy, ScriptErrorKind, ScriptEvent};
+use crate::objects::ObjectId;
+use crate::testutil::{Rig, RigOptions};
+
+/// The paper's lookball, as SPEC §4.1 describes it, without the `chaos.`
+/// prefix.
+const PAPER_LOOKBALL: &str = r#"
+if getBehaviorInfo().isNew > 0 then
+  if lps_getLpo(BALL).theta > 0 then sgn = 1.0 else sgn = -1.0 end
+  setGlobal("BALL_DIRECTION", INTEGER, sgn)
+end
+setNeeded(BALL, 1.0)
+setVlin(0)
+if getBehaviorInfo().timer < 400 then
+  setVrot(50 * sgn)
+else
+  setVrot(100 * sgn)
+end
+setVlat(0)
+"#;
+
+fn rig(files: &[(&str, &str)], behavior: &str) -> Rig {
+    Rig::new(RigOptions {
+        files,
+        behavior,
+        ..RigOptions::default()
+    })
+}
+
+#[test]
+fn the_papers_lookball_runs_and_turns_towards_the_ball_side() {
+    // Ball at the robot's left rear: theta > 0, so sgn = +1.
+    let mut r = Rig::new(RigOptions {
+        files: &[
+            ("lookball.lua", PAPER_LOOKBALL),
+            (
+                "prefixed.lua",
+                &PAPER_LOOKBALL
+                    .replace("(BALL", "(chaos.BALL")
+                    .replace("setV", "chaos.setV"),
+            ),
+        ],
+        behavior: "lookball",
+        robot: Pose::new(0.0, 0.0, 0.0),
+        ball: Point::new(-800.0, 600.0),
+        ..RigOptions::default()
+    });
+    let recs = r.cycles(8);
+    assert!(
+        recs.iter().all(|c| c.errors.is_empty()),
+        "{:?}",
+        recs[0].errors
+    );
+    // Never seen: theta 180 > 0 → left.
+    let vrot: Vec<f64> = recs.iter().map(|c| c.setpoints.vrot).collect();
+    assert_eq!(
+        &vrot[..4],
+        &[50.0, 50.0, 50.0, 50.0],
+        "slow for the first 400 ms"
+    );
+    assert!(
+        vrot[4..].iter().all(|&v| v == 100.0),
+        "then faster: {vrot:?}"
+    );
+    assert!(
+        recs.iter()
+            .all(|c| c.setpoints.vlin == 0.0 && c.setpoints.vlat == 0.0)
+    );
+    assert_eq!(recs[0].lps[ObjectId::Ball.index()].need, 1.0);
+    let g = r.ctl.host().globals();
+    assert_eq!(
+        g.get("BALL_DIRECTION"),
+        Some(&crate::lua::globals::GlobalValue::Integer(1))
+    );
+    // The same code with the chaos. prefix behaves the same.
+    r.ctl.set_behavior("prefixed");
+    let rec = r.cycle();
+    assert!(rec.errors.is_empty(), "{:?}", rec.errors);
+    assert_eq!(rec.setpoints.vrot.abs(), 50.0);
+}
+
+#[test]
+fn the_papers_lookball_turns_right_for_a_ball_seen_on_the_right() {
+    let mut r = Rig::new(RigOptions {
+        files: &[
+            ("lookball.lua", PAPER_LOOKBALL),
+            ("look.lua", "chaos.setNeeded(BALL, 1)"),
+        ],
+        behavior: "look",
+        robot: Pose::new(0.0, 0.0, 0.0),
+        ball: Point::new(900.0, -300.0),
+        ..RigOptions::default()
+    });
+    // Look until the ball is seen on the right.
+    let seen = (0..30).any(|_| r.cycle().lps[ObjectId::Ball.index()].view.seen);
+    assert!(seen);
+    r.ctl.set_behavior("lookball");
+    let rec = r.cycle();
+    assert_eq!(rec.setpoints.vrot, -50.0);
+}
+
+#[test]
+fn the_papers_kickable_transition() {
+    let script = r"
+local function Kickable() return chaos.lps_getLpo(BALL).rho < 600 end
+chaos.setNeeded(BALL, 1.0)
+chaos.log(tostring(Kickable()))
+";
+    for (ball_x, expect) in [(400.0, "true"), (1500.0, "false")] {
+        let mut r = Rig::new(RigOptions {
+            files: &[("k.lua", script)],
+            behavior: "k",
+            robot: Pose::new(0.0, 0.0, 0.0),
+            ball: Point::new(ball_x, 0.0),
+            ..RigOptions::default()
+        });
+        let recs = r.cycles(5);
+        assert!(recs[4].lps[ObjectId::Ball.index()].view.anchoring > 0.4);
+        assert_eq!(recs[4].log, vec![expect.to_owned()], "ball at {ball_x}");
+    }
+}
+
+#[test]
+fn never_seen_objects_never_yield_nan() {
+    let script = r#"
+local function check(t, what)
+  for k, v in pairs(t) do
+    if type(v) == "number" and (v ~= v or v == math.huge or v == -math.huge) then
+      error(what .. "." .. k .. " is not finite")
+    end
+  end
+end
+for i = BALL, LM4 do check(chaos.lps_getLpo(i), "lpo" .. i) end
+check(chaos.gsGetMyPos(), "pos")
+check(chaos.getGlobalBall(), "ball")
+check(chaos.getBallVel(), "vel")
+local b = chaos.lps_getLpo(BALL)
+chaos.log(b.anchoring, b.theta)
+"#;
+    let mut r = Rig::new(RigOptions {
+        files: &[("n.lua", script)],
+        behavior: "n",
+        robot: Pose::new(0.0, 0.0, 0.0),
+        ball: Point::new(-2000.0, 0.0), // behind, never seen with the head forward
+        ..RigOptions::default()
+    });
+    let first = r.cycle();
+    assert!(first.errors.is_empty(), "{:?}", first.errors);
+    assert_eq!(
+        first.log,
+        vec!["0.0\t180.0".to_owned()],
+        "unknown ball straight behind"
+    );
+    for rec in r.cycles(50) {
+        assert!(rec.errors.is_empty(), "{:?}", rec.errors);
+    }
+}
+
+#[test]
+fn a_runaway_script_is_aborted_and_the_loop_goes_on() {
+    let script = r"
+local t = chaos.getBehaviorInfo().timer
+if t >= 300 and t < 600 then
+  while true do end
+end
+if t >= 800 and t < 1000 then
+  -- catching the abort does not help
+  while true do pcall(function() while true do end end) end
+end
+chaos.setVlin(200)
+";
+    let mut r = Rig::new(RigOptions {
+        files: &[("b.lua", script)],
+        config: crate::cycle::ControllerConfig {
+            // Only the instruction budget may stop it here.
+            lua: crate::lua::LuaLimits {
+                wall_ms_per_cycle: 60_000,
+                ..crate::lua::LuaLimits::default()
+            },
+            ..crate::cycle::ControllerConfig::default()
+        },
+        ..RigOptions::default()
+    });
+    let recs = r.cycles(14);
+    let failed: Vec<u64> = recs
+        .iter()
+        .filter(|c| !c.errors.is_empty())
+        .map(|c| c.t_ms)
+        .collect();
+    assert_eq!(failed, vec![300, 400, 500, 800, 900]);
+    for c in &recs {
+        if c.errors.is_empty() {
+            assert_eq!(c.setpoints.vlin, 200.0);
+        } else {
+            assert_eq!(
+                c.errors[0].kind,
+                ScriptErrorKind::Budget,
+                "{:?}",
+                c.errors[0]
+            );
+            assert!(
+                matches!(c.errors[0].line, Some(4 | 8)),
+                "located in the loop: {:?}",
+                c.errors[0]
+            );
+            assert_eq!(
+                c.applied.vlin, 0.0,
+                "the robot stops walking for that cycle"
+            );
+            assert!(c.lua_instructions <= r.ctl.host().limits().instructions_per_cycle + 1000);
+        }
+    }
+    assert_eq!(r.ctl.script_errors(), 5);
+    assert!(recs.last().unwrap().applied.vlin > 0.0, "walks again");
+}
+
+#[test]
+fn a_slow_script_is_stopped_by_the_wall_time_limit() {
+    let mut r = Rig::new(RigOptions {
+        files: &[(
+            "b.lua",
+            "if chaos.getBehaviorInfo().timer == 100 then while true do end end\nchaos.setVlin(50)",
+        )],
+        config: crate::cycle::ControllerConfig {
+            lua: crate::lua::LuaLimits {
+                instructions_per_cycle: u64::MAX / 2,
+                wall_ms_per_cycle: 30,
+                ..crate::lua::LuaLimits::default()
+            },
+            ..crate::cycle::ControllerConfig::default()
+        },
+        ..RigOptions::default()
+    });
+    let recs = r.cycles(3);
+    assert!(recs[0].errors.is_empty());
+    assert_eq!(recs[1].errors[0].kind, ScriptErrorKind::WallTime);
+    assert_eq!(recs[1].errors[0].line, Some(1));
+    assert!(recs[2].errors.is_empty());
+    assert_eq!(recs[2].setpoints.vlin, 50.0);
+}
+
+#[test]
+fn a_memory_bomb_is_stopped() {
+    let script = r#"
+if chaos.getBehaviorInfo().timer == 100 then
+  local t = {}
+  for i = 1, 1e9 do t[i] = string.rep("x", 1 << 20) .. i end
+end
+if chaos.getBehaviorInfo().timer == 200 then
+  local s = string.rep("x", 1 << 28)
+end
+chaos.setVlin(100)
+"#;
+    let mut r = rig(&[("b.lua", script)], "b");
+    let recs = r.cycles(5);
+    assert!(recs[0].errors.is_empty());
+    for c in &recs[1..3] {
+        assert_eq!(c.errors.len(), 1, "t={}", c.t_ms);
+        assert_eq!(
+            c.errors[0].kind,
+            ScriptErrorKind::Memory,
+            "{:?}",
+            c.errors[0]
+        );
+    }
+    assert!(recs[3].errors.is_empty() && recs[4].errors.is_empty());
+    assert!(
+        r.ctl.host().used_memory() < 8 << 20,
+        "memory given back: {}",
+        r.ctl.host().used_memory()
+    );
+}
+
+#[test]
+fn a_runtime_error_is_reported_with_file_line_and_traceback() {
+    let script = "chaos.setVlin(10)\nlocal t = nil\nlocal v = t.field\n";
+    let mut r = rig(&[("broken.lua", script)], "broken");
+    let rec = r.cycle();
+    let e = &rec.errors[0];
+    assert_eq!(e.kind, ScriptErrorKind::Runtime);
+    assert_eq!(e.line, Some(3));
+    assert!(e.file.as_deref().unwrap().ends_with("broken.lua"));
+    assert!(e.message.contains("attempt to index"), "{}", e.message);
+    assert!(e.traceback.as_deref().unwrap().contains("stack traceback"));
+    assert_eq!(rec.applied.vlin, 0.0);
+    // An error raised by the library is located at the calling line too.
+    let mut r = rig(&[("bad.lua", "\n\nchaos.lps_getLpo(42)\n")], "bad");
+    let e = &r.cycle().errors[0];
+    assert_eq!(e.line, Some(3), "{e:?}");
+    assert!(e.message.contains("unknown object"), "{}", e.message);
+}
+
+#[test]
+fn a_missing_behavior_is_an_error_naming_the_file() {
+    let mut r = rig(&[], "nosuch");
+    let rec = r.cycle();
+    assert_eq!(rec.errors[0].kind, ScriptErrorKind::Io);
+    assert!(
+        rec.errors[0].to_string().contains("nosuch.lua"),
+        "{}",
+        rec.errors[0]
+    );
+}
+
+fn comparable(c: &CycleRecord) -> serde_json::Value {
+    let mut v = serde_json::to_value(c).unwrap();
+    v.as_object_mut().unwrap().remove("cycle_us");
+    v
+}
+
+#[test]
+fn the_three_loading_strategies_give_identical_runs() {
+    let go2ball =
+        std::fs::read_to_string(crate::scenario::default_behaviors_dir().join("go2ball.lua"))
+            .unwrap();
+    let run = |strategy| {
+        let mut r = Rig::new(RigOptions {
+            files: &[("go2ball.lua", &go2ball)],
+            behavior: "go2ball",
+            strategy,
+            robot: Pose::new(-1500.0, 500.0, 1.0),
+            ball: Point::new(300.0, -400.0),
+            seed: 7,
+            ..RigOptions::default()
+        });
+        r.cycles(150).iter().map(comparable).collect::<Vec<_>>()
+    };
+    let bytecode = run(LoadStrategy::Bytecode);
+    assert_eq!(bytecode, run(LoadStrategy::Source));
+    assert_eq!(bytecode, run(LoadStrategy::Reload));
+    assert!(
+        bytecode
+            .iter()
+            .any(|c| c["setpoints"]["vlin"].as_f64().unwrap() > 100.0),
+        "it walked"
+    );
+}
+
+/// Cycle until `pred` holds (at most 5 s of wall time).
+fn cycle_until(r: &mut Rig, mut pred: impl FnMut(&CycleRecord) -> bool) -> Vec<CycleRecord> {
+    let start = Instant::now();
+    let mut seen = Vec::new();
+    while start.elapsed() < Duration::from_secs(5) {
+        let c = r.cycle();
+        let done = pred(&c);
+        seen.push(c);
+        if done {
+            return seen;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    panic!("condition not reached; last record {:?}", seen.last());
+}
+
+#[test]
+fn a_changed_file_runs_under_every_strategy() {
+    for strategy in LoadStrategy::ALL {
+        let mut r = Rig::new(RigOptions {
+            files: &[("b.lua", "chaos.setVlin(100)")],
+            behavior: "b",
+            strategy,
+            watch: true,
+            ..RigOptions::default()
+        });
+        assert_eq!(r.cycle().setpoints.vlin, 100.0);
+        r.dir.write("b.lua", "chaos.setVlin(200)");
+        let recs = cycle_until(&mut r, |c| c.setpoints.vlin == 200.0);
+        if strategy != LoadStrategy::Reload {
+            assert!(
+                recs.iter().any(|c| c
+                    .script_events
+                    .iter()
+                    .any(|e| matches!(e, ScriptEvent::Replaced { version: 2, .. }))),
+                "{strategy}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_broken_file_is_rejected_and_the_old_code_keeps_running() {
+    for strategy in LoadStrategy::ALL {
+        let mut r = Rig::new(RigOptions {
+            files: &[("b.lua", "chaos.setVlin(100)")],
+            behavior: "b",
+            strategy,
+            watch: true,
+            ..RigOptions::default()
+        });
+        r.cycle();
+        r.dir.write("b.lua", "chaos.setVlin(300\n");
+        let recs = cycle_until(&mut r, |c| !c.script_events.is_empty());
+        let ScriptEvent::Rejected { error } = &recs.last().unwrap().script_events[0] else {
+            panic!(
+                "{strategy}: expected a rejection, got {:?}",
+                recs.last().unwrap().script_events
+            );
+        };
+        assert_eq!(error.kind, ScriptErrorKind::Syntax);
+        assert!(error.line.is_some(), "{error:?}");
+        for c in r.cycles(5) {
+            assert_eq!(c.setpoints.vlin, 100.0, "{strategy}: old code still runs");
+            assert!(c.script_events.is_empty(), "{strategy}: reported once");
+        }
+        assert_eq!(r.ctl.script_errors(), 1);
+    }
+}
+
+#[test]
+fn an_api_replacement_is_compiled_first_and_applied_atomically() {
+    let mut r = rig(&[("b.lua", "chaos.setVlin(100)")], "b");
+    r.cycle();
+    let err = r.ctl.host_mut().replace("b", "chaos.setVlin(").unwrap_err();
+    assert_eq!(err.kind, ScriptErrorKind::Syntax);
+    assert_eq!(
+        std::fs::read_to_string(r.dir.path().join("b.lua")).unwrap(),
+        "chaos.setVlin(100)"
+    );
+    assert_eq!(r.cycle().setpoints.vlin, 100.0);
+    let version = r.ctl.host_mut().replace("b", "chaos.setVlin(250)").unwrap();
+    assert_eq!(version, 2);
+    assert_eq!(r.cycle().setpoints.vlin, 250.0);
+    assert_eq!(
+        std::fs::read_to_string(r.dir.path().join("b.lua")).unwrap(),
+        "chaos.setVlin(250)"
+    );
+    assert!(
+        r.ctl.host_mut().replace("../evil", "x = 1").is_err(),
+        "no paths as names"
+    );
+}
+
+#[test]
+fn typed_globals_and_lua_globals_survive_a_reload() {
+    let mut r = rig(
+        &[(
+            "b.lua",
+            "count = (count or 0) + 1\nchaos.setGlobal(\"N\", INTEGER, 5)\nchaos.setGlobal(\"S\", STRING, \"hi\")",
+        )],
+        "b",
+    );
+    r.cycles(3);
+    r.ctl
+        .host_mut()
+        .replace("b", "chaos.log(chaos.getGlobal(\"N\"), math.type(chaos.getGlobal(\"N\")), chaos.getGlobal(\"S\"), count, chaos.getGlobal(\"nope\"))")
+        .unwrap();
+    let rec = r.cycle();
+    assert_eq!(rec.log, vec!["5\tinteger\thi\t3\tnil".to_owned()]);
+}
+
+#[test]
+fn a_global_of_the_wrong_type_is_an_error_naming_the_key() {
+    let cases = [
+        ("chaos.setGlobal(\"HALF\", INTEGER, 0.5)", "HALF"),
+        ("chaos.setGlobal(\"NAN\", INTEGER, 0/0)", "NAN"),
+        ("chaos.setGlobal(\"WORD\", FLOAT, \"abc\")", "WORD"),
+        ("chaos.setGlobal(\"NUM\", STRING, 3)", "NUM"),
+        ("chaos.setGlobal(\"T\", 99, 3)", "T"),
+    ];
+    for (code, key) in cases {
+        let mut r = rig(&[("b.lua", code)], "b");
+        let rec = r.cycle();
+        assert_eq!(rec.errors.len(), 1, "{code}");
+        assert!(
+            rec.errors[0].message.contains(key),
+            "{code}: {}",
+            rec.errors[0].message
+        );
+        assert_eq!(rec.errors[0].line, Some(1));
+    }
+    let mut r = rig(
+        &[(
+            "b.lua",
+            "chaos.setGlobal(\"I\", INTEGER, 1.0)\nchaos.setGlobal(\"F\", FLOAT, 2)\nchaos.log(math.type(chaos.getGlobal(\"I\")), math.type(chaos.getGlobal(\"F\")))",
+        )],
+        "b",
+    );
+    assert_eq!(r.cycle().log, vec!["integer\tfloat".to_owned()]);
+}
+
+#[test]
+fn is_new_is_one_only_on_the_first_call_after_activation() {
+    let script = "local i = chaos.getBehaviorInfo()\nchaos.log(i.isNew, i.timer)";
+    let mut r = rig(&[("a.lua", script), ("b.lua", script)], "a");
+    let logs = |recs: Vec<CycleRecord>| {
+        recs.into_iter()
+            .map(|c| c.log.join(","))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(logs(r.cycles(3)), ["1\t0", "0\t100", "0\t200"]);
+    r.ctl.set_behavior("b");
+    assert_eq!(logs(r.cycles(2)), ["1\t0", "0\t100"]);
+    r.ctl.set_behavior("a");
+    assert_eq!(logs(r.cycles(2)), ["1\t0", "0\t100"]);
+}
+
+#[test]
+fn the_high_level_script_selects_the_behavior_and_reports_its_path() {
+    let high = "if chaos.getBehaviorInfo().timer < 200 then chaos.setBehavior(\"a\") else chaos.setBehavior(\"b\") end\nchaos.setHfsmState(\"Root/Pick\")";
+    let mut r = Rig::new(RigOptions {
+        files: &[
+            ("high.lua", high),
+            ("a.lua", "chaos.setVlin(10)"),
+            ("b.lua", "chaos.setVlin(20)"),
+        ],
+        behavior: "a",
+        config: crate::cycle::ControllerConfig {
+            high_level: Some("high".into()),
+            ..crate::cycle::ControllerConfig::default()
+        },
+        ..RigOptions::default()
+    });
+    let recs = r.cycles(4);
+    let names: Vec<&str> = recs.iter().map(|c| c.behavior.as_str()).collect();
+    assert_eq!(names, ["a", "a", "b", "b"]);
+    assert_eq!(recs[3].setpoints.vlin, 20.0);
+    assert_eq!(recs[0].hfsm_path.as_deref(), Some("Root/Pick"));
+}
+
+#[test]
+fn the_library_is_complete() {
+    let names = [
+        "lps_getLpo",
+        "gsGetMyPos",
+        "getGlobalBall",
+        "getBallVel",
+        "getMates",
+        "setVlin",
+        "setVlat",
+        "setVrot",
+        "setKick",
+        "setNeeded",
+        "trackLandMarks",
+        "setBehavior",
+        "getRole",
+        "bookBall",
+        "releaseBookedBall",
+        "haveBookedBall",
+        "getBehaviorInfo",
+        "setGlobal",
+        "getGlobal",
+        "getCurrentState",
+        "setHfsmState",
+        "log",
+    ];
+    let constants = [
+        "BALL",
+        "NET1",
+        "NET2",
+        "LM1",
+        "LM2",
+        "LM3",
+        "LM4",
+        "KICK_FORWARD",
+        "KICK_HEAD",
+        "KICK_ARMS",
+        "KICK_LEFT",
+        "KICK_RIGHT",
+        "STRING",
+        "INTEGER",
+        "FLOAT",
+        "INITIAL",
+        "READY",
+        "SET",
+        "PLAYING",
+        "FINISHED",
+        "STANDBY",
+        "PENALIZED",
+        "ROLE_GOALKEEPER",
+        "ROLE_ATTACKER",
+        "ROLE_DEFENDER",
+        "ROLE_SUPPORTER",
+    ];
+    let mut code = String::from("local missing = {}\n");
+    for n in names {
+        writeln!(code, "if type(chaos.{n}) ~= 'function' or type({n}) ~= 'function' then missing[#missing+1] = '{n}' end").unwrap();
+    }
+    for c in constants {
+        writeln!(code, "if math.type(chaos.{c}) ~= 'integer' or {c} ~= chaos.{c} then missing[#missing+1] = '{c}' end").unwrap();
+    }
+    code.push_str("chaos.log(table.concat(missing, ','))\n");
+    code.push_str(
+        r"
+local p = chaos.gsGetMyPos()
+local gb = chaos.getGlobalBall()
+local v = chaos.getBallVel()
+local role = chaos.getRole()
+local booked = chaos.bookBall()
+local h = chaos.haveBookedBall()
+chaos.releaseBookedBall()
+local h2 = chaos.haveBookedBall()
+chaos.log(p.quality >= 0 and p.quality <= 1, p.sx ~= nil, p.stheta ~= nil, gb.source, v.vx, #chaos.getMates(),
+  role.role == ROLE_ATTACKER, role.name, booked, h.booked, h.owner, h2.booked, h2.owner,
+  chaos.getCurrentState() == PLAYING)
+chaos.setKick(KICK_FORWARD)
+",
+    );
+    let mut r = rig(&[("all.lua", &code)], "all");
+    let rec = r.cycle();
+    assert!(rec.errors.is_empty(), "{:?}", rec.errors);
+    assert_eq!(rec.log[0], "", "missing: {}", rec.log[0]);
+    assert_eq!(
+        rec.log[1],
+        "true\ttrue\ttrue\town\t0.0\t0\ttrue\tattacker\ttrue\ttrue\t0\tfalse\tnil\ttrue"
+    );
+    assert_eq!(rec.setpoints.kick, Some(crate::body::Kick::Forward));
+}
+
+#[test]
+fn track_landmarks_asserts_needs_for_the_least_recently_seen() {
+    let mut r = rig(&[("t.lua", "chaos.trackLandMarks()")], "t");
+    let recs = r.cycles(30);
+    let last = recs.last().unwrap();
+    let needs: Vec<(ObjectId, f64)> = last
+        .lps
+        .iter()
+        .filter(|e| e.need > 0.0)
+        .map(|e| (e.object, e.need))
+        .collect();
+    assert!(!needs.is_empty() && needs.len() <= 2, "{needs:?}");
+    assert!(needs.iter().all(|(o, n)| o.is_static() && *n <= 0.9));
+    assert_eq!(last.lps[ObjectId::Ball.index()].need, 0.0);
+}

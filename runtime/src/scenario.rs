@@ -1,0 +1,311 @@
+//! Named simulator scenarios: each is a plain function used both by a
+//! `#[test]` and by `robot scenario NAME` (the HULKs habit: one scenario,
+//! demo and test). Placements are drawn from the seed.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::cycle::ControllerConfig;
+use crate::geometry::{Field, Point, Pose, normalize_angle};
+use crate::lua::LoadStrategy;
+use crate::objects::ObjectId;
+use crate::rng::Rng;
+use crate::runner::{RunError, SimRunConfig, SimRunner};
+
+/// The outcome of one run of a scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioRun {
+    pub seed: u64,
+    pub success: bool,
+    pub details: serde_json::Value,
+}
+
+/// What `robot scenario` prints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioReport {
+    pub scenario: String,
+    pub runs: usize,
+    pub successes: usize,
+    pub failed_seeds: Vec<u64>,
+    pub details: Vec<ScenarioRun>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("unknown scenario '{0}' (known: {known})", known = NAMES.join(", "))]
+    Unknown(String),
+    #[error(transparent)]
+    Run(#[from] RunError),
+}
+
+/// The scenarios `robot scenario` knows.
+pub const NAMES: [&str; 5] = ["lookball", "go2ball", "dokick", "gm_lookball", "gm_go2ball"];
+
+/// The behaviors directory: `./behaviors` when it exists, else the
+/// workspace's own.
+pub fn default_behaviors_dir() -> PathBuf {
+    let local = PathBuf::from("behaviors");
+    if local.is_dir() {
+        local
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("..")
+            .join("behaviors")
+    }
+}
+
+fn runner(
+    behavior: &str,
+    seed: u64,
+    dir: &Path,
+    seconds: f64,
+    robot: Pose,
+    ball: Point<Field>,
+) -> Result<SimRunner, RunError> {
+    SimRunner::new(SimRunConfig {
+        seconds,
+        seed,
+        behaviors_dir: dir.to_path_buf(),
+        strategy: LoadStrategy::Bytecode,
+        watch: false,
+        controller: ControllerConfig {
+            behavior: behavior.to_owned(),
+            ..ControllerConfig::default()
+        },
+        robot_start: robot,
+        ball_start: ball,
+        ..SimRunConfig::default()
+    })
+}
+
+/// Run scenario `name` once with `seed`.
+pub fn run(name: &str, seed: u64, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+    let mut rng = Rng::fork(seed, name);
+    match name {
+        "lookball" => lookball(seed, &mut rng, dir),
+        "go2ball" => go2ball(seed, &mut rng, dir),
+        "dokick" => dokick(seed, &mut rng, dir),
+        "gm_lookball" => localise("lookball", seed, &mut rng, dir),
+        "gm_go2ball" => localise("go2ball", seed, &mut rng, dir),
+        other => Err(ScenarioError::Unknown(other.to_owned())),
+    }
+}
+
+/// Run `name` for every seed.
+pub fn run_many(
+    name: &str,
+    seeds: impl IntoIterator<Item = u64>,
+    dir: &Path,
+) -> Result<ScenarioReport, ScenarioError> {
+    let mut details = Vec::new();
+    for seed in seeds {
+        details.push(run(name, seed, dir)?);
+    }
+    Ok(ScenarioReport {
+        scenario: name.to_owned(),
+        runs: details.len(),
+        successes: details.iter().filter(|r| r.success).count(),
+        failed_seeds: details
+            .iter()
+            .filter(|r| !r.success)
+            .map(|r| r.seed)
+            .collect(),
+        details,
+    })
+}
+
+/// A robot somewhere in its own half, any heading.
+fn random_robot(rng: &mut Rng) -> Pose {
+    Pose::new(
+        rng.uniform(-2000.0, -600.0),
+        rng.uniform(-1200.0, 1200.0),
+        rng.uniform(-3.1, 3.1),
+    )
+}
+
+/// The ball placed behind the robot: success when it is anchored (seen)
+/// within 8 s.
+fn lookball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+    let robot = random_robot(rng);
+    let behind = robot.theta + std::f64::consts::PI + rng.uniform(-0.6, 0.6);
+    let ball = robot.position() + Point::from_polar(rng.uniform(500.0, 1500.0), behind);
+    let mut sim = runner("lookball", seed, dir, 8.0, robot, ball)?;
+    let mut anchored_at = None;
+    sim.run(|rec, _| {
+        let b = rec.lps[ObjectId::Ball.index()];
+        if anchored_at.is_none() && b.view.anchoring >= 1.0 {
+            anchored_at = Some(rec.t_ms);
+        }
+    })?;
+    Ok(ScenarioRun {
+        seed,
+        success: anchored_at.is_some(),
+        details: serde_json::json!({ "anchored_ms": anchored_at, "limit_ms": 8000 }),
+    })
+}
+
+/// The gap between the robot's body and the ball, mm.
+fn gap(sim: &SimRunner) -> f64 {
+    let w = sim.world();
+    let r = &w.robots[0];
+    r.pose.position().distance(w.ball.position) - w.config.robot_radius - w.config.field.ball_radius
+}
+
+/// Reach within 150 mm of the ball (gap between body and ball).
+fn go2ball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+    let robot = random_robot(rng);
+    let ball = robot.position()
+        + Point::from_polar(
+            rng.uniform(800.0, 2000.0),
+            robot.theta + rng.uniform(-2.0, 2.0),
+        );
+    let ball = Point::new(ball.x.clamp(-2500.0, 2500.0), ball.y.clamp(-1700.0, 1700.0));
+    let mut sim = runner("go2ball", seed, dir, 20.0, robot, ball)?;
+    let mut reached_at = None;
+    let mut min_gap = f64::INFINITY;
+    let period = sim.config.controller.period_ms;
+    for k in 0..200_u64 {
+        sim.step()?;
+        let g = gap(&sim);
+        min_gap = min_gap.min(g);
+        if g < 150.0 {
+            reached_at = Some((k + 1) * period);
+            break;
+        }
+    }
+    Ok(ScenarioRun {
+        seed,
+        success: reached_at.is_some(),
+        details: serde_json::json!({ "reached_ms": reached_at, "min_gap_mm": min_gap.round() }),
+    })
+}
+
+/// The ball moves at least 1 m towards NET1.
+fn dokick(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+    let robot = Pose::new(
+        rng.uniform(-1800.0, -600.0),
+        rng.uniform(-900.0, 900.0),
+        rng.uniform(-0.5, 0.5),
+    );
+    let ball = robot.position()
+        + Point::from_polar(
+            rng.uniform(300.0, 700.0),
+            robot.theta + rng.uniform(-0.5, 0.5),
+        );
+    let net = Point::<Field>::new(2700.0, 0.0);
+    let towards = {
+        let d = net - ball;
+        d.scale(1.0 / d.norm())
+    };
+    let mut sim = runner("dokick", seed, dir, 20.0, robot, ball)?;
+    let mut best = f64::NEG_INFINITY;
+    let mut done_at = None;
+    let period = sim.config.controller.period_ms;
+    for k in 0..200_u64 {
+        sim.step()?;
+        let moved = (sim.world().ball.position - ball).dot(towards);
+        best = best.max(moved);
+        if moved >= 1000.0 && done_at.is_none() {
+            done_at = Some((k + 1) * period);
+            break;
+        }
+    }
+    let s = sim.summary();
+    Ok(ScenarioRun {
+        seed,
+        success: done_at.is_some(),
+        details: serde_json::json!({
+            "towards_net1_mm": best.round(), "done_ms": done_at, "kicks": s.kicks, "kicks_hit": s.kicks_hit
+        }),
+    })
+}
+
+/// 30 s of `behavior` play; success when the median pose error over the
+/// last 10 s is below 150 mm.
+fn localise(
+    behavior: &str,
+    seed: u64,
+    rng: &mut Rng,
+    dir: &Path,
+) -> Result<ScenarioRun, ScenarioError> {
+    let robot = random_robot(rng);
+    let ball = Point::new(rng.uniform(-1500.0, 1500.0), rng.uniform(-1200.0, 1200.0));
+    let mut sim = runner(behavior, seed, dir, 30.0, robot, ball)?;
+    let mut errors = Vec::new();
+    let mut heading_errors = Vec::new();
+    sim.run(|rec, truth| {
+        if rec.t_ms >= 20_000 {
+            let est = Point::<Field>::new(rec.gs.x, rec.gs.y);
+            errors.push(est.distance(Point::new(truth.robot.x, truth.robot.y)));
+            let dtheta = (rec.gs.theta - truth.robot.theta).to_radians();
+            heading_errors.push(normalize_angle(dtheta).abs().to_degrees());
+        }
+    })?;
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(f64::INFINITY)
+    };
+    let final_error = errors.last().copied().unwrap_or(f64::INFINITY);
+    let med = median(&mut errors);
+    let med_heading = median(&mut heading_errors);
+    Ok(ScenarioRun {
+        seed,
+        success: med < 150.0,
+        details: serde_json::json!({
+            "behavior": behavior,
+            "median_error_mm": med.round(),
+            "final_error_mm": final_error.round(),
+            "median_heading_error_deg": (med_heading * 10.0).round() / 10.0,
+        }),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(name: &str) -> ScenarioReport {
+        let report = run_many(name, 1..=20, &default_behaviors_dir()).unwrap();
+        assert!(
+            report.successes >= 18,
+            "{name}: {}/{} succeeded; failing seeds {:?}; details {}",
+            report.successes,
+            report.runs,
+            report.failed_seeds,
+            serde_json::to_string(&report.details).unwrap()
+        );
+        report
+    }
+
+    #[test]
+    fn scenario_lookball() {
+        check("lookball");
+    }
+
+    #[test]
+    fn scenario_go2ball() {
+        check("go2ball");
+    }
+
+    #[test]
+    fn scenario_dokick() {
+        check("dokick");
+    }
+
+    #[test]
+    fn scenario_gm_lookball() {
+        check("gm_lookball");
+    }
+
+    #[test]
+    fn scenario_gm_go2ball() {
+        check("gm_go2ball");
+    }
+
+    #[test]
+    fn unknown_scenario_is_an_error_naming_the_known_ones() {
+        let err = run("nope", 1, &default_behaviors_dir()).unwrap_err();
+        assert!(err.to_string().contains("go2ball"), "{err}");
+    }
+}

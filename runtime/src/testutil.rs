@@ -1,0 +1,112 @@
+//! Helpers for tests: a temporary behaviors directory and a robot on the
+//! simulated field driven cycle by cycle.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::cycle::{Controller, ControllerConfig, CycleRecord};
+use crate::game::Team;
+use crate::geometry::{Point, Pose};
+use crate::lua::{LoadStrategy, ScriptStore};
+use crate::sim::{SimConfig, World};
+
+/// A directory removed when dropped.
+pub struct TempDir(PathBuf);
+
+impl TempDir {
+    pub fn new(tag: &str) -> Self {
+        static N: AtomicU64 = AtomicU64::new(0);
+        let dir = std::env::temp_dir().join(format!(
+            "tcs-{tag}-{}-{}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::Relaxed)
+        ));
+        std::fs::create_dir_all(&dir).expect("create temp dir");
+        Self(dir)
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.0
+    }
+
+    pub fn write(&self, name: &str, content: &str) {
+        std::fs::write(self.0.join(name), content).expect("write temp file");
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// One robot in a world, with behaviors from a temporary directory.
+pub struct Rig {
+    pub dir: TempDir,
+    pub world: World,
+    pub ctl: Controller,
+}
+
+pub struct RigOptions<'a> {
+    pub files: &'a [(&'a str, &'a str)],
+    pub behavior: &'a str,
+    pub strategy: LoadStrategy,
+    pub watch: bool,
+    pub robot: Pose,
+    pub ball: Point<crate::geometry::Field>,
+    pub seed: u64,
+    pub config: ControllerConfig,
+}
+
+impl Default for RigOptions<'_> {
+    fn default() -> Self {
+        Self {
+            files: &[],
+            behavior: "b",
+            strategy: LoadStrategy::Bytecode,
+            watch: false,
+            robot: Pose::new(-1000.0, 0.0, 0.0),
+            ball: Point::new(0.0, 0.0),
+            seed: 1,
+            config: ControllerConfig::default(),
+        }
+    }
+}
+
+impl Rig {
+    pub fn new(opts: RigOptions<'_>) -> Self {
+        let dir = TempDir::new("rig");
+        for (name, content) in opts.files {
+            dir.write(name, content);
+        }
+        let mut world = World::new(SimConfig::default(), opts.seed);
+        world.add_robot(Team::Home, 2, opts.robot);
+        world.place_ball(opts.ball);
+        let mut store = ScriptStore::new(dir.path(), opts.strategy);
+        if opts.watch {
+            store.watch().expect("watch");
+        }
+        let config = ControllerConfig {
+            behavior: opts.behavior.to_owned(),
+            seed: opts.seed,
+            ..opts.config
+        };
+        let ctl = Controller::new(config, store).expect("controller");
+        Self { dir, world, ctl }
+    }
+
+    /// One control cycle, then one period of physics.
+    pub fn cycle(&mut self) -> CycleRecord {
+        let record = {
+            let mut body = self.world.body(0);
+            self.ctl.cycle(&mut body)
+        };
+        self.world
+            .advance(self.ctl.config.period_ms as f64 / 1000.0);
+        record
+    }
+
+    pub fn cycles(&mut self, n: usize) -> Vec<CycleRecord> {
+        (0..n).map(|_| self.cycle()).collect()
+    }
+}
