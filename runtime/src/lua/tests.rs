@@ -629,3 +629,57 @@ fn track_landmarks_asserts_needs_for_the_least_recently_seen() {
     assert!(needs.iter().all(|(o, n)| o.is_static() && *n <= 0.9));
     assert_eq!(last.lps[ObjectId::Ball.index()].need, 0.0);
 }
+
+#[test]
+fn needs_are_reset_every_cycle() {
+    let script = "if chaos.getBehaviorInfo().timer < 200 then chaos.setNeeded(NET2, 0.8) end";
+    let mut r = rig(&[("b.lua", script)], "b");
+    let needs: Vec<f64> = r
+        .cycles(4)
+        .iter()
+        .map(|c| c.lps[ObjectId::Net2.index()].need)
+        .collect();
+    assert_eq!(needs, [0.8, 0.8, 0.0, 0.0]);
+}
+
+#[test]
+fn every_shipped_behavior_runs_without_errors() {
+    let dir = crate::scenario::default_behaviors_dir();
+    let store = crate::lua::ScriptStore::new(&dir, LoadStrategy::Bytecode);
+    let names = store.names_on_disk();
+    assert!(names.len() >= 5, "{names:?}");
+    for name in names {
+        let source = std::fs::read_to_string(dir.join(format!("{name}.lua"))).unwrap();
+        let file = format!("{name}.lua");
+        let mut r = Rig::new(RigOptions {
+            files: &[(file.as_str(), source.as_str())],
+            behavior: &name,
+            robot: Pose::new(-1200.0, 300.0, 2.0),
+            ball: Point::new(-400.0, -200.0),
+            ..RigOptions::default()
+        });
+        for c in r.cycles(100) {
+            assert!(c.errors.is_empty(), "{name}: {:?}", c.errors);
+        }
+    }
+}
+
+#[test]
+fn shipped_behaviors_are_valid_for_stock_luac() {
+    // Independent reference: the stock Lua 5.4 compiler (apt package lua5.4).
+    let dir = crate::scenario::default_behaviors_dir();
+    for name in crate::lua::ScriptStore::new(&dir, LoadStrategy::Bytecode).names_on_disk() {
+        let path = dir.join(format!("{name}.lua"));
+        let out = std::process::Command::new("luac5.4")
+            .arg("-p")
+            .arg(&path)
+            .output()
+            .expect("luac5.4 not found: install the lua5.4 package (see README)");
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}

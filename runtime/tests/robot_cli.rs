@@ -1,0 +1,259 @@
+//! The `robot` binary end to end: flags honoured, JSON out, errors named.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn robot() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_robot"))
+}
+
+fn behaviors() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../behaviors")
+}
+
+fn json_line(out: &[u8]) -> serde_json::Value {
+    let text = String::from_utf8_lossy(out);
+    let line = text.lines().last().unwrap_or_default();
+    serde_json::from_str(line).unwrap_or_else(|e| panic!("not JSON ({e}): {text}"))
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("robot-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn sim_prints_the_summary_with_every_field() {
+    let out = robot()
+        .args([
+            "sim",
+            "--behavior",
+            "go2ball",
+            "--seconds",
+            "12",
+            "--seed",
+            "3",
+            "--quiet",
+        ])
+        .arg("--behaviors")
+        .arg(behaviors())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = json_line(&out.stdout);
+    assert_eq!(s["cycles"], 120);
+    assert_eq!(s["sim_seconds"].as_f64().unwrap(), 12.0);
+    assert!(
+        s["wall_seconds"].as_f64().unwrap() < 12.0,
+        "headless runs faster than real time"
+    );
+    assert_eq!(s["script_errors"], 0);
+    assert!(s["ball_seen_cycles"].as_u64().unwrap() > 30);
+    assert_eq!(s["goals"]["home"], 0);
+    assert_eq!(s["goals"]["away"], 0);
+    for who in ["robot", "estimate"] {
+        for k in ["x", "y", "theta"] {
+            assert!(s["final"][who][k].is_number(), "final.{who}.{k}");
+        }
+    }
+    assert!(s["final"]["ball"]["x"].is_number() && s["final"]["ball"]["y"].is_number());
+    assert!(s["cycle_us"]["median"].as_u64().unwrap() <= s["cycle_us"]["max"].as_u64().unwrap());
+    // go2ball walked up to the ball: the body is near it at the end.
+    let (rx, ry) = (
+        s["final"]["robot"]["x"].as_f64().unwrap(),
+        s["final"]["robot"]["y"].as_f64().unwrap(),
+    );
+    let (bx, by) = (
+        s["final"]["ball"]["x"].as_f64().unwrap(),
+        s["final"]["ball"]["y"].as_f64().unwrap(),
+    );
+    assert!(
+        (rx - bx).hypot(ry - by) < 400.0,
+        "robot {rx},{ry} ball {bx},{by}"
+    );
+}
+
+#[test]
+fn the_same_seed_gives_the_same_run_and_the_script_cache_flag_is_honoured() {
+    let run = |cache: &str, seed: &str| {
+        let out = robot()
+            .args([
+                "sim",
+                "--behavior",
+                "lookball",
+                "--seconds",
+                "5",
+                "--quiet",
+                "--seed",
+                seed,
+                "--script-cache",
+                cache,
+            ])
+            .arg("--behaviors")
+            .arg(behaviors())
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        json_line(&out.stdout)
+    };
+    let a = run("reload", "4");
+    let b = run("bytecode", "4");
+    assert_eq!(a["script_cache"], "reload");
+    assert_eq!(b["script_cache"], "bytecode");
+    assert_eq!(a["final"], b["final"]);
+    assert_ne!(run("bytecode", "5")["final"], b["final"]);
+    let bad = robot()
+        .args(["sim", "--script-cache", "jit"])
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("reload, source or bytecode"));
+}
+
+#[test]
+fn trace_has_one_object_per_cycle_with_lps_gs_setpoints_and_truth() {
+    let dir = temp("trace");
+    let trace = dir.join("t.jsonl");
+    let out = robot()
+        .args([
+            "sim",
+            "--behavior",
+            "go2ball",
+            "--seconds",
+            "3",
+            "--quiet",
+            "--trace",
+        ])
+        .arg(&trace)
+        .arg("--behaviors")
+        .arg(behaviors())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 30);
+    let last = &lines[29];
+    assert_eq!(last["cycle"], 30);
+    assert_eq!(last["behavior"], "go2ball");
+    assert_eq!(last["lps"].as_array().unwrap().len(), 7);
+    assert_eq!(last["lps"][0]["object"], "BALL");
+    for k in ["rho", "theta", "anchoring", "seen", "age", "x", "y", "need"] {
+        assert!(!last["lps"][0][k].is_null(), "lps field {k}");
+    }
+    for k in ["x", "y", "theta", "quality", "sx", "sy", "stheta"] {
+        assert!(last["gs"][k].is_number(), "gs field {k}");
+    }
+    for k in ["vlin", "vlat", "vrot"] {
+        assert!(last["setpoints"][k].is_number() && last["applied"][k].is_number());
+    }
+    assert!(last["errors"].as_array().unwrap().is_empty());
+    assert_eq!(last["game_state"], "PLAYING");
+    assert!(last["truth"]["robot"]["x"].is_number());
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn realtime_runs_at_the_speed_of_the_clock() {
+    let out = robot()
+        .args([
+            "sim",
+            "--behavior",
+            "lookball",
+            "--seconds",
+            "1",
+            "--realtime",
+            "--quiet",
+        ])
+        .arg("--behaviors")
+        .arg(behaviors())
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let wall = json_line(&out.stdout)["wall_seconds"].as_f64().unwrap();
+    assert!(wall >= 0.95, "{wall}");
+}
+
+#[test]
+fn a_missing_behavior_or_directory_is_a_clear_error() {
+    let out = robot()
+        .args(["sim", "--behavior", "nosuch", "--seconds", "1"])
+        .arg("--behaviors")
+        .arg(behaviors())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("nosuch.lua") && err.contains("not found"),
+        "{err}"
+    );
+    let out = robot()
+        .args(["sim", "--behaviors", "/nonexistent/dir"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/dir"));
+}
+
+#[test]
+fn script_errors_are_counted_and_echoed_with_file_and_line() {
+    let dir = temp("errors");
+    std::fs::write(
+        dir.join("oops.lua"),
+        "chaos.setVlin(100)\nlocal x = nil + 1\n",
+    )
+    .unwrap();
+    let out = robot()
+        .args(["sim", "--behavior", "oops", "--seconds", "2"])
+        .arg("--behaviors")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert_eq!(json_line(&out.stdout)["script_errors"], 20);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("oops.lua:2:"), "{err}");
+    assert_eq!(
+        err.matches("script error").count(),
+        1,
+        "the same error is echoed once: {err}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn scenario_prints_runs_successes_and_details() {
+    let out = robot()
+        .args(["scenario", "go2ball", "--seed", "2", "--runs", "3"])
+        .arg("--behaviors")
+        .arg(behaviors())
+        .output()
+        .unwrap();
+    let r = json_line(&out.stdout);
+    assert_eq!(r["runs"], 3);
+    assert_eq!(r["details"].as_array().unwrap().len(), 3);
+    assert_eq!(r["details"][0]["seed"], 2);
+    assert_eq!(out.status.success(), r["successes"] == 3);
+    let bad = robot().args(["scenario", "nope"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown scenario 'nope'"));
+}
