@@ -55,7 +55,7 @@ enum Command {
     },
     /// Run a named scenario for one or more seeds and print a JSON report.
     Scenario {
-        /// One of: lookball, go2ball, dokick, gm_lookball, gm_go2ball.
+        /// One of: lookball, faceball, go2ball, alignbnet1, dokick, gm_lookball, gm_go2ball.
         name: String,
         /// First seed.
         #[arg(long, default_value_t = 1)]

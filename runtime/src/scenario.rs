@@ -40,7 +40,15 @@ pub enum ScenarioError {
 }
 
 /// The scenarios `robot scenario` knows.
-pub const NAMES: [&str; 5] = ["lookball", "go2ball", "dokick", "gm_lookball", "gm_go2ball"];
+pub const NAMES: [&str; 7] = [
+    "lookball",
+    "faceball",
+    "go2ball",
+    "alignbnet1",
+    "dokick",
+    "gm_lookball",
+    "gm_go2ball",
+];
 
 /// The behaviors directory: `./behaviors` when it exists, else the
 /// workspace's own.
@@ -84,7 +92,9 @@ pub fn run(name: &str, seed: u64, dir: &Path) -> Result<ScenarioRun, ScenarioErr
     let mut rng = Rng::fork(seed, name);
     match name {
         "lookball" => lookball(seed, &mut rng, dir),
+        "faceball" => faceball(seed, &mut rng, dir),
         "go2ball" => go2ball(seed, &mut rng, dir),
+        "alignbnet1" => alignbnet1(seed, &mut rng, dir),
         "dokick" => dokick(seed, &mut rng, dir),
         "gm_lookball" => localise("lookball", seed, &mut rng, dir),
         "gm_go2ball" => localise("go2ball", seed, &mut rng, dir),
@@ -142,6 +152,68 @@ fn lookball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scenari
         seed,
         success: anchored_at.is_some(),
         details: serde_json::json!({ "anchored_ms": anchored_at, "limit_ms": 8000 }),
+    })
+}
+
+/// The ball somewhere around the robot: success when it is within 10° of
+/// straight ahead within 6 s.
+fn faceball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+    let robot = random_robot(rng);
+    let ball = robot.position()
+        + Point::from_polar(
+            rng.uniform(600.0, 1800.0),
+            robot.theta + rng.uniform(-2.5, 2.5),
+        );
+    let mut sim = runner("faceball", seed, dir, 6.0, robot, ball)?;
+    let mut faced_at = None;
+    sim.run(|rec, truth| {
+        let r = Pose::new(truth.robot.x, truth.robot.y, truth.robot.theta.to_radians());
+        let bearing = r
+            .to_robot(Point::new(truth.ball.x, truth.ball.y))
+            .bearing()
+            .to_degrees();
+        if faced_at.is_none() && bearing.abs() < 10.0 {
+            faced_at = Some(rec.t_ms);
+        }
+    })?;
+    Ok(ScenarioRun {
+        seed,
+        success: faced_at.is_some(),
+        details: serde_json::json!({ "faced_ms": faced_at, "limit_ms": 6000 }),
+    })
+}
+
+/// The robot near the ball but off the ball–NET1 line: success when robot,
+/// ball and NET1 line up (within 12°, robot within 450 mm of the ball)
+/// within 15 s.
+fn alignbnet1(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+    let ball = Point::<Field>::new(rng.uniform(-1500.0, 500.0), rng.uniform(-1000.0, 1000.0));
+    let net = Point::<Field>::new(2700.0, 0.0);
+    let behind = (ball - net).bearing();
+    let side = if rng.chance(0.5) { 1.0 } else { -1.0 };
+    let around = behind + side * rng.uniform(0.7, 1.6);
+    let at = ball + Point::from_polar(350.0, around);
+    let robot = Pose::new(at.x, at.y, (ball - at).bearing());
+    let mut sim = runner("alignbnet1", seed, dir, 15.0, robot, ball)?;
+    let mut aligned_at = None;
+    let mut best = f64::INFINITY;
+    sim.run(|rec, truth| {
+        let r = Point::<Field>::new(truth.robot.x, truth.robot.y);
+        let b = Point::<Field>::new(truth.ball.x, truth.ball.y);
+        let err = normalize_angle((b - r).bearing() - (net - b).bearing())
+            .abs()
+            .to_degrees();
+        if r.distance(b) < 450.0 {
+            best = best.min(err);
+            if aligned_at.is_none() && err < 12.0 {
+                aligned_at = Some(rec.t_ms);
+            }
+        }
+    })?;
+    Ok(ScenarioRun {
+        seed,
+        success: aligned_at.is_some(),
+        details: serde_json::json!({ "aligned_ms": aligned_at, "best_error_deg": best.round() }),
     })
 }
 
@@ -281,6 +353,16 @@ mod tests {
     #[test]
     fn scenario_lookball() {
         check("lookball");
+    }
+
+    #[test]
+    fn scenario_faceball() {
+        check("faceball");
+    }
+
+    #[test]
+    fn scenario_alignbnet1() {
+        check("alignbnet1");
     }
 
     #[test]
