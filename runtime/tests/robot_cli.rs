@@ -14,6 +14,16 @@ fn behaviors() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../behaviors")
 }
 
+/// Run `robot ARGS --behaviors <the workspace's behaviors>`.
+fn robot_with_behaviors(args: &[&str]) -> std::process::Output {
+    robot()
+        .args(args)
+        .arg("--behaviors")
+        .arg(behaviors())
+        .output()
+        .unwrap()
+}
+
 fn json_line(out: &[u8]) -> serde_json::Value {
     let text = String::from_utf8_lossy(out);
     let line = text.lines().last().unwrap_or_default();
@@ -28,21 +38,16 @@ fn temp(name: &str) -> PathBuf {
 
 #[test]
 fn sim_prints_the_summary_with_every_field() {
-    let out = robot()
-        .args([
-            "sim",
-            "--behavior",
-            "go2ball",
-            "--seconds",
-            "12",
-            "--seed",
-            "3",
-            "--quiet",
-        ])
-        .arg("--behaviors")
-        .arg(behaviors())
-        .output()
-        .unwrap();
+    let out = robot_with_behaviors(&[
+        "sim",
+        "--behavior",
+        "go2ball",
+        "--seconds",
+        "12",
+        "--seed",
+        "3",
+        "--quiet",
+    ]);
     assert!(
         out.status.success(),
         "{}",
@@ -84,23 +89,18 @@ fn sim_prints_the_summary_with_every_field() {
 #[test]
 fn the_same_seed_gives_the_same_run_and_the_script_cache_flag_is_honoured() {
     let run = |cache: &str, seed: &str| {
-        let out = robot()
-            .args([
-                "sim",
-                "--behavior",
-                "lookball",
-                "--seconds",
-                "5",
-                "--quiet",
-                "--seed",
-                seed,
-                "--script-cache",
-                cache,
-            ])
-            .arg("--behaviors")
-            .arg(behaviors())
-            .output()
-            .unwrap();
+        let out = robot_with_behaviors(&[
+            "sim",
+            "--behavior",
+            "lookball",
+            "--seconds",
+            "5",
+            "--quiet",
+            "--seed",
+            seed,
+            "--script-cache",
+            cache,
+        ]);
         assert!(
             out.status.success(),
             "{}",
@@ -174,20 +174,15 @@ fn trace_has_one_object_per_cycle_with_lps_gs_setpoints_and_truth() {
 
 #[test]
 fn realtime_runs_at_the_speed_of_the_clock() {
-    let out = robot()
-        .args([
-            "sim",
-            "--behavior",
-            "lookball",
-            "--seconds",
-            "1",
-            "--realtime",
-            "--quiet",
-        ])
-        .arg("--behaviors")
-        .arg(behaviors())
-        .output()
-        .unwrap();
+    let out = robot_with_behaviors(&[
+        "sim",
+        "--behavior",
+        "lookball",
+        "--seconds",
+        "1",
+        "--realtime",
+        "--quiet",
+    ]);
     assert!(out.status.success());
     let wall = json_line(&out.stdout)["wall_seconds"].as_f64().unwrap();
     assert!(wall >= 0.95, "{wall}");
@@ -195,12 +190,7 @@ fn realtime_runs_at_the_speed_of_the_clock() {
 
 #[test]
 fn a_missing_behavior_or_directory_is_a_clear_error() {
-    let out = robot()
-        .args(["sim", "--behavior", "nosuch", "--seconds", "1"])
-        .arg("--behaviors")
-        .arg(behaviors())
-        .output()
-        .unwrap();
+    let out = robot_with_behaviors(&["sim", "--behavior", "nosuch", "--seconds", "1"]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -243,12 +233,7 @@ fn script_errors_are_counted_and_echoed_with_file_and_line() {
 
 #[test]
 fn scenario_prints_runs_successes_and_details() {
-    let out = robot()
-        .args(["scenario", "go2ball", "--seed", "2", "--runs", "3"])
-        .arg("--behaviors")
-        .arg(behaviors())
-        .output()
-        .unwrap();
+    let out = robot_with_behaviors(&["scenario", "go2ball", "--seed", "2", "--runs", "3"]);
     let r = json_line(&out.stdout);
     assert_eq!(r["runs"], 3);
     assert_eq!(r["details"].as_array().unwrap().len(), 3);
