@@ -14,7 +14,10 @@ use crate::lua::error::ScriptErrorKind;
 pub struct LuaLimits {
     /// VM instructions allowed per control cycle (all scripts together).
     pub instructions_per_cycle: u64,
-    /// Wall time allowed per control cycle, ms.
+    /// Wall time allowed per control cycle, ms. The instruction budget is
+    /// the main guard against runaway scripts; this one catches slow C
+    /// calls (huge string operations) and is generous because a loaded or
+    /// virtualised machine stalls a thread for tens of ms now and then.
     pub wall_ms_per_cycle: u64,
     /// Memory limit of the whole Lua state, bytes.
     pub memory_bytes: usize,
@@ -26,7 +29,7 @@ impl Default for LuaLimits {
     fn default() -> Self {
         Self {
             instructions_per_cycle: 5_000_000,
-            wall_ms_per_cycle: 80,
+            wall_ms_per_cycle: 500,
             memory_bytes: 64 << 20,
             hook_interval: 1000,
         }
