@@ -13,7 +13,8 @@ use crate::field::FieldConfig;
 use crate::game::{RefereeInfo, Team};
 use crate::geometry::to_degrees_normalized;
 use crate::gm::{GlobalMap, GmConfig, GsView};
-use crate::lua::chaos::{BallView, BehaviorInfo, ChaosInputs};
+use crate::hbm::{self, HbmConfig, HbmNode};
+use crate::lua::chaos::{BallView, ChaosInputs};
 use crate::lua::{HostError, LuaHost, LuaLimits, ScriptError, ScriptEvent, ScriptStore};
 use crate::objects::ObjectId;
 use crate::pam::{
@@ -46,6 +47,7 @@ pub struct ControllerConfig {
     pub half_fov_deg: f64,
     pub walk: WalkLimits,
     pub lua: LuaLimits,
+    pub hbm: HbmConfig,
 }
 
 impl Default for ControllerConfig {
@@ -65,6 +67,7 @@ impl Default for ControllerConfig {
             half_fov_deg: 28.5,
             walk: WalkLimits::default(),
             lua: LuaLimits::default(),
+            hbm: HbmConfig::default(),
         }
     }
 }
@@ -118,6 +121,8 @@ pub struct CycleRecord {
     pub errors: Vec<ScriptError>,
     pub script_events: Vec<ScriptEvent>,
     pub log: Vec<String>,
+    /// The HBM activation tree with every rule's truth.
+    pub hbm: Option<HbmNode>,
     pub lua_instructions: u64,
     pub cycle_us: u64,
 }
@@ -132,35 +137,7 @@ struct BehaviorPass {
     setpoints: SetPoints,
     errors: Vec<ScriptError>,
     log: Vec<String>,
-}
-
-/// The activation of a behavior: when it started and how often it ran.
-#[derive(Debug, Clone, PartialEq)]
-struct Activation {
-    name: String,
-    since_ms: u64,
-    runs: u64,
-}
-
-impl Activation {
-    fn select(slot: &mut Option<Activation>, name: &str, now_ms: u64) -> BehaviorInfo {
-        if slot.as_ref().is_none_or(|a| a.name != name) {
-            *slot = Some(Activation {
-                name: name.to_owned(),
-                since_ms: now_ms,
-                runs: 0,
-            });
-        }
-        let a = slot.as_mut().map_or((0, true), |a| {
-            let info = (now_ms.saturating_sub(a.since_ms), a.runs == 0);
-            a.runs += 1;
-            info
-        });
-        BehaviorInfo {
-            timer_ms: a.0,
-            is_new: a.1,
-        }
-    }
+    hbm: Option<HbmNode>,
 }
 
 pub struct Controller {
@@ -170,8 +147,6 @@ pub struct Controller {
     camera: CameraControl,
     cm: Commander,
     host: LuaHost,
-    low_level: Option<Activation>,
-    high_level: Option<Activation>,
     referee: RefereeInfo,
     role: Role,
     role_since_ms: u64,
@@ -189,8 +164,6 @@ impl Controller {
             camera: CameraControl::new(config.camera),
             cm: Commander::new(config.walk),
             host,
-            low_level: None,
-            high_level: None,
             referee: RefereeInfo::default(),
             role: Role::for_player(config.player),
             role_since_ms: 0,
@@ -259,60 +232,55 @@ impl Controller {
         }
     }
 
-    /// Run one script; errors are collected and counted.
-    fn run_script(
-        &mut self,
-        name: &str,
-        info: BehaviorInfo,
-        errors: &mut Vec<ScriptError>,
-        events: &mut Vec<ScriptEvent>,
-    ) -> bool {
-        self.host.set_behavior_info(info);
-        let (result, event) = self.host.run(name);
-        events.extend(event);
-        match result {
-            Ok(()) => true,
-            Err(e) => {
-                errors.push(e);
-                false
-            }
-        }
-    }
-
     /// Steps 4–5: the high-level script (if any) selects the low-level
-    /// behavior, which then runs. Outputs of a failed script are dropped.
-    fn run_behaviors(&mut self, now: u64, events: &mut Vec<ScriptEvent>) -> BehaviorPass {
+    /// behavior, which then runs with its hierarchy (HBM). Outputs of a
+    /// failed step are dropped.
+    fn run_behaviors(&mut self, events: &mut Vec<ScriptEvent>) -> BehaviorPass {
         let mut pass = BehaviorPass {
             ok: true,
             behavior: self.config.behavior.clone(),
             ..BehaviorPass::default()
         };
         if let Some(high) = self.config.high_level.clone() {
-            let info = Activation::select(&mut self.high_level, &high, now);
-            pass.ok = self.run_script(&high, info, &mut pass.errors, events);
-            let out = self.host.take_outputs();
-            pass.needs.merge(&out.needs);
-            pass.hfsm_path = out.hfsm_path;
-            pass.log = out.log;
-            if let Some(b) = out.behavior {
+            let (result, event) = self.host.run_script(&high, 1.0);
+            events.extend(event);
+            if let Err(e) = result {
+                pass.errors.push(e);
+                pass.ok = false;
+            }
+            // The high-level step selects; its needs, kicks and log count.
+            if let Some(b) = self.host.peek_selected_behavior() {
                 pass.behavior = b;
             }
         }
         if pass.ok {
-            let behavior = pass.behavior.clone();
-            let info = Activation::select(&mut self.low_level, &behavior, now);
-            pass.ok = self.run_script(&behavior, info, &mut pass.errors, events);
-            let out = self.host.take_outputs();
-            pass.setpoints = SetPoints {
-                vlin: out.vlin.unwrap_or(0.0),
-                vlat: out.vlat.unwrap_or(0.0),
-                vrot: out.vrot.unwrap_or(0.0),
-                kick: out.kick,
-            };
-            if pass.ok {
-                pass.needs.merge(&out.needs);
+            match hbm::step::run(
+                &mut self.host,
+                &pass.behavior.clone(),
+                self.config.hbm,
+                events,
+            ) {
+                Ok(tree) => {
+                    pass.setpoints = SetPoints {
+                        vlin: tree.output.go.unwrap_or(0.0),
+                        vlat: tree.output.strafe.unwrap_or(0.0),
+                        vrot: tree.output.turn.unwrap_or(0.0),
+                        kick: None,
+                    };
+                    pass.hbm = Some(tree);
+                }
+                Err(e) => {
+                    pass.errors.push(e);
+                    pass.ok = false;
+                }
             }
-            pass.log.extend(out.log);
+        }
+        let out = self.host.take_outputs();
+        pass.hfsm_path = out.hfsm_path.clone();
+        pass.log = out.log.clone();
+        if pass.ok {
+            pass.needs = out.needs;
+            pass.setpoints.kick = out.chosen_kick();
         }
         pass
     }
@@ -339,7 +307,7 @@ impl Controller {
         }
         // 4.–5. High-level step, then the selected low-level behavior.
         self.host.begin_cycle(self.chaos_inputs(now));
-        let mut pass = self.run_behaviors(now, &mut events);
+        let mut pass = self.run_behaviors(&mut events);
         for e in &events {
             if let ScriptEvent::Rejected { error } = e {
                 pass.log.push(format!("rejected new version: {error}"));
@@ -419,6 +387,7 @@ impl Controller {
             errors: pass.errors,
             script_events: events,
             log: pass.log,
+            hbm: pass.hbm,
             lua_instructions: self.host.instructions_used(),
             cycle_us: started.elapsed().as_micros() as u64,
         }

@@ -17,6 +17,7 @@ pub mod fsutil;
 pub mod game;
 pub mod geometry;
 pub mod gm;
+pub mod hbm;
 pub mod lua;
 pub mod objects;
 pub mod pam;

@@ -12,6 +12,7 @@ use mlua::{Lua, Table, Value, Variadic};
 use crate::body::Kick;
 use crate::game::{GameState, PENALIZED_LUA};
 use crate::gm::GsView;
+use crate::hbm::terms::{ControlVar, TermSet};
 use crate::lua::globals::{GlobalType, GlobalValue, Globals};
 use crate::objects::ObjectId;
 use crate::pam::{LpoView, Needs};
@@ -61,17 +62,84 @@ pub struct ChaosInputs {
     pub head_reach_deg: f64,
 }
 
-/// What the scripts asked for this cycle.
+/// What the scripts asked for this cycle, across all behaviors run.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ChaosOutputs {
-    pub vlin: Option<f64>,
-    pub vlat: Option<f64>,
-    pub vrot: Option<f64>,
-    pub kick: Option<Kick>,
+    /// Perceptual needs, each scaled by the activation of the chain that
+    /// asserted it, combined by max.
     pub needs: Needs,
+    /// Kick applicabilities (index `Kick as usize - 1`), scaled and
+    /// combined the same way.
+    pub kicks: [f64; 5],
     pub behavior: Option<String>,
     pub hfsm_path: Option<String>,
     pub log: Vec<String>,
+}
+
+impl ChaosOutputs {
+    /// The most applicable kick above 0.5, if any.
+    pub fn chosen_kick(&self) -> Option<Kick> {
+        Kick::ALL
+            .iter()
+            .zip(self.kicks)
+            .fold(
+                (None, 0.5),
+                |acc, (k, v)| if v > acc.1 { (Some(*k), v) } else { acc },
+            )
+            .0
+    }
+}
+
+/// One `fuzzy.rule` call: "if truth then VAR is term".
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RuleFire {
+    pub var: ControlVar,
+    pub term: usize,
+    pub truth: f64,
+}
+
+/// One `fuzzy.use(truth, name)` call.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UseCall {
+    pub name: String,
+    pub truth: f64,
+    /// Line of the call in the using behavior.
+    pub line: Option<u32>,
+}
+
+/// What one run of one behavior's chunk produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// Activation along the chain of meta-rules that led here (1 at the top).
+    pub chain: f64,
+    /// Direct set-points (`chaos.setVlin` …), SPEC units; they fix the
+    /// variable for this behavior.
+    pub direct: [Option<f64>; 3],
+    pub rules: Vec<RuleFire>,
+    /// Meta-rules `fuzzy.use(truth, name)`, in call order.
+    pub uses: Vec<UseCall>,
+    /// Perceptual rules as asserted (before activation scaling).
+    pub needs: Vec<(ObjectId, f64)>,
+    pub kicks: Vec<(Kick, f64)>,
+}
+
+impl Frame {
+    pub fn new(chain: f64) -> Self {
+        Self {
+            chain,
+            direct: [None; 3],
+            rules: Vec::new(),
+            uses: Vec::new(),
+            needs: Vec::new(),
+            kicks: Vec::new(),
+        }
+    }
+}
+
+impl Default for Frame {
+    fn default() -> Self {
+        Self::new(1.0)
+    }
 }
 
 /// `getBehaviorInfo()`: ms since activation and whether this is the first run.
@@ -95,9 +163,28 @@ pub struct ChaosState {
     /// Ball booking (single-robot semantics until team communication).
     pub ball_booked: bool,
     pub log_dropped: u64,
+    /// The behavior chunk running now.
+    pub frame: Frame,
+    /// The output terms of `GO`, `STRAFE`, `TURN`.
+    pub terms: Option<TermSet>,
 }
 
 impl ChaosState {
+    /// A perceptual rule: recorded in the frame, scaled by the chain.
+    pub fn need(&mut self, object: ObjectId, truth: f64) {
+        let t = clamp_truth(truth);
+        self.frame.needs.push((object, t));
+        self.outputs.needs.assert(object, t.min(self.frame.chain));
+    }
+
+    /// A kick's applicability: recorded in the frame, scaled by the chain.
+    pub fn kick(&mut self, kick: Kick, truth: f64) {
+        let t = clamp_truth(truth);
+        self.frame.kicks.push((kick, t));
+        let slot = &mut self.outputs.kicks[kick.lua_value() as usize - 1];
+        *slot = slot.max(t.min(self.frame.chain));
+    }
+
     fn log(&mut self, line: String) {
         if self.outputs.log.len() < LOG_LINES_PER_CYCLE {
             self.outputs.log.push(line);
@@ -111,7 +198,14 @@ impl ChaosState {
 type Registry = Vec<(&'static str, mlua::Function)>;
 
 /// An error raised by a library function, located at the calling line.
-fn api_error(lua: &Lua, msg: impl Into<String>) -> mlua::Error {
+/// The line of the Lua code calling the current library function.
+pub(crate) fn caller_line(lua: &Lua) -> Option<u32> {
+    lua.inspect_stack(1, |d| d.current_line())
+        .flatten()
+        .and_then(|l| u32::try_from(l).ok())
+}
+
+pub(crate) fn api_error(lua: &Lua, msg: impl Into<String>) -> mlua::Error {
     let msg = msg.into();
     let at = lua.inspect_stack(1, |d| {
         let src = d.source().short_src.map(std::borrow::Cow::into_owned);
@@ -123,7 +217,12 @@ fn api_error(lua: &Lua, msg: impl Into<String>) -> mlua::Error {
     }
 }
 
-fn as_integer(v: &Value) -> Option<i64> {
+/// A truth value in [0, 1]; NaN counts as 0.
+pub fn clamp_truth(t: f64) -> f64 {
+    if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) }
+}
+
+pub(crate) fn as_integer(v: &Value) -> Option<i64> {
     match v {
         Value::Integer(i) => Some(*i),
         Value::Number(n) if n.is_finite() && n.fract() == 0.0 => Some(*n as i64),
@@ -131,7 +230,7 @@ fn as_integer(v: &Value) -> Option<i64> {
     }
 }
 
-fn as_number(v: &Value) -> Option<f64> {
+pub(crate) fn as_number(v: &Value) -> Option<f64> {
     match v {
         Value::Integer(i) => Some(*i as f64),
         Value::Number(n) => Some(*n),
@@ -139,7 +238,7 @@ fn as_number(v: &Value) -> Option<f64> {
     }
 }
 
-fn object_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<ObjectId> {
+pub(crate) fn object_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<ObjectId> {
     as_integer(v)
         .and_then(ObjectId::from_lua_index)
         .ok_or_else(|| {
@@ -152,7 +251,7 @@ fn object_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<ObjectId> {
         })
 }
 
-fn number_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<f64> {
+pub(crate) fn number_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<f64> {
     match as_number(v) {
         Some(n) if n.is_finite() => Ok(n),
         Some(n) => Err(api_error(
@@ -166,7 +265,7 @@ fn number_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<f64> {
     }
 }
 
-fn with_state<R>(lua: &Lua, f: impl FnOnce(&mut ChaosState) -> R) -> mlua::Result<R> {
+pub(crate) fn with_state<R>(lua: &Lua, f: impl FnOnce(&mut ChaosState) -> R) -> mlua::Result<R> {
     let mut state = lua
         .app_data_mut::<ChaosState>()
         .ok_or_else(|| mlua::Error::runtime("chaos: library state missing"))?;
@@ -307,14 +406,7 @@ fn control_actions(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
             name,
             lua.create_function(move |lua, v: Value| {
                 let v = number_arg(lua, name, &v)?;
-                with_state(lua, |s| {
-                    let slot = match pick {
-                        0 => &mut s.outputs.vlin,
-                        1 => &mut s.outputs.vlat,
-                        _ => &mut s.outputs.vrot,
-                    };
-                    *slot = Some(v);
-                })
+                with_state(lua, |s| s.frame.direct[pick] = Some(v))
             })?,
         ));
     }
@@ -328,7 +420,11 @@ fn control_actions(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
                 })?),
                 None => return Err(api_error(lua, format!("setKick: expected a kick constant, got {}", id.type_name()))),
             };
-            with_state(lua, |s| s.outputs.kick = kick)
+            with_state(lua, |s| {
+                if let Some(k) = kick {
+                    s.kick(k, 1.0);
+                }
+            })
         })?,
     ));
     functions.push((
@@ -336,7 +432,7 @@ fn control_actions(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
         lua.create_function(|lua, (index, value): (Value, Value)| {
             let object = object_arg(lua, "setNeeded", &index)?;
             let v = number_arg(lua, "setNeeded", &value)?;
-            with_state(lua, |s| s.outputs.needs.assert(object, v))
+            with_state(lua, |s| s.need(object, v))
         })?,
     ));
     functions.push((
@@ -496,6 +592,6 @@ fn track_landmarks(s: &mut ChaosState) {
     candidates.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
     for &(o, age) in candidates.iter().take(2) {
         let need = 0.9 * (age as f64 / 4000.0).min(1.0);
-        s.outputs.needs.assert(o, need);
+        s.need(o, need);
     }
 }

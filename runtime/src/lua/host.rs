@@ -1,19 +1,36 @@
-//! The Lua host of one robot: one sandboxed state, the `chaos` library, the
-//! behavior scripts and the per-cycle limits.
+//! The Lua host of one robot: one sandboxed state with the `chaos` and
+//! `fuzzy` libraries, the behavior scripts, the HBM output terms, the
+//! per-cycle limits, and the activation bookkeeping behind
+//! `getBehaviorInfo()`.
+
+use std::collections::HashMap;
 
 use mlua::Lua;
 
-use crate::lua::chaos::{self, BehaviorInfo, ChaosInputs, ChaosOutputs, ChaosState};
+use crate::hbm::terms::{DEFAULT_TERMS_SOURCE, TERMS_FILE, TermSet};
+use crate::lua::chaos::{self, BehaviorInfo, ChaosInputs, ChaosOutputs, ChaosState, Frame};
 use crate::lua::error::{ScriptError, ScriptErrorKind};
 use crate::lua::globals::Globals;
 use crate::lua::limits::{CycleBudget, LuaLimits};
-use crate::lua::sandbox;
 use crate::lua::scripts::{ScriptEvent, ScriptStore, chunk_name};
+use crate::lua::{fuzzy_api, sandbox};
+
+/// When a behavior became active and when it last ran.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Activation {
+    since_ms: u64,
+    started_cycle: u64,
+    last_cycle: u64,
+}
 
 pub struct LuaHost {
     lua: Lua,
     store: ScriptStore,
     limits: LuaLimits,
+    terms: TermSet,
+    cycle: u64,
+    now_ms: u64,
+    activations: HashMap<String, Activation>,
 }
 
 /// Errors building the host (not script errors).
@@ -21,13 +38,31 @@ pub struct LuaHost {
 pub enum HostError {
     #[error("cannot create the Lua state: {0}")]
     Lua(#[from] mlua::Error),
+    #[error("{0}")]
+    Terms(ScriptError),
 }
 
 impl LuaHost {
     pub fn new(store: ScriptStore, limits: LuaLimits) -> Result<Self, HostError> {
         let lua = sandbox::new_state(limits)?;
         chaos::install(&lua)?;
-        Ok(Self { lua, store, limits })
+        fuzzy_api::install(&lua)?;
+        let default_terms = parse_terms(&lua, DEFAULT_TERMS_SOURCE, "fuzzy_terms.lua (built in)")
+            .map_err(HostError::Terms)?;
+        let mut host = Self {
+            lua,
+            store,
+            limits,
+            terms: default_terms,
+            cycle: 0,
+            now_ms: 0,
+            activations: HashMap::new(),
+        };
+        if host.store.path_of(TERMS_FILE).is_file() {
+            host.reload_terms().map_err(HostError::Terms)?;
+        }
+        host.share_terms();
+        Ok(host)
     }
 
     pub fn lua(&self) -> &Lua {
@@ -46,8 +81,38 @@ impl LuaHost {
         self.limits
     }
 
+    pub fn terms(&self) -> &TermSet {
+        &self.terms
+    }
+
+    fn share_terms(&mut self) {
+        let terms = self.terms.clone();
+        if let Some(mut s) = self.lua.app_data_mut::<ChaosState>() {
+            s.terms = Some(terms);
+        }
+    }
+
+    /// Read the terms file of the behaviors directory (through the store,
+    /// so its loading strategy and hot replacement apply).
+    fn reload_terms(&mut self) -> Result<(), ScriptError> {
+        if let Some(mut b) = self.lua.app_data_mut::<CycleBudget>() {
+            b.reset();
+        }
+        let (function, _) = self.store.chunk(&self.lua, TERMS_FILE)?;
+        let file = Some(self.store.path_of(TERMS_FILE).display().to_string());
+        let table: mlua::Table = function.call(()).map_err(|e| {
+            ScriptError::from_lua(&e, None, TERMS_FILE, file.clone(), &chunk_name(TERMS_FILE))
+        })?;
+        self.terms = TermSet::from_lua_table(&table)
+            .map_err(|m| ScriptError::new(ScriptErrorKind::Runtime, TERMS_FILE, file, m))?;
+        self.share_terms();
+        Ok(())
+    }
+
     /// Start a cycle: fresh inputs, empty outputs, a full budget.
     pub fn begin_cycle(&mut self, inputs: ChaosInputs) {
+        self.cycle += 1;
+        self.now_ms = inputs.now_ms;
         if let Some(mut s) = self.lua.app_data_mut::<ChaosState>() {
             s.inputs = inputs;
             s.outputs = ChaosOutputs::default();
@@ -57,20 +122,50 @@ impl LuaHost {
         }
     }
 
-    /// What `getBehaviorInfo()` answers for the next script run.
-    pub fn set_behavior_info(&mut self, info: BehaviorInfo) {
-        if let Some(mut s) = self.lua.app_data_mut::<ChaosState>() {
-            s.behavior_info = info;
+    /// `getBehaviorInfo()` for `name` this cycle: a behavior that did not
+    /// run in the previous cycle is (re)activated now.
+    fn activate(&mut self, name: &str) -> BehaviorInfo {
+        let (cycle, now) = (self.cycle, self.now_ms);
+        let a = self
+            .activations
+            .entry(name.to_owned())
+            .and_modify(|a| {
+                if a.last_cycle + 1 < cycle {
+                    *a = Activation {
+                        since_ms: now,
+                        started_cycle: cycle,
+                        last_cycle: cycle,
+                    };
+                }
+                a.last_cycle = cycle;
+            })
+            .or_insert(Activation {
+                since_ms: now,
+                started_cycle: cycle,
+                last_cycle: cycle,
+            });
+        BehaviorInfo {
+            timer_ms: now.saturating_sub(a.since_ms),
+            is_new: a.started_cycle == cycle,
         }
     }
 
-    /// Run behavior `name` once (its chunk). Returns the outcome and any
-    /// script event the load caused.
-    pub fn run(&mut self, name: &str) -> (Result<(), ScriptError>, Option<ScriptEvent>) {
+    /// Run behavior `name` once (its chunk) at chain activation `chain`.
+    /// Returns what it produced and any script event the load caused.
+    pub fn run_script(
+        &mut self,
+        name: &str,
+        chain: f64,
+    ) -> (Result<Frame, ScriptError>, Option<ScriptEvent>) {
+        let info = self.activate(name);
         let (function, event) = match self.store.chunk(&self.lua, name) {
             Ok(x) => x,
             Err(e) => return (Err(e), None),
         };
+        if let Some(mut s) = self.lua.app_data_mut::<ChaosState>() {
+            s.behavior_info = info;
+            s.frame = Frame::new(chain);
+        }
         let result = function.call::<()>(()).map_err(|e| {
             let tripped = self
                 .lua
@@ -84,10 +179,22 @@ impl LuaHost {
             }
             err
         });
-        (result, event)
+        let frame = self
+            .lua
+            .app_data_mut::<ChaosState>()
+            .map(|mut s| std::mem::take(&mut s.frame))
+            .unwrap_or_default();
+        (result.map(|()| frame), event)
     }
 
-    /// The outputs of this cycle's scripts so far (and clears them).
+    /// The behavior selected with `chaos.setBehavior` so far this cycle.
+    pub fn peek_selected_behavior(&self) -> Option<String> {
+        self.lua
+            .app_data_ref::<ChaosState>()
+            .and_then(|s| s.outputs.behavior.clone())
+    }
+
+    /// The cycle-wide outputs of the scripts so far (and clears them).
     pub fn take_outputs(&mut self) -> ChaosOutputs {
         self.lua
             .app_data_mut::<ChaosState>()
@@ -95,19 +202,27 @@ impl LuaHost {
             .unwrap_or_default()
     }
 
-    /// Discard the outputs of a failed script.
-    pub fn discard_outputs(&mut self) {
-        let _ = self.take_outputs();
-    }
-
-    /// Apply behavior files changed on disk.
+    /// Apply behavior files changed on disk; a changed terms file is read
+    /// again (a broken one is reported and the old terms stay).
     pub fn apply_changes(&mut self) -> Vec<ScriptEvent> {
-        self.store.apply_changes(&self.lua)
+        let mut events = self.store.apply_changes(&self.lua);
+        if events
+            .iter()
+            .any(|e| matches!(e, ScriptEvent::Replaced { name, .. } if name == TERMS_FILE))
+            && let Err(error) = self.reload_terms()
+        {
+            events.push(ScriptEvent::Rejected { error });
+        }
+        events
     }
 
     /// Replace a behavior's source (compiled first; atomic).
     pub fn replace(&mut self, name: &str, source: &str) -> Result<u32, ScriptError> {
-        self.store.replace(&self.lua, name, source)
+        let version = self.store.replace(&self.lua, name, source)?;
+        if name == TERMS_FILE {
+            self.reload_terms()?;
+        }
+        Ok(version)
     }
 
     pub fn globals(&self) -> Globals {
@@ -126,4 +241,21 @@ impl LuaHost {
     pub fn used_memory(&self) -> usize {
         self.lua.used_memory()
     }
+}
+
+/// Evaluate a terms chunk given as source.
+fn parse_terms(lua: &Lua, source: &str, label: &str) -> Result<TermSet, ScriptError> {
+    let table: mlua::Table = lua
+        .load(source)
+        .set_name(format!("={label}"))
+        .eval()
+        .map_err(|e| ScriptError::from_lua(&e, None, TERMS_FILE, Some(label.to_owned()), label))?;
+    TermSet::from_lua_table(&table).map_err(|m| {
+        ScriptError::new(
+            ScriptErrorKind::Runtime,
+            TERMS_FILE,
+            Some(label.to_owned()),
+            m,
+        )
+    })
 }

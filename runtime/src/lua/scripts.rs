@@ -168,14 +168,15 @@ impl ScriptStore {
         self.entries.get(name).map(|e| e.version)
     }
 
-    /// Behavior names of the `.lua` files in the directory, sorted.
+    /// Behavior names of the `.lua` files in the directory, sorted (the
+    /// HBM terms file is not a behavior).
     pub fn names_on_disk(&self) -> Vec<String> {
         let mut names: Vec<String> = std::fs::read_dir(&self.dir)
             .into_iter()
             .flatten()
             .flatten()
             .filter_map(|e| crate::lua::watch::behavior_name(&e.path()))
-            .filter(|n| valid_name(n))
+            .filter(|n| valid_name(n) && n != crate::hbm::terms::TERMS_FILE)
             .collect();
         names.sort();
         names
@@ -309,9 +310,8 @@ impl ScriptStore {
             .unwrap_or_default();
         let mut events = Vec::new();
         for change in changes {
-            if self.strategy == LoadStrategy::Reload {
-                continue; // the next call reads the file anyway
-            }
+            // Under `reload` the next call would read the file anyway; offering
+            // it here as well reports a broken version at once.
             match change.content {
                 Some(source) => events.extend(self.offer(lua, &change.name, source)),
                 None if self.entries.contains_key(&change.name)

@@ -1,0 +1,228 @@
+//! `fuzzy` — the HBM library of SPEC §4.2 for behaviors written with fuzzy
+//! rules: membership helpers, connectives, Mamdani rules over the control
+//! variables `GO`, `STRAFE`, `TURN`, kick applicability, perceptual rules
+//! and meta-rules (`fuzzy.use`) for context-dependent blending. The
+//! inference itself happens in [`crate::hbm`] after the chunk ran.
+
+use mlua::{Lua, Value, Variadic};
+
+use crate::body::Kick;
+use crate::hbm::membership;
+use crate::hbm::terms::ControlVar;
+use crate::lua::chaos::{
+    RuleFire, UseCall, api_error, as_integer, caller_line, clamp_truth, number_arg, object_arg,
+    with_state,
+};
+
+fn truth_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<f64> {
+    match v {
+        Value::Boolean(b) => Ok(if *b { 1.0 } else { 0.0 }),
+        Value::Integer(_) | Value::Number(_) => {
+            let n = crate::lua::chaos::as_number(v).unwrap_or(0.0);
+            Ok(clamp_truth(n))
+        }
+        other => Err(api_error(
+            lua,
+            format!(
+                "{func}: the truth must be a number in [0, 1], got {}",
+                other.type_name()
+            ),
+        )),
+    }
+}
+
+fn numbers<const N: usize>(
+    lua: &Lua,
+    func: &str,
+    args: &Variadic<Value>,
+) -> mlua::Result<[f64; N]> {
+    if args.len() != N {
+        return Err(api_error(
+            lua,
+            format!("{func}: expected {N} numbers, got {} arguments", args.len()),
+        ));
+    }
+    let mut out = [0.0; N];
+    for (slot, v) in out.iter_mut().zip(args.iter()) {
+        *slot = match crate::lua::chaos::as_number(v) {
+            Some(n) => n,
+            None => {
+                return Err(api_error(
+                    lua,
+                    format!("{func}: expected numbers, got {}", v.type_name()),
+                ));
+            }
+        };
+    }
+    Ok(out)
+}
+
+/// Install the `fuzzy` table and the `GO`, `STRAFE`, `TURN` constants.
+pub fn install(lua: &Lua) -> mlua::Result<()> {
+    let fuzzy = lua.create_table()?;
+    let globals = lua.globals();
+    for v in ControlVar::ALL {
+        fuzzy.set(v.name(), v as i64)?;
+        globals.set(v.name(), v as i64)?;
+    }
+    fuzzy.set("ALWAYS", 1.0)?;
+
+    fuzzy.set(
+        "tri",
+        lua.create_function(|lua, args: Variadic<Value>| {
+            let [x, a, b, c] = numbers::<4>(lua, "fuzzy.tri(x, a, b, c)", &args)?;
+            Ok(membership::tri(x, a, b, c))
+        })?,
+    )?;
+    fuzzy.set(
+        "trap",
+        lua.create_function(|lua, args: Variadic<Value>| {
+            let [x, a, b, c, d] = numbers::<5>(lua, "fuzzy.trap(x, a, b, c, d)", &args)?;
+            Ok(membership::trap(x, a, b, c, d))
+        })?,
+    )?;
+    fuzzy.set(
+        "up",
+        lua.create_function(|lua, args: Variadic<Value>| {
+            let [x, a, b] = numbers::<3>(lua, "fuzzy.up(x, a, b)", &args)?;
+            Ok(membership::up(x, a, b))
+        })?,
+    )?;
+    fuzzy.set(
+        "down",
+        lua.create_function(|lua, args: Variadic<Value>| {
+            let [x, a, b] = numbers::<3>(lua, "fuzzy.down(x, a, b)", &args)?;
+            Ok(membership::down(x, a, b))
+        })?,
+    )?;
+    fuzzy.set(
+        "AND",
+        lua.create_function(|lua, args: Variadic<Value>| {
+            let ts = args
+                .iter()
+                .map(|v| truth_arg(lua, "fuzzy.AND", v))
+                .collect::<mlua::Result<Vec<_>>>()?;
+            Ok(membership::and(ts))
+        })?,
+    )?;
+    fuzzy.set(
+        "OR",
+        lua.create_function(|lua, args: Variadic<Value>| {
+            let ts = args
+                .iter()
+                .map(|v| truth_arg(lua, "fuzzy.OR", v))
+                .collect::<mlua::Result<Vec<_>>>()?;
+            Ok(membership::or(ts))
+        })?,
+    )?;
+    fuzzy.set(
+        "NOT",
+        lua.create_function(|lua, t: Value| Ok(membership::not(truth_arg(lua, "fuzzy.NOT", &t)?)))?,
+    )?;
+    fuzzy.set(
+        "rule",
+        lua.create_function(|lua, (truth, var, term): (Value, Value, Value)| {
+            let truth = truth_arg(lua, "fuzzy.rule", &truth)?;
+            let var = as_integer(&var)
+                .and_then(ControlVar::from_lua)
+                .ok_or_else(|| {
+                    api_error(
+                        lua,
+                        format!(
+                            "fuzzy.rule: unknown control variable {var:?} (use GO, STRAFE or TURN)"
+                        ),
+                    )
+                })?;
+            let Value::String(term) = term else {
+                return Err(api_error(
+                    lua,
+                    format!(
+                        "fuzzy.rule: the term must be a name, got {}",
+                        term.type_name()
+                    ),
+                ));
+            };
+            let term = term.to_string_lossy();
+            let found = with_state(lua, |s| {
+                let terms = s.terms.as_ref()?.var(var);
+                Some(terms.find(&term).ok_or_else(|| terms.names().join(", ")))
+            })?;
+            match found {
+                Some(Ok(index)) => with_state(lua, |s| {
+                    s.frame.rules.push(RuleFire {
+                        var,
+                        term: index,
+                        truth,
+                    });
+                }),
+                Some(Err(known)) => Err(api_error(
+                    lua,
+                    format!(
+                        "fuzzy.rule: {} has no term \"{term}\" (terms: {known})",
+                        var.name()
+                    ),
+                )),
+                None => Err(api_error(
+                    lua,
+                    "fuzzy.rule: no output terms are loaded (fuzzy_terms.lua)",
+                )),
+            }
+        })?,
+    )?;
+    fuzzy.set(
+        "kick",
+        lua.create_function(|lua, (truth, kick): (Value, Value)| {
+            let truth = truth_arg(lua, "fuzzy.kick", &truth)?;
+            let kick = as_integer(&kick).and_then(Kick::from_lua).ok_or_else(|| {
+                api_error(lua, "fuzzy.kick: unknown kick (use KICK_FORWARD, KICK_HEAD, KICK_ARMS, KICK_LEFT or KICK_RIGHT)")
+            })?;
+            with_state(lua, |s| s.kick(kick, truth))
+        })?,
+    )?;
+    fuzzy.set(
+        "need",
+        lua.create_function(|lua, (truth, object): (Value, Value)| {
+            let truth = truth_arg(lua, "fuzzy.need", &truth)?;
+            let object = object_arg(lua, "fuzzy.need", &object)?;
+            with_state(lua, |s| s.need(object, truth))
+        })?,
+    )?;
+    fuzzy.set(
+        "use",
+        lua.create_function(|lua, (truth, name): (Value, Value)| {
+            let truth = truth_arg(lua, "fuzzy.use", &truth)?;
+            let Value::String(name) = name else {
+                return Err(api_error(
+                    lua,
+                    format!(
+                        "fuzzy.use: expected a behavior name, got {}",
+                        name.type_name()
+                    ),
+                ));
+            };
+            let name = name.to_string_lossy();
+            if !crate::lua::scripts::valid_name(&name) {
+                return Err(api_error(
+                    lua,
+                    format!("fuzzy.use: '{name}' is not a behavior name"),
+                ));
+            }
+            let line = caller_line(lua);
+            with_state(lua, |s| s.frame.uses.push(UseCall { name, truth, line }))
+        })?,
+    )?;
+    // A helper for rules on a number: fuzzy.clamp(x, lo, hi).
+    fuzzy.set(
+        "clamp",
+        lua.create_function(|lua, (x, lo, hi): (Value, Value, Value)| {
+            let (x, lo, hi) = (
+                number_arg(lua, "fuzzy.clamp", &x)?,
+                number_arg(lua, "fuzzy.clamp", &lo)?,
+                number_arg(lua, "fuzzy.clamp", &hi)?,
+            );
+            Ok(x.max(lo).min(hi))
+        })?,
+    )?;
+    globals.set("fuzzy", fuzzy)?;
+    Ok(())
+}
