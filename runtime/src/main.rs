@@ -53,6 +53,11 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Fuzzy-logic tools.
+    Fuzzy {
+        #[command(subcommand)]
+        command: FuzzyCommand,
+    },
     /// Run a named scenario for one or more seeds and print a JSON report.
     Scenario {
         /// One of: lookball, faceball, go2ball, alignbnet1, dokick, gm_lookball, gm_go2ball.
@@ -66,6 +71,47 @@ enum Command {
         #[arg(long)]
         behaviors: Option<PathBuf>,
     },
+}
+
+#[derive(Subcommand)]
+enum FuzzyCommand {
+    /// Evaluate a Mamdani controller written in fuzzylite's FLL format and
+    /// print {"outputs":{"name":value,...}} (null when no rule fired).
+    Eval {
+        /// The .fll file.
+        file: PathBuf,
+        /// One NAME=VALUE per input variable.
+        #[arg(long = "input", value_name = "NAME=VALUE")]
+        inputs: Vec<String>,
+        /// Integrate exactly instead of with the file's Centroid resolution
+        /// (the resolution gives fuzzylite's own numbers).
+        #[arg(long)]
+        exact: bool,
+    },
+}
+
+fn fuzzy_eval(file: &std::path::Path, inputs: &[String], exact: bool) -> anyhow::Result<String> {
+    let text = std::fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
+    let engine = runtime::hbm::fll::parse(&text).map_err(|e| match e.line {
+        0 => anyhow::anyhow!("{}: {}", file.display(), e.message),
+        line => anyhow::anyhow!("{}:{line}: {}", file.display(), e.message),
+    })?;
+    let mut values = std::collections::BTreeMap::new();
+    for input in inputs {
+        let (name, value) = input
+            .split_once('=')
+            .ok_or_else(|| anyhow::anyhow!("--input takes NAME=VALUE, got '{input}'"))?;
+        let v: f64 = value
+            .trim()
+            .parse()
+            .map_err(|_| anyhow::anyhow!("--input {name}: '{value}' is not a number"))?;
+        anyhow::ensure!(
+            values.insert(name.trim().to_owned(), v).is_none(),
+            "--input {name} given twice"
+        );
+    }
+    let outputs = engine.eval(&values, exact).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+    Ok(serde_json::to_string(&serde_json::json!({ "outputs": outputs }))?)
 }
 
 fn main() -> ExitCode {
@@ -121,6 +167,12 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             }
             let summary = runner.run(|_, _| {})?;
             println!("{}", serde_json::to_string(&summary)?);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Fuzzy {
+            command: FuzzyCommand::Eval { file, inputs, exact },
+        } => {
+            println!("{}", fuzzy_eval(&file, &inputs, exact)?);
             Ok(ExitCode::SUCCESS)
         }
         Command::Scenario {

@@ -242,3 +242,42 @@ fn scenario_prints_runs_successes_and_details() {
     let bad = robot().args(["scenario", "nope"]).output().unwrap();
     assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown scenario 'nope'"));
 }
+
+#[test]
+fn fuzzy_eval_gives_fuzzylites_numbers_for_the_reference_controller() {
+    let vectors: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("testdata/fuzzy/strafe-vectors.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    let c = &vectors["controllers"][0];
+    let dir = temp("fll");
+    let fll = dir.join("strafe.fll");
+    std::fs::write(&fll, c["fll"].as_str().unwrap()).unwrap();
+    for case in c["cases"].as_array().unwrap().iter().take(8) {
+        let y = case["inputs"]["ballY"].as_f64().unwrap();
+        let out = robot()
+            .args(["fuzzy", "eval"])
+            .arg(&fll)
+            .arg("--input")
+            .arg(format!("ballY={y}"))
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let got = json_line(&out.stdout)["outputs"]["strafe"].clone();
+        match case["expected"]["strafe"]["fuzzylite_centroid_1000"].as_f64() {
+            Some(want) => assert!((got.as_f64().unwrap() - want).abs() < 1e-9, "ballY={y}: {got} vs {want}"),
+            None => assert!(got.is_null()),
+        }
+    }
+    // Errors name the problem: a missing input, an unsupported feature with its line.
+    let out = robot().args(["fuzzy", "eval"]).arg(&fll).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("missing --input ballY=VALUE"));
+    let bad = dir.join("bad.fll");
+    std::fs::write(&bad, c["fll"].as_str().unwrap().replace("Centroid 1000", "MeanOfMaximum")).unwrap();
+    let out = robot().args(["fuzzy", "eval"]).arg(&bad).args(["--input", "ballY=0"]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.fll:14:") && err.contains("MeanOfMaximum"), "{err}");
+    std::fs::remove_dir_all(dir).unwrap();
+}

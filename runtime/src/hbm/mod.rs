@@ -8,6 +8,8 @@ pub mod blend;
 pub mod defuzz;
 pub mod fll;
 pub mod membership;
+#[cfg(test)]
+mod reference_tests;
 pub mod step;
 pub mod terms;
 pub mod tree;
