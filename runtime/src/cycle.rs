@@ -276,12 +276,12 @@ impl Controller {
             }
         }
         let out = self.host.take_outputs();
-        pass.hfsm_path = out.hfsm_path.clone();
-        pass.log = out.log.clone();
         if pass.ok {
-            pass.needs = out.needs;
             pass.setpoints.kick = out.chosen_kick();
+            pass.needs = out.needs;
         }
+        pass.hfsm_path = out.hfsm_path;
+        pass.log = out.log;
         pass
     }
 

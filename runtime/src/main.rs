@@ -91,7 +91,8 @@ enum FuzzyCommand {
 }
 
 fn fuzzy_eval(file: &std::path::Path, inputs: &[String], exact: bool) -> anyhow::Result<String> {
-    let text = std::fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
+    let text =
+        std::fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
     let engine = runtime::hbm::fll::parse(&text).map_err(|e| match e.line {
         0 => anyhow::anyhow!("{}: {}", file.display(), e.message),
         line => anyhow::anyhow!("{}:{line}: {}", file.display(), e.message),
@@ -110,8 +111,12 @@ fn fuzzy_eval(file: &std::path::Path, inputs: &[String], exact: bool) -> anyhow:
             "--input {name} given twice"
         );
     }
-    let outputs = engine.eval(&values, exact).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
-    Ok(serde_json::to_string(&serde_json::json!({ "outputs": outputs }))?)
+    let outputs = engine
+        .eval(&values, exact)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+    Ok(serde_json::to_string(
+        &serde_json::json!({ "outputs": outputs }),
+    )?)
 }
 
 fn main() -> ExitCode {
@@ -170,7 +175,12 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Fuzzy {
-            command: FuzzyCommand::Eval { file, inputs, exact },
+            command:
+                FuzzyCommand::Eval {
+                    file,
+                    inputs,
+                    exact,
+                },
         } => {
             println!("{}", fuzzy_eval(&file, &inputs, exact)?);
             Ok(ExitCode::SUCCESS)

@@ -246,8 +246,10 @@ fn scenario_prints_runs_successes_and_details() {
 #[test]
 fn fuzzy_eval_gives_fuzzylites_numbers_for_the_reference_controller() {
     let vectors: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("testdata/fuzzy/strafe-vectors.json"))
-            .unwrap(),
+        &std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("testdata/fuzzy/strafe-vectors.json"),
+        )
+        .unwrap(),
     )
     .unwrap();
     let c = &vectors["controllers"][0];
@@ -263,10 +265,17 @@ fn fuzzy_eval_gives_fuzzylites_numbers_for_the_reference_controller() {
             .arg(format!("ballY={y}"))
             .output()
             .unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let got = json_line(&out.stdout)["outputs"]["strafe"].clone();
         match case["expected"]["strafe"]["fuzzylite_centroid_1000"].as_f64() {
-            Some(want) => assert!((got.as_f64().unwrap() - want).abs() < 1e-9, "ballY={y}: {got} vs {want}"),
+            Some(want) => assert!(
+                (got.as_f64().unwrap() - want).abs() < 1e-9,
+                "ballY={y}: {got} vs {want}"
+            ),
             None => assert!(got.is_null()),
         }
     }
@@ -275,9 +284,24 @@ fn fuzzy_eval_gives_fuzzylites_numbers_for_the_reference_controller() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("missing --input ballY=VALUE"));
     let bad = dir.join("bad.fll");
-    std::fs::write(&bad, c["fll"].as_str().unwrap().replace("Centroid 1000", "MeanOfMaximum")).unwrap();
-    let out = robot().args(["fuzzy", "eval"]).arg(&bad).args(["--input", "ballY=0"]).output().unwrap();
+    std::fs::write(
+        &bad,
+        c["fll"]
+            .as_str()
+            .unwrap()
+            .replace("Centroid 1000", "MeanOfMaximum"),
+    )
+    .unwrap();
+    let out = robot()
+        .args(["fuzzy", "eval"])
+        .arg(&bad)
+        .args(["--input", "ballY=0"])
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("bad.fll:14:") && err.contains("MeanOfMaximum"), "{err}");
+    assert!(
+        err.contains("bad.fll:14:") && err.contains("MeanOfMaximum"),
+        "{err}"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }

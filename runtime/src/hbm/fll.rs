@@ -182,7 +182,7 @@ pub fn parse(text: &str) -> Result<Engine, FllError> {
             .ok_or_else(|| err(line, format!("expected 'key: value', got '{content}'")))?;
         match key {
             "Engine" => {
-                engine.name = value.to_owned();
+                value.clone_into(&mut engine.name);
                 section = Section::Engine;
                 continue;
             }
@@ -203,109 +203,7 @@ pub fn parse(text: &str) -> Result<Engine, FllError> {
             "description" => continue,
             _ => {}
         }
-        let var = match section {
-            Section::Input(k) => Some(&mut engine.inputs[k]),
-            Section::Output(k) => Some(&mut engine.outputs[k]),
-            _ => None,
-        };
-        let is_output = matches!(section, Section::Output(_));
-        match (key, var) {
-            ("enabled", _) => {
-                if value != "true" {
-                    return Err(err(
-                        line,
-                        "disabled variables or rule blocks are not supported",
-                    ));
-                }
-            }
-            ("range", Some(v)) => {
-                let p: Vec<&str> = value.split_whitespace().collect();
-                let [lo, hi] = p[..] else {
-                    return Err(err(line, "range needs two numbers"));
-                };
-                (v.lo, v.hi) = (number(line, lo)?, number(line, hi)?);
-                if !(v.lo < v.hi) {
-                    return Err(err(line, "range needs lo < hi"));
-                }
-            }
-            ("lock-range", Some(v)) => v.lock_range = value == "true",
-            ("term", Some(v)) => {
-                let t = parse_term(line, value)?;
-                v.terms.push(t);
-            }
-            ("aggregation", Some(_)) if is_output => {
-                if value != "Maximum" {
-                    return Err(err(
-                        line,
-                        format!("aggregation {value} is not supported (Maximum is)"),
-                    ));
-                }
-            }
-            ("defuzzifier", Some(v)) if is_output => {
-                let p: Vec<&str> = value.split_whitespace().collect();
-                match p[..] {
-                    ["Centroid"] => {}
-                    ["Centroid", n] => {
-                        v.resolution = n
-                            .parse()
-                            .ok()
-                            .filter(|n| *n > 0)
-                            .ok_or_else(|| err(line, format!("'{n}' is not a resolution")))?;
-                    }
-                    _ => {
-                        return Err(err(
-                            line,
-                            format!("defuzzifier {value} is not supported (Centroid is)"),
-                        ));
-                    }
-                }
-            }
-            ("default", Some(v)) if is_output => {
-                let d = number(line, value)?;
-                v.default = (!d.is_nan()).then_some(d);
-            }
-            ("lock-previous", Some(_)) if is_output => {
-                if value != "false" {
-                    return Err(err(line, "lock-previous is not supported"));
-                }
-            }
-            ("conjunction", None) if matches!(section, Section::Rules) => {
-                if !matches!(value, "Minimum" | "none") {
-                    return Err(err(
-                        line,
-                        format!("conjunction {value} is not supported (Minimum is)"),
-                    ));
-                }
-            }
-            ("disjunction", None) if matches!(section, Section::Rules) => {
-                if !matches!(value, "Maximum" | "none") {
-                    return Err(err(
-                        line,
-                        format!("disjunction {value} is not supported (Maximum is)"),
-                    ));
-                }
-            }
-            ("implication", None) if matches!(section, Section::Rules) => {
-                if value != "Minimum" {
-                    return Err(err(
-                        line,
-                        format!("implication {value} is not supported (Minimum is)"),
-                    ));
-                }
-            }
-            ("activation", None) if matches!(section, Section::Rules) => {
-                if !matches!(value, "General" | "none") {
-                    return Err(err(
-                        line,
-                        format!("activation {value} is not supported (General is)"),
-                    ));
-                }
-            }
-            ("rule", None) if matches!(section, Section::Rules) => {
-                pending_rules.push((line, value.to_owned()))
-            }
-            _ => return Err(err(line, format!("'{key}' is not supported here"))),
-        }
+        property(&mut engine, &section, line, key, value, &mut pending_rules)?;
     }
     for (line, text) in pending_rules {
         let rule = parse_rule(&engine, line, &text)?;
@@ -322,6 +220,132 @@ pub fn parse(text: &str) -> Result<Engine, FllError> {
         }
     }
     Ok(engine)
+}
+
+/// One `key: value` line inside a section.
+fn property(
+    engine: &mut Engine,
+    section: &Section,
+    line: usize,
+    key: &str,
+    value: &str,
+    pending_rules: &mut Vec<(usize, String)>,
+) -> Result<(), FllError> {
+    let var = match *section {
+        Section::Input(k) => Some(&mut engine.inputs[k]),
+        Section::Output(k) => Some(&mut engine.outputs[k]),
+        _ => None,
+    };
+    let is_output = matches!(section, Section::Output(_));
+    match (key, var) {
+        ("enabled", _) => {
+            if value != "true" {
+                return Err(err(
+                    line,
+                    "disabled variables or rule blocks are not supported",
+                ));
+            }
+        }
+        ("range", Some(v)) => {
+            let p: Vec<&str> = value.split_whitespace().collect();
+            let [lo, hi] = p[..] else {
+                return Err(err(line, "range needs two numbers"));
+            };
+            (v.lo, v.hi) = (number(line, lo)?, number(line, hi)?);
+            if v.lo.partial_cmp(&v.hi) != Some(std::cmp::Ordering::Less) {
+                return Err(err(line, "range needs lo < hi"));
+            }
+        }
+        ("lock-range", Some(v)) => v.lock_range = value == "true",
+        ("term", Some(v)) => {
+            let t = parse_term(line, value)?;
+            v.terms.push(t);
+        }
+        ("aggregation", Some(_)) if is_output => {
+            if value != "Maximum" {
+                return Err(err(
+                    line,
+                    format!("aggregation {value} is not supported (Maximum is)"),
+                ));
+            }
+        }
+        ("defuzzifier", Some(v)) if is_output => {
+            let p: Vec<&str> = value.split_whitespace().collect();
+            match p[..] {
+                ["Centroid"] => {}
+                ["Centroid", n] => {
+                    v.resolution = n
+                        .parse()
+                        .ok()
+                        .filter(|n| *n > 0)
+                        .ok_or_else(|| err(line, format!("'{n}' is not a resolution")))?;
+                }
+                _ => {
+                    return Err(err(
+                        line,
+                        format!("defuzzifier {value} is not supported (Centroid is)"),
+                    ));
+                }
+            }
+        }
+        ("default", Some(v)) if is_output => {
+            let d = number(line, value)?;
+            v.default = (!d.is_nan()).then_some(d);
+        }
+        ("lock-previous", Some(_)) if is_output => {
+            if value != "false" {
+                return Err(err(line, "lock-previous is not supported"));
+            }
+        }
+        (_, None) if matches!(section, Section::Rules) && key != "rule" => {
+            rule_block_property(line, key, value)?;
+        }
+        ("rule", None) if matches!(section, Section::Rules) => {
+            pending_rules.push((line, value.to_owned()));
+        }
+        _ => return Err(err(line, format!("'{key}' is not supported here"))),
+    }
+    Ok(())
+}
+
+/// The operators of a rule block: only the Mamdani subset is accepted.
+fn rule_block_property(line: usize, key: &str, value: &str) -> Result<(), FllError> {
+    match key {
+        "conjunction" => {
+            if !matches!(value, "Minimum" | "none") {
+                return Err(err(
+                    line,
+                    format!("conjunction {value} is not supported (Minimum is)"),
+                ));
+            }
+        }
+        "disjunction" => {
+            if !matches!(value, "Maximum" | "none") {
+                return Err(err(
+                    line,
+                    format!("disjunction {value} is not supported (Maximum is)"),
+                ));
+            }
+        }
+        "implication" => {
+            if value != "Minimum" {
+                return Err(err(
+                    line,
+                    format!("implication {value} is not supported (Minimum is)"),
+                ));
+            }
+        }
+        "activation" => {
+            if !matches!(value, "General" | "none") {
+                return Err(err(
+                    line,
+                    format!("activation {value} is not supported (General is)"),
+                ));
+            }
+        }
+        _ => return Err(err(line, format!("'{key}' is not supported here"))),
+    }
+    Ok(())
 }
 
 fn parse_rule(engine: &Engine, line: usize, text: &str) -> Result<Rule, FllError> {

@@ -12,6 +12,8 @@ pub mod membership;
 mod reference_tests;
 pub mod step;
 pub mod terms;
+#[cfg(test)]
+mod tests;
 pub mod tree;
 
 pub use blend::BlendMode;

@@ -14,20 +14,39 @@ use crate::hbm::fll;
 use crate::hbm::membership::Shape;
 
 fn vectors() -> Value {
-    let local = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("testdata/fuzzy/strafe-vectors.json");
+    let local =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("testdata/fuzzy/strafe-vectors.json");
     let text = std::fs::read_to_string(&local).unwrap();
-    let shared = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference/fuzzy/strafe-vectors.json");
+    let shared = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/reference/fuzzy/strafe-vectors.json");
     if let Ok(original) = std::fs::read_to_string(shared) {
-        assert_eq!(original, text, "the copy in testdata/ differs from shared/reference/");
+        assert_eq!(
+            original, text,
+            "the copy in testdata/ differs from shared/reference/"
+        );
     }
     serde_json::from_str(&text).unwrap()
 }
 
 fn shape(t: &Value) -> Shape {
-    let p: Vec<f64> = t["params"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let p: Vec<f64> = t["params"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
     match t["type"].as_str().unwrap() {
-        "triangle" => Shape::Triangle { a: p[0], b: p[1], c: p[2] },
-        "trapezoid" => Shape::Trapezoid { a: p[0], b: p[1], c: p[2], d: p[3] },
+        "triangle" => Shape::Triangle {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+        },
+        "trapezoid" => Shape::Trapezoid {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+            d: p[3],
+        },
         other => panic!("shape {other}"),
     }
 }
@@ -41,9 +60,15 @@ fn memberships_match_the_reference() {
                 let name = input["name"].as_str().unwrap();
                 let x = case["inputs"][name].as_f64().unwrap();
                 for term in input["terms"].as_array().unwrap() {
-                    let expected = case["memberships"][name][term["name"].as_str().unwrap()].as_f64().unwrap();
+                    let expected = case["memberships"][name][term["name"].as_str().unwrap()]
+                        .as_f64()
+                        .unwrap();
                     let got = shape(term).eval(x);
-                    assert!((got - expected).abs() < 1e-12, "{name}={x} {}: {got} vs {expected}", term["name"]);
+                    assert!(
+                        (got - expected).abs() < 1e-12,
+                        "{name}={x} {}: {got} vs {expected}",
+                        term["name"]
+                    );
                 }
             }
         }
@@ -57,7 +82,12 @@ fn mamdani_centroids_match_fuzzylite_and_the_exact_centroid() {
     for c in v["controllers"].as_array().unwrap() {
         for out in c["outputs"].as_array().unwrap() {
             let name = out["name"].as_str().unwrap();
-            let range: Vec<f64> = out["range"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+            let range: Vec<f64> = out["range"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
             let (lo, hi) = (range[0], range[1]);
             for case in c["cases"].as_array().unwrap() {
                 let expected = &case["expected"][name];
@@ -67,7 +97,9 @@ fn mamdani_centroids_match_fuzzylite_and_the_exact_centroid() {
                     .iter()
                     .map(|t| Clipped {
                         shape: shape(t),
-                        level: expected["term_activation"][t["name"].as_str().unwrap()].as_f64().unwrap(),
+                        level: expected["term_activation"][t["name"].as_str().unwrap()]
+                            .as_f64()
+                            .unwrap(),
                     })
                     .collect();
                 let exact = centroid_exact(&clipped, lo, hi);
@@ -76,12 +108,25 @@ fn mamdani_centroids_match_fuzzylite_and_the_exact_centroid() {
                     Some(e) => {
                         let got = exact.unwrap();
                         let fl = expected["fuzzylite_centroid_1000"].as_f64().unwrap();
-                        assert!((got - e).abs() < 1e-6, "exact: {got} vs {e} ({})", case["inputs"]);
-                        assert!((got - fl).abs() <= 1e-3 * (hi - lo), "vs fuzzylite: {got} vs {fl}");
+                        assert!(
+                            (got - e).abs() < 1e-6,
+                            "exact: {got} vs {e} ({})",
+                            case["inputs"]
+                        );
+                        assert!(
+                            (got - fl).abs() <= 1e-3 * (hi - lo),
+                            "vs fuzzylite: {got} vs {fl}"
+                        );
                         let sk = expected["skfuzzy_centroid"].as_f64().unwrap();
-                        assert!((got - sk).abs() <= 1e-3 * (hi - lo), "vs scikit-fuzzy: {got} vs {sk}");
+                        assert!(
+                            (got - sk).abs() <= 1e-3 * (hi - lo),
+                            "vs scikit-fuzzy: {got} vs {sk}"
+                        );
                         let mid = centroid_midpoint(&clipped, lo, hi, 1000).unwrap();
-                        assert!((mid - fl).abs() < 1e-9, "midpoint N=1000 is fuzzylite's rule: {mid} vs {fl}");
+                        assert!(
+                            (mid - fl).abs() < 1e-9,
+                            "midpoint N=1000 is fuzzylite's rule: {mid} vs {fl}"
+                        );
                         checked += 1;
                     }
                 }
@@ -110,7 +155,10 @@ fn the_reference_fll_runs_through_our_reader() {
                 match e["fuzzylite_centroid_1000"].as_f64() {
                     None => assert_eq!(got, None),
                     Some(want) => {
-                        assert!((got.unwrap() - want).abs() < 1e-9, "{name}: {got:?} vs {want}");
+                        assert!(
+                            (got.unwrap() - want).abs() < 1e-9,
+                            "{name}: {got:?} vs {want}"
+                        );
                         let x = exact[&name].unwrap();
                         assert!((x - e["exact_centroid"].as_f64().unwrap()).abs() < 1e-6);
                     }
@@ -132,6 +180,10 @@ fn cdb_cases_match_the_reference_weighted_mean() {
             .collect();
         let got = blend(None, subs).unwrap();
         let want = case["expected"]["crisp_weighted"].as_f64().unwrap();
-        assert!((got - want).abs() < 1e-9, "{}: {got} vs {want}", case["name"]);
+        assert!(
+            (got - want).abs() < 1e-9,
+            "{}: {got} vs {want}",
+            case["name"]
+        );
     }
 }

@@ -110,7 +110,7 @@ impl TermSet {
             let [lo, hi] = range[..] else {
                 return Err(format!("{}.range must be {{lo, hi}}", v.name()));
             };
-            if !(lo < hi) {
+            if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
                 return Err(format!("{}.range needs lo < hi, got {lo} {hi}", v.name()));
             }
             let terms_t: mlua::Table = vt

@@ -197,14 +197,16 @@ impl ChaosState {
 /// The library's functions, by name.
 type Registry = Vec<(&'static str, mlua::Function)>;
 
-/// An error raised by a library function, located at the calling line.
 /// The line of the Lua code calling the current library function.
+// The closure is needed: the method path is not general over the lifetime.
+#[allow(clippy::redundant_closure_for_method_calls)]
 pub(crate) fn caller_line(lua: &Lua) -> Option<u32> {
     lua.inspect_stack(1, |d| d.current_line())
         .flatten()
         .and_then(|l| u32::try_from(l).ok())
 }
 
+/// An error raised by a library function, located at the calling line.
 pub(crate) fn api_error(lua: &Lua, msg: impl Into<String>) -> mlua::Error {
     let msg = msg.into();
     let at = lua.inspect_stack(1, |d| {

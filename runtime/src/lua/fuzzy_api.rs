@@ -67,6 +67,14 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
     }
     fuzzy.set("ALWAYS", 1.0)?;
 
+    membership_functions(lua, &fuzzy)?;
+    rule_functions(lua, &fuzzy)?;
+    globals.set("fuzzy", fuzzy)?;
+    Ok(())
+}
+
+/// Membership helpers and connectives: pure functions of numbers.
+fn membership_functions(lua: &Lua, fuzzy: &mlua::Table) -> mlua::Result<()> {
     fuzzy.set(
         "tri",
         lua.create_function(|lua, args: Variadic<Value>| {
@@ -119,6 +127,11 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
         "NOT",
         lua.create_function(|lua, t: Value| Ok(membership::not(truth_arg(lua, "fuzzy.NOT", &t)?)))?,
     )?;
+    Ok(())
+}
+
+/// Rules that record into the running behavior's frame.
+fn rule_functions(lua: &Lua, fuzzy: &mlua::Table) -> mlua::Result<()> {
     fuzzy.set(
         "rule",
         lua.create_function(|lua, (truth, var, term): (Value, Value, Value)| {
@@ -169,6 +182,12 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
             }
         })?,
     )?;
+    perceptual_and_meta_functions(lua, fuzzy)?;
+    Ok(())
+}
+
+/// Kick applicability, perceptual rules, meta-rules.
+fn perceptual_and_meta_functions(lua: &Lua, fuzzy: &mlua::Table) -> mlua::Result<()> {
     fuzzy.set(
         "kick",
         lua.create_function(|lua, (truth, kick): (Value, Value)| {
@@ -223,6 +242,5 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
             Ok(x.max(lo).min(hi))
         })?,
     )?;
-    globals.set("fuzzy", fuzzy)?;
     Ok(())
 }
