@@ -20,7 +20,7 @@ fn bench(c: &mut Criterion) {
         group.bench_function(strategy.name(), |b| {
             b.iter(|| {
                 host.begin_cycle(ChaosInputs::default());
-                let (result, _) = host.run("highlevel");
+                let (result, _) = host.run_script("highlevel", 1.0);
                 result.expect("the fixture runs");
                 host.take_outputs()
             });
