@@ -1,34 +1,37 @@
--- alignbnet1: circle around the ball until NET1 is right behind it,
--- keeping the ball in front at about 250 mm.
+-- alignbnet1: circle round the ball until NET1 is right behind it,
+-- keeping the ball in front at about 250 mm (fuzzy). Perception comes from
+-- trackbnet1 (ball always, NET1 when the ball is close).
 
 local ball = chaos.lps_getLpo(BALL)
 local net = chaos.lps_getLpo(NET1)
+local known = fuzzy.up(ball.anchoring, 0.1, 0.4)
 
--- Always need the ball; look for the net when the ball is close (the
--- paper's trackbnet1 rules).
-chaos.setNeeded(BALL, ball.anchoring > 0.8 and 0.6 or 1.0)
-if ball.rho < 600 and net.anchoring < 0.6 then
-  chaos.setNeeded(NET1, 0.7)
-end
-
-local function clamp(v, lo, hi) return math.max(lo, math.min(hi, v)) end
-
-if ball.anchoring < 0.2 then
-  chaos.setVlin(0)
-  chaos.setVlat(0)
-  chaos.setVrot(ball.theta >= 0 and 60 or -60)
-  return
-end
-
--- Angle between the net and the ball as seen from the robot.
 local diff = net.theta - ball.theta
 if diff > 180 then diff = diff - 360 elseif diff < -180 then diff = diff + 360 end
 
-chaos.setVrot(clamp(2.0 * ball.theta, -120, 120))
-chaos.setVlin(clamp(1.5 * (ball.rho - 250), -150, 250))
--- Net left of the ball: step right (and vice versa); stop when aligned.
-if math.abs(diff) < 5 then
-  chaos.setVlat(0)
-else
-  chaos.setVlat(clamp(-4.0 * diff, -200, 200))
-end
+-- Net left of the ball: step right, and vice versa.
+local netFarLeft  = fuzzy.up(diff, 25, 60)
+local netLeft     = fuzzy.tri(diff, 2, 15, 40)
+local netBehind   = fuzzy.tri(diff, -5, 0, 5)
+local netRight    = fuzzy.tri(diff, -40, -15, -2)
+local netFarRight = fuzzy.down(diff, -60, -25)
+fuzzy.rule(fuzzy.AND(known, netFarLeft), STRAFE, "right_fast")
+fuzzy.rule(fuzzy.AND(known, netLeft), STRAFE, "right")
+fuzzy.rule(fuzzy.OR(netBehind, fuzzy.NOT(known)), STRAFE, "none")
+fuzzy.rule(fuzzy.AND(known, netRight), STRAFE, "left")
+fuzzy.rule(fuzzy.AND(known, netFarRight), STRAFE, "left_fast")
+
+-- Keep the ball ahead while circling.
+local th = ball.theta
+fuzzy.rule(fuzzy.up(th, 15, 45), TURN, "left_fast")
+fuzzy.rule(fuzzy.tri(th, 0, 12, 30), TURN, "left")
+fuzzy.rule(fuzzy.tri(th, -5, 0, 5), TURN, "none")
+fuzzy.rule(fuzzy.tri(th, -30, -12, 0), TURN, "right")
+fuzzy.rule(fuzzy.down(th, -45, -15), TURN, "right_fast")
+
+-- Distance to the ball.
+fuzzy.rule(fuzzy.AND(known, fuzzy.up(ball.rho, 280, 450)), GO, "slow")
+fuzzy.rule(fuzzy.OR(fuzzy.tri(ball.rho, 200, 250, 300), fuzzy.NOT(known)), GO, "stop")
+fuzzy.rule(fuzzy.AND(known, fuzzy.down(ball.rho, 170, 230)), GO, "back")
+
+fuzzy.use(fuzzy.ALWAYS, "trackbnet1")

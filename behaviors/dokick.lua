@@ -1,60 +1,69 @@
--- dokick: get behind the ball on the line from NET1 and kick it forward.
--- Direct set-points (the fuzzy version comes with the HBM).
+-- dokick: get behind the ball on the line from NET1 and kick it (fuzzy).
+-- The approach is steered by rules on a target point behind the ball; the
+-- kick rule fires when the ball is in the kick zone and the robot faces
+-- the net. Perception comes from trackbnet1.
 
 local ball = chaos.lps_getLpo(BALL)
 local net = chaos.lps_getLpo(NET1)
+local known = fuzzy.up(ball.anchoring, 0.15, 0.4)
+local lost = fuzzy.NOT(known)
 
 local function clamp(v, lo, hi) return math.max(lo, math.min(hi, v)) end
-
-chaos.setNeeded(BALL, ball.anchoring > 0.85 and 0.6 or 1.0)
-if ball.rho < 800 and net.anchoring < 0.5 then
-  chaos.setNeeded(NET1, 0.7)
-end
-
-if ball.anchoring < 0.2 then
-  chaos.setVlin(0)
-  chaos.setVlat(0)
-  chaos.setVrot(ball.theta >= 0 and 70 or -70)
-  return
-end
 
 -- Unit vector from the ball to the net, robot frame.
 local gx, gy = net.x - ball.x, net.y - ball.y
 local gd = math.sqrt(gx * gx + gy * gy)
 if gd < 1 then gx, gy, gd = 1, 0, 1 end
 local ux, uy = gx / gd, gy / gd
-
--- How far round the ball the robot stands from where it should (degrees):
--- 0 when the robot is right behind the ball on the ball-net line.
-local rx, ry = -ball.x, -ball.y                 -- robot seen from the ball
+-- How far round the ball the robot stands from its place behind it (deg).
+local rx, ry = -ball.x, -ball.y
 local rd = math.max(1, math.sqrt(rx * rx + ry * ry))
 local off = math.deg(math.acos(clamp(-(rx * ux + ry * uy) / rd, -1, 1)))
-
--- Heading error: the robot should face along the ball-net line.
+-- The direction of the kick relative to the robot's heading (deg).
 local heading = math.deg(math.atan(uy, ux))
 
-if off < 25 and ball.rho < 260 and math.abs(ball.theta) < 15 and math.abs(heading) < 20 then
-  chaos.setVlin(0)
-  chaos.setVlat(0)
-  chaos.setVrot(0)
-  chaos.setKick(KICK_FORWARD)
-  return
-end
-
--- Target: behind the ball, further out while the robot is still off the line
--- (so it walks round the ball rather than through it).
-local back = off < 25 and 150 or 350
+local onLine = fuzzy.down(off, 20, 40)
+-- Target: right behind the ball when on the line, further out and to the
+-- side while walking round it.
+local back = 150 + 250 * (1 - onLine)
 local tx, ty = ball.x - back * ux, ball.y - back * uy
-if off >= 60 then
-  -- Walk round: aim beside the ball, on the robot's side.
+if off > 60 then
   local side = (rx * uy - ry * ux) >= 0 and 1 or -1
-  tx = ball.x - 200 * ux + side * 300 * (-uy)
+  tx = ball.x - 200 * ux - side * 300 * uy
   ty = ball.y - 200 * uy + side * 300 * ux
 end
-local td = math.sqrt(tx * tx + ty * ty)
-local speed = clamp(60 + 1.5 * td, 0, 300)
-chaos.setVlin(clamp(speed * tx / math.max(td, 1), -200, 350))
-chaos.setVlat(clamp(speed * ty / math.max(td, 1), -250, 250))
--- Face the ball from afar, the net direction when close.
-local aim = ball.rho > 500 and ball.theta or heading
-chaos.setVrot(clamp(2.0 * aim, -120, 120))
+
+-- Kick when the ball is in the zone and the robot faces along the line.
+local inZone = fuzzy.AND(fuzzy.down(ball.rho, 240, 290), fuzzy.down(math.abs(ball.theta), 10, 18))
+local facing = fuzzy.down(math.abs(heading), 12, 25)
+fuzzy.kick(fuzzy.AND(known, inZone, facing, onLine), KICK_FORWARD)
+
+-- Forward / backward on the target's x.
+fuzzy.rule(fuzzy.AND(known, fuzzy.up(tx, 250, 600)), GO, "medium")
+fuzzy.rule(fuzzy.AND(known, fuzzy.tri(tx, 40, 150, 300)), GO, "slow")
+fuzzy.rule(fuzzy.OR(lost, fuzzy.tri(tx, -60, 0, 60)), GO, "stop")
+fuzzy.rule(fuzzy.AND(known, fuzzy.down(tx, -200, -40)), GO, "back")
+fuzzy.rule(fuzzy.AND(known, fuzzy.up(tx, 700, 1200), fuzzy.down(math.abs(ball.theta), 20, 40)), GO, "fast")
+
+-- Sideways on the target's y.
+fuzzy.rule(fuzzy.AND(known, fuzzy.up(ty, 120, 300)), STRAFE, "left_fast")
+fuzzy.rule(fuzzy.AND(known, fuzzy.tri(ty, 10, 80, 200)), STRAFE, "left")
+fuzzy.rule(fuzzy.OR(lost, fuzzy.tri(ty, -25, 0, 25)), STRAFE, "none")
+fuzzy.rule(fuzzy.AND(known, fuzzy.tri(ty, -200, -80, -10)), STRAFE, "right")
+fuzzy.rule(fuzzy.AND(known, fuzzy.down(ty, -300, -120)), STRAFE, "right_fast")
+
+-- Face the ball from afar, the kick direction when close.
+local closeBall = fuzzy.down(ball.rho, 450, 700)
+local aim = closeBall * heading + (1 - closeBall) * ball.theta
+fuzzy.rule(fuzzy.AND(known, fuzzy.up(aim, 30, 70)), TURN, "left_fast")
+fuzzy.rule(fuzzy.AND(known, fuzzy.tri(aim, 5, 25, 60)), TURN, "left")
+fuzzy.rule(fuzzy.AND(known, fuzzy.tri(aim, 0, 5, 12)), TURN, "left_slow")
+fuzzy.rule(fuzzy.tri(aim, -4, 0, 4), TURN, "none")
+fuzzy.rule(fuzzy.AND(known, fuzzy.tri(aim, -12, -5, 0)), TURN, "right_slow")
+fuzzy.rule(fuzzy.AND(known, fuzzy.tri(aim, -60, -25, -5)), TURN, "right")
+fuzzy.rule(fuzzy.AND(known, fuzzy.down(aim, -70, -30)), TURN, "right_fast")
+-- Lost: turn towards where it was.
+fuzzy.rule(fuzzy.AND(lost, fuzzy.up(ball.theta, -1, 1)), TURN, "left")
+fuzzy.rule(fuzzy.AND(lost, fuzzy.down(ball.theta, -1, 1)), TURN, "right")
+
+fuzzy.use(fuzzy.ALWAYS, "trackbnet1")

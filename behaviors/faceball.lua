@@ -1,17 +1,29 @@
--- faceball: turn on the spot until the ball is straight ahead.
--- Direct set-points: rotation proportional to the ball's bearing.
+-- faceball: turn on the spot until the ball is straight ahead (fuzzy).
+-- Bearing sets in degrees; TURN terms from fuzzy_terms.lua.
 
 local ball = chaos.lps_getLpo(BALL)
-chaos.setNeeded(BALL, 1.0)
-chaos.setVlin(0)
-chaos.setVlat(0)
+local th = ball.theta
+local known = fuzzy.up(ball.anchoring, 0.1, 0.4)
 
-if ball.anchoring < 0.2 then
-  -- Lost: turn towards the side where it was last.
-  if ball.theta >= 0 then chaos.setVrot(60) else chaos.setVrot(-60) end
-else
-  local turn = 1.5 * ball.theta          -- deg/s per degree of bearing
-  if turn > 120 then turn = 120 elseif turn < -120 then turn = -120 end
-  if math.abs(ball.theta) < 3 then turn = 0 end
-  chaos.setVrot(turn)
-end
+local farLeft   = fuzzy.up(th, 40, 80)
+local left      = fuzzy.tri(th, 8, 35, 80)
+local bitLeft   = fuzzy.tri(th, 0, 8, 20)
+local ahead     = fuzzy.tri(th, -6, 0, 6)
+local bitRight  = fuzzy.tri(th, -20, -8, 0)
+local right     = fuzzy.tri(th, -80, -35, -8)
+local farRight  = fuzzy.down(th, -80, -40)
+
+fuzzy.rule(fuzzy.AND(known, farLeft), TURN, "left_fast")
+fuzzy.rule(fuzzy.AND(known, left), TURN, "left")
+fuzzy.rule(fuzzy.AND(known, bitLeft), TURN, "left_slow")
+fuzzy.rule(fuzzy.AND(known, ahead), TURN, "none")
+fuzzy.rule(fuzzy.AND(known, bitRight), TURN, "right_slow")
+fuzzy.rule(fuzzy.AND(known, right), TURN, "right")
+fuzzy.rule(fuzzy.AND(known, farRight), TURN, "right_fast")
+-- Lost: turn towards the side where it was last.
+fuzzy.rule(fuzzy.AND(fuzzy.NOT(known), fuzzy.up(th, -1, 1)), TURN, "left")
+fuzzy.rule(fuzzy.AND(fuzzy.NOT(known), fuzzy.down(th, -1, 1)), TURN, "right")
+
+fuzzy.rule(fuzzy.ALWAYS, GO, "stop")
+fuzzy.rule(fuzzy.ALWAYS, STRAFE, "none")
+fuzzy.need(fuzzy.ALWAYS, BALL)

@@ -137,7 +137,7 @@ fn node(
         needs: frame
             .needs
             .iter()
-            .map(|&(object, truth)| NeedTrace { object, truth })
+            .map(|&(object, truth, rule)| NeedTrace { object, truth, rule })
             .collect(),
         kicks: frame
             .kicks

@@ -45,6 +45,8 @@ pub struct RuleTrace {
 pub struct NeedTrace {
     pub object: ObjectId,
     pub truth: f64,
+    /// A perceptual rule (`fuzzy.need`) rather than a direct assertion.
+    pub rule: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -102,6 +104,6 @@ impl HbmNode {
     }
 
     pub fn own_perceptual_rule_count(&self) -> usize {
-        self.needs.len()
+        self.needs.iter().filter(|n| n.rule).count()
     }
 }

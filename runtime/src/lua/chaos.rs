@@ -118,8 +118,10 @@ pub struct Frame {
     pub rules: Vec<RuleFire>,
     /// Meta-rules `fuzzy.use(truth, name)`, in call order.
     pub uses: Vec<UseCall>,
-    /// Perceptual rules as asserted (before activation scaling).
-    pub needs: Vec<(ObjectId, f64)>,
+    /// Needs as asserted (before activation scaling); `true` marks a
+    /// perceptual rule (`fuzzy.need`), `false` a direct `setNeeded` or
+    /// `trackLandMarks` assertion.
+    pub needs: Vec<(ObjectId, f64, bool)>,
     pub kicks: Vec<(Kick, f64)>,
 }
 
@@ -170,10 +172,11 @@ pub struct ChaosState {
 }
 
 impl ChaosState {
-    /// A perceptual rule: recorded in the frame, scaled by the chain.
-    pub fn need(&mut self, object: ObjectId, truth: f64) {
+    /// A need (`rule`: from `fuzzy.need`): recorded in the frame, scaled by
+    /// the chain.
+    pub fn need(&mut self, object: ObjectId, truth: f64, rule: bool) {
         let t = clamp_truth(truth);
-        self.frame.needs.push((object, t));
+        self.frame.needs.push((object, t, rule));
         self.outputs.needs.assert(object, t.min(self.frame.chain));
     }
 
@@ -434,7 +437,7 @@ fn control_actions(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
         lua.create_function(|lua, (index, value): (Value, Value)| {
             let object = object_arg(lua, "setNeeded", &index)?;
             let v = number_arg(lua, "setNeeded", &value)?;
-            with_state(lua, |s| s.need(object, v))
+            with_state(lua, |s| s.need(object, v, false))
         })?,
     ));
     functions.push((
@@ -594,6 +597,6 @@ fn track_landmarks(s: &mut ChaosState) {
     candidates.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
     for &(o, age) in candidates.iter().take(2) {
         let need = 0.9 * (age as f64 / 4000.0).min(1.0);
-        s.need(o, need);
+        s.need(o, need, false);
     }
 }

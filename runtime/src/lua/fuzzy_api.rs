@@ -203,7 +203,7 @@ fn perceptual_and_meta_functions(lua: &Lua, fuzzy: &mlua::Table) -> mlua::Result
         lua.create_function(|lua, (truth, object): (Value, Value)| {
             let truth = truth_arg(lua, "fuzzy.need", &truth)?;
             let object = object_arg(lua, "fuzzy.need", &object)?;
-            with_state(lua, |s| s.need(object, truth))
+            with_state(lua, |s| s.need(object, truth, true))
         })?,
     )?;
     fuzzy.set(
