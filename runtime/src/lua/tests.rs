@@ -648,11 +648,17 @@ fn every_shipped_behavior_runs_without_errors() {
     let store = crate::lua::ScriptStore::new(&dir, LoadStrategy::Bytecode);
     let names = store.names_on_disk();
     assert!(names.len() >= 5, "{names:?}");
+    // Every file, so sub-behaviors and the terms file are there too.
+    let files: Vec<(String, String)> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "lua"))
+        .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read_to_string(&p).unwrap()))
+        .collect();
+    let files: Vec<(&str, &str)> = files.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
     for name in names {
-        let source = std::fs::read_to_string(dir.join(format!("{name}.lua"))).unwrap();
-        let file = format!("{name}.lua");
         let mut r = Rig::new(RigOptions {
-            files: &[(file.as_str(), source.as_str())],
+            files: &files,
             behavior: &name,
             robot: Pose::new(-1200.0, 300.0, 2.0),
             ball: Point::new(-400.0, -200.0),
