@@ -17,6 +17,7 @@ use crate::hbm::{self, HbmConfig, HbmNode};
 use crate::lua::chaos::{BallView, ChaosInputs};
 use crate::lua::{HostError, LuaHost, LuaLimits, ScriptError, ScriptEvent, ScriptStore};
 use crate::objects::ObjectId;
+use crate::pam::lps::CameraView;
 use crate::pam::{
     CameraControl, CameraControlConfig, HeadDecision, LpoSource, LpoView, Lps, LpsConfig, Needs,
 };
@@ -296,7 +297,12 @@ impl Controller {
         }
         let mut events = self.host.apply_changes();
         // 2. PAM.
-        self.lps.update(now, sense.odometry, &sense.detections);
+        let view = CameraView {
+            pan: sense.head_pan,
+            half_fov: self.config.half_fov_deg.to_radians(),
+        };
+        self.lps
+            .update(now, sense.odometry, &sense.detections, Some(view));
         // 3. GM, then GM predictions for what the LPS does not know.
         self.gm
             .update(now, sense.odometry, &sense.detections, &self.lps);

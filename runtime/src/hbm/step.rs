@@ -137,7 +137,11 @@ fn node(
         needs: frame
             .needs
             .iter()
-            .map(|&(object, truth, rule)| NeedTrace { object, truth, rule })
+            .map(|&(object, truth, rule)| NeedTrace {
+                object,
+                truth,
+                rule,
+            })
             .collect(),
         kicks: frame
             .kicks

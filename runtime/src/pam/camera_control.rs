@@ -115,7 +115,7 @@ mod tests {
 
     fn lps_with(seen: &[(ObjectId, u64)], now: u64) -> Lps {
         let mut lps = Lps::new(LpsConfig::default());
-        lps.update(0, Motion::ZERO, &[]);
+        lps.update(0, Motion::ZERO, &[], None);
         let mut order: Vec<_> = seen.to_vec();
         order.sort_by_key(|&(_, t)| t);
         for (o, t) in order {
@@ -127,9 +127,10 @@ mod tests {
                     rho: 1000.0,
                     theta: 0.3,
                 }],
+                None,
             );
         }
-        lps.update(now, Motion::ZERO, &[]);
+        lps.update(now, Motion::ZERO, &[], None);
         lps
     }
 

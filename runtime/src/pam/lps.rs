@@ -19,6 +19,23 @@ pub struct LpsConfig {
     /// Below this anchoring a static object's odometry-carried estimate is
     /// replaced by the global map's prediction (when one is offered).
     pub predict_below: f64,
+    /// Negative evidence: an object expected well inside the image (and in
+    /// range) but not detected has its anchoring multiplied by this.
+    pub miss_factor: f64,
+    /// Ranges within which a missing detection counts, mm.
+    pub view_range_ball: f64,
+    pub view_range_static: f64,
+    /// How far inside the image's edges an object must be expected, degrees.
+    pub view_margin_deg: f64,
+}
+
+/// Where the camera looked this cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraView {
+    /// Head pan, radians.
+    pub pan: f64,
+    /// Half the horizontal field of view, radians.
+    pub half_fov: f64,
 }
 
 impl Default for LpsConfig {
@@ -28,6 +45,10 @@ impl Default for LpsConfig {
             half_life_net_ms: 4000.0,
             half_life_beacon_ms: 4000.0,
             predict_below: 0.2,
+            miss_factor: 0.5,
+            view_range_ball: 3000.0,
+            view_range_static: 6000.0,
+            view_margin_deg: 5.0,
         }
     }
 }
@@ -82,8 +103,16 @@ impl Lps {
     }
 
     /// One PAM step: anchor what was detected, carry the rest along by the
-    /// inverse of this cycle's odometry and decay its anchoring.
-    pub fn update(&mut self, time_ms: u64, odometry: Motion, detections: &[Detection]) {
+    /// inverse of this cycle's odometry and decay its anchoring — faster
+    /// when the camera looked where it should have been (`view`) and did not
+    /// see it.
+    pub fn update(
+        &mut self,
+        time_ms: u64,
+        odometry: Motion,
+        detections: &[Detection],
+        view: Option<CameraView>,
+    ) {
         let started = *self.started_ms.get_or_insert(time_ms);
         let dt_ms = time_ms.saturating_sub(self.now_ms.max(started)) as f64;
         self.now_ms = time_ms;
@@ -95,6 +124,22 @@ impl Lps {
             lpo.position = odometry.transform_into_new_frame(lpo.position);
             let half_life = self.config.half_life_ms(lpo.object.class());
             lpo.anchoring *= 0.5_f64.powf(dt_ms / half_life);
+            let detected = detections.iter().any(|d| d.object == lpo.object);
+            if let Some(v) = view
+                && lpo.source == LpoSource::Perceived
+                && !detected
+            {
+                let range = if lpo.object.is_static() {
+                    self.config.view_range_static
+                } else {
+                    self.config.view_range_ball
+                };
+                let inside = crate::geometry::normalize_angle(lpo.theta() - v.pan).abs()
+                    < v.half_fov - self.config.view_margin_deg.to_radians();
+                if inside && lpo.rho() < range {
+                    lpo.anchoring *= self.config.miss_factor;
+                }
+            }
         }
         for det in detections {
             let lpo = &mut self.lpos[det.object.index()];
@@ -165,10 +210,11 @@ mod tests {
                 det(ObjectId::Ball, 1000.0, 0.0),
                 det(ObjectId::Lm1, 0.0, 2000.0),
             ],
+            None,
         );
         assert_eq!(lps.get(ObjectId::Ball).anchoring, 1.0);
         assert!(lps.get(ObjectId::Ball).seen);
-        lps.update(1000, Motion::ZERO, &[]);
+        lps.update(1000, Motion::ZERO, &[], None);
         assert!(
             close(lps.get(ObjectId::Ball).anchoring, 0.5),
             "ball half-life 1 s"
@@ -178,10 +224,10 @@ mod tests {
             "beacon half-life 4 s"
         );
         assert!(!lps.get(ObjectId::Ball).seen);
-        lps.update(2000, Motion::ZERO, &[]);
+        lps.update(2000, Motion::ZERO, &[], None);
         assert!(close(lps.get(ObjectId::Ball).anchoring, 0.25));
         assert_eq!(lps.age_ms(ObjectId::Ball), 2000);
-        lps.update(2100, Motion::ZERO, &[det(ObjectId::Ball, 500.0, 0.0)]);
+        lps.update(2100, Motion::ZERO, &[det(ObjectId::Ball, 500.0, 0.0)], None);
         assert_eq!(lps.get(ObjectId::Ball).anchoring, 1.0);
         assert_eq!(lps.age_ms(ObjectId::Ball), 0);
     }
@@ -189,9 +235,9 @@ mod tests {
     #[test]
     fn pure_rotation_moves_an_unseen_object() {
         let mut lps = Lps::new(LpsConfig::default());
-        lps.update(0, Motion::ZERO, &[det(ObjectId::Ball, 1000.0, 0.0)]);
+        lps.update(0, Motion::ZERO, &[det(ObjectId::Ball, 1000.0, 0.0)], None);
         // Turning left by 90°: the ball ends up on the right.
-        lps.update(100, Motion::new(0.0, 0.0, FRAC_PI_2), &[]);
+        lps.update(100, Motion::new(0.0, 0.0, FRAC_PI_2), &[], None);
         let p = lps.get(ObjectId::Ball).position;
         assert!(close(p.x, 0.0) && close(p.y, -1000.0), "{p:?}");
         assert!(close(lps.get(ObjectId::Ball).theta(), -FRAC_PI_2));
@@ -200,8 +246,8 @@ mod tests {
     #[test]
     fn pure_translation_moves_an_unseen_object() {
         let mut lps = Lps::new(LpsConfig::default());
-        lps.update(0, Motion::ZERO, &[det(ObjectId::Net1, 2000.0, 500.0)]);
-        lps.update(100, Motion::new(300.0, 100.0, 0.0), &[]);
+        lps.update(0, Motion::ZERO, &[det(ObjectId::Net1, 2000.0, 500.0)], None);
+        lps.update(100, Motion::new(300.0, 100.0, 0.0), &[], None);
         let p = lps.get(ObjectId::Net1).position;
         assert!(close(p.x, 1700.0) && close(p.y, 400.0), "{p:?}");
     }
@@ -209,11 +255,16 @@ mod tests {
     #[test]
     fn rotation_and_translation_together() {
         let mut lps = Lps::new(LpsConfig::default());
-        lps.update(0, Motion::ZERO, &[det(ObjectId::Ball, 1000.0, 1000.0)]);
+        lps.update(
+            0,
+            Motion::ZERO,
+            &[det(ObjectId::Ball, 1000.0, 1000.0)],
+            None,
+        );
         // Walk 1 m forward while turning left 90°: the ball (at (1000, 1000)
         // before) is now 1 m straight ahead... of where? The new origin is
         // (1000, 0) in the old frame facing +y, so the ball is 1 m ahead.
-        lps.update(100, Motion::new(1000.0, 0.0, FRAC_PI_2), &[]);
+        lps.update(100, Motion::new(1000.0, 0.0, FRAC_PI_2), &[], None);
         let p = lps.get(ObjectId::Ball).position;
         assert!(close(p.x, 1000.0) && close(p.y, 0.0), "{p:?}");
     }
@@ -230,6 +281,32 @@ mod tests {
     }
 
     #[test]
+    fn an_object_not_seen_where_the_camera_looked_fades_fast() {
+        let mut lps = Lps::new(LpsConfig::default());
+        lps.update(0, Motion::ZERO, &[det(ObjectId::Ball, 1000.0, 0.0)], None);
+        let looking = CameraView {
+            pan: 0.0,
+            half_fov: 28.5f64.to_radians(),
+        };
+        let away = CameraView {
+            pan: 1.2,
+            ..looking
+        };
+        let mut other = lps.clone();
+        lps.update(100, Motion::ZERO, &[], Some(looking));
+        other.update(100, Motion::ZERO, &[], Some(away));
+        let decay = 0.5_f64.powf(0.1);
+        assert!(
+            close(lps.get(ObjectId::Ball).anchoring, 0.5 * decay),
+            "missed where expected"
+        );
+        assert!(
+            close(other.get(ObjectId::Ball).anchoring, decay),
+            "out of view: normal decay"
+        );
+    }
+
+    #[test]
     fn predictions_fill_unknown_and_faded_static_objects_but_not_the_seen_ball() {
         let mut lps = Lps::new(LpsConfig::default());
         lps.update(
@@ -239,8 +316,9 @@ mod tests {
                 det(ObjectId::Ball, 800.0, 0.0),
                 det(ObjectId::Lm2, 100.0, 100.0),
             ],
+            None,
         );
-        lps.update(20_000, Motion::ZERO, &[]);
+        lps.update(20_000, Motion::ZERO, &[], None);
         lps.fill_predictions(|_| Some(Point::new(5.0, 5.0)));
         assert_eq!(lps.get(ObjectId::Net1).source, LpoSource::Predicted);
         assert_eq!(

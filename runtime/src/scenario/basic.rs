@@ -1,129 +1,13 @@
-//! Named simulator scenarios: each is a plain function used both by a
-//! `#[test]` and by `robot scenario NAME` (the HULKs habit: one scenario,
-//! demo and test). Placements are drawn from the seed.
+//! The single-behavior scenarios of the runtime-core issue: each places a
+//! robot and the ball from the seed and checks what the behavior is for.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use serde::{Deserialize, Serialize};
-
-use crate::cycle::ControllerConfig;
 use crate::geometry::{Field, Point, Pose, normalize_angle};
-use crate::lua::LoadStrategy;
 use crate::objects::ObjectId;
 use crate::rng::Rng;
-use crate::runner::{RunError, SimRunConfig, SimRunner};
-
-/// The outcome of one run of a scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ScenarioRun {
-    pub seed: u64,
-    pub success: bool,
-    pub details: serde_json::Value,
-}
-
-/// What `robot scenario` prints.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ScenarioReport {
-    pub scenario: String,
-    pub runs: usize,
-    pub successes: usize,
-    pub failed_seeds: Vec<u64>,
-    pub details: Vec<ScenarioRun>,
-}
-
-#[derive(Debug, thiserror::Error)]
-pub enum ScenarioError {
-    #[error("unknown scenario '{0}' (known: {known})", known = NAMES.join(", "))]
-    Unknown(String),
-    #[error(transparent)]
-    Run(#[from] RunError),
-}
-
-/// The scenarios `robot scenario` knows.
-pub const NAMES: [&str; 7] = [
-    "lookball",
-    "faceball",
-    "go2ball",
-    "alignbnet1",
-    "dokick",
-    "gm_lookball",
-    "gm_go2ball",
-];
-
-/// The behaviors directory: `./behaviors` when it exists, else the
-/// workspace's own.
-pub fn default_behaviors_dir() -> PathBuf {
-    let local = PathBuf::from("behaviors");
-    if local.is_dir() {
-        local
-    } else {
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("..")
-            .join("behaviors")
-    }
-}
-
-fn runner(
-    behavior: &str,
-    seed: u64,
-    dir: &Path,
-    seconds: f64,
-    robot: Pose,
-    ball: Point<Field>,
-) -> Result<SimRunner, RunError> {
-    SimRunner::new(SimRunConfig {
-        seconds,
-        seed,
-        behaviors_dir: dir.to_path_buf(),
-        strategy: LoadStrategy::Bytecode,
-        watch: false,
-        controller: ControllerConfig {
-            behavior: behavior.to_owned(),
-            ..ControllerConfig::default()
-        },
-        robot_start: robot,
-        ball_start: ball,
-        ..SimRunConfig::default()
-    })
-}
-
-/// Run scenario `name` once with `seed`.
-pub fn run(name: &str, seed: u64, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
-    let mut rng = Rng::fork(seed, name);
-    match name {
-        "lookball" => lookball(seed, &mut rng, dir),
-        "faceball" => faceball(seed, &mut rng, dir),
-        "go2ball" => go2ball(seed, &mut rng, dir),
-        "alignbnet1" => alignbnet1(seed, &mut rng, dir),
-        "dokick" => dokick(seed, &mut rng, dir),
-        "gm_lookball" => localise("lookball", seed, &mut rng, dir),
-        "gm_go2ball" => localise("go2ball", seed, &mut rng, dir),
-        other => Err(ScenarioError::Unknown(other.to_owned())),
-    }
-}
-
-/// Run `name` for every seed.
-pub fn run_many(
-    name: &str,
-    seeds: impl IntoIterator<Item = u64>,
-    dir: &Path,
-) -> Result<ScenarioReport, ScenarioError> {
-    let mut details = Vec::new();
-    for seed in seeds {
-        details.push(run(name, seed, dir)?);
-    }
-    Ok(ScenarioReport {
-        scenario: name.to_owned(),
-        runs: details.len(),
-        successes: details.iter().filter(|r| r.success).count(),
-        failed_seeds: details
-            .iter()
-            .filter(|r| !r.success)
-            .map(|r| r.seed)
-            .collect(),
-        details,
-    })
-}
+use crate::runner::SimRunner;
+use crate::scenario::{ScenarioError, ScenarioRun, runner};
 
 /// A robot somewhere in its own half, any heading.
 fn random_robot(rng: &mut Rng) -> Pose {
@@ -136,7 +20,7 @@ fn random_robot(rng: &mut Rng) -> Pose {
 
 /// The ball placed behind the robot: success when it is anchored (seen)
 /// within 8 s.
-fn lookball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+pub fn lookball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
     let robot = random_robot(rng);
     let behind = robot.theta + std::f64::consts::PI + rng.uniform(-0.6, 0.6);
     let ball = robot.position() + Point::from_polar(rng.uniform(500.0, 1500.0), behind);
@@ -157,7 +41,7 @@ fn lookball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scenari
 
 /// The ball somewhere around the robot: success when it is within 10° of
 /// straight ahead within 6 s.
-fn faceball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+pub fn faceball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
     let robot = random_robot(rng);
     let ball = robot.position()
         + Point::from_polar(
@@ -186,7 +70,7 @@ fn faceball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scenari
 /// The robot near the ball but off the ball–NET1 line: success when robot,
 /// ball and NET1 line up (within 12°, robot within 450 mm of the ball)
 /// within 15 s.
-fn alignbnet1(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+pub fn alignbnet1(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
     let ball = Point::<Field>::new(rng.uniform(-1500.0, 500.0), rng.uniform(-1000.0, 1000.0));
     let net = Point::<Field>::new(2700.0, 0.0);
     let behind = (ball - net).bearing();
@@ -225,7 +109,7 @@ fn gap(sim: &SimRunner) -> f64 {
 }
 
 /// Reach within 150 mm of the ball (gap between body and ball).
-fn go2ball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+pub fn go2ball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
     let robot = random_robot(rng);
     let ball = robot.position()
         + Point::from_polar(
@@ -254,7 +138,7 @@ fn go2ball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scenario
 }
 
 /// The ball moves at least 1 m towards NET1.
-fn dokick(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+pub fn dokick(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
     let robot = Pose::new(
         rng.uniform(-1800.0, -600.0),
         rng.uniform(-900.0, 900.0),
@@ -295,7 +179,7 @@ fn dokick(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioE
 
 /// 30 s of `behavior` play; success when the median pose error over the
 /// last 10 s is below 150 mm.
-fn localise(
+pub fn localise(
     behavior: &str,
     seed: u64,
     rng: &mut Rng,
@@ -331,63 +215,4 @@ fn localise(
             "median_heading_error_deg": (med_heading * 10.0).round() / 10.0,
         }),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn check(name: &str) -> ScenarioReport {
-        let report = run_many(name, 1..=20, &default_behaviors_dir()).unwrap();
-        assert!(
-            report.successes >= 18,
-            "{name}: {}/{} succeeded; failing seeds {:?}; details {}",
-            report.successes,
-            report.runs,
-            report.failed_seeds,
-            serde_json::to_string(&report.details).unwrap()
-        );
-        report
-    }
-
-    #[test]
-    fn scenario_lookball() {
-        check("lookball");
-    }
-
-    #[test]
-    fn scenario_faceball() {
-        check("faceball");
-    }
-
-    #[test]
-    fn scenario_alignbnet1() {
-        check("alignbnet1");
-    }
-
-    #[test]
-    fn scenario_go2ball() {
-        check("go2ball");
-    }
-
-    #[test]
-    fn scenario_dokick() {
-        check("dokick");
-    }
-
-    #[test]
-    fn scenario_gm_lookball() {
-        check("gm_lookball");
-    }
-
-    #[test]
-    fn scenario_gm_go2ball() {
-        check("gm_go2ball");
-    }
-
-    #[test]
-    fn unknown_scenario_is_an_error_naming_the_known_ones() {
-        let err = run("nope", 1, &default_behaviors_dir()).unwrap_err();
-        assert!(err.to_string().contains("go2ball"), "{err}");
-    }
 }
