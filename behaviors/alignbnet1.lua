@@ -11,9 +11,9 @@ if diff > 180 then diff = diff - 360 elseif diff < -180 then diff = diff + 360 e
 
 -- Net left of the ball: step right, and vice versa.
 local netFarLeft  = fuzzy.up(diff, 25, 60)
-local netLeft     = fuzzy.tri(diff, 2, 15, 40)
-local netBehind   = fuzzy.tri(diff, -5, 0, 5)
-local netRight    = fuzzy.tri(diff, -40, -15, -2)
+local netLeft     = fuzzy.tri(diff, 0, 25, 60)
+local netBehind   = fuzzy.tri(diff, -25, 0, 25)
+local netRight    = fuzzy.tri(diff, -60, -25, 0)
 local netFarRight = fuzzy.down(diff, -60, -25)
 fuzzy.rule(fuzzy.AND(known, netFarLeft), STRAFE, "right_fast")
 fuzzy.rule(fuzzy.AND(known, netLeft), STRAFE, "right")
@@ -24,14 +24,14 @@ fuzzy.rule(fuzzy.AND(known, netFarRight), STRAFE, "left_fast")
 -- Keep the ball ahead while circling.
 local th = ball.theta
 fuzzy.rule(fuzzy.up(th, 15, 45), TURN, "left_fast")
-fuzzy.rule(fuzzy.tri(th, 0, 12, 30), TURN, "left")
-fuzzy.rule(fuzzy.tri(th, -5, 0, 5), TURN, "none")
-fuzzy.rule(fuzzy.tri(th, -30, -12, 0), TURN, "right")
+fuzzy.rule(fuzzy.tri(th, 0, 15, 45), TURN, "left")
+fuzzy.rule(fuzzy.tri(th, -15, 0, 15), TURN, "none")
+fuzzy.rule(fuzzy.tri(th, -45, -15, 0), TURN, "right")
 fuzzy.rule(fuzzy.down(th, -45, -15), TURN, "right_fast")
 
 -- Distance to the ball.
-fuzzy.rule(fuzzy.AND(known, fuzzy.up(ball.rho, 280, 450)), GO, "slow")
-fuzzy.rule(fuzzy.OR(fuzzy.tri(ball.rho, 200, 250, 300), fuzzy.NOT(known)), GO, "stop")
-fuzzy.rule(fuzzy.AND(known, fuzzy.down(ball.rho, 170, 230)), GO, "back")
+fuzzy.rule(fuzzy.AND(known, fuzzy.up(ball.rho, 250, 450)), GO, "slow")
+fuzzy.rule(fuzzy.OR(fuzzy.tri(ball.rho, 170, 250, 450), fuzzy.NOT(known)), GO, "stop")
+fuzzy.rule(fuzzy.AND(known, fuzzy.down(ball.rho, 170, 250)), GO, "back")
 
 fuzzy.use(fuzzy.ALWAYS, "trackbnet1")

@@ -5,13 +5,15 @@ local ball = chaos.lps_getLpo(BALL)
 local th = ball.theta
 local known = fuzzy.up(ball.anchoring, 0.1, 0.4)
 
-local farLeft   = fuzzy.up(th, 40, 80)
+-- A fuzzy partition of the bearing (the sets sum to 1 everywhere), so the
+-- output changes smoothly with the input.
+local farLeft   = fuzzy.up(th, 35, 80)
 local left      = fuzzy.tri(th, 8, 35, 80)
-local bitLeft   = fuzzy.tri(th, 0, 8, 20)
-local ahead     = fuzzy.tri(th, -6, 0, 6)
-local bitRight  = fuzzy.tri(th, -20, -8, 0)
+local bitLeft   = fuzzy.tri(th, 0, 8, 35)
+local ahead     = fuzzy.tri(th, -8, 0, 8)
+local bitRight  = fuzzy.tri(th, -35, -8, 0)
 local right     = fuzzy.tri(th, -80, -35, -8)
-local farRight  = fuzzy.down(th, -80, -40)
+local farRight  = fuzzy.down(th, -80, -35)
 
 fuzzy.rule(fuzzy.AND(known, farLeft), TURN, "left_fast")
 fuzzy.rule(fuzzy.AND(known, left), TURN, "left")

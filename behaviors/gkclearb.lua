@@ -7,7 +7,7 @@ local net = chaos.lps_getLpo(NET1)
 local gb = chaos.getGlobalBall()
 
 -- Own penalty area (x from -2700 to -2050, |y| < 650) with a margin.
-local inArea = fuzzy.AND(fuzzy.down(gb.x, -2000, -1850), fuzzy.down(math.abs(gb.y), 700, 900))
+local inArea = fuzzy.AND(fuzzy.down(gb.x, -2100, -1700), fuzzy.down(math.abs(gb.y), 650, 1000))
 local near = fuzzy.down(ball.rho, 500, 900)
 -- Not when the ball sits on the goal line: the keeper cannot get behind it.
 local offLine = fuzzy.up(gb.x, -2600, -2450)
@@ -19,7 +19,7 @@ local close = fuzzy.down(ball.rho, 350, 550)
 
 local diff = net.theta - ball.theta
 if diff > 180 then diff = diff - 360 elseif diff < -180 then diff = diff + 360 end
-local aligned = fuzzy.down(math.abs(diff), 20, 45)
+local aligned = fuzzy.down(math.abs(diff), 15, 60)
 
 fuzzy.use(fuzzy.NOT(attack), "gkcutb")
 fuzzy.use(fuzzy.NOT(attack), "gkkeepbarea")

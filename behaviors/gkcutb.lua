@@ -5,13 +5,16 @@
 -- clearing it is safe (the keeper faces away from its own net).
 
 local ball = chaos.lps_getLpo(BALL)
-local net = chaos.lps_getLpo(NET2)
 local pos = chaos.gsGetMyPos()
 local vel = chaos.getBallVel()
 
--- Ball velocity in the robot frame.
 local h = math.rad(pos.theta)
 local c, s = math.cos(h), math.sin(h)
+-- The own net's centre in the robot frame, from the global pose (the keeper
+-- has its back to it; the pose changes smoothly, the LPO may not).
+local gx, gy = -2700 - pos.x, 0 - pos.y
+local net = { x = c * gx + s * gy, y = -s * gx + c * gy }
+-- Ball velocity in the robot frame.
 local vx, vy = c * vel.vx + s * vel.vy, -s * vel.vx + c * vel.vy
 local speed = math.sqrt(vx * vx + vy * vy)
 
@@ -22,7 +25,7 @@ local dlen = math.max(1, math.sqrt(dx * dx + dy * dy))
 dx, dy = dx / dlen, dy / dlen
 local towards = 0
 if speed > 1 then towards = (vx * dx + vy * dy) / speed end
-local rolling = fuzzy.AND(fuzzy.up(speed, 150, 400), fuzzy.up(towards, 0.3, 0.7))
+local rolling = fuzzy.AND(fuzzy.up(speed, 100, 300), fuzzy.up(towards, 0.3, 0.7))
 local lx = (1 - rolling) * dx + rolling * (speed > 1 and vx / speed or dx)
 local ly = (1 - rolling) * dy + rolling * (speed > 1 and vy / speed or dy)
 local ll = math.max(1e-6, math.sqrt(lx * lx + ly * ly))
@@ -31,14 +34,14 @@ lx, ly = lx / ll, ly / ll
 local t = -(ball.x * lx + ball.y * ly)
 local py = ball.y + t * ly
 
-fuzzy.rule(fuzzy.up(py, 10, 90), STRAFE, "left_fast")
-fuzzy.rule(fuzzy.tri(py, -25, 0, 25), STRAFE, "none")
-fuzzy.rule(fuzzy.down(py, -90, -10), STRAFE, "right_fast")
+fuzzy.rule(fuzzy.up(py, 0, 150), STRAFE, "left_fast")
+fuzzy.rule(fuzzy.tri(py, -150, 0, 150), STRAFE, "none")
+fuzzy.rule(fuzzy.down(py, -150, 0), STRAFE, "right_fast")
 
 local th = ball.theta
-fuzzy.rule(fuzzy.up(th, 5, 40), TURN, "left")
-fuzzy.rule(fuzzy.tri(th, -8, 0, 8), TURN, "none")
-fuzzy.rule(fuzzy.down(th, -40, -5), TURN, "right")
+fuzzy.rule(fuzzy.up(th, 0, 20), TURN, "left")
+fuzzy.rule(fuzzy.tri(th, -20, 0, 20), TURN, "none")
+fuzzy.rule(fuzzy.down(th, -20, 0), TURN, "right")
 
 fuzzy.rule(fuzzy.ALWAYS, GO, "stop")
 

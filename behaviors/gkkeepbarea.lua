@@ -1,21 +1,18 @@
--- gkkeepbarea: keep inside the goal area while cutting the ball: come back
--- when too far out, too deep or too far to a side. Sets nothing while the
--- keeper is inside its band (so it does not dilute gkcutb's strafing).
+-- gkkeepbarea: keep to the goal area's depth while cutting the ball: come
+-- back when too far out, step forward when too deep. Its GO rules cover
+-- every position (stop inside the band), so its output changes smoothly.
 
 local pos = chaos.gsGetMyPos()
-local DEPTH, HALF = -2450, 450       -- band centre (x) and half width (y), mm
+local DEPTH = -2450                  -- band centre (x), mm
 
--- Correction in the field frame, then in the robot frame.
+-- Correction in the field frame, then along the robot's heading.
 local cx = DEPTH - pos.x
-local cy = 0
-if pos.y > HALF then cy = HALF - pos.y elseif pos.y < -HALF then cy = -HALF - pos.y end
 local h = math.rad(pos.theta)
-local c, s = math.cos(h), math.sin(h)
-local fx, fy = c * cx + s * cy, -s * cx + c * cy
+local fx = math.cos(h) * cx
 
-fuzzy.rule(fuzzy.up(fx, 100, 300), GO, "medium")
-fuzzy.rule(fuzzy.tri(fx, 60, 150, 300), GO, "slow")
-fuzzy.rule(fuzzy.down(fx, -300, -100), GO, "back")
-fuzzy.rule(fuzzy.up(fy, 40, 200), STRAFE, "left")
-fuzzy.rule(fuzzy.down(fy, -200, -40), STRAFE, "right")
-fuzzy.rule(fuzzy.AND(fuzzy.up(math.abs(fy), 150, 300), fuzzy.up(math.abs(fx), 150, 300)), STRAFE, "none")
+-- A fuzzy partition of the correction: stop inside the band.
+fuzzy.rule(fuzzy.up(fx, 150, 400), GO, "medium")
+fuzzy.rule(fuzzy.tri(fx, 0, 150, 400), GO, "slow")
+fuzzy.rule(fuzzy.tri(fx, -150, 0, 150), GO, "stop")
+fuzzy.rule(fuzzy.tri(fx, -400, -150, 0), GO, "back")
+fuzzy.rule(fuzzy.down(fx, -400, -150), GO, "back")

@@ -7,13 +7,15 @@ local known = fuzzy.up(ball.anchoring, 0.1, 0.4)
 local lost = fuzzy.NOT(known)
 
 -- Bearing (degrees)
-local farLeft  = fuzzy.up(th, 40, 80)
-local left     = fuzzy.tri(th, 8, 35, 80)
-local bitLeft  = fuzzy.tri(th, 0, 8, 20)
-local ahead    = fuzzy.tri(th, -6, 0, 6)
-local bitRight = fuzzy.tri(th, -20, -8, 0)
-local right    = fuzzy.tri(th, -80, -35, -8)
-local farRight = fuzzy.down(th, -80, -40)
+-- A fuzzy partition of the bearing (the sets sum to 1 everywhere), so the
+-- output changes smoothly with the input.
+local farLeft   = fuzzy.up(th, 35, 80)
+local left      = fuzzy.tri(th, 8, 35, 80)
+local bitLeft   = fuzzy.tri(th, 0, 8, 35)
+local ahead     = fuzzy.tri(th, -8, 0, 8)
+local bitRight  = fuzzy.tri(th, -35, -8, 0)
+local right     = fuzzy.tri(th, -80, -35, -8)
+local farRight  = fuzzy.down(th, -80, -35)
 local aligned  = fuzzy.down(math.abs(th), 15, 45)
 
 -- Distance from the body centre (mm); the chest touches the ball at ~153.
@@ -39,9 +41,9 @@ fuzzy.rule(fuzzy.AND(known, far, aligned), GO, "fast")
 
 -- Side-step onto the ball when close.
 local closeish = fuzzy.down(rho, 350, 500)
-fuzzy.rule(fuzzy.AND(known, closeish, fuzzy.up(ball.y, 10, 60)), STRAFE, "left_slow")
-fuzzy.rule(fuzzy.AND(known, closeish, fuzzy.down(ball.y, -60, -10)), STRAFE, "right_slow")
-fuzzy.rule(fuzzy.OR(fuzzy.NOT(closeish), fuzzy.tri(ball.y, -30, 0, 30)), STRAFE, "none")
+fuzzy.rule(fuzzy.AND(known, closeish, fuzzy.up(ball.y, 0, 60)), STRAFE, "left_slow")
+fuzzy.rule(fuzzy.AND(known, closeish, fuzzy.down(ball.y, -60, 0)), STRAFE, "right_slow")
+fuzzy.rule(fuzzy.OR(fuzzy.NOT(closeish), fuzzy.NOT(known), fuzzy.tri(ball.y, -60, 0, 60)), STRAFE, "none")
 
 -- Perception: the ball always; a little less once it is well anchored, so
 -- that trackLandMarks can win the camera now and then.

@@ -56,6 +56,8 @@ pub struct RigOptions<'a> {
     pub ball: Point<crate::geometry::Field>,
     pub seed: u64,
     pub config: ControllerConfig,
+    /// Play as player 1 (the goalkeeper).
+    pub player_one: bool,
 }
 
 impl Default for RigOptions<'_> {
@@ -69,6 +71,7 @@ impl Default for RigOptions<'_> {
             ball: Point::new(0.0, 0.0),
             seed: 1,
             config: ControllerConfig::default(),
+            player_one: false,
         }
     }
 }
@@ -89,6 +92,11 @@ impl Rig {
         let config = ControllerConfig {
             behavior: opts.behavior.to_owned(),
             seed: opts.seed,
+            player: if opts.player_one {
+                1
+            } else {
+                opts.config.player
+            },
             ..opts.config
         };
         let ctl = Controller::new(config, store).expect("controller");

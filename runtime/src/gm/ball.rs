@@ -25,7 +25,7 @@ pub struct BallVelocityConfig {
 impl Default for BallVelocityConfig {
     fn default() -> Self {
         Self {
-            window_ms: 1200,
+            window_ms: 800,
             min_samples: 4,
             min_span_ms: 300,
             jump: 600.0,

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::body::Detection;
 use crate::field::FieldConfig;
-use crate::geometry::{Field, Motion, Point, Pose, Robot, to_degrees_normalized};
+use crate::geometry::{Field, Motion, Point, Pose, Robot, normalize_angle, to_degrees_normalized};
 use crate::objects::ObjectId;
 use crate::pam::Lps;
 
@@ -23,6 +23,14 @@ pub struct GmConfig {
     /// Below this pose quality the GM does not predict where static
     /// objects are.
     pub predict_min_quality: f64,
+    /// The reported pose follows odometry and moves this share of the way
+    /// to the filter's estimate each cycle, so that corrections arrive
+    /// smoothly instead of as jumps (behaviors react to the pose).
+    pub smoothing: f64,
+    /// A correction larger than this (mm, degrees), or a filter quality
+    /// below `predict_min_quality`, is taken at once (the robot was moved).
+    pub smoothing_max_mm: f64,
+    pub smoothing_max_deg: f64,
 }
 
 /// Where the global ball estimate comes from.
@@ -91,6 +99,8 @@ pub struct GlobalMap {
     mcl: Mcl,
     ball_velocity: BallVelocity,
     state: GlobalState,
+    /// The reported (smoothed) pose.
+    smoothed: Option<Pose>,
 }
 
 impl GlobalMap {
@@ -109,6 +119,7 @@ impl GlobalMap {
             mcl,
             ball_velocity: BallVelocity::new(config.ball_velocity),
             state,
+            smoothed: None,
         }
     }
 
@@ -125,7 +136,8 @@ impl GlobalMap {
     pub fn update(&mut self, time_ms: u64, odometry: Motion, detections: &[Detection], lps: &Lps) {
         self.mcl.predict(odometry);
         self.mcl.observe(detections);
-        let pose = self.mcl.estimate();
+        let mut pose = self.mcl.estimate();
+        pose.pose = self.smooth(pose.pose, pose.quality, odometry);
         let ball = lps.get(ObjectId::Ball);
         let seen = ball.seen.then_some(ball.position);
         self.ball_velocity.update(time_ms, odometry, seen);
@@ -147,6 +159,30 @@ impl GlobalMap {
         };
     }
 
+    fn smooth(&mut self, target: Pose, quality: f64, odometry: Motion) -> Pose {
+        let c = &self.config;
+        let next = match self.smoothed {
+            Some(prev) if quality >= c.predict_min_quality => {
+                let predicted = prev.compose(odometry);
+                let (dx, dy) = (target.x - predicted.x, target.y - predicted.y);
+                let dt = normalize_angle(target.theta - predicted.theta);
+                if dx.hypot(dy) > c.smoothing_max_mm || dt.abs() > c.smoothing_max_deg.to_radians()
+                {
+                    target
+                } else {
+                    Pose::new(
+                        predicted.x + c.smoothing * dx,
+                        predicted.y + c.smoothing * dy,
+                        normalize_angle(predicted.theta + c.smoothing * dt),
+                    )
+                }
+            }
+            _ => target,
+        };
+        self.smoothed = Some(next);
+        next
+    }
+
     /// Where the GM expects `object` in the robot frame: static objects from
     /// the pose estimate and the field map; the ball only when teammates
     /// report it (the own ball is the LPS's).
@@ -166,6 +202,9 @@ impl Default for GmConfig {
             mcl: MclConfig::default(),
             ball_velocity: BallVelocityConfig::default(),
             predict_min_quality: 0.3,
+            smoothing: 0.3,
+            smoothing_max_mm: 400.0,
+            smoothing_max_deg: 25.0,
         }
     }
 }

@@ -320,3 +320,75 @@ fn the_terms_file_is_hot_reloaded() {
     }
     assert!(close(r.cycle().setpoints.vlin, 150.0));
 }
+
+/// Walk the goalkeeper hierarchy through the introspection API: run each
+/// behavior alone for a cycle, count its own rules, follow its meta-rules.
+#[test]
+fn the_goalkeeper_hierarchy_has_the_papers_rule_counts() {
+    let dir = crate::scenario::default_behaviors_dir();
+    let files: Vec<(String, String)> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "lua"))
+        .map(|p| {
+            (
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                std::fs::read_to_string(&p).unwrap(),
+            )
+        })
+        .collect();
+    let files: Vec<(&str, &str)> = files
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
+    let mut queue = vec!["goalkeeper".to_owned()];
+    let mut seen = std::collections::BTreeSet::new();
+    let (mut mamdani, mut meta, mut kicks, mut perceptual) = (0, 0, 0, 0);
+    while let Some(name) = queue.pop() {
+        if !seen.insert(name.clone()) {
+            continue;
+        }
+        let mut r = Rig::new(RigOptions {
+            files: &files,
+            behavior: &name,
+            player_one: true,
+            ..RigOptions::default()
+        });
+        let rec = r.cycle();
+        assert!(rec.errors.is_empty(), "{name}: {:?}", rec.errors);
+        let node = rec.hbm.unwrap();
+        mamdani += node.rules.len();
+        meta += node.children.len();
+        kicks += node.kicks.len();
+        perceptual += node.own_perceptual_rule_count();
+        queue.extend(node.children.iter().map(|c| c.behavior.clone()));
+    }
+    let expected = [
+        "goalkeeper",
+        "gkscanobj",
+        "gklocalize",
+        "gkclearb",
+        "lookball",
+        "go2ball",
+        "dokick",
+        "alignbnet1",
+        "gktracklms",
+        "gkkeepout",
+        "gkkeeparea",
+        "gkkeepbarea",
+        "gkcutb",
+    ];
+    for b in expected {
+        assert!(seen.contains(b), "{b} is not in the hierarchy: {seen:?}");
+    }
+    assert!(mamdani >= 70, "{mamdani} Mamdani rules");
+    assert!(perceptual >= 12, "{perceptual} perceptual rules");
+    assert!(
+        meta >= 12 && kicks >= 2,
+        "{meta} meta-rules, {kicks} kick rules"
+    );
+    eprintln!(
+        "goalkeeper hierarchy: {} behaviors, {mamdani} Mamdani rules, {meta} meta-rules, {kicks} kick rules, {perceptual} perceptual rules",
+        seen.len()
+    );
+}

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 mod basic;
+mod cdb;
 mod shots;
 
 use crate::cycle::ControllerConfig;
@@ -42,7 +43,7 @@ pub enum ScenarioError {
 }
 
 /// The scenarios `robot scenario` knows.
-pub const NAMES: [&str; 8] = [
+pub const NAMES: [&str; 9] = [
     "lookball",
     "faceball",
     "go2ball",
@@ -51,6 +52,7 @@ pub const NAMES: [&str; 8] = [
     "gm_lookball",
     "gm_go2ball",
     "shots",
+    "cdb",
 ];
 
 /// The behaviors directory: `./behaviors` when it exists, else the
@@ -102,6 +104,7 @@ pub fn run(name: &str, seed: u64, dir: &Path) -> Result<ScenarioRun, ScenarioErr
         "gm_lookball" => basic::localise("lookball", seed, &mut rng, dir),
         "gm_go2ball" => basic::localise("go2ball", seed, &mut rng, dir),
         "shots" => shots::shots(seed, &mut rng, dir),
+        "cdb" => cdb::cdb(seed, &mut rng, dir),
         other => Err(ScenarioError::Unknown(other.to_owned())),
     }
 }
