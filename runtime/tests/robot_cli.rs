@@ -305,3 +305,60 @@ fn fuzzy_eval_gives_fuzzylites_numbers_for_the_reference_controller() {
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn the_trace_carries_the_activation_tree_with_rule_truths() {
+    let dir = temp("hbmtrace");
+    let trace = dir.join("gk.jsonl");
+    let out = robot()
+        .args([
+            "sim",
+            "--behavior",
+            "goalkeeper",
+            "--seconds",
+            "2",
+            "--quiet",
+            "--trace",
+        ])
+        .arg(&trace)
+        .arg("--behaviors")
+        .arg(behaviors())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
+    let tree = &last["hbm"];
+    assert_eq!(tree["behavior"], "goalkeeper");
+    assert_eq!(tree["activation"], 1.0);
+    let children: Vec<&str> = tree["children"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["behavior"].as_str().unwrap())
+        .collect();
+    assert!(
+        children.contains(&"gkclearb") && children.contains(&"gkscanobj"),
+        "{children:?}"
+    );
+    let any_rule = tree["children"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["ran"] == true)
+        .flat_map(|c| c["children"].as_array().unwrap())
+        .flat_map(|g| g["rules"].as_array().unwrap())
+        .next()
+        .unwrap()
+        .clone();
+    assert!(
+        any_rule["truth"].is_number()
+            && any_rule["term"].is_string()
+            && any_rule["var"].is_string()
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
