@@ -180,7 +180,7 @@ fn bench(c: &mut Criterion) {
         });
     });
     group.bench_function("gkcutb_native", |b| {
-        b.iter(|| gkcutb_native(std::hint::black_box(&inputs), &terms))
+        b.iter(|| gkcutb_native(std::hint::black_box(&inputs), &terms));
     });
     group.finish();
 }
