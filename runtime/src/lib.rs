@@ -18,6 +18,7 @@ pub mod game;
 pub mod geometry;
 pub mod gm;
 pub mod hbm;
+pub mod hfsm;
 pub mod lua;
 pub mod objects;
 pub mod pam;

@@ -13,6 +13,7 @@ use crate::body::Kick;
 use crate::game::{GameState, PENALIZED_LUA};
 use crate::gm::GsView;
 use crate::hbm::terms::{ControlVar, TermSet};
+use crate::hfsm::explain::TransitionTest;
 use crate::lua::globals::{GlobalType, GlobalValue, Globals};
 use crate::objects::ObjectId;
 use crate::pam::{LpoView, Needs};
@@ -73,6 +74,10 @@ pub struct ChaosOutputs {
     pub kicks: [f64; 5],
     pub behavior: Option<String>,
     pub hfsm_path: Option<String>,
+    /// The HFSM entered a state this cycle.
+    pub hfsm_entered: bool,
+    /// The transitions the HFSM step tested, in checking order.
+    pub hfsm_transitions: Vec<TransitionTest>,
     pub log: Vec<String>,
 }
 
@@ -169,6 +174,8 @@ pub struct ChaosState {
     pub frame: Frame,
     /// The output terms of `GO`, `STRAFE`, `TURN`.
     pub terms: Option<TermSet>,
+    /// Robot time when the HFSM last entered a state.
+    pub hfsm_state_since: Option<u64>,
 }
 
 impl ChaosState {
@@ -555,8 +562,37 @@ fn persistence(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
 fn beyond_the_paper(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
     functions.push((
         "setHfsmState",
-        lua.create_function(|lua, path: String| {
-            with_state(lua, |s| s.outputs.hfsm_path = Some(path))
+        lua.create_function(|lua, (path, entered): (String, Option<bool>)| {
+            with_state(lua, |s| {
+                s.outputs.hfsm_path = Some(path);
+                if entered == Some(true) {
+                    // Entering a state restarts getBehaviorInfo().
+                    s.outputs.hfsm_entered = true;
+                    s.hfsm_state_since = Some(s.inputs.now_ms);
+                    s.behavior_info = BehaviorInfo {
+                        timer_ms: 0,
+                        is_new: true,
+                    };
+                }
+            })
+        })?,
+    ));
+    functions.push((
+        "setHfsmTransitions",
+        lua.create_function(|lua, list: Table| {
+            let mut tests = Vec::new();
+            for t in list.sequence_values::<Table>() {
+                let t = t?;
+                tests.push(TransitionTest {
+                    level: t.get::<Option<u32>>("level")?.unwrap_or(0),
+                    machine: t.get::<Option<String>>("machine")?.unwrap_or_default(),
+                    name: t.get::<Option<String>>("name")?.unwrap_or_default(),
+                    from: t.get::<Option<String>>("from")?.unwrap_or_default(),
+                    to: t.get::<Option<String>>("to")?.unwrap_or_default(),
+                    result: t.get::<Option<bool>>("result")?.unwrap_or(false),
+                });
+            }
+            with_state(lua, |s| s.outputs.hfsm_transitions = tests)
         })?,
     ));
     let log = lua.create_function(|lua, args: Variadic<Value>| {

@@ -11,6 +11,7 @@ pub mod host;
 pub mod limits;
 pub mod sandbox;
 pub mod scripts;
+pub mod syntax;
 pub mod watch;
 
 #[cfg(test)]

@@ -1,0 +1,15 @@
+//! HFSM — hierarchical finite state machines on top of the HBM (paper §5,
+//! SPEC §5): the project model shared by the robot, the studio and its
+//! CLI; validation; generation of one self-contained Lua file that steps
+//! the machine once per run.
+
+pub mod codegen;
+pub mod explain;
+pub mod model;
+pub mod validate;
+
+#[cfg(test)]
+mod tests;
+
+pub use model::{Machine, Project, ProjectError, State, Transition};
+pub use validate::{Context, Finding, Location, Severity, validate};

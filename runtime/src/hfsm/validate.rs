@@ -1,0 +1,402 @@
+//! Validation of a project (SPEC §5.4). Every finding has a severity, a
+//! location (machine, state or transition, and line:column inside the
+//! code) and a message that says what to do. Lua fragments are checked by
+//! compiling them; behavior names in `chaos.setBehavior("...")` against a
+//! behaviors directory.
+
+use std::collections::{BTreeSet, HashMap};
+
+use serde::{Deserialize, Serialize};
+
+use crate::hfsm::model::{Machine, Project};
+use crate::lua::syntax;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    Error,
+    Warning,
+}
+
+impl Severity {
+    pub fn name(self) -> &'static str {
+        match self {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        }
+    }
+}
+
+/// Where a finding is.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Location {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub machine: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub state: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transition: Option<String>,
+    /// Line and column inside the state's or transition's code.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub line: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub column: Option<u32>,
+}
+
+impl Location {
+    fn project() -> Self {
+        Self::default()
+    }
+    fn machine(m: &str) -> Self {
+        Self {
+            machine: Some(m.to_owned()),
+            ..Self::default()
+        }
+    }
+    fn state(m: &str, s: &str) -> Self {
+        Self {
+            state: Some(s.to_owned()),
+            ..Self::machine(m)
+        }
+    }
+    fn transition(m: &str, t: &str) -> Self {
+        Self {
+            transition: Some(t.to_owned()),
+            ..Self::machine(m)
+        }
+    }
+    fn at(mut self, line: u32, column: u32) -> Self {
+        self.line = Some(line);
+        self.column = Some(column);
+        self
+    }
+
+    /// `Machine/State`, `Machine→Transition` or `Machine`.
+    pub fn describe(&self) -> String {
+        let mut s = match (&self.machine, &self.state, &self.transition) {
+            (Some(m), Some(st), _) => format!("state {m}/{st}"),
+            (Some(m), None, Some(t)) => format!("transition {m}/{t}"),
+            (Some(m), None, None) => format!("machine {m}"),
+            _ => "project".to_owned(),
+        };
+        if let (Some(l), Some(c)) = (self.line, self.column) {
+            s.push_str(&format!(" line {l}:{c}"));
+        }
+        s
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Finding {
+    pub severity: Severity,
+    pub location: Location,
+    pub message: String,
+}
+
+/// What the project may refer to.
+#[derive(Debug, Clone, Default)]
+pub struct Context {
+    /// Known low-level behavior names; `None` skips the check.
+    pub behaviors: Option<BTreeSet<String>>,
+}
+
+struct Out(Vec<Finding>);
+
+impl Out {
+    fn error(&mut self, location: Location, message: String) {
+        self.0.push(Finding {
+            severity: Severity::Error,
+            location,
+            message,
+        });
+    }
+    fn warning(&mut self, location: Location, message: String) {
+        self.0.push(Finding {
+            severity: Severity::Warning,
+            location,
+            message,
+        });
+    }
+}
+
+fn duplicates<'a>(names: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
+    let mut seen = BTreeSet::new();
+    let mut dup = BTreeSet::new();
+    for n in names {
+        if !seen.insert(n) {
+            dup.insert(n);
+        }
+    }
+    dup.into_iter().collect()
+}
+
+/// The `setBehavior("name")` calls with a literal name: (name, line, column).
+pub fn behavior_calls(code: &str) -> Vec<(String, u32, u32)> {
+    let mut out = Vec::new();
+    for (i, line) in code.lines().enumerate() {
+        let mut from = 0;
+        while let Some(k) = line[from..].find("setBehavior") {
+            let at = from + k + "setBehavior".len();
+            from = at;
+            let rest = line[at..].trim_start();
+            let Some(rest) = rest.strip_prefix('(') else {
+                continue;
+            };
+            let rest = rest.trim_start();
+            let Some(quote) = rest.chars().next().filter(|c| *c == '"' || *c == '\'') else {
+                continue;
+            };
+            if let Some(end) = rest[1..].find(quote) {
+                let name = &rest[1..=end];
+                let col = line.len() - rest.len() + 1;
+                out.push((
+                    name.to_owned(),
+                    i as u32 + 1,
+                    line[..col].chars().count() as u32,
+                ));
+            }
+        }
+    }
+    out
+}
+
+fn check_code(
+    out: &mut Out,
+    lua: &mlua::Lua,
+    loc: &Location,
+    code: &str,
+    what: &str,
+    ctx: &Context,
+) {
+    if let Err(e) = syntax::check(lua, code) {
+        out.error(
+            loc.clone().at(e.line, e.column),
+            format!(
+                "Lua syntax error in the {what}: {}; fix the code",
+                e.message
+            ),
+        );
+    }
+    if let Some(known) = &ctx.behaviors {
+        for (name, line, col) in behavior_calls(code) {
+            if !known.contains(&name) {
+                out.error(
+                    loc.clone().at(line, col),
+                    format!(
+                        "setBehavior(\"{name}\"): there is no behavior {name}.lua; create it or use one of: {}",
+                        known.iter().cloned().collect::<Vec<_>>().join(", ")
+                    ),
+                );
+            }
+        }
+    }
+}
+
+/// A containment cycle through `start`, as the chain of machine names.
+fn cycle_from(project: &Project, start: &str) -> Option<Vec<String>> {
+    fn walk(p: &Project, name: &str, stack: &mut Vec<String>) -> Option<Vec<String>> {
+        if let Some(i) = stack.iter().position(|n| n == name) {
+            let mut c = stack[i..].to_vec();
+            c.push(name.to_owned());
+            return Some(c);
+        }
+        let m = p.machine(name)?;
+        stack.push(name.to_owned());
+        for s in &m.states {
+            if let Some(sub) = &s.machine
+                && let Some(c) = walk(p, sub, stack)
+            {
+                return Some(c);
+            }
+        }
+        stack.pop();
+        None
+    }
+    walk(project, start, &mut Vec::new())
+}
+
+fn check_machine(
+    out: &mut Out,
+    lua: &mlua::Lua,
+    p: &Project,
+    m: &Machine,
+    is_root: bool,
+    ctx: &Context,
+) {
+    let name = m.name.as_str();
+    for d in duplicates(m.states.iter().map(|s| s.name.as_str())) {
+        out.error(
+            Location::state(name, d),
+            format!("two states are called {d} in machine {name}; rename one"),
+        );
+    }
+    for d in duplicates(m.transitions.iter().map(|t| t.name.as_str())) {
+        out.error(
+            Location::transition(name, d),
+            format!("two transitions are called {d} in machine {name}; rename one"),
+        );
+    }
+    if m.state(&m.initial).is_none() {
+        out.error(
+            Location::machine(name),
+            format!("the initial state {} is not a state of {name}; set the initial state to one of its states", m.initial),
+        );
+    }
+    for s in &m.states {
+        let loc = Location::state(name, &s.name);
+        match (&s.code, &s.machine) {
+            (Some(_), Some(_)) => out.error(
+                loc.clone(),
+                "a state has either code or a machine, not both; remove one".into(),
+            ),
+            (None, None) => out.error(
+                loc.clone(),
+                "the state has neither code nor a machine; give it code or make it a meta-state"
+                    .into(),
+            ),
+            (_, Some(sub)) if p.machine(sub).is_none() => {
+                out.error(loc.clone(), format!("meta-state of unknown machine {sub}; create machine {sub} or pick an existing one"));
+            }
+            _ => {}
+        }
+        if let Some(code) = &s.code {
+            check_code(out, lua, &loc, code, "state code", ctx);
+        }
+    }
+    for t in &m.transitions {
+        let loc = Location::transition(name, &t.name);
+        if m.state(&t.from).is_none() {
+            out.error(
+                loc.clone(),
+                format!(
+                    "leaves unknown state {}; a transition links two states of the same machine",
+                    t.from
+                ),
+            );
+        }
+        if m.state(&t.to).is_none() {
+            out.error(
+                loc.clone(),
+                format!(
+                    "goes to unknown state {}; a transition links two states of the same machine",
+                    t.to
+                ),
+            );
+        }
+        if t.code.trim().is_empty() {
+            out.error(loc.clone(), "the transition has no code; write a condition, e.g. return chaos.lps_getLpo(BALL).rho < 600".into());
+        } else {
+            check_code(out, lua, &loc, &t.code, "transition code", ctx);
+        }
+    }
+    // Reachability inside the machine: from the initial state along transitions.
+    let mut reached = BTreeSet::from([m.initial.as_str()]);
+    let mut frontier = vec![m.initial.as_str()];
+    while let Some(s) = frontier.pop() {
+        for t in m.transitions.iter().filter(|t| t.from == s) {
+            if reached.insert(t.to.as_str()) {
+                frontier.push(t.to.as_str());
+            }
+        }
+    }
+    for s in &m.states {
+        if !reached.contains(s.name.as_str()) {
+            out.warning(
+                Location::state(name, &s.name),
+                format!(
+                    "unreachable: no transition leads here from {}; add one or remove the state",
+                    m.initial
+                ),
+            );
+        }
+        if !is_root && !m.transitions.iter().any(|t| t.from == s.name) {
+            out.warning(
+                Location::state(name, &s.name),
+                "no transition leaves this state: only a transition of an outer machine can end it"
+                    .into(),
+            );
+        }
+    }
+    // Shadowed transitions: same source, identical code, checked earlier.
+    let mut by_key: HashMap<(&str, String), &str> = HashMap::new();
+    for s in &m.states {
+        for t in m.transitions_from(&s.name) {
+            let key = (
+                t.from.as_str(),
+                t.code.split_whitespace().collect::<Vec<_>>().join(" "),
+            );
+            if let Some(first) = by_key.get(&key) {
+                out.warning(
+                    Location::transition(name, &t.name),
+                    format!("never fires: {first} leaves the same state with the same condition and is checked first"),
+                );
+            } else {
+                by_key.insert(key, t.name.as_str());
+            }
+        }
+    }
+}
+
+/// Validate a project. Findings are in a stable order (errors first).
+pub fn validate(project: &Project, ctx: &Context) -> Vec<Finding> {
+    let lua = mlua::Lua::new();
+    let mut out = Out(Vec::new());
+    for d in duplicates(project.machines.iter().map(|m| m.name.as_str())) {
+        out.error(
+            Location::machine(d),
+            format!("two machines are called {d}; rename one"),
+        );
+    }
+    if project.machine(&project.root).is_none() {
+        out.error(
+            Location::project(),
+            format!(
+                "the root machine {} does not exist; set root to one of the machines",
+                project.root
+            ),
+        );
+    }
+    let mut reported_cycles = BTreeSet::new();
+    for m in &project.machines {
+        if let Some(chain) = cycle_from(project, &m.name) {
+            let mut key = chain[..chain.len() - 1].to_vec();
+            key.sort();
+            if reported_cycles.insert(key) {
+                out.error(
+                    Location::machine(&chain[0]),
+                    format!("machine contains itself: {}; a machine may not contain itself, directly or indirectly", chain.join(" → ")),
+                );
+            }
+        }
+    }
+    // Machines used from the root.
+    let mut used = BTreeSet::new();
+    let mut frontier = vec![project.root.as_str()];
+    while let Some(n) = frontier.pop() {
+        if !used.insert(n) {
+            continue;
+        }
+        if let Some(m) = project.machine(n) {
+            frontier.extend(m.states.iter().filter_map(|s| s.machine.as_deref()));
+        }
+    }
+    for m in &project.machines {
+        check_machine(&mut out, &lua, project, m, m.name == project.root, ctx);
+        if !used.contains(m.name.as_str()) {
+            out.warning(
+                Location::machine(&m.name),
+                format!(
+                    "machine {} is not used from the root {}; add a meta-state for it or remove it",
+                    m.name, project.root
+                ),
+            );
+        }
+    }
+    let mut findings = out.0;
+    findings.sort_by_key(|f| f.severity);
+    findings
+}
+
+pub fn has_errors(findings: &[Finding]) -> bool {
+    findings.iter().any(|f| f.severity == Severity::Error)
+}
