@@ -14,6 +14,7 @@ use crate::game::{RefereeInfo, Team};
 use crate::geometry::to_degrees_normalized;
 use crate::gm::{GlobalMap, GmConfig, GsView};
 use crate::hbm::{self, HbmConfig, HbmNode};
+use crate::hfsm::explain::TransitionTest;
 use crate::lua::chaos::{BallView, ChaosInputs};
 use crate::lua::{HostError, LuaHost, LuaLimits, ScriptError, ScriptEvent, ScriptStore};
 use crate::objects::ObjectId;
@@ -105,6 +106,8 @@ pub struct CycleRecord {
     pub t_ms: u64,
     pub behavior: String,
     pub hfsm_path: Option<String>,
+    /// The transitions the HFSM step tested, in checking order.
+    pub hfsm_transitions: Vec<TransitionTest>,
     pub game_state: String,
     pub role: Role,
     pub lps: Vec<LpsEntry>,
@@ -139,6 +142,7 @@ struct BehaviorPass {
     errors: Vec<ScriptError>,
     log: Vec<String>,
     hbm: Option<HbmNode>,
+    hfsm_transitions: Vec<TransitionTest>,
 }
 
 pub struct Controller {
@@ -243,7 +247,7 @@ impl Controller {
             ..BehaviorPass::default()
         };
         if let Some(high) = self.config.high_level.clone() {
-            let (result, event) = self.host.run_script(&high, 1.0);
+            let (result, event) = self.host.run_hfsm(&high);
             events.extend(event);
             if let Err(e) = result {
                 pass.errors.push(e);
@@ -254,7 +258,8 @@ impl Controller {
                 pass.behavior = b;
             }
         }
-        if pass.ok {
+        // No behavior selected (an HFSM state that selects none): stand.
+        if pass.ok && !pass.behavior.is_empty() {
             match hbm::step::run(
                 &mut self.host,
                 &pass.behavior.clone(),
@@ -282,6 +287,7 @@ impl Controller {
             pass.needs = out.needs;
         }
         pass.hfsm_path = out.hfsm_path;
+        pass.hfsm_transitions = out.hfsm_transitions;
         pass.log = out.log;
         pass
     }
@@ -360,6 +366,7 @@ impl Controller {
             t_ms: now,
             behavior: pass.behavior,
             hfsm_path: pass.hfsm_path,
+            hfsm_transitions: pass.hfsm_transitions,
             game_state: self.referee.state_name().to_owned(),
             role: self.role,
             lps: ObjectId::ALL

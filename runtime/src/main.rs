@@ -29,9 +29,14 @@ struct Cli {
 enum Command {
     /// Run one simulated robot headless and print a JSON summary line.
     Sim {
-        /// The low-level behavior to run (a file BEHAVIOR.lua in the behaviors directory).
-        #[arg(long, default_value = "go2ball")]
-        behavior: String,
+        /// The low-level behavior to run (a file BEHAVIOR.lua in the behaviors
+        /// directory); with --hfsm, the one run while the HFSM selects none.
+        #[arg(long)]
+        behavior: Option<String>,
+        /// Run an HFSM (a project .hfsm.json or its generated .lua) as the
+        /// high-level step each cycle, before the HBM.
+        #[arg(long)]
+        hfsm: Option<PathBuf>,
         /// The behaviors directory (default: ./behaviors, else the workspace's).
         #[arg(long)]
         behaviors: Option<PathBuf>,
@@ -60,7 +65,8 @@ enum Command {
     },
     /// Run a named scenario for one or more seeds and print a JSON report.
     Scenario {
-        /// One of: lookball, faceball, go2ball, alignbnet1, dokick, gm_lookball, gm_go2ball.
+        /// One of: lookball, faceball, go2ball, alignbnet1, dokick, gm_lookball,
+        /// gm_go2ball, shots, cdb, score.
         name: String,
         /// First seed.
         #[arg(long, default_value_t = 1)]
@@ -70,6 +76,12 @@ enum Command {
         runs: u64,
         #[arg(long)]
         behaviors: Option<PathBuf>,
+        /// The HFSM the scenario runs (score: default projects/attacker.hfsm.json).
+        #[arg(long)]
+        hfsm: Option<PathBuf>,
+        /// Defend the net with the opponent's goalkeeper (score).
+        #[arg(long)]
+        goalie: bool,
     },
 }
 
@@ -133,6 +145,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Sim {
             behavior,
+            hfsm,
             behaviors,
             seconds,
             seed,
@@ -146,6 +159,13 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 "--seconds must be a positive number"
             );
             let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
+            let behavior = behavior.unwrap_or_else(|| {
+                if hfsm.is_some() {
+                    String::new()
+                } else {
+                    "go2ball".to_owned()
+                }
+            });
             let config = SimRunConfig {
                 seconds,
                 seed,
@@ -158,11 +178,12 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                     ..ControllerConfig::default()
                 },
                 echo_log: !quiet,
+                hfsm,
                 ..SimRunConfig::default()
             };
             let path = dir.join(format!("{behavior}.lua"));
             anyhow::ensure!(
-                path.is_file(),
+                behavior.is_empty() || path.is_file(),
                 "behavior '{behavior}' not found: {} does not exist",
                 path.display()
             );
@@ -190,10 +211,13 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             seed,
             runs,
             behaviors,
+            hfsm,
+            goalie,
         } => {
             anyhow::ensure!(runs >= 1, "--runs must be at least 1");
             let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
-            let report = scenario::run_many(&name, seed..seed + runs, &dir)?;
+            let options = scenario::ScenarioOptions { hfsm, goalie };
+            let report = scenario::run_many_with(&name, seed..seed + runs, &dir, &options)?;
             println!("{}", serde_json::to_string(&report)?);
             Ok(if report.successes == report.runs {
                 ExitCode::SUCCESS

@@ -91,6 +91,19 @@ impl ObjectId {
         }
     }
 
+    /// The same object seen from the other team's field frame.
+    pub const fn mirrored(self) -> ObjectId {
+        match self {
+            ObjectId::Ball => ObjectId::Ball,
+            ObjectId::Net1 => ObjectId::Net2,
+            ObjectId::Net2 => ObjectId::Net1,
+            ObjectId::Lm1 => ObjectId::Lm4,
+            ObjectId::Lm4 => ObjectId::Lm1,
+            ObjectId::Lm2 => ObjectId::Lm3,
+            ObjectId::Lm3 => ObjectId::Lm2,
+        }
+    }
+
     pub const fn is_static(self) -> bool {
         !matches!(self, ObjectId::Ball)
     }

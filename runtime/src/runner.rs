@@ -28,6 +28,8 @@ pub struct SimRunConfig {
     pub ball_start: Point<Field>,
     /// Echo Lua `print`s and script errors to stderr.
     pub echo_log: bool,
+    /// An HFSM (project JSON or generated Lua) run as the high-level step.
+    pub hfsm: Option<PathBuf>,
 }
 
 impl Default for SimRunConfig {
@@ -44,6 +46,7 @@ impl Default for SimRunConfig {
             robot_start: Pose::new(-1500.0, -600.0, 0.0),
             ball_start: Point::new(0.0, 0.0),
             echo_log: false,
+            hfsm: None,
         }
     }
 }
@@ -56,11 +59,41 @@ pub enum RunError {
     Watch { dir: String, source: notify::Error },
     #[error("behaviors directory {0} does not exist (pass --behaviors DIR)")]
     NoBehaviors(String),
+    #[error("HFSM file {0} does not exist")]
+    NoHfsm(String),
     #[error("cannot write the trace {path}: {source}")]
     Trace {
         path: String,
         source: std::io::Error,
     },
+}
+
+/// The script name an HFSM file runs under: its file name up to the first
+/// dot, reduced to behavior-name characters (`attacker.hfsm.json` →
+/// `attacker`).
+pub fn hfsm_script_name(path: &std::path::Path) -> String {
+    let file = path
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let stem: String = file
+        .split('.')
+        .next()
+        .unwrap_or("")
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if stem.is_empty() {
+        "hfsm".to_owned()
+    } else {
+        stem
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -127,6 +160,8 @@ pub struct Summary {
     pub goals: Goals,
     pub kicks: u64,
     pub kicks_hit: u64,
+    /// The active HFSM path at the end (with `--hfsm`).
+    pub hfsm_path: Option<String>,
     #[serde(rename = "final")]
     pub final_state: Final,
     pub cycle_us: CycleTimes,
@@ -150,6 +185,9 @@ pub struct SimRunner {
     kicks_hit: u64,
     started: Instant,
     last_echoed_error: Option<String>,
+    last_hfsm_path: Option<String>,
+    /// More robots in the world, each with its own controller.
+    others: Vec<(usize, Controller)>,
 }
 
 impl SimRunner {
@@ -171,6 +209,14 @@ impl SimRunner {
         );
         world.place_ball(config.ball_start);
         let mut store = ScriptStore::new(&config.behaviors_dir, config.strategy);
+        if let Some(path) = &config.hfsm {
+            if !path.is_file() {
+                return Err(RunError::NoHfsm(path.display().to_string()));
+            }
+            let name = hfsm_script_name(path);
+            store.register_external(&name, path.clone());
+            config.controller.high_level = Some(name);
+        }
         if config.watch {
             store.watch().map_err(|source| RunError::Watch {
                 dir: config.behaviors_dir.display().to_string(),
@@ -189,7 +235,42 @@ impl SimRunner {
             kicks_hit: 0,
             started: Instant::now(),
             last_echoed_error: None,
+            last_hfsm_path: None,
+            others: Vec::new(),
         })
+    }
+
+    /// Add another robot (world pose) running `config.behavior` (and
+    /// `hfsm`, if given) with behaviors from the same directory.
+    pub fn add_robot(
+        &mut self,
+        mut config: ControllerConfig,
+        pose: Pose,
+        hfsm: Option<PathBuf>,
+    ) -> Result<usize, RunError> {
+        let index = self.world.add_robot(config.team, config.player, pose);
+        config.id = index as u32;
+        config.seed = self.config.seed.wrapping_add(1000 * index as u64);
+        config.field = self.config.sim.field.clone();
+        config.half_fov_deg = self.config.sim.camera.fov_deg / 2.0;
+        config.camera.pan_limit_deg = self.config.sim.camera.pan_limit_deg;
+        let mut store = ScriptStore::new(&self.config.behaviors_dir, self.config.strategy);
+        if let Some(path) = hfsm {
+            let name = hfsm_script_name(&path);
+            store.register_external(&name, path);
+            config.high_level = Some(name);
+        }
+        let controller = Controller::new(config, store)?;
+        self.others.push((index, controller));
+        Ok(index)
+    }
+
+    /// The controller of another robot added with [`SimRunner::add_robot`].
+    pub fn other(&self, index: usize) -> Option<&Controller> {
+        self.others
+            .iter()
+            .find(|(i, _)| *i == index)
+            .map(|(_, c)| c)
     }
 
     /// Write one JSON line per cycle to `path`.
@@ -238,7 +319,14 @@ impl SimRunner {
             let mut body = self.world.body(self.robot);
             self.controller.cycle(&mut body)
         };
+        for (index, controller) in &mut self.others {
+            let mut body = self.world.body(*index);
+            controller.cycle(&mut body);
+        }
         self.cycle_us.push(record.cycle_us);
+        if record.hfsm_path.is_some() {
+            self.last_hfsm_path.clone_from(&record.hfsm_path);
+        }
         if self.config.echo_log {
             self.echo(&record);
         }
@@ -333,6 +421,7 @@ impl SimRunner {
             },
             kicks: self.kicks,
             kicks_hit: self.kicks_hit,
+            hfsm_path: self.last_hfsm_path.clone(),
             final_state: Final {
                 robot: truth.robot,
                 ball: truth.ball,

@@ -10,6 +10,8 @@ pub mod validate;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod validate_tests;
 
 pub use model::{Machine, Project, ProjectError, State, Transition};
 pub use validate::{Context, Finding, Location, Severity, validate};

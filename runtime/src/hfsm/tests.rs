@@ -2,20 +2,23 @@
 //! state with a stub `chaos` table; guards read the global `T` (the step
 //! number) and `F` (flags set by the test).
 
+// The helpers take JSON literals by value to keep the tests short.
+#![allow(clippy::needless_pass_by_value)]
+
 use serde_json::json;
 
 use crate::hfsm::codegen::generate;
 use crate::hfsm::model::Project;
 use crate::hfsm::validate::{Context, Severity, validate};
 
-const STUB: &str = r#"
+const STUB: &str = r"
 chaos = {}
 F = F or {}
 OUT = {}
 function chaos.setHfsmState(p, e) OUT.path = p; OUT.entered = e end
 function chaos.setHfsmTransitions(t) OUT.tested = t end
 function chaos.setBehavior(b) OUT.behavior = b end
-"#;
+";
 
 #[derive(Debug, Clone, PartialEq)]
 struct Step {

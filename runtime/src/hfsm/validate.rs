@@ -5,6 +5,7 @@
 //! behaviors directory.
 
 use std::collections::{BTreeSet, HashMap};
+use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
@@ -80,7 +81,7 @@ impl Location {
             _ => "project".to_owned(),
         };
         if let (Some(l), Some(c)) = (self.line, self.column) {
-            s.push_str(&format!(" line {l}:{c}"));
+            let _ = write!(s, " line {l}:{c}");
         }
         s
     }
@@ -289,6 +290,13 @@ fn check_machine(
             check_code(out, lua, &loc, &t.code, "transition code", ctx);
         }
     }
+    check_flow(out, m, is_root);
+}
+
+/// Warnings about the flow inside a machine: unreachable states, dead
+/// ends in nested machines, shadowed transitions.
+fn check_flow(out: &mut Out, m: &Machine, is_root: bool) {
+    let name = m.name.as_str();
     // Reachability inside the machine: from the initial state along transitions.
     let mut reached = BTreeSet::from([m.initial.as_str()]);
     let mut frontier = vec![m.initial.as_str()];

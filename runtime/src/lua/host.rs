@@ -158,6 +158,44 @@ impl LuaHost {
         chain: f64,
     ) -> (Result<Frame, ScriptError>, Option<ScriptEvent>) {
         let info = self.activate(name);
+        self.run_with_info(name, chain, info)
+    }
+
+    /// Run the HFSM script `name`: `getBehaviorInfo()` inside it answers for
+    /// the active HFSM state (restarted when the step enters a state), and a
+    /// state entry makes every low-level behavior start a new activation.
+    pub fn run_hfsm(&mut self, name: &str) -> (Result<Frame, ScriptError>, Option<ScriptEvent>) {
+        let since = self
+            .lua
+            .app_data_ref::<ChaosState>()
+            .and_then(|s| s.hfsm_state_since);
+        let info = match since {
+            Some(t) => {
+                self.activate(name);
+                BehaviorInfo {
+                    timer_ms: self.now_ms.saturating_sub(t),
+                    is_new: false,
+                }
+            }
+            None => self.activate(name),
+        };
+        let result = self.run_with_info(name, 1.0, info);
+        let entered = self
+            .lua
+            .app_data_ref::<ChaosState>()
+            .is_some_and(|s| s.outputs.hfsm_entered);
+        if entered {
+            self.activations.retain(|k, _| k == name);
+        }
+        result
+    }
+
+    fn run_with_info(
+        &mut self,
+        name: &str,
+        chain: f64,
+        info: BehaviorInfo,
+    ) -> (Result<Frame, ScriptError>, Option<ScriptEvent>) {
         let (function, event) = match self.store.chunk(&self.lua, name) {
             Ok(x) => x,
             Err(e) => return (Err(e), None),

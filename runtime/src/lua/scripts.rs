@@ -110,6 +110,9 @@ pub struct ScriptStore {
     strategy: LoadStrategy,
     entries: HashMap<String, Entry>,
     watcher: Option<ScriptWatcher>,
+    /// Scripts that live outside the directory: a Lua file, or an HFSM
+    /// project (`.json`) whose generated Lua is the script.
+    externals: HashMap<String, PathBuf>,
 }
 
 /// Is `name` a valid behavior name (a file name, not a path)?
@@ -133,7 +136,53 @@ impl ScriptStore {
             strategy,
             entries: HashMap::new(),
             watcher: None,
+            externals: HashMap::new(),
         }
+    }
+
+    /// Make `name` the script in `path` (outside the directory). A `.json`
+    /// path is an HFSM project: its generated Lua is the script, and a
+    /// change of the project is generated again. Register before `watch`.
+    pub fn register_external(&mut self, name: &str, path: PathBuf) {
+        self.externals.insert(name.to_owned(), path);
+    }
+
+    fn is_project(&self, name: &str) -> bool {
+        self.externals
+            .get(name)
+            .is_some_and(|p| p.extension().is_some_and(|e| e == "json"))
+    }
+
+    /// The Lua source of a script from its file content.
+    fn transform(&self, name: &str, raw: String) -> Result<String, ScriptError> {
+        if !self.is_project(name) {
+            return Ok(raw);
+        }
+        let file = self.file_label(name);
+        let project = crate::hfsm::Project::from_json(&raw, &file).map_err(|e| {
+            let mut err = ScriptError::new(
+                ScriptErrorKind::Syntax,
+                name,
+                Some(file.clone()),
+                e.to_string(),
+            );
+            err.line = u32::try_from(e.line).ok();
+            err
+        })?;
+        crate::hfsm::codegen::generate(&project, &file).map_err(|e| {
+            let first = e
+                .findings
+                .iter()
+                .find(|f| f.severity == crate::hfsm::Severity::Error)
+                .map(|f| format!("{}: {}", f.location.describe(), f.message))
+                .unwrap_or_default();
+            ScriptError::new(
+                ScriptErrorKind::Syntax,
+                name,
+                Some(file.clone()),
+                format!("{e}: {first}"),
+            )
+        })
     }
 
     pub fn dir(&self) -> &Path {
@@ -145,13 +194,21 @@ impl ScriptStore {
     }
 
     pub fn path_of(&self, name: &str) -> PathBuf {
-        self.dir.join(chunk_name(name))
+        self.externals
+            .get(name)
+            .cloned()
+            .unwrap_or_else(|| self.dir.join(chunk_name(name)))
     }
 
     /// Start watching the directory for changes (needed for `source` and
     /// `bytecode`; `reload` reads the file on every call anyway).
     pub fn watch(&mut self) -> notify::Result<()> {
-        self.watcher = Some(ScriptWatcher::start(&self.dir)?);
+        let externals: Vec<(PathBuf, String)> = self
+            .externals
+            .iter()
+            .map(|(name, path)| (path.clone(), name.clone()))
+            .collect();
+        self.watcher = Some(ScriptWatcher::start(&self.dir, &externals)?);
         Ok(())
     }
 
@@ -218,17 +275,18 @@ impl ScriptStore {
             ));
         }
         let path = self.path_of(name);
-        std::fs::read_to_string(&path).map_err(|e| {
+        let raw = std::fs::read_to_string(&path).map_err(|e| {
             ScriptError::new(
                 ScriptErrorKind::Io,
                 name,
                 Some(self.file_label(name)),
                 format!(
                     "cannot read behavior '{name}': {e} (is it in {}?)",
-                    self.dir.display()
+                    path.parent().unwrap_or(&self.dir).display()
                 ),
             )
-        })
+        })?;
+        self.transform(name, raw)
     }
 
     fn install(&mut self, lua: &mlua::Lua, name: &str, source: String) -> Result<u32, ScriptError> {
@@ -313,7 +371,13 @@ impl ScriptStore {
             // Under `reload` the next call would read the file anyway; offering
             // it here as well reports a broken version at once.
             match change.content {
-                Some(source) => events.extend(self.offer(lua, &change.name, source)),
+                Some(raw) => match self.transform(&change.name, raw) {
+                    Ok(source) => events.extend(self.offer(lua, &change.name, source)),
+                    Err(error) if self.entries.contains_key(&change.name) => {
+                        events.push(ScriptEvent::Rejected { error });
+                    }
+                    Err(_) => {}
+                },
                 None if self.entries.contains_key(&change.name)
                     && !self.path_of(&change.name).exists() =>
                 {

@@ -36,7 +36,9 @@ pub fn behavior_name(path: &Path) -> Option<String> {
 const QUIET: Duration = Duration::from_millis(30);
 
 impl ScriptWatcher {
-    pub fn start(dir: &Path) -> notify::Result<Self> {
+    /// Watch `dir` for `<name>.lua` files, and each external file for the
+    /// script name it stands for.
+    pub fn start(dir: &Path, externals: &[(PathBuf, String)]) -> notify::Result<Self> {
         let (raw_tx, raw_rx) = mpsc::channel::<PathBuf>();
         let mut watcher =
             notify::recommended_watcher(move |res: notify::Result<notify::Event>| {
@@ -55,6 +57,31 @@ impl ScriptWatcher {
                 }
             })?;
         watcher.watch(dir, RecursiveMode::NonRecursive)?;
+        let mut watched = vec![dir.to_path_buf()];
+        let mut by_file: Vec<(PathBuf, String)> = Vec::new();
+        for (path, name) in externals {
+            let parent = path
+                .parent()
+                .filter(|p| !p.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            let parent = parent
+                .canonicalize()
+                .unwrap_or_else(|_| parent.to_path_buf());
+            if !watched.contains(&parent) {
+                watcher.watch(&parent, RecursiveMode::NonRecursive)?;
+                watched.push(parent.clone());
+            }
+            if let Some(file) = path.file_name() {
+                by_file.push((parent.join(file), name.clone()));
+            }
+        }
+        let dir_abs = dir.canonicalize().unwrap_or_else(|_| dir.to_path_buf());
+        let canonical = |p: &Path| -> PathBuf {
+            match (p.parent(), p.file_name()) {
+                (Some(d), Some(f)) => d.canonicalize().unwrap_or_else(|_| d.to_path_buf()).join(f),
+                _ => p.to_path_buf(),
+            }
+        };
         let (tx, changes) = mpsc::channel();
         std::thread::Builder::new()
             .name("script-watch".into())
@@ -67,7 +94,15 @@ impl ScriptWatcher {
                         }
                         Err(RecvTimeoutError::Timeout) => {
                             for p in std::mem::take(&mut pending) {
-                                if let Some(name) = behavior_name(&p) {
+                                let p = canonical(&p);
+                                let external = by_file
+                                    .iter()
+                                    .find(|(f, _)| *f == p)
+                                    .map(|(_, n)| n.clone());
+                                let in_dir = p.parent().is_some_and(|d| d == dir_abs);
+                                let name = external
+                                    .or_else(|| if in_dir { behavior_name(&p) } else { None });
+                                if let Some(name) = name {
                                     let content = std::fs::read_to_string(&p).ok();
                                     if tx.send(FileChange { name, content }).is_err() {
                                         return;

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 mod basic;
 mod cdb;
+mod score;
 mod shots;
 
 use crate::cycle::ControllerConfig;
@@ -43,7 +44,7 @@ pub enum ScenarioError {
 }
 
 /// The scenarios `robot scenario` knows.
-pub const NAMES: [&str; 9] = [
+pub const NAMES: [&str; 10] = [
     "lookball",
     "faceball",
     "go2ball",
@@ -53,6 +54,7 @@ pub const NAMES: [&str; 9] = [
     "gm_go2ball",
     "shots",
     "cdb",
+    "score",
 ];
 
 /// The behaviors directory: `./behaviors` when it exists, else the
@@ -92,8 +94,40 @@ pub(crate) fn runner(
     })
 }
 
+/// Options some scenarios take.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ScenarioOptions {
+    /// The HFSM to run (scenario `score`).
+    pub hfsm: Option<PathBuf>,
+    /// Put the opponent's goalkeeper in the net (scenario `score`).
+    pub goalie: bool,
+}
+
+/// The HFSM projects directory: `./projects` when it exists, else the
+/// workspace's own.
+pub fn default_projects_dir() -> PathBuf {
+    let local = PathBuf::from("projects");
+    if local.is_dir() {
+        local
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("..")
+            .join("projects")
+    }
+}
+
 /// Run scenario `name` once with `seed`.
 pub fn run(name: &str, seed: u64, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
+    run_with(name, seed, dir, &ScenarioOptions::default())
+}
+
+/// Run scenario `name` once with `seed` and `options`.
+pub fn run_with(
+    name: &str,
+    seed: u64,
+    dir: &Path,
+    options: &ScenarioOptions,
+) -> Result<ScenarioRun, ScenarioError> {
     let mut rng = Rng::fork(seed, name);
     match name {
         "lookball" => basic::lookball(seed, &mut rng, dir),
@@ -105,6 +139,7 @@ pub fn run(name: &str, seed: u64, dir: &Path) -> Result<ScenarioRun, ScenarioErr
         "gm_go2ball" => basic::localise("go2ball", seed, &mut rng, dir),
         "shots" => shots::shots(seed, &mut rng, dir),
         "cdb" => cdb::cdb(seed, &mut rng, dir),
+        "score" => score::score(seed, &mut rng, dir, options),
         other => Err(ScenarioError::Unknown(other.to_owned())),
     }
 }
@@ -115,9 +150,19 @@ pub fn run_many(
     seeds: impl IntoIterator<Item = u64>,
     dir: &Path,
 ) -> Result<ScenarioReport, ScenarioError> {
+    run_many_with(name, seeds, dir, &ScenarioOptions::default())
+}
+
+/// Run `name` for every seed, with `options`.
+pub fn run_many_with(
+    name: &str,
+    seeds: impl IntoIterator<Item = u64>,
+    dir: &Path,
+    options: &ScenarioOptions,
+) -> Result<ScenarioReport, ScenarioError> {
     let mut details = Vec::new();
     for seed in seeds {
-        details.push(run(name, seed, dir)?);
+        details.push(run_with(name, seed, dir, options)?);
     }
     Ok(ScenarioReport {
         scenario: name.to_owned(),

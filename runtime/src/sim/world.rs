@@ -290,16 +290,39 @@ pub struct SimBody<'a> {
     index: usize,
 }
 
+impl World {
+    /// A robot's pose in its own team's field frame (the away side's frame
+    /// is the world turned by 180°).
+    pub fn pose_in_team_frame(&self, index: usize) -> Pose {
+        let r = &self.robots[index];
+        match r.team {
+            Team::Home => r.pose,
+            Team::Away => Pose::new(
+                -r.pose.x,
+                -r.pose.y,
+                crate::geometry::normalize_angle(r.pose.theta + std::f64::consts::PI),
+            ),
+        }
+    }
+}
+
 impl Body for SimBody<'_> {
     fn sense(&mut self) -> Sensation {
         let objects = self.world.object_positions();
         let w = &mut *self.world;
         let time_ms = w.time_ms();
         let walker = &mut w.robots[self.index];
-        let detections =
+        let mut detections =
             w.config
                 .camera
                 .detect(&mut w.rng_camera, walker.pose, walker.head.pan, &objects);
+        if walker.team == Team::Away {
+            // The away side attacks −x: in its own frame the nets and
+            // beacons swap (the field turned by 180°).
+            for d in &mut detections {
+                d.object = d.object.mirrored();
+            }
+        }
         let odometry = walker.take_odometry(&mut w.rng_odometry, &w.config.odometry);
         Sensation {
             time_ms,

@@ -1,0 +1,214 @@
+//! One test per finding kind of SPEC §5.4.
+
+use std::collections::BTreeSet;
+
+use serde_json::json;
+
+use crate::hfsm::model::Project;
+use crate::hfsm::validate::{Context, Finding, Severity, validate};
+
+fn base() -> serde_json::Value {
+    json!({
+        "format": "hfsm-project/1", "name": "v", "root": "Root",
+        "machines": [
+            { "name": "Root", "initial": "A",
+              "states": [
+                { "name": "A", "code": "chaos.setBehavior(\"go2ball\")" },
+                { "name": "B", "machine": "Sub" } ],
+              "transitions": [
+                { "name": "AB", "from": "A", "to": "B", "priority": 1, "code": "return chaos.lps_getLpo(BALL).rho < 600" },
+                { "name": "BA", "from": "B", "to": "A", "priority": 1, "code": "return chaos.lps_getLpo(BALL).rho > 900" } ] },
+            { "name": "Sub", "initial": "X",
+              "states": [
+                { "name": "X", "code": "chaos.setBehavior(\"dokick\")" },
+                { "name": "Y", "code": "chaos.setBehavior(\"go2ball\")" } ],
+              "transitions": [
+                { "name": "XY", "from": "X", "to": "Y", "code": "return true" },
+                { "name": "YX", "from": "Y", "to": "X", "code": "return false" } ] }
+        ]
+    })
+}
+
+fn findings(edit: impl FnOnce(&mut serde_json::Value)) -> Vec<Finding> {
+    let mut v = base();
+    edit(&mut v);
+    let p = Project::from_json(&v.to_string(), "v.json").unwrap();
+    let ctx = Context {
+        behaviors: Some(BTreeSet::from(["go2ball".to_owned(), "dokick".to_owned()])),
+    };
+    validate(&p, &ctx)
+}
+
+fn only(f: &[Finding], severity: Severity, needle: &str) -> Finding {
+    let hits: Vec<&Finding> = f
+        .iter()
+        .filter(|x| x.severity == severity && x.message.contains(needle))
+        .collect();
+    assert_eq!(hits.len(), 1, "expected one '{needle}' finding, got {f:#?}");
+    hits[0].clone()
+}
+
+#[test]
+fn the_base_project_is_clean() {
+    let f = findings(|_| {});
+    assert!(f.is_empty(), "{f:#?}");
+}
+
+#[test]
+fn unknown_root() {
+    let f = findings(|v| v["root"] = json!("Nope"));
+    only(&f, Severity::Error, "root machine Nope does not exist");
+}
+
+#[test]
+fn unknown_initial() {
+    let f = findings(|v| v["machines"][1]["initial"] = json!("Z"));
+    let e = only(&f, Severity::Error, "initial state Z");
+    assert_eq!(e.location.machine.as_deref(), Some("Sub"));
+}
+
+#[test]
+fn unknown_target_and_source() {
+    let f = findings(|v| v["machines"][0]["transitions"][0]["to"] = json!("Gone"));
+    let e = only(&f, Severity::Error, "unknown state Gone");
+    assert_eq!(e.location.transition.as_deref(), Some("AB"));
+    let f = findings(|v| v["machines"][0]["transitions"][0]["from"] = json!("Nowhere"));
+    only(&f, Severity::Error, "leaves unknown state Nowhere");
+}
+
+#[test]
+fn unknown_machine_of_a_meta_state() {
+    let f = findings(|v| v["machines"][0]["states"][1]["machine"] = json!("Ghost"));
+    let e = only(&f, Severity::Error, "unknown machine Ghost");
+    assert_eq!(e.location.state.as_deref(), Some("B"));
+}
+
+#[test]
+fn duplicate_names() {
+    let f = findings(|v| v["machines"][1]["name"] = json!("Root"));
+    assert!(f.iter().any(
+        |x| x.severity == Severity::Error && x.message.contains("two machines are called Root")
+    ));
+    let f = findings(|v| v["machines"][1]["states"][1]["name"] = json!("X"));
+    assert!(
+        f.iter()
+            .any(|x| x.message.contains("two states are called X"))
+    );
+    let f = findings(|v| v["machines"][1]["transitions"][1]["name"] = json!("XY"));
+    assert!(
+        f.iter()
+            .any(|x| x.message.contains("two transitions are called XY"))
+    );
+}
+
+#[test]
+fn containment_cycle() {
+    let f = findings(|v| v["machines"][1]["states"][1] = json!({ "name": "Y", "machine": "Root" }));
+    let e = only(&f, Severity::Error, "contains itself");
+    assert!(e.message.contains('→'), "{}", e.message);
+}
+
+#[test]
+fn empty_transition_code() {
+    let f = findings(|v| v["machines"][0]["transitions"][0]["code"] = json!("  "));
+    let e = only(&f, Severity::Error, "no code");
+    assert_eq!(e.location.transition.as_deref(), Some("AB"));
+}
+
+#[test]
+fn a_syntax_error_is_located_at_line_and_column_inside_a_transition() {
+    let f = findings(|v| {
+        v["machines"][0]["transitions"][1]["code"] =
+            json!("local b = chaos.lps_getLpo(BALL)\nreturn b.rho > > 900");
+    });
+    let e = only(
+        &f,
+        Severity::Error,
+        "Lua syntax error in the transition code",
+    );
+    assert_eq!(e.location.transition.as_deref(), Some("BA"));
+    assert_eq!(
+        (e.location.line, e.location.column),
+        (Some(2), Some(16)),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn a_syntax_error_in_state_code() {
+    let f =
+        findings(|v| v["machines"][1]["states"][0]["code"] = json!("chaos.setBehavior(\"dokick\""));
+    let e = only(&f, Severity::Error, "Lua syntax error in the state code");
+    assert_eq!(e.location.state.as_deref(), Some("X"));
+    assert_eq!(e.location.line, Some(1));
+}
+
+#[test]
+fn a_behavior_that_does_not_exist() {
+    let f = findings(|v| {
+        v["machines"][0]["states"][0]["code"] = json!("local x = 1\nchaos.setBehavior('go2bal')");
+    });
+    let e = only(&f, Severity::Error, "no behavior go2bal.lua");
+    assert_eq!((e.location.line, e.location.column), (Some(2), Some(19)));
+    assert!(
+        e.message.contains("go2ball"),
+        "lists what exists: {}",
+        e.message
+    );
+}
+
+#[test]
+fn a_state_with_both_or_neither() {
+    let f = findings(|v| v["machines"][1]["states"][0]["machine"] = json!("Root"));
+    assert!(f.iter().any(|x| x.message.contains("not both")));
+    let f = findings(|v| v["machines"][1]["states"][0] = json!({ "name": "X" }));
+    only(&f, Severity::Error, "neither code nor a machine");
+}
+
+#[test]
+fn unreachable_state_warning() {
+    let f = findings(|v| {
+        v["machines"][1]["states"]
+            .as_array_mut()
+            .unwrap()
+            .push(json!({ "name": "Lonely", "code": "chaos.setBehavior(\"go2ball\")" }));
+    });
+    let w = only(&f, Severity::Warning, "unreachable");
+    assert_eq!(w.location.state.as_deref(), Some("Lonely"));
+}
+
+#[test]
+fn dead_end_in_a_non_root_machine_warning() {
+    let f = findings(|v| {
+        v["machines"][1]["transitions"]
+            .as_array_mut()
+            .unwrap()
+            .truncate(1);
+    });
+    let w = only(&f, Severity::Warning, "no transition leaves this state");
+    assert_eq!(w.location.state.as_deref(), Some("Y"));
+}
+
+#[test]
+fn shadowed_transition_warning() {
+    let f = findings(|v| {
+        v["machines"][0]["transitions"]
+            .as_array_mut()
+            .unwrap()
+            .push(json!({ "name": "AB2", "from": "A", "to": "A", "priority": 5, "code": "return  chaos.lps_getLpo(BALL).rho < 600 " }));
+    });
+    let w = only(&f, Severity::Warning, "never fires");
+    assert_eq!(w.location.transition.as_deref(), Some("AB2"));
+    assert!(w.message.contains("AB"));
+}
+
+#[test]
+fn unused_machine_warning() {
+    let f = findings(|v| {
+        v["machines"]
+            .as_array_mut()
+            .unwrap()
+            .push(json!({ "name": "Spare", "initial": "S", "states": [ { "name": "S", "code": "chaos.setBehavior(\"go2ball\")" } ] }));
+    });
+    only(&f, Severity::Warning, "not used from the root");
+}
