@@ -5,6 +5,7 @@
 
 pub mod codegen;
 pub mod explain;
+pub mod locate;
 pub mod model;
 pub mod validate;
 

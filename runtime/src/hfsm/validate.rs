@@ -408,3 +408,53 @@ pub fn validate(project: &Project, ctx: &Context) -> Vec<Finding> {
 pub fn has_errors(findings: &[Finding]) -> bool {
     findings.iter().any(|f| f.severity == Severity::Error)
 }
+
+impl Finding {
+    /// Where the finding is in the project's JSON text (line, column):
+    /// inside the code string when it has a line and column, else at the
+    /// element.
+    pub fn file_position(
+        &self,
+        project: &Project,
+        map: &crate::hfsm::locate::JsonMap,
+    ) -> (usize, usize) {
+        let loc = &self.location;
+        let Some(mi) = loc
+            .machine
+            .as_ref()
+            .and_then(|m| project.machines.iter().position(|x| &x.name == m))
+        else {
+            let root = if self.message.contains("root") {
+                map.position("root")
+            } else {
+                None
+            };
+            return root.unwrap_or((1, 1));
+        };
+        let machine = &project.machines[mi];
+        let element = if let Some(s) = &loc.state {
+            machine
+                .states
+                .iter()
+                .position(|x| &x.name == s)
+                .map(|k| format!("machines[{mi}].states[{k}]"))
+        } else if let Some(t) = &loc.transition {
+            machine
+                .transitions
+                .iter()
+                .position(|x| &x.name == t)
+                .map(|k| format!("machines[{mi}].transitions[{k}]"))
+        } else {
+            None
+        };
+        let Some(element) = element else {
+            return map.position(&format!("machines[{mi}]")).unwrap_or((1, 1));
+        };
+        if let (Some(l), Some(c)) = (loc.line, loc.column)
+            && let Some(p) = map.position_in_string(&format!("{element}.code"), l, c)
+        {
+            return p;
+        }
+        map.position(&element).unwrap_or((1, 1))
+    }
+}
