@@ -10,6 +10,8 @@ pub mod model;
 pub mod validate;
 
 #[cfg(test)]
+mod stock_lua_tests;
+#[cfg(test)]
 mod tests;
 #[cfg(test)]
 mod validate_tests;
