@@ -58,6 +58,9 @@ pub struct RigOptions<'a> {
     pub config: ControllerConfig,
     /// Play as player 1 (the goalkeeper).
     pub player_one: bool,
+    /// An HFSM file (name, content) written to the directory and run as the
+    /// high-level step.
+    pub hfsm: Option<(&'a str, &'a str)>,
 }
 
 impl Default for RigOptions<'_> {
@@ -72,6 +75,7 @@ impl Default for RigOptions<'_> {
             seed: 1,
             config: ControllerConfig::default(),
             player_one: false,
+            hfsm: None,
         }
     }
 }
@@ -86,6 +90,14 @@ impl Rig {
         world.add_robot(Team::Home, 2, opts.robot);
         world.place_ball(opts.ball);
         let mut store = ScriptStore::new(dir.path(), opts.strategy);
+        let mut high_level = opts.config.high_level.clone();
+        if let Some((file, content)) = opts.hfsm {
+            dir.write(file, content);
+            let path = dir.path().join(file);
+            let name = crate::runner::hfsm_script_name(&path);
+            store.register_external(&name, path);
+            high_level = Some(name);
+        }
         if opts.watch {
             store.watch().expect("watch");
         }
@@ -97,6 +109,7 @@ impl Rig {
             } else {
                 opts.config.player
             },
+            high_level,
             ..opts.config
         };
         let ctl = Controller::new(config, store).expect("controller");

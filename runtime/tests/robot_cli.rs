@@ -362,3 +362,91 @@ fn the_trace_carries_the_activation_tree_with_rule_truths() {
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn sim_runs_an_hfsm_project_or_its_generated_lua() {
+    let dir = temp("hfsm");
+    let project = Path::new(env!("CARGO_MANIFEST_DIR")).join("../projects/attacker.hfsm.json");
+    let trace = dir.join("t.jsonl");
+    let out = robot()
+        .args(["sim", "--seconds", "6", "--quiet", "--hfsm"])
+        .arg(&project)
+        .arg("--trace")
+        .arg(&trace)
+        .arg("--behaviors")
+        .arg(behaviors())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = json_line(&out.stdout);
+    assert!(
+        s["hfsm_path"].as_str().unwrap().starts_with("Attacker/"),
+        "{s}"
+    );
+    assert_eq!(s["script_errors"], 0);
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&trace)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert!(
+        lines
+            .iter()
+            .all(|l| l["hfsm_path"].as_str().unwrap().starts_with("Attacker/"))
+    );
+    let tested: Vec<&serde_json::Value> = lines
+        .iter()
+        .flat_map(|l| l["hfsm_transitions"].as_array().unwrap())
+        .collect();
+    assert!(!tested.is_empty());
+    assert!(
+        tested
+            .iter()
+            .all(|t| t["name"].is_string() && t["result"].is_boolean() && t["level"].is_number())
+    );
+    let behaviors_run: std::collections::BTreeSet<&str> = lines
+        .iter()
+        .map(|l| l["behavior"].as_str().unwrap())
+        .collect();
+    assert!(
+        behaviors_run.contains("faceball") || behaviors_run.contains("go2ball"),
+        "{behaviors_run:?}"
+    );
+
+    // The generated Lua runs the same way.
+    let p = runtime::hfsm::Project::load(&project).unwrap();
+    let lua = dir.join("attacker.lua");
+    std::fs::write(
+        &lua,
+        runtime::hfsm::codegen::generate(&p, "attacker.hfsm.json").unwrap(),
+    )
+    .unwrap();
+    let out = robot_with_behaviors(&[
+        "sim",
+        "--seconds",
+        "3",
+        "--quiet",
+        "--hfsm",
+        lua.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        json_line(&out.stdout)["hfsm_path"]
+            .as_str()
+            .unwrap()
+            .starts_with("Attacker/")
+    );
+    // A missing file is a clear error.
+    let out = robot_with_behaviors(&["sim", "--hfsm", "/nonexistent/x.hfsm.json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.hfsm.json"));
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -10,6 +10,8 @@ pub mod model;
 pub mod validate;
 
 #[cfg(test)]
+mod robot_tests;
+#[cfg(test)]
 mod stock_lua_tests;
 #[cfg(test)]
 mod tests;

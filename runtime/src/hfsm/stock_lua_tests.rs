@@ -5,6 +5,7 @@
 //! attacker project (set `UPDATE_GOLDEN=1` to rewrite it after an intended
 //! change of the generator).
 
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::hfsm::codegen::generate;
@@ -52,9 +53,10 @@ fn run_stock(project: &str, steps: &[&str]) -> Vec<String> {
     let mut driver = String::from(STUB);
     driver.push_str("local chunk = assert(loadfile(arg[1]))\n");
     for s in steps {
-        driver.push_str(&format!(
-            "P = {s}\nOUT = {{}}\nchunk()\nprint(OUT.path .. ' ' .. tostring(OUT.behavior))\n"
-        ));
+        let _ = writeln!(
+            driver,
+            "P = {s}\nOUT = {{}}\nchunk()\nprint(OUT.path .. ' ' .. tostring(OUT.behavior))"
+        );
     }
     let drv = dir.join("driver.lua");
     std::fs::write(&drv, driver).unwrap();

@@ -1,0 +1,128 @@
+//! HFSM costs, side by side in one run:
+//! * validation and code generation of a synthetic project of 500 states
+//!   in 10 nested machines (10 levels deep);
+//! * one HFSM step of `projects/attacker.hfsm.json` on the robot's Lua host
+//!   under the three loading strategies (the paper's Fig. 4 for a
+//!   high-level behavior).
+
+use std::path::PathBuf;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use runtime::hfsm::codegen::generate;
+use runtime::hfsm::{Context, Machine, Project, State, Transition, validate};
+use runtime::lua::chaos::ChaosInputs;
+use runtime::lua::{LoadStrategy, LuaHost, LuaLimits, ScriptStore};
+use serde_json::Map;
+
+/// 10 machines of 50 states; state 0 of machine k is a meta-state of
+/// machine k+1, so the project nests 10 levels deep.
+fn synthetic() -> Project {
+    let mut machines = Vec::new();
+    for k in 0..10 {
+        let name = format!("M{k}");
+        let mut states = Vec::new();
+        let mut transitions = Vec::new();
+        for s in 0..50 {
+            let (code, machine) = if s == 0 && k < 9 {
+                (None, Some(format!("M{}", k + 1)))
+            } else {
+                (
+                    Some(format!(
+                        "local ball = chaos.lps_getLpo(BALL)\nif ball.rho < {} then chaos.setBehavior(\"go2ball\") else chaos.setBehavior(\"faceball\") end",
+                        300 + 10 * s
+                    )),
+                    None,
+                )
+            };
+            states.push(State {
+                name: format!("S{s}"),
+                code,
+                machine,
+                pos: Some([f64::from(s) * 100.0, f64::from(k) * 100.0]),
+                extra: Map::new(),
+            });
+            transitions.push(Transition {
+                name: format!("T{s}"),
+                from: format!("S{s}"),
+                to: format!("S{}", (s + 1) % 50),
+                priority: i64::from(s % 3),
+                code: format!(
+                    "return chaos.lps_getLpo(BALL).anchoring > {:.2}",
+                    f64::from(s) / 50.0
+                ),
+                extra: Map::new(),
+            });
+            transitions.push(Transition {
+                name: format!("Back{s}"),
+                from: format!("S{s}"),
+                to: "S1".into(),
+                priority: 5,
+                code: format!("return chaos.getBehaviorInfo().timer > {}", 1000 + s),
+                extra: Map::new(),
+            });
+        }
+        machines.push(Machine {
+            name,
+            initial: "S1".into(),
+            states,
+            transitions,
+            extra: Map::new(),
+        });
+    }
+    Project {
+        format: runtime::hfsm::model::FORMAT.into(),
+        name: "synthetic".into(),
+        root: "M0".into(),
+        machines,
+        extra: Map::new(),
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let mut group = c.benchmark_group("hfsm");
+    let project = synthetic();
+    let states: usize = project.machines.iter().map(|m| m.states.len()).sum();
+    assert_eq!(states, 500);
+    let findings = validate(&project, &Context::default());
+    assert!(
+        !runtime::hfsm::validate::has_errors(&findings),
+        "{findings:?}"
+    );
+    group.sample_size(20);
+    group.bench_function("validate_500_states", |b| {
+        b.iter(|| validate(&project, &Context::default()));
+    });
+    group.bench_function("generate_500_states", |b| {
+        b.iter(|| generate(&project, "synthetic.hfsm.json").expect("valid"));
+    });
+
+    let dir = std::env::temp_dir().join(format!("hfsm-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let attacker = Project::load(
+        &PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../projects/attacker.hfsm.json"),
+    )
+    .expect("attacker");
+    std::fs::write(
+        dir.join("attacker.lua"),
+        generate(&attacker, "attacker.hfsm.json").expect("generates"),
+    )
+    .expect("write");
+    group.sample_size(100);
+    for strategy in LoadStrategy::ALL {
+        let mut host =
+            LuaHost::new(ScriptStore::new(&dir, strategy), LuaLimits::default()).expect("host");
+        group.bench_function(format!("attacker_step_{}", strategy.name()), |b| {
+            b.iter(|| {
+                host.begin_cycle(ChaosInputs::default());
+                let (r, _) = host.run_hfsm("attacker");
+                r.expect("steps");
+                host.take_outputs()
+            });
+        });
+    }
+    group.finish();
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
