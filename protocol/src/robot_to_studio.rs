@@ -1,0 +1,125 @@
+//! Messages from a robot to a studio.
+
+use serde::{Deserialize, Serialize};
+
+use crate::envelope::ProtocolError;
+use crate::telemetry::TelemetryFrame;
+
+/// A script the robot has.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ScriptInfo {
+    pub name: String,
+    /// Content hash (16 hex digits, FNV-1a of the source).
+    pub hash: String,
+    pub bytes: usize,
+}
+
+/// Why a command was refused: where (for a script that does not compile)
+/// and what.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Rejection {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub line: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub column: Option<u32>,
+    pub message: String,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LogLevel {
+    /// A Lua `print` or `chaos.log`.
+    Print,
+    /// A script error (compile, runtime, budget, memory).
+    Error,
+    /// The robot itself (a script replaced, a push rejected, …).
+    Info,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct LogLine {
+    /// Robot time, ms.
+    pub t_ms: u64,
+    pub level: LogLevel,
+    /// The behavior that printed or failed, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub behavior: Option<String>,
+    pub text: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Message {
+    Hello {
+        version: u8,
+        robot_id: u32,
+        team: String,
+        player: u8,
+        script_cache: String,
+        scripts: Vec<ScriptInfo>,
+        /// The HFSM the robot runs, if any.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        hfsm: Option<String>,
+    },
+    /// The robot will not talk (incompatible version, not allowed).
+    Refused {
+        reason: String,
+    },
+    Ack {
+        request: u64,
+        message: String,
+    },
+    Reject {
+        request: u64,
+        rejection: Rejection,
+    },
+    /// Which chunks of a message are still missing.
+    ChunkStatus {
+        msg_id: u64,
+        count: u16,
+        missing: Vec<u16>,
+    },
+    Script {
+        request: u64,
+        name: String,
+        source: String,
+    },
+    Scripts {
+        request: u64,
+        scripts: Vec<ScriptInfo>,
+    },
+    Pong {
+        request: u64,
+        sent_ms: u64,
+        robot_ms: u64,
+    },
+    Telemetry(Box<TelemetryFrame>),
+    Log {
+        lines: Vec<LogLine>,
+    },
+}
+
+impl Message {
+    /// The request this message answers, if any.
+    pub fn answers(&self) -> Option<u64> {
+        match self {
+            Message::Ack { request, .. }
+            | Message::Reject { request, .. }
+            | Message::Script { request, .. }
+            | Message::Scripts { request, .. }
+            | Message::Pong { request, .. } => Some(*request),
+            _ => None,
+        }
+    }
+}
+
+pub fn encode(m: &Message) -> Vec<u8> {
+    serde_json::to_vec(m).unwrap_or_default()
+}
+
+pub fn decode(bytes: &[u8]) -> Result<Message, ProtocolError> {
+    serde_json::from_slice(bytes).map_err(|e| ProtocolError::Malformed(e.to_string()))
+}

@@ -1,0 +1,115 @@
+//! Messages from a studio to a robot. Every command carries a `request`
+//! id: the robot answers it once (acknowledgement or rejection) and answers
+//! a repeated request with the same reply, without applying it again.
+
+use serde::{Deserialize, Serialize};
+
+use crate::envelope::ProtocolError;
+
+/// What a pushed script is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScriptKind {
+    /// A low-level behavior (`behaviors/<name>.lua`).
+    Behavior,
+    /// A generated HFSM file.
+    Hfsm,
+}
+
+/// What a telemetry subscription includes beyond the always-present core.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Include {
+    /// The HBM activation tree.
+    pub tree: bool,
+    /// The transitions the HFSM step tested.
+    pub transitions: bool,
+    /// Log lines (Lua prints, script errors).
+    pub log: bool,
+}
+
+impl Default for Include {
+    fn default() -> Self {
+        Self {
+            tree: true,
+            transitions: true,
+            log: true,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Message {
+    /// Start of a conversation: the robot answers with its own hello, or
+    /// refuses an incompatible version.
+    Hello {
+        version: u8,
+        client: String,
+    },
+    /// Telemetry at `rate_hz` (at most the control rate) for ~10 s; renew
+    /// to keep it flowing.
+    Subscribe {
+        rate_hz: f64,
+        include: Include,
+    },
+    Unsubscribe,
+    /// Replace (or create) a script. Compiled on the robot first.
+    PushScript {
+        request: u64,
+        kind: ScriptKind,
+        name: String,
+        source: String,
+    },
+    /// The robot's current source of a script.
+    PullScript {
+        request: u64,
+        name: String,
+    },
+    ListScripts {
+        request: u64,
+    },
+    /// Run one low-level behavior alone (no HFSM).
+    RunBehavior {
+        request: u64,
+        name: String,
+    },
+    /// Run an HFSM script as the high-level step.
+    RunHfsm {
+        request: u64,
+        name: String,
+    },
+    /// Zero set-points, stay stopped until a run command.
+    Stop {
+        request: u64,
+    },
+    Ping {
+        request: u64,
+        sent_ms: u64,
+    },
+}
+
+impl Message {
+    /// The request id of a command, if it has one.
+    pub fn request(&self) -> Option<u64> {
+        match self {
+            Message::PushScript { request, .. }
+            | Message::PullScript { request, .. }
+            | Message::ListScripts { request }
+            | Message::RunBehavior { request, .. }
+            | Message::RunHfsm { request, .. }
+            | Message::Stop { request }
+            | Message::Ping { request, .. } => Some(*request),
+            _ => None,
+        }
+    }
+}
+
+pub fn encode(m: &Message) -> Vec<u8> {
+    serde_json::to_vec(m).unwrap_or_default()
+}
+
+/// Decode one message; anything but exactly one well-formed message is refused.
+pub fn decode(bytes: &[u8]) -> Result<Message, ProtocolError> {
+    serde_json::from_slice(bytes).map_err(|e| ProtocolError::Malformed(e.to_string()))
+}

@@ -1,0 +1,313 @@
+//! Telemetry: one frame per datagram. The wire form ([`TelemetryFrame`])
+//! is compact — short keys, fixed-order arrays, one decimal — so that a
+//! frame with the LPS, the global state, set-points and the HBM activation
+//! tree fits in one datagram; [`TelemetryView`] is the same content with
+//! names (what `studio watch --json` prints).
+
+use serde::{Deserialize, Serialize};
+
+/// The LPS objects in the order of [`TelemetryFrame::lps`].
+pub const OBJECTS: [&str; 7] = ["BALL", "NET1", "NET2", "LM1", "LM2", "LM3", "LM4"];
+
+/// A node of the HBM activation tree: behavior, activation, children.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TreeNode(pub String, pub f64, pub Vec<TreeNode>);
+
+impl TreeNode {
+    fn prune(&mut self, depth: usize) {
+        if depth == 0 {
+            self.2.clear();
+        } else {
+            for c in &mut self.2 {
+                c.prune(depth - 1);
+            }
+        }
+    }
+}
+
+/// One telemetry frame on the wire. Units: mm, degrees, mm/s, deg/s, ms.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct TelemetryFrame {
+    /// Sequence number per robot.
+    pub seq: u64,
+    /// Send time, ms since the Unix epoch (for latency).
+    pub sent: u64,
+    pub robot: u32,
+    pub cycle: u64,
+    /// Robot time, ms.
+    pub t: u64,
+    /// The active low-level behavior ("" when none).
+    pub beh: String,
+    /// The active HFSM path.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path: Option<String>,
+    /// Transitions tested this step, in order: (level, name, fired).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub tested: Vec<(u32, String, bool)>,
+    /// Game state name (`PLAYING`, `PENALIZED`, …).
+    pub state: String,
+    pub role: String,
+    /// Ball booking: booked, owner.
+    pub book: (bool, Option<u32>),
+    /// LPS, in [`OBJECTS`] order: rho, theta, anchoring, seen (0/1), age, need.
+    pub lps: Vec<[f64; 6]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fix: Option<String>,
+    pub scan: bool,
+    /// Head pan.
+    pub pan: f64,
+    /// Pose estimate: x, y, theta, quality, sx, sy, stheta.
+    pub pose: [f64; 7],
+    /// Global ball: x, y, quality; and its source.
+    pub ball: [f64; 3],
+    pub bsrc: String,
+    /// Ball velocity: vx, vy.
+    pub bvel: [f64; 2],
+    /// Teammates: id, x, y, theta, role.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub mates: Vec<[f64; 5]>,
+    /// Set-points asked for and applied: vlin, vlat, vrot.
+    pub sp: [f64; 3],
+    pub app: [f64; 3],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kick: Option<String>,
+    /// HBM activation tree.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tree: Option<TreeNode>,
+    pub cyc_us: u64,
+    /// Script errors since start.
+    pub errs: u64,
+    /// Lua instructions this cycle.
+    pub lua: u64,
+    /// Whether the robot is stopped by a `stop` command.
+    pub stopped: bool,
+    /// Datagrams the robot's link dropped since start (malformed, bad tag,
+    /// replayed, not allowed) and telemetry frames it could not send.
+    pub drops: u64,
+}
+
+/// Round to one decimal (the wire's resolution).
+pub fn round1(x: f64) -> f64 {
+    if x.is_finite() {
+        (x * 10.0).round() / 10.0
+    } else {
+        0.0
+    }
+}
+
+/// Round to two decimals (truth values).
+pub fn round2(x: f64) -> f64 {
+    if x.is_finite() {
+        (x * 100.0).round() / 100.0
+    } else {
+        0.0
+    }
+}
+
+impl TelemetryFrame {
+    pub fn encoded_len(&self) -> usize {
+        serde_json::to_vec(self).map_or(usize::MAX, |v| v.len())
+    }
+
+    /// Drop detail until the JSON is at most `limit` bytes: the tree's
+    /// deeper levels first, then the tested transitions, then the tree.
+    pub fn fit(&mut self, limit: usize) -> bool {
+        for depth in [3, 2, 1, 0] {
+            if self.encoded_len() <= limit {
+                return true;
+            }
+            if let Some(t) = &mut self.tree {
+                t.prune(depth);
+            }
+        }
+        if self.encoded_len() > limit {
+            self.tested.clear();
+        }
+        if self.encoded_len() > limit {
+            self.tree = None;
+        }
+        if self.encoded_len() > limit {
+            self.mates.clear();
+        }
+        self.encoded_len() <= limit
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LpoView {
+    pub object: String,
+    pub rho: f64,
+    pub theta: f64,
+    pub anchoring: f64,
+    pub seen: bool,
+    pub age: u64,
+    pub need: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoseView {
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    pub quality: f64,
+    pub sx: f64,
+    pub sy: f64,
+    pub stheta: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SetPointsView {
+    pub vlin: f64,
+    pub vlat: f64,
+    pub vrot: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TreeView {
+    pub behavior: String,
+    pub activation: f64,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub children: Vec<TreeView>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TestedView {
+    pub level: u32,
+    pub transition: String,
+    pub fired: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MateView {
+    pub id: u32,
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    pub role: u32,
+}
+
+/// A frame with names: what `studio watch --json` prints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TelemetryView {
+    pub robot: u32,
+    pub seq: u64,
+    pub sent_ms: u64,
+    pub cycle: u64,
+    pub t_ms: u64,
+    pub behavior: String,
+    pub hfsm_path: Option<String>,
+    pub hfsm_tested: Vec<TestedView>,
+    pub game_state: String,
+    pub role: String,
+    pub ball_booked: bool,
+    pub ball_owner: Option<u32>,
+    pub lps: Vec<LpoView>,
+    pub fixation: Option<String>,
+    pub scanning: bool,
+    pub head_pan: f64,
+    pub pose: PoseView,
+    pub global_ball: [f64; 2],
+    pub global_ball_quality: f64,
+    pub global_ball_source: String,
+    pub ball_velocity: [f64; 2],
+    pub mates: Vec<MateView>,
+    pub setpoints: SetPointsView,
+    pub applied: SetPointsView,
+    pub kick: Option<String>,
+    pub activation_tree: Option<TreeView>,
+    pub cycle_us: u64,
+    pub script_errors: u64,
+    pub lua_instructions: u64,
+    pub stopped: bool,
+    pub link_drops: u64,
+}
+
+fn tree_view(t: &TreeNode) -> TreeView {
+    TreeView {
+        behavior: t.0.clone(),
+        activation: t.1,
+        children: t.2.iter().map(tree_view).collect(),
+    }
+}
+
+impl From<&TelemetryFrame> for TelemetryView {
+    fn from(f: &TelemetryFrame) -> Self {
+        let sp = |v: [f64; 3]| SetPointsView {
+            vlin: v[0],
+            vlat: v[1],
+            vrot: v[2],
+        };
+        TelemetryView {
+            robot: f.robot,
+            seq: f.seq,
+            sent_ms: f.sent,
+            cycle: f.cycle,
+            t_ms: f.t,
+            behavior: f.beh.clone(),
+            hfsm_path: f.path.clone(),
+            hfsm_tested: f
+                .tested
+                .iter()
+                .map(|(level, transition, fired)| TestedView {
+                    level: *level,
+                    transition: transition.clone(),
+                    fired: *fired,
+                })
+                .collect(),
+            game_state: f.state.clone(),
+            role: f.role.clone(),
+            ball_booked: f.book.0,
+            ball_owner: f.book.1,
+            lps: f
+                .lps
+                .iter()
+                .zip(OBJECTS)
+                .map(|(l, o)| LpoView {
+                    object: o.to_owned(),
+                    rho: l[0],
+                    theta: l[1],
+                    anchoring: l[2],
+                    seen: l[3] > 0.5,
+                    age: l[4] as u64,
+                    need: l[5],
+                })
+                .collect(),
+            fixation: f.fix.clone(),
+            scanning: f.scan,
+            head_pan: f.pan,
+            pose: PoseView {
+                x: f.pose[0],
+                y: f.pose[1],
+                theta: f.pose[2],
+                quality: f.pose[3],
+                sx: f.pose[4],
+                sy: f.pose[5],
+                stheta: f.pose[6],
+            },
+            global_ball: [f.ball[0], f.ball[1]],
+            global_ball_quality: f.ball[2],
+            global_ball_source: f.bsrc.clone(),
+            ball_velocity: f.bvel,
+            mates: f
+                .mates
+                .iter()
+                .map(|m| MateView {
+                    id: m[0] as u32,
+                    x: m[1],
+                    y: m[2],
+                    theta: m[3],
+                    role: m[4] as u32,
+                })
+                .collect(),
+            setpoints: sp(f.sp),
+            applied: sp(f.app),
+            kick: f.kick.clone(),
+            activation_tree: f.tree.as_ref().map(tree_view),
+            cycle_us: f.cyc_us,
+            script_errors: f.errs,
+            lua_instructions: f.lua,
+            stopped: f.stopped,
+            link_drops: f.drops,
+        }
+    }
+}

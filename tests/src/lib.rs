@@ -1,0 +1,4 @@
+//! Helpers for the end-to-end tests in `tests/tests/`: a lossy UDP proxy
+//! between a studio client and a robot.
+
+pub mod proxy;
