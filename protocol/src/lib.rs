@@ -16,6 +16,7 @@ pub mod envelope;
 pub mod robot_to_studio;
 pub mod studio_to_robot;
 pub mod telemetry;
+pub mod transfer;
 
 pub use auth::{ReplayWindow, TeamKey};
 pub use envelope::{Kind, Opened, Opener, ProtocolError, Sealer};

@@ -158,6 +158,7 @@ pub struct Controller {
     cycles: u64,
     script_errors: u64,
     ball_seen_cycles: u64,
+    stopped: bool,
 }
 
 impl Controller {
@@ -175,6 +176,7 @@ impl Controller {
             cycles: 0,
             script_errors: 0,
             ball_seen_cycles: 0,
+            stopped: false,
             config,
         })
     }
@@ -210,6 +212,21 @@ impl Controller {
     /// Run `name` as the low-level behavior from the next cycle on.
     pub fn set_behavior(&mut self, name: &str) {
         name.clone_into(&mut self.config.behavior);
+    }
+
+    /// Run `name` as the high-level (HFSM) step from the next cycle on, or
+    /// none.
+    pub fn set_high_level(&mut self, name: Option<String>) {
+        self.config.high_level = name;
+    }
+
+    /// Stopped: the cycle runs, but set-points are zero and no kick starts.
+    pub fn set_stopped(&mut self, stopped: bool) {
+        self.stopped = stopped;
+    }
+
+    pub fn stopped(&self) -> bool {
+        self.stopped
     }
 
     fn chaos_inputs(&self, now_ms: u64) -> ChaosInputs {
@@ -319,12 +336,7 @@ impl Controller {
         }
         // 4.–5. High-level step, then the selected low-level behavior.
         self.host.begin_cycle(self.chaos_inputs(now));
-        let mut pass = self.run_behaviors(&mut events);
-        for e in &events {
-            if let ScriptEvent::Rejected { error } = e {
-                pass.log.push(format!("rejected new version: {error}"));
-            }
-        }
+        let pass = self.run_behaviors(&mut events);
         let rejections = events
             .iter()
             .filter(|e| matches!(e, ScriptEvent::Rejected { .. }))
@@ -334,7 +346,7 @@ impl Controller {
         let head = self.camera.decide(&pass.needs, &self.lps, sense.head_pan);
         // 7. CM: a failed cycle stops the robot walking for that cycle.
         let period_s = self.config.period_ms as f64 / 1000.0;
-        let actuation = if pass.ok {
+        let actuation = if pass.ok && !self.stopped {
             self.cm.command(
                 &pass.setpoints,
                 &self.referee,

@@ -10,6 +10,7 @@
 //! Depends on `mlua` (vendored Lua 5.4), `notify`, `serde`; never on egui.
 
 pub mod body;
+pub mod cli;
 pub mod cm;
 pub mod cycle;
 pub mod field;
@@ -19,6 +20,7 @@ pub mod geometry;
 pub mod gm;
 pub mod hbm;
 pub mod hfsm;
+pub mod link;
 pub mod lua;
 pub mod objects;
 pub mod pam;

@@ -10,8 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::cycle::{Controller, ControllerConfig, CycleRecord};
 use crate::geometry::{Field, Point, Pose, to_degrees_normalized};
+use crate::link::{CommandKind, LinkConfig, RobotLink};
 use crate::lua::{HostError, LoadStrategy, ScriptStore};
 use crate::sim::{SimConfig, World, WorldEvent};
+use protocol::robot_to_studio::Rejection;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimRunConfig {
@@ -30,6 +32,9 @@ pub struct SimRunConfig {
     pub echo_log: bool,
     /// An HFSM (project JSON or generated Lua) run as the high-level step.
     pub hfsm: Option<PathBuf>,
+    /// Serve studios on this address.
+    pub listen: Option<std::net::SocketAddr>,
+    pub key: Option<protocol::TeamKey>,
 }
 
 impl Default for SimRunConfig {
@@ -47,6 +52,8 @@ impl Default for SimRunConfig {
             ball_start: Point::new(0.0, 0.0),
             echo_log: false,
             hfsm: None,
+            listen: None,
+            key: None,
         }
     }
 }
@@ -59,6 +66,11 @@ pub enum RunError {
     Watch { dir: String, source: notify::Error },
     #[error("behaviors directory {0} does not exist (pass --behaviors DIR)")]
     NoBehaviors(String),
+    #[error("cannot listen on {addr}: {source}")]
+    Listen {
+        addr: String,
+        source: std::io::Error,
+    },
     #[error("HFSM file {0} does not exist")]
     NoHfsm(String),
     #[error("cannot write the trace {path}: {source}")]
@@ -188,6 +200,8 @@ pub struct SimRunner {
     last_hfsm_path: Option<String>,
     /// More robots in the world, each with its own controller.
     others: Vec<(usize, Controller)>,
+    link: Option<RobotLink>,
+    last_logged_error: Option<(String, u64)>,
 }
 
 impl SimRunner {
@@ -224,6 +238,27 @@ impl SimRunner {
             })?;
         }
         let controller = Controller::new(config.controller.clone(), store)?;
+        let link = match config.listen {
+            Some(listen) => Some(
+                RobotLink::start(LinkConfig {
+                    listen,
+                    key: config.key.clone(),
+                    robot_id: config.controller.id,
+                    team: match config.controller.team {
+                        crate::game::Team::Home => "home".into(),
+                        crate::game::Team::Away => "away".into(),
+                    },
+                    player: config.controller.player,
+                    script_cache: config.strategy.name().into(),
+                    behaviors_dir: config.behaviors_dir.clone(),
+                })
+                .map_err(|source| RunError::Listen {
+                    addr: listen.to_string(),
+                    source,
+                })?,
+            ),
+            None => None,
+        };
         Ok(Self {
             config,
             world,
@@ -237,6 +272,8 @@ impl SimRunner {
             last_echoed_error: None,
             last_hfsm_path: None,
             others: Vec::new(),
+            link,
+            last_logged_error: None,
         })
     }
 
@@ -311,9 +348,120 @@ impl SimRunner {
         }
     }
 
+    /// The studio endpoint's address, when listening.
+    pub fn link_addr(&self) -> Option<std::net::SocketAddr> {
+        self.link.as_ref().map(RobotLink::local_addr)
+    }
+
+    pub fn link(&self) -> Option<&RobotLink> {
+        self.link.as_ref()
+    }
+
+    /// Carry out the studios' commands (at a cycle boundary).
+    fn serve_commands(&mut self) {
+        let Some(mut link) = self.link.take() else {
+            return;
+        };
+        while let Some(cmd) = link.try_command() {
+            let result = self.apply(cmd.kind);
+            link.reply(cmd.ticket, result);
+        }
+        self.link = Some(link);
+    }
+
+    fn apply(&mut self, cmd: CommandKind) -> Result<String, Rejection> {
+        let refuse = |message: String| Rejection {
+            file: None,
+            line: None,
+            column: None,
+            message,
+        };
+        let exists = |c: &Controller, name: &str| c.host().store().path_of(name).is_file();
+        match cmd {
+            CommandKind::Push { name, source, .. } => {
+                match self.controller.host_mut().replace(&name, &source) {
+                    Ok(version) => Ok(format!(
+                        "{name} v{version} in place (compiled, saved as {name}.lua)"
+                    )),
+                    Err(e) => {
+                        let column = if e.kind == crate::lua::ScriptErrorKind::Syntax {
+                            crate::lua::syntax::check_source(&source)
+                                .err()
+                                .map(|s| s.column)
+                        } else {
+                            None
+                        };
+                        Err(Rejection {
+                            file: Some(format!("{name}.lua")),
+                            line: e.line,
+                            column,
+                            message: e.message,
+                        })
+                    }
+                }
+            }
+            CommandKind::RunBehavior(name) => {
+                if !exists(&self.controller, &name) {
+                    return Err(refuse(format!("this robot has no behavior {name}")));
+                }
+                self.controller.set_high_level(None);
+                self.controller.set_behavior(&name);
+                self.controller.set_stopped(false);
+                Ok(format!("running {name} alone"))
+            }
+            CommandKind::RunHfsm(name) => {
+                if !exists(&self.controller, &name) {
+                    return Err(refuse(format!(
+                        "this robot has no HFSM {name} (push it first)"
+                    )));
+                }
+                self.controller.set_high_level(Some(name.clone()));
+                self.controller.set_behavior("");
+                self.controller.set_stopped(false);
+                Ok(format!("running the HFSM {name}"))
+            }
+            CommandKind::Stop => {
+                self.controller.set_stopped(true);
+                Ok("stopped: set-points zero until a run command".into())
+            }
+        }
+    }
+
+    /// Telemetry and log lines of a cycle to the studios.
+    fn publish(&mut self, record: &CycleRecord) {
+        let Some(link) = &self.link else { return };
+        let errors = self.controller.script_errors();
+        link.set_state(record.t_ms, self.controller.config.high_level.clone());
+        link.publish(crate::link::frame::frame(
+            record,
+            self.controller.config.id,
+            errors,
+            self.controller.stopped(),
+        ));
+        let mut lines = crate::link::frame::log_lines(record);
+        // The same error every cycle is sent once a second.
+        lines.retain(|l| {
+            if l.level != protocol::robot_to_studio::LogLevel::Error {
+                return true;
+            }
+            let fresh = match &self.last_logged_error {
+                Some((text, at)) => *text != l.text || record.t_ms >= at + 1000,
+                None => true,
+            };
+            if fresh {
+                self.last_logged_error = Some((l.text.clone(), record.t_ms));
+            }
+            fresh
+        });
+        if let Some(link) = &self.link {
+            link.log(lines);
+        }
+    }
+
     /// One control cycle, then physics for one period. Returns the cycle's
     /// record and the ground truth at the time the cycle sensed.
     pub fn step(&mut self) -> Result<(CycleRecord, Truth), RunError> {
+        self.serve_commands();
         let truth = self.truth();
         let record = {
             let mut body = self.world.body(self.robot);
@@ -323,6 +471,7 @@ impl SimRunner {
             let mut body = self.world.body(*index);
             controller.cycle(&mut body);
         }
+        self.publish(&record);
         self.cycle_us.push(record.cycle_us);
         if record.hfsm_path.is_some() {
             self.last_hfsm_path.clone_from(&record.hfsm_path);
@@ -360,6 +509,19 @@ impl SimRunner {
         let t = record.t_ms as f64 / 1000.0;
         for line in &record.log {
             eprintln!("[{t:8.1}s {}] {line}", record.behavior);
+        }
+        for ev in &record.script_events {
+            match ev {
+                crate::lua::ScriptEvent::Replaced { name, version } => {
+                    eprintln!("[{t:8.1}s] {name} v{version} in place");
+                }
+                crate::lua::ScriptEvent::Rejected { error } => {
+                    eprintln!("[{t:8.1}s] rejected new version: {error}");
+                }
+                crate::lua::ScriptEvent::Removed { name } => {
+                    eprintln!("[{t:8.1}s] {name}.lua removed; the loaded version keeps running");
+                }
+            }
         }
         for e in &record.errors {
             let text = e.to_string();

@@ -5,3 +5,6 @@
 
 pub mod check;
 pub mod gen_cmd;
+pub mod link;
+pub mod record;
+pub mod robot_cmd;

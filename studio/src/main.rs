@@ -10,6 +10,7 @@ use clap::{Parser, Subcommand};
 
 use studio::check::check_paths;
 use studio::gen_cmd::{GenOutcome, gen_project};
+use studio::robot_cmd::{self, TIMEOUT, connect, team_key};
 
 #[derive(Parser)]
 #[command(
@@ -47,10 +48,174 @@ enum Command {
         #[arg(long)]
         behaviors: Option<PathBuf>,
     },
+    /// Push behaviors, generated HFSM files or HFSM projects to a robot (checked here first).
+    Push {
+        #[command(flatten)]
+        robot: RobotArgs,
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Behaviors directory for the checks of projects.
+        #[arg(long)]
+        behaviors: Option<PathBuf>,
+    },
+    /// Print the robot's current source of a script.
+    Pull {
+        #[command(flatten)]
+        robot: RobotArgs,
+        name: String,
+    },
+    /// List the robot's scripts with their content hashes.
+    Ls {
+        #[command(flatten)]
+        robot: RobotArgs,
+    },
+    /// Run one behavior alone on the robot.
+    Run {
+        #[command(flatten)]
+        robot: RobotArgs,
+        behavior: String,
+    },
+    /// Push an HFSM (project or generated Lua) and run it.
+    Hfsm {
+        #[command(flatten)]
+        robot: RobotArgs,
+        file: PathBuf,
+        #[arg(long)]
+        behaviors: Option<PathBuf>,
+    },
+    /// Stop the robot: zero set-points until a run command.
+    Stop {
+        #[command(flatten)]
+        robot: RobotArgs,
+    },
+    /// Print the robot's telemetry (and its log on stderr).
+    Watch {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// One JSON object per frame.
+        #[arg(long)]
+        json: bool,
+        /// Stop after this many seconds.
+        #[arg(long)]
+        seconds: Option<f64>,
+        /// Frames per second asked for.
+        #[arg(long, default_value_t = 10.0)]
+        rate: f64,
+    },
+    /// Record the robot's telemetry to an MCAP file.
+    Record {
+        #[command(flatten)]
+        robot: RobotArgs,
+        #[arg(short = 'o', long = "output")]
+        output: PathBuf,
+        #[arg(long)]
+        seconds: Option<f64>,
+        #[arg(long, default_value_t = 10.0)]
+        rate: f64,
+    },
+}
+
+#[derive(clap::Args)]
+struct RobotArgs {
+    /// The robot, HOST:PORT.
+    #[arg(long)]
+    robot: String,
+    /// The team key (else the environment variable TCS_TEAM_KEY).
+    #[arg(long)]
+    key_file: Option<PathBuf>,
+}
+
+fn robot_command(command: Command) -> anyhow::Result<()> {
+    match command {
+        Command::Push {
+            robot,
+            files,
+            behaviors,
+        } => robot_cmd::push(
+            &robot.robot,
+            team_key(robot.key_file.as_deref())?,
+            &files,
+            behaviors.as_deref(),
+        ),
+        Command::Pull { robot, name } => {
+            let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
+            print!("{}", c.pull(&name, TIMEOUT)?);
+            Ok(())
+        }
+        Command::Ls { robot } => {
+            let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
+            for s in c.list(TIMEOUT)? {
+                println!("{}\t{}\t{} bytes", s.name, s.hash, s.bytes);
+            }
+            Ok(())
+        }
+        Command::Run { robot, behavior } => {
+            let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
+            println!("{}", c.run_behavior(&behavior, TIMEOUT)?);
+            Ok(())
+        }
+        Command::Hfsm {
+            robot,
+            file,
+            behaviors,
+        } => robot_cmd::hfsm(
+            &robot.robot,
+            team_key(robot.key_file.as_deref())?,
+            &file,
+            behaviors.as_deref(),
+        ),
+        Command::Stop { robot } => {
+            let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
+            println!("{}", c.stop(TIMEOUT)?);
+            Ok(())
+        }
+        Command::Watch {
+            robot,
+            json,
+            seconds,
+            rate,
+        } => {
+            let key = team_key(robot.key_file.as_deref())?;
+            robot_cmd::watch(
+                &robot.robot,
+                key,
+                json,
+                seconds,
+                rate,
+                &mut std::io::stdout().lock(),
+            )
+        }
+        Command::Record {
+            robot,
+            output,
+            seconds,
+            rate,
+        } => {
+            let key = team_key(robot.key_file.as_deref())?;
+            let n = robot_cmd::record(&robot.robot, key, &output, seconds, rate)?;
+            eprintln!("{n} messages recorded to {}", output.display());
+            Ok(())
+        }
+        Command::Gen { .. } | Command::Check { .. } => Ok(()),
+    }
 }
 
 fn main() -> ExitCode {
     match Cli::parse().command {
+        c @ (Command::Push { .. }
+        | Command::Pull { .. }
+        | Command::Ls { .. }
+        | Command::Run { .. }
+        | Command::Hfsm { .. }
+        | Command::Stop { .. }
+        | Command::Watch { .. }
+        | Command::Record { .. }) => match robot_command(c) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("studio: {e:#}");
+                ExitCode::from(1)
+            }
+        },
         Command::Gen {
             project,
             output,

@@ -1,0 +1,270 @@
+//! The `robot` command line (the binary is a thin wrapper, so tests can run
+//! the same code in-process).
+
+// The doc comments are the CLI help text, shown verbatim: no Markdown.
+#![allow(clippy::doc_markdown)]
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+
+use crate::cycle::ControllerConfig;
+use crate::lua::LoadStrategy;
+use crate::runner::{SimRunConfig, SimRunner};
+use crate::scenario;
+
+#[derive(Parser)]
+#[command(
+    name = "robot",
+    version,
+    about = "ThinkingCap robot runtime (simulated body)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one simulated robot headless and print a JSON summary line.
+    Sim {
+        /// The low-level behavior to run (a file BEHAVIOR.lua in the behaviors
+        /// directory); with --hfsm, the one run while the HFSM selects none.
+        #[arg(long)]
+        behavior: Option<String>,
+        /// Run an HFSM (a project .hfsm.json or its generated .lua) as the
+        /// high-level step each cycle, before the HBM.
+        #[arg(long)]
+        hfsm: Option<PathBuf>,
+        /// The behaviors directory (default: ./behaviors, else the workspace's).
+        #[arg(long)]
+        behaviors: Option<PathBuf>,
+        /// Simulated seconds to run (default 30; with --listen, until stopped).
+        #[arg(long)]
+        seconds: Option<f64>,
+        /// Serve studios on this UDP address (e.g. 127.0.0.1:7700).
+        #[arg(long)]
+        listen: Option<std::net::SocketAddr>,
+        /// The team key (else the environment variable TCS_TEAM_KEY); without
+        /// one, only studios on loopback are accepted.
+        #[arg(long)]
+        key_file: Option<PathBuf>,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Run in real time instead of as fast as possible.
+        #[arg(long)]
+        realtime: bool,
+        /// How behavior scripts are loaded (paper §3.2).
+        #[arg(long, default_value_t = LoadStrategy::Bytecode)]
+        script_cache: LoadStrategy,
+        /// Write one JSON object per cycle to this file.
+        #[arg(long)]
+        trace: Option<PathBuf>,
+        /// Do not echo Lua prints and script errors to stderr.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Fuzzy-logic tools.
+    Fuzzy {
+        #[command(subcommand)]
+        command: FuzzyCommand,
+    },
+    /// Run a named scenario for one or more seeds and print a JSON report.
+    Scenario {
+        /// One of: lookball, faceball, go2ball, alignbnet1, dokick, gm_lookball,
+        /// gm_go2ball, shots, cdb, score.
+        name: String,
+        /// First seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Number of runs (seeds seed, seed+1, ...).
+        #[arg(long, default_value_t = 1)]
+        runs: u64,
+        #[arg(long)]
+        behaviors: Option<PathBuf>,
+        /// The HFSM the scenario runs (score: default projects/attacker.hfsm.json).
+        #[arg(long)]
+        hfsm: Option<PathBuf>,
+        /// Defend the net with the opponent's goalkeeper (score).
+        #[arg(long)]
+        goalie: bool,
+    },
+}
+
+/// The team key from a file, else from `TCS_TEAM_KEY`, else none.
+pub fn team_key(file: Option<&std::path::Path>) -> anyhow::Result<Option<protocol::TeamKey>> {
+    if let Some(f) = file {
+        return Ok(Some(protocol::TeamKey::from_file(f)?));
+    }
+    Ok(std::env::var("TCS_TEAM_KEY")
+        .ok()
+        .filter(|k| !k.trim().is_empty())
+        .map(|k| protocol::TeamKey::from_text(&k)))
+}
+
+#[derive(Subcommand)]
+enum FuzzyCommand {
+    /// Evaluate a Mamdani controller written in fuzzylite's FLL format and
+    /// print {"outputs":{"name":value,...}} (null when no rule fired).
+    Eval {
+        /// The .fll file.
+        file: PathBuf,
+        /// One NAME=VALUE per input variable.
+        #[arg(long = "input", value_name = "NAME=VALUE")]
+        inputs: Vec<String>,
+        /// Integrate exactly instead of with the file's Centroid resolution
+        /// (the resolution gives fuzzylite's own numbers).
+        #[arg(long)]
+        exact: bool,
+    },
+}
+
+fn fuzzy_eval(file: &std::path::Path, inputs: &[String], exact: bool) -> anyhow::Result<String> {
+    let text =
+        std::fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
+    let engine = crate::hbm::fll::parse(&text).map_err(|e| match e.line {
+        0 => anyhow::anyhow!("{}: {}", file.display(), e.message),
+        line => anyhow::anyhow!("{}:{line}: {}", file.display(), e.message),
+    })?;
+    let mut values = std::collections::BTreeMap::new();
+    for input in inputs {
+        let (name, value) = input
+            .split_once('=')
+            .ok_or_else(|| anyhow::anyhow!("--input takes NAME=VALUE, got '{input}'"))?;
+        let v: f64 = value
+            .trim()
+            .parse()
+            .map_err(|_| anyhow::anyhow!("--input {name}: '{value}' is not a number"))?;
+        anyhow::ensure!(
+            values.insert(name.trim().to_owned(), v).is_none(),
+            "--input {name} given twice"
+        );
+    }
+    let outputs = engine
+        .eval(&values, exact)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+    Ok(serde_json::to_string(
+        &serde_json::json!({ "outputs": outputs }),
+    )?)
+}
+
+/// Run the `robot` command line with `args` (the first is the program name).
+pub fn main_with<I, T>(args: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("robot: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    match cli.command {
+        Command::Sim {
+            behavior,
+            hfsm,
+            behaviors,
+            seconds,
+            listen,
+            key_file,
+            seed,
+            realtime,
+            script_cache,
+            trace,
+            quiet,
+        } => {
+            let seconds = seconds.unwrap_or(if listen.is_some() {
+                f64::INFINITY
+            } else {
+                30.0
+            });
+            anyhow::ensure!(
+                seconds > 0.0 && !seconds.is_nan(),
+                "--seconds must be a positive number"
+            );
+            let key = team_key(key_file.as_deref())?;
+            let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
+            let behavior = behavior.unwrap_or_else(|| {
+                if hfsm.is_some() {
+                    String::new()
+                } else {
+                    "go2ball".to_owned()
+                }
+            });
+            let config = SimRunConfig {
+                seconds,
+                seed,
+                realtime,
+                behaviors_dir: dir.clone(),
+                strategy: script_cache,
+                watch: true,
+                controller: ControllerConfig {
+                    behavior: behavior.clone(),
+                    ..ControllerConfig::default()
+                },
+                echo_log: !quiet,
+                hfsm,
+                listen,
+                key,
+                ..SimRunConfig::default()
+            };
+            let path = dir.join(format!("{behavior}.lua"));
+            anyhow::ensure!(
+                behavior.is_empty() || path.is_file(),
+                "behavior '{behavior}' not found: {} does not exist",
+                path.display()
+            );
+            let mut runner = SimRunner::new(config).context("cannot start the simulated robot")?;
+            if let Some(t) = &trace {
+                runner.trace_to(t)?;
+            }
+            let summary = runner.run(|_, _| {})?;
+            println!("{}", serde_json::to_string(&summary)?);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Fuzzy {
+            command:
+                FuzzyCommand::Eval {
+                    file,
+                    inputs,
+                    exact,
+                },
+        } => {
+            println!("{}", fuzzy_eval(&file, &inputs, exact)?);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Scenario {
+            name,
+            seed,
+            runs,
+            behaviors,
+            hfsm,
+            goalie,
+        } => {
+            anyhow::ensure!(runs >= 1, "--runs must be at least 1");
+            let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
+            let options = scenario::ScenarioOptions { hfsm, goalie };
+            let report = scenario::run_many_with(&name, seed..seed + runs, &dir, &options)?;
+            println!("{}", serde_json::to_string(&report)?);
+            Ok(if report.successes == report.runs {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
+        }
+    }
+}

@@ -1,0 +1,142 @@
+//! A cycle's record as a telemetry frame and log lines.
+
+use protocol::robot_to_studio::{LogLevel, LogLine};
+use protocol::telemetry::{TelemetryFrame, TreeNode, round1, round2};
+
+use crate::cycle::CycleRecord;
+use crate::hbm::HbmNode;
+use crate::lua::ScriptEvent;
+
+fn tree(n: &HbmNode) -> TreeNode {
+    TreeNode(
+        n.behavior.clone(),
+        round2(n.activation),
+        n.children.iter().map(tree).collect(),
+    )
+}
+
+/// The frame for `record` (sequence and send time are set by the link).
+pub fn frame(
+    record: &CycleRecord,
+    robot: u32,
+    script_errors: u64,
+    stopped: bool,
+) -> TelemetryFrame {
+    let g = &record.gs;
+    TelemetryFrame {
+        seq: record.cycle,
+        sent: 0,
+        robot,
+        cycle: record.cycle,
+        t: record.t_ms,
+        beh: record.behavior.clone(),
+        path: record.hfsm_path.clone(),
+        tested: record
+            .hfsm_transitions
+            .iter()
+            .map(|t| (t.level, t.name.clone(), t.result))
+            .collect(),
+        state: record.game_state.clone(),
+        role: record.role.name().to_owned(),
+        book: (false, None),
+        lps: record
+            .lps
+            .iter()
+            .map(|e| {
+                let v = &e.view;
+                [
+                    round1(v.rho),
+                    round1(v.theta),
+                    round2(v.anchoring),
+                    f64::from(u8::from(v.seen)),
+                    v.age as f64,
+                    round2(e.need),
+                ]
+            })
+            .collect(),
+        fix: record.fixation.map(|o| o.name().to_owned()),
+        scan: record.scanning,
+        pan: round1(record.head_pan),
+        pose: [
+            round1(g.x),
+            round1(g.y),
+            round1(g.theta),
+            round2(g.quality),
+            round1(g.sx),
+            round1(g.sy),
+            round1(g.stheta),
+        ],
+        ball: [
+            round1(record.ball.x),
+            round1(record.ball.y),
+            round2(record.ball.quality),
+        ],
+        bsrc: record.ball.source.clone(),
+        bvel: [round1(record.ball_vel.vx), round1(record.ball_vel.vy)],
+        mates: Vec::new(),
+        sp: [
+            round1(record.setpoints.vlin),
+            round1(record.setpoints.vlat),
+            round1(record.setpoints.vrot),
+        ],
+        app: [
+            round1(record.applied.vlin),
+            round1(record.applied.vlat),
+            round1(record.applied.vrot),
+        ],
+        kick: record
+            .applied
+            .kick
+            .or(record.setpoints.kick)
+            .map(|k| k.name().to_owned()),
+        tree: record.hbm.as_ref().map(tree),
+        cyc_us: record.cycle_us,
+        errs: script_errors,
+        lua: record.lua_instructions,
+        stopped,
+        drops: 0,
+    }
+}
+
+/// Log lines of a cycle: prints, script errors, script events.
+pub fn log_lines(record: &CycleRecord) -> Vec<LogLine> {
+    let mut out = Vec::new();
+    let behavior = (!record.behavior.is_empty()).then(|| record.behavior.clone());
+    for text in &record.log {
+        out.push(LogLine {
+            t_ms: record.t_ms,
+            level: LogLevel::Print,
+            behavior: behavior.clone(),
+            text: text.clone(),
+        });
+    }
+    for e in &record.errors {
+        out.push(LogLine {
+            t_ms: record.t_ms,
+            level: LogLevel::Error,
+            behavior: Some(e.behavior.clone()),
+            text: e.to_string(),
+        });
+    }
+    for ev in &record.script_events {
+        let (level, text) = match ev {
+            ScriptEvent::Replaced { name, version } => {
+                (LogLevel::Info, format!("{name} v{version} in place"))
+            }
+            ScriptEvent::Rejected { error } => {
+                (LogLevel::Error, format!("new version refused: {error}"))
+            }
+            ScriptEvent::Removed { name } => (
+                LogLevel::Info,
+                format!("{name}.lua was removed; the loaded version keeps running"),
+            ),
+        };
+        out.push(LogLine {
+            t_ms: record.t_ms,
+            level,
+            behavior: None,
+            text,
+        });
+    }
+    out
+}

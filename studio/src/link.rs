@@ -1,0 +1,458 @@
+//! The studio's link layer: a blocking client for one robot, usable
+//! without the GUI. Requests are retransmitted with back-off until the
+//! robot answers; large messages go as chunks and only the chunks the robot
+//! reports missing are sent again. Telemetry and log lines that arrive
+//! meanwhile are kept for [`Client::next_event`].
+
+use std::collections::{BTreeSet, VecDeque};
+use std::net::{SocketAddr, UdpSocket};
+use std::time::{Duration, Instant};
+
+use protocol::chunk::{Reassembler, ReassemblyLimits, split};
+use protocol::envelope::{Kind, MAX_PAYLOAD, Opener, ProtocolError, Sealer};
+use protocol::robot_to_studio::{self as r2s, LogLine, Rejection, ScriptInfo};
+use protocol::studio_to_robot::{self as s2r, Include, ScriptKind};
+use protocol::telemetry::TelemetryFrame;
+use protocol::transfer::{Inbox, Received};
+use protocol::{TeamKey, VERSION};
+
+/// What went wrong talking to a robot.
+#[derive(Debug, thiserror::Error)]
+pub enum LinkError {
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    #[error(
+        "no answer from the robot at {robot} to {what} after {attempts} attempts in {seconds:.1} s (is it running and listening, and is the team key the same?)"
+    )]
+    Timeout {
+        robot: SocketAddr,
+        what: &'static str,
+        attempts: u32,
+        seconds: f64,
+    },
+    #[error("the robot refused: {0}")]
+    Refused(String),
+    #[error("rejected by the robot: {}", render_rejection(.0))]
+    Rejected(Rejection),
+    #[error("{0}")]
+    Protocol(#[from] ProtocolError),
+    #[error("unexpected answer: {0}")]
+    Unexpected(String),
+}
+
+/// `file:line:col: message`, as far as known.
+pub fn render_rejection(r: &Rejection) -> String {
+    match (&r.file, r.line, r.column) {
+        (Some(f), Some(l), Some(c)) => format!("{f}:{l}:{c}: {}", r.message),
+        (Some(f), Some(l), None) => format!("{f}:{l}: {}", r.message),
+        (Some(f), None, _) => format!("{f}: {}", r.message),
+        _ => r.message.clone(),
+    }
+}
+
+/// What a robot says about itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotHello {
+    pub robot_id: u32,
+    pub team: String,
+    pub player: u8,
+    pub script_cache: String,
+    pub scripts: Vec<ScriptInfo>,
+    pub hfsm: Option<String>,
+}
+
+/// Something the robot sent unasked.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Event {
+    /// A telemetry frame and when it arrived (ms since the Unix epoch).
+    Telemetry {
+        frame: Box<TelemetryFrame>,
+        received_ms: u64,
+    },
+    Log(Vec<LogLine>),
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ClientStats {
+    pub datagrams: u64,
+    pub dropped: u64,
+    pub retransmissions: u64,
+}
+
+pub fn now_ms() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis() as u64)
+}
+
+pub struct Client {
+    socket: UdpSocket,
+    robot: SocketAddr,
+    sealer: Sealer,
+    inbox: Inbox,
+    next_request: u64,
+    next_msg_id: u64,
+    events: VecDeque<Event>,
+    pub stats: ClientStats,
+    buf: Vec<u8>,
+}
+
+/// Kept unasked events, at most.
+const MAX_EVENTS: usize = 512;
+
+impl Client {
+    /// A client for the robot at `robot` (nothing is sent yet).
+    pub fn new(robot: SocketAddr, key: Option<TeamKey>) -> std::io::Result<Client> {
+        let bind: SocketAddr = if robot.ip().is_loopback() {
+            if robot.is_ipv4() {
+                "127.0.0.1:0"
+            } else {
+                "[::1]:0"
+            }
+        } else if robot.is_ipv4() {
+            "0.0.0.0:0"
+        } else {
+            "[::]:0"
+        }
+        .parse()
+        .map_err(|e| std::io::Error::other(format!("{e}")))?;
+        let socket = UdpSocket::bind(bind)?;
+        socket.connect(robot)?;
+        Ok(Client {
+            socket,
+            robot,
+            sealer: Sealer::new(key.clone()),
+            inbox: Inbox::new(
+                Opener::new(key),
+                Reassembler::new(ReassemblyLimits::default()),
+            ),
+            next_request: 1,
+            next_msg_id: 1,
+            events: VecDeque::new(),
+            stats: ClientStats::default(),
+            buf: vec![0; 2048],
+        })
+    }
+
+    pub fn robot(&self) -> SocketAddr {
+        self.robot
+    }
+
+    pub fn local_addr(&self) -> std::io::Result<SocketAddr> {
+        self.socket.local_addr()
+    }
+
+    fn send_raw(&mut self, d: &[u8]) {
+        // A send error on UDP (e.g. the robot's port not open yet) is like a loss.
+        let _ = self.socket.send(d);
+    }
+
+    /// Receive one message until `until`; unasked events are queued.
+    fn recv_until(&mut self, until: Instant) -> Result<Option<r2s::Message>, LinkError> {
+        loop {
+            let now = Instant::now();
+            if now >= until {
+                return Ok(None);
+            }
+            self.socket
+                .set_read_timeout(Some((until - now).max(Duration::from_millis(1))))?;
+            let n = match self.socket.recv(&mut self.buf) {
+                Ok(n) => n,
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                    ) =>
+                {
+                    return Ok(None);
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::ConnectionRefused => continue,
+                Err(e) => return Err(e.into()),
+            };
+            self.stats.datagrams += 1;
+            let datagram = self.buf[..n].to_vec();
+            match self.inbox.receive(&datagram, Instant::now()) {
+                Ok(Received::Message { bytes, .. }) => match r2s::decode(&bytes) {
+                    Ok(r2s::Message::Telemetry(frame)) => self.queue(Event::Telemetry {
+                        frame,
+                        received_ms: now_ms(),
+                    }),
+                    Ok(r2s::Message::Log { lines }) => self.queue(Event::Log(lines)),
+                    Ok(m) => return Ok(Some(m)),
+                    Err(_) => self.stats.dropped += 1,
+                },
+                Ok(Received::Partial { .. }) => {}
+                Err(_) => self.stats.dropped += 1,
+            }
+        }
+    }
+
+    fn queue(&mut self, e: Event) {
+        if self.events.len() >= MAX_EVENTS {
+            self.events.pop_front();
+        }
+        self.events.push_back(e);
+    }
+
+    /// Send a request built with its id and wait for the answer to it.
+    pub fn request(
+        &mut self,
+        what: &'static str,
+        make: impl FnOnce(u64) -> s2r::Message,
+        timeout: Duration,
+    ) -> Result<r2s::Message, LinkError> {
+        let request = self.next_request;
+        self.next_request += 1;
+        let bytes = s2r::encode(&make(request));
+        let msg_id = self.next_msg_id;
+        self.next_msg_id += 1;
+        let chunks = if bytes.len() > MAX_PAYLOAD {
+            Some(split(msg_id, &bytes)?)
+        } else {
+            None
+        };
+        let mut missing: BTreeSet<u16> = chunks
+            .as_ref()
+            .map(|c| (0..c.len() as u16).collect())
+            .unwrap_or_default();
+        let start = Instant::now();
+        let deadline = start + timeout;
+        let mut wait = Duration::from_millis(30);
+        let mut attempts = 0;
+        loop {
+            match &chunks {
+                None => {
+                    let d = self.sealer.seal(Kind::Message, &bytes)?;
+                    self.send_raw(&d);
+                }
+                Some(cs) => {
+                    for &i in &missing {
+                        let d = self
+                            .sealer
+                            .seal(Kind::Chunk, &cs[usize::from(i)].encode())?;
+                        self.send_raw(&d);
+                    }
+                }
+            }
+            if attempts > 0 {
+                self.stats.retransmissions += 1;
+            }
+            attempts += 1;
+            let round_end = (Instant::now() + wait).min(deadline);
+            let mut progress = false;
+            while let Some(m) = self.recv_until(round_end)? {
+                match m {
+                    r2s::Message::ChunkStatus {
+                        msg_id: id,
+                        missing: m,
+                        ..
+                    } if id == msg_id => {
+                        let fewer = m.len() < missing.len();
+                        missing = m.into_iter().collect();
+                        progress |= fewer;
+                    }
+                    r2s::Message::Refused { reason } => return Err(LinkError::Refused(reason)),
+                    r2s::Message::Reject {
+                        request: r,
+                        rejection,
+                    } if r == request => {
+                        return Err(LinkError::Rejected(rejection));
+                    }
+                    m if m.answers() == Some(request) => return Ok(m),
+                    _ => {}
+                }
+            }
+            if Instant::now() >= deadline {
+                return Err(LinkError::Timeout {
+                    robot: self.robot,
+                    what,
+                    attempts,
+                    seconds: start.elapsed().as_secs_f64(),
+                });
+            }
+            wait = if progress {
+                Duration::from_millis(30)
+            } else {
+                (wait * 2).min(Duration::from_millis(500))
+            };
+        }
+    }
+
+    /// The handshake.
+    pub fn hello(&mut self, timeout: Duration) -> Result<RobotHello, LinkError> {
+        let hello = s2r::encode(&s2r::Message::Hello {
+            version: VERSION,
+            client: "studio".into(),
+        });
+        let start = Instant::now();
+        let deadline = start + timeout;
+        let mut wait = Duration::from_millis(50);
+        let mut attempts = 0;
+        while Instant::now() < deadline {
+            let d = self.sealer.seal(Kind::Message, &hello)?;
+            self.send_raw(&d);
+            attempts += 1;
+            let round_end = (Instant::now() + wait).min(deadline);
+            while let Some(m) = self.recv_until(round_end)? {
+                match m {
+                    r2s::Message::Hello {
+                        robot_id,
+                        team,
+                        player,
+                        script_cache,
+                        scripts,
+                        hfsm,
+                        ..
+                    } => {
+                        return Ok(RobotHello {
+                            robot_id,
+                            team,
+                            player,
+                            script_cache,
+                            scripts,
+                            hfsm,
+                        });
+                    }
+                    r2s::Message::Refused { reason } => return Err(LinkError::Refused(reason)),
+                    _ => {}
+                }
+            }
+            wait = (wait * 2).min(Duration::from_millis(500));
+        }
+        Err(LinkError::Timeout {
+            robot: self.robot,
+            what: "hello",
+            attempts,
+            seconds: start.elapsed().as_secs_f64(),
+        })
+    }
+
+    fn ack(m: r2s::Message) -> Result<String, LinkError> {
+        match m {
+            r2s::Message::Ack { message, .. } => Ok(message),
+            other => Err(LinkError::Unexpected(format!("{other:?}"))),
+        }
+    }
+
+    /// Push a script; the robot compiles it before it replaces the old one.
+    pub fn push(
+        &mut self,
+        kind: ScriptKind,
+        name: &str,
+        source: &str,
+        timeout: Duration,
+    ) -> Result<String, LinkError> {
+        let m = self.request(
+            "push",
+            |request| s2r::Message::PushScript {
+                request,
+                kind,
+                name: name.to_owned(),
+                source: source.to_owned(),
+            },
+            timeout,
+        )?;
+        Self::ack(m)
+    }
+
+    pub fn pull(&mut self, name: &str, timeout: Duration) -> Result<String, LinkError> {
+        match self.request(
+            "pull",
+            |request| s2r::Message::PullScript {
+                request,
+                name: name.to_owned(),
+            },
+            timeout,
+        )? {
+            r2s::Message::Script { source, .. } => Ok(source),
+            other => Err(LinkError::Unexpected(format!("{other:?}"))),
+        }
+    }
+
+    pub fn list(&mut self, timeout: Duration) -> Result<Vec<ScriptInfo>, LinkError> {
+        match self.request(
+            "list",
+            |request| s2r::Message::ListScripts { request },
+            timeout,
+        )? {
+            r2s::Message::Scripts { scripts, .. } => Ok(scripts),
+            other => Err(LinkError::Unexpected(format!("{other:?}"))),
+        }
+    }
+
+    pub fn run_behavior(&mut self, name: &str, timeout: Duration) -> Result<String, LinkError> {
+        let m = self.request(
+            "run",
+            |request| s2r::Message::RunBehavior {
+                request,
+                name: name.to_owned(),
+            },
+            timeout,
+        )?;
+        Self::ack(m)
+    }
+
+    pub fn run_hfsm(&mut self, name: &str, timeout: Duration) -> Result<String, LinkError> {
+        let m = self.request(
+            "run the HFSM",
+            |request| s2r::Message::RunHfsm {
+                request,
+                name: name.to_owned(),
+            },
+            timeout,
+        )?;
+        Self::ack(m)
+    }
+
+    pub fn stop(&mut self, timeout: Duration) -> Result<String, LinkError> {
+        let m = self.request("stop", |request| s2r::Message::Stop { request }, timeout)?;
+        Self::ack(m)
+    }
+
+    /// Round-trip time of a ping.
+    pub fn ping(&mut self, timeout: Duration) -> Result<Duration, LinkError> {
+        let start = Instant::now();
+        self.request(
+            "ping",
+            |request| s2r::Message::Ping {
+                request,
+                sent_ms: now_ms(),
+            },
+            timeout,
+        )?;
+        Ok(start.elapsed())
+    }
+
+    /// Ask for telemetry (fire and forget; renew every few seconds).
+    pub fn subscribe(&mut self, rate_hz: f64, include: Include) -> Result<(), LinkError> {
+        let d = self.sealer.seal(
+            Kind::Message,
+            &s2r::encode(&s2r::Message::Subscribe { rate_hz, include }),
+        )?;
+        self.send_raw(&d);
+        Ok(())
+    }
+
+    pub fn unsubscribe(&mut self) -> Result<(), LinkError> {
+        let d = self
+            .sealer
+            .seal(Kind::Message, &s2r::encode(&s2r::Message::Unsubscribe))?;
+        self.send_raw(&d);
+        Ok(())
+    }
+
+    /// The next unasked event, waiting at most `timeout`.
+    pub fn next_event(&mut self, timeout: Duration) -> Result<Option<Event>, LinkError> {
+        if let Some(e) = self.events.pop_front() {
+            return Ok(Some(e));
+        }
+        let until = Instant::now() + timeout;
+        while Instant::now() < until {
+            let _ = self.recv_until(until)?;
+            if let Some(e) = self.events.pop_front() {
+                return Ok(Some(e));
+            }
+        }
+        Ok(None)
+    }
+}

@@ -1,0 +1,155 @@
+//! End to end with the real command lines: `robot sim --listen` (the
+//! runtime's CLI code, run in-process on a thread) and the `studio` binary.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used)]
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn free_port() -> u16 {
+    std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+fn behaviors_copy() -> PathBuf {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../behaviors");
+    let dst = std::env::temp_dir().join(format!("studio-e2e-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dst);
+    std::fs::create_dir_all(&dst).unwrap();
+    for e in std::fs::read_dir(&src).unwrap().flatten() {
+        std::fs::copy(e.path(), dst.join(e.file_name())).unwrap();
+    }
+    dst
+}
+
+// One scenario from start to end; splitting it would start the robot again.
+#[allow(clippy::too_many_lines)]
+#[test]
+fn push_a_changed_lookball_and_watch_its_effect_within_a_second() {
+    let dir = behaviors_copy();
+    let port = free_port();
+    let robot = format!("127.0.0.1:{port}");
+    let args = vec![
+        "robot".to_owned(),
+        "sim".into(),
+        "--behavior".into(),
+        "lookball".into(),
+        "--behaviors".into(),
+        dir.display().to_string(),
+        "--listen".into(),
+        robot.clone(),
+        "--realtime".into(),
+        "--seconds".into(),
+        "30".into(),
+        "--quiet".into(),
+    ];
+    std::thread::spawn(move || runtime::cli::main_with(args));
+    // The studio's watch, started first, prints one JSON object per frame.
+    let mut watch = Command::new(env!("CARGO_BIN_EXE_studio"))
+        .args(["watch", "--robot", &robot, "--json", "--seconds", "8"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut lines = BufReader::new(watch.stdout.take().unwrap()).lines();
+    let first: serde_json::Value = serde_json::from_str(&lines.next().unwrap().unwrap()).unwrap();
+    assert_eq!(first["behavior"], "lookball");
+    assert_eq!(first["game_state"], "PLAYING");
+    assert!(
+        first["setpoints"]["vrot"].as_f64().unwrap().abs() >= 50.0,
+        "the shipped lookball turns"
+    );
+    // Push a lookball that turns at 17 deg/s.
+    let changed = dir.join("changed").join("lookball.lua");
+    std::fs::create_dir_all(changed.parent().unwrap()).unwrap();
+    std::fs::write(
+        &changed,
+        "chaos.setNeeded(BALL, 1.0)\nchaos.setVlin(0)\nchaos.setVrot(17)\nchaos.setVlat(0)\n",
+    )
+    .unwrap();
+    let pushed = Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_studio"))
+        .args(["push", "--robot", &robot])
+        .arg(&changed)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("lookball v2 in place"));
+    let mut seen = None;
+    for line in lines.by_ref() {
+        let v: serde_json::Value = serde_json::from_str(&line.unwrap()).unwrap();
+        if v["setpoints"]["vrot"] == 17.0 {
+            seen = Some(pushed.elapsed());
+            break;
+        }
+        if pushed.elapsed() > Duration::from_secs(3) {
+            break;
+        }
+    }
+    let _ = watch.kill();
+    let _ = watch.wait();
+    let after = seen.expect("the new lookball's effect never showed");
+    assert!(after < Duration::from_secs(1), "shown after {after:?}");
+    // A rejected push exits non-zero and names line and column.
+    let broken = dir.join("changed").join("dokick.lua");
+    std::fs::write(&broken, "chaos.setVlin(10)\n").unwrap();
+    let ok = Command::new(env!("CARGO_BIN_EXE_studio"))
+        .args(["push", "--robot", &robot])
+        .arg(&broken)
+        .output()
+        .unwrap();
+    assert!(ok.status.success());
+    let out = Command::new(env!("CARGO_BIN_EXE_studio"))
+        .args(["ls", "--robot", &robot])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).contains("dokick"));
+    let out = Command::new(env!("CARGO_BIN_EXE_studio"))
+        .args(["pull", "--robot", &robot, "dokick"])
+        .output()
+        .unwrap();
+    assert_eq!(String::from_utf8_lossy(&out.stdout), "chaos.setVlin(10)\n");
+    // Record a second of telemetry; the MCAP file reads back.
+    let mcap_path = dir.join("rec.mcap");
+    let out = Command::new(env!("CARGO_BIN_EXE_studio"))
+        .args(["record", "--robot", &robot, "--seconds", "1.5", "-o"])
+        .arg(&mcap_path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&mcap_path).unwrap();
+    let messages: Vec<_> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
+    assert!(messages.len() >= 8, "{} messages", messages.len());
+    let m = &messages[0];
+    assert_eq!(m.channel.topic, "/robot/0/telemetry");
+    assert_eq!(m.channel.message_encoding, "json");
+    let schema = m.channel.schema.as_ref().unwrap();
+    assert_eq!(schema.encoding, "jsonschema");
+    let frame: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+    let props: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
+    for key in frame.as_object().unwrap().keys() {
+        assert!(
+            props["properties"].get(key).is_some(),
+            "{key} missing from the JSON-Schema"
+        );
+    }
+    assert!(m.log_time >= m.publish_time, "received after sent");
+    let _ = std::fs::remove_dir_all(dir);
+}

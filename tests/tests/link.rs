@@ -1,0 +1,333 @@
+//! A studio client and a simulated robot over real UDP on loopback.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used)]
+
+use std::fmt::Write as _;
+use std::time::{Duration, Instant};
+
+use e2e::proxy::{Faults, Proxy};
+use e2e::robot::RobotThread;
+use protocol::TeamKey;
+use protocol::robot_to_studio::LogLevel;
+use protocol::studio_to_robot::{Include, ScriptKind};
+use studio::link::{Client, Event, LinkError};
+
+const T: Duration = Duration::from_secs(10);
+
+/// Frames until `pred` holds (or panic after `within`).
+fn until_frame(
+    c: &mut Client,
+    within: Duration,
+    mut pred: impl FnMut(&protocol::telemetry::TelemetryFrame) -> bool,
+) -> protocol::telemetry::TelemetryFrame {
+    let end = Instant::now() + within;
+    let mut renew: Option<Instant> = None;
+    while Instant::now() < end {
+        if renew.is_none_or(|r| r.elapsed() > Duration::from_secs(2)) {
+            c.subscribe(10.0, Include::default()).unwrap();
+            renew = Some(Instant::now());
+        }
+        if let Some(Event::Telemetry { frame, .. }) =
+            c.next_event(Duration::from_millis(100)).unwrap()
+            && pred(&frame)
+        {
+            return *frame;
+        }
+    }
+    panic!("no matching frame within {within:?}");
+}
+
+#[test]
+fn push_run_stop_pull_and_list() {
+    let robot = RobotThread::start("basic", "lookball", None);
+    let mut c = Client::new(robot.addr, None).unwrap();
+    let hello = c.hello(T).unwrap();
+    assert_eq!(hello.script_cache, "bytecode");
+    assert!(hello.scripts.iter().any(|s| s.name == "lookball"));
+    // A changed lookball: its effect shows in the telemetry within a second.
+    let source = "chaos.setNeeded(BALL, 1)\nchaos.setVlin(0)\nchaos.setVrot(33)\n";
+    let pushed = Instant::now();
+    let ack = c.push(ScriptKind::Behavior, "lookball", source, T).unwrap();
+    assert!(ack.contains("lookball v2"), "{ack}");
+    let f = until_frame(&mut c, Duration::from_secs(2), |f| f.sp[2] == 33.0);
+    assert!(
+        pushed.elapsed() < Duration::from_secs(1),
+        "effect after {:?}",
+        pushed.elapsed()
+    );
+    assert_eq!(f.beh, "lookball");
+    assert_eq!(
+        std::fs::read_to_string(robot.dir.join("lookball.lua")).unwrap(),
+        source,
+        "saved on the robot"
+    );
+    assert_eq!(c.pull("lookball", T).unwrap(), source);
+    let list = c.list(T).unwrap();
+    let entry = list.iter().find(|s| s.name == "lookball").unwrap();
+    assert_eq!(entry.bytes, source.len());
+    // Run another behavior alone, then stop, then run again.
+    c.run_behavior("faceball", T).unwrap();
+    until_frame(&mut c, Duration::from_secs(2), |f| f.beh == "faceball");
+    c.stop(T).unwrap();
+    let f = until_frame(&mut c, Duration::from_secs(2), |f| f.stopped);
+    assert_eq!(f.app, [0.0, 0.0, 0.0]);
+    c.run_behavior("lookball", T).unwrap();
+    until_frame(&mut c, Duration::from_secs(2), |f| {
+        !f.stopped && f.app[2] > 0.0
+    });
+    // Unknown behavior: a clear rejection.
+    match c.run_behavior("nosuch", T) {
+        Err(LinkError::Rejected(r)) => assert!(r.message.contains("no behavior nosuch")),
+        other => panic!("{other:?}"),
+    }
+    assert!(c.ping(T).unwrap() < Duration::from_secs(1));
+}
+
+#[test]
+fn a_syntax_error_is_rejected_with_its_line_and_column_and_the_old_code_keeps_running() {
+    let robot = RobotThread::start("syntax", "lookball", None);
+    let mut c = Client::new(robot.addr, None).unwrap();
+    c.hello(T).unwrap();
+    c.push(
+        ScriptKind::Behavior,
+        "lookball",
+        "chaos.setNeeded(BALL, 1)\nchaos.setVrot(21)\n",
+        T,
+    )
+    .unwrap();
+    until_frame(&mut c, Duration::from_secs(2), |f| f.sp[2] == 21.0);
+    match c.push(
+        ScriptKind::Behavior,
+        "lookball",
+        "chaos.setVrot(40)\nlocal x = = 1\n",
+        T,
+    ) {
+        Err(LinkError::Rejected(r)) => {
+            assert_eq!(r.file.as_deref(), Some("lookball.lua"));
+            assert_eq!((r.line, r.column), (Some(2), Some(11)), "{r:?}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // The old version still runs, and its file is unchanged.
+    let f = until_frame(&mut c, Duration::from_secs(1), |_| true);
+    assert_eq!(f.sp[2], 21.0);
+    assert!(
+        std::fs::read_to_string(robot.dir.join("lookball.lua"))
+            .unwrap()
+            .contains("setVrot(21)")
+    );
+}
+
+#[test]
+fn a_runtime_error_of_a_pushed_script_is_reported_in_the_log_stream() {
+    let robot = RobotThread::start("runtime", "lookball", None);
+    let mut c = Client::new(robot.addr, None).unwrap();
+    c.hello(T).unwrap();
+    c.subscribe(10.0, Include::default()).unwrap();
+    c.push(
+        ScriptKind::Behavior,
+        "oops",
+        "chaos.setVlin(10)\nlocal t = nil\nlocal v = t.x\n",
+        T,
+    )
+    .unwrap();
+    c.run_behavior("oops", T).unwrap();
+    let end = Instant::now() + Duration::from_secs(3);
+    let mut found = None;
+    while Instant::now() < end && found.is_none() {
+        if let Some(Event::Log(lines)) = c.next_event(Duration::from_millis(100)).unwrap() {
+            found = lines.into_iter().find(|l| l.level == LogLevel::Error);
+        }
+    }
+    let line = found.expect("an error line");
+    assert!(
+        line.text.contains("oops.lua:3:") && line.text.contains("attempt to index"),
+        "{}",
+        line.text
+    );
+}
+
+#[test]
+fn a_64_kib_push_over_a_bad_link_completes_once_and_telemetry_keeps_flowing() {
+    let robot = RobotThread::start("lossy", "lookball", None);
+    for seed in 1..=3 {
+        let proxy = Proxy::start(robot.addr, Faults::bad_wifi(seed)).unwrap();
+        let mut c = Client::new(proxy.addr(), None).unwrap();
+        c.hello(T).unwrap();
+        // 64 KiB of source: a comment block and one set-point that identifies it.
+        let padding: String = (0..1560).fold(String::new(), |mut s, i| {
+            let _ = writeln!(s, "-- padding line {i:05} of the big behavior");
+            s
+        });
+        let marker = 40 + seed;
+        let source = format!("{padding}chaos.setNeeded(BALL, 1)\nchaos.setVrot({marker})\n");
+        assert!(source.len() >= 64 * 1024 - 4096, "{}", source.len());
+        let before = c.list(T).unwrap().into_iter().find(|s| s.name == "big");
+        let ack = c
+            .push(
+                ScriptKind::Behavior,
+                "big",
+                &source,
+                Duration::from_secs(30),
+            )
+            .unwrap();
+        // Applied exactly once: the version went up by one.
+        let version: u32 = ack
+            .split(" v")
+            .nth(1)
+            .unwrap()
+            .split(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert_eq!(
+            version,
+            if before.is_some() { seed as u32 } else { 1 },
+            "{ack}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(robot.dir.join("big.lua")).unwrap(),
+            source,
+            "whole, never partial"
+        );
+        c.run_behavior("big", T).unwrap();
+        let f = until_frame(&mut c, Duration::from_secs(5), |f| {
+            f.sp[2] == f64::from(marker as u32)
+        });
+        assert_eq!(f.beh, "big");
+        // Telemetry keeps flowing through the bad link.
+        let mut frames = 0;
+        let end = Instant::now() + Duration::from_secs(2);
+        c.subscribe(10.0, Include::default()).unwrap();
+        while Instant::now() < end {
+            if let Some(Event::Telemetry { .. }) = c.next_event(Duration::from_millis(100)).unwrap()
+            {
+                frames += 1;
+            }
+        }
+        assert!(frames >= 8, "{frames} frames in 2 s through 20 % loss");
+        assert!(
+            proxy
+                .stats
+                .dropped
+                .load(std::sync::atomic::Ordering::Relaxed)
+                > 0
+        );
+    }
+}
+
+#[test]
+fn keys_are_required_checked_and_never_replayable() {
+    let key = TeamKey::from_text("correct horse battery staple, team chaos");
+    let robot = RobotThread::start("auth", "lookball", Some(key.clone()));
+    // No key, wrong key: the robot drops everything, so nothing answers.
+    for k in [None, Some(TeamKey::from_text("a wrong key of good length"))] {
+        let mut c = Client::new(robot.addr, k).unwrap();
+        assert!(matches!(
+            c.hello(Duration::from_millis(500)),
+            Err(LinkError::Timeout { .. })
+        ));
+    }
+    assert!(
+        robot.drops.load(std::sync::atomic::Ordering::Relaxed) > 0 || {
+            std::thread::sleep(Duration::from_millis(300));
+            robot.drops.load(std::sync::atomic::Ordering::Relaxed) > 0
+        }
+    );
+    // The right key works, and robot → studio datagrams are verified too.
+    let mut c = Client::new(robot.addr, Some(key.clone())).unwrap();
+    c.hello(T).unwrap();
+    c.push(
+        ScriptKind::Behavior,
+        "lookball",
+        "chaos.setNeeded(BALL, 1)\nchaos.setVrot(12)\n",
+        T,
+    )
+    .unwrap();
+    // A captured datagram replayed: refused.
+    let mut sealer = protocol::Sealer::new(Some(key));
+    let stop = protocol::studio_to_robot::encode(&protocol::studio_to_robot::Message::Stop {
+        request: 99,
+    });
+    let d = sealer.seal(protocol::Kind::Message, &stop).unwrap();
+    let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    s.send_to(&d, robot.addr).unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let before = robot.drops.load(std::sync::atomic::Ordering::Relaxed);
+    s.send_to(&d, robot.addr).unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        robot.drops.load(std::sync::atomic::Ordering::Relaxed) > before,
+        "the replay was dropped and counted"
+    );
+}
+
+#[test]
+fn a_flood_of_random_datagrams_changes_nothing_but_the_counters() {
+    let robot = RobotThread::start("flood", "lookball", None);
+    let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let mut rng = runtime::rng::Rng::new(3);
+    let cycles_before = robot.cycles.load(std::sync::atomic::Ordering::Relaxed);
+    let start = Instant::now();
+    let mut header = Vec::new();
+    header.extend_from_slice(b"TCSP");
+    header.push(protocol::VERSION);
+    for k in 0..100_000u32 {
+        let n = rng.index(1400);
+        let mut d: Vec<u8> = (0..n).map(|_| rng.next_u64() as u8).collect();
+        if k % 3 == 0 && d.len() > header.len() {
+            // A plausible header with garbage behind it.
+            d[..header.len()].copy_from_slice(&header);
+        }
+        let _ = s.send_to(&d, robot.addr);
+    }
+    let elapsed = start.elapsed();
+    std::thread::sleep(Duration::from_millis(500));
+    let ran = robot.cycles.load(std::sync::atomic::Ordering::Relaxed) - cycles_before;
+    let expected = (elapsed + Duration::from_millis(500)).as_secs_f64() * 10.0;
+    assert!(
+        ran as f64 >= 0.8 * expected - 2.0,
+        "{ran} cycles in {elapsed:?} (expected ~{expected:.0})"
+    );
+    assert!(
+        robot
+            .worst_gap_us
+            .load(std::sync::atomic::Ordering::Relaxed)
+            < 1_000_000
+    );
+    let drops = robot.drops.load(std::sync::atomic::Ordering::Relaxed);
+    assert!(drops > 1000, "drops counted: {drops}");
+    // Still answers.
+    let mut c = Client::new(robot.addr, None).unwrap();
+    c.hello(T).unwrap();
+    until_frame(&mut c, Duration::from_secs(2), |f| f.drops > 1000);
+}
+
+#[test]
+fn an_incompatible_studio_is_refused_with_a_clear_message() {
+    let robot = RobotThread::start("version", "lookball", None);
+    let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(2))).unwrap();
+    let mut sealer = protocol::Sealer::new(None);
+    let hello = protocol::studio_to_robot::encode(&protocol::studio_to_robot::Message::Hello {
+        version: 9,
+        client: "old".into(),
+    });
+    s.send_to(
+        &sealer.seal(protocol::Kind::Message, &hello).unwrap(),
+        robot.addr,
+    )
+    .unwrap();
+    let mut buf = [0u8; 2048];
+    let n = s.recv(&mut buf).unwrap();
+    let mut opener = protocol::Opener::new(None);
+    let opened = opener.open(&buf[..n]).unwrap();
+    match protocol::robot_to_studio::decode(&opened.payload).unwrap() {
+        protocol::robot_to_studio::Message::Refused { reason } => {
+            assert!(reason.contains("version 9"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
