@@ -357,6 +357,23 @@ impl SimRunner {
         self.link.as_ref()
     }
 
+    /// Between cycles in real time: wait for the next cycle, carrying out
+    /// studio commands as they arrive (still between two cycles).
+    pub fn idle_until(&mut self, deadline: Instant) {
+        loop {
+            self.serve_commands();
+            let Some(left) = deadline.checked_duration_since(Instant::now()) else {
+                return;
+            };
+            let nap = if self.link.is_some() {
+                left.min(Duration::from_millis(2))
+            } else {
+                left
+            };
+            std::thread::sleep(nap);
+        }
+    }
+
     /// Carry out the studios' commands (at a cycle boundary).
     fn serve_commands(&mut self) {
         let Some(mut link) = self.link.take() else {
@@ -547,9 +564,7 @@ impl SimRunner {
             observe(&record, &truth);
             if self.config.realtime {
                 let due = self.started + period * (k as u32 + 1);
-                if let Some(wait) = due.checked_duration_since(Instant::now()) {
-                    std::thread::sleep(wait);
-                }
+                self.idle_until(due);
             }
         }
         if let Some((label, w)) = &mut self.trace {

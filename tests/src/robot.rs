@@ -88,10 +88,7 @@ impl RobotThread {
                     d.store(link.stats().drops(), Ordering::Relaxed);
                 }
                 k += 1;
-                let due = start + period * k;
-                if let Some(wait) = due.checked_duration_since(Instant::now()) {
-                    std::thread::sleep(wait);
-                }
+                runner.idle_until(start + period * k);
             }
         });
         let addr = rx

@@ -1,0 +1,152 @@
+//! The link's figures, in one run:
+//! * push-to-acknowledge latency of a 32 KiB script to a robot on loopback
+//!   (100 ms control cycle; the push is applied at the next cycle
+//!   boundary), with 0 % and 20 % loss — p50 and p99 are printed;
+//! * telemetry: encoding a frame on the robot (frame from the cycle
+//!   record, fit, JSON, seal) and decoding it in the studio (open, JSON,
+//!   readable view) — frames per second are 1 / time; the typical frame's
+//!   size is printed.
+
+use std::time::{Duration, Instant};
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use e2e::proxy::{Faults, Proxy};
+use e2e::robot::RobotThread;
+use protocol::envelope::{Kind, MAX_PAYLOAD, Opener, Sealer};
+use protocol::robot_to_studio as r2s;
+use protocol::studio_to_robot::ScriptKind;
+use protocol::telemetry::TelemetryView;
+use runtime::cycle::ControllerConfig;
+use runtime::runner::{SimRunConfig, SimRunner};
+use studio::link::Client;
+
+fn percentile(sorted: &[Duration], p: f64) -> Duration {
+    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
+}
+
+fn push_latency(c: &mut Criterion) {
+    let robot = RobotThread::start("bench", "lookball", None);
+    let source: String = (0..1000)
+        .map(|i| format!("-- line {i:04} of a 32 KiB behavior\n"))
+        .collect::<String>()
+        + "chaos.setNeeded(BALL, 1)\nchaos.setVrot(30)\n";
+    assert!(source.len() >= 32 * 1024 - 2048);
+    let mut group = c.benchmark_group("link");
+    group.sample_size(20);
+    for (label, loss) in [("push_32k_loss0", 0.0), ("push_32k_loss20", 0.2)] {
+        let proxy = Proxy::start(
+            robot.addr,
+            Faults {
+                drop: loss,
+                ..Faults::none()
+            },
+        )
+        .expect("proxy");
+        let mut client = Client::new(proxy.addr(), None).expect("client");
+        client.hello(Duration::from_secs(5)).expect("hello");
+        let mut samples = Vec::new();
+        group.bench_function(label, |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let start = Instant::now();
+                    client
+                        .push(
+                            ScriptKind::Behavior,
+                            "bigpush",
+                            &source,
+                            Duration::from_secs(30),
+                        )
+                        .expect("pushed");
+                    let d = start.elapsed();
+                    samples.push(d);
+                    total += d;
+                }
+                total
+            });
+        });
+        samples.sort();
+        eprintln!(
+            "{label}: {} pushes, p50 {:.1} ms, p99 {:.1} ms",
+            samples.len(),
+            percentile(&samples, 0.5).as_secs_f64() * 1000.0,
+            percentile(&samples, 0.99).as_secs_f64() * 1000.0
+        );
+    }
+    group.finish();
+}
+
+fn telemetry(c: &mut Criterion) {
+    let mut runner = SimRunner::new(SimRunConfig {
+        seconds: 5.0,
+        behaviors_dir: runtime::scenario::default_behaviors_dir(),
+        watch: false,
+        controller: ControllerConfig {
+            behavior: "goalkeeper".into(),
+            player: 1,
+            ..ControllerConfig::default()
+        },
+        ..SimRunConfig::default()
+    })
+    .expect("runner");
+    let mut record = None;
+    for _ in 0..30 {
+        record = Some(runner.step().expect("cycle").0);
+    }
+    let record = record.expect("a record");
+    let mut sealer = Sealer::new(Some(protocol::TeamKey::from_text(
+        "a key for the telemetry bench",
+    )));
+    let mut frame = runtime::link::frame::frame(&record, 0, 0, false);
+    frame.fit(MAX_PAYLOAD - 20);
+    let sample = sealer
+        .seal(
+            Kind::Message,
+            &r2s::encode(&r2s::Message::Telemetry(Box::new(frame))),
+        )
+        .expect("fits");
+    eprintln!(
+        "telemetry: a goalkeeper frame is {} bytes on the wire",
+        sample.len()
+    );
+    let mut group = c.benchmark_group("telemetry");
+    group.bench_function("encode_frame", |b| {
+        b.iter(|| {
+            let mut f = runtime::link::frame::frame(&record, 0, 0, false);
+            f.fit(MAX_PAYLOAD - 20);
+            sealer
+                .seal(
+                    Kind::Message,
+                    &r2s::encode(&r2s::Message::Telemetry(Box::new(f))),
+                )
+                .expect("fits")
+        });
+    });
+    let mut opener = Opener::new(Some(protocol::TeamKey::from_text(
+        "a key for the telemetry bench",
+    )));
+    let mut resealer = Sealer::new(Some(protocol::TeamKey::from_text(
+        "a key for the telemetry bench",
+    )));
+    let payload = Opener::parse(&sample).expect("parses").3.to_vec();
+    group.bench_function("decode_frame", |b| {
+        b.iter_custom(|iters| {
+            // Fresh counters: each datagram must pass the replay window.
+            let datagrams: Vec<Vec<u8>> = (0..iters)
+                .map(|_| resealer.seal(Kind::Message, &payload).expect("seal"))
+                .collect();
+            let start = Instant::now();
+            for d in &datagrams {
+                let opened = opener.open(d).expect("opens");
+                if let r2s::Message::Telemetry(f) = r2s::decode(&opened.payload).expect("decodes") {
+                    std::hint::black_box(TelemetryView::from(f.as_ref()));
+                }
+            }
+            start.elapsed()
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(benches, push_latency, telemetry);
+criterion_main!(benches);
