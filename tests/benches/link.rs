@@ -7,6 +7,7 @@
 //!   readable view) — frames per second are 1 / time; the typical frame's
 //!   size is printed.
 
+use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -26,10 +27,11 @@ fn percentile(sorted: &[Duration], p: f64) -> Duration {
 
 fn push_latency(c: &mut Criterion) {
     let robot = RobotThread::start("bench", "lookball", None);
-    let source: String = (0..1000)
-        .map(|i| format!("-- line {i:04} of a 32 KiB behavior\n"))
-        .collect::<String>()
-        + "chaos.setNeeded(BALL, 1)\nchaos.setVrot(30)\n";
+    let mut source = String::new();
+    for i in 0..1000 {
+        let _ = writeln!(source, "-- line {i:04} of a 32 KiB behavior");
+    }
+    source.push_str("chaos.setNeeded(BALL, 1)\nchaos.setVrot(30)\n");
     assert!(source.len() >= 32 * 1024 - 2048);
     let mut group = c.benchmark_group("link");
     group.sample_size(20);
