@@ -13,6 +13,7 @@ pub mod body;
 pub mod cli;
 pub mod cm;
 pub mod cycle;
+pub mod embedded;
 pub mod field;
 pub mod fsutil;
 pub mod game;

@@ -15,6 +15,9 @@ use crate::lua::{HostError, LoadStrategy, ScriptStore};
 use crate::sim::{SimConfig, World, WorldEvent};
 use protocol::robot_to_studio::Rejection;
 
+/// Cycle times kept for the summary (one hour at 10 Hz).
+const MAX_CYCLE_TIMES: usize = 36_000;
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimRunConfig {
     pub seconds: f64,
@@ -489,6 +492,11 @@ impl SimRunner {
             controller.cycle(&mut body);
         }
         self.publish(&record);
+        // Bounded for endless runs (the embedded robot): the summary's
+        // figures are over the last hour of cycles at most.
+        if self.cycle_us.len() >= MAX_CYCLE_TIMES {
+            self.cycle_us.drain(..MAX_CYCLE_TIMES / 2);
+        }
         self.cycle_us.push(record.cycle_us);
         if record.hfsm_path.is_some() {
             self.last_hfsm_path.clone_from(&record.hfsm_path);

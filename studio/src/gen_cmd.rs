@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use runtime::hfsm::codegen::generate;
+use runtime::hfsm::codegen::{GenError, generate};
 use runtime::hfsm::{Project, Severity};
 
 use crate::check::{FileFinding, check_project};
@@ -20,6 +20,16 @@ pub fn default_output(project: &Path) -> PathBuf {
         .or_else(|| name.strip_suffix(".json"))
         .unwrap_or(&name);
     project.with_file_name(format!("{stem}.lua"))
+}
+
+/// The generated Lua of `project`, saved (or to be saved) at `path`; the
+/// file name is the source named in the generated header.
+pub fn generate_document(project: &Project, path: &Path) -> Result<String, GenError> {
+    let source_label = path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    generate(project, &source_label)
 }
 
 /// Outcome of `gen`: the file written, or the findings that prevent it.
@@ -41,12 +51,8 @@ pub fn gen_project(
         return Ok(GenOutcome::Refused(findings));
     }
     let project = Project::load(project_path).map_err(|e| std::io::Error::other(e.to_string()))?;
-    let source_label = project_path.file_name().map_or_else(
-        || project_path.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    let lua =
-        generate(&project, &source_label).map_err(|e| std::io::Error::other(e.to_string()))?;
+    let lua = generate_document(&project, project_path)
+        .map_err(|e| std::io::Error::other(e.to_string()))?;
     let path = out.map_or_else(|| default_output(project_path), Path::to_path_buf);
     runtime::fsutil::write_atomic(&path, lua.as_bytes())?;
     Ok(GenOutcome::Written {

@@ -1,8 +1,10 @@
-//! `ThinkingCap` Studio. Today: the headless commands that the editors will
-//! share — checking projects and behavior files, generating an HFSM's Lua.
-//! Depends on `runtime` for the project model, validation and code
-//! generation (never the other way round).
+//! `ThinkingCap` Studio: the desktop app ([`app`]: the HFSM editor and the
+//! robot bar) and its headless twins — checking projects and behavior
+//! files, generating an HFSM's Lua, talking to robots. Depends on
+//! `runtime` for the project model, validation and code generation (never
+//! the other way round).
 
+pub mod app;
 pub mod check;
 pub mod gen_cmd;
 pub mod link;

@@ -16,11 +16,109 @@ use studio::robot_cmd::{self, TIMEOUT, connect, team_key};
 #[command(
     name = "studio",
     version,
-    about = "ThinkingCap Studio: headless tools for HFSM projects and behaviors"
+    about = "ThinkingCap Studio: the HFSM editor (run without a command) and its headless twins",
+    args_conflicts_with_subcommands = true
 )]
 struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
+    #[command(flatten)]
+    gui: GuiArgs,
+}
+
+/// Opening the studio's window.
+#[derive(clap::Args)]
+struct GuiArgs {
+    /// The project to open (default: the last one, else projects/attacker.hfsm.json).
+    project: Option<PathBuf>,
+    /// Do not start the embedded simulated robot.
+    #[arg(long)]
+    no_robot: bool,
+    /// Behaviors directory (default: behaviors/ beside the project's folder).
+    #[arg(long)]
+    behaviors: Option<PathBuf>,
+    /// The team key for robots you add (else the environment variable TCS_TEAM_KEY).
+    #[arg(long)]
+    key_file: Option<PathBuf>,
+    /// Print the time to the first frame and quit (for measuring cold start).
+    #[arg(long, hide = true)]
+    exit_after_first_frame: bool,
+}
+
+/// The workspace folder: where `projects/` and `behaviors/` are. The
+/// current directory when it has them, else the source tree's.
+fn workspace_dir() -> PathBuf {
+    let here = PathBuf::from(".");
+    if here.join("projects").is_dir() && here.join("behaviors").is_dir() {
+        return here;
+    }
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn run_gui(args: GuiArgs) -> ExitCode {
+    let key = match team_key(args.key_file.as_deref()) {
+        Ok(k) => k,
+        Err(e) => {
+            eprintln!("studio: {e:#}");
+            return ExitCode::from(2);
+        }
+    };
+    if let Some(p) = &args.project
+        && !p.is_file()
+    {
+        eprintln!(
+            "studio: {} does not exist (studio PROJECT.hfsm.json)",
+            p.display()
+        );
+        return ExitCode::from(2);
+    }
+    let mut options = studio::app::StartOptions::new(&workspace_dir());
+    options.project = args.project;
+    options.embedded_robot = !args.no_robot;
+    options.behaviors = args.behaviors;
+    options.key = key;
+    let exit_after_first_frame = args.exit_after_first_frame;
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_app_id("thinkingcap-studio")
+            .with_inner_size([1600.0, 950.0])
+            .with_min_inner_size([900.0, 600.0]),
+        renderer: eframe::Renderer::Glow,
+        ..eframe::NativeOptions::default()
+    };
+    let result = eframe::run_native(
+        "ThinkingCap Studio",
+        native,
+        Box::new(move |cc| {
+            let app = studio::app::StudioApp::new(cc, options);
+            if exit_after_first_frame {
+                return Ok(Box::new(FirstFrame(app)));
+            }
+            Ok(Box::new(app))
+        }),
+    );
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!(
+                "studio: cannot open the window: {e} (no display? the headless commands are listed by studio --help)"
+            );
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// The studio that quits after its first frame, printing how long that took.
+struct FirstFrame(studio::app::StudioApp);
+
+impl eframe::App for FirstFrame {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        eframe::App::ui(&mut self.0, ui, frame);
+        if let Some(t) = self.0.first_frame {
+            println!("first frame after {:.0} ms", t.as_secs_f64() * 1000.0);
+            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -201,7 +299,11 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
 }
 
 fn main() -> ExitCode {
-    match Cli::parse().command {
+    let cli = Cli::parse();
+    let Some(command) = cli.command else {
+        return run_gui(cli.gui);
+    };
+    match command {
         c @ (Command::Push { .. }
         | Command::Pull { .. }
         | Command::Ls { .. }

@@ -231,10 +231,19 @@ fn keys_are_required_checked_and_never_replayable() {
         ));
     }
     assert!(
-        robot.drops.load(std::sync::atomic::Ordering::Relaxed) > 0 || {
-            std::thread::sleep(Duration::from_millis(300));
-            robot.drops.load(std::sync::atomic::Ordering::Relaxed) > 0
-        }
+        robot
+            .stats()
+            .drops
+            .load(std::sync::atomic::Ordering::Relaxed)
+            > 0
+            || {
+                std::thread::sleep(Duration::from_millis(300));
+                robot
+                    .stats()
+                    .drops
+                    .load(std::sync::atomic::Ordering::Relaxed)
+                    > 0
+            }
     );
     // The right key works, and robot → studio datagrams are verified too.
     let mut c = Client::new(robot.addr, Some(key.clone())).unwrap();
@@ -255,11 +264,18 @@ fn keys_are_required_checked_and_never_replayable() {
     let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
     s.send_to(&d, robot.addr).unwrap();
     std::thread::sleep(Duration::from_millis(300));
-    let before = robot.drops.load(std::sync::atomic::Ordering::Relaxed);
+    let before = robot
+        .stats()
+        .drops
+        .load(std::sync::atomic::Ordering::Relaxed);
     s.send_to(&d, robot.addr).unwrap();
     std::thread::sleep(Duration::from_millis(300));
     assert!(
-        robot.drops.load(std::sync::atomic::Ordering::Relaxed) > before,
+        robot
+            .stats()
+            .drops
+            .load(std::sync::atomic::Ordering::Relaxed)
+            > before,
         "the replay was dropped and counted"
     );
 }
@@ -269,7 +285,10 @@ fn a_flood_of_random_datagrams_changes_nothing_but_the_counters() {
     let robot = RobotThread::start("flood", "lookball", None);
     let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
     let mut rng = runtime::rng::Rng::new(3);
-    let cycles_before = robot.cycles.load(std::sync::atomic::Ordering::Relaxed);
+    let cycles_before = robot
+        .stats()
+        .cycles
+        .load(std::sync::atomic::Ordering::Relaxed);
     let start = Instant::now();
     let mut header = Vec::new();
     header.extend_from_slice(b"TCSP");
@@ -285,7 +304,11 @@ fn a_flood_of_random_datagrams_changes_nothing_but_the_counters() {
     }
     let elapsed = start.elapsed();
     std::thread::sleep(Duration::from_millis(500));
-    let ran = robot.cycles.load(std::sync::atomic::Ordering::Relaxed) - cycles_before;
+    let ran = robot
+        .stats()
+        .cycles
+        .load(std::sync::atomic::Ordering::Relaxed)
+        - cycles_before;
     let expected = (elapsed + Duration::from_millis(500)).as_secs_f64() * 10.0;
     assert!(
         ran as f64 >= 0.8 * expected - 2.0,
@@ -293,11 +316,15 @@ fn a_flood_of_random_datagrams_changes_nothing_but_the_counters() {
     );
     assert!(
         robot
+            .stats()
             .worst_gap_us
             .load(std::sync::atomic::Ordering::Relaxed)
             < 1_000_000
     );
-    let drops = robot.drops.load(std::sync::atomic::Ordering::Relaxed);
+    let drops = robot
+        .stats()
+        .drops
+        .load(std::sync::atomic::Ordering::Relaxed);
     assert!(drops > 1000, "drops counted: {drops}");
     // Still answers.
     let mut c = Client::new(robot.addr, None).unwrap();

@@ -169,7 +169,7 @@ impl Machine {
     }
 
     /// Transitions leaving `state` in checking order: priority, then file order.
-    pub fn transitions_from<'a>(&'a self, state: &'a str) -> Vec<&'a Transition> {
+    pub fn transitions_from(&self, state: &str) -> Vec<&Transition> {
         let mut ts: Vec<&Transition> = self
             .transitions
             .iter()

@@ -697,3 +697,24 @@ fn shipped_behaviors_are_valid_for_stock_luac() {
         );
     }
 }
+
+#[test]
+fn the_chaos_docs_list_exactly_the_installed_functions() {
+    let lua = mlua::Lua::new();
+    super::chaos::install(&lua).unwrap();
+    let chaos: mlua::Table = lua.globals().get("chaos").unwrap();
+    let mut installed: Vec<String> = chaos
+        .pairs::<String, mlua::Value>()
+        .filter_map(Result::ok)
+        .filter(|(_, v)| v.is_function())
+        .map(|(k, _)| k)
+        .collect();
+    installed.sort();
+    let mut documented: Vec<String> = super::chaos::DOCS.iter().map(|d| d.0.to_owned()).collect();
+    documented.sort();
+    assert_eq!(installed, documented);
+    for (name, call, _) in super::chaos::DOCS {
+        assert!(call.starts_with(&format!("chaos.{name}(")), "{call}");
+        assert!(super::syntax::check_source(call).is_ok(), "{call}");
+    }
+}

@@ -1,0 +1,186 @@
+//! A simulated robot that runs in real time on its own thread and serves
+//! studios on loopback: the studio's embedded robot and the end-to-end
+//! tests' robot. It gets its own copy of the behaviors (its "flash"), so
+//! pushes never write into the source directory.
+
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use protocol::TeamKey;
+
+use crate::cycle::ControllerConfig;
+use crate::lua::LoadStrategy;
+use crate::runner::{SimRunConfig, SimRunner};
+
+/// How to start an embedded robot.
+#[derive(Debug, Clone)]
+pub struct EmbeddedConfig {
+    /// Behaviors copied into the robot's own directory at start.
+    pub behaviors_from: PathBuf,
+    /// The robot's own behaviors directory (emptied of `*.lua` first).
+    pub behaviors_dir: PathBuf,
+    /// The behavior it runs until told otherwise.
+    pub behavior: String,
+    pub listen: SocketAddr,
+    pub key: Option<TeamKey>,
+    pub seed: u64,
+}
+
+impl EmbeddedConfig {
+    /// A robot on `127.0.0.1:<any port>` whose directory is a fresh
+    /// folder under the system's temporary directory named after `tag`.
+    pub fn loopback(tag: &str, behaviors_from: &Path) -> Self {
+        Self {
+            behaviors_from: behaviors_from.to_path_buf(),
+            behaviors_dir: std::env::temp_dir()
+                .join(format!("thinkingcap-{tag}-{}", std::process::id())),
+            behavior: ControllerConfig::default().behavior,
+            listen: SocketAddr::from(([127, 0, 0, 1], 0)),
+            key: None,
+            seed: 1,
+        }
+    }
+}
+
+/// Counters the robot thread keeps up to date.
+#[derive(Debug, Default)]
+pub struct EmbeddedStats {
+    pub cycles: AtomicU64,
+    /// The longest gap between two cycle starts (µs).
+    pub worst_gap_us: AtomicU64,
+    /// Telemetry frames the link dropped because the studio side was busy.
+    pub drops: AtomicU64,
+}
+
+pub struct EmbeddedRobot {
+    pub addr: SocketAddr,
+    pub dir: PathBuf,
+    pub stats: Arc<EmbeddedStats>,
+    stop: Arc<AtomicBool>,
+    thread: Option<JoinHandle<()>>,
+}
+
+/// Copy the `*.lua` files of `from` into `to` (created; old `*.lua` removed).
+pub fn copy_behaviors(from: &Path, to: &Path) -> std::io::Result<usize> {
+    std::fs::create_dir_all(to)?;
+    for e in std::fs::read_dir(to)?.flatten() {
+        if e.path().extension().is_some_and(|x| x == "lua") {
+            std::fs::remove_file(e.path())?;
+        }
+    }
+    let mut n = 0;
+    for e in std::fs::read_dir(from)?.flatten() {
+        let p = e.path();
+        if p.extension().is_some_and(|x| x == "lua") {
+            std::fs::copy(&p, to.join(e.file_name()))?;
+            n += 1;
+        }
+    }
+    Ok(n)
+}
+
+impl EmbeddedRobot {
+    /// Start the robot; returns once it listens (or with why it cannot).
+    pub fn start(config: EmbeddedConfig) -> anyhow::Result<EmbeddedRobot> {
+        copy_behaviors(&config.behaviors_from, &config.behaviors_dir).map_err(|e| {
+            anyhow::anyhow!(
+                "cannot copy the behaviors of {} to {}: {e}",
+                config.behaviors_from.display(),
+                config.behaviors_dir.display()
+            )
+        })?;
+        let (tx, rx) = std::sync::mpsc::channel();
+        let stop = Arc::new(AtomicBool::new(false));
+        let stats = Arc::new(EmbeddedStats::default());
+        let (s, st) = (Arc::clone(&stop), Arc::clone(&stats));
+        let dir = config.behaviors_dir.clone();
+        let thread = std::thread::Builder::new()
+            .name("embedded-robot".into())
+            .spawn(move || {
+                let runner = SimRunner::new(SimRunConfig {
+                    seconds: f64::INFINITY,
+                    seed: config.seed,
+                    realtime: true,
+                    behaviors_dir: config.behaviors_dir,
+                    strategy: LoadStrategy::Bytecode,
+                    watch: true,
+                    controller: ControllerConfig {
+                        behavior: config.behavior,
+                        ..ControllerConfig::default()
+                    },
+                    listen: Some(config.listen),
+                    key: config.key,
+                    ..SimRunConfig::default()
+                });
+                let mut runner = match runner {
+                    Ok(r) => r,
+                    Err(e) => {
+                        let _ = tx.send(Err(e.to_string()));
+                        return;
+                    }
+                };
+                let Some(addr) = runner.link_addr() else {
+                    let _ = tx.send(Err("the robot is not listening".to_owned()));
+                    return;
+                };
+                let _ = tx.send(Ok(addr));
+                run_realtime(&mut runner, &s, &st);
+            })?;
+        let addr = rx
+            .recv_timeout(Duration::from_secs(20))
+            .map_err(|_| anyhow::anyhow!("the embedded robot did not start within 20 s"))?
+            .map_err(|e| anyhow::anyhow!("the embedded robot did not start: {e}"))?;
+        Ok(EmbeddedRobot {
+            addr,
+            dir,
+            stats,
+            stop,
+            thread: Some(thread),
+        })
+    }
+
+    pub fn is_running(&self) -> bool {
+        self.thread.as_ref().is_some_and(|t| !t.is_finished())
+    }
+}
+
+fn run_realtime(runner: &mut SimRunner, stop: &AtomicBool, stats: &EmbeddedStats) {
+    let period = Duration::from_millis(runner.controller().config.period_ms);
+    let start = Instant::now();
+    let mut last: Option<Instant> = None;
+    let mut k = 0u32;
+    while !stop.load(Ordering::Relaxed) {
+        let now = Instant::now();
+        if let Some(l) = last {
+            stats
+                .worst_gap_us
+                .fetch_max(now.duration_since(l).as_micros() as u64, Ordering::Relaxed);
+        }
+        last = Some(now);
+        if let Err(e) = runner.step() {
+            // A cycle error is reported by the link as a log line; the
+            // thread carries on like a robot would.
+            eprintln!("embedded robot: {e}");
+        }
+        stats.cycles.fetch_add(1, Ordering::Relaxed);
+        if let Some(link) = runner.link() {
+            stats.drops.store(link.stats().drops(), Ordering::Relaxed);
+        }
+        k += 1;
+        runner.idle_until(start + period * k);
+    }
+}
+
+impl Drop for EmbeddedRobot {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}

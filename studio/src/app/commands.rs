@@ -1,0 +1,118 @@
+//! The commands of the menus and keyboard: one enum gives each its label
+//! and shortcut (rerun's `ui_command.rs`).
+
+use egui::{Key, KeyboardShortcut, Modifiers};
+
+use super::{Action, Document};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UiCommand {
+    New,
+    Open,
+    Save,
+    SaveAs,
+    Undo,
+    Redo,
+    Generate,
+    Push,
+    Quit,
+}
+
+impl UiCommand {
+    /// In the order shortcuts are matched: the more specific first
+    /// (Ctrl+Shift+Z before Ctrl+Z, Ctrl+Shift+S before Ctrl+S).
+    pub const ALL: [UiCommand; 9] = [
+        UiCommand::Redo,
+        UiCommand::Undo,
+        UiCommand::SaveAs,
+        UiCommand::Save,
+        UiCommand::New,
+        UiCommand::Open,
+        UiCommand::Generate,
+        UiCommand::Push,
+        UiCommand::Quit,
+    ];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            UiCommand::New => "New project…",
+            UiCommand::Open => "Open…",
+            UiCommand::Save => "Save",
+            UiCommand::SaveAs => "Save as…",
+            UiCommand::Undo => "Undo",
+            UiCommand::Redo => "Redo",
+            UiCommand::Generate => "Generate Lua",
+            UiCommand::Push => "Push to robot",
+            UiCommand::Quit => "Quit",
+        }
+    }
+
+    pub fn shortcut(self) -> Option<KeyboardShortcut> {
+        let cmd = Modifiers::COMMAND;
+        let cmd_shift = Modifiers::COMMAND | Modifiers::SHIFT;
+        Some(match self {
+            UiCommand::New => KeyboardShortcut::new(cmd, Key::N),
+            UiCommand::Open => KeyboardShortcut::new(cmd, Key::O),
+            UiCommand::Save => KeyboardShortcut::new(cmd, Key::S),
+            UiCommand::SaveAs => KeyboardShortcut::new(cmd_shift, Key::S),
+            UiCommand::Undo => KeyboardShortcut::new(cmd, Key::Z),
+            UiCommand::Redo => KeyboardShortcut::new(cmd_shift, Key::Z),
+            UiCommand::Generate => KeyboardShortcut::new(cmd, Key::G),
+            UiCommand::Push => KeyboardShortcut::new(cmd, Key::Enter),
+            UiCommand::Quit => KeyboardShortcut::new(cmd, Key::Q),
+        })
+    }
+
+    fn button(self, ui: &mut egui::Ui, enabled: bool, text: String, actions: &mut Vec<Action>) {
+        let mut b = egui::Button::new(text);
+        if let Some(s) = self.shortcut() {
+            b = b.shortcut_text(ui.ctx().format_shortcut(&s));
+        }
+        if ui.add_enabled(enabled, b).clicked() {
+            actions.push(Action::Command(self));
+            ui.close();
+        }
+    }
+}
+
+pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, actions: &mut Vec<Action>) {
+    egui::MenuBar::new().ui(ui, |ui| {
+        ui.menu_button("File", |ui| {
+            for c in [
+                UiCommand::New,
+                UiCommand::Open,
+                UiCommand::Save,
+                UiCommand::SaveAs,
+            ] {
+                c.button(ui, true, c.label().to_owned(), actions);
+            }
+            ui.separator();
+            UiCommand::Quit.button(ui, true, UiCommand::Quit.label().to_owned(), actions);
+        });
+        ui.menu_button("Edit", |ui| {
+            let undo = doc
+                .undo_label()
+                .map_or_else(|| "Undo".to_owned(), |l| format!("Undo {l}"));
+            UiCommand::Undo.button(ui, doc.can_undo(), undo, actions);
+            let redo = doc
+                .redo_label()
+                .map_or_else(|| "Redo".to_owned(), |l| format!("Redo {l}"));
+            UiCommand::Redo.button(ui, doc.can_redo(), redo, actions);
+        });
+        ui.menu_button("Project", |ui| {
+            for c in [UiCommand::Generate, UiCommand::Push] {
+                c.button(ui, true, c.label().to_owned(), actions);
+            }
+        });
+        ui.separator();
+        for c in [UiCommand::Save, UiCommand::Generate, UiCommand::Push] {
+            let text = match c.shortcut() {
+                Some(s) => format!("{} ({})", c.label(), ui.ctx().format_shortcut(&s)),
+                None => c.label().to_owned(),
+            };
+            if ui.button(text).clicked() {
+                actions.push(Action::Command(c));
+            }
+        }
+    });
+}

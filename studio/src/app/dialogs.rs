@@ -1,0 +1,212 @@
+//! Modal dialogs: choosing a file path (open, new, save as), the
+//! unsaved-changes guard and the offer to recover autosaved edits.
+
+use std::path::PathBuf;
+
+use super::Action;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PathKind {
+    Open,
+    New,
+    SaveAs,
+}
+
+impl PathKind {
+    fn title(self) -> &'static str {
+        match self {
+            PathKind::Open => "Open a project",
+            PathKind::New => "New project",
+            PathKind::SaveAs => "Save the project as",
+        }
+    }
+    fn confirm(self) -> &'static str {
+        match self {
+            PathKind::Open => "Open",
+            PathKind::New => "Create",
+            PathKind::SaveAs => "Save",
+        }
+    }
+}
+
+/// What waits behind the unsaved-changes guard.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Pending {
+    Open(PathBuf),
+    New(PathBuf),
+    Close,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Dialog {
+    Path {
+        kind: PathKind,
+        text: String,
+        error: Option<String>,
+    },
+    Unsaved {
+        then: Pending,
+    },
+    Recover {
+        project: PathBuf,
+        autosave: PathBuf,
+    },
+}
+
+impl Dialog {
+    pub fn path(kind: PathKind, text: String) -> Self {
+        Dialog::Path {
+            kind,
+            text,
+            error: None,
+        }
+    }
+
+    pub fn path_with_error(kind: PathKind, text: String, error: String) -> Self {
+        Dialog::Path {
+            kind,
+            text,
+            error: Some(error),
+        }
+    }
+
+    pub fn show(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        let modal = egui::Modal::new(egui::Id::new("studio-dialog")).show(ctx, |ui| {
+            ui.set_min_width(480.0);
+            match self {
+                Dialog::Path { kind, text, error } => {
+                    ui.heading(kind.title());
+                    let label = ui.label("Project file (.hfsm.json)");
+                    let r = ui
+                        .add(
+                            egui::TextEdit::singleline(text)
+                                .desired_width(f32::INFINITY)
+                                .hint_text("projects/name.hfsm.json"),
+                        )
+                        .labelled_by(label.id);
+                    if r.changed() {
+                        *error = None;
+                    }
+                    if *kind == PathKind::Open {
+                        project_list(ui, text);
+                    }
+                    if let Some(e) = error {
+                        ui.colored_label(ui.visuals().error_fg_color, e.as_str());
+                    }
+                    let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+                    ui.horizontal(|ui| {
+                        if ui.button(kind.confirm()).clicked() || enter {
+                            let p = PathBuf::from(text.trim());
+                            if text.trim().is_empty() {
+                                *error = Some("give a file name".into());
+                            } else {
+                                actions.push(match kind {
+                                    PathKind::Open => Action::OpenPath(p),
+                                    PathKind::New => Action::NewPath(p),
+                                    PathKind::SaveAs => Action::SaveAsPath(p),
+                                });
+                            }
+                        }
+                        if ui.button("Cancel").clicked() {
+                            actions.push(Action::CloseDialog);
+                        }
+                    });
+                }
+                Dialog::Unsaved { then } => {
+                    ui.heading("Unsaved changes");
+                    ui.label(match then {
+                        Pending::Close => {
+                            "The project has changes that are not saved. Save them before closing?"
+                        }
+                        _ => "The project has changes that are not saved. Save them first?",
+                    });
+                    ui.horizontal(|ui| {
+                        if ui.button("Save").clicked() {
+                            actions.push(Action::Guard {
+                                save: true,
+                                then: then.clone(),
+                            });
+                        }
+                        if ui.button("Discard changes").clicked() {
+                            actions.push(Action::Guard {
+                                save: false,
+                                then: then.clone(),
+                            });
+                        }
+                        if ui.button("Cancel").clicked() {
+                            actions.push(Action::CloseDialog);
+                        }
+                    });
+                }
+                Dialog::Recover { project, autosave } => {
+                    ui.heading("Recover unsaved edits?");
+                    let when = std::fs::metadata(&*autosave)
+                        .and_then(|m| m.modified())
+                        .ok()
+                        .and_then(|t| t.elapsed().ok())
+                        .map_or_else(String::new, |d| format!(" ({} ago)", human(d.as_secs())));
+                    ui.label(format!(
+                        "{} has edits that were never saved{when}, kept in {}.",
+                        project.display(),
+                        autosave.display()
+                    ));
+                    ui.horizontal(|ui| {
+                        if ui.button("Recover").clicked() {
+                            actions.push(Action::Recover(autosave.clone()));
+                        }
+                        if ui.button("Discard them").clicked() {
+                            actions.push(Action::DiscardRecovery(autosave.clone()));
+                        }
+                    });
+                }
+            }
+        });
+        if modal.should_close() && !matches!(self, Dialog::Recover { .. }) {
+            actions.push(Action::CloseDialog);
+        }
+    }
+}
+
+fn human(secs: u64) -> String {
+    match secs {
+        0..60 => format!("{secs} s"),
+        60..3600 => format!("{} min", secs / 60),
+        _ => format!("{} h", secs / 3600),
+    }
+}
+
+/// The projects beside the typed path, to pick from.
+fn project_list(ui: &mut egui::Ui, text: &mut String) {
+    let typed = PathBuf::from(text.trim());
+    let dir = if typed.is_dir() {
+        typed
+    } else {
+        typed
+            .parent()
+            .map(std::path::Path::to_path_buf)
+            .filter(|p| p.is_dir())
+            .unwrap_or_else(|| PathBuf::from("."))
+    };
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.to_string_lossy().ends_with(".hfsm.json"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return;
+    }
+    ui.label(format!("Projects in {}:", dir.display()));
+    egui::ScrollArea::vertical()
+        .max_height(160.0)
+        .show(ui, |ui| {
+            for f in files {
+                let shown = f.display().to_string();
+                if ui.selectable_label(*text == shown, &shown).clicked() {
+                    *text = shown;
+                }
+            }
+        });
+}

@@ -1,0 +1,649 @@
+//! The graph of the open machine, on `egui-snarl`: a node per state (a
+//! meta-state looks different and names its machine; the initial state is
+//! marked), an output pin per outgoing transition labelled with its name
+//! and priority, wired to its target's input pin, and a last "+" pin to
+//! drag new transitions from.
+//!
+//! The document is the truth: the snarl is rebuilt from the machine
+//! whenever the document or the machine shown changes, and what the user
+//! does in it (connect, drag, menus) comes back as [`Action`]s.
+
+use std::collections::HashMap;
+
+use egui::{Color32, Pos2, RichText, Stroke};
+use egui_snarl::ui::{PinInfo, SnarlStyle, SnarlViewer, SnarlWidget, WireStyle};
+use egui_snarl::{InPin, InPinId, NodeId, OutPin, OutPinId, Snarl};
+use runtime::hfsm::{Finding, Machine, Severity, Transition};
+
+use super::findings::{severity_color, worst};
+use super::{Action, Document, Selection, StudioCommand, document::fresh_name};
+
+/// A node of the snarl: the state it shows.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct StateNode {
+    pub state: String,
+}
+
+#[derive(Default)]
+pub struct GraphView {
+    snarl: Snarl<StateNode>,
+    /// (document version, machine) the snarl was built from.
+    key: Option<(u64, String)>,
+    /// The snarl's own selection last frame (to notice clicks in it).
+    last_selected: Vec<NodeId>,
+    /// Machines shown at least once (the first time, the view fits them).
+    fitted: std::collections::BTreeSet<String>,
+}
+
+/// Rough size of a node in graph units, for fitting the view.
+const NODE_SIZE: egui::Vec2 = egui::vec2(220.0, 150.0);
+
+/// The transform that shows all of `m`'s nodes inside `viewport`.
+pub fn fit_transform(m: &Machine, viewport: egui::Rect) -> egui::emath::TSTransform {
+    let mut bb = egui::Rect::NOTHING;
+    for (i, s) in m.states.iter().enumerate() {
+        let p = s.pos.unwrap_or_else(|| default_pos(i));
+        let min = Pos2::new(p[0] as f32, p[1] as f32);
+        bb = bb.union(egui::Rect::from_min_size(min, NODE_SIZE));
+    }
+    if !bb.is_positive() {
+        return egui::emath::TSTransform::IDENTITY;
+    }
+    let bb = bb.expand(40.0);
+    let scale = (viewport.width() / bb.width())
+        .min(viewport.height() / bb.height())
+        .clamp(0.3, 1.0);
+    egui::emath::TSTransform::new(
+        viewport.center().to_vec2() - bb.center().to_vec2() * scale,
+        scale,
+    )
+}
+
+/// Where a state without a saved position goes.
+fn default_pos(index: usize) -> [f64; 2] {
+    [(index % 4) as f64 * 280.0, (index / 4) as f64 * 200.0]
+}
+
+/// The snarl of a machine: nodes in state order, wires for transitions.
+pub fn build(m: &Machine) -> Snarl<StateNode> {
+    let mut snarl = Snarl::new();
+    let mut ids = HashMap::new();
+    for (i, s) in m.states.iter().enumerate() {
+        let pos = s.pos.unwrap_or_else(|| default_pos(i));
+        let id = snarl.insert_node(
+            Pos2::new(pos[0] as f32, pos[1] as f32),
+            StateNode {
+                state: s.name.clone(),
+            },
+        );
+        ids.insert(s.name.as_str(), id);
+    }
+    for s in &m.states {
+        for (k, t) in m.transitions_from(&s.name).iter().enumerate() {
+            if let (Some(&from), Some(&to)) = (ids.get(t.from.as_str()), ids.get(t.to.as_str())) {
+                snarl.connect(
+                    OutPinId {
+                        node: from,
+                        output: k,
+                    },
+                    InPinId { node: to, input: 0 },
+                );
+            }
+        }
+    }
+    snarl
+}
+
+fn style() -> SnarlStyle {
+    SnarlStyle {
+        // Input pin on top, the body, then a row per transition: the
+        // transition labels get the node's whole width.
+        node_layout: Some(egui_snarl::ui::NodeLayout::sandwich()),
+        // Pins outside the frame: inside, egui-snarl 0.12 lets an output
+        // pin cover the end of its label.
+        pin_placement: Some(egui_snarl::ui::PinPlacement::Outside { margin: 2.0 }),
+        wire_style: Some(WireStyle::Bezier5),
+        wire_width: Some(2.0),
+        collapsible: Some(false),
+        centering: Some(true),
+        min_scale: Some(0.1),
+        max_scale: Some(2.0),
+        ..SnarlStyle::new()
+    }
+}
+
+impl GraphView {
+    pub fn show(
+        &mut self,
+        ui: &mut egui::Ui,
+        doc: &Document,
+        path: &[String],
+        selection: &Selection,
+        findings: &[Finding],
+        actions: &mut Vec<Action>,
+    ) {
+        if breadcrumbs(ui, path, actions)
+            && let Some(m) = path.last()
+        {
+            self.fitted.remove(m);
+        }
+        let Some(m) = path.last().and_then(|m| doc.project.machine(m)) else {
+            ui.label("No machine to show: add one with + Machine.");
+            return;
+        };
+        let key = (doc.version, m.name.clone());
+        if self.key.as_ref() != Some(&key) {
+            self.snarl = build(m);
+            self.key = Some(key);
+        }
+        let fit = self
+            .fitted
+            .insert(m.name.clone())
+            .then(|| fit_transform(m, ui.available_rect_before_wrap()));
+        let mut viewer = Viewer {
+            fit,
+            machine: m,
+            findings,
+            selection,
+            actions,
+            root: doc.project.root == m.name,
+            machines: doc
+                .project
+                .machines
+                .iter()
+                .map(|x| x.name.clone())
+                .collect(),
+        };
+        let widget = SnarlWidget::new()
+            .id(egui::Id::new(("hfsm-graph", &m.name)))
+            .style(style());
+        widget.show(&mut self.snarl, &mut viewer, ui);
+        // A node selected by clicking anywhere on it selects its state.
+        let selected = widget.get_selected_nodes(ui);
+        if selected != self.last_selected {
+            if let [one] = selected.as_slice()
+                && let Some(n) = self.snarl.get_node(*one)
+            {
+                actions.push(Action::Select(Selection::State {
+                    machine: m.name.clone(),
+                    state: n.state.clone(),
+                }));
+            }
+            self.last_selected = selected;
+        }
+        // Dragged nodes: their new positions once the pointer is up.
+        if !ui.input(|i| i.pointer.any_down()) {
+            let moves: Vec<(String, [f64; 2])> = self
+                .snarl
+                .nodes_pos_ids()
+                .filter_map(|(_, pos, n)| {
+                    let s = m.state(&n.state)?;
+                    let now = [f64::from(pos.x).round(), f64::from(pos.y).round()];
+                    let was = s.pos.unwrap_or([f64::NAN, f64::NAN]);
+                    ((now[0] - was[0]).abs() > 0.5
+                        || (now[1] - was[1]).abs() > 0.5
+                        || was[0].is_nan())
+                    .then(|| (n.state.clone(), now))
+                })
+                .collect();
+            if !moves.is_empty() {
+                actions.push(Action::Edit(StudioCommand::MoveStates {
+                    machine: m.name.clone(),
+                    moves,
+                }));
+            }
+        }
+    }
+}
+
+/// The path of machines shown, and a button to fit the view (true when clicked).
+fn breadcrumbs(ui: &mut egui::Ui, path: &[String], actions: &mut Vec<Action>) -> bool {
+    ui.horizontal(|ui| {
+        let fit = ui
+            .button("Fit")
+            .on_hover_text("show the whole machine")
+            .clicked();
+        for (i, m) in path.iter().enumerate() {
+            if i > 0 {
+                ui.label("/");
+            }
+            let last = i + 1 == path.len();
+            let text = if last {
+                RichText::new(m).strong()
+            } else {
+                RichText::new(m)
+            };
+            if ui
+                .add_enabled(!last, egui::Button::new(text).frame(!last))
+                .on_hover_text("back up to this machine")
+                .clicked()
+            {
+                actions.push(Action::Breadcrumb(i));
+            }
+        }
+        ui.weak("  ·  drag a pin to a state to add or retarget a transition, right-click for menus, double-click a meta-state to open it");
+        fit
+    })
+    .inner
+}
+
+struct Viewer<'a> {
+    /// A view to set this frame (fitting the machine).
+    fit: Option<egui::emath::TSTransform>,
+    machine: &'a Machine,
+    findings: &'a [Finding],
+    selection: &'a Selection,
+    actions: &'a mut Vec<Action>,
+    root: bool,
+    /// Every machine of the project (for new meta-states).
+    machines: Vec<String>,
+}
+
+impl<'a> Viewer<'a> {
+    fn state_sel(&self, state: &str) -> Selection {
+        Selection::State {
+            machine: self.machine.name.clone(),
+            state: state.to_owned(),
+        }
+    }
+
+    fn outgoing(&self, state: &str) -> Vec<&'a Transition> {
+        let m: &'a Machine = self.machine;
+        m.transitions_from(state)
+    }
+
+    fn is_meta(&self, state: &str) -> Option<&str> {
+        self.machine.state(state).and_then(|s| s.machine.as_deref())
+    }
+}
+
+const META_FILL_DARK: Color32 = Color32::from_rgb(36, 52, 78);
+const META_FILL_LIGHT: Color32 = Color32::from_rgb(214, 226, 246);
+const INITIAL: Color32 = Color32::from_rgb(80, 190, 110);
+const SELECTED: Color32 = Color32::from_rgb(250, 200, 60);
+
+impl SnarlViewer<StateNode> for Viewer<'_> {
+    fn current_transform(
+        &mut self,
+        to_global: &mut egui::emath::TSTransform,
+        _snarl: &mut Snarl<StateNode>,
+    ) {
+        if let Some(t) = self.fit.take() {
+            *to_global = t;
+        }
+    }
+
+    fn title(&mut self, node: &StateNode) -> String {
+        match self.is_meta(&node.state) {
+            Some(_) => format!("⊞ {}", node.state),
+            None => node.state.clone(),
+        }
+    }
+
+    fn node_frame(
+        &mut self,
+        default: egui::Frame,
+        node: NodeId,
+        _inputs: &[InPin],
+        _outputs: &[OutPin],
+        snarl: &Snarl<StateNode>,
+    ) -> egui::Frame {
+        let Some(n) = snarl.get_node(node) else {
+            return default;
+        };
+        let mut f = default;
+        if self.is_meta(&n.state).is_some() {
+            f.fill = if f.fill.r() < 128 {
+                META_FILL_DARK
+            } else {
+                META_FILL_LIGHT
+            };
+        }
+        if self.machine.initial == n.state {
+            f.stroke = Stroke::new(2.0, INITIAL);
+        }
+        if *self.selection == self.state_sel(&n.state) {
+            f.stroke = Stroke::new(3.0, SELECTED);
+        }
+        f
+    }
+
+    fn show_header(
+        &mut self,
+        node: NodeId,
+        _inputs: &[InPin],
+        _outputs: &[OutPin],
+        ui: &mut egui::Ui,
+        snarl: &mut Snarl<StateNode>,
+    ) {
+        ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
+        let Some(n) = snarl.get_node(node).cloned() else {
+            return;
+        };
+        let sel = self.state_sel(&n.state);
+        if self.machine.initial == n.state {
+            ui.label(RichText::new("▶").color(INITIAL))
+                .on_hover_text("the initial state");
+        }
+        let mut title = RichText::new(self.title(&n)).strong();
+        if let Some(s) = worst(self.findings, &sel) {
+            title = title.color(severity_color(ui, s));
+        }
+        let r = ui.add(
+            egui::Label::new(title)
+                .sense(egui::Sense::click())
+                .selectable(false),
+        );
+        if r.clicked() {
+            self.actions.push(Action::Select(sel));
+        }
+        // The node's own drag area lies over the title: look at the
+        // pointer rather than at the label's response.
+        if double_clicked_on(ui, &r)
+            && let Some(sub) = self.is_meta(&n.state)
+        {
+            self.actions.push(Action::Descend(sub.to_owned()));
+        }
+    }
+
+    fn inputs(&mut self, _node: &StateNode) -> usize {
+        1
+    }
+
+    fn show_input(
+        &mut self,
+        pin: &InPin,
+        ui: &mut egui::Ui,
+        _snarl: &mut Snarl<StateNode>,
+    ) -> impl egui_snarl::ui::SnarlPin + 'static {
+        ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
+        let _ = pin;
+        ui.weak("in");
+        PinInfo::circle().with_fill(Color32::from_gray(150))
+    }
+
+    fn outputs(&mut self, node: &StateNode) -> usize {
+        self.outgoing(&node.state).len() + 1
+    }
+
+    fn show_output(
+        &mut self,
+        pin: &OutPin,
+        ui: &mut egui::Ui,
+        snarl: &mut Snarl<StateNode>,
+    ) -> impl egui_snarl::ui::SnarlPin + 'static {
+        ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
+        let Some(n) = snarl.get_node(pin.id.node).cloned() else {
+            return PinInfo::circle();
+        };
+        let out = self.outgoing(&n.state);
+        match out.get(pin.id.output) {
+            Some(t) => {
+                let sel = Selection::Transition {
+                    machine: self.machine.name.clone(),
+                    name: t.name.clone(),
+                };
+                let bad = worst(self.findings, &sel);
+                let mut text = RichText::new(format!("{} [{}]", t.name, t.priority));
+                if let Some(s) = bad {
+                    text = text.color(severity_color(ui, s));
+                }
+                if *self.selection == sel {
+                    text = text.strong().underline();
+                }
+                let r = ui.add(
+                    egui::Label::new(text)
+                        .sense(egui::Sense::click())
+                        .selectable(false),
+                );
+                if r.clicked() {
+                    self.actions.push(Action::Select(sel));
+                }
+                r.on_hover_text(format!("to {}: {}", t.to, first_line(&t.code)));
+                let color = match bad {
+                    Some(Severity::Error) => Color32::from_rgb(230, 80, 80),
+                    Some(Severity::Warning) => Color32::from_rgb(220, 170, 60),
+                    None => Color32::from_rgb(110, 160, 230),
+                };
+                PinInfo::circle().with_fill(color).with_wire_color(color)
+            }
+            None => {
+                ui.weak("+ transition")
+                    .on_hover_text("drag from here to a state to add a transition");
+                PinInfo::square().with_fill(Color32::from_gray(120))
+            }
+        }
+    }
+
+    fn has_body(&mut self, _node: &StateNode) -> bool {
+        true
+    }
+
+    fn show_body(
+        &mut self,
+        node: NodeId,
+        _inputs: &[InPin],
+        _outputs: &[OutPin],
+        ui: &mut egui::Ui,
+        snarl: &mut Snarl<StateNode>,
+    ) {
+        ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
+        let Some(n) = snarl.get_node(node).cloned() else {
+            return;
+        };
+        let Some(s) = self.machine.state(&n.state) else {
+            return;
+        };
+        ui.vertical(|ui| match &s.machine {
+            Some(sub) => {
+                let r = ui.add(
+                    egui::Label::new(RichText::new(format!("machine {sub}")).italics())
+                        .sense(egui::Sense::click())
+                        .selectable(false),
+                );
+                if double_clicked_on(ui, &r) {
+                    self.actions.push(Action::Descend(sub.clone()));
+                }
+                r.on_hover_text("double-click to open");
+            }
+            None => {
+                let code = s.code.as_deref().unwrap_or("");
+                let calls = runtime::hfsm::validate::behavior_calls(code);
+                if calls.is_empty() {
+                    ui.weak(first_line(code));
+                } else {
+                    for (b, _, _) in calls.iter().take(3) {
+                        ui.label(RichText::new(b).monospace())
+                            .on_hover_text("the behavior this state selects");
+                    }
+                }
+            }
+        });
+    }
+
+    fn connect(&mut self, from: &OutPin, to: &InPin, snarl: &mut Snarl<StateNode>) {
+        let (Some(src), Some(dst)) = (snarl.get_node(from.id.node), snarl.get_node(to.id.node))
+        else {
+            return;
+        };
+        let out = self.outgoing(&src.state);
+        let m = self.machine.name.clone();
+        self.actions
+            .push(Action::Edit(match out.get(from.id.output) {
+                Some(t) => StudioCommand::SetTransitionTarget {
+                    machine: m,
+                    name: t.name.clone(),
+                    to: dst.state.clone(),
+                },
+                None => StudioCommand::AddTransition {
+                    machine: m,
+                    name: fresh_name(
+                        |n| self.machine.transitions.iter().any(|t| t.name == n),
+                        &format!("To{}", dst.state.replace(' ', "")),
+                    ),
+                    from: src.state.clone(),
+                    to: dst.state.clone(),
+                },
+            }));
+    }
+
+    // A transition always has a target: wires are only ever moved, never
+    // dropped (delete transitions from their menu or the inspector).
+    fn disconnect(&mut self, _from: &OutPin, _to: &InPin, _snarl: &mut Snarl<StateNode>) {}
+
+    fn drop_outputs(&mut self, _pin: &OutPin, _snarl: &mut Snarl<StateNode>) {}
+
+    fn drop_inputs(&mut self, _pin: &InPin, _snarl: &mut Snarl<StateNode>) {}
+
+    fn has_graph_menu(&mut self, _pos: Pos2, _snarl: &mut Snarl<StateNode>) -> bool {
+        true
+    }
+
+    fn show_graph_menu(&mut self, pos: Pos2, ui: &mut egui::Ui, _snarl: &mut Snarl<StateNode>) {
+        let m = self.machine;
+        let at = [f64::from(pos.x).round(), f64::from(pos.y).round()];
+        ui.label(format!(
+            "Machine {}{}",
+            m.name,
+            if self.root { " (root)" } else { "" }
+        ));
+        if ui.button("Add state here").clicked() {
+            self.actions.push(Action::Edit(StudioCommand::AddState {
+                machine: m.name.clone(),
+                name: fresh_name(|n| m.state(n).is_some(), "State"),
+                pos: at,
+                meta: None,
+            }));
+            ui.close();
+        }
+        ui.menu_button("Add meta-state here", |ui| {
+            for sub in self.machines.iter().filter(|x| **x != m.name) {
+                if ui.button(sub).clicked() {
+                    self.actions.push(Action::Edit(StudioCommand::AddState {
+                        machine: m.name.clone(),
+                        name: fresh_name(|n| m.state(n).is_some(), sub),
+                        pos: at,
+                        meta: Some(sub.clone()),
+                    }));
+                    ui.close();
+                }
+            }
+        });
+    }
+
+    fn has_node_menu(&mut self, _node: &StateNode) -> bool {
+        true
+    }
+
+    fn show_node_menu(
+        &mut self,
+        node: NodeId,
+        _inputs: &[InPin],
+        _outputs: &[OutPin],
+        ui: &mut egui::Ui,
+        snarl: &mut Snarl<StateNode>,
+    ) {
+        let Some(n) = snarl.get_node(node).cloned() else {
+            return;
+        };
+        let m = self.machine;
+        if m.initial != n.state && ui.button("Make initial").clicked() {
+            self.actions.push(Action::Edit(StudioCommand::SetInitial {
+                machine: m.name.clone(),
+                state: n.state.clone(),
+            }));
+            ui.close();
+        }
+        if let Some(sub) = self.is_meta(&n.state)
+            && ui.button(format!("Open machine {sub}")).clicked()
+        {
+            self.actions.push(Action::Descend(sub.to_owned()));
+            ui.close();
+        }
+        ui.menu_button("Add transition to", |ui| {
+            for s in &m.states {
+                if ui.button(&s.name).clicked() {
+                    self.actions
+                        .push(Action::Edit(StudioCommand::AddTransition {
+                            machine: m.name.clone(),
+                            name: fresh_name(
+                                |x| m.transitions.iter().any(|t| t.name == x),
+                                &format!("To{}", s.name.replace(' ', "")),
+                            ),
+                            from: n.state.clone(),
+                            to: s.name.clone(),
+                        }));
+                    ui.close();
+                }
+            }
+        });
+        let out = self.outgoing(&n.state);
+        if !out.is_empty() {
+            ui.menu_button("Delete transition", |ui| {
+                for t in &out {
+                    if ui.button(&t.name).clicked() {
+                        self.actions
+                            .push(Action::Edit(StudioCommand::DeleteTransition {
+                                machine: m.name.clone(),
+                                name: t.name.clone(),
+                            }));
+                        ui.close();
+                    }
+                }
+            });
+        }
+        if ui.button("Delete state").clicked() {
+            self.actions.push(Action::Edit(StudioCommand::DeleteState {
+                machine: m.name.clone(),
+                name: n.state.clone(),
+            }));
+            ui.close();
+        }
+    }
+}
+
+fn double_clicked_on(ui: &egui::Ui, r: &egui::Response) -> bool {
+    r.contains_pointer()
+        && ui.input(|i| {
+            i.pointer
+                .button_double_clicked(egui::PointerButton::Primary)
+        })
+}
+
+fn first_line(code: &str) -> String {
+    let l = code
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty())
+        .unwrap_or("");
+    if l.chars().count() > 40 {
+        format!("{}…", l.chars().take(39).collect::<String>())
+    } else {
+        l.to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use runtime::hfsm::Project;
+
+    #[test]
+    fn the_snarl_has_a_node_per_state_and_a_wire_per_transition_in_priority_order() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../projects/attacker.hfsm.json");
+        let p = Project::load(&path).unwrap();
+        for m in &p.machines {
+            let snarl = build(m);
+            assert_eq!(snarl.nodes().count(), m.states.len(), "{}", m.name);
+            let wires: Vec<_> = snarl.wires().collect();
+            assert_eq!(wires.len(), m.transitions.len(), "{}", m.name);
+            for (out, inp) in wires {
+                let from = &snarl[out.node].state;
+                let to = &snarl[inp.node].state;
+                let t = m.transitions_from(from)[out.output];
+                assert_eq!((&t.from, &t.to), (from, to));
+            }
+        }
+    }
+}

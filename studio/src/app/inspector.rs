@@ -1,0 +1,588 @@
+//! The right-hand panel: the properties of the selected machine, state or
+//! transition, its Lua code in an editor (syntax colouring, line numbers,
+//! the fragment's errors at their lines as you type), and the list of
+//! behaviors and `chaos` functions that clicking inserts at the cursor.
+
+use egui::text::{CCursor, CCursorRange};
+use egui::{Color32, FontId, RichText};
+use runtime::hfsm::{Finding, Machine, Project};
+
+use super::catalog::Catalog;
+use super::findings::{about, severity_color};
+use super::{Action, Document, Selection, StudioCommand, document::fresh_name, lua_text};
+
+const CODE_FONT: f32 = 13.0;
+
+#[derive(Default)]
+pub struct EditorState {
+    /// Put the cursor at this line of the code (from a finding).
+    pub goto_line: Option<u32>,
+    /// Text to insert at the cursor (from the library list).
+    insert: Option<String>,
+    /// The name being typed: for which element, its name then, the text.
+    rename: Option<(Selection, String, String)>,
+    /// The state new transitions go to.
+    target: Option<(Selection, String)>,
+    /// The machine new meta-states instantiate.
+    meta_machine: String,
+}
+
+pub fn show(
+    ui: &mut egui::Ui,
+    doc: &Document,
+    selection: &Selection,
+    editor: &mut EditorState,
+    catalog: &Catalog,
+    findings: &[Finding],
+    actions: &mut Vec<Action>,
+) {
+    let p = &doc.project;
+    egui::Panel::bottom("library")
+        .resizable(true)
+        .default_size(220.0)
+        .show(ui, |ui| library(ui, editor, catalog, selection, p));
+    egui::ScrollArea::vertical()
+        .id_salt("inspector")
+        .auto_shrink([false, false])
+        .show(ui, |ui| match selection {
+            Selection::None => {
+                ui.heading("Nothing selected");
+                ui.label("Select a machine, state or transition in the tree or the graph.");
+            }
+            Selection::Machine(m) => {
+                if let Some(m) = p.machine(m) {
+                    machine_props(ui, p, m, selection, editor, actions);
+                }
+            }
+            Selection::State { machine, state } => {
+                if let Some(m) = p.machine(machine) {
+                    state_props(ui, p, m, state, selection, editor, findings, actions);
+                }
+            }
+            Selection::Transition { machine, name } => {
+                if let Some(m) = p.machine(machine) {
+                    transition_props(ui, m, name, selection, editor, findings, actions);
+                }
+            }
+        });
+}
+
+/// A name field; the new name once typing ends (Enter or focus lost).
+fn name_field(
+    ui: &mut egui::Ui,
+    editor: &mut EditorState,
+    sel: &Selection,
+    current: &str,
+) -> Option<String> {
+    let id = ui.make_persistent_id(("name", sel));
+    let focused = ui.memory(|m| m.has_focus(id));
+    let stale = match &editor.rename {
+        Some((s, was, _)) => s != sel || (!focused && was != current),
+        None => true,
+    };
+    if stale {
+        editor.rename = Some((sel.clone(), current.to_owned(), current.to_owned()));
+    }
+    let (_, _, text) = editor.rename.as_mut()?;
+    let mut out = None;
+    ui.horizontal(|ui| {
+        let label = ui.label("Name");
+        let r = ui
+            .add(egui::TextEdit::singleline(text).id(id).desired_width(220.0))
+            .labelled_by(label.id);
+        if r.lost_focus() && text.trim() != current {
+            out = Some(text.trim().to_owned());
+        }
+    });
+    if out.is_some() {
+        editor.rename = None;
+    }
+    out
+}
+
+fn free_pos(m: &Machine) -> [f64; 2] {
+    let max_x = m
+        .states
+        .iter()
+        .filter_map(|s| s.pos)
+        .map(|p| p[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    if max_x.is_finite() {
+        [max_x + 300.0, 0.0]
+    } else {
+        [0.0, 0.0]
+    }
+}
+
+fn machine_props(
+    ui: &mut egui::Ui,
+    p: &Project,
+    m: &Machine,
+    sel: &Selection,
+    editor: &mut EditorState,
+    actions: &mut Vec<Action>,
+) {
+    ui.heading(format!("Machine {}", m.name));
+    if let Some(to) = name_field(ui, editor, sel, &m.name) {
+        actions.push(Action::Edit(StudioCommand::RenameMachine {
+            from: m.name.clone(),
+            to,
+        }));
+    }
+    ui.label(format!(
+        "{} state(s), {} transition(s); initial state {}",
+        m.states.len(),
+        m.transitions.len(),
+        m.initial
+    ));
+    ui.horizontal(|ui| {
+        if p.root == m.name {
+            ui.label("This is the root machine.");
+        } else if ui.button("Make root").clicked() {
+            actions.push(Action::Edit(StudioCommand::SetRoot {
+                machine: m.name.clone(),
+            }));
+        }
+    });
+    ui.horizontal(|ui| {
+        if ui.button("Add state").clicked() {
+            actions.push(Action::Edit(StudioCommand::AddState {
+                machine: m.name.clone(),
+                name: fresh_name(|n| m.state(n).is_some(), "State"),
+                pos: free_pos(m),
+                meta: None,
+            }));
+        }
+    });
+    let others: Vec<&str> = p
+        .machines
+        .iter()
+        .map(|x| x.name.as_str())
+        .filter(|n| *n != m.name)
+        .collect();
+    if !others.is_empty() {
+        if !others.contains(&editor.meta_machine.as_str()) {
+            others[0].clone_into(&mut editor.meta_machine);
+        }
+        ui.horizontal(|ui| {
+            if ui.button("Add meta-state of").clicked() {
+                let target = editor.meta_machine.clone();
+                actions.push(Action::Edit(StudioCommand::AddState {
+                    machine: m.name.clone(),
+                    name: fresh_name(|n| m.state(n).is_some(), &target),
+                    pos: free_pos(m),
+                    meta: Some(target),
+                }));
+            }
+            egui::ComboBox::from_id_salt("meta-machine")
+                .selected_text(editor.meta_machine.clone())
+                .show_ui(ui, |ui| {
+                    for o in &others {
+                        ui.selectable_value(&mut editor.meta_machine, (*o).to_owned(), *o);
+                    }
+                });
+        });
+    }
+    ui.separator();
+    if ui
+        .add_enabled(p.root != m.name, egui::Button::new("Delete machine"))
+        .on_disabled_hover_text("the root machine stays; make another machine the root first")
+        .clicked()
+    {
+        actions.push(Action::Edit(StudioCommand::DeleteMachine {
+            name: m.name.clone(),
+        }));
+    }
+}
+
+#[allow(clippy::too_many_arguments, clippy::too_many_lines)]
+fn state_props(
+    ui: &mut egui::Ui,
+    p: &Project,
+    m: &Machine,
+    state: &str,
+    sel: &Selection,
+    editor: &mut EditorState,
+    findings: &[Finding],
+    actions: &mut Vec<Action>,
+) {
+    let Some(s) = m.state(state) else { return };
+    ui.heading(format!("State {}/{}", m.name, s.name));
+    if let Some(to) = name_field(ui, editor, sel, &s.name) {
+        actions.push(Action::Edit(StudioCommand::RenameState {
+            machine: m.name.clone(),
+            from: s.name.clone(),
+            to,
+        }));
+    }
+    ui.horizontal(|ui| {
+        if m.initial == s.name {
+            ui.label(RichText::new("▶ initial state").strong());
+        } else if ui.button("Make initial").clicked() {
+            actions.push(Action::Edit(StudioCommand::SetInitial {
+                machine: m.name.clone(),
+                state: s.name.clone(),
+            }));
+        }
+        if ui.button("Delete state").clicked() {
+            actions.push(Action::Edit(StudioCommand::DeleteState {
+                machine: m.name.clone(),
+                name: s.name.clone(),
+            }));
+        }
+    });
+    // Outgoing transitions, and adding one.
+    let names: Vec<&str> = m.states.iter().map(|x| x.name.as_str()).collect();
+    let here = names.iter().position(|n| *n == s.name).unwrap_or(0);
+    let next = names[(here + 1) % names.len()].to_owned();
+    let target = match &editor.target {
+        Some((t_sel, t)) if t_sel == sel && m.state(t).is_some() => t.clone(),
+        _ => next,
+    };
+    let mut chosen = target.clone();
+    ui.horizontal(|ui| {
+        if ui.button("Add transition").clicked() {
+            let base = format!("To{}", chosen.replace(' ', ""));
+            actions.push(Action::Edit(StudioCommand::AddTransition {
+                machine: m.name.clone(),
+                name: fresh_name(|n| m.transitions.iter().any(|t| t.name == n), &base),
+                from: s.name.clone(),
+                to: chosen.clone(),
+            }));
+        }
+        ui.label("to");
+        egui::ComboBox::from_id_salt("transition-target")
+            .selected_text(chosen.clone())
+            .show_ui(ui, |ui| {
+                for n in &names {
+                    ui.selectable_value(&mut chosen, (*n).to_owned(), *n);
+                }
+            });
+    });
+    editor.target = Some((sel.clone(), chosen));
+    for t in m.transitions_from(&s.name) {
+        let r = ui.link(format!("↪ {} [{}] ➡ {}", t.name, t.priority, t.to));
+        if r.clicked() {
+            actions.push(Action::Select(Selection::Transition {
+                machine: m.name.clone(),
+                name: t.name.clone(),
+            }));
+        }
+    }
+    ui.separator();
+    match &s.machine {
+        Some(sub) => {
+            ui.label(format!("Meta-state: runs machine {sub} while active."));
+            let mut to = sub.clone();
+            ui.horizontal(|ui| {
+                if ui.button("Open machine").clicked() {
+                    actions.push(Action::Descend(sub.clone()));
+                }
+                ui.label("machine");
+                egui::ComboBox::from_id_salt("state-machine")
+                    .selected_text(to.clone())
+                    .show_ui(ui, |ui| {
+                        for x in p.machines.iter().filter(|x| x.name != m.name) {
+                            ui.selectable_value(&mut to, x.name.clone(), &x.name);
+                        }
+                    });
+            });
+            if to != *sub {
+                actions.push(Action::Edit(StudioCommand::SetStateMachine {
+                    machine: m.name.clone(),
+                    state: s.name.clone(),
+                    target: Some(to),
+                }));
+            }
+            if ui.button("Turn into a code state").clicked() {
+                actions.push(Action::Edit(StudioCommand::SetStateMachine {
+                    machine: m.name.clone(),
+                    state: s.name.clone(),
+                    target: None,
+                }));
+            }
+        }
+        None => {
+            ui.label("Runs every cycle while the state is active:");
+            let code = s.code.clone().unwrap_or_default();
+            if let Some(new) = code_editor(ui, editor, sel, &code, findings) {
+                actions.push(Action::Edit(StudioCommand::SetStateCode {
+                    machine: m.name.clone(),
+                    state: s.name.clone(),
+                    code: new,
+                }));
+            }
+        }
+    }
+    other_findings(ui, findings, sel);
+}
+
+fn transition_props(
+    ui: &mut egui::Ui,
+    m: &Machine,
+    name: &str,
+    sel: &Selection,
+    editor: &mut EditorState,
+    findings: &[Finding],
+    actions: &mut Vec<Action>,
+) {
+    let Some(t) = m.transitions.iter().find(|t| t.name == name) else {
+        return;
+    };
+    ui.heading(format!("Transition {}/{}", m.name, t.name));
+    if let Some(to) = name_field(ui, editor, sel, &t.name) {
+        actions.push(Action::Edit(StudioCommand::RenameTransition {
+            machine: m.name.clone(),
+            from: t.name.clone(),
+            to,
+        }));
+    }
+    ui.horizontal(|ui| {
+        ui.label(format!("from {} to", t.from));
+        let mut to = t.to.clone();
+        egui::ComboBox::from_id_salt("transition-to")
+            .selected_text(to.clone())
+            .show_ui(ui, |ui| {
+                for s in &m.states {
+                    ui.selectable_value(&mut to, s.name.clone(), &s.name);
+                }
+            });
+        if to != t.to {
+            actions.push(Action::Edit(StudioCommand::SetTransitionTarget {
+                machine: m.name.clone(),
+                name: t.name.clone(),
+                to,
+            }));
+        }
+    });
+    ui.horizontal(|ui| {
+        let label = ui.label("Priority");
+        let mut prio = t.priority;
+        let r = ui
+            .add(egui::DragValue::new(&mut prio).speed(0.1))
+            .labelled_by(label.id)
+            .on_hover_text("smaller is checked first; ties in file order");
+        if r.changed() && prio != t.priority {
+            actions.push(Action::Edit(StudioCommand::SetTransitionPriority {
+                machine: m.name.clone(),
+                name: t.name.clone(),
+                priority: prio,
+            }));
+        }
+        if ui.button("Delete transition").clicked() {
+            actions.push(Action::Edit(StudioCommand::DeleteTransition {
+                machine: m.name.clone(),
+                name: t.name.clone(),
+            }));
+        }
+    });
+    ui.separator();
+    ui.label("Fires when this returns true (checked every cycle):");
+    if let Some(new) = code_editor(ui, editor, sel, &t.code, findings) {
+        actions.push(Action::Edit(StudioCommand::SetTransitionCode {
+            machine: m.name.clone(),
+            name: t.name.clone(),
+            code: new,
+        }));
+    }
+    other_findings(ui, findings, sel);
+}
+
+/// Findings about the element that are not at a line of its code.
+fn other_findings(ui: &mut egui::Ui, findings: &[Finding], sel: &Selection) {
+    for f in about(findings, sel).filter(|f| f.location.line.is_none()) {
+        ui.colored_label(
+            severity_color(ui, f.severity),
+            format!("{}: {}", f.severity.name(), f.message),
+        );
+    }
+}
+
+/// Char index of the start of 1-based `line`.
+fn line_start(text: &str, line: u32) -> usize {
+    let mut chars = 0;
+    for (i, l) in text.split('\n').enumerate() {
+        if i + 1 >= line as usize {
+            return chars;
+        }
+        chars += l.chars().count() + 1;
+    }
+    text.chars().count()
+}
+
+/// The code editor; the new code when it changed.
+fn code_editor(
+    ui: &mut egui::Ui,
+    editor: &mut EditorState,
+    sel: &Selection,
+    code: &str,
+    findings: &[Finding],
+) -> Option<String> {
+    let id = ui.make_persistent_id(("code", sel));
+    let mut text = code.to_owned();
+    let mut changed = false;
+    if let Some(ins) = editor.insert.take() {
+        let mut state = egui::TextEdit::load_state(ui.ctx(), id).unwrap_or_default();
+        let at = state.cursor.char_range().map_or_else(
+            || text.chars().count(),
+            |r| r.primary.index.0.min(text.chars().count()),
+        );
+        let byte = text.char_indices().nth(at).map_or(text.len(), |(b, _)| b);
+        text.insert_str(byte, &ins);
+        state
+            .cursor
+            .set_char_range(Some(CCursorRange::one(CCursor::new(
+                at + ins.chars().count(),
+            ))));
+        state.store(ui.ctx(), id);
+        ui.memory_mut(|m| m.request_focus(id));
+        changed = true;
+    }
+    if let Some(line) = editor.goto_line.take() {
+        let mut state = egui::TextEdit::load_state(ui.ctx(), id).unwrap_or_default();
+        state
+            .cursor
+            .set_char_range(Some(CCursorRange::one(CCursor::new(line_start(
+                &text, line,
+            )))));
+        state.store(ui.ctx(), id);
+        ui.memory_mut(|m| m.request_focus(id));
+    }
+    let errors: Vec<&Finding> = about(findings, sel)
+        .filter(|f| f.location.line.is_some())
+        .collect();
+    let error_line = errors.first().and_then(|f| f.location.line);
+    let dark = ui.visuals().dark_mode;
+    let lines = text.split('\n').count().max(1);
+    let label = ui.label("Code");
+    let mut gutter = egui::text::LayoutJob::default();
+    for n in 1..=lines {
+        let bad = errors.iter().any(|f| f.location.line == Some(n as u32));
+        let color = if bad {
+            ui.visuals().error_fg_color
+        } else {
+            ui.visuals().weak_text_color()
+        };
+        gutter.append(
+            &format!("{n:>3}{}", if n < lines { "\n" } else { "" }),
+            0.0,
+            egui::TextFormat::simple(FontId::monospace(CODE_FONT), color),
+        );
+    }
+    egui::ScrollArea::vertical()
+        .id_salt(("code-scroll", sel))
+        .max_height(ui.available_height().max(160.0) * 0.6)
+        .show(ui, |ui| {
+            ui.horizontal_top(|ui| {
+                ui.add(egui::Label::new(gutter).selectable(false));
+                let mut layouter = |ui: &egui::Ui, buf: &dyn egui::TextBuffer, wrap: f32| {
+                    let job = lua_text::layout(buf.as_str(), dark, error_line, wrap);
+                    ui.fonts_mut(|f| f.layout_job(job))
+                };
+                let r = ui
+                    .add(
+                        egui::TextEdit::multiline(&mut text)
+                            .id(id)
+                            .code_editor()
+                            .desired_rows(6)
+                            .desired_width(f32::INFINITY)
+                            .lock_focus(true)
+                            .layouter(&mut layouter),
+                    )
+                    .labelled_by(label.id);
+                changed |= r.changed();
+            });
+        });
+    for f in &errors {
+        ui.colored_label(
+            severity_color(ui, f.severity),
+            format!(
+                "line {}:{}: {}",
+                f.location.line.unwrap_or(0),
+                f.location.column.unwrap_or(0),
+                f.message
+            ),
+        );
+    }
+    (changed && text != code).then_some(text)
+}
+
+fn library(
+    ui: &mut egui::Ui,
+    editor: &mut EditorState,
+    catalog: &Catalog,
+    sel: &Selection,
+    p: &Project,
+) {
+    let has_code = match sel {
+        Selection::State { machine, state } => p
+            .machine(machine)
+            .and_then(|m| m.state(state))
+            .is_some_and(|s| s.machine.is_none()),
+        Selection::Transition { .. } => true,
+        _ => false,
+    };
+    ui.horizontal(|ui| {
+        ui.strong("Insert");
+        ui.weak(if has_code {
+            "click to insert at the cursor"
+        } else {
+            "select a state or transition to insert into its code"
+        });
+    });
+    egui::ScrollArea::vertical()
+        .id_salt("library")
+        .auto_shrink([false, false])
+        .show(ui, |ui| {
+            ui.add_enabled_ui(has_code, |ui| {
+                egui::CollapsingHeader::new(format!("Behaviors ({})", catalog.dir().display()))
+                    .id_salt("lib-behaviors")
+                    .default_open(true)
+                    .show(ui, |ui| {
+                        for b in catalog.behaviors() {
+                            ui.horizontal(|ui| {
+                                let mut text = RichText::new(&b.name).monospace();
+                                if b.robot_only {
+                                    text = text.color(Color32::from_rgb(200, 150, 60));
+                                }
+                                if ui.button(text).on_hover_text(&b.doc).clicked() {
+                                    editor.insert =
+                                        Some(format!("chaos.setBehavior(\"{}\")", b.name));
+                                }
+                                ui.weak(&b.doc);
+                            });
+                        }
+                    });
+                egui::CollapsingHeader::new("chaos")
+                    .id_salt("lib-chaos")
+                    .default_open(true)
+                    .show(ui, |ui| {
+                        for (name, call, doc) in runtime::lua::chaos::DOCS {
+                            ui.horizontal(|ui| {
+                                if ui
+                                    .button(RichText::new(format!("chaos.{name}")).monospace())
+                                    .on_hover_text(*call)
+                                    .clicked()
+                                {
+                                    editor.insert = Some((*call).to_owned());
+                                }
+                                ui.weak(*doc);
+                            });
+                        }
+                    });
+            });
+        });
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn line_starts_count_characters() {
+        let t = "ab\nçd\n\nx";
+        assert_eq!(super::line_start(t, 1), 0);
+        assert_eq!(super::line_start(t, 2), 3);
+        assert_eq!(super::line_start(t, 3), 6);
+        assert_eq!(super::line_start(t, 4), 7);
+        assert_eq!(super::line_start(t, 9), 8);
+    }
+}

@@ -1,0 +1,158 @@
+//! Lua syntax colouring for the code editors: a small tokenizer (keywords,
+//! strings, long strings, comments, numbers, `chaos`/`fuzzy` calls) turned
+//! into an egui layout job; an error line is underlined in red.
+
+use egui::text::{LayoutJob, TextFormat};
+use egui::{Color32, FontId, Stroke};
+
+const KEYWORDS: [&str; 22] = [
+    "and", "break", "do", "else", "elseif", "end", "false", "for", "function", "goto", "if", "in",
+    "local", "nil", "not", "or", "repeat", "return", "then", "true", "until", "while",
+];
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Token {
+    Keyword,
+    Str,
+    Comment,
+    Number,
+    Library,
+    Text,
+}
+
+/// Byte ranges of tokens covering `src`.
+pub fn tokens(src: &str) -> Vec<(usize, usize, Token)> {
+    let b = src.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    let long_end = |from: usize, level: usize| -> usize {
+        let close = format!("]{}]", "=".repeat(level));
+        src[from..]
+            .find(&close)
+            .map_or(src.len(), |k| from + k + close.len())
+    };
+    let long_level = |at: usize| -> Option<usize> {
+        // at points to '['
+        let mut j = at + 1;
+        while j < b.len() && b[j] == b'=' {
+            j += 1;
+        }
+        (j < b.len() && b[j] == b'[').then_some(j - at - 1)
+    };
+    while i < b.len() {
+        let c = b[i];
+        let start = i;
+        let kind = if c == b'-' && b.get(i + 1) == Some(&b'-') {
+            if b.get(i + 2) == Some(&b'[')
+                && let Some(level) = long_level(i + 2)
+            {
+                i = long_end(i + 4 + level, level);
+            } else {
+                i = src[i..].find('\n').map_or(b.len(), |k| i + k);
+            }
+            Token::Comment
+        } else if c == b'"' || c == b'\'' {
+            i += 1;
+            while i < b.len() && b[i] != c && b[i] != b'\n' {
+                if b[i] == b'\\' {
+                    i += 1;
+                }
+                i += 1;
+            }
+            i = (i + 1).min(b.len());
+            Token::Str
+        } else if c == b'['
+            && let Some(level) = long_level(i)
+        {
+            i = long_end(i + 2 + level, level);
+            Token::Str
+        } else if c.is_ascii_digit() {
+            while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'.') {
+                i += 1;
+            }
+            Token::Number
+        } else if c.is_ascii_alphabetic() || c == b'_' {
+            while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
+                i += 1;
+            }
+            let word = &src[start..i];
+            if KEYWORDS.contains(&word) {
+                Token::Keyword
+            } else if word == "chaos"
+                || word == "fuzzy"
+                || word
+                    .chars()
+                    .all(|c| c.is_ascii_uppercase() || c == '_' || c.is_ascii_digit())
+                    && word.len() > 1
+            {
+                Token::Library
+            } else {
+                Token::Text
+            }
+        } else {
+            // Multi-byte characters advance by their UTF-8 length.
+            i += src[i..].chars().next().map_or(1, char::len_utf8);
+            Token::Text
+        };
+        out.push((start, i.min(src.len()), kind));
+    }
+    out
+}
+
+fn color(t: Token, dark: bool) -> Color32 {
+    match (t, dark) {
+        (Token::Keyword, true) => Color32::from_rgb(198, 120, 221),
+        (Token::Keyword, false) => Color32::from_rgb(140, 40, 160),
+        (Token::Str, true) => Color32::from_rgb(152, 195, 121),
+        (Token::Str, false) => Color32::from_rgb(40, 120, 40),
+        (Token::Comment, _) => Color32::from_rgb(128, 128, 128),
+        (Token::Number, true) => Color32::from_rgb(209, 154, 102),
+        (Token::Number, false) => Color32::from_rgb(160, 90, 20),
+        (Token::Library, true) => Color32::from_rgb(97, 175, 239),
+        (Token::Library, false) => Color32::from_rgb(20, 90, 180),
+        (Token::Text, true) => Color32::from_rgb(220, 220, 220),
+        (Token::Text, false) => Color32::from_rgb(30, 30, 30),
+    }
+}
+
+/// A coloured layout of `src`; `error_line` (1-based) is underlined.
+pub fn layout(src: &str, dark: bool, error_line: Option<u32>, wrap_width: f32) -> LayoutJob {
+    let mut job = LayoutJob::default();
+    job.wrap.max_width = wrap_width;
+    let font = FontId::monospace(13.0);
+    let line_of = |byte: usize| src[..byte].matches('\n').count() as u32 + 1;
+    for (s, e, t) in tokens(src) {
+        let mut fmt = TextFormat {
+            font_id: font.clone(),
+            color: color(t, dark),
+            ..TextFormat::default()
+        };
+        if error_line.is_some_and(|l| l == line_of(s)) && !src[s..e].trim().is_empty() {
+            fmt.underline = Stroke::new(1.5, Color32::from_rgb(230, 60, 60));
+        }
+        job.append(&src[s..e], 0.0, fmt);
+    }
+    job
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tokens_cover_the_source_and_classify() {
+        let src = "local x = \"a\" -- note\nif x then chaos.setVrot(10) end\n--[[ long\n]] s = [==[ y ]==] BALL";
+        let t = tokens(src);
+        let joined: String = t.iter().map(|&(s, e, _)| &src[s..e]).collect();
+        assert_eq!(joined, src, "no byte lost or repeated");
+        let kind = |text: &str| t.iter().find(|&&(s, e, _)| &src[s..e] == text).map(|x| x.2);
+        assert_eq!(kind("local"), Some(Token::Keyword));
+        assert_eq!(kind("\"a\""), Some(Token::Str));
+        assert_eq!(kind("-- note"), Some(Token::Comment));
+        assert_eq!(kind("chaos"), Some(Token::Library));
+        assert_eq!(kind("10"), Some(Token::Number));
+        assert_eq!(kind("--[[ long\n]]"), Some(Token::Comment));
+        assert_eq!(kind("[==[ y ]==]"), Some(Token::Str));
+        assert_eq!(kind("BALL"), Some(Token::Library));
+    }
+}

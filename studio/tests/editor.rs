@@ -1,0 +1,323 @@
+//! The HFSM editor driven through its UI with `egui_kittest` (no GPU): the
+//! widgets are found by their labels, clicked and typed into, and the
+//! document, the files written and the robot are checked.
+
+#![allow(clippy::unwrap_used)] // test set-up: a failure is the test failing
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use egui::{Key, Modifiers};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use runtime::hfsm::Project;
+use studio::app::{Persisted, StartOptions, StudioApp};
+
+/// A workspace of our own: copies of `projects/` and `behaviors/`.
+fn workspace(tag: &str) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let dir = std::env::temp_dir().join(format!("studio-editor-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for sub in ["projects", "behaviors"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+        for e in std::fs::read_dir(root.join(sub)).unwrap().flatten() {
+            let n = e.file_name().to_string_lossy().into_owned();
+            if [".lua", ".hfsm.json"].iter().any(|x| n.ends_with(x)) {
+                std::fs::copy(e.path(), dir.join(sub).join(&n)).unwrap();
+            }
+        }
+    }
+    dir
+}
+
+fn options(ws: &Path, project: &Path, robot: bool) -> StartOptions {
+    StartOptions {
+        project: Some(project.to_path_buf()),
+        embedded_robot: robot,
+        ..StartOptions::new(ws)
+    }
+}
+
+fn harness(opts: StartOptions) -> Harness<'static, StudioApp> {
+    Harness::builder()
+        .with_size(egui::vec2(1600.0, 1000.0))
+        .with_step_dt(1.0 / 60.0)
+        .with_max_steps(120)
+        .build_eframe(move |cc| StudioApp::with_state(&cc.egui_ctx, opts, Persisted::default()))
+}
+
+fn shortcut(h: &mut Harness<'_, StudioApp>, mods: Modifiers, key: Key) {
+    h.key_press_modifiers(mods, key);
+    h.run();
+}
+
+fn click(h: &mut Harness<'_, StudioApp>, label: &str) {
+    h.get_by_label(label).click();
+    h.run();
+}
+
+/// Replace the text of the field labelled `label` (a final newline: leave
+/// the field with Enter).
+fn retype(h: &mut Harness<'_, StudioApp>, label: &str, text: &str) {
+    h.get_by_label(label).click();
+    h.run();
+    shortcut(h, Modifiers::COMMAND, Key::A);
+    let (text, enter) = text.strip_suffix('\n').map_or((text, false), |t| (t, true));
+    h.get_by_label(label).type_text(text);
+    h.run();
+    if enter {
+        h.key_press(Key::Enter);
+        h.run();
+    }
+}
+
+fn machine(h: &Harness<'_, StudioApp>, name: &str) -> runtime::hfsm::Machine {
+    h.state()
+        .doc
+        .project
+        .machine(name)
+        .cloned()
+        .unwrap_or_else(|| panic!("no machine {name}"))
+}
+
+#[test]
+fn a_machine_built_through_the_ui_generates_what_studio_gen_generates() {
+    let ws = workspace("build");
+    let project = ws.join("projects/drill.hfsm.json");
+    Project::new("drill").save(&project).unwrap();
+    let mut h = harness(options(&ws, &project, false));
+    h.run();
+
+    // Main's state is renamed so that the new machine's Start is the only one.
+    click(&mut h, "▶ Start");
+    retype(&mut h, "Name", "Idle\n");
+    assert_eq!(machine(&h, "Main").initial, "Idle");
+
+    click(&mut h, "+ Machine");
+    assert_eq!(h.state().current_machine(), Some("Machine"));
+    click(&mut h, "Add state");
+    click(&mut h, "▣ Machine");
+    click(&mut h, "Add state");
+    let m = machine(&h, "Machine");
+    let names: Vec<&str> = m.states.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["Start", "State", "State2"]);
+
+    click(&mut h, "▶ Start");
+    click(&mut h, "Add transition");
+    click(&mut h, "○ State");
+    click(&mut h, "Add transition");
+    let m = machine(&h, "Machine");
+    let t: Vec<(&str, &str, &str)> = m
+        .transitions
+        .iter()
+        .map(|t| (t.name.as_str(), t.from.as_str(), t.to.as_str()))
+        .collect();
+    assert_eq!(
+        t,
+        [
+            ("ToState", "Start", "State"),
+            ("ToState2", "State", "State2")
+        ]
+    );
+
+    // The last transition is selected: break its code, see the finding.
+    retype(&mut h, "Code", "return (");
+    assert!(
+        h.query_by_label_contains("error: transition Machine/ToState2 line 1")
+            .is_some(),
+        "the syntax error is listed"
+    );
+    assert_eq!(
+        h.query_all_by_label_contains("line 1:").count(),
+        2,
+        "and shown under the editor"
+    );
+    retype(&mut h, "Code", "return chaos.lps_getLpo(BALL).rho < 600");
+    assert!(h.query_by_label_contains("error:").is_none(), "fixed");
+
+    shortcut(&mut h, Modifiers::COMMAND, Key::S);
+    assert!(!h.state().doc.dirty());
+    shortcut(&mut h, Modifiers::COMMAND, Key::G);
+    let generated = std::fs::read_to_string(ws.join("projects/drill.lua"))
+        .expect("generated next to the project");
+
+    let reference = ws.join("reference.lua");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_studio"))
+        .args([
+            "gen",
+            project.to_str().unwrap(),
+            "-o",
+            reference.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(generated, std::fs::read_to_string(&reference).unwrap());
+    let saved = Project::load(&project).unwrap();
+    let t = &saved.machine("Machine").unwrap().transitions[1];
+    assert_eq!(t.code, "return chaos.lps_getLpo(BALL).rho < 600");
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn undo_and_redo_restore_the_document() {
+    let ws = workspace("undo");
+    let project = ws.join("projects/attacker.hfsm.json");
+    let mut h = harness(options(&ws, &project, false));
+    h.run();
+    let original = h.state().doc.project.clone();
+    click(&mut h, "▣ Score");
+    click(&mut h, "Add state");
+    retype(&mut h, "Name", "Celebrate\n");
+    let edited = h.state().doc.project.clone();
+    assert!(machine(&h, "Score").state("Celebrate").is_some());
+    assert!(h.state().doc.dirty());
+
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert!(
+        machine(&h, "Score").state("State").is_some(),
+        "the rename is undone first"
+    );
+    shortcut(&mut h, Modifiers::COMMAND, Key::Z);
+    assert_eq!(h.state().doc.project, original);
+    assert!(!h.state().doc.dirty());
+    shortcut(&mut h, Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    shortcut(&mut h, Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    assert_eq!(h.state().doc.project, edited);
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn a_meta_state_opens_its_machine_and_the_breadcrumb_goes_back() {
+    let ws = workspace("meta");
+    let project = ws.join("projects/attacker.hfsm.json");
+    let mut h = harness(options(&ws, &project, false));
+    h.run();
+    assert_eq!(h.state().path, ["Attacker"]);
+    // A double click on the graph node's title. The graph is drawn in a
+    // zoomed and panned layer and AccessKit gives untransformed rects, so
+    // the pointer goes where the layer puts the title on screen.
+    let local = h.get_by_label("⊞ Score").rect().center();
+    let layer = egui::LayerId::new(
+        egui::Order::Background,
+        egui::Id::new(("hfsm-graph", "Attacker")),
+    );
+    let to_screen = h
+        .ctx
+        .layer_transform_to_global(layer)
+        .expect("the graph layer is transformed");
+    let at = to_screen * local;
+    h.event(egui::Event::PointerMoved(at));
+    for _ in 0..2 {
+        for pressed in [true, false] {
+            h.event(egui::Event::PointerButton {
+                pos: at,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: Modifiers::NONE,
+            });
+        }
+    }
+    h.run();
+    assert_eq!(h.state().path, ["Attacker", "Score"]);
+    assert!(
+        h.query_by_label("Align").is_some(),
+        "the Score machine's nodes are shown"
+    );
+    click(&mut h, "Attacker");
+    assert_eq!(h.state().path, ["Attacker"]);
+    assert!(h.query_by_label("⊞ Score").is_some());
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn an_unsaved_document_is_autosaved_and_offered_back() {
+    let ws = workspace("autosave");
+    let project = ws.join("projects/attacker.hfsm.json");
+    {
+        let mut h = harness(options(&ws, &project, false));
+        h.run();
+        click(&mut h, "▣ Score");
+        click(&mut h, "Add state");
+        // Autosave waits a second after the last change.
+        std::thread::sleep(Duration::from_millis(1100));
+        h.run();
+        assert!(studio::app::autosave_path(&project).is_file());
+        // Killed here: the harness is dropped without saving.
+    }
+    assert!(
+        Project::load(&project)
+            .unwrap()
+            .machine("Score")
+            .unwrap()
+            .state("State")
+            .is_none()
+    );
+    let mut h = harness(options(&ws, &project, false));
+    h.run();
+    click(&mut h, "Recover");
+    assert!(machine(&h, "Score").state("State").is_some());
+    assert!(h.state().doc.dirty(), "recovered, not saved yet");
+    shortcut(&mut h, Modifiers::COMMAND, Key::S);
+    assert!(
+        !studio::app::autosave_path(&project).exists(),
+        "saving removes the autosave"
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn pushing_from_the_editor_runs_the_new_hfsm_on_the_embedded_robot() {
+    let ws = workspace("push");
+    let project = ws.join("projects/attacker.hfsm.json");
+    let mut h = harness(options(&ws, &project, true));
+    h.run();
+    // A change the robot can show: the root machine gets a new name.
+    click(&mut h, "▣ Attacker (root)");
+    retype(&mut h, "Name", "Striker\n");
+    assert_eq!(h.state().doc.project.root, "Striker");
+    shortcut(&mut h, Modifiers::COMMAND, Key::S);
+    shortcut(&mut h, Modifiers::COMMAND, Key::Enter);
+    let deadline = Instant::now() + Duration::from_secs(30);
+    let path = loop {
+        h.step();
+        let path = h.state().robots.selected().and_then(|c| {
+            c.shared()
+                .telemetry
+                .as_ref()
+                .and_then(|t| t.hfsm_path.clone())
+        });
+        if let Some(p) = path.filter(|p| p.starts_with("Striker/")) {
+            break p;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "the robot never reported the new HFSM; messages: {:?}",
+            h.state().messages
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    assert!(path.starts_with("Striker/"), "{path}");
+    h.run();
+    assert!(
+        h.query_by_label_contains("accepted: attacker").is_some(),
+        "the acceptance is shown"
+    );
+
+    // While errors remain, the push is refused with the reason.
+    click(&mut h, "↪ BallAhead [1] ➡ GoToBall");
+    retype(&mut h, "Code", "return (");
+    shortcut(&mut h, Modifiers::COMMAND, Key::Enter);
+    let last = h
+        .state()
+        .messages
+        .last()
+        .map(|m| m.text.clone())
+        .unwrap_or_default();
+    assert!(last.starts_with("not pushed: 1 error(s) remain"), "{last}");
+    let _ = std::fs::remove_dir_all(&ws);
+}
