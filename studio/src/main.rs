@@ -55,7 +55,7 @@ fn workspace_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-fn run_gui(args: GuiArgs) -> ExitCode {
+fn run_gui(args: GuiArgs, process_start: std::time::Instant) -> ExitCode {
     let key = match team_key(args.key_file.as_deref()) {
         Ok(k) => k,
         Err(e) => {
@@ -92,7 +92,12 @@ fn run_gui(args: GuiArgs) -> ExitCode {
         Box::new(move |cc| {
             let app = studio::app::StudioApp::new(cc, options);
             if exit_after_first_frame {
-                return Ok(Box::new(FirstFrame(app)));
+                return Ok(Box::new(FirstFrame {
+                    app,
+                    process_start,
+                    painted: false,
+                    reported: false,
+                }));
             }
             Ok(Box::new(app))
         }),
@@ -108,15 +113,40 @@ fn run_gui(args: GuiArgs) -> ExitCode {
     }
 }
 
-/// The studio that quits after its first frame, printing how long that took.
-struct FirstFrame(studio::app::StudioApp);
+/// The studio that quits once its first frame is on screen, printing how
+/// long that took from process start (cold start) and from the app's
+/// construction.
+struct FirstFrame {
+    app: studio::app::StudioApp,
+    process_start: std::time::Instant,
+    /// The first frame has been laid out; it is painted before the next
+    /// `ui` call, which is where the time is taken.
+    painted: bool,
+    reported: bool,
+}
 
 impl eframe::App for FirstFrame {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        eframe::App::ui(&mut self.0, ui, frame);
-        if let Some(t) = self.0.first_frame {
-            println!("first frame after {:.0} ms", t.as_secs_f64() * 1000.0);
+        if self.reported {
+            return;
+        }
+        if self.painted {
+            self.reported = true;
+            let app_ms = self
+                .app
+                .first_frame
+                .map_or(0.0, |t| t.as_secs_f64() * 1000.0);
+            println!(
+                "first frame on screen after {:.0} ms from process start ({app_ms:.0} ms from app construction to its layout)",
+                self.process_start.elapsed().as_secs_f64() * 1000.0
+            );
             ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+            return;
+        }
+        eframe::App::ui(&mut self.app, ui, frame);
+        if self.app.first_frame.is_some() {
+            self.painted = true;
+            ui.ctx().request_repaint();
         }
     }
 }
@@ -299,9 +329,10 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
 }
 
 fn main() -> ExitCode {
+    let process_start = std::time::Instant::now();
     let cli = Cli::parse();
     let Some(command) = cli.command else {
-        return run_gui(cli.gui);
+        return run_gui(cli.gui, process_start);
     };
     match command {
         c @ (Command::Push { .. }

@@ -52,7 +52,7 @@ pub fn fit_transform(m: &Machine, viewport: egui::Rect) -> egui::emath::TSTransf
     let bb = bb.expand(40.0);
     let scale = (viewport.width() / bb.width())
         .min(viewport.height() / bb.height())
-        .clamp(0.3, 1.0);
+        .clamp(0.15, 1.0);
     egui::emath::TSTransform::new(
         viewport.center().to_vec2() - bb.center().to_vec2() * scale,
         scale,
@@ -104,6 +104,7 @@ fn style() -> SnarlStyle {
         pin_placement: Some(egui_snarl::ui::PinPlacement::Outside { margin: 2.0 }),
         wire_style: Some(WireStyle::Bezier5),
         wire_width: Some(2.0),
+        wire_layer: Some(egui_snarl::ui::WireLayer::BehindNodes),
         collapsible: Some(false),
         centering: Some(true),
         min_scale: Some(0.1),
@@ -257,6 +258,14 @@ impl<'a> Viewer<'a> {
     }
 }
 
+const WIRE_COLORS: [Color32; 6] = [
+    Color32::from_rgb(110, 160, 230),
+    Color32::from_rgb(120, 200, 140),
+    Color32::from_rgb(220, 150, 90),
+    Color32::from_rgb(190, 130, 220),
+    Color32::from_rgb(90, 200, 210),
+    Color32::from_rgb(220, 200, 90),
+];
 const META_FILL_DARK: Color32 = Color32::from_rgb(36, 52, 78);
 const META_FILL_LIGHT: Color32 = Color32::from_rgb(214, 226, 246);
 const INITIAL: Color32 = Color32::from_rgb(80, 190, 110);
@@ -354,12 +363,15 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         &mut self,
         pin: &InPin,
         ui: &mut egui::Ui,
-        _snarl: &mut Snarl<StateNode>,
+        snarl: &mut Snarl<StateNode>,
     ) -> impl egui_snarl::ui::SnarlPin + 'static {
         ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
-        let _ = pin;
         ui.weak("in");
-        PinInfo::circle().with_fill(Color32::from_gray(150))
+        let me = snarl
+            .get_node(pin.id.node)
+            .and_then(|n| self.machine.states.iter().position(|s| s.name == n.state))
+            .unwrap_or(0);
+        PinInfo::circle().with_fill(WIRE_COLORS[me % WIRE_COLORS.len()])
     }
 
     fn outputs(&mut self, node: &StateNode) -> usize {
@@ -400,10 +412,17 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
                     self.actions.push(Action::Select(sel));
                 }
                 r.on_hover_text(format!("to {}: {}", t.to, first_line(&t.code)));
+                // Wires take the colour of their target (errors stay red),
+                // so that crossing wires can be told apart.
+                let target = self
+                    .machine
+                    .states
+                    .iter()
+                    .position(|s| s.name == t.to)
+                    .unwrap_or(0);
                 let color = match bad {
                     Some(Severity::Error) => Color32::from_rgb(230, 80, 80),
-                    Some(Severity::Warning) => Color32::from_rgb(220, 170, 60),
-                    None => Color32::from_rgb(110, 160, 230),
+                    _ => WIRE_COLORS[target % WIRE_COLORS.len()],
                 };
                 PinInfo::circle().with_fill(color).with_wire_color(color)
             }

@@ -549,7 +549,7 @@ fn library(
                                     editor.insert =
                                         Some(format!("chaos.setBehavior(\"{}\")", b.name));
                                 }
-                                ui.weak(&b.doc);
+                                ui.add(egui::Label::new(RichText::new(&b.doc).weak()).truncate());
                             });
                         }
                     });
@@ -566,7 +566,7 @@ fn library(
                                 {
                                     editor.insert = Some((*call).to_owned());
                                 }
-                                ui.weak(*doc);
+                                ui.add(egui::Label::new(RichText::new(*doc).weak()).truncate());
                             });
                         }
                     });
