@@ -84,6 +84,9 @@ pub struct TelemetryFrame {
     /// Datagrams the robot's link dropped since start (malformed, bad tag,
     /// replayed, not allowed) and telemetry frames it could not send.
     pub drops: u64,
+    /// Ground truth, simulator only: robot x, y, theta and ball x, y.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub truth: Option<[f64; 5]>,
 }
 
 /// Round to one decimal (the wire's resolution).
@@ -220,6 +223,19 @@ pub struct TelemetryView {
     pub lua_instructions: u64,
     pub stopped: bool,
     pub link_drops: u64,
+    /// Ground truth (simulated robots only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub truth: Option<TruthView>,
+}
+
+/// The simulator's ground truth when the cycle sensed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TruthView {
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    pub ball_x: f64,
+    pub ball_y: f64,
 }
 
 fn tree_view(t: &TreeNode) -> TreeView {
@@ -308,6 +324,13 @@ impl From<&TelemetryFrame> for TelemetryView {
             lua_instructions: f.lua,
             stopped: f.stopped,
             link_drops: f.drops,
+            truth: f.truth.map(|t| TruthView {
+                x: t[0],
+                y: t[1],
+                theta: t[2],
+                ball_x: t[3],
+                ball_y: t[4],
+            }),
         }
     }
 }

@@ -44,6 +44,7 @@ fn frame() -> TelemetryFrame {
         lua: 2100,
         stopped: false,
         drops: 0,
+        truth: None,
     }
 }
 

@@ -28,6 +28,10 @@ pub struct EmbeddedConfig {
     pub listen: SocketAddr,
     pub key: Option<TeamKey>,
     pub seed: u64,
+    /// An HFSM (project or generated Lua) run as the high-level step.
+    pub hfsm: Option<PathBuf>,
+    /// The robot's id (in telemetry).
+    pub id: u32,
 }
 
 impl EmbeddedConfig {
@@ -42,6 +46,8 @@ impl EmbeddedConfig {
             listen: SocketAddr::from(([127, 0, 0, 1], 0)),
             key: None,
             seed: 1,
+            hfsm: None,
+            id: 1,
         }
     }
 }
@@ -61,6 +67,7 @@ pub struct EmbeddedRobot {
     pub dir: PathBuf,
     pub stats: Arc<EmbeddedStats>,
     stop: Arc<AtomicBool>,
+    paused: Arc<AtomicBool>,
     thread: Option<JoinHandle<()>>,
 }
 
@@ -93,10 +100,24 @@ impl EmbeddedRobot {
                 config.behaviors_dir.display()
             )
         })?;
+        // The robot runs its own copy of the HFSM: edits in the studio
+        // reach it by a push, as they would reach a real robot.
+        let mut config = config;
+        if let Some(h) = &config.hfsm {
+            let copy = config.behaviors_dir.join(
+                h.file_name()
+                    .unwrap_or_else(|| std::ffi::OsStr::new("hfsm.json")),
+            );
+            std::fs::copy(h, &copy).map_err(|e| {
+                anyhow::anyhow!("cannot copy {} to {}: {e}", h.display(), copy.display())
+            })?;
+            config.hfsm = Some(copy);
+        }
         let (tx, rx) = std::sync::mpsc::channel();
         let stop = Arc::new(AtomicBool::new(false));
+        let paused = Arc::new(AtomicBool::new(false));
         let stats = Arc::new(EmbeddedStats::default());
-        let (s, st) = (Arc::clone(&stop), Arc::clone(&stats));
+        let (s, p, st) = (Arc::clone(&stop), Arc::clone(&paused), Arc::clone(&stats));
         let dir = config.behaviors_dir.clone();
         let thread = std::thread::Builder::new()
             .name("embedded-robot".into())
@@ -110,8 +131,10 @@ impl EmbeddedRobot {
                     watch: true,
                     controller: ControllerConfig {
                         behavior: config.behavior,
+                        id: config.id,
                         ..ControllerConfig::default()
                     },
+                    hfsm: config.hfsm,
                     listen: Some(config.listen),
                     key: config.key,
                     ..SimRunConfig::default()
@@ -128,7 +151,7 @@ impl EmbeddedRobot {
                     return;
                 };
                 let _ = tx.send(Ok(addr));
-                run_realtime(&mut runner, &s, &st);
+                run_realtime(&mut runner, &s, &p, &st);
             })?;
         let addr = rx
             .recv_timeout(Duration::from_secs(20))
@@ -139,6 +162,7 @@ impl EmbeddedRobot {
             dir,
             stats,
             stop,
+            paused,
             thread: Some(thread),
         })
     }
@@ -146,14 +170,35 @@ impl EmbeddedRobot {
     pub fn is_running(&self) -> bool {
         self.thread.as_ref().is_some_and(|t| !t.is_finished())
     }
+
+    /// Freeze the simulated world and the control cycle (the link still
+    /// answers, telemetry stops) or let it go on.
+    pub fn set_paused(&self, paused: bool) {
+        self.paused.store(paused, Ordering::Relaxed);
+    }
+
+    pub fn is_paused(&self) -> bool {
+        self.paused.load(Ordering::Relaxed)
+    }
 }
 
-fn run_realtime(runner: &mut SimRunner, stop: &AtomicBool, stats: &EmbeddedStats) {
+fn run_realtime(
+    runner: &mut SimRunner,
+    stop: &AtomicBool,
+    paused: &AtomicBool,
+    stats: &EmbeddedStats,
+) {
     let period = Duration::from_millis(runner.controller().config.period_ms);
     let start = Instant::now();
     let mut last: Option<Instant> = None;
     let mut k = 0u32;
     while !stop.load(Ordering::Relaxed) {
+        if paused.load(Ordering::Relaxed) {
+            last = None;
+            k += 1;
+            runner.idle_until(start + period * k);
+            continue;
+        }
         let now = Instant::now();
         if let Some(l) = last {
             stats

@@ -448,16 +448,24 @@ impl SimRunner {
     }
 
     /// Telemetry and log lines of a cycle to the studios.
-    fn publish(&mut self, record: &CycleRecord) {
+    fn publish(&mut self, record: &CycleRecord, truth: &Truth) {
         let Some(link) = &self.link else { return };
         let errors = self.controller.script_errors();
         link.set_state(record.t_ms, self.controller.config.high_level.clone());
-        link.publish(crate::link::frame::frame(
+        let mut frame = crate::link::frame::frame(
             record,
             self.controller.config.id,
             errors,
             self.controller.stopped(),
-        ));
+        );
+        frame.truth = Some([
+            protocol::telemetry::round1(truth.robot.x),
+            protocol::telemetry::round1(truth.robot.y),
+            protocol::telemetry::round1(truth.robot.theta),
+            protocol::telemetry::round1(truth.ball.x),
+            protocol::telemetry::round1(truth.ball.y),
+        ]);
+        link.publish(frame);
         let mut lines = crate::link::frame::log_lines(record);
         // The same error every cycle is sent once a second.
         lines.retain(|l| {
@@ -491,7 +499,7 @@ impl SimRunner {
             let mut body = self.world.body(*index);
             controller.cycle(&mut body);
         }
-        self.publish(&record);
+        self.publish(&record, &truth);
         // Bounded for endless runs (the embedded robot): the summary's
         // figures are over the last hour of cycles at most.
         if self.cycle_us.len() >= MAX_CYCLE_TIMES {

@@ -1,5 +1,5 @@
-//! `ThinkingCap` Studio: the desktop app ([`app`]: the HFSM editor and the
-//! robot bar) and its headless twins — checking projects and behavior
+//! `ThinkingCap` Studio: the desktop app ([`app`]: the HFSM editor, the
+//! HBM editor, the live monitor with record and replay) and its headless twins — checking projects and behavior
 //! files, generating an HFSM's Lua, talking to robots. Depends on
 //! `runtime` for the project model, validation and code generation (never
 //! the other way round).
@@ -7,6 +7,8 @@
 pub mod app;
 pub mod check;
 pub mod gen_cmd;
+pub mod history;
 pub mod link;
 pub mod record;
+pub mod replay;
 pub mod robot_cmd;

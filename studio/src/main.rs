@@ -34,6 +34,12 @@ struct GuiArgs {
     /// Do not start the embedded simulated robot.
     #[arg(long)]
     no_robot: bool,
+    /// How many simulated attackers to start (each on its own field).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=8))]
+    simulated: u8,
+    /// Open this recording (.mcap) in the monitor's replay.
+    #[arg(long, value_name = "FILE.mcap")]
+    replay: Option<PathBuf>,
     /// Behaviors directory (default: behaviors/ beside the project's folder).
     #[arg(long)]
     behaviors: Option<PathBuf>,
@@ -75,6 +81,8 @@ fn run_gui(args: GuiArgs, process_start: std::time::Instant) -> ExitCode {
     let mut options = studio::app::StartOptions::new(&workspace_dir());
     options.project = args.project;
     options.embedded_robot = !args.no_robot;
+    options.simulated = usize::from(args.simulated);
+    let replay = args.replay;
     options.behaviors = args.behaviors;
     options.key = key;
     let exit_after_first_frame = args.exit_after_first_frame;
@@ -90,7 +98,10 @@ fn run_gui(args: GuiArgs, process_start: std::time::Instant) -> ExitCode {
         "ThinkingCap Studio",
         native,
         Box::new(move |cc| {
-            let app = studio::app::StudioApp::new(cc, options);
+            let mut app = studio::app::StudioApp::new(cc, options);
+            if let Some(r) = &replay {
+                app.open_recording(r);
+            }
             if exit_after_first_frame {
                 return Ok(Box::new(FirstFrame {
                     app,

@@ -285,12 +285,11 @@ fn pushing_from_the_editor_runs_the_new_hfsm_on_the_embedded_robot() {
     let deadline = Instant::now() + Duration::from_secs(30);
     let path = loop {
         h.step();
-        let path = h.state().robots.selected().and_then(|c| {
-            c.shared()
-                .telemetry
-                .as_ref()
-                .and_then(|t| t.hfsm_path.clone())
-        });
+        let path = h
+            .state()
+            .robots
+            .selected()
+            .and_then(|c| c.shared().telemetry().and_then(|t| t.hfsm_path.clone()));
         if let Some(p) = path.filter(|p| p.starts_with("Striker/")) {
             break p;
         }

@@ -95,6 +95,7 @@ pub fn frame(
         lua: record.lua_instructions,
         stopped,
         drops: 0,
+        truth: None,
     }
 }
 

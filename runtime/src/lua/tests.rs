@@ -699,6 +699,31 @@ fn shipped_behaviors_are_valid_for_stock_luac() {
 }
 
 #[test]
+fn the_fuzzy_docs_list_exactly_the_installed_functions() {
+    let lua = mlua::Lua::new();
+    super::chaos::install(&lua).unwrap();
+    super::fuzzy_api::install(&lua).unwrap();
+    let fuzzy: mlua::Table = lua.globals().get("fuzzy").unwrap();
+    let mut installed: Vec<String> = fuzzy
+        .pairs::<String, mlua::Value>()
+        .filter_map(Result::ok)
+        .filter(|(_, v)| v.is_function())
+        .map(|(k, _)| k)
+        .collect();
+    installed.sort();
+    let mut documented: Vec<String> = super::fuzzy_api::DOCS
+        .iter()
+        .map(|d| d.0.to_owned())
+        .collect();
+    documented.sort();
+    assert_eq!(installed, documented);
+    for (name, call, _) in super::fuzzy_api::DOCS {
+        assert!(call.starts_with(&format!("fuzzy.{name}(")), "{call}");
+        assert!(super::syntax::check_source(call).is_ok(), "{call}");
+    }
+}
+
+#[test]
 fn the_chaos_docs_list_exactly_the_installed_functions() {
     let lua = mlua::Lua::new();
     super::chaos::install(&lua).unwrap();

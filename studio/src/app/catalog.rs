@@ -45,6 +45,18 @@ impl Catalog {
         self.version
     }
 
+    /// Re-read the directory at the next refresh (after a save).
+    pub fn invalidate(&mut self) {
+        self.checked = Instant::now()
+            .checked_sub(REFRESH)
+            .unwrap_or_else(Instant::now);
+    }
+
+    /// The behavior files on disk: (name, first comment).
+    pub fn files(&self) -> &[(String, String)] {
+        self.disk.as_deref().unwrap_or(&[])
+    }
+
     /// Re-read the directory now and then; take the robot's names.
     pub fn refresh(&mut self, robot: Vec<String>) {
         if robot != self.robot {

@@ -3,7 +3,18 @@
 
 use egui::{Key, KeyboardShortcut, Modifiers};
 
-use super::{Action, Document};
+use super::robots::SimKind;
+use super::{Action, Document, View};
+
+/// What the menus need to know beyond the document.
+#[derive(Debug, Clone, Copy)]
+pub struct MenuState {
+    pub view: View,
+    pub recording: bool,
+    pub replaying: bool,
+    pub paused: bool,
+    pub simulated: usize,
+}
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum UiCommand {
@@ -75,7 +86,7 @@ impl UiCommand {
     }
 }
 
-pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, actions: &mut Vec<Action>) {
+pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, state: MenuState, actions: &mut Vec<Action>) {
     egui::MenuBar::new().ui(ui, |ui| {
         ui.menu_button("File", |ui| {
             for c in [
@@ -85,6 +96,24 @@ pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, actions: &mut Vec<Action>) {
                 UiCommand::SaveAs,
             ] {
                 c.button(ui, true, c.label().to_owned(), actions);
+            }
+            ui.separator();
+            if state.recording {
+                if ui.button("Stop recording").clicked() {
+                    actions.push(Action::StopRecording);
+                    ui.close();
+                }
+            } else if ui.button("Record telemetry…").clicked() {
+                actions.push(Action::AskRecord);
+                ui.close();
+            }
+            if ui.button("Open recording…").clicked() {
+                actions.push(Action::AskReplay);
+                ui.close();
+            }
+            if state.replaying && ui.button("Close replay (back to live)").clicked() {
+                actions.push(Action::CloseReplay);
+                ui.close();
             }
             ui.separator();
             UiCommand::Quit.button(ui, true, UiCommand::Quit.label().to_owned(), actions);
@@ -104,14 +133,48 @@ pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, actions: &mut Vec<Action>) {
                 c.button(ui, true, c.label().to_owned(), actions);
             }
         });
-        ui.separator();
-        for c in [UiCommand::Save, UiCommand::Generate, UiCommand::Push] {
-            let text = match c.shortcut() {
-                Some(s) => format!("{} ({})", c.label(), ui.ctx().format_shortcut(&s)),
-                None => c.label().to_owned(),
+        ui.menu_button("Simulation", |ui| {
+            for k in SimKind::ALL {
+                if ui.button(format!("Add a simulated {}", k.name())).clicked() {
+                    actions.push(Action::AddSimulated(k));
+                    ui.close();
+                }
+            }
+            ui.separator();
+            let enabled = state.simulated > 0;
+            let pause = if state.paused {
+                "Resume simulation"
+            } else {
+                "Pause simulation"
             };
-            if ui.button(text).clicked() {
-                actions.push(Action::Command(c));
+            if ui.add_enabled(enabled, egui::Button::new(pause)).clicked() {
+                actions.push(Action::PauseSimulation(!state.paused));
+                ui.close();
+            }
+            if ui
+                .add_enabled(enabled, egui::Button::new("Restart simulation"))
+                .clicked()
+            {
+                actions.push(Action::RestartSimulation);
+                ui.close();
+            }
+        });
+        ui.separator();
+        for v in View::ALL {
+            if ui.selectable_label(state.view == v, v.label()).clicked() {
+                actions.push(Action::View(v));
+            }
+        }
+        ui.separator();
+        if state.view == View::Hfsm {
+            for c in [UiCommand::Save, UiCommand::Generate, UiCommand::Push] {
+                let text = match c.shortcut() {
+                    Some(s) => format!("{} ({})", c.label(), ui.ctx().format_shortcut(&s)),
+                    None => c.label().to_owned(),
+                };
+                if ui.button(text).clicked() {
+                    actions.push(Action::Command(c));
+                }
             }
         }
     });

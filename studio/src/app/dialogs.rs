@@ -10,6 +10,10 @@ pub enum PathKind {
     Open,
     New,
     SaveAs,
+    /// Where to record telemetry (MCAP).
+    Record,
+    /// A recording to replay.
+    Replay,
 }
 
 impl PathKind {
@@ -18,6 +22,17 @@ impl PathKind {
             PathKind::Open => "Open a project",
             PathKind::New => "New project",
             PathKind::SaveAs => "Save the project as",
+            PathKind::Record => "Record the telemetry of every robot",
+            PathKind::Replay => "Replay a recording",
+        }
+    }
+
+    fn what(self) -> (&'static str, &'static str) {
+        match self {
+            PathKind::Record | PathKind::Replay => {
+                ("Recording file (.mcap)", "recordings/session.mcap")
+            }
+            _ => ("Project file (.hfsm.json)", "projects/name.hfsm.json"),
         }
     }
     fn confirm(self) -> &'static str {
@@ -25,6 +40,8 @@ impl PathKind {
             PathKind::Open => "Open",
             PathKind::New => "Create",
             PathKind::SaveAs => "Save",
+            PathKind::Record => "Record",
+            PathKind::Replay => "Replay",
         }
     }
 }
@@ -76,12 +93,13 @@ impl Dialog {
             match self {
                 Dialog::Path { kind, text, error } => {
                     ui.heading(kind.title());
-                    let label = ui.label("Project file (.hfsm.json)");
+                    let (what, hint) = kind.what();
+                    let label = ui.label(what);
                     let r = ui
                         .add(
                             egui::TextEdit::singleline(text)
                                 .desired_width(f32::INFINITY)
-                                .hint_text("projects/name.hfsm.json"),
+                                .hint_text(hint),
                         )
                         .labelled_by(label.id);
                     if r.changed() {
@@ -104,6 +122,8 @@ impl Dialog {
                                     PathKind::Open => Action::OpenPath(p),
                                     PathKind::New => Action::NewPath(p),
                                     PathKind::SaveAs => Action::SaveAsPath(p),
+                                    PathKind::Record => Action::StartRecording(p),
+                                    PathKind::Replay => Action::OpenRecording(p),
                                 });
                             }
                         }
@@ -116,7 +136,7 @@ impl Dialog {
                     ui.heading("Unsaved changes");
                     ui.label(match then {
                         Pending::Close => {
-                            "The project has changes that are not saved. Save them before closing?"
+                            "There are changes that are not saved (the project or behavior files). Save them before closing?"
                         }
                         _ => "The project has changes that are not saved. Save them first?",
                     });

@@ -107,19 +107,23 @@ pub fn panel(
                     }
                 }
             });
-        let ui = &mut cols[1];
-        ui.strong("Messages");
-        egui::ScrollArea::vertical()
-            .id_salt("messages")
-            .auto_shrink([false, false])
-            .stick_to_bottom(true)
-            .show(ui, |ui| {
-                for m in messages {
-                    match m.level {
-                        Level::Info => ui.label(&m.text),
-                        Level::Error => ui.colored_label(ui.visuals().error_fg_color, &m.text),
-                    };
-                }
-            });
+        messages_list(&mut cols[1], messages);
     });
+}
+
+/// The studio's messages (pushes, saves, robots), newest last.
+pub fn messages_list(ui: &mut egui::Ui, messages: &[Message]) {
+    ui.strong("Messages");
+    egui::ScrollArea::vertical()
+        .id_salt("messages")
+        .auto_shrink([false, false])
+        .stick_to_bottom(true)
+        .show(ui, |ui| {
+            for m in messages {
+                match m.level {
+                    Level::Info => ui.label(&m.text),
+                    Level::Error => ui.colored_label(ui.visuals().error_fg_color, &m.text),
+                };
+            }
+        });
 }

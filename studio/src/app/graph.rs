@@ -13,7 +13,7 @@ use std::collections::HashMap;
 use egui::{Color32, Pos2, RichText, Stroke};
 use egui_snarl::ui::{PinInfo, SnarlStyle, SnarlViewer, SnarlWidget, WireStyle};
 use egui_snarl::{InPin, InPinId, NodeId, OutPin, OutPinId, Snarl};
-use runtime::hfsm::{Finding, Machine, Severity, Transition};
+use runtime::hfsm::{Finding, Machine, Project, Severity, Transition};
 
 use super::findings::{severity_color, worst};
 use super::{Action, Document, Selection, StudioCommand, document::fresh_name};
@@ -33,6 +33,8 @@ pub struct GraphView {
     last_selected: Vec<NodeId>,
     /// Machines shown at least once (the first time, the view fits them).
     fitted: std::collections::BTreeSet<String>,
+    /// The selected robot's active HFSM path (its state is highlighted).
+    pub active_path: Option<String>,
 }
 
 /// Rough size of a node in graph units, for fitting the view.
@@ -141,8 +143,13 @@ impl GraphView {
             .fitted
             .insert(m.name.clone())
             .then(|| fit_transform(m, ui.available_rect_before_wrap()));
+        let active = self
+            .active_path
+            .as_deref()
+            .and_then(|p| active_state(&doc.project, p, &m.name));
         let mut viewer = Viewer {
             fit,
+            active,
             machine: m,
             findings,
             selection,
@@ -228,9 +235,30 @@ fn breadcrumbs(ui: &mut egui::Ui, path: &[String], actions: &mut Vec<Action>) ->
     .inner
 }
 
+/// The state of `machine` on a robot's active HFSM path
+/// (`Root/State/SubState…`), if the path goes through `machine`.
+pub fn active_state(p: &Project, path: &str, machine: &str) -> Option<String> {
+    let mut parts = path.split('/');
+    let mut current = parts.next()?.to_owned();
+    if current != p.root {
+        return None;
+    }
+    for state in parts {
+        let m = p.machine(&current)?;
+        let s = m.state(state)?;
+        if current == machine {
+            return Some(state.to_owned());
+        }
+        current = s.machine.clone()?;
+    }
+    None
+}
+
 struct Viewer<'a> {
     /// A view to set this frame (fitting the machine).
     fit: Option<egui::emath::TSTransform>,
+    /// The state the selected robot is in, in this machine.
+    active: Option<String>,
     machine: &'a Machine,
     findings: &'a [Finding],
     selection: &'a Selection,
@@ -270,6 +298,7 @@ const META_FILL_DARK: Color32 = Color32::from_rgb(36, 52, 78);
 const META_FILL_LIGHT: Color32 = Color32::from_rgb(214, 226, 246);
 const INITIAL: Color32 = Color32::from_rgb(80, 190, 110);
 const SELECTED: Color32 = Color32::from_rgb(250, 200, 60);
+const ACTIVE: Color32 = Color32::from_rgb(255, 110, 70);
 
 impl SnarlViewer<StateNode> for Viewer<'_> {
     fn current_transform(
@@ -311,6 +340,9 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         if self.machine.initial == n.state {
             f.stroke = Stroke::new(2.0, INITIAL);
         }
+        if self.active.as_deref() == Some(n.state.as_str()) {
+            f.stroke = Stroke::new(3.0, ACTIVE);
+        }
         if *self.selection == self.state_sel(&n.state) {
             f.stroke = Stroke::new(3.0, SELECTED);
         }
@@ -345,6 +377,10 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         );
         if r.clicked() {
             self.actions.push(Action::Select(sel));
+        }
+        if self.active.as_deref() == Some(n.state.as_str()) {
+            ui.label(RichText::new("⏵ active").color(ACTIVE).small())
+                .on_hover_text("the selected robot is in this state");
         }
         // The node's own drag area lies over the title: look at the
         // pointer rather than at the label's response.
@@ -664,5 +700,19 @@ mod tests {
                 assert_eq!((&t.from, &t.to), (from, to));
             }
         }
+    }
+
+    #[test]
+    fn the_active_state_of_each_machine_comes_from_the_robots_path() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../projects/attacker.hfsm.json");
+        let p = Project::load(&path).unwrap();
+        let at = "Attacker/Score/Align";
+        assert_eq!(active_state(&p, at, "Attacker").as_deref(), Some("Score"));
+        assert_eq!(active_state(&p, at, "Score").as_deref(), Some("Align"));
+        assert_eq!(active_state(&p, "Attacker/FaceBall", "Score"), None);
+        // Another project's path, or a stale one, highlights nothing.
+        assert_eq!(active_state(&p, "Goalie/Play", "Attacker"), None);
+        assert_eq!(active_state(&p, "Attacker/Gone/Align", "Score"), None);
     }
 }

@@ -3,15 +3,12 @@
 //! the fragment's errors at their lines as you type), and the list of
 //! behaviors and `chaos` functions that clicking inserts at the cursor.
 
-use egui::text::{CCursor, CCursorRange};
-use egui::{Color32, FontId, RichText};
+use egui::{Color32, RichText};
 use runtime::hfsm::{Finding, Machine, Project};
 
 use super::catalog::Catalog;
 use super::findings::{about, severity_color};
 use super::{Action, Document, Selection, StudioCommand, document::fresh_name, lua_text};
-
-const CODE_FONT: f32 = 13.0;
 
 #[derive(Default)]
 pub struct EditorState {
@@ -398,18 +395,6 @@ fn other_findings(ui: &mut egui::Ui, findings: &[Finding], sel: &Selection) {
     }
 }
 
-/// Char index of the start of 1-based `line`.
-fn line_start(text: &str, line: u32) -> usize {
-    let mut chars = 0;
-    for (i, l) in text.split('\n').enumerate() {
-        if i + 1 >= line as usize {
-            return chars;
-        }
-        chars += l.chars().count() + 1;
-    }
-    text.chars().count()
-}
-
 /// The code editor; the new code when it changed.
 fn code_editor(
     ui: &mut egui::Ui,
@@ -420,79 +405,17 @@ fn code_editor(
 ) -> Option<String> {
     let id = ui.make_persistent_id(("code", sel));
     let mut text = code.to_owned();
-    let mut changed = false;
-    if let Some(ins) = editor.insert.take() {
-        let mut state = egui::TextEdit::load_state(ui.ctx(), id).unwrap_or_default();
-        let at = state.cursor.char_range().map_or_else(
-            || text.chars().count(),
-            |r| r.primary.index.0.min(text.chars().count()),
-        );
-        let byte = text.char_indices().nth(at).map_or(text.len(), |(b, _)| b);
-        text.insert_str(byte, &ins);
-        state
-            .cursor
-            .set_char_range(Some(CCursorRange::one(CCursor::new(
-                at + ins.chars().count(),
-            ))));
-        state.store(ui.ctx(), id);
-        ui.memory_mut(|m| m.request_focus(id));
-        changed = true;
-    }
-    if let Some(line) = editor.goto_line.take() {
-        let mut state = egui::TextEdit::load_state(ui.ctx(), id).unwrap_or_default();
-        state
-            .cursor
-            .set_char_range(Some(CCursorRange::one(CCursor::new(line_start(
-                &text, line,
-            )))));
-        state.store(ui.ctx(), id);
-        ui.memory_mut(|m| m.request_focus(id));
-    }
     let errors: Vec<&Finding> = about(findings, sel)
         .filter(|f| f.location.line.is_some())
         .collect();
-    let error_line = errors.first().and_then(|f| f.location.line);
-    let dark = ui.visuals().dark_mode;
-    let lines = text.split('\n').count().max(1);
+    let bad: Vec<u32> = errors.iter().filter_map(|f| f.location.line).collect();
     let label = ui.label("Code");
-    let mut gutter = egui::text::LayoutJob::default();
-    for n in 1..=lines {
-        let bad = errors.iter().any(|f| f.location.line == Some(n as u32));
-        let color = if bad {
-            ui.visuals().error_fg_color
-        } else {
-            ui.visuals().weak_text_color()
-        };
-        gutter.append(
-            &format!("{n:>3}{}", if n < lines { "\n" } else { "" }),
-            0.0,
-            egui::TextFormat::simple(FontId::monospace(CODE_FONT), color),
-        );
-    }
-    egui::ScrollArea::vertical()
-        .id_salt(("code-scroll", sel))
-        .max_height(ui.available_height().max(160.0) * 0.6)
-        .show(ui, |ui| {
-            ui.horizontal_top(|ui| {
-                ui.add(egui::Label::new(gutter).selectable(false));
-                let mut layouter = |ui: &egui::Ui, buf: &dyn egui::TextBuffer, wrap: f32| {
-                    let job = lua_text::layout(buf.as_str(), dark, error_line, wrap);
-                    ui.fonts_mut(|f| f.layout_job(job))
-                };
-                let r = ui
-                    .add(
-                        egui::TextEdit::multiline(&mut text)
-                            .id(id)
-                            .code_editor()
-                            .desired_rows(6)
-                            .desired_width(f32::INFINITY)
-                            .lock_focus(true)
-                            .layouter(&mut layouter),
-                    )
-                    .labelled_by(label.id);
-                changed |= r.changed();
-            });
-        });
+    let request = lua_text::CodeRequest {
+        insert: editor.insert.take(),
+        goto_line: editor.goto_line.take(),
+    };
+    let max_height = ui.available_height().max(160.0) * 0.6;
+    let changed = lua_text::code_area(ui, id, &mut text, &bad, label.id, max_height, request);
     for f in &errors {
         ui.colored_label(
             severity_color(ui, f.severity),
@@ -572,17 +495,4 @@ fn library(
                     });
             });
         });
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn line_starts_count_characters() {
-        let t = "ab\nçd\n\nx";
-        assert_eq!(super::line_start(t, 1), 0);
-        assert_eq!(super::line_start(t, 2), 3);
-        assert_eq!(super::line_start(t, 3), 6);
-        assert_eq!(super::line_start(t, 4), 7);
-        assert_eq!(super::line_start(t, 9), 8);
-    }
 }

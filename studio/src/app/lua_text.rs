@@ -135,9 +135,120 @@ pub fn layout(src: &str, dark: bool, error_line: Option<u32>, wrap_width: f32) -
     job
 }
 
+/// Char index of the start of 1-based `line`.
+pub fn line_start(text: &str, line: u32) -> usize {
+    let mut chars = 0;
+    for (i, l) in text.split('\n').enumerate() {
+        if i + 1 >= line as usize {
+            return chars;
+        }
+        chars += l.chars().count() + 1;
+    }
+    text.chars().count()
+}
+
+/// What a code area is asked to do this frame besides editing.
+#[derive(Debug, Default)]
+pub struct CodeRequest {
+    /// Insert this text at the cursor (from a completion list).
+    pub insert: Option<String>,
+    /// Put the cursor at the start of this line.
+    pub goto_line: Option<u32>,
+}
+
+/// A Lua code area: line numbers (the lines in `bad_lines` in the error
+/// colour), syntax colouring, `error_line` underlined, labelled by
+/// `label`. True when the text changed.
+pub fn code_area(
+    ui: &mut egui::Ui,
+    id: egui::Id,
+    text: &mut String,
+    bad_lines: &[u32],
+    label: egui::Id,
+    max_height: f32,
+    request: CodeRequest,
+) -> bool {
+    use egui::text::{CCursor, CCursorRange};
+    let mut changed = false;
+    let place = |ui: &egui::Ui, at: usize| {
+        let mut state = egui::TextEdit::load_state(ui.ctx(), id).unwrap_or_default();
+        state
+            .cursor
+            .set_char_range(Some(CCursorRange::one(CCursor::new(at))));
+        state.store(ui.ctx(), id);
+        ui.memory_mut(|m| m.request_focus(id));
+    };
+    if let Some(ins) = request.insert {
+        let state = egui::TextEdit::load_state(ui.ctx(), id).unwrap_or_default();
+        let n = text.chars().count();
+        let at = state
+            .cursor
+            .char_range()
+            .map_or(n, |r| r.primary.index.0.min(n));
+        let byte = text.char_indices().nth(at).map_or(text.len(), |(b, _)| b);
+        text.insert_str(byte, &ins);
+        place(ui, at + ins.chars().count());
+        changed = true;
+    }
+    if let Some(line) = request.goto_line {
+        place(ui, line_start(text, line));
+    }
+    let error_line = bad_lines.first().copied();
+    let dark = ui.visuals().dark_mode;
+    let lines = text.split('\n').count().max(1);
+    let mut gutter = LayoutJob::default();
+    for n in 1..=lines {
+        let color = if bad_lines.contains(&(n as u32)) {
+            ui.visuals().error_fg_color
+        } else {
+            ui.visuals().weak_text_color()
+        };
+        gutter.append(
+            &format!("{n:>3}{}", if n < lines { "\n" } else { "" }),
+            0.0,
+            TextFormat::simple(FontId::monospace(13.0), color),
+        );
+    }
+    egui::ScrollArea::vertical()
+        .id_salt((id, "scroll"))
+        .max_height(max_height)
+        .show(ui, |ui| {
+            ui.horizontal_top(|ui| {
+                ui.add(egui::Label::new(gutter).selectable(false));
+                let mut layouter = |ui: &egui::Ui, buf: &dyn egui::TextBuffer, wrap: f32| {
+                    let job = layout(buf.as_str(), dark, error_line, wrap);
+                    ui.fonts_mut(|f| f.layout_job(job))
+                };
+                let r = ui
+                    .add(
+                        egui::TextEdit::multiline(text)
+                            .id(id)
+                            .code_editor()
+                            .desired_rows(6)
+                            .desired_width(f32::INFINITY)
+                            .lock_focus(true)
+                            .layouter(&mut layouter),
+                    )
+                    .labelled_by(label);
+                changed |= r.changed();
+            });
+        });
+    changed
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn line_starts_count_characters() {
+        let t = "ab\nçd\n\nx";
+        assert_eq!(line_start(t, 1), 0);
+        assert_eq!(line_start(t, 2), 3);
+        assert_eq!(line_start(t, 3), 6);
+        assert_eq!(line_start(t, 4), 7);
+        assert_eq!(line_start(t, 9), 8);
+    }
 
     #[test]
     fn tokens_cover_the_source_and_classify() {

@@ -1,6 +1,8 @@
-//! The studio's window: the HFSM editor (project tree, graph of the open
-//! machine, inspector with the code editor, validation panel) and the
-//! robot connection bar.
+//! The studio's window, three views over one state: the HFSM editor
+//! (project tree, graph of the open machine, inspector with the code
+//! editor, validation panel), the HBM editor (behavior files), and the
+//! monitor of the connected robots (live, or a recording replayed), with
+//! the robot connection bar above them all.
 //!
 //! State is split three ways (CONVENTIONS, "The studio"): [`Persisted`]
 //! (saved by eframe, `#[serde(default)]`), the [`Document`] (the project,
@@ -8,6 +10,7 @@
 //! caches, the graph widget's view). Panels never change the document:
 //! they push [`Action`]s, drained once per frame in [`StudioApp::apply`].
 
+pub mod behaviors;
 pub mod catalog;
 pub mod commands;
 pub mod dialogs;
@@ -16,6 +19,7 @@ pub mod findings;
 pub mod graph;
 pub mod inspector;
 pub mod lua_text;
+pub mod monitor;
 pub mod robots;
 pub mod tree;
 
@@ -28,9 +32,14 @@ use runtime::hfsm::validate::has_errors;
 use serde::{Deserialize, Serialize};
 
 use crate::gen_cmd::{default_output, generate_document};
+use crate::history::{FRAME_BOUNDS, LogEntry, Sample};
+use crate::link::now_ms;
+use crate::replay::{Mark, Recording, Replay};
+use behaviors::BehaviorAction;
 pub use commands::UiCommand;
 use dialogs::{Dialog, Pending};
 pub use document::{Document, StudioCommand, autosave_path};
+use robots::SimKind;
 
 /// What the studio starts with.
 #[derive(Debug, Clone)]
@@ -39,6 +48,8 @@ pub struct StartOptions {
     pub project: Option<PathBuf>,
     /// Start the embedded simulated robot and connect to it.
     pub embedded_robot: bool,
+    /// How many simulated attackers to start (with `embedded_robot`).
+    pub simulated: usize,
     /// Behaviors directory (else `behaviors/` beside the project's folder).
     pub behaviors: Option<PathBuf>,
     /// The team key for robots the user adds.
@@ -52,6 +63,7 @@ impl StartOptions {
         Self {
             project: None,
             embedded_robot: true,
+            simulated: 1,
             behaviors: None,
             key: None,
             workspace: workspace.to_path_buf(),
@@ -72,6 +84,39 @@ pub struct Persisted {
     pub robots: Vec<String>,
     /// The robot pushes go to (its label).
     pub selected_robot: Option<String>,
+    /// The view shown.
+    pub view: View,
+}
+
+/// The window's three views.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum View {
+    #[default]
+    Hfsm,
+    Behaviors,
+    Monitor,
+}
+
+impl View {
+    pub const ALL: [View; 3] = [View::Hfsm, View::Behaviors, View::Monitor];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            View::Hfsm => "HFSM editor",
+            View::Behaviors => "Behaviors",
+            View::Monitor => "Monitor",
+        }
+    }
+}
+
+/// What the replay timeline asks for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ReplayAction {
+    Play(bool),
+    Seek(u64),
+    Speed(f64),
+    Next(Mark),
+    Robot(u32),
 }
 
 /// What is selected, in the tree and in the graph alike.
@@ -131,6 +176,19 @@ pub enum Action {
     AddRobot(String),
     SelectRobot(String),
     RemoveRobot(String),
+    View(View),
+    Behavior(BehaviorAction),
+    AddSimulated(SimKind),
+    PauseSimulation(bool),
+    RestartSimulation,
+    /// Ask where to record / which recording to replay.
+    AskRecord,
+    AskReplay,
+    StartRecording(PathBuf),
+    StopRecording,
+    OpenRecording(PathBuf),
+    CloseReplay,
+    Replay(ReplayAction),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -160,6 +218,16 @@ pub struct StudioApp {
     pub catalog: catalog::Catalog,
     pub robots: robots::Robots,
     pub dialog: Option<Dialog>,
+    pub behaviors: behaviors::BehaviorEditor,
+    pub monitor: monitor::MonitorState,
+    /// A recording being replayed (the monitor shows it instead of live).
+    pub replay: Option<Replay>,
+    /// The replayed robot (its id).
+    pub replay_robot: Option<u32>,
+    /// Robot send time to the frame first drawn on screen (ms), of the
+    /// last frames shown live in the monitor.
+    pub screen_latency: std::collections::VecDeque<i64>,
+    last_drawn_seq: Option<(String, u64)>,
     graph: graph::GraphView,
     editor: inspector::EditorState,
     actions: Vec<Action>,
@@ -213,6 +281,12 @@ impl StudioApp {
             catalog,
             robots,
             dialog: None,
+            behaviors: behaviors::BehaviorEditor::default(),
+            monitor: monitor::MonitorState::default(),
+            replay: None,
+            replay_robot: None,
+            screen_latency: std::collections::VecDeque::new(),
+            last_drawn_seq: None,
             graph: graph::GraphView::default(),
             editor: inspector::EditorState::default(),
             actions: Vec::new(),
@@ -285,6 +359,10 @@ impl StudioApp {
     /// Carry out the queued actions (once per frame, after the panels).
     pub fn apply(&mut self, ctx: &egui::Context) {
         let actions = std::mem::take(&mut self.actions);
+        if !actions.is_empty() {
+            // The frame was drawn before the change: show the new state.
+            ctx.request_repaint();
+        }
         for a in actions {
             self.apply_one(ctx, a);
         }
@@ -352,8 +430,15 @@ impl StudioApp {
             }
             Action::Guard { save, then } => {
                 self.dialog = None;
-                if save && !self.save() {
-                    return;
+                if save {
+                    let errors = self.behaviors.save_all();
+                    let failed = !errors.is_empty();
+                    for e in errors {
+                        self.say(Level::Error, e);
+                    }
+                    if failed || (self.doc.dirty() && !self.save()) {
+                        return;
+                    }
                 }
                 if !save {
                     self.discard_autosave();
@@ -382,6 +467,199 @@ impl StudioApp {
             Action::RemoveRobot(label) => {
                 self.robots.remove(&label);
                 self.persisted.robots.retain(|r| *r != label);
+            }
+            Action::View(v) => self.persisted.view = v,
+            Action::Behavior(b) => self.behavior_action(b),
+            Action::AddSimulated(kind) => match self.robots.add_simulated(ctx, kind) {
+                Ok(m) => self.say(Level::Info, m),
+                Err(e) => self.say(Level::Error, e),
+            },
+            Action::PauseSimulation(p) => {
+                self.robots.pause_simulation(p);
+                self.say(
+                    Level::Info,
+                    if p {
+                        "simulation paused"
+                    } else {
+                        "simulation resumed"
+                    },
+                );
+            }
+            Action::RestartSimulation => {
+                for r in self.robots.restart_simulation(ctx) {
+                    match r {
+                        Ok(m) => self.say(Level::Info, m),
+                        Err(e) => self.say(Level::Error, e),
+                    }
+                }
+            }
+            Action::AskRecord => {
+                let dir = self.options.workspace.join("recordings");
+                let name = format!("session-{}.mcap", now_ms() / 1000);
+                self.dialog = Some(Dialog::path(
+                    dialogs::PathKind::Record,
+                    dir.join(name).display().to_string(),
+                ));
+            }
+            Action::AskReplay => {
+                let last = self
+                    .robots
+                    .recording_status()
+                    .map(|r| r.0)
+                    .or_else(|| self.replay.as_ref().map(|r| r.rec.path.clone()));
+                self.dialog = Some(Dialog::path(
+                    dialogs::PathKind::Replay,
+                    last.map_or_else(String::new, |p| p.display().to_string()),
+                ));
+            }
+            Action::StartRecording(p) => {
+                if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    let _ = std::fs::create_dir_all(dir);
+                }
+                match self.robots.start_recording(&p) {
+                    Ok(()) => {
+                        self.dialog = None;
+                        self.say(Level::Info, format!("recording to {}", p.display()));
+                    }
+                    Err(e) => {
+                        self.dialog = Some(Dialog::path_with_error(
+                            dialogs::PathKind::Record,
+                            p.display().to_string(),
+                            e,
+                        ));
+                    }
+                }
+            }
+            Action::StopRecording => match self.robots.stop_recording() {
+                Ok(m) => self.say(Level::Info, m),
+                Err(e) => self.say(Level::Error, e),
+            },
+            Action::OpenRecording(p) => self.open_recording(&p),
+            Action::CloseReplay => {
+                self.replay = None;
+                self.say(Level::Info, "back to live telemetry");
+            }
+            Action::Replay(r) => self.replay_action(r),
+        }
+    }
+
+    /// Open a recording for replay in the monitor.
+    pub fn open_recording(&mut self, p: &Path) {
+        match Recording::open(p) {
+            Ok(rec) => {
+                self.dialog = None;
+                self.say(
+                    Level::Info,
+                    format!(
+                        "replaying {} ({} frame(s) of {} robot(s), {:.0} s)",
+                        p.display(),
+                        rec.frames(),
+                        rec.robots.len(),
+                        (rec.end_ms - rec.start_ms) as f64 / 1000.0
+                    ),
+                );
+                self.replay_robot = rec.robots.keys().next().copied();
+                self.replay = Some(Replay::new(rec));
+                self.persisted.view = View::Monitor;
+            }
+            Err(e) => {
+                self.dialog = Some(Dialog::path_with_error(
+                    dialogs::PathKind::Replay,
+                    p.display().to_string(),
+                    format!("{e:#}"),
+                ));
+            }
+        }
+    }
+
+    fn replay_action(&mut self, a: ReplayAction) {
+        let Some(r) = self.replay.as_mut() else {
+            return;
+        };
+        match a {
+            ReplayAction::Play(on) => r.play(on),
+            ReplayAction::Seek(t) => r.seek(t),
+            ReplayAction::Speed(x) => r.speed = x,
+            ReplayAction::Robot(id) => self.replay_robot = Some(id),
+            ReplayAction::Next(mark) => match r.rec.next_mark(r.cursor_ms, mark) {
+                Some(t) => r.seek(t),
+                None => {
+                    let what = match mark {
+                        Mark::ScriptError => "script error",
+                        Mark::Transition => "HFSM transition",
+                    };
+                    self.say(Level::Info, format!("no {what} after this moment"));
+                }
+            },
+        }
+    }
+
+    /// The behaviors directory of the current project.
+    pub fn behaviors_dir(&self) -> PathBuf {
+        self.catalog.dir().to_path_buf()
+    }
+
+    fn behavior_action(&mut self, b: BehaviorAction) {
+        match b {
+            BehaviorAction::Open(name) => {
+                let dir = self.behaviors_dir();
+                if let Err(e) = self.behaviors.open(&dir, &name) {
+                    self.say(Level::Error, e);
+                }
+            }
+            BehaviorAction::Close(i) => self.behaviors.close(i),
+            BehaviorAction::Save => match self.behaviors.save() {
+                Ok(m) => {
+                    self.catalog.invalidate();
+                    self.say(Level::Info, m);
+                }
+                Err(e) => self.say(Level::Error, e),
+            },
+            BehaviorAction::Push => {
+                let r = self.behaviors.pushable().and_then(|(name, src)| {
+                    self.robots.push_behavior(&name, src).map(|r| (name, r))
+                });
+                match r {
+                    Ok((name, robot)) => {
+                        self.say(Level::Info, format!("pushing {name} to {robot}…"));
+                    }
+                    Err(e) => self.say(Level::Error, e),
+                }
+            }
+            BehaviorAction::RunAlone => {
+                let Some(name) = self.behaviors.current().map(|t| t.name.clone()) else {
+                    self.say(Level::Error, "no behavior open to run");
+                    return;
+                };
+                match self.robots.run_behavior(&name) {
+                    Ok(robot) => self.say(Level::Info, format!("{robot}: running {name} alone…")),
+                    Err(e) => self.say(Level::Error, e),
+                }
+            }
+            BehaviorAction::RunHfsm => {
+                let name = self
+                    .robots
+                    .selected()
+                    .and_then(|c| c.shared().hello.as_ref().and_then(|h| h.hfsm.clone()))
+                    .or_else(|| {
+                        self.doc
+                            .path
+                            .as_deref()
+                            .map(runtime::runner::hfsm_script_name)
+                    });
+                let Some(name) = name else {
+                    self.say(
+                        Level::Error,
+                        "no HFSM to run: push one from the HFSM editor",
+                    );
+                    return;
+                };
+                match self.robots.run_hfsm(&name) {
+                    Ok(robot) => {
+                        self.say(Level::Info, format!("{robot}: running the HFSM {name}…"));
+                    }
+                    Err(e) => self.say(Level::Error, e),
+                }
             }
         }
     }
@@ -718,12 +996,24 @@ impl StudioApp {
     }
 
     /// Shortcuts first, so that text fields do not see them.
+    /// In the HBM editor Save and Push act on the behavior file, and the
+    /// text editor keeps its own undo.
     fn shortcuts(&mut self, ctx: &egui::Context) {
+        let view = self.persisted.view;
         for c in UiCommand::ALL {
+            let action = match (view, c) {
+                (View::Hfsm, c) => Action::Command(c),
+                (View::Behaviors, UiCommand::Save) => Action::Behavior(BehaviorAction::Save),
+                (View::Behaviors, UiCommand::Push) => Action::Behavior(BehaviorAction::Push),
+                (_, UiCommand::Undo | UiCommand::Redo | UiCommand::Generate | UiCommand::Push) => {
+                    continue;
+                }
+                (_, c) => Action::Command(c),
+            };
             if let Some(s) = c.shortcut()
                 && ctx.input_mut(|i| i.consume_shortcut(&s))
             {
-                self.queue(Action::Command(c));
+                self.queue(action);
             }
         }
     }
@@ -738,7 +1028,10 @@ impl StudioApp {
     }
 
     fn close_guard(&mut self, ctx: &egui::Context) {
-        if ctx.input(|i| i.viewport().close_requested()) && !self.allow_close && self.doc.dirty() {
+        if ctx.input(|i| i.viewport().close_requested())
+            && !self.allow_close
+            && (self.doc.dirty() || self.behaviors.dirty())
+        {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
             self.dialog = Some(Dialog::Unsaved {
                 then: Pending::Close,
@@ -769,56 +1062,31 @@ impl StudioApp {
         }
         self.catalog.refresh(self.robots.selected_scripts());
         let findings = self.findings.get(&self.doc, &self.catalog).to_vec();
-        let Self {
-            persisted: _,
-            doc,
-            selection,
-            path,
-            messages,
-            findings: _,
-            catalog,
-            robots,
-            dialog,
-            graph,
-            editor,
-            actions: _,
-            options: _,
-            autosaved: _,
-            changed_at: _,
-            allow_close: _,
-            shown_title: _,
-            started: _,
-            first_frame: _,
-        } = self;
-
+        if let Some(r) = self.replay.as_mut() {
+            r.tick(Instant::now());
+            if r.playing {
+                ctx.request_repaint();
+            }
+        }
+        let menu = commands::MenuState {
+            view: self.persisted.view,
+            recording: self.robots.recording_status().is_some(),
+            replaying: self.replay.is_some(),
+            paused: self.robots.simulation_paused(),
+            simulated: self.robots.simulated.len(),
+        };
         egui::Panel::top("menu").show(ui, |ui| {
-            commands::menu_bar(ui, doc, &mut actions);
+            commands::menu_bar(ui, &self.doc, menu, &mut actions);
         });
         egui::Panel::top("robots").show(ui, |ui| {
-            robots.bar(ui, &mut actions);
+            self.robots.bar(ui, &mut actions);
         });
-        egui::Panel::bottom("status")
-            .resizable(true)
-            .default_size(150.0)
-            .show(ui, |ui| {
-                findings::panel(ui, &findings, messages, &mut actions);
-            });
-        egui::Panel::left("tree")
-            .resizable(true)
-            .default_size(240.0)
-            .show(ui, |ui| {
-                tree::show(ui, &doc.project, selection, path, &findings, &mut actions);
-            });
-        egui::Panel::right("inspector")
-            .resizable(true)
-            .default_size(420.0)
-            .show(ui, |ui| {
-                inspector::show(ui, doc, selection, editor, catalog, &findings, &mut actions);
-            });
-        egui::CentralPanel::default_margins().show(ui, |ui| {
-            graph.show(ui, doc, path, selection, &findings, &mut actions);
-        });
-        if let Some(d) = dialog.as_mut() {
+        match self.persisted.view {
+            View::Hfsm => self.hfsm_view(ui, &findings, &mut actions),
+            View::Behaviors => self.behaviors_view(ui, &mut actions),
+            View::Monitor => self.monitor_view(ui, &mut actions),
+        }
+        if let Some(d) = self.dialog.as_mut() {
             d.show(&ctx, &mut actions);
         }
         self.actions = actions;
@@ -835,6 +1103,181 @@ impl StudioApp {
         // Autosave and robot health need a clock even when nothing moves.
         ctx.request_repaint_after(Duration::from_millis(500));
     }
+
+    fn hfsm_view(
+        &mut self,
+        ui: &mut egui::Ui,
+        findings: &[runtime::hfsm::Finding],
+        actions: &mut Vec<Action>,
+    ) {
+        let active = self
+            .robots
+            .selected()
+            .and_then(|c| c.shared().telemetry().and_then(|t| t.hfsm_path.clone()));
+        let Self {
+            doc,
+            selection,
+            path,
+            messages,
+            catalog,
+            graph,
+            editor,
+            ..
+        } = self;
+        egui::Panel::bottom("status")
+            .resizable(true)
+            .default_size(150.0)
+            .show(ui, |ui| {
+                findings::panel(ui, findings, messages, actions);
+            });
+        egui::Panel::left("tree")
+            .resizable(true)
+            .default_size(240.0)
+            .show(ui, |ui| {
+                tree::show(ui, &doc.project, selection, path, findings, actions);
+            });
+        egui::Panel::right("inspector")
+            .resizable(true)
+            .default_size(420.0)
+            .show(ui, |ui| {
+                inspector::show(ui, doc, selection, editor, catalog, findings, actions);
+            });
+        graph.active_path = active;
+        egui::CentralPanel::default_margins().show(ui, |ui| {
+            graph.show(ui, doc, path, selection, findings, actions);
+        });
+    }
+
+    fn behaviors_view(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        egui::Panel::bottom("behavior-messages")
+            .resizable(true)
+            .default_size(110.0)
+            .show(ui, |ui| findings::messages_list(ui, &self.messages));
+        let conn = self.robots.selected();
+        let shared = conn.map(robots::Connection::shared);
+        let name = self.behaviors.current().map(|t| t.name.clone());
+        let side = behaviors::RobotSide {
+            label: conn.map(|c| c.label.as_str()),
+            push: shared
+                .as_ref()
+                .zip(name.as_ref())
+                .and_then(|(s, n)| s.behavior_push.get(n)),
+            run: shared.as_ref().and_then(|s| s.run.as_ref()),
+            behavior: shared
+                .as_ref()
+                .and_then(|s| s.telemetry())
+                .map(|t| t.behavior.as_str()),
+            hfsm: shared
+                .as_ref()
+                .and_then(|s| s.telemetry())
+                .and_then(|t| t.hfsm_path.as_deref()),
+            errors: shared
+                .as_ref()
+                .map(|s| s.history.logs.iter().collect())
+                .unwrap_or_default(),
+        };
+        let mut out = Vec::new();
+        behaviors::show(
+            ui,
+            &mut self.behaviors,
+            self.catalog.files(),
+            &side,
+            &mut out,
+        );
+        drop(side);
+        drop(shared);
+        actions.extend(out.into_iter().map(Action::Behavior));
+    }
+
+    fn monitor_view(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let now = now_ms();
+        // The log lines of every robot (live) or of the recording.
+        let mut logs: Vec<(String, LogEntry)> = Vec::new();
+        let robot_labels: Vec<String>;
+        if let Some(r) = &self.replay {
+            robot_labels = r
+                .rec
+                .robots
+                .keys()
+                .map(|id| format!("robot {id}"))
+                .collect();
+            logs.extend(
+                r.rec
+                    .logs_at(r.cursor_ms)
+                    .iter()
+                    .map(|e| (format!("robot {}", e.robot), e.clone())),
+            );
+        } else {
+            robot_labels = self.robots.list.iter().map(|c| c.label.clone()).collect();
+            for c in &self.robots.list {
+                let s = c.shared();
+                logs.extend(s.history.logs.iter().map(|e| (c.label.clone(), e.clone())));
+            }
+            logs.sort_by_key(|(_, e)| e.received_ms);
+        }
+        egui::Panel::bottom("log-console")
+            .resizable(true)
+            .default_size(170.0)
+            .show(ui, |ui| {
+                monitor::log_console(ui, &logs, &mut self.monitor, &robot_labels);
+            });
+        if let Some(r) = &self.replay {
+            egui::Panel::top("timeline").show(ui, |ui| timeline(ui, r, self.replay_robot, actions));
+        }
+        egui::Panel::left("robots-list")
+            .resizable(true)
+            .default_size(230.0)
+            .show(ui, |ui| match &self.replay {
+                Some(r) => replay_robots(ui, r, self.replay_robot, actions),
+                None => robots_list(ui, &self.robots, now, actions),
+            });
+        let monitor = &mut self.monitor;
+        egui::CentralPanel::default_margins().show(ui, |ui| {
+            if let Some(r) = &self.replay {
+                let Some(id) = self.replay_robot else {
+                    ui.label("The recording has no robot.");
+                    return;
+                };
+                let frames = r.rec.frames_at(id, r.cursor_ms, FRAME_BOUNDS);
+                let label = format!("robot {id} (replay)");
+                let view = monitor::RobotView {
+                    label: &label,
+                    frames,
+                    now_ms: r.cursor_ms,
+                    rate_hz: rate(frames, r.cursor_ms),
+                    latency_ms: frames.last().map(Sample::latency_ms),
+                };
+                monitor::show(ui, &view, monitor);
+                return;
+            }
+            let Some(c) = self.robots.selected() else {
+                ui.heading("No robot");
+                ui.label("Add a robot in the bar above, or start a simulated one from the Simulation menu.");
+                return;
+            };
+            let mut s = c.shared();
+            let rate_hz = s.history.rate_hz(now, 2000);
+            let latency_ms = s.history.latency_ms(30);
+            if let Some(latest) = s.history.latest() {
+                let key = (c.label.clone(), latest.frame.seq);
+                if self.last_drawn_seq.as_ref() != Some(&key) {
+                    self.screen_latency.push_back(now as i64 - latest.frame.sent_ms as i64);
+                    if self.screen_latency.len() > 10_000 {
+                        self.screen_latency.pop_front();
+                    }
+                    self.last_drawn_seq = Some(key);
+                }
+            }
+            let view = monitor::RobotView {
+                label: &c.label,
+                frames: s.history.frames.as_slice(),
+                now_ms: now,
+                rate_hz,
+                latency_ms,
+            };
+            monitor::show(ui, &view, monitor);
+        });
+    }
 }
 
 impl eframe::App for StudioApp {
@@ -845,6 +1288,138 @@ impl eframe::App for StudioApp {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, eframe::APP_KEY, &self.persisted);
     }
+}
+
+/// Frames per second over the two seconds before `now_ms`.
+fn rate(frames: &[Sample], now_ms: u64) -> f64 {
+    let from = now_ms.saturating_sub(2000);
+    frames
+        .iter()
+        .rev()
+        .take_while(|s| s.received_ms >= from)
+        .count() as f64
+        / 2.0
+}
+
+/// Every connected robot with its health: messages/s, last seen, latency.
+fn robots_list(ui: &mut egui::Ui, robots: &robots::Robots, now: u64, actions: &mut Vec<Action>) {
+    ui.strong("Robots");
+    for c in &robots.list {
+        let s = c.shared();
+        let (color, health) = robots::health(&s);
+        let selected = robots.selected.as_deref() == Some(c.label.as_str());
+        ui.horizontal(|ui| {
+            let r = ui
+                .selectable_label(
+                    selected,
+                    egui::RichText::new(format!("🔴 {}", c.label)).color(color),
+                )
+                .on_hover_text(format!("{} — {health}", c.addr));
+            if r.clicked() {
+                actions.push(Action::SelectRobot(c.label.clone()));
+            }
+            if ui
+                .small_button("✖")
+                .on_hover_text(format!("remove {}", c.label))
+                .clicked()
+            {
+                actions.push(Action::RemoveRobot(c.label.clone()));
+            }
+        });
+        let seen = s.last_seen.map_or_else(
+            || "never".to_owned(),
+            |t| format!("{:.1} s ago", t.elapsed().as_secs_f64()),
+        );
+        ui.label(
+            egui::RichText::new(format!(
+                "   {:.1} msg/s · seen {seen} · latency {}",
+                s.history.rate_hz(now, 2000),
+                s.history
+                    .latency_ms(30)
+                    .map_or_else(|| "-".to_owned(), |l| format!("{l} ms"))
+            ))
+            .small(),
+        );
+        if let Some(t) = s.telemetry() {
+            ui.label(
+                egui::RichText::new(format!(
+                    "   {} · {}",
+                    t.hfsm_path.as_deref().unwrap_or("-"),
+                    if t.behavior.is_empty() {
+                        "-"
+                    } else {
+                        &t.behavior
+                    }
+                ))
+                .small()
+                .weak(),
+            );
+        }
+    }
+    ui.separator();
+    ui.weak("Add robots by address in the bar above; the Simulation menu starts simulated ones.");
+}
+
+fn replay_robots(ui: &mut egui::Ui, r: &Replay, selected: Option<u32>, actions: &mut Vec<Action>) {
+    ui.strong("Robots in the recording");
+    for (id, frames) in &r.rec.robots {
+        let label = format!("robot {id} ({} frames)", frames.len());
+        if ui.selectable_label(selected == Some(*id), label).clicked() {
+            actions.push(Action::Replay(ReplayAction::Robot(*id)));
+        }
+    }
+}
+
+/// The replay timeline: play/pause, speed, scrub, jumps.
+fn timeline(ui: &mut egui::Ui, r: &Replay, robot: Option<u32>, actions: &mut Vec<Action>) {
+    ui.horizontal(|ui| {
+        ui.strong("Replay");
+        ui.label(
+            r.rec
+                .path
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+        );
+        let play = if r.playing { "Pause" } else { "⏵ Play" };
+        if ui.button(play).clicked() {
+            actions.push(Action::Replay(ReplayAction::Play(!r.playing)));
+        }
+        let mut speed = r.speed;
+        egui::ComboBox::from_id_salt("replay-speed")
+            .selected_text(format!("{speed}×"))
+            .show_ui(ui, |ui| {
+                for x in [0.25, 0.5, 1.0, 2.0, 4.0, 8.0] {
+                    ui.selectable_value(&mut speed, x, format!("{x}×"));
+                }
+            });
+        if (speed - r.speed).abs() > f64::EPSILON {
+            actions.push(Action::Replay(ReplayAction::Speed(speed)));
+        }
+        let mut pos = r.position_s();
+        let slider = ui.add(
+            egui::Slider::new(&mut pos, 0.0..=r.duration_s().max(0.001))
+                .suffix(" s")
+                .text(format!("of {:.1} s", r.duration_s())),
+        );
+        if slider.changed() {
+            actions.push(Action::Replay(ReplayAction::Seek(
+                r.rec.start_ms + (pos * 1000.0).round() as u64,
+            )));
+        }
+        if ui.button("Next script error").clicked() {
+            actions.push(Action::Replay(ReplayAction::Next(Mark::ScriptError)));
+        }
+        if ui.button("Next HFSM transition").clicked() {
+            actions.push(Action::Replay(ReplayAction::Next(Mark::Transition)));
+        }
+        if let Some(s) = robot.and_then(|id| r.rec.frame_at(id, r.cursor_ms)) {
+            ui.weak(format!("cycle {}", s.frame.cycle));
+        }
+        if ui.button("Back to live").clicked() {
+            actions.push(Action::CloseReplay);
+        }
+    });
 }
 
 /// The behaviors directory for a project.

@@ -1,11 +1,15 @@
-//! Robot connections: the embedded simulated robot (started by default)
-//! and any robot the user adds by address. Each connection is a worker
-//! thread that owns its link client (the network never runs on the UI
-//! thread); it keeps the robot's hello, its latest telemetry and the
-//! outcome of the last push in a shared slot the bar reads, and reports
-//! results over a channel. A new datum asks egui for a repaint.
+//! Robot connections: the embedded simulated robots (one attacker started
+//! by default, more from the Simulation menu) and any robot the user adds
+//! by address. Each connection is a worker thread that owns its link
+//! client (the network never runs on the UI thread); it writes the robot's
+//! hello, its bounded telemetry and log history and the outcome of pushes
+//! and runs into a shared slot the panels read, feeds the recording when
+//! one runs, and reports results over a channel. A new datum asks egui for
+//! a repaint.
 
+use std::collections::BTreeMap;
 use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::{Duration, Instant};
@@ -16,10 +20,13 @@ use protocol::telemetry::TelemetryView;
 use runtime::embedded::{EmbeddedConfig, EmbeddedRobot};
 
 use super::{Action, Level, Message, Persisted, StartOptions};
-use crate::link::{Client, Event, LinkError, RobotHello, render_rejection};
+use crate::history::{History, LogEntry, Sample};
+use crate::link::{Client, Event, LinkError, RobotHello, now_ms, render_rejection};
+use crate::record::Recorder;
 
 pub const EMBEDDED_LABEL: &str = "simulated robot";
-const TELEMETRY_HZ: f64 = 2.0;
+/// Every cycle (the robot sends at most one frame per cycle).
+const TELEMETRY_HZ: f64 = 30.0;
 const RENEW: Duration = Duration::from_secs(2);
 const HELLO_RETRY: Duration = Duration::from_secs(2);
 const PUSH_TIMEOUT: Duration = Duration::from_secs(10);
@@ -38,15 +45,44 @@ pub struct Shared {
     pub hello: Option<RobotHello>,
     pub error: Option<String>,
     pub last_seen: Option<Instant>,
-    pub telemetry: Option<TelemetryView>,
-    pub frames: u64,
+    /// Telemetry and log lines, bounded.
+    pub history: History,
     pub scripts: Vec<String>,
+    /// The last HFSM push.
     pub push: Option<PushState>,
+    /// The last push of each behavior file.
+    pub behavior_push: BTreeMap<String, PushState>,
+    /// The last run command ("Run alone", "Run HFSM").
+    pub run: Option<PushState>,
+}
+
+impl Shared {
+    /// The latest telemetry frame.
+    pub fn telemetry(&self) -> Option<&TelemetryView> {
+        self.history.latest().map(|s| s.frame.as_ref())
+    }
+
+    pub fn robot_id(&self) -> Option<u32> {
+        self.hello.as_ref().map(|h| h.robot_id)
+    }
 }
 
 enum Job {
     PushHfsm { name: String, source: String },
+    PushBehavior { name: String, source: String },
+    RunBehavior(String),
+    RunHfsm(String),
 }
+
+/// A recording in progress, fed by every connection's worker.
+pub struct RecordingSink {
+    pub recorder: Recorder,
+    pub path: PathBuf,
+    pub started: Instant,
+    pub error: Option<String>,
+}
+
+pub type SharedRecording = Arc<Mutex<Option<RecordingSink>>>;
 
 pub struct Connection {
     pub label: String,
@@ -62,6 +98,7 @@ impl Connection {
         addr: SocketAddr,
         key: Option<TeamKey>,
         reports: Sender<Message>,
+        recording: SharedRecording,
     ) -> Connection {
         let shared = Arc::new(Mutex::new(Shared::default()));
         let (jobs, rx) = mpsc::channel();
@@ -72,6 +109,7 @@ impl Connection {
             jobs: rx,
             shared: Arc::clone(&shared),
             reports,
+            recording,
             ctx: ctx.clone(),
         };
         // The worker ends when the connection (its job sender) is dropped.
@@ -98,6 +136,7 @@ struct Worker {
     jobs: Receiver<Job>,
     shared: Arc<Mutex<Shared>>,
     reports: Sender<Message>,
+    recording: SharedRecording,
     ctx: egui::Context,
 }
 
@@ -126,7 +165,7 @@ impl Worker {
                 Duration::from_millis(100)
             };
             match self.jobs.recv_timeout(wait) {
-                Ok(Job::PushHfsm { name, source }) => self.push(&mut client, &name, &source),
+                Ok(job) => self.job(&mut client, job),
                 Err(RecvTimeoutError::Disconnected) => return,
                 Err(RecvTimeoutError::Timeout) => {}
             }
@@ -155,20 +194,130 @@ impl Worker {
                     self.with(|s| s.error = Some(e.to_string()));
                 }
             }
-            match client.next_event(Duration::from_millis(100)) {
-                Ok(Some(Event::Telemetry { frame, .. })) => {
-                    let view = TelemetryView::from(frame.as_ref());
+            match client.next_event(Duration::from_millis(20)) {
+                Ok(Some(Event::Telemetry { frame, received_ms })) => {
+                    let view = Arc::new(TelemetryView::from(frame.as_ref()));
+                    self.record(|r| r.telemetry(&view, received_ms));
                     self.with(|s| {
-                        s.telemetry = Some(view);
+                        s.history.push_frame(Sample {
+                            received_ms,
+                            frame: view,
+                        });
                         s.last_seen = Some(Instant::now());
-                        s.frames += 1;
                         s.error = None;
                     });
                 }
-                Ok(Some(Event::Log(_)) | None) => {}
+                Ok(Some(Event::Log(lines))) => {
+                    let received_ms = now_ms();
+                    let robot = self.with(|s| s.robot_id()).unwrap_or(0);
+                    for line in &lines {
+                        self.record(|r| r.log(robot, line, received_ms));
+                    }
+                    self.with(|s| {
+                        for line in lines {
+                            s.history.push_log(LogEntry {
+                                received_ms,
+                                robot,
+                                line,
+                            });
+                        }
+                    });
+                }
+                Ok(None) => {}
                 Err(e) => self.with(|s| s.error = Some(e.to_string())),
             }
         }
+    }
+
+    /// Write to the recording, if one runs; a write error ends it.
+    fn record(&self, f: impl FnOnce(&mut Recorder) -> anyhow::Result<()>) {
+        let mut guard = self
+            .recording
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
+        if let Some(sink) = guard.as_mut()
+            && sink.error.is_none()
+            && let Err(e) = f(&mut sink.recorder)
+        {
+            sink.error = Some(format!("cannot write {}: {e:#}", sink.path.display()));
+        }
+    }
+
+    fn job(&self, client: &mut Client, job: Job) {
+        match job {
+            Job::PushHfsm { name, source } => self.push(client, &name, &source),
+            Job::PushBehavior { name, source } => self.push_behavior(client, &name, &source),
+            Job::RunBehavior(name) => {
+                let r = client.run_behavior(&name, PUSH_TIMEOUT);
+                self.ran(&format!("run {name} alone"), r);
+            }
+            Job::RunHfsm(name) => {
+                let r = client.run_hfsm(&name, PUSH_TIMEOUT);
+                self.ran(&format!("run the HFSM {name}"), r);
+            }
+        }
+    }
+
+    fn ran(&self, what: &str, r: Result<String, LinkError>) {
+        let (state, level, text) = match r {
+            Ok(m) => (
+                PushState::Accepted(m.clone()),
+                Level::Info,
+                format!("{}: {m}", self.label),
+            ),
+            Err(e) => {
+                let why = match &e {
+                    LinkError::Rejected(r) => render_rejection(r),
+                    other => other.to_string(),
+                };
+                (
+                    PushState::Rejected(why.clone()),
+                    Level::Error,
+                    format!("{}: cannot {what}: {why}", self.label),
+                )
+            }
+        };
+        self.with(|s| s.run = Some(state));
+        let _ = self.reports.send(Message { level, text });
+    }
+
+    fn push_behavior(&self, client: &mut Client, name: &str, source: &str) {
+        self.with(|s| {
+            s.behavior_push
+                .insert(name.to_owned(), PushState::Busy(format!("pushing {name}…")));
+        });
+        let (state, level, text) =
+            match client.push(ScriptKind::Behavior, name, source, PUSH_TIMEOUT) {
+                Ok(msg) => (
+                    PushState::Accepted(msg.clone()),
+                    Level::Info,
+                    format!("{}: {msg}", self.label),
+                ),
+                Err(LinkError::Rejected(r)) => {
+                    let why = render_rejection(&r);
+                    (
+                        PushState::Rejected(why.clone()),
+                        Level::Error,
+                        format!("{} rejected {name}: {why}", self.label),
+                    )
+                }
+                Err(e) => (
+                    PushState::Rejected(e.to_string()),
+                    Level::Error,
+                    format!("{}: {name} not pushed: {e}", self.label),
+                ),
+            };
+        let scripts = client
+            .list(Duration::from_secs(2))
+            .ok()
+            .map(|l| l.into_iter().map(|s| s.name).collect::<Vec<_>>());
+        self.with(|s| {
+            s.behavior_push.insert(name.to_owned(), state);
+            if let Some(l) = scripts {
+                s.scripts = l;
+            }
+        });
+        let _ = self.reports.send(Message { level, text });
     }
 
     fn push(&self, client: &mut Client, name: &str, source: &str) {
@@ -214,12 +363,51 @@ impl Worker {
     }
 }
 
+/// The kinds of simulated robot the Simulation menu starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SimKind {
+    /// `projects/attacker.hfsm.json` against a ball (the default robot).
+    Attacker,
+    /// `projects/goalie.hfsm.json`.
+    Goalkeeper,
+}
+
+impl SimKind {
+    pub const ALL: [SimKind; 2] = [SimKind::Attacker, SimKind::Goalkeeper];
+
+    fn project(self) -> &'static str {
+        match self {
+            SimKind::Attacker => "attacker.hfsm.json",
+            SimKind::Goalkeeper => "goalie.hfsm.json",
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SimKind::Attacker => "attacker",
+            SimKind::Goalkeeper => "goalkeeper",
+        }
+    }
+}
+
+/// An embedded simulated robot and what it takes to start it again.
+pub struct Simulated {
+    pub label: String,
+    pub kind: SimKind,
+    pub robot: EmbeddedRobot,
+    config: EmbeddedConfig,
+}
+
 pub struct Robots {
     pub list: Vec<Connection>,
     pub selected: Option<String>,
-    pub embedded: Option<EmbeddedRobot>,
+    pub simulated: Vec<Simulated>,
+    /// The recording in progress, if any (fed by every worker).
+    pub recording: SharedRecording,
     reports: (Sender<Message>, Receiver<Message>),
     add_text: String,
+    workspace: PathBuf,
+    next_id: u32,
 }
 
 impl Robots {
@@ -232,36 +420,25 @@ impl Robots {
         let mut r = Robots {
             list: Vec::new(),
             selected: None,
-            embedded: None,
+            simulated: Vec::new(),
+            recording: Arc::new(Mutex::new(None)),
             reports: mpsc::channel(),
             add_text: String::new(),
+            workspace: options.workspace.clone(),
+            next_id: 1,
         };
         if options.embedded_robot {
-            let key = TeamKey::generate();
-            let config = EmbeddedConfig {
-                key: Some(key.clone()),
-                ..EmbeddedConfig::loopback("studio-robot", &options.workspace.join("behaviors"))
-            };
-            match EmbeddedRobot::start(config) {
-                Ok(robot) => {
-                    let conn = Connection::start(
-                        ctx,
-                        EMBEDDED_LABEL.to_owned(),
-                        robot.addr,
-                        Some(key),
-                        r.reports.0.clone(),
-                    );
-                    messages.push(Message {
+            for _ in 0..options.simulated.max(1) {
+                match r.add_simulated(ctx, SimKind::Attacker) {
+                    Ok(m) => messages.push(Message {
                         level: Level::Info,
-                        text: format!("{EMBEDDED_LABEL} running on {}", robot.addr),
-                    });
-                    r.list.push(conn);
-                    r.embedded = Some(robot);
+                        text: m,
+                    }),
+                    Err(e) => messages.push(Message {
+                        level: Level::Error,
+                        text: e,
+                    }),
                 }
-                Err(e) => messages.push(Message {
-                    level: Level::Error,
-                    text: format!("the {EMBEDDED_LABEL} did not start: {e:#}"),
-                }),
             }
         }
         for addr in &persisted.robots {
@@ -280,6 +457,102 @@ impl Robots {
         r
     }
 
+    /// Start a simulated robot on loopback with a generated key and
+    /// connect to it; the message to show.
+    pub fn add_simulated(&mut self, ctx: &egui::Context, kind: SimKind) -> Result<String, String> {
+        let id = self.next_id;
+        self.next_id += 1;
+        let label = if id == 1 {
+            EMBEDDED_LABEL.to_owned()
+        } else {
+            format!("simulated {} {id}", kind.name())
+        };
+        let config = EmbeddedConfig {
+            key: Some(TeamKey::generate()),
+            hfsm: Some(self.workspace.join("projects").join(kind.project())),
+            id,
+            seed: u64::from(id),
+            ..EmbeddedConfig::loopback(
+                &format!("studio-robot-{id}"),
+                &self.workspace.join("behaviors"),
+            )
+        };
+        let robot = EmbeddedRobot::start(config.clone())
+            .map_err(|e| format!("the {label} did not start: {e:#}"))?;
+        let conn = Connection::start(
+            ctx,
+            label.clone(),
+            robot.addr,
+            config.key.clone(),
+            self.reports.0.clone(),
+            Arc::clone(&self.recording),
+        );
+        let text = format!("{label} running {} on {}", kind.project(), robot.addr);
+        self.list.push(conn);
+        self.simulated.push(Simulated {
+            label: label.clone(),
+            kind,
+            robot,
+            config,
+        });
+        if self.selected.is_none() {
+            self.selected = Some(label);
+        }
+        Ok(text)
+    }
+
+    /// Pause or resume every simulated robot.
+    pub fn pause_simulation(&self, paused: bool) {
+        for s in &self.simulated {
+            s.robot.set_paused(paused);
+        }
+    }
+
+    pub fn simulation_paused(&self) -> bool {
+        self.simulated.first().is_some_and(|s| s.robot.is_paused())
+    }
+
+    /// Start every simulated robot again from its initial world (same
+    /// labels, new ports); the connections follow.
+    pub fn restart_simulation(&mut self, ctx: &egui::Context) -> Vec<Result<String, String>> {
+        let old = std::mem::take(&mut self.simulated);
+        let mut out = Vec::new();
+        for s in old {
+            let Simulated {
+                label,
+                kind,
+                robot,
+                config,
+            } = s;
+            self.list.retain(|c| c.label != label);
+            drop(robot);
+            match EmbeddedRobot::start(config.clone()) {
+                Ok(robot) => {
+                    let conn = Connection::start(
+                        ctx,
+                        label.clone(),
+                        robot.addr,
+                        config.key.clone(),
+                        self.reports.0.clone(),
+                        Arc::clone(&self.recording),
+                    );
+                    self.list.push(conn);
+                    out.push(Ok(format!("{label} restarted on {}", robot.addr)));
+                    self.simulated.push(Simulated {
+                        label,
+                        kind,
+                        robot,
+                        config,
+                    });
+                }
+                Err(e) => out.push(Err(format!("{label} did not restart: {e:#}"))),
+            }
+        }
+        self.list
+            .sort_by_key(|c| !self.simulated.iter().any(|s| s.label == c.label));
+        out
+    }
+
     /// Connect to `HOST:PORT`; its label.
     pub fn add(
         &mut self,
@@ -291,7 +564,14 @@ impl Robots {
             return Ok(addr.to_owned());
         }
         let sock = crate::robot_cmd::resolve(addr).map_err(|e| format!("{e:#}"))?;
-        let conn = Connection::start(ctx, addr.to_owned(), sock, key, self.reports.0.clone());
+        let conn = Connection::start(
+            ctx,
+            addr.to_owned(),
+            sock,
+            key,
+            self.reports.0.clone(),
+            Arc::clone(&self.recording),
+        );
         self.list.push(conn);
         Ok(addr.to_owned())
     }
@@ -302,9 +582,10 @@ impl Robots {
         }
     }
 
+    /// Disconnect a robot (a simulated one is stopped too).
     pub fn remove(&mut self, label: &str) {
-        self.list
-            .retain(|c| c.label != label || c.label == EMBEDDED_LABEL);
+        self.list.retain(|c| c.label != label);
+        self.simulated.retain(|s| s.label != label);
         if self.selected.as_deref() == Some(label) {
             self.selected = self.list.first().map(|c| c.label.clone());
         }
@@ -322,18 +603,101 @@ impl Robots {
             .unwrap_or_default()
     }
 
-    /// Queue a push of an HFSM to the selected robot; its label.
-    pub fn push_hfsm(&self, name: &str, source: String) -> Result<String, String> {
+    fn send(&self, job: Job) -> Result<String, String> {
         let c = self
             .selected()
             .ok_or_else(|| "no robot selected: add one in the robot bar".to_owned())?;
         c.jobs
-            .send(Job::PushHfsm {
-                name: name.to_owned(),
-                source,
-            })
+            .send(job)
             .map_err(|_| format!("the connection to {} has ended", c.label))?;
         Ok(c.label.clone())
+    }
+
+    /// Queue a push of an HFSM to the selected robot; its label.
+    pub fn push_hfsm(&self, name: &str, source: String) -> Result<String, String> {
+        self.send(Job::PushHfsm {
+            name: name.to_owned(),
+            source,
+        })
+    }
+
+    /// Queue a push of a behavior file to the selected robot; its label.
+    pub fn push_behavior(&self, name: &str, source: String) -> Result<String, String> {
+        self.send(Job::PushBehavior {
+            name: name.to_owned(),
+            source,
+        })
+    }
+
+    pub fn run_behavior(&self, name: &str) -> Result<String, String> {
+        self.send(Job::RunBehavior(name.to_owned()))
+    }
+
+    pub fn run_hfsm(&self, name: &str) -> Result<String, String> {
+        self.send(Job::RunHfsm(name.to_owned()))
+    }
+
+    /// Start recording every robot's telemetry to `path` (MCAP).
+    pub fn start_recording(&self, path: &Path) -> Result<(), String> {
+        let mut guard = self
+            .recording
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
+        if let Some(s) = guard.as_ref() {
+            return Err(format!("already recording to {}", s.path.display()));
+        }
+        let recorder = Recorder::create(path).map_err(|e| format!("{e:#}"))?;
+        *guard = Some(RecordingSink {
+            recorder,
+            path: path.to_path_buf(),
+            started: Instant::now(),
+            error: None,
+        });
+        Ok(())
+    }
+
+    /// Finish the recording; what was written.
+    pub fn stop_recording(&self) -> Result<String, String> {
+        let sink = self
+            .recording
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .take()
+            .ok_or_else(|| "not recording".to_owned())?;
+        let RecordingSink {
+            recorder,
+            path,
+            started,
+            error,
+        } = sink;
+        let n = recorder.messages;
+        recorder
+            .finish()
+            .map_err(|e| format!("cannot finish {}: {e:#}", path.display()))?;
+        if let Some(e) = error {
+            return Err(e);
+        }
+        Ok(format!(
+            "recorded {n} message(s) in {:.0} s to {}",
+            started.elapsed().as_secs_f64(),
+            path.display()
+        ))
+    }
+
+    /// The recording's path and length so far, if one runs.
+    pub fn recording_status(&self) -> Option<(PathBuf, Duration, u64, Option<String>)> {
+        let guard = self
+            .recording
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
+        guard.as_ref().map(|s| {
+            (
+                s.path.clone(),
+                s.started.elapsed(),
+                s.recorder.messages,
+                s.error.clone(),
+            )
+        })
     }
 
     /// Results of the workers since last asked.
@@ -355,14 +719,12 @@ impl Robots {
                 if r.clicked() {
                     actions.push(Action::SelectRobot(c.label.clone()));
                 }
-                if c.label != EMBEDDED_LABEL {
-                    r.context_menu(|ui| {
-                        if ui.button("Remove").clicked() {
-                            actions.push(Action::RemoveRobot(c.label.clone()));
-                            ui.close();
-                        }
-                    });
-                }
+                r.context_menu(|ui| {
+                    if ui.button("Remove").clicked() {
+                        actions.push(Action::RemoveRobot(c.label.clone()));
+                        ui.close();
+                    }
+                });
             }
             ui.separator();
             let label = ui.label("Add robot");
@@ -378,11 +740,30 @@ impl Robots {
                 actions.push(Action::AddRobot(std::mem::take(&mut self.add_text)));
             }
             ui.separator();
+            if self.simulation_paused() {
+                ui.colored_label(AMBER, "simulation paused");
+            }
+            if let Some((path, t, n, err)) = self.recording_status() {
+                match err {
+                    Some(e) => ui.colored_label(RED, e),
+                    None => ui.colored_label(
+                        RED,
+                        format!(
+                            "🔴 REC {} ({:.0} s, {n} messages)",
+                            path.file_name().map_or_else(
+                                || path.display().to_string(),
+                                |f| f.to_string_lossy().into_owned()
+                            ),
+                            t.as_secs_f64()
+                        ),
+                    ),
+                };
+            }
             if let Some(c) = self.selected() {
                 let s = c.shared();
                 let (_, health) = health(&s);
                 ui.label(format!("{}: {health}", c.label));
-                if let Some(t) = &s.telemetry {
+                if let Some(t) = s.telemetry() {
                     ui.label(format!(
                         "HFSM {} · behavior {}",
                         t.hfsm_path.as_deref().unwrap_or("-"),
@@ -413,12 +794,12 @@ impl Robots {
     }
 }
 
-const GREEN: egui::Color32 = egui::Color32::from_rgb(80, 190, 110);
-const AMBER: egui::Color32 = egui::Color32::from_rgb(230, 170, 50);
-const RED: egui::Color32 = egui::Color32::from_rgb(230, 70, 70);
+pub const GREEN: egui::Color32 = egui::Color32::from_rgb(80, 190, 110);
+pub const AMBER: egui::Color32 = egui::Color32::from_rgb(230, 170, 50);
+pub const RED: egui::Color32 = egui::Color32::from_rgb(230, 70, 70);
 
 /// A status colour and a line: connected with telemetry, waiting, or why not.
-fn health(s: &Shared) -> (egui::Color32, String) {
+pub fn health(s: &Shared) -> (egui::Color32, String) {
     match (&s.hello, s.last_seen) {
         (Some(h), Some(t)) if t.elapsed() < Duration::from_secs(3) => (
             GREEN,
@@ -426,7 +807,7 @@ fn health(s: &Shared) -> (egui::Color32, String) {
                 "connected (robot {} of {}), {} frame(s), last {:.1} s ago",
                 h.robot_id,
                 h.team,
-                s.frames,
+                s.history.frames.pushed,
                 t.elapsed().as_secs_f64()
             ),
         ),

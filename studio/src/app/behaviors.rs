@@ -1,0 +1,379 @@
+//! The HBM editor: `behaviors/*.lua` in tabs, with syntax colouring, a
+//! syntax check as you type (the line marked), a `chaos`/`fuzzy`
+//! completion list, save (atomic), push to the selected robot (refused
+//! while the file does not compile), "Run alone" and "Run HFSM", and the
+//! robot's answer and runtime errors next to the file.
+
+use std::path::{Path, PathBuf};
+
+use egui::{Color32, RichText};
+use runtime::lua::syntax::{SyntaxIssue, check_source};
+
+use super::lua_text::{self, CodeRequest};
+use super::robots::PushState;
+use crate::history::LogEntry;
+use protocol::robot_to_studio::LogLevel;
+
+/// An open behavior file.
+#[derive(Debug, Clone)]
+pub struct Tab {
+    /// The behavior's name (the file stem).
+    pub name: String,
+    pub path: PathBuf,
+    pub text: String,
+    /// The text on disk (unsaved when different).
+    pub saved: String,
+    /// The syntax error of `text`, if any.
+    pub issue: Option<SyntaxIssue>,
+    checked: String,
+}
+
+impl Tab {
+    pub fn dirty(&self) -> bool {
+        self.text != self.saved
+    }
+
+    /// Check the syntax again if the text changed since the last check.
+    pub fn recheck(&mut self) {
+        if self.checked != self.text {
+            self.issue = check_source(&self.text).err();
+            self.checked.clone_from(&self.text);
+        }
+    }
+}
+
+#[derive(Debug, Default)]
+pub struct BehaviorEditor {
+    pub tabs: Vec<Tab>,
+    pub active: usize,
+    /// Text to insert at the cursor (from the completion list).
+    insert: Option<String>,
+    goto_line: Option<u32>,
+    /// A tab whose close waits for "discard" (it has unsaved changes).
+    confirm_close: Option<usize>,
+}
+
+/// What the HBM editor asks the app for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BehaviorAction {
+    Open(String),
+    Close(usize),
+    Save,
+    Push,
+    RunAlone,
+    RunHfsm,
+}
+
+impl BehaviorEditor {
+    /// Open `dir/<name>.lua` in a tab (or show its tab).
+    pub fn open(&mut self, dir: &Path, name: &str) -> Result<(), String> {
+        if let Some(i) = self.tabs.iter().position(|t| t.name == name) {
+            self.active = i;
+            return Ok(());
+        }
+        let path = dir.join(format!("{name}.lua"));
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+        let mut tab = Tab {
+            name: name.to_owned(),
+            path,
+            saved: text.clone(),
+            text,
+            issue: None,
+            checked: String::new(),
+        };
+        tab.recheck();
+        self.tabs.push(tab);
+        self.active = self.tabs.len() - 1;
+        Ok(())
+    }
+
+    pub fn current(&self) -> Option<&Tab> {
+        self.tabs.get(self.active)
+    }
+
+    pub fn current_mut(&mut self) -> Option<&mut Tab> {
+        self.tabs.get_mut(self.active)
+    }
+
+    pub fn dirty(&self) -> bool {
+        self.tabs.iter().any(Tab::dirty)
+    }
+
+    /// Save the current tab atomically; what happened.
+    pub fn save(&mut self) -> Result<String, String> {
+        let tab = self.current_mut().ok_or("no behavior open")?;
+        runtime::fsutil::write_atomic(&tab.path, tab.text.as_bytes())
+            .map_err(|e| format!("cannot save {}: {e}", tab.path.display()))?;
+        tab.saved.clone_from(&tab.text);
+        Ok(format!("saved {}", tab.path.display()))
+    }
+
+    /// Save every tab with changes; the errors.
+    pub fn save_all(&mut self) -> Vec<String> {
+        let mut errors = Vec::new();
+        for t in &mut self.tabs {
+            if t.dirty() {
+                match runtime::fsutil::write_atomic(&t.path, t.text.as_bytes()) {
+                    Ok(()) => t.saved.clone_from(&t.text),
+                    Err(e) => errors.push(format!("cannot save {}: {e}", t.path.display())),
+                }
+            }
+        }
+        errors
+    }
+
+    pub fn close(&mut self, i: usize) {
+        if i < self.tabs.len() {
+            if self.tabs[i].dirty() && self.confirm_close != Some(i) {
+                self.confirm_close = Some(i);
+                self.active = i;
+                return;
+            }
+            self.tabs.remove(i);
+            self.confirm_close = None;
+            self.active = self.active.min(self.tabs.len().saturating_sub(1));
+        }
+    }
+
+    /// The current tab's name and source for a push, or why not.
+    pub fn pushable(&mut self) -> Result<(String, String), String> {
+        let tab = self.current_mut().ok_or("no behavior open")?;
+        tab.recheck();
+        if let Some(i) = &tab.issue {
+            return Err(format!(
+                "{} not pushed: {}:{}:{}: {} (fix the syntax error first)",
+                tab.name,
+                tab.path.display(),
+                i.line,
+                i.column,
+                i.message
+            ));
+        }
+        Ok((tab.name.clone(), tab.text.clone()))
+    }
+}
+
+/// What the editor shows of the selected robot.
+pub struct RobotSide<'a> {
+    pub label: Option<&'a str>,
+    pub push: Option<&'a PushState>,
+    pub run: Option<&'a PushState>,
+    pub behavior: Option<&'a str>,
+    pub hfsm: Option<&'a str>,
+    /// Script errors of the selected robot (newest last).
+    pub errors: Vec<&'a LogEntry>,
+}
+
+fn state_line(ui: &mut egui::Ui, what: &str, s: &PushState) {
+    match s {
+        PushState::Busy(m) => {
+            ui.horizontal(|ui| {
+                ui.spinner();
+                ui.label(m);
+            });
+        }
+        PushState::Accepted(m) => {
+            ui.colored_label(super::robots::GREEN, format!("{what} accepted: {m}"));
+        }
+        PushState::Rejected(m) => {
+            ui.colored_label(ui.visuals().error_fg_color, format!("{what} rejected: {m}"));
+        }
+    }
+}
+
+#[allow(clippy::too_many_lines)] // the editor's layout in one place
+pub fn show(
+    ui: &mut egui::Ui,
+    ed: &mut BehaviorEditor,
+    files: &[(String, String)],
+    robot: &RobotSide<'_>,
+    out: &mut Vec<BehaviorAction>,
+) {
+    egui::Panel::left("behavior-files")
+        .resizable(true)
+        .default_size(200.0)
+        .show(ui, |ui| {
+            ui.strong("Behaviors");
+            egui::ScrollArea::vertical()
+                .id_salt("behavior-file-list")
+                .show(ui, |ui| {
+                    for (name, doc) in files {
+                        let open = ed.current().is_some_and(|t| t.name == *name);
+                        if ui
+                            .selectable_label(
+                                open,
+                                RichText::new(format!("{name}.lua")).monospace(),
+                            )
+                            .on_hover_text(doc)
+                            .clicked()
+                        {
+                            out.push(BehaviorAction::Open(name.clone()));
+                        }
+                    }
+                });
+        });
+    egui::Panel::right("completion")
+        .resizable(true)
+        .default_size(320.0)
+        .show(ui, |ui| {
+            ui.strong("Insert");
+            ui.weak("click to insert at the cursor");
+            egui::ScrollArea::vertical()
+                .id_salt("completion-list")
+                .auto_shrink([false, false])
+                .show(ui, |ui| {
+                    for (lib, docs) in [
+                        ("fuzzy", runtime::lua::fuzzy_api::DOCS),
+                        ("chaos", runtime::lua::chaos::DOCS),
+                    ] {
+                        egui::CollapsingHeader::new(lib)
+                            .id_salt(("completion", lib))
+                            .default_open(true)
+                            .show(ui, |ui| {
+                                for (name, call, doc) in docs {
+                                    ui.horizontal(|ui| {
+                                        if ui
+                                            .button(
+                                                RichText::new(format!("{lib}.{name}")).monospace(),
+                                            )
+                                            .on_hover_text(*call)
+                                            .clicked()
+                                        {
+                                            ed.insert = Some((*call).to_owned());
+                                        }
+                                        ui.add(
+                                            egui::Label::new(RichText::new(*doc).weak()).truncate(),
+                                        );
+                                    });
+                                }
+                            });
+                    }
+                });
+        });
+    egui::CentralPanel::default_margins().show(ui, |ui| {
+        if ed.tabs.is_empty() {
+            ui.heading("No behavior open");
+            ui.label("Pick a file on the left to edit it; Push sends it to the selected robot while it runs.");
+            return;
+        }
+        ui.horizontal_wrapped(|ui| {
+            for (i, t) in ed.tabs.iter().enumerate() {
+                let title = format!("{}{}.lua", if t.dirty() { "● " } else { "" }, t.name);
+                let r = ui.selectable_label(i == ed.active, title);
+                if r.clicked() {
+                    ed.active = i;
+                }
+                if ui.small_button("✖").on_hover_text(format!("close {}", t.name)).clicked() {
+                    out.push(BehaviorAction::Close(i));
+                }
+            }
+        });
+        if let Some(i) = ed.confirm_close {
+            ui.horizontal(|ui| {
+                ui.colored_label(
+                    super::robots::AMBER,
+                    format!("{}.lua has unsaved changes.", ed.tabs.get(i).map_or("", |t| t.name.as_str())),
+                );
+                if ui.button("Save").clicked() {
+                    ed.active = i;
+                    out.push(BehaviorAction::Save);
+                    ed.confirm_close = None;
+                }
+                if ui.button("Discard and close").clicked() {
+                    out.push(BehaviorAction::Close(i));
+                }
+                if ui.button("Keep open").clicked() {
+                    ed.confirm_close = None;
+                }
+            });
+        }
+        ui.horizontal(|ui| {
+            if ui.button("Save (Ctrl+S)").clicked() {
+                out.push(BehaviorAction::Save);
+            }
+            let has_error = ed.current().is_some_and(|t| t.issue.is_some());
+            let push = ui.add_enabled(robot.label.is_some(), egui::Button::new("Push (Ctrl+Enter)"));
+            if push.clicked() {
+                out.push(BehaviorAction::Push);
+            }
+            if has_error {
+                push.on_hover_text("refused while the file has a syntax error");
+            }
+            if ui
+                .add_enabled(robot.label.is_some(), egui::Button::new("Run alone"))
+                .on_hover_text("the robot runs only this behavior (no HFSM)")
+                .clicked()
+            {
+                out.push(BehaviorAction::RunAlone);
+            }
+            if ui
+                .add_enabled(robot.label.is_some(), egui::Button::new("Run HFSM"))
+                .on_hover_text("back to the project's HFSM")
+                .clicked()
+            {
+                out.push(BehaviorAction::RunHfsm);
+            }
+            match robot.label {
+                Some(l) => ui.weak(format!(
+                    "to {l}: running {}{}",
+                    robot.behavior.unwrap_or("-"),
+                    robot.hfsm.map(|h| format!(" under {h}")).unwrap_or_default()
+                )),
+                None => ui.weak("no robot selected"),
+            };
+        });
+        let request = CodeRequest {
+            insert: ed.insert.take(),
+            goto_line: ed.goto_line.take(),
+        };
+        let Some(tab) = ed.tabs.get_mut(ed.active) else {
+            return;
+        };
+        let bad: Vec<u32> = tab.issue.iter().map(|i| i.line).collect();
+        let label = ui.label(RichText::new(tab.path.display().to_string()).weak());
+        let id = ui.make_persistent_id(("behavior-code", &tab.name));
+        let max_height = (ui.available_height() - 150.0).max(200.0);
+        if lua_text::code_area(ui, id, &mut tab.text, &bad, label.id, max_height, request) {
+            tab.recheck();
+        }
+        match &tab.issue {
+            Some(i) => {
+                let r = ui.add(
+                    egui::Label::new(
+                        RichText::new(format!("line {}:{}: {}", i.line, i.column, i.message))
+                            .color(ui.visuals().error_fg_color),
+                    )
+                    .sense(egui::Sense::click()),
+                );
+                if r.on_hover_text("click to go to the line").clicked() {
+                    ed.goto_line = Some(i.line);
+                }
+            }
+            None => {
+                ui.colored_label(Color32::from_rgb(80, 190, 110), "compiles");
+            }
+        }
+        if let Some(p) = robot.push {
+            state_line(ui, "push", p);
+        }
+        if let Some(r) = robot.run {
+            state_line(ui, "run", r);
+        }
+        let name = tab.name.clone();
+        let mine: Vec<&&LogEntry> = robot
+            .errors
+            .iter()
+            .filter(|e| e.line.level == LogLevel::Error && e.line.behavior.as_deref() == Some(&name))
+            .collect();
+        if !mine.is_empty() {
+            ui.label(RichText::new(format!("Runtime errors of {name} on the robot")).strong());
+            for e in mine.iter().rev().take(5) {
+                ui.colored_label(
+                    ui.visuals().error_fg_color,
+                    format!("{:.1} s: {}", e.line.t_ms as f64 / 1000.0, e.line.text),
+                );
+            }
+        }
+    });
+}

@@ -1,0 +1,352 @@
+//! Replaying a telemetry recording (the MCAP files `studio record` and the
+//! window's Record write): the frames of every robot and the log lines,
+//! indexed by receive time, a cursor that plays at a speed or is scrubbed,
+//! and the moments worth jumping to (script errors, HFSM transitions).
+//!
+//! The monitor draws a replayed moment from the same slices it draws live:
+//! the frames of the last [`FRAME_BOUNDS`] window up to the cursor.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use protocol::robot_to_studio::{LogLevel, LogLine};
+use protocol::telemetry::TelemetryView;
+
+use crate::history::{Bounds, FRAME_BOUNDS, LOG_BOUNDS, LogEntry, Sample};
+
+/// What the timeline can jump to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mark {
+    ScriptError,
+    Transition,
+}
+
+#[derive(Debug, Clone)]
+pub struct Recording {
+    pub path: PathBuf,
+    /// Frames per robot id, by receive time.
+    pub robots: BTreeMap<u32, Vec<Sample>>,
+    /// Log lines of all robots, by receive time.
+    pub logs: Vec<LogEntry>,
+    pub start_ms: u64,
+    pub end_ms: u64,
+    /// (time, robot, what) of every script error and HFSM transition.
+    pub marks: Vec<(u64, u32, Mark)>,
+}
+
+/// The robot id of a topic `/robot/<id>/telemetry` or `/robot/<id>/log`.
+fn topic_robot(topic: &str) -> Option<(u32, bool)> {
+    let rest = topic.strip_prefix("/robot/")?;
+    let (id, kind) = rest.split_once('/')?;
+    let id = id.parse().ok()?;
+    match kind {
+        "telemetry" => Some((id, false)),
+        "log" => Some((id, true)),
+        _ => None,
+    }
+}
+
+impl Recording {
+    /// Read a recording; errors name the file and what is wrong with it.
+    pub fn open(path: &Path) -> anyhow::Result<Recording> {
+        let bytes = std::fs::read(path)
+            .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+        if !bytes.starts_with(mcap::MAGIC) {
+            anyhow::bail!(
+                "{} is not an MCAP recording (it does not start with the MCAP magic); record one with Record or `studio record`",
+                path.display()
+            );
+        }
+        let stream = mcap::MessageStream::new(&bytes).map_err(|e| {
+            anyhow::anyhow!(
+                "{} is not an MCAP recording ({e}); record one with Record or `studio record`",
+                path.display()
+            )
+        })?;
+        let mut robots: BTreeMap<u32, Vec<Sample>> = BTreeMap::new();
+        let mut logs = Vec::new();
+        let mut skipped = 0usize;
+        for m in stream {
+            let m = m.map_err(|e| anyhow::anyhow!("{}: damaged recording: {e}", path.display()))?;
+            let Some((robot, is_log)) = topic_robot(&m.channel.topic) else {
+                skipped += 1;
+                continue;
+            };
+            let received_ms = m.log_time / 1_000_000;
+            if is_log {
+                match serde_json::from_slice::<LogLine>(&m.data) {
+                    Ok(line) => logs.push(LogEntry {
+                        received_ms,
+                        robot,
+                        line,
+                    }),
+                    Err(_) => skipped += 1,
+                }
+            } else {
+                match serde_json::from_slice::<TelemetryView>(&m.data) {
+                    Ok(view) => robots.entry(robot).or_default().push(Sample {
+                        received_ms,
+                        frame: Arc::new(view),
+                    }),
+                    Err(_) => skipped += 1,
+                }
+            }
+        }
+        if robots.is_empty() {
+            anyhow::bail!(
+                "{} holds no telemetry ({skipped} other message(s)): record one with Record or `studio record`",
+                path.display()
+            );
+        }
+        for frames in robots.values_mut() {
+            frames.sort_by_key(|s| s.received_ms);
+        }
+        logs.sort_by_key(|l| l.received_ms);
+        let start_ms = robots
+            .values()
+            .filter_map(|f| f.first())
+            .map(|s| s.received_ms)
+            .min()
+            .unwrap_or(0);
+        let end_ms = robots
+            .values()
+            .filter_map(|f| f.last())
+            .map(|s| s.received_ms)
+            .max()
+            .unwrap_or(0);
+        let mut marks: Vec<(u64, u32, Mark)> = logs
+            .iter()
+            .filter(|l| l.line.level == LogLevel::Error)
+            .map(|l| (l.received_ms, l.robot, Mark::ScriptError))
+            .collect();
+        for (id, frames) in &robots {
+            for w in frames.windows(2) {
+                if w[0].frame.hfsm_path != w[1].frame.hfsm_path {
+                    marks.push((w[1].received_ms, *id, Mark::Transition));
+                }
+            }
+        }
+        marks.sort_unstable_by_key(|m| m.0);
+        Ok(Recording {
+            path: path.to_path_buf(),
+            robots,
+            logs,
+            start_ms,
+            end_ms,
+            marks,
+        })
+    }
+
+    /// A robot's frames in the window that ends at `t_ms` (inclusive):
+    /// what its live history held at that moment.
+    pub fn frames_at(&self, robot: u32, t_ms: u64, bounds: Bounds) -> &[Sample] {
+        let Some(frames) = self.robots.get(&robot) else {
+            return &[];
+        };
+        let hi = frames.partition_point(|s| s.received_ms <= t_ms);
+        let lo = frames[..hi].partition_point(|s| s.received_ms + bounds.window_ms < t_ms);
+        let lo = lo.max(hi.saturating_sub(bounds.max_samples));
+        &frames[lo..hi]
+    }
+
+    /// The log lines of the window ending at `t_ms`.
+    pub fn logs_at(&self, t_ms: u64) -> &[LogEntry] {
+        let hi = self.logs.partition_point(|l| l.received_ms <= t_ms);
+        let lo = self.logs[..hi].partition_point(|l| l.received_ms + LOG_BOUNDS.window_ms < t_ms);
+        &self.logs[lo.max(hi.saturating_sub(LOG_BOUNDS.max_samples))..hi]
+    }
+
+    /// The frame a robot showed at `t_ms`: the last one received by then.
+    pub fn frame_at(&self, robot: u32, t_ms: u64) -> Option<&Sample> {
+        self.frames_at(robot, t_ms, FRAME_BOUNDS).last()
+    }
+
+    /// The first mark of `kind` after `t_ms` (any robot).
+    pub fn next_mark(&self, t_ms: u64, kind: Mark) -> Option<u64> {
+        self.marks
+            .iter()
+            .find(|(at, _, k)| *at > t_ms && *k == kind)
+            .map(|m| m.0)
+    }
+
+    pub fn frames(&self) -> usize {
+        self.robots.values().map(Vec::len).sum()
+    }
+}
+
+/// A recording being replayed: the cursor and how it moves.
+#[derive(Debug)]
+pub struct Replay {
+    pub rec: Recording,
+    pub cursor_ms: u64,
+    pub playing: bool,
+    /// 0.25× … 8×.
+    pub speed: f64,
+    last_tick: Option<Instant>,
+}
+
+impl Replay {
+    pub fn new(rec: Recording) -> Self {
+        Self {
+            cursor_ms: rec.start_ms,
+            rec,
+            playing: false,
+            speed: 1.0,
+            last_tick: None,
+        }
+    }
+
+    pub fn play(&mut self, on: bool) {
+        self.playing = on;
+        self.last_tick = None;
+        if on && self.cursor_ms >= self.rec.end_ms {
+            self.cursor_ms = self.rec.start_ms;
+        }
+    }
+
+    pub fn seek(&mut self, t_ms: u64) {
+        self.cursor_ms = t_ms.clamp(self.rec.start_ms, self.rec.end_ms);
+        self.last_tick = None;
+    }
+
+    /// Advance by the wall time since the last tick, times the speed.
+    pub fn tick(&mut self, now: Instant) {
+        if !self.playing {
+            self.last_tick = None;
+            return;
+        }
+        if let Some(last) = self.last_tick {
+            let dt = now.duration_since(last).as_secs_f64() * 1000.0 * self.speed;
+            self.cursor_ms = (self.cursor_ms + dt.round() as u64).min(self.rec.end_ms);
+            if self.cursor_ms >= self.rec.end_ms {
+                self.playing = false;
+            }
+        }
+        self.last_tick = Some(now);
+    }
+
+    /// Seconds from the start of the recording.
+    pub fn position_s(&self) -> f64 {
+        (self.cursor_ms - self.rec.start_ms) as f64 / 1000.0
+    }
+
+    pub fn duration_s(&self) -> f64 {
+        (self.rec.end_ms - self.rec.start_ms) as f64 / 1000.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::Recorder;
+    use protocol::telemetry::TelemetryFrame;
+
+    fn view(robot: u32, cycle: u64, path: &str) -> TelemetryView {
+        let f = TelemetryFrame {
+            robot,
+            seq: cycle,
+            cycle,
+            sent: 1_000_000 + cycle * 100,
+            path: Some(path.to_owned()),
+            lps: vec![[cycle as f64, 0.0, 0.5, 1.0, 0.0, 0.0]; 7],
+            ..TelemetryFrame::default()
+        };
+        TelemetryView::from(&f)
+    }
+
+    #[test]
+    fn a_recording_reads_back_with_windows_and_marks() {
+        let dir = std::env::temp_dir().join(format!("replay-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("r.mcap");
+        let mut rec = Recorder::create(&path).unwrap();
+        for c in 0..100u64 {
+            let path = if c < 50 { "A/FaceBall" } else { "A/GoToBall" };
+            for robot in [1, 2] {
+                rec.telemetry(&view(robot, c, path), 1_000_005 + c * 100)
+                    .unwrap();
+            }
+            if c == 70 {
+                let line = LogLine {
+                    t_ms: c * 100,
+                    level: LogLevel::Error,
+                    behavior: Some("go2ball".into()),
+                    text: "go2ball.lua:3: boom".into(),
+                };
+                rec.log(1, &line, 1_000_005 + c * 100).unwrap();
+            }
+        }
+        rec.finish().unwrap();
+        let r = Recording::open(&path).unwrap();
+        assert_eq!(r.frames(), 200);
+        assert_eq!((r.start_ms, r.end_ms), (1_000_005, 1_000_005 + 9900));
+        // The frame at a time between two arrivals is the earlier one.
+        let at = r.frame_at(2, 1_000_005 + 4250).unwrap();
+        assert_eq!(at.frame.cycle, 42);
+        assert_eq!(*at.frame, view(2, 42, "A/FaceBall"));
+        // A short window holds the frames of its last second only.
+        let w = r.frames_at(
+            1,
+            1_000_005 + 4250,
+            Bounds {
+                window_ms: 1000,
+                max_samples: 1000,
+            },
+        );
+        assert_eq!(w.len(), 10);
+        assert_eq!(w[0].frame.cycle, 33);
+        assert_eq!(
+            r.next_mark(r.start_ms, Mark::Transition),
+            Some(1_000_005 + 5000)
+        );
+        assert_eq!(
+            r.next_mark(r.start_ms, Mark::ScriptError),
+            Some(1_000_005 + 7000)
+        );
+        assert_eq!(r.next_mark(1_000_005 + 7000, Mark::ScriptError), None);
+        assert_eq!(r.logs_at(1_000_005 + 6999).len(), 0);
+        assert_eq!(r.logs_at(1_000_005 + 7000).len(), 1);
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn a_file_that_is_not_a_recording_is_named_in_the_error() {
+        let dir = std::env::temp_dir().join(format!("replay-bad-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("notes.mcap");
+        std::fs::write(&path, b"hello").unwrap();
+        let e = Recording::open(&path).unwrap_err().to_string();
+        assert!(e.contains("notes.mcap") && e.contains("not an MCAP"), "{e}");
+        let e = Recording::open(&dir.join("missing.mcap"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("missing.mcap"), "{e}");
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn playing_moves_the_cursor_at_the_speed_and_stops_at_the_end() {
+        let rec = Recording {
+            path: PathBuf::new(),
+            robots: BTreeMap::new(),
+            logs: Vec::new(),
+            start_ms: 1000,
+            end_ms: 5000,
+            marks: Vec::new(),
+        };
+        let mut r = Replay::new(rec);
+        let t0 = Instant::now();
+        r.play(true);
+        r.speed = 2.0;
+        r.tick(t0);
+        r.tick(t0 + std::time::Duration::from_millis(500));
+        assert_eq!(r.cursor_ms, 2000);
+        r.tick(t0 + std::time::Duration::from_secs(10));
+        assert_eq!(r.cursor_ms, 5000);
+        assert!(!r.playing);
+        r.seek(0);
+        assert_eq!(r.cursor_ms, 1000);
+    }
+}

@@ -1,0 +1,269 @@
+//! The HBM editor, the monitor and record/replay driven through the UI
+//! with `egui_kittest` (no GPU), against the embedded simulated robot.
+
+#![allow(clippy::unwrap_used)] // test set-up: a failure is the test failing
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use egui::{Key, Modifiers};
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT as _, Queryable};
+use protocol::telemetry::TelemetryView;
+use studio::app::{Persisted, StartOptions, StudioApp};
+
+/// A workspace of our own: copies of `projects/` and `behaviors/`.
+fn workspace(tag: &str) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let dir = std::env::temp_dir().join(format!("studio-monitor-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for sub in ["projects", "behaviors"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+        for e in std::fs::read_dir(root.join(sub)).unwrap().flatten() {
+            let n = e.file_name().to_string_lossy().into_owned();
+            if [".lua", ".hfsm.json"].iter().any(|x| n.ends_with(x)) {
+                std::fs::copy(e.path(), dir.join(sub).join(&n)).unwrap();
+            }
+        }
+    }
+    dir
+}
+
+fn harness(ws: &Path) -> Harness<'static, StudioApp> {
+    let opts = StartOptions {
+        project: Some(ws.join("projects/attacker.hfsm.json")),
+        ..StartOptions::new(ws)
+    };
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_step_dt(1.0 / 60.0)
+        .with_max_steps(120)
+        .build_eframe(move |cc| StudioApp::with_state(&cc.egui_ctx, opts, Persisted::default()))
+}
+
+fn click(h: &mut Harness<'_, StudioApp>, label: &str) {
+    h.get_by_label(label).click();
+    h.run();
+}
+
+/// Step the UI (in real time) until `done` holds, or fail with `what`.
+fn wait_for(
+    h: &mut Harness<'_, StudioApp>,
+    secs: u64,
+    what: &str,
+    mut done: impl FnMut(&mut Harness<'_, StudioApp>) -> bool,
+) {
+    let deadline = Instant::now() + Duration::from_secs(secs);
+    loop {
+        h.step();
+        if done(h) {
+            return;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "{what}; messages: {:?}",
+            h.state().messages
+        );
+        std::thread::sleep(Duration::from_millis(30));
+    }
+}
+
+fn latest(h: &Harness<'_, StudioApp>) -> Option<TelemetryView> {
+    h.state()
+        .robots
+        .selected()
+        .and_then(|c| c.shared().telemetry().cloned())
+}
+
+/// The anchoring the LPS table shows for BALL (from its bar's label).
+fn shown_ball_anchoring(h: &Harness<'_, StudioApp>) -> Option<String> {
+    h.query_by_label_contains("BALL anchoring ").map(|n| {
+        n.accesskit_node()
+            .label()
+            .unwrap_or_default()
+            .trim_start_matches("BALL anchoring ")
+            .to_owned()
+    })
+}
+
+#[test]
+fn the_monitor_shows_the_ball_anchoring_changing_over_time() {
+    let ws = workspace("lps");
+    let mut h = harness(&ws);
+    h.run();
+    click(&mut h, "Monitor");
+    let mut seen = std::collections::BTreeSet::new();
+    wait_for(&mut h, 40, "the BALL anchoring never changed", |h| {
+        if let Some(a) = shown_ball_anchoring(h) {
+            seen.insert(a);
+        }
+        seen.len() >= 3
+    });
+    // The table agrees with the robot's latest frame.
+    h.run();
+    let t = latest(&h).unwrap();
+    let ball = t.lps.iter().find(|o| o.object == "BALL").unwrap();
+    let shown = shown_ball_anchoring(&h).unwrap();
+    let t2 = latest(&h).unwrap();
+    let ball2 = t2.lps.iter().find(|o| o.object == "BALL").unwrap();
+    assert!(
+        [
+            format!("{:.2}", ball.anchoring),
+            format!("{:.2}", ball2.anchoring)
+        ]
+        .contains(&shown),
+        "table shows {shown}, robot says {}",
+        ball.anchoring
+    );
+    // The other panels are there, with units.
+    for l in [
+        "LPS (local perceptual space)",
+        "Around the robot (mm, forward up)",
+        "Field (mm)",
+        "Set-points",
+    ] {
+        assert!(h.query_by_label(l).is_some(), "{l} missing");
+    }
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn a_behavior_with_a_syntax_error_is_refused_and_run_alone_switches_the_robot() {
+    let ws = workspace("hbm");
+    let mut h = harness(&ws);
+    h.run();
+    click(&mut h, "Behaviors");
+    click(&mut h, "lookball.lua");
+    assert_eq!(h.state().behaviors.current().unwrap().name, "lookball");
+    // Break it: the check marks the line as you type.
+    let good = h.state().behaviors.current().unwrap().text.clone();
+    let broken = format!("{good}\nif then\n");
+    let broken_line = broken.lines().position(|l| l == "if then").unwrap() + 1;
+    h.state_mut().behaviors.current_mut().unwrap().text = broken;
+    h.state_mut().behaviors.current_mut().unwrap().recheck();
+    h.run();
+    let at = format!("line {broken_line}:");
+    assert!(
+        h.query_by_label_contains(&at).is_some(),
+        "the error is shown at {at}"
+    );
+    wait_for(&mut h, 20, "the robot never connected", |h| {
+        latest(h).is_some()
+    });
+    click(&mut h, "Push (Ctrl+Enter)");
+    let refused = h.state().messages.iter().any(|m| {
+        m.text.contains("lookball not pushed") && m.text.contains(&format!(":{broken_line}:"))
+    });
+    assert!(refused, "refused with the line: {:?}", h.state().messages);
+    // Fixed, it goes through and the robot says so.
+    h.state_mut().behaviors.current_mut().unwrap().text = good;
+    h.state_mut().behaviors.current_mut().unwrap().recheck();
+    h.run();
+    assert!(h.query_by_label("compiles").is_some());
+    click(&mut h, "Push (Ctrl+Enter)");
+    wait_for(&mut h, 20, "the push was never accepted", |h| {
+        h.query_by_label_contains("push accepted:").is_some()
+    });
+    // Run alone: the robot runs lookball without its HFSM...
+    click(&mut h, "Run alone");
+    wait_for(&mut h, 20, "the robot never ran lookball alone", |h| {
+        latest(h).is_some_and(|t| t.behavior == "lookball" && t.hfsm_path.is_none())
+    });
+    // ...and the monitor shows it.
+    click(&mut h, "Monitor");
+    h.run();
+    assert!(
+        h.query_all_by_label("lookball").next().is_some(),
+        "the monitor shows lookball"
+    );
+    assert!(h.query_by_label("(none: a behavior runs alone)").is_some());
+    // Run HFSM returns to the attacker.
+    click(&mut h, "Behaviors");
+    click(&mut h, "Run HFSM");
+    wait_for(&mut h, 20, "the robot never returned to its HFSM", |h| {
+        latest(h).is_some_and(|t| {
+            t.hfsm_path
+                .as_deref()
+                .is_some_and(|p| p.starts_with("Attacker/"))
+        })
+    });
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn a_recorded_moment_replays_exactly_as_recorded() {
+    let ws = workspace("replay");
+    let mut h = harness(&ws);
+    h.run();
+    click(&mut h, "Monitor");
+    wait_for(&mut h, 20, "no telemetry", |h| latest(h).is_some());
+    // Record 10 s through the File menu.
+    let file = ws.join("rec").join("ten.mcap");
+    click(&mut h, "File");
+    click(&mut h, "Record telemetry…");
+    h.get_by_label("Recording file (.mcap)").click();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label("Recording file (.mcap)")
+        .type_text(&file.display().to_string());
+    h.run();
+    click(&mut h, "Record");
+    assert!(h.state().robots.recording_status().is_some(), "recording");
+    let started = Instant::now();
+    while started.elapsed() < Duration::from_secs(10) {
+        h.step();
+        std::thread::sleep(Duration::from_millis(30));
+    }
+    click(&mut h, "File");
+    click(&mut h, "Stop recording");
+    assert!(h.state().robots.recording_status().is_none());
+    // Read the file independently of the studio's reader.
+    let bytes = std::fs::read(&file).unwrap();
+    let recorded: Vec<(u64, TelemetryView)> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(Result::unwrap)
+        .filter(|m| m.channel.topic == "/robot/1/telemetry")
+        .map(|m| {
+            (
+                m.log_time / 1_000_000,
+                serde_json::from_slice(&m.data).unwrap(),
+            )
+        })
+        .collect();
+    assert!(recorded.len() >= 80, "{} frames in 10 s", recorded.len());
+    // Open it and scrub to 6.25 s.
+    h.state_mut().open_recording(&file);
+    h.run();
+    let start = h.state().replay.as_ref().unwrap().rec.start_ms;
+    let t = start + 6250;
+    h.state_mut().queue(studio::app::Action::Replay(
+        studio::app::ReplayAction::Seek(t),
+    ));
+    h.run();
+    let expected = &recorded.iter().rev().find(|(at, _)| *at <= t).unwrap().1;
+    let shown = h
+        .state()
+        .replay
+        .as_ref()
+        .unwrap()
+        .rec
+        .frame_at(1, t)
+        .unwrap()
+        .frame
+        .clone();
+    assert_eq!(*shown, *expected, "the replayed frame is the recorded one");
+    // The panels show it: its cycle in the header and the timeline, its
+    // anchoring in the LPS table.
+    let header = format!("{} ({} µs)", expected.cycle, expected.cycle_us);
+    assert!(h.query_by_label(&header).is_some(), "header shows {header}");
+    assert!(
+        h.query_by_label(&format!("cycle {}", expected.cycle))
+            .is_some()
+    );
+    let ball = expected.lps.iter().find(|o| o.object == "BALL").unwrap();
+    assert_eq!(
+        shown_ball_anchoring(&h),
+        Some(format!("{:.2}", ball.anchoring))
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+}
