@@ -46,7 +46,8 @@ struct GuiArgs {
     /// The team key for robots you add (else the environment variable TCS_TEAM_KEY).
     #[arg(long)]
     key_file: Option<PathBuf>,
-    /// Print the time to the first frame and quit (for measuring cold start).
+    /// Print the time to the first frame and to the robot's first
+    /// telemetry on screen, then quit (for measuring cold start).
     #[arg(long, hide = true)]
     exit_after_first_frame: bool,
 }
@@ -108,6 +109,7 @@ fn run_gui(args: GuiArgs, process_start: std::time::Instant) -> ExitCode {
                     process_start,
                     painted: false,
                     reported: false,
+                    first_ms: None,
                 }));
             }
             Ok(Box::new(app))
@@ -134,6 +136,7 @@ struct FirstFrame {
     /// `ui` call, which is where the time is taken.
     painted: bool,
     reported: bool,
+    first_ms: Option<f64>,
 }
 
 impl eframe::App for FirstFrame {
@@ -141,18 +144,36 @@ impl eframe::App for FirstFrame {
         if self.reported {
             return;
         }
-        if self.painted {
-            self.reported = true;
+        if self.painted && self.first_ms.is_none() {
             let app_ms = self
                 .app
                 .first_frame
                 .map_or(0.0, |t| t.as_secs_f64() * 1000.0);
+            let ms = self.process_start.elapsed().as_secs_f64() * 1000.0;
             println!(
-                "first frame on screen after {:.0} ms from process start ({app_ms:.0} ms from app construction to its layout)",
-                self.process_start.elapsed().as_secs_f64() * 1000.0
+                "first frame on screen after {ms:.0} ms from process start ({app_ms:.0} ms from app construction to its layout)"
             );
-            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
-            return;
+            self.first_ms = Some(ms);
+        }
+        if let Some(first) = self.first_ms {
+            // Then the first live telemetry of the embedded robot, if any.
+            let live = self
+                .app
+                .robots
+                .selected()
+                .is_none_or(|c| c.shared().telemetry().is_some());
+            if live {
+                self.reported = true;
+                if self.app.robots.selected().is_some() {
+                    let ms = self.process_start.elapsed().as_secs_f64() * 1000.0;
+                    println!(
+                        "first robot telemetry on screen after {ms:.0} ms from process start ({:.0} ms after the window's first frame)",
+                        ms - first
+                    );
+                }
+                ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+                return;
+            }
         }
         eframe::App::ui(&mut self.app, ui, frame);
         if self.app.first_frame.is_some() {
@@ -241,10 +262,14 @@ enum Command {
         #[arg(long, default_value_t = 10.0)]
         rate: f64,
     },
-    /// Record the robot's telemetry to an MCAP file.
+    /// Record the telemetry of one or more robots to one MCAP file.
     Record {
-        #[command(flatten)]
-        robot: RobotArgs,
+        /// A robot, HOST:PORT (repeat for several; one file, a channel each).
+        #[arg(long = "robot", required = true)]
+        robots: Vec<String>,
+        /// The team key (else the environment variable TCS_TEAM_KEY).
+        #[arg(long)]
+        key_file: Option<PathBuf>,
         #[arg(short = 'o', long = "output")]
         output: PathBuf,
         #[arg(long)]
@@ -325,13 +350,14 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
             )
         }
         Command::Record {
-            robot,
+            robots,
+            key_file,
             output,
             seconds,
             rate,
         } => {
-            let key = team_key(robot.key_file.as_deref())?;
-            let n = robot_cmd::record(&robot.robot, key, &output, seconds, rate)?;
+            let key = team_key(key_file.as_deref())?;
+            let n = robot_cmd::record(&robots, key.as_ref(), &output, seconds, rate)?;
             eprintln!("{n} messages recorded to {}", output.display());
             Ok(())
         }

@@ -216,39 +216,54 @@ pub fn watch(
 }
 
 /// `studio record`: telemetry and log lines with receive timestamps to MCAP.
+/// Record the telemetry and log lines of every robot in `robots` to one
+/// MCAP file (a channel per robot).
 pub fn record(
-    robot: &str,
-    key: Option<TeamKey>,
+    robots: &[String],
+    key: Option<&TeamKey>,
     path: &Path,
     seconds: Option<f64>,
     rate: f64,
 ) -> anyhow::Result<u64> {
-    let mut c = connect(robot, key)?;
+    let mut clients = Vec::new();
+    for r in robots {
+        let c = connect(r, key.cloned())?;
+        clients.push((c, None::<u32>));
+    }
     let mut rec = crate::record::Recorder::create(path)?;
     let end = seconds.map(|s| Instant::now() + Duration::from_secs_f64(s));
     let mut renew = Instant::now();
-    c.subscribe(rate, Include::default())?;
-    let mut robot_id = 0;
+    for (c, _) in &mut clients {
+        c.subscribe(rate, Include::default())?;
+    }
+    let wait = Duration::from_millis((100 / clients.len().max(1)) as u64);
     while end.is_none_or(|e| Instant::now() < e) {
-        if renew.elapsed() > Duration::from_secs(2) {
-            c.subscribe(rate, Include::default())?;
+        let again = renew.elapsed() > Duration::from_secs(2);
+        if again {
             renew = Instant::now();
         }
-        match c.next_event(Duration::from_millis(200))? {
-            Some(Event::Telemetry { frame, received_ms }) => {
-                let view = TelemetryView::from(frame.as_ref());
-                robot_id = view.robot;
-                rec.telemetry(&view, received_ms)?;
+        for (c, robot_id) in &mut clients {
+            if again {
+                c.subscribe(rate, Include::default())?;
             }
-            Some(Event::Log(lines)) => {
-                for l in &lines {
-                    rec.log(robot_id, l, now_ms())?;
+            match c.next_event(wait)? {
+                Some(Event::Telemetry { frame, received_ms }) => {
+                    let view = TelemetryView::from(frame.as_ref());
+                    *robot_id = Some(view.robot);
+                    rec.telemetry(&view, received_ms)?;
                 }
+                Some(Event::Log(lines)) => {
+                    for l in &lines {
+                        rec.log(robot_id.unwrap_or(0), l, now_ms())?;
+                    }
+                }
+                None => {}
             }
-            None => {}
         }
     }
-    let _ = c.unsubscribe();
+    for (c, _) in &mut clients {
+        let _ = c.unsubscribe();
+    }
     let n = rec.messages;
     rec.finish()?;
     Ok(n)

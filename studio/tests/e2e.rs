@@ -153,3 +153,49 @@ fn push_a_changed_lookball_and_watch_its_effect_within_a_second() {
     assert!(m.log_time >= m.publish_time, "received after sent");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn studio_record_takes_several_robots_into_one_file() {
+    let ws = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let robots: Vec<runtime::embedded::EmbeddedRobot> = (1..=2)
+        .map(|id| {
+            runtime::embedded::EmbeddedRobot::start(runtime::embedded::EmbeddedConfig {
+                id,
+                ..runtime::embedded::EmbeddedConfig::loopback(
+                    &format!("record-two-{id}"),
+                    &ws.join("behaviors"),
+                )
+            })
+            .unwrap()
+        })
+        .collect();
+    let dir = std::env::temp_dir().join(format!("studio-record-two-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("two.mcap");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_studio"));
+    cmd.arg("record");
+    for r in &robots {
+        cmd.args(["--robot", &r.addr.to_string()]);
+    }
+    let out = cmd
+        .args(["--seconds", "2", "-o"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rec = studio::replay::Recording::open(&path).unwrap();
+    assert_eq!(rec.robots.keys().copied().collect::<Vec<_>>(), [1, 2]);
+    for (id, frames) in &rec.robots {
+        assert!(
+            frames.len() >= 10,
+            "robot {id}: {} frames in 2 s",
+            frames.len()
+        );
+        assert!(frames.iter().all(|s| s.frame.robot == *id));
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -4,7 +4,10 @@
 
 #![allow(clippy::unwrap_used)] // test set-up: a failure is the test failing
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::workspace;
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 use egui::{Key, Modifiers};
@@ -12,23 +15,6 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use runtime::hfsm::Project;
 use studio::app::{Persisted, StartOptions, StudioApp};
-
-/// A workspace of our own: copies of `projects/` and `behaviors/`.
-fn workspace(tag: &str) -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let dir = std::env::temp_dir().join(format!("studio-editor-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    for sub in ["projects", "behaviors"] {
-        std::fs::create_dir_all(dir.join(sub)).unwrap();
-        for e in std::fs::read_dir(root.join(sub)).unwrap().flatten() {
-            let n = e.file_name().to_string_lossy().into_owned();
-            if [".lua", ".hfsm.json"].iter().any(|x| n.ends_with(x)) {
-                std::fs::copy(e.path(), dir.join(sub).join(&n)).unwrap();
-            }
-        }
-    }
-    dir
-}
 
 fn options(ws: &Path, project: &Path, robot: bool) -> StartOptions {
     StartOptions {

@@ -704,8 +704,8 @@ mod tests {
 
     #[test]
     fn the_active_state_of_each_machine_comes_from_the_robots_path() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../projects/attacker.hfsm.json");
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../projects/attacker.hfsm.json");
         let p = Project::load(&path).unwrap();
         let at = "Attacker/Score/Align";
         assert_eq!(active_state(&p, at, "Attacker").as_deref(), Some("Score"));

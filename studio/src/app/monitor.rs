@@ -270,6 +270,38 @@ pub fn robot_plot(ui: &mut egui::Ui, f: &TelemetryView, height: f32) {
         });
 }
 
+fn field_header(ui: &mut egui::Ui, f: &TelemetryView, state: &mut MonitorState) {
+    ui.horizontal(|ui| {
+        ui.strong("Field (mm)");
+        ui.label(
+            RichText::new(format!(
+                "pose quality {:.2}, ball {} q {:.2}",
+                f.pose.quality, f.global_ball_source, f.global_ball_quality
+            ))
+            .weak(),
+        );
+        if f.truth.is_some() {
+            ui.checkbox(&mut state.show_truth, "truth");
+        }
+    });
+    ui.horizontal(|ui| {
+        key(ui, POSE_COLOR, "pose, 2σ, track");
+        key(ui, BALL_COLOR, "ball, velocity");
+        if !f.mates.is_empty() {
+            key(ui, MATE_COLOR, "mates");
+        }
+        if f.truth.is_some() && state.show_truth {
+            key(ui, TRUTH_COLOR, "truth (sim)");
+        }
+    });
+}
+
+/// A colour key entry (the plots keep their area for the field).
+fn key(ui: &mut egui::Ui, color: Color32, what: &str) {
+    ui.label(RichText::new("🔴").color(color).small());
+    ui.label(RichText::new(what).small());
+}
+
 fn ellipse(cx: f64, cy: f64, rx: f64, ry: f64) -> Vec<[f64; 2]> {
     (0..36)
         .map(|i| {
@@ -288,19 +320,7 @@ pub fn field_plot(
     state: &mut MonitorState,
     height: f32,
 ) {
-    ui.horizontal(|ui| {
-        ui.strong("Field (mm)");
-        ui.label(
-            RichText::new(format!(
-                "pose quality {:.2}, ball {} q {:.2}",
-                f.pose.quality, f.global_ball_source, f.global_ball_quality
-            ))
-            .weak(),
-        );
-        if f.truth.is_some() {
-            ui.checkbox(&mut state.show_truth, "truth");
-        }
-    });
+    field_header(ui, f, state);
     let field = FieldConfig::default();
     Plot::new("field")
         .data_aspect(1.0)
@@ -309,12 +329,13 @@ pub fn field_plot(
         .include_x(field.boundary_x())
         .include_y(-field.boundary_y())
         .include_y(field.boundary_y())
-        .legend(Legend::default())
+        .x_axis_label("x (mm)")
+        .y_axis_label("y (mm)")
         .allow_scroll(false)
         .show(ui, |p| {
             for l in field.lines() {
                 p.line(
-                    Line::new("lines", vec![[l.from.x, l.from.y], [l.to.x, l.to.y]])
+                    Line::new("", vec![[l.from.x, l.from.y], [l.to.x, l.to.y]])
                         .color(Color32::from_gray(150))
                         .width(1.0),
                 );
@@ -446,7 +467,7 @@ pub fn setpoints(
     };
     Plot::new("setpoints")
         .height(height)
-        .legend(Legend::default())
+        .legend(Legend::default().position(egui_plot::Corner::LeftTop))
         .include_x(-state.window_s)
         .include_x(0.0)
         .include_y(-150.0)
@@ -592,6 +613,13 @@ pub fn log_console(
                 && (needle.is_empty() || e.line.text.to_lowercase().contains(&needle))
         })
         .collect();
+    if rows.is_empty() {
+        ui.weak(if entries.is_empty() {
+            "No log lines yet: Lua print()s and script errors of every robot appear here."
+        } else {
+            "No log line matches the filter."
+        });
+    }
     let row_h = ui.text_style_height(&egui::TextStyle::Monospace);
     egui::ScrollArea::vertical()
         .id_salt("log-scroll")

@@ -286,38 +286,11 @@ impl Worker {
             s.behavior_push
                 .insert(name.to_owned(), PushState::Busy(format!("pushing {name}…")));
         });
-        let (state, level, text) =
-            match client.push(ScriptKind::Behavior, name, source, PUSH_TIMEOUT) {
-                Ok(msg) => (
-                    PushState::Accepted(msg.clone()),
-                    Level::Info,
-                    format!("{}: {msg}", self.label),
-                ),
-                Err(LinkError::Rejected(r)) => {
-                    let why = render_rejection(&r);
-                    (
-                        PushState::Rejected(why.clone()),
-                        Level::Error,
-                        format!("{} rejected {name}: {why}", self.label),
-                    )
-                }
-                Err(e) => (
-                    PushState::Rejected(e.to_string()),
-                    Level::Error,
-                    format!("{}: {name} not pushed: {e}", self.label),
-                ),
-            };
-        let scripts = client
-            .list(Duration::from_secs(2))
-            .ok()
-            .map(|l| l.into_iter().map(|s| s.name).collect::<Vec<_>>());
+        let outcome = client.push(ScriptKind::Behavior, name, source, PUSH_TIMEOUT);
+        let state = self.pushed(client, name, outcome);
         self.with(|s| {
             s.behavior_push.insert(name.to_owned(), state);
-            if let Some(l) = scripts {
-                s.scripts = l;
-            }
         });
-        let _ = self.reports.send(Message { level, text });
     }
 
     fn push(&self, client: &mut Client, name: &str, source: &str) {
@@ -329,6 +302,18 @@ impl Worker {
                     .run_hfsm(name, PUSH_TIMEOUT)
                     .map(|ran| format!("{pushed}; {ran}"))
             });
+        let state = self.pushed(client, name, outcome);
+        self.with(|s| s.push = Some(state));
+    }
+
+    /// After a push: report the outcome, refresh the robot's script list;
+    /// the state to show.
+    fn pushed(
+        &self,
+        client: &mut Client,
+        name: &str,
+        outcome: Result<String, LinkError>,
+    ) -> PushState {
         let (state, level, text) = match outcome {
             Ok(msg) => (
                 PushState::Accepted(msg.clone()),
@@ -349,17 +334,12 @@ impl Worker {
                 format!("{}: {name} not pushed: {e}", self.label),
             ),
         };
-        let scripts = client
-            .list(Duration::from_secs(2))
-            .ok()
-            .map(|l| l.into_iter().map(|s| s.name).collect::<Vec<_>>());
-        self.with(|s| {
-            s.push = Some(state);
-            if let Some(l) = scripts {
-                s.scripts = l;
-            }
-        });
+        if let Ok(l) = client.list(Duration::from_secs(2)) {
+            let names = l.into_iter().map(|s| s.name).collect::<Vec<_>>();
+            self.with(|s| s.scripts = names);
+        }
         let _ = self.reports.send(Message { level, text });
+        state
     }
 }
 
