@@ -104,7 +104,8 @@ fn monitor_frames(c: &mut Criterion) {
         );
         k += 1;
     }
-    let mut lat: Vec<f64> = app.screen_latency.iter().map(|&l| l as f64).collect();
+    let mut lat: Vec<f64> = app.screen_latency.iter().map(|l| l.0 as f64).collect();
+    let mut drawn: Vec<f64> = app.screen_latency.iter().map(|l| l.1 as f64).collect();
     let arrival: Vec<f64> = app
         .robots
         .list
@@ -113,10 +114,12 @@ fn monitor_frames(c: &mut Criterion) {
         .map(|l| l as f64)
         .collect();
     println!(
-        "robot send -> frame on screen ({} frames of the selected robot): median {:.0} ms, p99 {:.0} ms; send -> arrival median per robot {arrival:?} ms",
+        "robot send -> frame on screen ({} frames of the selected robot): median {:.0} ms, p99 {:.0} ms; arrival -> screen median {:.0} ms, p99 {:.0} ms; send -> arrival median per robot {arrival:?} ms",
         lat.len(),
         percentile(&mut lat, 0.5),
-        percentile(&mut lat, 0.99)
+        percentile(&mut lat, 0.99),
+        percentile(&mut drawn, 0.5),
+        percentile(&mut drawn, 0.99)
     );
 
     let stop = Arc::new(AtomicBool::new(false));

@@ -148,7 +148,13 @@ impl Client {
     }
 
     /// Receive one message until `until`; unasked events are queued.
-    fn recv_until(&mut self, until: Instant) -> Result<Option<r2s::Message>, LinkError> {
+    /// Read datagrams until `until`; a reply is returned, unasked events
+    /// are queued (and end the wait when `for_event`).
+    fn recv_until(
+        &mut self,
+        until: Instant,
+        for_event: bool,
+    ) -> Result<Option<r2s::Message>, LinkError> {
         loop {
             let now = Instant::now();
             if now >= until {
@@ -173,11 +179,21 @@ impl Client {
             let datagram = self.buf[..n].to_vec();
             match self.inbox.receive(&datagram, Instant::now()) {
                 Ok(Received::Message { bytes, .. }) => match r2s::decode(&bytes) {
-                    Ok(r2s::Message::Telemetry(frame)) => self.queue(Event::Telemetry {
-                        frame,
-                        received_ms: now_ms(),
-                    }),
-                    Ok(r2s::Message::Log { lines }) => self.queue(Event::Log(lines)),
+                    Ok(r2s::Message::Telemetry(frame)) => {
+                        self.queue(Event::Telemetry {
+                            frame,
+                            received_ms: now_ms(),
+                        });
+                        if for_event {
+                            return Ok(None);
+                        }
+                    }
+                    Ok(r2s::Message::Log { lines }) => {
+                        self.queue(Event::Log(lines));
+                        if for_event {
+                            return Ok(None);
+                        }
+                    }
                     Ok(m) => return Ok(Some(m)),
                     Err(_) => self.stats.dropped += 1,
                 },
@@ -240,7 +256,7 @@ impl Client {
             attempts += 1;
             let round_end = (Instant::now() + wait).min(deadline);
             let mut progress = false;
-            while let Some(m) = self.recv_until(round_end)? {
+            while let Some(m) = self.recv_until(round_end, false)? {
                 match m {
                     r2s::Message::ChunkStatus {
                         msg_id: id,
@@ -293,7 +309,7 @@ impl Client {
             self.send_raw(&d);
             attempts += 1;
             let round_end = (Instant::now() + wait).min(deadline);
-            while let Some(m) = self.recv_until(round_end)? {
+            while let Some(m) = self.recv_until(round_end, false)? {
                 match m {
                     r2s::Message::Hello {
                         robot_id,
@@ -448,7 +464,7 @@ impl Client {
         }
         let until = Instant::now() + timeout;
         while Instant::now() < until {
-            let _ = self.recv_until(until)?;
+            let _ = self.recv_until(until, true)?;
             if let Some(e) = self.events.pop_front() {
                 return Ok(Some(e));
             }

@@ -224,9 +224,9 @@ pub struct StudioApp {
     pub replay: Option<Replay>,
     /// The replayed robot (its id).
     pub replay_robot: Option<u32>,
-    /// Robot send time to the frame first drawn on screen (ms), of the
-    /// last frames shown live in the monitor.
-    pub screen_latency: std::collections::VecDeque<i64>,
+    /// (robot send time, arrival) to the frame first drawn on screen (ms),
+    /// of the last frames shown live in the monitor.
+    pub screen_latency: std::collections::VecDeque<(i64, i64)>,
     last_drawn_seq: Option<(String, u64)>,
     graph: graph::GraphView,
     editor: inspector::EditorState,
@@ -1261,7 +1261,10 @@ impl StudioApp {
             if let Some(latest) = s.history.latest() {
                 let key = (c.label.clone(), latest.frame.seq);
                 if self.last_drawn_seq.as_ref() != Some(&key) {
-                    self.screen_latency.push_back(now as i64 - latest.frame.sent_ms as i64);
+                    self.screen_latency.push_back((
+                        now as i64 - latest.frame.sent_ms as i64,
+                        now as i64 - latest.received_ms as i64,
+                    ));
                     if self.screen_latency.len() > 10_000 {
                         self.screen_latency.pop_front();
                     }
