@@ -1400,8 +1400,10 @@ fn timeline(ui: &mut egui::Ui, r: &Replay, robot: Option<u32>, actions: &mut Vec
             actions.push(Action::Replay(ReplayAction::Speed(speed)));
         }
         let mut pos = r.position_s();
+        ui.spacing_mut().slider_width = 320.0;
         let slider = ui.add(
             egui::Slider::new(&mut pos, 0.0..=r.duration_s().max(0.001))
+                .fixed_decimals(1)
                 .suffix(" s")
                 .text(format!("of {:.1} s", r.duration_s())),
         );
