@@ -11,6 +11,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 
 use crate::cycle::ControllerConfig;
+use crate::gamecontroller;
 use crate::lua::LoadStrategy;
 use crate::runner::{SimRunConfig, SimRunner};
 use crate::scenario;
@@ -26,46 +27,63 @@ struct Cli {
     command: Command,
 }
 
+#[derive(clap::Args)]
+struct SimArgs {
+    /// The low-level behavior to run (a file BEHAVIOR.lua in the behaviors
+    /// directory); with --hfsm, the one run while the HFSM selects none.
+    #[arg(long)]
+    behavior: Option<String>,
+    /// Run an HFSM (a project .hfsm.json or its generated .lua) as the
+    /// high-level step each cycle, before the HBM.
+    #[arg(long)]
+    hfsm: Option<PathBuf>,
+    /// The behaviors directory (default: ./behaviors, else the workspace's).
+    #[arg(long)]
+    behaviors: Option<PathBuf>,
+    /// Simulated seconds to run (default 30; with --listen, until stopped).
+    #[arg(long)]
+    seconds: Option<f64>,
+    /// Serve studios on this UDP address (e.g. 127.0.0.1:7700).
+    #[arg(long)]
+    listen: Option<std::net::SocketAddr>,
+    /// The team key (else the environment variable TCS_TEAM_KEY); without
+    /// one, only studios on loopback are accepted.
+    #[arg(long)]
+    key_file: Option<PathBuf>,
+    /// SPL team number (GameController packets that list neither team
+    /// as this one are ignored).
+    #[arg(long, default_value_t = 1)]
+    team: u8,
+    /// SPL player number (1 = goalkeeper).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=20))]
+    player: u8,
+    /// UDP port the GameController's packets arrive on (they set the
+    /// game state and penalties; the status goes back to port 3939).
+    #[arg(long, default_value_t = gamecontroller::GAMECONTROLLER_PORT)]
+    gamecontroller_port: u16,
+    /// Do not listen to a GameController (the simulator referees).
+    #[arg(long)]
+    no_gamecontroller: bool,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Run in real time instead of as fast as possible.
+    #[arg(long)]
+    realtime: bool,
+    /// How behavior scripts are loaded (paper §3.2).
+    #[arg(long, default_value_t = LoadStrategy::Bytecode)]
+    script_cache: LoadStrategy,
+    /// Write one JSON object per cycle to this file.
+    #[arg(long)]
+    trace: Option<PathBuf>,
+    /// Do not echo Lua prints and script errors to stderr.
+    #[arg(long)]
+    quiet: bool,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Run one simulated robot headless and print a JSON summary line.
-    Sim {
-        /// The low-level behavior to run (a file BEHAVIOR.lua in the behaviors
-        /// directory); with --hfsm, the one run while the HFSM selects none.
-        #[arg(long)]
-        behavior: Option<String>,
-        /// Run an HFSM (a project .hfsm.json or its generated .lua) as the
-        /// high-level step each cycle, before the HBM.
-        #[arg(long)]
-        hfsm: Option<PathBuf>,
-        /// The behaviors directory (default: ./behaviors, else the workspace's).
-        #[arg(long)]
-        behaviors: Option<PathBuf>,
-        /// Simulated seconds to run (default 30; with --listen, until stopped).
-        #[arg(long)]
-        seconds: Option<f64>,
-        /// Serve studios on this UDP address (e.g. 127.0.0.1:7700).
-        #[arg(long)]
-        listen: Option<std::net::SocketAddr>,
-        /// The team key (else the environment variable TCS_TEAM_KEY); without
-        /// one, only studios on loopback are accepted.
-        #[arg(long)]
-        key_file: Option<PathBuf>,
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Run in real time instead of as fast as possible.
-        #[arg(long)]
-        realtime: bool,
-        /// How behavior scripts are loaded (paper §3.2).
-        #[arg(long, default_value_t = LoadStrategy::Bytecode)]
-        script_cache: LoadStrategy,
-        /// Write one JSON object per cycle to this file.
-        #[arg(long)]
-        trace: Option<PathBuf>,
-        /// Do not echo Lua prints and script errors to stderr.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Sim(Box<SimArgs>),
     /// Fuzzy-logic tools.
     Fuzzy {
         #[command(subcommand)]
@@ -172,70 +190,82 @@ where
     }
 }
 
+fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
+    let SimArgs {
+        behavior,
+        hfsm,
+        behaviors,
+        seconds,
+        listen,
+        key_file,
+        team,
+        player,
+        gamecontroller_port,
+        no_gamecontroller,
+        seed,
+        realtime,
+        script_cache,
+        trace,
+        quiet,
+    } = args;
+    let seconds = seconds.unwrap_or(if listen.is_some() {
+        f64::INFINITY
+    } else {
+        30.0
+    });
+    anyhow::ensure!(
+        seconds > 0.0 && !seconds.is_nan(),
+        "--seconds must be a positive number"
+    );
+    let key = team_key(key_file.as_deref())?;
+    let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
+    let behavior = behavior.unwrap_or_else(|| {
+        if hfsm.is_some() {
+            String::new()
+        } else {
+            "go2ball".to_owned()
+        }
+    });
+    let config = SimRunConfig {
+        seconds,
+        seed,
+        realtime,
+        behaviors_dir: dir.clone(),
+        strategy: script_cache,
+        watch: true,
+        controller: ControllerConfig {
+            behavior: behavior.clone(),
+            player,
+            ..ControllerConfig::default()
+        },
+        echo_log: !quiet,
+        hfsm,
+        listen,
+        gamecontroller: (!no_gamecontroller).then(|| gamecontroller::GcConfig {
+            port: gamecontroller_port,
+            ..gamecontroller::GcConfig::new(team, player)
+        }),
+        key,
+        ..SimRunConfig::default()
+    };
+    let path = dir.join(format!("{behavior}.lua"));
+    anyhow::ensure!(
+        behavior.is_empty() || path.is_file(),
+        "behavior '{behavior}' not found: {} does not exist",
+        path.display()
+    );
+    let mut runner = SimRunner::new(config).context("cannot start the simulated robot")?;
+    if let Some(t) = &trace {
+        runner.trace_to(t)?;
+    }
+    let summary = runner.run(|_, _| {})?;
+    println!("{}", serde_json::to_string(&summary)?);
+    Ok(ExitCode::SUCCESS)
+}
+
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
-        Command::Sim {
-            behavior,
-            hfsm,
-            behaviors,
-            seconds,
-            listen,
-            key_file,
-            seed,
-            realtime,
-            script_cache,
-            trace,
-            quiet,
-        } => {
-            let seconds = seconds.unwrap_or(if listen.is_some() {
-                f64::INFINITY
-            } else {
-                30.0
-            });
-            anyhow::ensure!(
-                seconds > 0.0 && !seconds.is_nan(),
-                "--seconds must be a positive number"
-            );
-            let key = team_key(key_file.as_deref())?;
-            let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
-            let behavior = behavior.unwrap_or_else(|| {
-                if hfsm.is_some() {
-                    String::new()
-                } else {
-                    "go2ball".to_owned()
-                }
-            });
-            let config = SimRunConfig {
-                seconds,
-                seed,
-                realtime,
-                behaviors_dir: dir.clone(),
-                strategy: script_cache,
-                watch: true,
-                controller: ControllerConfig {
-                    behavior: behavior.clone(),
-                    ..ControllerConfig::default()
-                },
-                echo_log: !quiet,
-                hfsm,
-                listen,
-                key,
-                ..SimRunConfig::default()
-            };
-            let path = dir.join(format!("{behavior}.lua"));
-            anyhow::ensure!(
-                behavior.is_empty() || path.is_file(),
-                "behavior '{behavior}' not found: {} does not exist",
-                path.display()
-            );
-            let mut runner = SimRunner::new(config).context("cannot start the simulated robot")?;
-            if let Some(t) = &trace {
-                runner.trace_to(t)?;
-            }
-            let summary = runner.run(|_, _| {})?;
-            println!("{}", serde_json::to_string(&summary)?);
-            Ok(ExitCode::SUCCESS)
-        }
+        Command::Sim(args) => sim(*args),
         Command::Fuzzy {
             command:
                 FuzzyCommand::Eval {

@@ -153,6 +153,8 @@ pub struct Controller {
     cm: Commander,
     host: LuaHost,
     referee: RefereeInfo,
+    /// The `GameController`'s view, which overrides the body's referee.
+    referee_override: Option<RefereeInfo>,
     role: Role,
     role_since_ms: u64,
     cycles: u64,
@@ -171,6 +173,7 @@ impl Controller {
             cm: Commander::new(config.walk),
             host,
             referee: RefereeInfo::default(),
+            referee_override: None,
             role: Role::for_player(config.player),
             role_since_ms: 0,
             cycles: 0,
@@ -199,6 +202,15 @@ impl Controller {
 
     pub fn cycles(&self) -> u64 {
         self.cycles
+    }
+
+    /// The `GameController`'s referee (None: the body's own, if any).
+    pub fn set_referee_override(&mut self, referee: Option<RefereeInfo>) {
+        self.referee_override = referee;
+    }
+
+    pub fn referee(&self) -> &RefereeInfo {
+        &self.referee
     }
 
     pub fn script_errors(&self) -> u64 {
@@ -315,7 +327,7 @@ impl Controller {
         // 1. Sense.
         let sense = body.sense();
         let now = sense.time_ms;
-        if let Some(r) = sense.referee {
+        if let Some(r) = self.referee_override.or(sense.referee) {
             self.referee = r;
         }
         let mut events = self.host.apply_changes();

@@ -17,6 +17,7 @@ pub mod embedded;
 pub mod field;
 pub mod fsutil;
 pub mod game;
+pub mod gamecontroller;
 pub mod geometry;
 pub mod gm;
 pub mod hbm;

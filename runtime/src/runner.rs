@@ -37,6 +37,9 @@ pub struct SimRunConfig {
     pub hfsm: Option<PathBuf>,
     /// Serve studios on this address.
     pub listen: Option<std::net::SocketAddr>,
+    /// Listen to the `GameController` (its referee overrides the
+    /// simulator's own while packets arrive).
+    pub gamecontroller: Option<crate::gamecontroller::GcConfig>,
     pub key: Option<protocol::TeamKey>,
 }
 
@@ -56,6 +59,7 @@ impl Default for SimRunConfig {
             echo_log: false,
             hfsm: None,
             listen: None,
+            gamecontroller: None,
             key: None,
         }
     }
@@ -205,6 +209,7 @@ pub struct SimRunner {
     others: Vec<(usize, Controller)>,
     link: Option<RobotLink>,
     last_logged_error: Option<(String, u64)>,
+    gc: Option<crate::gamecontroller::GcReceiver>,
 }
 
 impl SimRunner {
@@ -262,6 +267,18 @@ impl SimRunner {
             ),
             None => None,
         };
+        // A robot does not die because the port is taken: it says so and
+        // plays on with the simulator's referee.
+        let gc = config.gamecontroller.and_then(|c| {
+            crate::gamecontroller::GcReceiver::bind(c)
+                .map_err(|e| {
+                    eprintln!(
+                        "GameController: cannot listen on UDP {}: {e}; playing without it (choose another with --gamecontroller-port)",
+                        c.port
+                    );
+                })
+                .ok()
+        });
         Ok(Self {
             config,
             world,
@@ -277,7 +294,52 @@ impl SimRunner {
             others: Vec::new(),
             link,
             last_logged_error: None,
+            gc,
         })
+    }
+
+    /// The `GameController` receiver, if one listens.
+    pub fn gamecontroller(&self) -> Option<&crate::gamecontroller::GcReceiver> {
+        self.gc.as_ref()
+    }
+
+    /// Take the `GameController`'s newest packet before a cycle.
+    fn poll_gamecontroller(&mut self) {
+        if let Some(gc) = &mut self.gc {
+            let now = Instant::now();
+            gc.poll(now);
+            self.controller
+                .set_referee_override(gc.referee(now, self.controller.config.team));
+        }
+    }
+
+    /// The robot's `RGrt` status after a cycle (sent once a second).
+    fn report_to_gamecontroller(&mut self, record: &CycleRecord) {
+        let Some(gc) = &mut self.gc else { return };
+        let ball = record
+            .lps
+            .iter()
+            .find(|e| e.object == crate::objects::ObjectId::Ball);
+        let (ball_age, ball_xy) = match ball {
+            Some(b) if b.view.anchoring > 0.0 => (
+                b.view.age as f32 / 1000.0,
+                [b.view.x as f32, b.view.y as f32],
+            ),
+            _ => (-1.0, [0.0, 0.0]),
+        };
+        let status = crate::gamecontroller::ReturnData {
+            player_num: self.controller.config.player,
+            team_num: gc.config().team,
+            fallen: 0,
+            pose: [
+                record.gs.x as f32,
+                record.gs.y as f32,
+                record.gs.theta.to_radians() as f32,
+            ],
+            ball_age,
+            ball: ball_xy,
+        };
+        gc.send_status(Instant::now(), &status);
     }
 
     /// Add another robot (world pose) running `config.behavior` (and
@@ -490,11 +552,13 @@ impl SimRunner {
     /// record and the ground truth at the time the cycle sensed.
     pub fn step(&mut self) -> Result<(CycleRecord, Truth), RunError> {
         self.serve_commands();
+        self.poll_gamecontroller();
         let truth = self.truth();
         let record = {
             let mut body = self.world.body(self.robot);
             self.controller.cycle(&mut body)
         };
+        self.report_to_gamecontroller(&record);
         for (index, controller) in &mut self.others {
             let mut body = self.world.body(*index);
             controller.cycle(&mut body);

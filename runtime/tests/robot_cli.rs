@@ -450,3 +450,69 @@ fn sim_runs_an_hfsm_project_or_its_generated_lua() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.hfsm.json"));
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn sim_takes_its_game_state_from_the_gamecontroller_port_and_team_given() {
+    use runtime::game::GameState;
+    use runtime::gamecontroller::GameControlData;
+    let port = std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let trace = temp("gc").join("trace.jsonl");
+    let mut child = robot()
+        .args(["sim", "--realtime", "--seconds", "2", "--quiet"])
+        .args([
+            "--gamecontroller-port",
+            &port.to_string(),
+            "--team",
+            "9",
+            "--player",
+            "4",
+        ])
+        .arg("--trace")
+        .arg(&trace)
+        .arg("--behaviors")
+        .arg(behaviors())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // FINISHED for team 9 with player 4 penalised; another team's packet
+    // says STANDBY and must change nothing.
+    let mut ours = GameControlData {
+        state: GameState::Finished,
+        ..GameControlData::default()
+    };
+    ours.teams[0].team_number = 9;
+    ours.teams[0].players[3].penalty = 1;
+    let mut theirs = ours;
+    theirs.state = GameState::Standby;
+    theirs.teams[0].team_number = 10;
+    let gc = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    for _ in 0..15 {
+        let _ = gc.send_to(&theirs.encode(), ("127.0.0.1", port));
+        let _ = gc.send_to(&ours.encode(), ("127.0.0.1", port));
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    assert!(child.wait().unwrap().success());
+    let states: Vec<String> = std::fs::read_to_string(&trace)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            serde_json::from_str::<serde_json::Value>(l).unwrap()["game_state"]
+                .as_str()
+                .unwrap()
+                .to_owned()
+        })
+        .collect();
+    assert!(states.iter().any(|s| s == "PENALIZED"), "{states:?}");
+    assert!(
+        !states.iter().any(|s| s == "STANDBY"),
+        "another team's packet was taken"
+    );
+    // A player number out of range is refused by name.
+    let out = robot_with_behaviors(&["sim", "--player", "0"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--player"));
+}

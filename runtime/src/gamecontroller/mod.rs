@@ -1,0 +1,278 @@
+//! The SPL `GameController` link of one robot (SPEC §8): `RGme` v18
+//! packets received on UDP (port 3838 unless told otherwise) become the
+//! referee the control cycle sees — game state, this robot's penalty,
+//! scores, seconds remaining — and the robot answers with its `RGrt` v4
+//! status once a second. Packets that are malformed, or that list neither
+//! team as ours, are ignored and counted. The socket is non-blocking and
+//! read between cycles: a cycle never waits on it.
+
+pub mod packet;
+
+use std::net::{SocketAddr, UdpSocket};
+use std::time::{Duration, Instant};
+
+use crate::game::{RefereeInfo, Team};
+pub use packet::{
+    GAMECONTROLLER_PORT, GameControlData, GcError, PENALTY_NONE, RETURN_PORT, ReturnData,
+};
+
+/// A packet older than this no longer counts (the simulator's own
+/// referee, if any, takes over again).
+pub const STALE_AFTER: Duration = Duration::from_secs(5);
+/// How often the status goes back to the `GameController`.
+pub const STATUS_EVERY: Duration = Duration::from_secs(1);
+
+/// Who this robot is for the `GameController`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GcConfig {
+    /// UDP port to listen on (0: any free port, for tests).
+    pub port: u16,
+    /// SPL team number.
+    pub team: u8,
+    /// SPL player number (1-based).
+    pub player: u8,
+    /// Where the status goes: the sender's address at this port.
+    pub return_port: u16,
+}
+
+impl GcConfig {
+    pub fn new(team: u8, player: u8) -> Self {
+        Self {
+            port: GAMECONTROLLER_PORT,
+            team,
+            player,
+            return_port: RETURN_PORT,
+        }
+    }
+}
+
+/// What the receiver has seen since start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct GcStats {
+    pub received: u64,
+    /// Wrong size, header, version or state.
+    pub malformed: u64,
+    /// Well-formed, but neither team is ours.
+    pub other_teams: u64,
+    pub status_sent: u64,
+}
+
+pub struct GcReceiver {
+    socket: UdpSocket,
+    config: GcConfig,
+    latest: Option<(Instant, GameControlData, SocketAddr)>,
+    last_status: Option<Instant>,
+    pub stats: GcStats,
+    buf: Vec<u8>,
+}
+
+impl GcReceiver {
+    /// Listen on `0.0.0.0:port` (broadcasts included).
+    pub fn bind(config: GcConfig) -> std::io::Result<GcReceiver> {
+        let socket = UdpSocket::bind(("0.0.0.0", config.port))?;
+        socket.set_nonblocking(true)?;
+        Ok(GcReceiver {
+            socket,
+            config,
+            latest: None,
+            last_status: None,
+            stats: GcStats::default(),
+            buf: vec![0; 2048],
+        })
+    }
+
+    pub fn local_port(&self) -> u16 {
+        self.socket.local_addr().map_or(0, |a| a.port())
+    }
+
+    pub fn config(&self) -> GcConfig {
+        self.config
+    }
+
+    /// Read every waiting datagram; keep the newest packet for our team.
+    pub fn poll(&mut self, now: Instant) {
+        loop {
+            let (n, from) = match self.socket.recv_from(&mut self.buf) {
+                Ok(x) => x,
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => return,
+                // A datagram too long for the buffer, or an ICMP error:
+                // nothing to take, keep reading.
+                Err(_) => {
+                    self.stats.malformed += 1;
+                    continue;
+                }
+            };
+            match GameControlData::decode(&self.buf[..n]) {
+                Ok(d) if d.teams_for(self.config.team).is_some() => {
+                    self.stats.received += 1;
+                    self.latest = Some((now, d, from));
+                }
+                Ok(_) => self.stats.other_teams += 1,
+                Err(_) => self.stats.malformed += 1,
+            }
+        }
+    }
+
+    /// The newest packet for our team, unless it is stale.
+    pub fn current(&self, now: Instant) -> Option<&GameControlData> {
+        self.latest
+            .as_ref()
+            .filter(|(at, _, _)| now.duration_since(*at) < STALE_AFTER)
+            .map(|(_, d, _)| d)
+    }
+
+    /// The referee as the control cycle sees it, from the newest packet.
+    pub fn referee(&self, now: Instant, side: Team) -> Option<RefereeInfo> {
+        let d = self.current(now)?;
+        let (ours, theirs) = d.teams_for(self.config.team)?;
+        let penalized = ours
+            .player(self.config.player)
+            .is_some_and(|p| p.penalty != PENALTY_NONE);
+        let (home, away) = match side {
+            Team::Home => (ours.score, theirs.score),
+            Team::Away => (theirs.score, ours.score),
+        };
+        Some(RefereeInfo {
+            state: d.state,
+            penalized,
+            home_score: u32::from(home),
+            away_score: u32::from(away),
+            secs_remaining: i32::from(d.secs_remaining),
+        })
+    }
+
+    /// Send the status to the `GameController` we hear, once a second.
+    pub fn send_status(&mut self, now: Instant, status: &ReturnData) {
+        let Some((_, _, from)) = self.latest else {
+            return;
+        };
+        if self
+            .last_status
+            .is_some_and(|t| now.duration_since(t) < STATUS_EVERY)
+        {
+            return;
+        }
+        self.last_status = Some(now);
+        let to = SocketAddr::new(from.ip(), self.config.return_port);
+        if self.socket.send_to(&status.encode(), to).is_ok() {
+            self.stats.status_sent += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::game::GameState;
+
+    fn packet(state: GameState, team: u8, penalised_player: Option<u8>) -> GameControlData {
+        let mut d = GameControlData {
+            state,
+            secs_remaining: 321,
+            ..GameControlData::default()
+        };
+        d.teams[0].team_number = team;
+        d.teams[0].score = 2;
+        d.teams[1].team_number = 40;
+        d.teams[1].score = 1;
+        if let Some(p) = penalised_player {
+            d.teams[0].players[usize::from(p) - 1].penalty = 5;
+        }
+        d
+    }
+
+    fn receiver(team: u8, player: u8) -> (GcReceiver, UdpSocket, UdpSocket) {
+        let status = UdpSocket::bind("127.0.0.1:0").unwrap();
+        let r = GcReceiver::bind(GcConfig {
+            port: 0,
+            team,
+            player,
+            return_port: status.local_addr().unwrap().port(),
+        })
+        .unwrap();
+        let gc = UdpSocket::bind("127.0.0.1:0").unwrap();
+        gc.connect(("127.0.0.1", r.local_port())).unwrap();
+        (r, gc, status)
+    }
+
+    fn settle(r: &mut GcReceiver, now: Instant) {
+        for _ in 0..200 {
+            r.poll(now);
+            std::thread::sleep(Duration::from_millis(2));
+            if r.stats.received + r.stats.malformed + r.stats.other_teams > 0 {
+                r.poll(now);
+                return;
+            }
+        }
+    }
+
+    #[test]
+    fn our_packets_become_the_referee_and_others_are_counted() {
+        let (mut r, gc, status) = receiver(12, 3);
+        let now = Instant::now();
+        assert_eq!(r.referee(now, Team::Home), None);
+        gc.send(&packet(GameState::Playing, 12, None).encode())
+            .unwrap();
+        settle(&mut r, now);
+        let info = r.referee(now, Team::Home).unwrap();
+        assert_eq!(info.state, GameState::Playing);
+        assert!(!info.penalized);
+        assert_eq!(
+            (info.home_score, info.away_score, info.secs_remaining),
+            (2, 1, 321)
+        );
+        assert_eq!(r.referee(now, Team::Away).unwrap().home_score, 1);
+        // Our player penalised.
+        gc.send(&packet(GameState::Playing, 12, Some(3)).encode())
+            .unwrap();
+        let before = r.stats.received;
+        for _ in 0..200 {
+            r.poll(now);
+            if r.stats.received > before {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        assert!(r.referee(now, Team::Home).unwrap().penalized);
+        assert_eq!(
+            r.referee(now, Team::Home).unwrap().lua_state(),
+            crate::game::PENALIZED_LUA
+        );
+        // Another match's packet, and junk, change nothing.
+        gc.send(&packet(GameState::Finished, 99, None).encode())
+            .unwrap();
+        gc.send(b"RGme").unwrap();
+        let mut wrong_version = packet(GameState::Finished, 12, None).encode();
+        wrong_version[4] = 17;
+        gc.send(&wrong_version).unwrap();
+        for _ in 0..200 {
+            r.poll(now);
+            if r.stats.other_teams + r.stats.malformed >= 3 {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        assert_eq!((r.stats.other_teams, r.stats.malformed), (1, 2));
+        assert_eq!(
+            r.referee(now, Team::Home).unwrap().state,
+            GameState::Playing
+        );
+        // Stale after 5 s.
+        assert_eq!(r.referee(now + STALE_AFTER, Team::Home), None);
+        // The status goes back to the sender, at most once a second.
+        let s = ReturnData {
+            player_num: 3,
+            team_num: 12,
+            ..ReturnData::default()
+        };
+        r.send_status(now, &s);
+        r.send_status(now + Duration::from_millis(300), &s);
+        assert_eq!(r.stats.status_sent, 1);
+        status
+            .set_read_timeout(Some(Duration::from_secs(2)))
+            .unwrap();
+        let mut buf = [0u8; 64];
+        let n = status.recv(&mut buf).unwrap();
+        assert_eq!(ReturnData::decode(&buf[..n]), Some(s));
+    }
+}
