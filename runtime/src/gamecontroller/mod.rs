@@ -7,6 +7,7 @@
 //! read between cycles: a cycle never waits on it.
 
 pub mod packet;
+pub mod sender;
 
 use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};

@@ -1,0 +1,180 @@
+//! The built-in referee's `GameController`: it turns the simulator's
+//! referee into real `RGme` v18 packets sent over UDP, so simulated
+//! matches take the same code path as a real game (SPEC §8).
+
+use std::net::{SocketAddr, UdpSocket};
+
+use super::packet::{GameControlData, MAX_PLAYERS, RobotInfo, TeamInfo};
+use crate::game::Team;
+use crate::sim::referee::Referee;
+
+/// The SPL identity of the two sides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Sides {
+    pub home_team: u8,
+    pub away_team: u8,
+    pub players_per_team: u8,
+}
+
+/// A penalised player: side, player number (1-based), seconds left.
+pub type Penalty = (Team, u8, u8);
+
+/// SPL `PENALTY_SPL_ILLEGAL_POSITION`, what the built-in referee gives.
+pub const PENALTY_ILLEGAL_POSITION: u8 = 4;
+
+pub struct GcSender {
+    socket: UdpSocket,
+    targets: Vec<SocketAddr>,
+    sides: Sides,
+    packet_number: u8,
+    pub sent: u64,
+}
+
+impl GcSender {
+    /// Send to every address in `targets` (the robots' `GameController`
+    /// ports; a broadcast address works too).
+    pub fn new(targets: Vec<SocketAddr>, sides: Sides) -> std::io::Result<GcSender> {
+        let socket = UdpSocket::bind("0.0.0.0:0")?;
+        socket.set_broadcast(true)?;
+        Ok(GcSender {
+            socket,
+            targets,
+            sides,
+            packet_number: 0,
+            sent: 0,
+        })
+    }
+
+    /// The packet for the referee's state now. Team 0 is home.
+    pub fn packet(
+        &self,
+        referee: &Referee,
+        kicking: Team,
+        penalties: &[Penalty],
+    ) -> GameControlData {
+        let team = |side: Team| {
+            let (number, score) = match side {
+                Team::Home => (self.sides.home_team, referee.home_score),
+                Team::Away => (self.sides.away_team, referee.away_score),
+            };
+            let mut players = [RobotInfo::default(); MAX_PLAYERS];
+            for &(s, player, secs) in penalties {
+                if let Some(p) = usize::from(player)
+                    .checked_sub(1)
+                    .and_then(|i| players.get_mut(i))
+                    .filter(|_| s == side)
+                {
+                    *p = RobotInfo {
+                        penalty: PENALTY_ILLEGAL_POSITION,
+                        secs_till_unpenalised: secs,
+                    };
+                }
+            }
+            TeamInfo {
+                team_number: number,
+                // SPL colours: blue and red for the field players, yellow
+                // and black for the goalkeepers.
+                field_player_colour: u8::from(side != Team::Home),
+                goalkeeper_colour: 2 + u8::from(side != Team::Home),
+                goalkeeper: 1,
+                score: u8::try_from(score).unwrap_or(u8::MAX),
+                message_budget: 1200,
+                players,
+                ..TeamInfo::default()
+            }
+        };
+        let info = referee.info();
+        GameControlData {
+            packet_number: self.packet_number,
+            players_per_team: self.sides.players_per_team,
+            state: info.state,
+            first_half: 1,
+            kicking_team: match kicking {
+                Team::Home => self.sides.home_team,
+                Team::Away => self.sides.away_team,
+            },
+            secs_remaining: i16::try_from(info.secs_remaining).unwrap_or(i16::MAX),
+            teams: [team(Team::Home), team(Team::Away)],
+            ..GameControlData::default()
+        }
+    }
+
+    /// Send the referee's state to every target; how many went out.
+    pub fn send(&mut self, referee: &Referee, kicking: Team, penalties: &[Penalty]) -> usize {
+        let bytes = self.packet(referee, kicking, penalties).encode();
+        self.packet_number = self.packet_number.wrapping_add(1);
+        let n = self
+            .targets
+            .iter()
+            .filter(|t| self.socket.send_to(&bytes, t).is_ok())
+            .count();
+        self.sent += n as u64;
+        n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::time::{Duration, Instant};
+
+    use super::*;
+    use crate::game::GameState;
+    use crate::gamecontroller::{GcConfig, GcReceiver};
+    use crate::sim::referee::RefereeConfig;
+
+    #[test]
+    fn robots_of_both_sides_read_the_built_in_referee_as_it_is() {
+        let sides = Sides {
+            home_team: 21,
+            away_team: 34,
+            players_per_team: 4,
+        };
+        let bind = |team, player| {
+            GcReceiver::bind(GcConfig {
+                port: 0,
+                ..GcConfig::new(team, player)
+            })
+            .unwrap()
+        };
+        let mut home = bind(21, 2);
+        let mut away = bind(34, 3);
+        let targets = [&home, &away]
+            .iter()
+            .map(|r| SocketAddr::from(([127, 0, 0, 1], r.local_port())))
+            .collect();
+        let mut gc = GcSender::new(targets, sides).unwrap();
+        let mut referee = Referee::new(RefereeConfig::default());
+        assert!(referee.goal(Team::Away));
+        referee.state = GameState::Set;
+        assert_eq!(gc.send(&referee, Team::Home, &[(Team::Away, 3, 25)]), 2);
+        let now = Instant::now();
+        for _ in 0..200 {
+            home.poll(now);
+            away.poll(now);
+            if home.stats.received > 0 && away.stats.received > 0 {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        let h = home.referee(now, Team::Home).unwrap();
+        assert_eq!(h, referee.info(), "home sees the referee's state");
+        let a = away.referee(now, Team::Away).unwrap();
+        assert!(a.penalized, "away player 3 is penalised");
+        assert_eq!(
+            (a.state, a.home_score, a.away_score),
+            (GameState::Set, 0, 1)
+        );
+        let d = home.current(now).unwrap();
+        assert_eq!(d.kicking_team, 21);
+        assert_eq!(d.players_per_team, 4);
+        assert_eq!(
+            d.teams_for(34)
+                .unwrap()
+                .0
+                .player(3)
+                .unwrap()
+                .secs_till_unpenalised,
+            25
+        );
+    }
+}
