@@ -31,6 +31,7 @@ pub mod role;
 pub mod runner;
 pub mod scenario;
 pub mod sim;
+pub mod tcm;
 
 #[cfg(test)]
 pub(crate) mod testutil;

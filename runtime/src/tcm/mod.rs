@@ -1,0 +1,12 @@
+//! TCM — team communication (SPEC §4.1 coordination, §8): the team
+//! message (`message`, at most 128 bytes), and each robot's view of its
+//! team (`team`: teammates aged, dynamic roles, ball booking, a send
+//! schedule that respects the message budget). The transport between
+//! robot runtimes is UDP; the logic here has no I/O, so it is tested over
+//! simulated lossy channels.
+
+pub mod message;
+pub mod team;
+
+pub use message::{BookingState, TeamMessage};
+pub use team::{OwnState, TcmConfig, TeamState};

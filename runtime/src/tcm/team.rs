@@ -1,0 +1,633 @@
+//! One robot's view of its team, without any I/O: teammates' messages
+//! (aged), dynamic roles, the ball booking, and when to send — the
+//! transport only carries the messages in and out.
+//!
+//! **Ball booking** is a distributed mutual exclusion. A robot that asks
+//! is *requesting* from its request time; it *holds* the ball once it has
+//! waited two message periods and has, within those two periods, heard
+//! every teammate it believes alive, none of them holding and none
+//! requesting with priority (the earlier request; the lower player number
+//! on a tie). A holder that hears an earlier holder yields. A teammate
+//! silent for the mate timeout is no longer alive: its hold lapses.
+//!
+//! **Roles**: player 1 keeps goal. Of the other players that are alive and
+//! not penalised, the attacker is the one nearest the ball, except that
+//! the robot that already claims the attacker keeps it unless another is
+//! nearer by the hysteresis margin; the one furthest back defends; the
+//! rest support. Every robot computes this from the same shared data.
+
+use std::collections::BTreeMap;
+
+use super::message::{BALL_UNKNOWN, BookingState, TeamMessage};
+use crate::role::Role;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TcmConfig {
+    pub team: u8,
+    pub player: u8,
+    /// A message every this often (ms).
+    pub period_ms: u64,
+    /// A change of booking is sent at once, but never faster than this.
+    pub min_gap_ms: u64,
+    /// A teammate not heard for this long is gone.
+    pub mate_timeout_ms: u64,
+    /// How much nearer another robot must be to take over the attacker.
+    pub role_hysteresis_mm: f64,
+    /// Two requests within this are a tie (broken by player number).
+    pub tie_ms: u64,
+}
+
+impl TcmConfig {
+    pub fn new(team: u8, player: u8) -> Self {
+        Self {
+            team,
+            player,
+            period_ms: 500,
+            min_gap_ms: 100,
+            mate_timeout_ms: 3000,
+            role_hysteresis_mm: 400.0,
+            tie_ms: 50,
+        }
+    }
+}
+
+/// What this robot knows of itself, each cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OwnState {
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    pub pose_quality: f64,
+    /// Global ball x, y (mm), age (ms), quality; None if never seen.
+    pub ball: Option<(f64, f64, u64, f64)>,
+    /// Distance to the ball, mm (None: unknown).
+    pub ball_distance: Option<f64>,
+    pub penalized: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mate {
+    pub msg: TeamMessage,
+    /// Our robot time when it arrived, ms.
+    pub heard_ms: u64,
+}
+
+impl Mate {
+    /// Its request time on our clock (its message says how long ago).
+    fn request_at(&self) -> u64 {
+        let ago = u64::from(self.msg.t_ms.saturating_sub(self.msg.booking_stamp));
+        self.heard_ms.saturating_sub(ago)
+    }
+}
+
+/// Counters for the summary and the tests.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct TcmStats {
+    pub sent: u64,
+    pub received: u64,
+    /// Messages of other teams, or our own echo.
+    pub ignored: u64,
+    pub role_switches: u64,
+    /// Times this robot yielded a hold to an earlier holder.
+    pub yields: u64,
+}
+
+#[derive(Debug, Clone)]
+pub struct TeamState {
+    pub config: TcmConfig,
+    mates: BTreeMap<u8, Mate>,
+    seq: u16,
+    last_sent: Option<u64>,
+    changed: bool,
+    booking: BookingState,
+    stamp: u64,
+    role: Role,
+    role_since_ms: u64,
+    /// Team messages the team may still send, and seconds left (from the
+    /// `GameController`), if known.
+    budget: Option<(u32, u32)>,
+    pub stats: TcmStats,
+}
+
+impl TeamState {
+    pub fn new(config: TcmConfig) -> Self {
+        Self {
+            config,
+            mates: BTreeMap::new(),
+            seq: 0,
+            last_sent: None,
+            changed: false,
+            booking: BookingState::Idle,
+            stamp: 0,
+            role: Role::for_player(config.player),
+            role_since_ms: 0,
+            budget: None,
+            stats: TcmStats::default(),
+        }
+    }
+
+    /// A teammate's message, arrived at `now_ms` (our clock).
+    pub fn receive(&mut self, msg: TeamMessage, now_ms: u64) {
+        if msg.team != self.config.team || msg.player == self.config.player {
+            self.stats.ignored += 1;
+            return;
+        }
+        self.stats.received += 1;
+        self.mates.insert(
+            msg.player,
+            Mate {
+                msg,
+                heard_ms: now_ms,
+            },
+        );
+    }
+
+    /// Teammates heard within the timeout.
+    pub fn mates(&self, now_ms: u64) -> impl Iterator<Item = &Mate> {
+        let timeout = self.config.mate_timeout_ms;
+        self.mates
+            .values()
+            .filter(move |m| now_ms.saturating_sub(m.heard_ms) < timeout)
+    }
+
+    pub fn role(&self) -> Role {
+        self.role
+    }
+
+    pub fn role_since_ms(&self) -> u64 {
+        self.role_since_ms
+    }
+
+    pub fn booking(&self) -> BookingState {
+        self.booking
+    }
+
+    /// `chaos.bookBall()`: ask for the ball (already asking or holding:
+    /// nothing changes).
+    pub fn book(&mut self, now_ms: u64) {
+        if self.booking == BookingState::Idle {
+            self.booking = BookingState::Requesting;
+            self.stamp = now_ms;
+            self.changed = true;
+        }
+    }
+
+    /// `chaos.releaseBookedBall()`.
+    pub fn release(&mut self) {
+        if self.booking != BookingState::Idle {
+            self.booking = BookingState::Idle;
+            self.changed = true;
+        }
+    }
+
+    /// Who holds the ball as far as this robot knows (its player number).
+    pub fn holder(&self, now_ms: u64) -> Option<u8> {
+        if self.booking == BookingState::Holding {
+            return Some(self.config.player);
+        }
+        self.mates(now_ms)
+            .find(|m| m.msg.booking == BookingState::Holding)
+            .map(|m| m.msg.player)
+    }
+
+    /// Whether `(at, player)` asked before us.
+    fn before_us(&self, at: u64, player: u8) -> bool {
+        let tie = self.config.tie_ms;
+        if at + tie < self.stamp {
+            true
+        } else if self.stamp + tie < at {
+            false
+        } else {
+            player < self.config.player
+        }
+    }
+
+    pub fn set_budget(&mut self, messages_left: u32, secs_left: u32) {
+        self.budget = Some((messages_left, secs_left));
+    }
+
+    /// Booking and roles after this cycle's perception.
+    pub fn update(&mut self, now_ms: u64, own: &OwnState) {
+        self.update_booking(now_ms, own);
+        self.update_role(now_ms, own);
+    }
+
+    fn update_booking(&mut self, now_ms: u64, own: &OwnState) {
+        if own.penalized {
+            self.release();
+            return;
+        }
+        let recent = 2 * self.config.period_ms;
+        match self.booking {
+            BookingState::Idle => {}
+            BookingState::Requesting => {
+                if now_ms < self.stamp + recent {
+                    return;
+                }
+                let clear = self.mates(now_ms).all(|m| {
+                    now_ms.saturating_sub(m.heard_ms) <= recent
+                        && match m.msg.booking {
+                            BookingState::Idle => true,
+                            BookingState::Holding => false,
+                            BookingState::Requesting => {
+                                !self.before_us(m.request_at(), m.msg.player)
+                            }
+                        }
+                });
+                if clear {
+                    self.booking = BookingState::Holding;
+                    self.changed = true;
+                }
+            }
+            BookingState::Holding => {
+                let earlier = self.mates(now_ms).any(|m| {
+                    m.msg.booking == BookingState::Holding
+                        && self.before_us(m.request_at(), m.msg.player)
+                });
+                if earlier {
+                    self.booking = BookingState::Requesting;
+                    self.stats.yields += 1;
+                    self.changed = true;
+                }
+            }
+        }
+    }
+
+    fn update_role(&mut self, now_ms: u64, own: &OwnState) {
+        let role = self.allocate(now_ms, own);
+        if role != self.role {
+            self.role = role;
+            self.role_since_ms = now_ms;
+            self.stats.role_switches += 1;
+            self.changed = true;
+        }
+    }
+
+    fn allocate(&self, now_ms: u64, own: &OwnState) -> Role {
+        const FAR: f64 = 1.0e6;
+        if self.config.player == 1 {
+            return Role::Goalkeeper;
+        }
+        // (player, ball cost, x, claims attacker) of the field players.
+        let mut field: Vec<(u8, f64, f64, bool)> = Vec::new();
+        if !own.penalized {
+            field.push((
+                self.config.player,
+                own.ball_distance.unwrap_or(FAR),
+                own.x,
+                self.role == Role::Attacker,
+            ));
+        }
+        for m in self.mates(now_ms) {
+            if m.msg.player == 1 || m.msg.penalized {
+                continue;
+            }
+            let cost = if m.msg.ball_age_ms == BALL_UNKNOWN {
+                FAR
+            } else {
+                f64::from(m.msg.ball_distance)
+            };
+            field.push((
+                m.msg.player,
+                cost,
+                f64::from(m.msg.x),
+                m.msg.role == Some(Role::Attacker),
+            ));
+        }
+        if own.penalized || field.is_empty() {
+            return self.role;
+        }
+        let by_cost = |a: &&(u8, f64, f64, bool), b: &&(u8, f64, f64, bool)| {
+            a.1.total_cmp(&b.1).then(a.0.cmp(&b.0))
+        };
+        let Some(best) = field.iter().min_by(by_cost) else {
+            return self.role;
+        };
+        let attacker = field
+            .iter()
+            .filter(|f| f.3)
+            .min_by(by_cost)
+            .filter(|c| c.1 <= best.1 + self.config.role_hysteresis_mm)
+            .unwrap_or(best)
+            .0;
+        if attacker == self.config.player {
+            return Role::Attacker;
+        }
+        let defender = field
+            .iter()
+            .filter(|f| f.0 != attacker)
+            .min_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)))
+            .map(|f| f.0);
+        if defender == Some(self.config.player) {
+            Role::Defender
+        } else {
+            Role::Supporter
+        }
+    }
+
+    /// The gap between two messages that the budget allows (ms).
+    fn period_now(&self) -> Option<u64> {
+        match self.budget {
+            Some((0, _)) => None,
+            Some((left, secs)) => {
+                let players = 1 + self.mates.len() as u64;
+                let per_robot = u64::from(left) / players.max(1);
+                let spread = u64::from(secs) * 1000 / per_robot.max(1);
+                Some(self.config.period_ms.max(spread))
+            }
+            None => Some(self.config.period_ms),
+        }
+    }
+
+    /// The message to send now, if one is due: every period, or at once
+    /// (but not faster than the minimum gap) when the booking or the role
+    /// changed. None when the budget is spent.
+    pub fn outgoing(&mut self, now_ms: u64, own: &OwnState) -> Option<TeamMessage> {
+        let period = self.period_now()?;
+        let since = self.last_sent.map(|t| now_ms.saturating_sub(t));
+        let due = match since {
+            None => true,
+            Some(s) => s >= period || (self.changed && s >= self.config.min_gap_ms),
+        };
+        if !due {
+            return None;
+        }
+        self.last_sent = Some(now_ms);
+        self.changed = false;
+        self.seq = self.seq.wrapping_add(1);
+        self.stats.sent += 1;
+        if let Some((left, _)) = &mut self.budget {
+            *left = left.saturating_sub(1);
+        }
+        let clamp16 = |v: f64| v.round().clamp(f64::from(i16::MIN), f64::from(i16::MAX)) as i16;
+        let (ball_x, ball_y, age, quality) = own.ball.unwrap_or((0.0, 0.0, u64::MAX, 0.0));
+        Some(TeamMessage {
+            team: self.config.team,
+            player: self.config.player,
+            penalized: own.penalized,
+            seq: self.seq,
+            t_ms: now_ms as u32,
+            x: clamp16(own.x),
+            y: clamp16(own.y),
+            theta: own.theta as f32,
+            pose_quality: own.pose_quality as f32,
+            role: Some(self.role),
+            ball_x: clamp16(ball_x),
+            ball_y: clamp16(ball_y),
+            ball_age_ms: u16::try_from(age).unwrap_or(BALL_UNKNOWN),
+            ball_quality: quality as f32,
+            ball_distance: own
+                .ball_distance
+                .map_or(u16::MAX, |d| d.round().clamp(0.0, 65_000.0) as u16),
+            booking: self.booking,
+            booking_stamp: self.stamp as u32,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Rng;
+
+    const CYCLE: u64 = 100;
+
+    /// Robots exchanging messages over a channel that loses `loss` of them.
+    struct Net {
+        robots: Vec<TeamState>,
+        own: Vec<OwnState>,
+        rng: Rng,
+        loss: f64,
+        now: u64,
+    }
+
+    impl Net {
+        fn new(players: &[u8], loss: f64, seed: u64) -> Net {
+            Net {
+                robots: players
+                    .iter()
+                    .map(|&p| TeamState::new(TcmConfig::new(5, p)))
+                    .collect(),
+                own: players
+                    .iter()
+                    .map(|&p| OwnState {
+                        x: -1000.0 * f64::from(p),
+                        ball: Some((0.0, 0.0, 0, 1.0)),
+                        ball_distance: Some(1000.0 * f64::from(p)),
+                        pose_quality: 1.0,
+                        ..OwnState::default()
+                    })
+                    .collect(),
+                rng: Rng::new(seed),
+                loss,
+                now: 0,
+            }
+        }
+
+        /// One cycle: every robot updates, then sends what is due.
+        fn cycle(&mut self) {
+            self.now += CYCLE;
+            for (r, own) in self.robots.iter_mut().zip(&self.own) {
+                r.update(self.now, own);
+            }
+            let mut out = Vec::new();
+            for (i, (r, own)) in self.robots.iter_mut().zip(&self.own).enumerate() {
+                if let Some(m) = r.outgoing(self.now, own) {
+                    out.push((i, m));
+                }
+            }
+            for (from, m) in out {
+                for to in 0..self.robots.len() {
+                    if to != from && !self.rng.chance(self.loss) {
+                        self.robots[to].receive(m, self.now);
+                    }
+                }
+            }
+        }
+
+        fn holders(&self) -> usize {
+            self.robots
+                .iter()
+                .filter(|r| r.booking() == BookingState::Holding)
+                .count()
+        }
+
+        fn attackers(&self) -> usize {
+            self.robots
+                .iter()
+                .filter(|r| r.role() == Role::Attacker)
+                .count()
+        }
+    }
+
+    #[test]
+    fn with_a_fifth_of_the_messages_lost_two_robots_never_hold_for_more_than_one_period() {
+        let period = TcmConfig::new(5, 2).period_ms;
+        let mut worst_overlap = 0;
+        let mut grants = 0;
+        for seed in 1..=10 {
+            let mut net = Net::new(&[2, 3, 4], 0.2, seed);
+            let mut held_for = [0u64; 3];
+            let mut overlap = 0;
+            for _ in 0..3000 {
+                // Each robot asks now and then, keeps the ball 1–3 s, releases.
+                for (i, held) in held_for.iter_mut().enumerate() {
+                    match net.robots[i].booking() {
+                        BookingState::Idle if net.rng.chance(0.05) => net.robots[i].book(net.now),
+                        BookingState::Holding => {
+                            *held += CYCLE;
+                            if *held >= 1000 + 1000 * (net.rng.index(3) as u64)
+                                && net.rng.chance(0.3)
+                            {
+                                net.robots[i].release();
+                                *held = 0;
+                                grants += 1;
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                net.cycle();
+                if net.holders() > 1 {
+                    overlap += CYCLE;
+                    worst_overlap = worst_overlap.max(overlap);
+                } else {
+                    overlap = 0;
+                }
+            }
+        }
+        eprintln!(
+            "booking, 20% loss, 10 seeds x 300 s: {grants} holds, worst overlap {worst_overlap} ms"
+        );
+        assert!(grants > 100, "the ball changed hands only {grants} times");
+        assert!(
+            worst_overlap <= period,
+            "two holders for {worst_overlap} ms (period {period} ms)"
+        );
+    }
+
+    #[test]
+    fn concurrent_requests_agree_on_one_winner_and_releases_propagate() {
+        let mut net = Net::new(&[2, 3, 4], 0.0, 1);
+        for _ in 0..10 {
+            net.cycle();
+        }
+        // 3 and 4 ask in the same cycle: the tie goes to the lower number.
+        net.robots[1].book(net.now);
+        net.robots[2].book(net.now);
+        for _ in 0..15 {
+            net.cycle();
+        }
+        assert_eq!(net.robots[1].booking(), BookingState::Holding);
+        assert_eq!(net.robots[2].booking(), BookingState::Requesting);
+        for r in &net.robots {
+            assert_eq!(r.holder(net.now), Some(3));
+        }
+        // Released: 4 gets it, and everyone learns.
+        net.robots[1].release();
+        for _ in 0..15 {
+            net.cycle();
+        }
+        assert_eq!(net.robots[2].booking(), BookingState::Holding);
+        for r in &net.robots {
+            assert_eq!(r.holder(net.now), Some(4));
+        }
+        // The holder falls silent: after the timeout its hold lapses.
+        let silent = net.robots.remove(2);
+        net.own.remove(2);
+        assert_eq!(silent.booking(), BookingState::Holding);
+        net.robots[0].book(net.now);
+        let asked = net.now;
+        while net.robots[0].booking() != BookingState::Holding {
+            net.cycle();
+            assert!(
+                net.now - asked < 5000,
+                "never granted after the holder went silent"
+            );
+        }
+        assert!(net.now - asked >= TcmConfig::new(5, 2).mate_timeout_ms - 500);
+    }
+
+    #[test]
+    fn roles_stay_unique_with_a_fifth_of_the_messages_lost() {
+        let mut bad = 0;
+        let mut total = 0;
+        let mut switches = 0;
+        for seed in 1..=5 {
+            let mut net = Net::new(&[1, 2, 3, 4], 0.2, seed);
+            for k in 0..3000 {
+                // The field players wander; their distances to the ball cross.
+                for p in 1..4 {
+                    let d = net.own[p].ball_distance.unwrap_or(0.0);
+                    let step = net.rng.normal(0.0, 60.0);
+                    net.own[p].ball_distance = Some((d + step).clamp(100.0, 5000.0));
+                }
+                net.cycle();
+                if k > 20 {
+                    total += 1;
+                    if net.attackers() != 1 {
+                        bad += 1;
+                    }
+                }
+                assert_eq!(net.robots[0].role(), Role::Goalkeeper);
+            }
+            switches += net
+                .robots
+                .iter()
+                .map(|r| r.stats.role_switches)
+                .sum::<u64>();
+        }
+        let share = f64::from(bad) / f64::from(total);
+        eprintln!(
+            "roles, 20% loss, 5 seeds x 300 s: {switches} switches, zero or two attackers {:.2}% of cycles",
+            share * 100.0
+        );
+        assert!(switches > 20, "roles never changed ({switches})");
+        assert!(
+            share < 0.05,
+            "zero or two attackers {:.1}% of the time",
+            share * 100.0
+        );
+    }
+
+    #[test]
+    fn the_budget_stretches_the_period_and_a_spent_budget_stops_sending() {
+        let own = OwnState::default();
+        let mut t = TeamState::new(TcmConfig::new(5, 2));
+        // 100 messages left for 2 robots (us and one mate) over 100 s:
+        // one every 2 s each.
+        t.receive(
+            TeamMessage {
+                team: 5,
+                player: 3,
+                ..TeamMessage::default()
+            },
+            0,
+        );
+        t.set_budget(100, 100);
+        let sent = (0..200u64)
+            .filter(|k| t.outgoing(k * CYCLE, &own).is_some())
+            .count();
+        assert_eq!(sent, 10, "20 s at one message per 2 s");
+        t.set_budget(0, 100);
+        assert!((0..50u64).all(|k| t.outgoing(30_000 + k * CYCLE, &own).is_none()));
+        // Other teams' messages and our own echo are not teammates.
+        t.receive(
+            TeamMessage {
+                team: 6,
+                player: 4,
+                ..TeamMessage::default()
+            },
+            0,
+        );
+        t.receive(
+            TeamMessage {
+                team: 5,
+                player: 2,
+                ..TeamMessage::default()
+            },
+            0,
+        );
+        assert_eq!(t.stats.ignored, 2);
+    }
+}
