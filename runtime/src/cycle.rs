@@ -15,7 +15,7 @@ use crate::geometry::to_degrees_normalized;
 use crate::gm::{GlobalMap, GmConfig, GsView};
 use crate::hbm::{self, HbmConfig, HbmNode};
 use crate::hfsm::explain::TransitionTest;
-use crate::lua::chaos::{BallView, ChaosInputs};
+use crate::lua::chaos::{BallView, ChaosInputs, MateView};
 use crate::lua::{HostError, LuaHost, LuaLimits, ScriptError, ScriptEvent, ScriptStore};
 use crate::objects::ObjectId;
 use crate::pam::lps::CameraView;
@@ -23,6 +23,7 @@ use crate::pam::{
     CameraControl, CameraControlConfig, HeadDecision, LpoSource, LpoView, Lps, LpsConfig, Needs,
 };
 use crate::role::Role;
+use crate::tcm::{OwnState, TcmConfig, TeamMessage, TeamState};
 
 /// Everything that configures one robot's control software.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -129,6 +130,20 @@ pub struct CycleRecord {
     pub hbm: Option<HbmNode>,
     pub lua_instructions: u64,
     pub cycle_us: u64,
+    /// The team view, when team communication runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub team: Option<TeamEntry>,
+}
+
+/// The team as this robot sees it at the end of a cycle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TeamEntry {
+    /// Who holds the ball (player number).
+    pub ball_holder: Option<u32>,
+    /// This robot's booking: idle, requesting, holding.
+    pub booking: String,
+    /// Teammates heard recently: player, x, y, theta, role.
+    pub mates: Vec<[f64; 5]>,
 }
 
 /// The outcome of the behavior steps of one cycle.
@@ -143,6 +158,7 @@ struct BehaviorPass {
     log: Vec<String>,
     hbm: Option<HbmNode>,
     hfsm_transitions: Vec<TransitionTest>,
+    booking: Option<bool>,
 }
 
 pub struct Controller {
@@ -157,6 +173,11 @@ pub struct Controller {
     referee_override: Option<RefereeInfo>,
     role: Role,
     role_since_ms: u64,
+    /// TCM: this robot's view of its team, when team communication runs.
+    team: Option<TeamState>,
+    /// What the last cycle knew of this robot, for its team message.
+    own: OwnState,
+    last_now_ms: u64,
     cycles: u64,
     script_errors: u64,
     ball_seen_cycles: u64,
@@ -176,6 +197,9 @@ impl Controller {
             referee_override: None,
             role: Role::for_player(config.player),
             role_since_ms: 0,
+            team: None,
+            own: OwnState::default(),
+            last_now_ms: 0,
             cycles: 0,
             script_errors: 0,
             ball_seen_cycles: 0,
@@ -202,6 +226,37 @@ impl Controller {
 
     pub fn cycles(&self) -> u64 {
         self.cycles
+    }
+
+    /// Play in a team: roles and ball booking come from team messages.
+    pub fn enable_team(&mut self, config: TcmConfig) {
+        self.team = Some(TeamState::new(config));
+    }
+
+    pub fn team(&self) -> Option<&TeamState> {
+        self.team.as_ref()
+    }
+
+    pub fn team_mut(&mut self) -> Option<&mut TeamState> {
+        self.team.as_mut()
+    }
+
+    /// A teammate's message (robot time `now_ms`).
+    pub fn team_receive(&mut self, msg: TeamMessage, now_ms: u64) {
+        if let Some(t) = &mut self.team {
+            t.receive(msg, now_ms);
+        }
+    }
+
+    /// This robot's team message, if one is due (after a cycle).
+    pub fn team_outgoing(&mut self, now_ms: u64) -> Option<TeamMessage> {
+        let own = self.own;
+        self.team.as_mut()?.outgoing(now_ms, &own)
+    }
+
+    /// Robot time of the last cycle, ms.
+    pub fn now_ms(&self) -> u64 {
+        self.last_now_ms
     }
 
     /// The `GameController`'s referee (None: the body's own, if any).
@@ -241,6 +296,30 @@ impl Controller {
         self.stopped
     }
 
+    /// What the team is told about this robot.
+    fn own_state(&self, now_ms: u64) -> OwnState {
+        let gs = self.gm.state();
+        let pose = gs.pose_view();
+        let ball = self.lps.get(ObjectId::Ball);
+        let view = ball.view(now_ms, self.lps.started_ms());
+        let known = gs.ball_quality > 0.0;
+        OwnState {
+            x: pose.x,
+            y: pose.y,
+            theta: pose.theta,
+            pose_quality: pose.quality,
+            ball: known.then_some((gs.ball.x, gs.ball.y, view.age, gs.ball_quality)),
+            ball_distance: if view.anchoring > 0.0 {
+                Some(view.rho)
+            } else if known {
+                Some((gs.ball.x - pose.x).hypot(gs.ball.y - pose.y))
+            } else {
+                None
+            },
+            penalized: self.referee.penalized,
+        }
+    }
+
     fn chaos_inputs(&self, now_ms: u64) -> ChaosInputs {
         let started = self.lps.started_ms();
         let lost = self.camera.config.lost_below;
@@ -257,7 +336,29 @@ impl Controller {
                 source: gs.ball_source.name(),
             },
             ball_vel: (gs.ball_velocity.x, gs.ball_velocity.y),
-            mates: Vec::new(),
+            mates: self
+                .team
+                .as_ref()
+                .map(|t| {
+                    t.mates(now_ms)
+                        .map(|m| MateView {
+                            id: u32::from(m.msg.player),
+                            x: f64::from(m.msg.x),
+                            y: f64::from(m.msg.y),
+                            theta: f64::from(m.msg.theta),
+                            role: m.msg.role.map_or(0, Role::lua_value),
+                            ball_x: f64::from(m.msg.ball_x),
+                            ball_y: f64::from(m.msg.ball_y),
+                            age: now_ms.saturating_sub(m.heard_ms),
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
+            team_booking: self.team.is_some(),
+            ball_holder: self.team.as_ref().and_then(|t| {
+                t.holder(now_ms)
+                    .map(|p| (u32::from(p), p == self.config.player))
+            }),
             game_state: self.referee.lua_state(),
             role: Some(self.role),
             role_since_ms: self.role_since_ms,
@@ -317,6 +418,7 @@ impl Controller {
         }
         pass.hfsm_path = out.hfsm_path;
         pass.hfsm_transitions = out.hfsm_transitions;
+        pass.booking = out.booking;
         pass.log = out.log;
         pass
     }
@@ -354,6 +456,23 @@ impl Controller {
             .filter(|e| matches!(e, ScriptEvent::Rejected { .. }))
             .count();
         self.script_errors += (pass.errors.len() + rejections) as u64;
+        // 8. TCM: the team's view takes this cycle's booking calls, then
+        // decides the booking and the roles (messages go out after the
+        // cycle, by the transport).
+        self.last_now_ms = now;
+        self.own = self.own_state(now);
+        if let Some(team) = &mut self.team {
+            match pass.booking {
+                Some(true) => team.book(now),
+                Some(false) => team.release(),
+                None => {}
+            }
+            team.update(now, &self.own);
+            if team.role() != self.role {
+                self.role = team.role();
+                self.role_since_ms = now;
+            }
+        }
         // 6. Camera control.
         let head = self.camera.decide(&pass.needs, &self.lps, sense.head_pan);
         // 7. CM: a failed cycle stops the robot walking for that cycle.
@@ -427,6 +546,27 @@ impl Controller {
             hbm: pass.hbm,
             lua_instructions: self.host.instructions_used(),
             cycle_us: started.elapsed().as_micros() as u64,
+            team: self.team.as_ref().map(|t| TeamEntry {
+                ball_holder: t.holder(now).map(u32::from),
+                booking: match t.booking() {
+                    crate::tcm::BookingState::Idle => "idle",
+                    crate::tcm::BookingState::Requesting => "requesting",
+                    crate::tcm::BookingState::Holding => "holding",
+                }
+                .to_owned(),
+                mates: t
+                    .mates(now)
+                    .map(|m| {
+                        [
+                            f64::from(m.msg.player),
+                            f64::from(m.msg.x),
+                            f64::from(m.msg.y),
+                            f64::from(m.msg.theta),
+                            m.msg.role.map_or(0.0, |r| r.lua_value() as f64),
+                        ]
+                    })
+                    .collect(),
+            }),
         }
     }
 }

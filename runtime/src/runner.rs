@@ -210,6 +210,8 @@ pub struct SimRunner {
     link: Option<RobotLink>,
     last_logged_error: Option<(String, u64)>,
     gc: Option<crate::gamecontroller::GcReceiver>,
+    /// Team sockets: of the main robot, and of others by world index.
+    team_sockets: Vec<(Option<usize>, crate::tcm::udp::TeamSocket)>,
 }
 
 impl SimRunner {
@@ -295,7 +297,74 @@ impl SimRunner {
             link,
             last_logged_error: None,
             gc,
+            team_sockets: Vec::new(),
         })
+    }
+
+    /// Team communication for the main robot (`None`) or another robot
+    /// (its world index, from [`SimRunner::add_robot`]).
+    pub fn enable_team(
+        &mut self,
+        robot: Option<usize>,
+        config: crate::tcm::TcmConfig,
+        socket: crate::tcm::udp::TeamSocket,
+    ) {
+        if let Some(c) = self.controller_of(robot) {
+            c.enable_team(config);
+            self.team_sockets.push((robot, socket));
+        }
+    }
+
+    fn controller_of(&mut self, robot: Option<usize>) -> Option<&mut Controller> {
+        match robot {
+            None => Some(&mut self.controller),
+            Some(i) => self
+                .others
+                .iter_mut()
+                .find(|(index, _)| *index == i)
+                .map(|(_, c)| c),
+        }
+    }
+
+    /// Team messages in, before the cycles; the budget from the
+    /// `GameController` when it speaks.
+    fn team_receive(&mut self) {
+        let budget = self.gc.as_ref().and_then(|gc| {
+            let d = gc.current(Instant::now())?;
+            let (ours, _) = d.teams_for(gc.config().team)?;
+            Some((
+                u32::from(ours.message_budget),
+                u32::try_from(d.secs_remaining.max(0)).unwrap_or(0),
+            ))
+        });
+        let mut sockets = std::mem::take(&mut self.team_sockets);
+        for (robot, socket) in &mut sockets {
+            let msgs = socket.receive();
+            if let Some(c) = self.controller_of(*robot) {
+                let now = c.now_ms();
+                for m in msgs {
+                    c.team_receive(m, now);
+                }
+                if let (Some((left, secs)), Some(t)) = (budget, c.team_mut()) {
+                    t.set_budget(left, secs);
+                }
+            }
+        }
+        self.team_sockets = sockets;
+    }
+
+    /// Team messages out, after the cycles.
+    fn team_send(&mut self) {
+        let mut sockets = std::mem::take(&mut self.team_sockets);
+        for (robot, socket) in &mut sockets {
+            if let Some(c) = self.controller_of(*robot) {
+                let now = c.now_ms();
+                if let Some(m) = c.team_outgoing(now) {
+                    socket.send(&m);
+                }
+            }
+        }
+        self.team_sockets = sockets;
     }
 
     /// The `GameController` receiver, if one listens.
@@ -553,6 +622,7 @@ impl SimRunner {
     pub fn step(&mut self) -> Result<(CycleRecord, Truth), RunError> {
         self.serve_commands();
         self.poll_gamecontroller();
+        self.team_receive();
         let truth = self.truth();
         let record = {
             let mut body = self.world.body(self.robot);
@@ -563,6 +633,7 @@ impl SimRunner {
             let mut body = self.world.body(*index);
             controller.cycle(&mut body);
         }
+        self.team_send();
         self.publish(&record, &truth);
         // Bounded for endless runs (the embedded robot): the summary's
         // figures are over the last hour of cycles at most.

@@ -241,7 +241,16 @@ fn a_recorded_moment_replays_exactly_as_recorded() {
     // The panels show it: its cycle in the header and the timeline, its
     // anchoring in the LPS table.
     let header = format!("{} ({} µs)", expected.cycle, expected.cycle_us);
-    assert!(h.query_by_label(&header).is_some(), "header shows {header}");
+    if h.query_by_label(&header).is_none() {
+        let shown: Vec<String> = h
+            .query_all_by_label_contains("µs)")
+            .filter_map(|n| n.accesskit_node().label())
+            .collect();
+        let cursor = h.state().replay.as_ref().map(|r| r.cursor_ms);
+        panic!("header shows {shown:?}, not {header}; cursor {cursor:?}, t {t}");
+    }
+    // Nothing moved the cursor by itself.
+    assert_eq!(h.state().replay.as_ref().unwrap().cursor_ms, t);
     assert!(
         h.query_by_label(&format!("cycle {}", expected.cycle))
             .is_some()

@@ -38,7 +38,10 @@ pub fn frame(
             .collect(),
         state: record.game_state.clone(),
         role: record.role.name().to_owned(),
-        book: (false, None),
+        book: record
+            .team
+            .as_ref()
+            .map_or((false, None), |t| (t.ball_holder.is_some(), t.ball_holder)),
         lps: record
             .lps
             .iter()
@@ -73,7 +76,11 @@ pub fn frame(
         ],
         bsrc: record.ball.source.clone(),
         bvel: [round1(record.ball_vel.vx), round1(record.ball_vel.vy)],
-        mates: Vec::new(),
+        mates: record
+            .team
+            .as_ref()
+            .map(|t| t.mates.clone())
+            .unwrap_or_default(),
         sp: [
             round1(record.setpoints.vlin),
             round1(record.setpoints.vlat),

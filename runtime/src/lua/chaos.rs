@@ -59,6 +59,11 @@ pub struct ChaosInputs {
     /// Robot time when the role was assigned, ms.
     pub role_since_ms: u64,
     pub my_id: u32,
+    /// Team communication runs: booking is the team's (else it always
+    /// succeeds, SPEC §4.1).
+    pub team_booking: bool,
+    /// Who holds the ball as the team view says: (player, is it me).
+    pub ball_holder: Option<(u32, bool)>,
     /// Landmarks within this bearing (degrees) can be fixated by the head.
     pub head_reach_deg: f64,
 }
@@ -66,6 +71,8 @@ pub struct ChaosInputs {
 /// What the scripts asked for this cycle, across all behaviors run.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ChaosOutputs {
+    /// The last booking call this cycle: Some(true) book, Some(false) release.
+    pub booking: Option<bool>,
     /// Perceptual needs, each scaled by the activation of the chain that
     /// asserted it, combined by max.
     pub needs: Needs,
@@ -167,7 +174,7 @@ pub struct ChaosState {
     pub behavior_info: BehaviorInfo,
     /// Typed globals; survive script reloads.
     pub globals: Globals,
-    /// Ball booking (single-robot semantics until team communication).
+    /// Ball booking of a robot without teammates (always succeeds).
     pub ball_booked: bool,
     pub log_dropped: u64,
     /// The behavior chunk running now.
@@ -607,25 +614,43 @@ fn coordination(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
     ));
     functions.push((
         "bookBall",
+        // True when this robot holds the ball (with teammates, once the
+        // team has agreed; until then the request stands).
         lua.create_function(|lua, ()| {
             with_state(lua, |s| {
-                s.ball_booked = true;
-                true
+                s.outputs.booking = Some(true);
+                if s.inputs.team_booking {
+                    s.inputs.ball_holder.is_some_and(|(_, mine)| mine)
+                } else {
+                    s.ball_booked = true;
+                    true
+                }
             })
         })?,
     ));
     functions.push((
         "releaseBookedBall",
-        lua.create_function(|lua, ()| with_state(lua, |s| s.ball_booked = false))?,
+        lua.create_function(|lua, ()| {
+            with_state(lua, |s| {
+                s.outputs.booking = Some(false);
+                s.ball_booked = false;
+            })
+        })?,
     ));
     functions.push((
         "haveBookedBall",
         lua.create_function(|lua, ()| {
-            let (booked, me) = with_state(lua, |s| (s.ball_booked, s.inputs.my_id))?;
+            let holder = with_state(lua, |s| {
+                if s.inputs.team_booking {
+                    s.inputs.ball_holder.map(|(p, _)| p)
+                } else {
+                    s.ball_booked.then_some(s.inputs.my_id)
+                }
+            })?;
             let t = lua.create_table_with_capacity(0, 2)?;
-            t.set("booked", booked)?;
-            if booked {
-                t.set("owner", me)?;
+            t.set("booked", holder.is_some())?;
+            if let Some(owner) = holder {
+                t.set("owner", owner)?;
             }
             Ok(t)
         })?,

@@ -7,6 +7,7 @@
 
 pub mod message;
 pub mod team;
+pub mod udp;
 
 pub use message::{BookingState, TeamMessage};
 pub use team::{OwnState, TcmConfig, TeamState};

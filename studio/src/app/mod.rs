@@ -1401,12 +1401,15 @@ fn timeline(ui: &mut egui::Ui, r: &Replay, robot: Option<u32>, actions: &mut Vec
         }
         let mut pos = r.position_s();
         ui.spacing_mut().slider_width = 320.0;
-        let slider = ui.add(
-            egui::Slider::new(&mut pos, 0.0..=r.duration_s().max(0.001))
-                .fixed_decimals(1)
-                .suffix(" s")
-                .text(format!("of {:.1} s", r.duration_s())),
-        );
+        // No rounding of the value (a rounding slider moves the cursor by
+        // itself): the position is shown beside it.
+        let slider =
+            ui.add(egui::Slider::new(&mut pos, 0.0..=r.duration_s().max(0.001)).show_value(false));
+        ui.label(format!(
+            "{:.1} s of {:.1} s",
+            r.position_s(),
+            r.duration_s()
+        ));
         if slider.changed() {
             actions.push(Action::Replay(ReplayAction::Seek(
                 r.rec.start_ms + (pos * 1000.0).round() as u64,
