@@ -84,6 +84,33 @@ struct SimArgs {
 enum Command {
     /// Run one simulated robot headless and print a JSON summary line.
     Sim(Box<SimArgs>),
+    /// Play a simulated match: two teams of robot runtimes in one world,
+    /// refereed through real GameController packets; prints a JSON summary.
+    Match {
+        /// The home field players' HFSM project.
+        #[arg(long)]
+        home: PathBuf,
+        /// The away field players' HFSM project.
+        #[arg(long)]
+        away: PathBuf,
+        /// The goalkeepers' HFSM (default: projects/goalie.hfsm.json).
+        #[arg(long)]
+        goalie: Option<PathBuf>,
+        /// Robots per team, the goalkeeper included.
+        #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=5))]
+        players: u8,
+        #[arg(long, default_value_t = 10.0)]
+        minutes: f64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long)]
+        realtime: bool,
+        /// Serve studios: robot k (home first) on 127.0.0.1:BASE+k.
+        #[arg(long)]
+        listen_base: Option<u16>,
+        #[arg(long)]
+        behaviors: Option<PathBuf>,
+    },
     /// Fuzzy-logic tools.
     Fuzzy {
         #[command(subcommand)]
@@ -266,6 +293,38 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Sim(args) => sim(*args),
+        Command::Match {
+            home,
+            away,
+            goalie,
+            players,
+            minutes,
+            seed,
+            realtime,
+            listen_base,
+            behaviors,
+        } => {
+            anyhow::ensure!(
+                minutes > 0.0 && minutes.is_finite(),
+                "--minutes must be a positive number"
+            );
+            let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
+            let goalie =
+                goalie.unwrap_or_else(|| scenario::default_projects_dir().join("goalie.hfsm.json"));
+            let mut config = crate::matchplay::MatchConfig::new(home, away, goalie, dir);
+            config.players = players;
+            config.minutes = minutes;
+            config.seed = seed;
+            config.realtime = realtime;
+            config.listen_base = listen_base;
+            let mut m = crate::matchplay::Match::new(config).context("cannot start the match")?;
+            for (k, a) in m.link_addrs().iter().enumerate() {
+                eprintln!("robot {k} serves studios on {a}");
+            }
+            let summary = m.run();
+            println!("{}", serde_json::to_string(&summary)?);
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Fuzzy {
             command:
                 FuzzyCommand::Eval {

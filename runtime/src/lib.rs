@@ -24,6 +24,7 @@ pub mod hbm;
 pub mod hfsm;
 pub mod link;
 pub mod lua;
+pub mod matchplay;
 pub mod objects;
 pub mod pam;
 pub mod rng;

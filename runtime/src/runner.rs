@@ -521,61 +521,7 @@ impl SimRunner {
     }
 
     fn apply(&mut self, cmd: CommandKind) -> Result<String, Rejection> {
-        let refuse = |message: String| Rejection {
-            file: None,
-            line: None,
-            column: None,
-            message,
-        };
-        let exists = |c: &Controller, name: &str| c.host().store().path_of(name).is_file();
-        match cmd {
-            CommandKind::Push { name, source, .. } => {
-                match self.controller.host_mut().replace(&name, &source) {
-                    Ok(version) => Ok(format!(
-                        "{name} v{version} in place (compiled, saved as {name}.lua)"
-                    )),
-                    Err(e) => {
-                        let column = if e.kind == crate::lua::ScriptErrorKind::Syntax {
-                            crate::lua::syntax::check_source(&source)
-                                .err()
-                                .map(|s| s.column)
-                        } else {
-                            None
-                        };
-                        Err(Rejection {
-                            file: Some(format!("{name}.lua")),
-                            line: e.line,
-                            column,
-                            message: e.message,
-                        })
-                    }
-                }
-            }
-            CommandKind::RunBehavior(name) => {
-                if !exists(&self.controller, &name) {
-                    return Err(refuse(format!("this robot has no behavior {name}")));
-                }
-                self.controller.set_high_level(None);
-                self.controller.set_behavior(&name);
-                self.controller.set_stopped(false);
-                Ok(format!("running {name} alone"))
-            }
-            CommandKind::RunHfsm(name) => {
-                if !exists(&self.controller, &name) {
-                    return Err(refuse(format!(
-                        "this robot has no HFSM {name} (push it first)"
-                    )));
-                }
-                self.controller.set_high_level(Some(name.clone()));
-                self.controller.set_behavior("");
-                self.controller.set_stopped(false);
-                Ok(format!("running the HFSM {name}"))
-            }
-            CommandKind::Stop => {
-                self.controller.set_stopped(true);
-                Ok("stopped: set-points zero until a run command".into())
-            }
-        }
+        apply_command(&mut self.controller, cmd)
     }
 
     /// Telemetry and log lines of a cycle to the studios.
@@ -756,6 +702,66 @@ impl SimRunner {
                 estimate: gs.pose.pose.into(),
             },
             cycle_us: CycleTimes { median, max },
+        }
+    }
+}
+
+/// Carry out a studio's command on a robot's controller (at a cycle
+/// boundary): push, run alone, run an HFSM, stop.
+pub fn apply_command(controller: &mut Controller, cmd: CommandKind) -> Result<String, Rejection> {
+    let refuse = |message: String| Rejection {
+        file: None,
+        line: None,
+        column: None,
+        message,
+    };
+    let exists = |c: &Controller, name: &str| c.host().store().path_of(name).is_file();
+    match cmd {
+        CommandKind::Push { name, source, .. } => {
+            match controller.host_mut().replace(&name, &source) {
+                Ok(version) => Ok(format!(
+                    "{name} v{version} in place (compiled, saved as {name}.lua)"
+                )),
+                Err(e) => {
+                    let column = if e.kind == crate::lua::ScriptErrorKind::Syntax {
+                        crate::lua::syntax::check_source(&source)
+                            .err()
+                            .map(|s| s.column)
+                    } else {
+                        None
+                    };
+                    Err(Rejection {
+                        file: Some(format!("{name}.lua")),
+                        line: e.line,
+                        column,
+                        message: e.message,
+                    })
+                }
+            }
+        }
+        CommandKind::RunBehavior(name) => {
+            if !exists(controller, &name) {
+                return Err(refuse(format!("this robot has no behavior {name}")));
+            }
+            controller.set_high_level(None);
+            controller.set_behavior(&name);
+            controller.set_stopped(false);
+            Ok(format!("running {name} alone"))
+        }
+        CommandKind::RunHfsm(name) => {
+            if !exists(controller, &name) {
+                return Err(refuse(format!(
+                    "this robot has no HFSM {name} (push it first)"
+                )));
+            }
+            controller.set_high_level(Some(name.clone()));
+            controller.set_behavior("");
+            controller.set_stopped(false);
+            Ok(format!("running the HFSM {name}"))
+        }
+        CommandKind::Stop => {
+            controller.set_stopped(true);
+            Ok("stopped: set-points zero until a run command".into())
         }
     }
 }

@@ -19,6 +19,9 @@ pub struct Sides {
 /// A penalised player: side, player number (1-based), seconds left.
 pub type Penalty = (Team, u8, u8);
 
+/// Team messages per team and game in the SPL.
+pub const SPL_MESSAGE_BUDGET: u16 = 1200;
+
 /// SPL `PENALTY_SPL_ILLEGAL_POSITION`, what the built-in referee gives.
 pub const PENALTY_ILLEGAL_POSITION: u8 = 4;
 
@@ -28,6 +31,8 @@ pub struct GcSender {
     sides: Sides,
     packet_number: u8,
     pub sent: u64,
+    /// Team messages each side may still send (home, away).
+    pub budgets: [u16; 2],
 }
 
 impl GcSender {
@@ -42,6 +47,7 @@ impl GcSender {
             sides,
             packet_number: 0,
             sent: 0,
+            budgets: [SPL_MESSAGE_BUDGET; 2],
         })
     }
 
@@ -78,7 +84,10 @@ impl GcSender {
                 goalkeeper_colour: 2 + u8::from(side != Team::Home),
                 goalkeeper: 1,
                 score: u8::try_from(score).unwrap_or(u8::MAX),
-                message_budget: 1200,
+                message_budget: match side {
+                    Team::Home => self.budgets[0],
+                    Team::Away => self.budgets[1],
+                },
                 players,
                 ..TeamInfo::default()
             }

@@ -327,10 +327,12 @@ impl TeamState {
 
     /// The gap between two messages that the budget allows (ms).
     fn period_now(&self) -> Option<u64> {
+        let players = 1 + self.mates.len() as u64;
         match self.budget {
-            Some((0, _)) => None,
+            // The GameController's count lags: keep two messages a robot
+            // in reserve so the team never goes over.
+            Some((left, _)) if u64::from(left) <= 2 * players => None,
             Some((left, secs)) => {
-                let players = 1 + self.mates.len() as u64;
                 let per_robot = u64::from(left) / players.max(1);
                 let spread = u64::from(secs) * 1000 / per_robot.max(1);
                 Some(self.config.period_ms.max(spread))
@@ -609,8 +611,14 @@ mod tests {
             .filter(|k| t.outgoing(k * CYCLE, &own).is_some())
             .count();
         assert_eq!(sent, 10, "20 s at one message per 2 s");
-        t.set_budget(0, 100);
-        assert!((0..50u64).all(|k| t.outgoing(30_000 + k * CYCLE, &own).is_none()));
+        // A spent budget, or the last few messages kept in reserve
+        // (two a robot): silence.
+        for left in [0, 4] {
+            t.set_budget(left, 100);
+            assert!((0..50u64).all(|k| t.outgoing(30_000 + k * CYCLE, &own).is_none()));
+        }
+        t.set_budget(5, 1);
+        assert!((0..50u64).any(|k| t.outgoing(40_000 + k * CYCLE, &own).is_some()));
         // Other teams' messages and our own echo are not teammates.
         t.receive(
             TeamMessage {

@@ -1,0 +1,533 @@
+//! Simulated matches: two teams of robot runtimes — each its own
+//! controller and Lua state, its own team socket, `GameController`
+//! receiver and (with a listen base) studio link — in one simulated
+//! world, refereed by the built-in referee through real `GameController`
+//! packets over loopback.
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+
+use crate::cycle::{Controller, ControllerConfig};
+use crate::game::Team;
+use crate::gamecontroller::sender::{GcSender, SPL_MESSAGE_BUDGET, Sides};
+use crate::gamecontroller::{GcConfig, GcReceiver};
+use crate::geometry::Pose;
+use crate::link::{LinkConfig, RobotLink};
+use crate::lua::{LoadStrategy, ScriptStore};
+use crate::role::Role;
+use crate::runner::{RunError, apply_command, hfsm_script_name};
+use crate::sim::world::{SimConfig, World, WorldEvent};
+use crate::tcm::udp::TeamSocket;
+use crate::tcm::{BookingState, TcmConfig};
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct MatchConfig {
+    /// The field players' HFSM of each side.
+    pub home: PathBuf,
+    pub away: PathBuf,
+    /// The goalkeeper's HFSM (both sides).
+    pub goalie: PathBuf,
+    /// Robots per team, the goalkeeper included.
+    pub players: u8,
+    pub minutes: f64,
+    pub seed: u64,
+    pub realtime: bool,
+    pub behaviors_dir: PathBuf,
+    /// Studio links on `127.0.0.1:<base + k>` for robot k (0-based).
+    pub listen_base: Option<u16>,
+    /// SPL team numbers.
+    pub home_team: u8,
+    pub away_team: u8,
+}
+
+impl MatchConfig {
+    pub fn new(home: PathBuf, away: PathBuf, goalie: PathBuf, behaviors_dir: PathBuf) -> Self {
+        Self {
+            home,
+            away,
+            goalie,
+            players: 4,
+            minutes: 10.0,
+            seed: 1,
+            realtime: false,
+            behaviors_dir,
+            listen_base: None,
+            home_team: 1,
+            away_team: 2,
+        }
+    }
+}
+
+/// One robot of the match.
+struct Player {
+    world_index: usize,
+    team: Team,
+    controller: Controller,
+    tcm: TeamSocket,
+    gc: GcReceiver,
+    link: Option<RobotLink>,
+    cycle_us: Vec<u64>,
+}
+
+#[derive(Debug, Clone, Copy, Serialize, Default, PartialEq)]
+pub struct PerTeam<T> {
+    pub home: T,
+    pub away: T,
+}
+
+impl<T> PerTeam<T> {
+    fn get_mut(&mut self, t: Team) -> &mut T {
+        match t {
+            Team::Home => &mut self.home,
+            Team::Away => &mut self.away,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RobotSummary {
+    pub team: &'static str,
+    pub player: u8,
+    pub cycle_us_median: u64,
+    pub cycle_us_max: u64,
+    pub role_switches: u64,
+    pub messages_sent: u64,
+    pub script_errors: u64,
+}
+
+/// What `robot match` prints.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct MatchSummary {
+    pub seed: u64,
+    pub sim_seconds: f64,
+    pub wall_seconds: f64,
+    pub score: PerTeam<u32>,
+    /// Share of cycles in which a robot of the side was nearest the ball.
+    pub possession: PerTeam<f64>,
+    /// Kicks that touched the ball.
+    pub shots: PerTeam<u64>,
+    pub role_switches: PerTeam<u64>,
+    /// Share of playing cycles with zero or two or more attackers.
+    pub attacker_conflicts: PerTeam<f64>,
+    /// Cycles in which two robots of a side both held the ball.
+    pub booking_conflicts: PerTeam<u64>,
+    /// Team messages sent, and the share of the SPL budget (1200) used.
+    pub messages: PerTeam<u64>,
+    pub budget_used: PerTeam<f64>,
+    pub gamecontroller_packets: u64,
+    pub robots: Vec<RobotSummary>,
+}
+
+/// Where the robots start: the goalkeeper in its goal, the others spread
+/// over their half (home attacks +x).
+fn start_pose(team: Team, player: u8) -> Pose {
+    let (x, y) = match player {
+        1 => (-2600.0, 0.0),
+        2 => (-1200.0, 0.0),
+        3 => (-1800.0, 900.0),
+        4 => (-1800.0, -900.0),
+        p => (-900.0, if p % 2 == 0 { 600.0 } else { -600.0 }),
+    };
+    match team {
+        Team::Home => Pose::new(x, y, 0.0),
+        Team::Away => Pose::new(-x, -y, std::f64::consts::PI),
+    }
+}
+
+/// One robot runtime of the match: its controller running `hfsm`, its
+/// team socket, `GameController` receiver and studio link.
+fn start_player(
+    config: &MatchConfig,
+    world: &mut World,
+    sim: &SimConfig,
+    team: Team,
+    number: u8,
+    k: u16,
+) -> Result<Player, RunError> {
+    let pose = start_pose(team, number);
+    let world_index = world.add_robot(team, number, pose);
+    let hfsm = if number == 1 {
+        &config.goalie
+    } else if team == Team::Home {
+        &config.home
+    } else {
+        &config.away
+    };
+    let mut store = ScriptStore::new(&config.behaviors_dir, LoadStrategy::Bytecode);
+    let name = hfsm_script_name(hfsm);
+    store.register_external(&name, hfsm.clone());
+    let controller = Controller::new(
+        ControllerConfig {
+            behavior: String::new(),
+            high_level: Some(name),
+            id: world_index as u32,
+            team,
+            player: number,
+            seed: config.seed.wrapping_add(1000 * world_index as u64),
+            field: sim.field.clone(),
+            half_fov_deg: sim.camera.fov_deg / 2.0,
+            ..ControllerConfig::default()
+        },
+        store,
+    )?;
+    let spl_team = match team {
+        Team::Home => config.home_team,
+        Team::Away => config.away_team,
+    };
+    let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
+    let tcm = TeamSocket::bind(loopback, Vec::new()).map_err(|source| RunError::Listen {
+        addr: "127.0.0.1:0 (team socket)".into(),
+        source,
+    })?;
+    let gc = GcReceiver::bind(GcConfig {
+        port: 0,
+        ..GcConfig::new(spl_team, number)
+    })
+    .map_err(|source| RunError::Listen {
+        addr: "0.0.0.0:0 (GameController)".into(),
+        source,
+    })?;
+    let link = match config.listen_base {
+        Some(base) => {
+            let listen = SocketAddr::from(([127, 0, 0, 1], base + k));
+            Some(
+                RobotLink::start(LinkConfig {
+                    listen,
+                    key: None,
+                    robot_id: world_index as u32,
+                    team: match team {
+                        Team::Home => "home".into(),
+                        Team::Away => "away".into(),
+                    },
+                    player: number,
+                    script_cache: LoadStrategy::Bytecode.name().into(),
+                    behaviors_dir: config.behaviors_dir.clone(),
+                })
+                .map_err(|source| RunError::Listen {
+                    addr: listen.to_string(),
+                    source,
+                })?,
+            )
+        }
+        None => None,
+    };
+    let mut controller = controller;
+    controller.enable_team(TcmConfig::new(spl_team, number));
+    Ok(Player {
+        world_index,
+        team,
+        controller,
+        tcm,
+        gc,
+        link,
+        cycle_us: Vec::new(),
+    })
+}
+
+pub struct Match {
+    pub config: MatchConfig,
+    pub world: World,
+    players: Vec<Player>,
+    gc: GcSender,
+    cycles: u64,
+    playing_cycles: u64,
+    possession: PerTeam<u64>,
+    shots: PerTeam<u64>,
+    attacker_conflicts: PerTeam<u64>,
+    booking_conflicts: PerTeam<u64>,
+    started: Instant,
+}
+
+const PERIOD_MS: u64 = 100;
+/// The `GameController` sends twice a second.
+const GC_EVERY: u64 = 5;
+
+impl Match {
+    pub fn new(config: MatchConfig) -> Result<Match, RunError> {
+        if !config.behaviors_dir.is_dir() {
+            return Err(RunError::NoBehaviors(
+                config.behaviors_dir.display().to_string(),
+            ));
+        }
+        for p in [&config.home, &config.away, &config.goalie] {
+            if !p.is_file() {
+                return Err(RunError::NoHfsm(p.display().to_string()));
+            }
+        }
+        let sim = SimConfig::default();
+        let mut world = World::new(sim.clone(), config.seed);
+        world.place_ball(crate::geometry::Point::new(0.0, 0.0));
+        let mut players = Vec::new();
+        let mut k = 0u16;
+        for team in [Team::Home, Team::Away] {
+            for number in 1..=config.players {
+                players.push(start_player(&config, &mut world, &sim, team, number, k)?);
+                k += 1;
+            }
+        }
+        // Every robot sends to its teammates' sockets.
+        let addrs: Vec<(Team, SocketAddr)> = players
+            .iter()
+            .map(|p| {
+                (
+                    p.team,
+                    p.tcm
+                        .local_addr()
+                        .unwrap_or(SocketAddr::from(([127, 0, 0, 1], 0))),
+                )
+            })
+            .collect();
+        for (i, p) in players.iter_mut().enumerate() {
+            let peers = addrs
+                .iter()
+                .enumerate()
+                .filter(|(j, (t, _))| *j != i && *t == p.team)
+                .map(|(_, (_, a))| *a)
+                .collect();
+            p.tcm.set_peers(peers);
+        }
+        let targets = players
+            .iter()
+            .map(|p| SocketAddr::from(([127, 0, 0, 1], p.gc.local_port())))
+            .collect();
+        let gc = GcSender::new(
+            targets,
+            Sides {
+                home_team: config.home_team,
+                away_team: config.away_team,
+                players_per_team: config.players,
+            },
+        )
+        .map_err(|source| RunError::Listen {
+            addr: "0.0.0.0:0 (built-in GameController)".into(),
+            source,
+        })?;
+        Ok(Match {
+            config,
+            world,
+            players,
+            gc,
+            cycles: 0,
+            playing_cycles: 0,
+            possession: PerTeam::default(),
+            shots: PerTeam::default(),
+            attacker_conflicts: PerTeam::default(),
+            booking_conflicts: PerTeam::default(),
+            started: Instant::now(),
+        })
+    }
+
+    /// Studio link addresses, robot by robot.
+    pub fn link_addrs(&self) -> Vec<SocketAddr> {
+        self.players
+            .iter()
+            .filter_map(|p| p.link.as_ref().map(RobotLink::local_addr))
+            .collect()
+    }
+
+    /// One control cycle of every robot, then physics for one period.
+    pub fn step(&mut self) {
+        if self.cycles.is_multiple_of(GC_EVERY) {
+            // The GameController counts the team messages it hears.
+            let sent = |team: Team| -> u64 {
+                self.players
+                    .iter()
+                    .filter(|p| p.team == team)
+                    .filter_map(|p| p.controller.team().map(|t| t.stats.sent))
+                    .sum()
+            };
+            let left = |team| {
+                u16::try_from(u64::from(SPL_MESSAGE_BUDGET).saturating_sub(sent(team))).unwrap_or(0)
+            };
+            self.gc.budgets = [left(Team::Home), left(Team::Away)];
+            self.gc.send(&self.world.referee, Team::Home, &[]);
+        }
+        let now = Instant::now();
+        for p in &mut self.players {
+            while let Some(cmd) = p.link.as_mut().and_then(RobotLink::try_command) {
+                let result = apply_command(&mut p.controller, cmd.kind);
+                if let Some(link) = &p.link {
+                    link.reply(cmd.ticket, result);
+                }
+            }
+            p.gc.poll(now);
+            p.controller.set_referee_override(p.gc.referee(now, p.team));
+            let budget = p.gc.current(now).and_then(|d| {
+                let (ours, _) = d.teams_for(p.gc.config().team)?;
+                Some((
+                    u32::from(ours.message_budget),
+                    u32::try_from(d.secs_remaining.max(0)).unwrap_or(0),
+                ))
+            });
+            if let (Some((left, secs)), Some(t)) = (budget, p.controller.team_mut()) {
+                t.set_budget(left, secs);
+            }
+            let t = p.controller.now_ms();
+            for m in p.tcm.receive() {
+                p.controller.team_receive(m, t);
+            }
+            let record = {
+                let mut body = self.world.body(p.world_index);
+                p.controller.cycle(&mut body)
+            };
+            p.cycle_us.push(record.cycle_us);
+            if let Some(m) = p.controller.team_outgoing(record.t_ms) {
+                p.tcm.send(&m);
+            }
+            if let Some(link) = &p.link {
+                let mut frame = crate::link::frame::frame(
+                    &record,
+                    p.world_index as u32,
+                    p.controller.script_errors(),
+                    p.controller.stopped(),
+                );
+                let w = &self.world.robots[p.world_index];
+                frame.truth = Some([
+                    w.pose.x,
+                    w.pose.y,
+                    w.pose.theta.to_degrees(),
+                    self.world.ball.position.x,
+                    self.world.ball.position.y,
+                ]);
+                link.set_state(record.t_ms, p.controller.config.high_level.clone());
+                link.publish(frame);
+                link.log(crate::link::frame::log_lines(&record));
+            }
+        }
+        self.account();
+        self.world.advance(PERIOD_MS as f64 / 1000.0);
+        for e in self.world.take_events() {
+            if let WorldEvent::Kick {
+                robot, hit: true, ..
+            } = e
+                && let Some(w) = self.world.robots.get(robot as usize)
+            {
+                *self.shots.get_mut(w.team) += 1;
+            }
+        }
+        self.cycles += 1;
+    }
+
+    /// Possession, attackers and booking holders of this cycle.
+    fn account(&mut self) {
+        let ball = self.world.ball.position;
+        let nearest = self
+            .world
+            .robots
+            .iter()
+            .min_by(|a, b| {
+                let da = (a.pose.x - ball.x).hypot(a.pose.y - ball.y);
+                let db = (b.pose.x - ball.x).hypot(b.pose.y - ball.y);
+                da.total_cmp(&db)
+            })
+            .map(|w| w.team);
+        if let Some(t) = nearest {
+            *self.possession.get_mut(t) += 1;
+        }
+        if self.world.referee.state != crate::game::GameState::Playing {
+            return;
+        }
+        self.playing_cycles += 1;
+        for team in [Team::Home, Team::Away] {
+            let of_team = || self.players.iter().filter(move |p| p.team == team);
+            let attackers = of_team()
+                .filter(|p| {
+                    p.controller
+                        .team()
+                        .is_some_and(|t| t.role() == Role::Attacker)
+                })
+                .count();
+            if attackers != 1 {
+                *self.attacker_conflicts.get_mut(team) += 1;
+            }
+            let holders = of_team()
+                .filter(|p| {
+                    p.controller
+                        .team()
+                        .is_some_and(|t| t.booking() == BookingState::Holding)
+                })
+                .count();
+            if holders > 1 {
+                *self.booking_conflicts.get_mut(team) += 1;
+            }
+        }
+    }
+
+    /// Play the whole match (real time with `realtime`).
+    pub fn run(&mut self) -> MatchSummary {
+        let cycles = (self.config.minutes * 60.0 * 1000.0 / PERIOD_MS as f64).round() as u64;
+        let period = Duration::from_millis(PERIOD_MS);
+        let start = Instant::now();
+        for k in 0..cycles {
+            self.step();
+            if self.config.realtime {
+                let next = start + period * (k as u32 + 1);
+                if let Some(wait) = next.checked_duration_since(Instant::now()) {
+                    std::thread::sleep(wait);
+                }
+            }
+        }
+        self.summary()
+    }
+
+    pub fn summary(&self) -> MatchSummary {
+        let total = self.cycles.max(1) as f64;
+        let playing = self.playing_cycles.max(1) as f64;
+        let mut messages = PerTeam::default();
+        let mut role_switches = PerTeam::default();
+        let robots = self
+            .players
+            .iter()
+            .map(|p| {
+                let stats = p.controller.team().map(|t| t.stats).unwrap_or_default();
+                *messages.get_mut(p.team) += stats.sent;
+                *role_switches.get_mut(p.team) += stats.role_switches;
+                let mut c = p.cycle_us.clone();
+                c.sort_unstable();
+                RobotSummary {
+                    team: match p.team {
+                        Team::Home => "home",
+                        Team::Away => "away",
+                    },
+                    player: p.controller.config.player,
+                    cycle_us_median: c.get(c.len() / 2).copied().unwrap_or(0),
+                    cycle_us_max: c.last().copied().unwrap_or(0),
+                    role_switches: stats.role_switches,
+                    messages_sent: stats.sent,
+                    script_errors: p.controller.script_errors(),
+                }
+            })
+            .collect();
+        let budget = |m: u64| m as f64 / f64::from(SPL_MESSAGE_BUDGET);
+        MatchSummary {
+            seed: self.config.seed,
+            sim_seconds: self.world.time_s(),
+            wall_seconds: self.started.elapsed().as_secs_f64(),
+            score: PerTeam {
+                home: self.world.referee.home_score,
+                away: self.world.referee.away_score,
+            },
+            possession: PerTeam {
+                home: self.possession.home as f64 / total,
+                away: self.possession.away as f64 / total,
+            },
+            shots: self.shots,
+            role_switches,
+            attacker_conflicts: PerTeam {
+                home: self.attacker_conflicts.home as f64 / playing,
+                away: self.attacker_conflicts.away as f64 / playing,
+            },
+            booking_conflicts: self.booking_conflicts,
+            budget_used: PerTeam {
+                home: budget(messages.home),
+                away: budget(messages.away),
+            },
+            messages,
+            gamecontroller_packets: self.gc.sent,
+            robots,
+        }
+    }
+}
