@@ -10,6 +10,7 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
+use crate::body::{Actuation, Body, Sensation};
 use crate::cycle::{Controller, ControllerConfig};
 use crate::game::Team;
 use crate::gamecontroller::sender::{GcSender, SPL_MESSAGE_BUDGET, Sides};
@@ -70,6 +71,76 @@ struct Player {
     gc: GcReceiver,
     link: Option<RobotLink>,
     cycle_us: Vec<u64>,
+}
+
+/// A body that is a cycle's sensation in and its actuation out: robots
+/// think in parallel while the world waits.
+struct BufferedBody {
+    sense: Option<Sensation>,
+    actuation: Actuation,
+}
+
+impl Body for BufferedBody {
+    fn sense(&mut self) -> Sensation {
+        self.sense.take().unwrap_or_default()
+    }
+
+    fn actuate(&mut self, actuation: &Actuation) {
+        self.actuation = *actuation;
+    }
+}
+
+impl Player {
+    /// One control cycle on `sense`: commands from studios, the
+    /// `GameController`, team messages in, the cycle, team message out,
+    /// telemetry. Returns what the body should do.
+    fn think(&mut self, now: Instant, sense: Sensation, truth: [f64; 5]) -> Actuation {
+        while let Some(cmd) = self.link.as_mut().and_then(RobotLink::try_command) {
+            let result = apply_command(&mut self.controller, cmd.kind);
+            if let Some(link) = &self.link {
+                link.reply(cmd.ticket, result);
+            }
+        }
+        self.gc.poll(now);
+        self.controller
+            .set_referee_override(self.gc.referee(now, self.team));
+        let budget = self.gc.current(now).and_then(|d| {
+            let (ours, _) = d.teams_for(self.gc.config().team)?;
+            Some((
+                u32::from(ours.message_budget),
+                u32::try_from(d.secs_remaining.max(0)).unwrap_or(0),
+            ))
+        });
+        if let (Some((left, secs)), Some(t)) = (budget, self.controller.team_mut()) {
+            t.set_budget(left, secs);
+        }
+        let t = self.controller.now_ms();
+        for m in self.tcm.receive() {
+            self.controller.team_receive(m, t);
+        }
+        let mut body = BufferedBody {
+            sense: Some(sense),
+            actuation: Actuation::default(),
+        };
+        let record = self.controller.cycle(&mut body);
+        self.cycle_us.push(record.cycle_us);
+        if let Some(m) = self.controller.team_outgoing(record.t_ms) {
+            self.tcm.send(&m);
+        }
+        if let Some(link) = &self.link {
+            let mut frame = crate::link::frame::frame(
+                &record,
+                self.world_index as u32,
+                self.controller.script_errors(),
+                self.controller.stopped(),
+            );
+            frame.truth = Some(truth);
+            link.set_state(record.t_ms, self.controller.config.high_level.clone());
+            link.publish(frame);
+            link.log(crate::link::frame::log_lines(&record));
+        }
+        body.actuation
+    }
 }
 
 #[derive(Debug, Clone, Copy, Serialize, Default, PartialEq)]
@@ -346,56 +417,57 @@ impl Match {
             self.gc.send(&self.world.referee, Team::Home, &[]);
         }
         let now = Instant::now();
-        for p in &mut self.players {
-            while let Some(cmd) = p.link.as_mut().and_then(RobotLink::try_command) {
-                let result = apply_command(&mut p.controller, cmd.kind);
-                if let Some(link) = &p.link {
-                    link.reply(cmd.ticket, result);
-                }
-            }
-            p.gc.poll(now);
-            p.controller.set_referee_override(p.gc.referee(now, p.team));
-            let budget = p.gc.current(now).and_then(|d| {
-                let (ours, _) = d.teams_for(p.gc.config().team)?;
-                Some((
-                    u32::from(ours.message_budget),
-                    u32::try_from(d.secs_remaining.max(0)).unwrap_or(0),
-                ))
-            });
-            if let (Some((left, secs)), Some(t)) = (budget, p.controller.team_mut()) {
-                t.set_budget(left, secs);
-            }
-            let t = p.controller.now_ms();
-            for m in p.tcm.receive() {
-                p.controller.team_receive(m, t);
-            }
-            let record = {
-                let mut body = self.world.body(p.world_index);
-                p.controller.cycle(&mut body)
-            };
-            p.cycle_us.push(record.cycle_us);
-            if let Some(m) = p.controller.team_outgoing(record.t_ms) {
-                p.tcm.send(&m);
-            }
-            if let Some(link) = &p.link {
-                let mut frame = crate::link::frame::frame(
-                    &record,
-                    p.world_index as u32,
-                    p.controller.script_errors(),
-                    p.controller.stopped(),
-                );
+        // Sense in a fixed order (the world's randomness stays
+        // reproducible), think in parallel (every robot has its own
+        // controller and Lua state), act in the same order.
+        let sensed: Vec<Sensation> = self
+            .players
+            .iter()
+            .map(|p| self.world.body(p.world_index).sense())
+            .collect();
+        let truth: Vec<[f64; 5]> = self
+            .players
+            .iter()
+            .map(|p| {
                 let w = &self.world.robots[p.world_index];
-                frame.truth = Some([
+                [
                     w.pose.x,
                     w.pose.y,
                     w.pose.theta.to_degrees(),
                     self.world.ball.position.x,
                     self.world.ball.position.y,
-                ]);
-                link.set_state(record.t_ms, p.controller.config.high_level.clone());
-                link.publish(frame);
-                link.log(crate::link::frame::log_lines(&record));
-            }
+                ]
+            })
+            .collect();
+        let mut work: Vec<(&mut Player, Sensation, [f64; 5])> = self
+            .players
+            .iter_mut()
+            .zip(sensed)
+            .zip(truth)
+            .map(|((p, s), t)| (p, s, t))
+            .collect();
+        let threads = std::thread::available_parallelism()
+            .map_or(1, usize::from)
+            .min(4);
+        let chunk = work.len().div_ceil(threads).max(1);
+        let actions: Vec<Actuation> = std::thread::scope(|scope| {
+            let handles: Vec<_> = work
+                .chunks_mut(chunk)
+                .map(|part| {
+                    scope.spawn(move || {
+                        part.iter_mut()
+                            .map(|(p, sense, truth)| p.think(now, std::mem::take(sense), *truth))
+                            .collect::<Vec<_>>()
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .flat_map(|h| h.join().unwrap_or_default())
+                .collect()
+        });
+        for (p, a) in self.players.iter().zip(&actions) {
+            self.world.body(p.world_index).actuate(a);
         }
         self.account();
         self.world.advance(PERIOD_MS as f64 / 1000.0);

@@ -106,6 +106,11 @@ pub struct TeamState {
     /// Team messages the team may still send, and seconds left (from the
     /// `GameController`), if known.
     budget: Option<(u32, u32)>,
+    /// What our last message said about us: the roles are decided on
+    /// what every teammate has been told, so that all decide alike.
+    told: Option<OwnState>,
+    /// The `GameController`'s last count (to notice a new one).
+    gc_budget: Option<u32>,
     pub stats: TcmStats,
 }
 
@@ -122,6 +127,8 @@ impl TeamState {
             role: Role::for_player(config.player),
             role_since_ms: 0,
             budget: None,
+            told: None,
+            gc_budget: None,
             stats: TcmStats::default(),
         }
     }
@@ -133,6 +140,9 @@ impl TeamState {
             return;
         }
         self.stats.received += 1;
+        if let Some((left, _)) = &mut self.budget {
+            *left = left.saturating_sub(1);
+        }
         self.mates.insert(
             msg.player,
             Mate {
@@ -142,9 +152,21 @@ impl TeamState {
         );
     }
 
-    /// Teammates heard within the timeout.
+    /// The message period the budget allows now (ms; the configured one
+    /// when the budget is unknown or spent).
+    fn period(&self) -> u64 {
+        self.period_now().unwrap_or(self.config.period_ms)
+    }
+
+    /// How long a teammate counts as alive: the timeout, or three of the
+    /// team's message periods when the budget stretches them further.
+    fn alive_ms(&self) -> u64 {
+        self.config.mate_timeout_ms.max(3 * self.period())
+    }
+
+    /// Teammates heard recently enough to count (see `alive_ms`).
     pub fn mates(&self, now_ms: u64) -> impl Iterator<Item = &Mate> {
-        let timeout = self.config.mate_timeout_ms;
+        let timeout = self.alive_ms();
         self.mates
             .values()
             .filter(move |m| now_ms.saturating_sub(m.heard_ms) < timeout)
@@ -202,8 +224,16 @@ impl TeamState {
         }
     }
 
+    /// The `GameController`'s count of the team's messages left. Between
+    /// two of its updates every message sent or heard counts down our own
+    /// estimate, so the team does not overshoot while the count lags.
     pub fn set_budget(&mut self, messages_left: u32, secs_left: u32) {
-        self.budget = Some((messages_left, secs_left));
+        let est = match (self.budget, self.gc_budget) {
+            (Some((est, _)), Some(last)) if last == messages_left => est.min(messages_left),
+            _ => messages_left,
+        };
+        self.gc_budget = Some(messages_left);
+        self.budget = Some((est, secs_left));
     }
 
     /// Booking and roles after this cycle's perception.
@@ -217,7 +247,7 @@ impl TeamState {
             self.release();
             return;
         }
-        let recent = 2 * self.config.period_ms;
+        let recent = 2 * self.period();
         match self.booking {
             BookingState::Idle => {}
             BookingState::Requesting => {
@@ -263,11 +293,16 @@ impl TeamState {
         }
     }
 
-    fn allocate(&self, now_ms: u64, own: &OwnState) -> Role {
+    fn allocate(&self, now_ms: u64, fresh: &OwnState) -> Role {
         const FAR: f64 = 1.0e6;
         if self.config.player == 1 {
             return Role::Goalkeeper;
         }
+        // Our own figures as the team knows them (a penalty counts at once).
+        let own = &OwnState {
+            penalized: fresh.penalized,
+            ..self.told.unwrap_or(*fresh)
+        };
         // (player, ball cost, x, claims attacker) of the field players.
         let mut field: Vec<(u8, f64, f64, bool)> = Vec::new();
         if !own.penalized {
@@ -282,7 +317,9 @@ impl TeamState {
             if m.msg.player == 1 || m.msg.penalized {
                 continue;
             }
-            let cost = if m.msg.ball_age_ms == BALL_UNKNOWN {
+            // The distance says whether the sender knows where the ball is
+            // (its own sighting may be old while the team ball is fresh).
+            let cost = if m.msg.ball_distance == u16::MAX {
                 FAR
             } else {
                 f64::from(m.msg.ball_distance)
@@ -355,6 +392,7 @@ impl TeamState {
             return None;
         }
         self.last_sent = Some(now_ms);
+        self.told = Some(*own);
         self.changed = false;
         self.seq = self.seq.wrapping_add(1);
         self.stats.sent += 1;
@@ -376,7 +414,12 @@ impl TeamState {
             role: Some(self.role),
             ball_x: clamp16(ball_x),
             ball_y: clamp16(ball_y),
-            ball_age_ms: u16::try_from(age).unwrap_or(BALL_UNKNOWN),
+            // A known ball seen long ago saturates; only "never" is unknown.
+            ball_age_ms: if own.ball.is_some() {
+                u16::try_from(age).unwrap_or(BALL_UNKNOWN - 1)
+            } else {
+                BALL_UNKNOWN
+            },
             ball_quality: quality as f32,
             ball_distance: own
                 .ball_distance
@@ -637,5 +680,39 @@ mod tests {
             0,
         );
         assert_eq!(t.stats.ignored, 2);
+    }
+
+    #[test]
+    fn a_teammate_whose_own_sighting_is_old_still_counts_by_its_distance() {
+        // Three field players all claim the attacker; the nearest keeps it
+        // even when the others saw the ball long ago themselves.
+        let mut t = TeamState::new(TcmConfig::new(5, 3));
+        let own = OwnState {
+            ball_distance: Some(411.0),
+            ball: Some((0.0, 0.0, 90_000, 1.0)),
+            ..OwnState::default()
+        };
+        t.role = Role::Attacker;
+        let sent = t.outgoing(0, &own).unwrap();
+        assert_eq!(sent.ball_age_ms, BALL_UNKNOWN - 1, "old, not unknown");
+        for (p, d) in [(1u8, 3700u16), (2, 400), (4, 410)] {
+            t.receive(
+                TeamMessage {
+                    team: 5,
+                    player: p,
+                    role: Some(if p == 1 {
+                        Role::Goalkeeper
+                    } else {
+                        Role::Attacker
+                    }),
+                    ball_distance: d,
+                    ball_age_ms: BALL_UNKNOWN - 1,
+                    ..TeamMessage::default()
+                },
+                100,
+            );
+        }
+        t.update(200, &own);
+        assert_ne!(t.role(), Role::Attacker, "player 2 is nearer");
     }
 }
