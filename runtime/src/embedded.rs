@@ -229,3 +229,105 @@ impl Drop for EmbeddedRobot {
         let _ = std::fs::remove_dir_all(&self.dir);
     }
 }
+
+/// A simulated match (`robot match`) in real time on its own thread, every
+/// robot serving a loopback studio link on a free port: the studio's
+/// "two teams" simulation.
+pub struct EmbeddedMatch {
+    /// (label, address) of every robot: `home 1` … `away N`.
+    pub robots: Vec<(String, SocketAddr)>,
+    pub dir: PathBuf,
+    stop: Arc<AtomicBool>,
+    paused: Arc<AtomicBool>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl EmbeddedMatch {
+    /// Start `config` (its behaviors are copied to a private folder under
+    /// the temporary directory named after `tag`); returns once every
+    /// robot listens.
+    pub fn start(mut config: crate::matchplay::MatchConfig, tag: &str) -> anyhow::Result<Self> {
+        let dir = std::env::temp_dir().join(format!("thinkingcap-{tag}-{}", std::process::id()));
+        copy_behaviors(&config.behaviors_dir, &dir).map_err(|e| {
+            anyhow::anyhow!(
+                "cannot copy the behaviors of {} to {}: {e}",
+                config.behaviors_dir.display(),
+                dir.display()
+            )
+        })?;
+        config.behaviors_dir.clone_from(&dir);
+        config.listen_base = Some(0);
+        config.realtime = true;
+        let players = config.players;
+        let (tx, rx) = std::sync::mpsc::channel();
+        let stop = Arc::new(AtomicBool::new(false));
+        let paused = Arc::new(AtomicBool::new(false));
+        let (s, p) = (Arc::clone(&stop), Arc::clone(&paused));
+        let thread = std::thread::Builder::new()
+            .name("embedded-match".into())
+            .spawn(move || {
+                let mut m = match crate::matchplay::Match::new(config) {
+                    Ok(m) => m,
+                    Err(e) => {
+                        let _ = tx.send(Err(e.to_string()));
+                        return;
+                    }
+                };
+                let _ = tx.send(Ok(m.link_addrs()));
+                let period = Duration::from_millis(100);
+                let start = Instant::now();
+                let mut k = 0u32;
+                while !s.load(Ordering::Relaxed) {
+                    if !p.load(Ordering::Relaxed) {
+                        m.step();
+                    }
+                    k += 1;
+                    let next = start + period * k;
+                    if let Some(wait) = next.checked_duration_since(Instant::now()) {
+                        std::thread::sleep(wait);
+                    }
+                }
+            })?;
+        let addrs = rx
+            .recv_timeout(Duration::from_secs(30))
+            .map_err(|_| anyhow::anyhow!("the embedded match did not start within 30 s"))?
+            .map_err(|e| anyhow::anyhow!("the embedded match did not start: {e}"))?;
+        let robots = addrs
+            .into_iter()
+            .enumerate()
+            .map(|(i, a)| {
+                let (side, number) = if i < usize::from(players) {
+                    ("home", i + 1)
+                } else {
+                    ("away", i + 1 - usize::from(players))
+                };
+                (format!("{side} {number}"), a)
+            })
+            .collect();
+        Ok(EmbeddedMatch {
+            robots,
+            dir,
+            stop,
+            paused,
+            thread: Some(thread),
+        })
+    }
+
+    pub fn set_paused(&self, paused: bool) {
+        self.paused.store(paused, Ordering::Relaxed);
+    }
+
+    pub fn is_paused(&self) -> bool {
+        self.paused.load(Ordering::Relaxed)
+    }
+}
+
+impl Drop for EmbeddedMatch {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}

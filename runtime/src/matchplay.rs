@@ -37,7 +37,8 @@ pub struct MatchConfig {
     pub seed: u64,
     pub realtime: bool,
     pub behaviors_dir: PathBuf,
-    /// Studio links on `127.0.0.1:<base + k>` for robot k (0-based).
+    /// Studio links on `127.0.0.1:<base + k>` for robot k (0-based); a
+    /// base of 0 gives every robot a free port (see `Match::link_addrs`).
     pub listen_base: Option<u16>,
     /// SPL team numbers.
     pub home_team: u8,
@@ -263,7 +264,8 @@ fn start_player(
     })?;
     let link = match config.listen_base {
         Some(base) => {
-            let listen = SocketAddr::from(([127, 0, 0, 1], base + k));
+            let port = if base == 0 { 0 } else { base + k };
+            let listen = SocketAddr::from(([127, 0, 0, 1], port));
             Some(
                 RobotLink::start(LinkConfig {
                     listen,

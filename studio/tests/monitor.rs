@@ -262,3 +262,64 @@ fn a_recorded_moment_replays_exactly_as_recorded() {
     );
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn the_simulation_menu_starts_a_two_team_match_the_monitor_shows() {
+    let ws = workspace("match");
+    let mut h = harness(&ws);
+    h.run();
+    click(&mut h, "Simulation");
+    click(&mut h, "Start a two-team match (2 v 2)");
+    let labels: Vec<String> = h.state().robots.matches[0].labels.clone();
+    assert_eq!(
+        labels,
+        [
+            "match 1 home 1",
+            "match 1 home 2",
+            "match 1 away 1",
+            "match 1 away 2"
+        ]
+    );
+    // Every robot streams; the field players have found each other.
+    wait_for(
+        &mut h,
+        40,
+        "the match robots never streamed with their mates",
+        |h| {
+            labels.iter().all(|l| {
+                h.state()
+                    .robots
+                    .list
+                    .iter()
+                    .find(|c| c.label == *l)
+                    .and_then(|c| c.shared().telemetry().map(|t| !t.mates.is_empty()))
+                    .unwrap_or(false)
+            })
+        },
+    );
+    let role_of = |h: &Harness<'_, StudioApp>, label: &str| {
+        h.state()
+            .robots
+            .list
+            .iter()
+            .find(|c| c.label == label)
+            .and_then(|c| c.shared().telemetry().map(|t| t.role.clone()))
+            .unwrap()
+    };
+    assert_eq!(role_of(&h, "match 1 home 1"), "goalkeeper");
+    assert_eq!(role_of(&h, "match 1 away 1"), "goalkeeper");
+    // The monitor shows the selected match robot.
+    click(&mut h, "Monitor");
+    // (in the robot bar and in the monitor's list: the list's)
+    h.query_all_by_label("🔴 match 1 home 2")
+        .last()
+        .unwrap()
+        .click();
+    h.run();
+    assert_eq!(h.state().robots.selected.as_deref(), Some("match 1 home 2"));
+    assert!(
+        h.query_by_label("match 1 home 2").is_some(),
+        "the monitor's heading"
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+}

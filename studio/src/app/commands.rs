@@ -140,6 +140,14 @@ pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, state: MenuState, actions: &m
                     ui.close();
                 }
             }
+            if ui
+                .button("Start a two-team match (2 v 2)")
+                .on_hover_text("goalkeepers run projects/goalie, field players projects/fieldplayer, in one world refereed through GameController packets")
+                .clicked()
+            {
+                actions.push(Action::StartMatch(2));
+                ui.close();
+            }
             ui.separator();
             let enabled = state.simulated > 0;
             let pause = if state.paused {

@@ -179,6 +179,8 @@ pub enum Action {
     View(View),
     Behavior(BehaviorAction),
     AddSimulated(SimKind),
+    /// A two-team match with this many robots a team.
+    StartMatch(u8),
     PauseSimulation(bool),
     RestartSimulation,
     /// Ask where to record / which recording to replay.
@@ -471,6 +473,10 @@ impl StudioApp {
             Action::View(v) => self.persisted.view = v,
             Action::Behavior(b) => self.behavior_action(b),
             Action::AddSimulated(kind) => match self.robots.add_simulated(ctx, kind) {
+                Ok(m) => self.say(Level::Info, m),
+                Err(e) => self.say(Level::Error, e),
+            },
+            Action::StartMatch(players) => match self.robots.start_match(ctx, players) {
                 Ok(m) => self.say(Level::Info, m),
                 Err(e) => self.say(Level::Error, e),
             },
@@ -1073,7 +1079,7 @@ impl StudioApp {
             recording: self.robots.recording_status().is_some(),
             replaying: self.replay.is_some(),
             paused: self.robots.simulation_paused(),
-            simulated: self.robots.simulated.len(),
+            simulated: self.robots.simulations(),
         };
         egui::Panel::top("menu").show(ui, |ui| {
             commands::menu_bar(ui, &self.doc, menu, &mut actions);

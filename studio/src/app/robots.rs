@@ -17,7 +17,8 @@ use std::time::{Duration, Instant};
 use protocol::TeamKey;
 use protocol::studio_to_robot::{Include, ScriptKind};
 use protocol::telemetry::TelemetryView;
-use runtime::embedded::{EmbeddedConfig, EmbeddedRobot};
+use runtime::embedded::{EmbeddedConfig, EmbeddedMatch, EmbeddedRobot};
+use runtime::matchplay::MatchConfig;
 
 use super::{Action, Level, Message, Persisted, StartOptions};
 use crate::history::{History, LogEntry, Sample};
@@ -378,10 +379,19 @@ pub struct Simulated {
     config: EmbeddedConfig,
 }
 
+/// A simulated two-team match and the labels of its robots' connections.
+pub struct SimulatedMatch {
+    pub labels: Vec<String>,
+    pub game: EmbeddedMatch,
+    config: MatchConfig,
+    tag: String,
+}
+
 pub struct Robots {
     pub list: Vec<Connection>,
     pub selected: Option<String>,
     pub simulated: Vec<Simulated>,
+    pub matches: Vec<SimulatedMatch>,
     /// The recording in progress, if any (fed by every worker).
     pub recording: SharedRecording,
     reports: (Sender<Message>, Receiver<Message>),
@@ -401,6 +411,7 @@ impl Robots {
             list: Vec::new(),
             selected: None,
             simulated: Vec::new(),
+            matches: Vec::new(),
             recording: Arc::new(Mutex::new(None)),
             reports: mpsc::channel(),
             add_text: String::new(),
@@ -481,15 +492,86 @@ impl Robots {
         Ok(text)
     }
 
-    /// Pause or resume every simulated robot.
+    /// Start a simulated match of two teams of `players` (goalkeepers run
+    /// `projects/goalie`, the others `projects/fieldplayer`) and connect
+    /// to every robot; the message to show.
+    pub fn start_match(&mut self, ctx: &egui::Context, players: u8) -> Result<String, String> {
+        let n = self.matches.len() + 1;
+        let projects = self.workspace.join("projects");
+        let field = projects.join("fieldplayer.hfsm.json");
+        let mut config = MatchConfig::new(
+            field.clone(),
+            field,
+            projects.join("goalie.hfsm.json"),
+            self.workspace.join("behaviors"),
+        );
+        config.players = players;
+        config.seed = n as u64;
+        let tag = format!("studio-match-{n}");
+        let game = EmbeddedMatch::start(config.clone(), &tag)
+            .map_err(|e| format!("the match did not start: {e:#}"))?;
+        let labels = self.connect_match(ctx, n, &game);
+        let text = format!(
+            "match {n} running: {} robots ({})",
+            labels.len(),
+            labels.join(", ")
+        );
+        self.matches.push(SimulatedMatch {
+            labels,
+            game,
+            config,
+            tag,
+        });
+        Ok(text)
+    }
+
+    fn connect_match(
+        &mut self,
+        ctx: &egui::Context,
+        n: usize,
+        game: &EmbeddedMatch,
+    ) -> Vec<String> {
+        let mut labels = Vec::new();
+        for (name, addr) in &game.robots {
+            let label = format!("match {n} {name}");
+            let conn = Connection::start(
+                ctx,
+                label.clone(),
+                *addr,
+                None,
+                self.reports.0.clone(),
+                Arc::clone(&self.recording),
+            );
+            self.list.push(conn);
+            labels.push(label);
+        }
+        if self.selected.is_none() {
+            self.selected = labels.first().cloned();
+        }
+        labels
+    }
+
+    /// Pause or resume every simulated robot and match.
     pub fn pause_simulation(&self, paused: bool) {
         for s in &self.simulated {
             s.robot.set_paused(paused);
         }
+        for m in &self.matches {
+            m.game.set_paused(paused);
+        }
     }
 
     pub fn simulation_paused(&self) -> bool {
-        self.simulated.first().is_some_and(|s| s.robot.is_paused())
+        self.simulated
+            .first()
+            .map(|s| s.robot.is_paused())
+            .or_else(|| self.matches.first().map(|m| m.game.is_paused()))
+            .unwrap_or(false)
+    }
+
+    /// Simulated robots and matches running.
+    pub fn simulations(&self) -> usize {
+        self.simulated.len() + self.matches.len()
     }
 
     /// Start every simulated robot again from its initial world (same
@@ -526,6 +608,30 @@ impl Robots {
                     });
                 }
                 Err(e) => out.push(Err(format!("{label} did not restart: {e:#}"))),
+            }
+        }
+        let matches = std::mem::take(&mut self.matches);
+        for (i, m) in matches.into_iter().enumerate() {
+            let SimulatedMatch {
+                labels,
+                game,
+                config,
+                tag,
+            } = m;
+            self.list.retain(|c| !labels.contains(&c.label));
+            drop(game);
+            match EmbeddedMatch::start(config.clone(), &tag) {
+                Ok(game) => {
+                    let labels = self.connect_match(ctx, i + 1, &game);
+                    out.push(Ok(format!("match {} restarted", i + 1)));
+                    self.matches.push(SimulatedMatch {
+                        labels,
+                        game,
+                        config,
+                        tag,
+                    });
+                }
+                Err(e) => out.push(Err(format!("match {} did not restart: {e:#}", i + 1))),
             }
         }
         self.list
