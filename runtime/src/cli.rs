@@ -110,6 +110,9 @@ enum Command {
         listen_base: Option<u16>,
         #[arg(long)]
         behaviors: Option<PathBuf>,
+        /// Lose this share of the team messages (0..1, seeded).
+        #[arg(long, default_value_t = 0.0)]
+        loss: f64,
     },
     /// Fuzzy-logic tools.
     Fuzzy {
@@ -303,10 +306,15 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             realtime,
             listen_base,
             behaviors,
+            loss,
         } => {
             anyhow::ensure!(
                 minutes > 0.0 && minutes.is_finite(),
                 "--minutes must be a positive number"
+            );
+            anyhow::ensure!(
+                (0.0..1.0).contains(&loss),
+                "--loss must be a share from 0 to below 1, e.g. 0.2"
             );
             let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
             let goalie =
@@ -317,6 +325,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             config.seed = seed;
             config.realtime = realtime;
             config.listen_base = listen_base;
+            config.loss = loss;
             let mut m = crate::matchplay::Match::new(config).context("cannot start the match")?;
             for (k, a) in m.link_addrs().iter().enumerate() {
                 eprintln!("robot {k} serves studios on {a}");

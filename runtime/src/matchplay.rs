@@ -43,6 +43,9 @@ pub struct MatchConfig {
     /// SPL team numbers.
     pub home_team: u8,
     pub away_team: u8,
+    /// Share of team messages lost on the way (each message, each
+    /// receiver; seeded), to test the team logic on a bad network.
+    pub loss: f64,
 }
 
 impl MatchConfig {
@@ -59,6 +62,7 @@ impl MatchConfig {
             listen_base: None,
             home_team: 1,
             away_team: 2,
+            loss: 0.0,
         }
     }
 }
@@ -72,6 +76,8 @@ struct Player {
     gc: GcReceiver,
     link: Option<RobotLink>,
     cycle_us: Vec<u64>,
+    /// Drops incoming team messages with the configured loss.
+    loss: (f64, crate::rng::Rng),
 }
 
 /// A body that is a cycle's sensation in and its actuation out: robots
@@ -117,6 +123,9 @@ impl Player {
         }
         let t = self.controller.now_ms();
         for m in self.tcm.receive() {
+            if self.loss.0 > 0.0 && self.loss.1.chance(self.loss.0) {
+                continue;
+            }
             self.controller.team_receive(m, t);
         }
         let mut body = BufferedBody {
@@ -184,8 +193,12 @@ pub struct MatchSummary {
     pub role_switches: PerTeam<u64>,
     /// Share of playing cycles with zero or two or more attackers.
     pub attacker_conflicts: PerTeam<f64>,
-    /// Cycles in which two robots of a side both held the ball.
+    /// Cycles in which two robots of a side both held the ball, and the
+    /// longest such stretch (ms).
     pub booking_conflicts: PerTeam<u64>,
+    pub booking_overlap_max_ms: PerTeam<u64>,
+    /// Cycles in which a robot of the side held the ball.
+    pub booked_cycles: PerTeam<u64>,
     /// Team messages sent, and the share of the SPL budget (1200) used.
     pub messages: PerTeam<u64>,
     pub budget_used: PerTeam<f64>,
@@ -297,6 +310,10 @@ fn start_player(
         gc,
         link,
         cycle_us: Vec::new(),
+        loss: (
+            config.loss,
+            crate::rng::Rng::fork(config.seed, &format!("tcm-loss-{world_index}")),
+        ),
     })
 }
 
@@ -311,6 +328,10 @@ pub struct Match {
     shots: PerTeam<u64>,
     attacker_conflicts: PerTeam<u64>,
     booking_conflicts: PerTeam<u64>,
+    /// Cycles in a row with two holders now, and the longest run.
+    booking_run: PerTeam<u64>,
+    booking_run_max: PerTeam<u64>,
+    booked: PerTeam<u64>,
     started: Instant,
 }
 
@@ -389,6 +410,9 @@ impl Match {
             shots: PerTeam::default(),
             attacker_conflicts: PerTeam::default(),
             booking_conflicts: PerTeam::default(),
+            booking_run: PerTeam::default(),
+            booking_run_max: PerTeam::default(),
+            booked: PerTeam::default(),
             started: Instant::now(),
         })
     }
@@ -524,8 +548,18 @@ impl Match {
                         .is_some_and(|t| t.booking() == BookingState::Holding)
                 })
                 .count();
+            if holders > 0 {
+                *self.booked.get_mut(team) += 1;
+            }
             if holders > 1 {
                 *self.booking_conflicts.get_mut(team) += 1;
+                let run = self.booking_run.get_mut(team);
+                *run += 1;
+                let run = *run;
+                let max = self.booking_run_max.get_mut(team);
+                *max = (*max).max(run);
+            } else {
+                *self.booking_run.get_mut(team) = 0;
             }
         }
     }
@@ -595,6 +629,11 @@ impl Match {
                 away: self.attacker_conflicts.away as f64 / playing,
             },
             booking_conflicts: self.booking_conflicts,
+            booking_overlap_max_ms: PerTeam {
+                home: self.booking_run_max.home * PERIOD_MS,
+                away: self.booking_run_max.away * PERIOD_MS,
+            },
+            booked_cycles: self.booked,
             budget_used: PerTeam {
                 home: budget(messages.home),
                 away: budget(messages.away),

@@ -39,6 +39,9 @@ function chaos.setNeeded(o, v) end
 function chaos.setBehavior(b) OUT.behavior = b end
 function chaos.setHfsmState(p, e) OUT.path = p end
 function chaos.setHfsmTransitions(t) end
+function chaos.bookBall() OUT.booked = true return true end
+function chaos.releaseBookedBall() OUT.booked = false end
+function chaos.haveBookedBall() return { booked = OUT.booked or false } end
 "#;
 
 /// Run `steps` of the generated project under stock lua5.4; each step sets

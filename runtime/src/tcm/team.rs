@@ -386,7 +386,10 @@ impl TeamState {
         let since = self.last_sent.map(|t| now_ms.saturating_sub(t));
         let due = match since {
             None => true,
-            Some(s) => s >= period || (self.changed && s >= self.config.min_gap_ms),
+            // A change goes out early, but at most at twice the rate the
+            // budget allows: a robot whose booking flickers must not spend
+            // its teammates' share.
+            Some(s) => s >= period || (self.changed && s >= self.config.min_gap_ms.max(period / 2)),
         };
         if !due {
             return None;
