@@ -111,13 +111,7 @@ impl Player {
         self.gc.poll(now);
         self.controller
             .set_referee_override(self.gc.referee(now, self.team));
-        let budget = self.gc.current(now).and_then(|d| {
-            let (ours, _) = d.teams_for(self.gc.config().team)?;
-            Some((
-                u32::from(ours.message_budget),
-                u32::try_from(d.secs_remaining.max(0)).unwrap_or(0),
-            ))
-        });
+        let budget = self.gc.budget(now);
         if let (Some((left, secs)), Some(t)) = (budget, self.controller.team_mut()) {
             t.set_budget(left, secs);
         }

@@ -329,14 +329,7 @@ impl SimRunner {
     /// Team messages in, before the cycles; the budget from the
     /// `GameController` when it speaks.
     fn team_receive(&mut self) {
-        let budget = self.gc.as_ref().and_then(|gc| {
-            let d = gc.current(Instant::now())?;
-            let (ours, _) = d.teams_for(gc.config().team)?;
-            Some((
-                u32::from(ours.message_budget),
-                u32::try_from(d.secs_remaining.max(0)).unwrap_or(0),
-            ))
-        });
+        let budget = self.gc.as_ref().and_then(|gc| gc.budget(Instant::now()));
         let mut sockets = std::mem::take(&mut self.team_sockets);
         for (robot, socket) in &mut sockets {
             let msgs = socket.receive();

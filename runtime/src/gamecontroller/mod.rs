@@ -122,6 +122,17 @@ impl GcReceiver {
             .map(|(_, d, _)| d)
     }
 
+    /// Our team's message budget and the seconds left, from the newest
+    /// packet (what the team schedule spreads).
+    pub fn budget(&self, now: Instant) -> Option<(u32, u32)> {
+        let d = self.current(now)?;
+        let (ours, _) = d.teams_for(self.config.team)?;
+        Some((
+            u32::from(ours.message_budget),
+            u32::try_from(d.secs_remaining.max(0)).unwrap_or(0),
+        ))
+    }
+
     /// The referee as the control cycle sees it, from the newest packet.
     pub fn referee(&self, now: Instant, side: Team) -> Option<RefereeInfo> {
         let d = self.current(now)?;
