@@ -249,7 +249,17 @@ impl Controller {
     }
 
     /// This robot's team message, if one is due (after a cycle).
+    /// Nothing is sent in INITIAL, SET or FINISHED (robots stand; the
+    /// budget is kept for play), except by a penalised robot.
     pub fn team_outgoing(&mut self, now_ms: u64) -> Option<TeamMessage> {
+        use crate::game::GameState;
+        let standing = matches!(
+            self.referee.state,
+            GameState::Initial | GameState::Set | GameState::Finished
+        );
+        if standing && !self.referee.penalized {
+            return None;
+        }
         let own = self.own;
         self.team.as_mut()?.outgoing(now_ms, &own)
     }
@@ -303,12 +313,16 @@ impl Controller {
         let ball = self.lps.get(ObjectId::Ball);
         let view = ball.view(now_ms, self.lps.started_ms());
         let known = gs.ball_quality > 0.0;
+        // The team hears what this robot saw itself, never the team ball
+        // (that would echo a teammate's report back as a new sighting).
+        let own = gs.own_ball;
         OwnState {
             x: pose.x,
             y: pose.y,
             theta: pose.theta,
             pose_quality: pose.quality,
-            ball: known.then_some((gs.ball.x, gs.ball.y, view.age, gs.ball_quality)),
+            ball: own.map(|o| (o.position.x, o.position.y, view.age, o.quality)),
+            ball_velocity: own.map_or((0.0, 0.0), |o| (o.velocity.x, o.velocity.y)),
             ball_distance: if view.anchoring > 0.0 {
                 Some(view.rho)
             } else if known {
@@ -441,8 +455,18 @@ impl Controller {
         self.lps
             .update(now, sense.odometry, &sense.detections, Some(view));
         // 3. GM, then GM predictions for what the LPS does not know.
-        self.gm
-            .update(now, sense.odometry, &sense.detections, &self.lps);
+        let mates_balls = self
+            .team
+            .as_ref()
+            .map(|t| t.ball_reports(now))
+            .unwrap_or_default();
+        self.gm.update(
+            now,
+            sense.odometry,
+            &sense.detections,
+            &self.lps,
+            &mates_balls,
+        );
         let gm = &self.gm;
         self.lps.fill_predictions(|o| gm.predict(o));
         if self.lps.get(ObjectId::Ball).seen {

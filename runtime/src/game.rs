@@ -54,6 +54,15 @@ pub enum Team {
     Away,
 }
 
+impl Team {
+    pub fn other(self) -> Team {
+        match self {
+            Team::Home => Team::Away,
+            Team::Away => Team::Home,
+        }
+    }
+}
+
 /// What the referee says this cycle, from this robot's point of view.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 pub struct RefereeInfo {

@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use crate::body::{Actuation, Body, Sensation};
 use crate::cycle::{Controller, ControllerConfig};
-use crate::game::Team;
+use crate::game::{GameState, Team};
 use crate::gamecontroller::sender::{GcSender, SPL_MESSAGE_BUDGET, Sides};
 use crate::gamecontroller::{GcConfig, GcReceiver};
 use crate::geometry::Pose;
@@ -20,6 +20,7 @@ use crate::link::{LinkConfig, RobotLink};
 use crate::lua::{LoadStrategy, ScriptStore};
 use crate::role::Role;
 use crate::runner::{RunError, apply_command, hfsm_script_name};
+use crate::sim::referee::RefereeConfig;
 use crate::sim::world::{SimConfig, World, WorldEvent};
 use crate::tcm::udp::TeamSocket;
 use crate::tcm::{BookingState, TcmConfig};
@@ -76,6 +77,13 @@ struct Player {
     gc: GcReceiver,
     link: Option<RobotLink>,
     cycle_us: Vec<u64>,
+    /// Playing cycles: distance from the GM pose to the truth, mm; the
+    /// pose quality; the global ball's distance to the truth when known.
+    pose_error_mm: Vec<f32>,
+    pose_quality: Vec<f32>,
+    ball_error_mm: Vec<f32>,
+    /// Playing cycles whose global ball came from teammates only.
+    team_ball_cycles: u64,
     /// Drops incoming team messages with the configured loss.
     loss: (f64, crate::rng::Rng),
 }
@@ -171,6 +179,20 @@ pub struct RobotSummary {
     pub role_switches: u64,
     pub messages_sent: u64,
     pub script_errors: u64,
+    /// Localisation while playing: median distance of the GM pose from the
+    /// truth (mm), and median pose quality.
+    pub pose_error_mm_median: f64,
+    pub pose_quality_median: f64,
+    /// Median distance of the global ball from the truth while known (mm),
+    /// and the share of playing cycles it came from teammates alone.
+    pub ball_error_mm_median: f64,
+    pub team_ball_share: f64,
+}
+
+fn median(v: &[f32]) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f32::total_cmp);
+    v.get(v.len() / 2).map_or(0.0, |&x| f64::from(x))
 }
 
 /// What `robot match` prints.
@@ -197,6 +219,17 @@ pub struct MatchSummary {
     pub messages: PerTeam<u64>,
     pub budget_used: PerTeam<f64>,
     pub gamecontroller_packets: u64,
+    /// Kick-offs (both halves and after goals), balls put back after
+    /// leaving the field, and the seconds actually played.
+    pub kick_offs: u64,
+    pub ball_outs: u64,
+    pub playing_seconds: f64,
+    /// Over every robot's playing cycles: median pose error (mm), the share
+    /// of cycles with an error above 500 mm (lost), and the median global
+    /// ball error (mm).
+    pub pose_error_mm_median: f64,
+    pub lost_share: f64,
+    pub ball_error_mm_median: f64,
     pub robots: Vec<RobotSummary>,
 }
 
@@ -263,6 +296,7 @@ fn start_player(
     })?;
     let gc = GcReceiver::bind(GcConfig {
         port: 0,
+        half_secs: (config.minutes * 30.0).round() as u32,
         ..GcConfig::new(spl_team, number)
     })
     .map_err(|source| RunError::Listen {
@@ -304,6 +338,10 @@ fn start_player(
         gc,
         link,
         cycle_us: Vec::new(),
+        pose_error_mm: Vec::new(),
+        pose_quality: Vec::new(),
+        ball_error_mm: Vec::new(),
+        team_ball_cycles: 0,
         loss: (
             config.loss,
             crate::rng::Rng::fork(config.seed, &format!("tcm-loss-{world_index}")),
@@ -326,6 +364,8 @@ pub struct Match {
     booking_run: PerTeam<u64>,
     booking_run_max: PerTeam<u64>,
     booked: PerTeam<u64>,
+    kick_offs: u64,
+    ball_outs: u64,
     started: Instant,
 }
 
@@ -345,7 +385,17 @@ impl Match {
                 return Err(RunError::NoHfsm(p.display().to_string()));
             }
         }
-        let sim = SimConfig::default();
+        // Two halves of `minutes / 2` of playing time, each opened by a
+        // kick-off (READY, then SET with everybody placed).
+        let sim = SimConfig {
+            referee: RefereeConfig {
+                start_state: GameState::Ready,
+                half_secs: config.minutes * 60.0 / 2.0,
+                halves: 2,
+                ..RefereeConfig::default()
+            },
+            ..SimConfig::default()
+        };
         let mut world = World::new(sim.clone(), config.seed);
         world.place_ball(crate::geometry::Point::new(0.0, 0.0));
         let mut players = Vec::new();
@@ -407,6 +457,8 @@ impl Match {
             booking_run: PerTeam::default(),
             booking_run_max: PerTeam::default(),
             booked: PerTeam::default(),
+            kick_offs: 0,
+            ball_outs: 0,
             started: Instant::now(),
         })
     }
@@ -434,7 +486,7 @@ impl Match {
                 u16::try_from(u64::from(SPL_MESSAGE_BUDGET).saturating_sub(sent(team))).unwrap_or(0)
             };
             self.gc.budgets = [left(Team::Home), left(Team::Away)];
-            self.gc.send(&self.world.referee, Team::Home, &[]);
+            self.gc.send(&self.world.referee, &[]);
         }
         let now = Instant::now();
         // Sense in a fixed order (the world's randomness stays
@@ -449,14 +501,10 @@ impl Match {
             .players
             .iter()
             .map(|p| {
-                let w = &self.world.robots[p.world_index];
-                [
-                    w.pose.x,
-                    w.pose.y,
-                    w.pose.theta.to_degrees(),
-                    self.world.ball.position.x,
-                    self.world.ball.position.y,
-                ]
+                // The truth in the robot's own team frame, as its GS is.
+                let pose = self.world.pose_in_team_frame(p.world_index);
+                let ball = self.ball_in_team_frame(p.team);
+                [pose.x, pose.y, pose.theta.to_degrees(), ball.x, ball.y]
             })
             .collect();
         let mut work: Vec<(&mut Player, Sensation, [f64; 5])> = self
@@ -492,15 +540,65 @@ impl Match {
         self.account();
         self.world.advance(PERIOD_MS as f64 / 1000.0);
         for e in self.world.take_events() {
-            if let WorldEvent::Kick {
-                robot, hit: true, ..
-            } = e
-                && let Some(w) = self.world.robots.get(robot as usize)
-            {
-                *self.shots.get_mut(w.team) += 1;
+            match e {
+                WorldEvent::Kick {
+                    robot, hit: true, ..
+                } => {
+                    if let Some(w) = self.world.robots.get(robot as usize) {
+                        *self.shots.get_mut(w.team) += 1;
+                    }
+                }
+                WorldEvent::KickOff { kicking, .. } => self.place_for_kick_off(kicking),
+                WorldEvent::BallOut { .. } => self.ball_outs += 1,
+                _ => {}
             }
         }
         self.cycles += 1;
+    }
+
+    fn ball_in_team_frame(&self, team: Team) -> crate::geometry::Point<crate::geometry::Field> {
+        let b = self.world.ball.position;
+        match team {
+            Team::Home => b,
+            Team::Away => crate::geometry::Point::new(-b.x, -b.y),
+        }
+    }
+
+    /// Localisation and the global ball against the truth, robot by robot.
+    fn account_gm(&mut self) {
+        for i in 0..self.players.len() {
+            let team = self.players[i].team;
+            let truth = self.world.pose_in_team_frame(self.players[i].world_index);
+            let ball = self.ball_in_team_frame(team);
+            let p = &mut self.players[i];
+            let gs = p.controller.gm().state();
+            let err = gs.pose.pose.position().distance(truth.position());
+            p.pose_error_mm.push(err as f32);
+            p.pose_quality.push(gs.pose.quality as f32);
+            if gs.ball_quality > 0.0 {
+                p.ball_error_mm.push(gs.ball.distance(ball) as f32);
+            }
+            if gs.ball_source == crate::gm::BallSource::Team {
+                p.team_ball_cycles += 1;
+            }
+        }
+    }
+
+    /// The referee places every robot on its kick-off position (as SPL
+    /// referees place robots manually): a kidnap their localisation must
+    /// notice. The kicking side's forward stands at the centre circle.
+    fn place_for_kick_off(&mut self, kicking: Team) {
+        for p in &self.players {
+            let number = p.controller.config.player;
+            let mut pose = start_pose(p.team, number);
+            if p.team == kicking && number == 2 {
+                let toward = if p.team == Team::Home { -1.0 } else { 1.0 };
+                pose = Pose::new(toward * 300.0, 0.0, pose.theta);
+            }
+            let w = &mut self.world.robots[p.world_index];
+            w.pose = pose;
+        }
+        self.kick_offs += 1;
     }
 
     /// Possession, attackers and booking holders of this cycle.
@@ -519,10 +617,11 @@ impl Match {
         if let Some(t) = nearest {
             *self.possession.get_mut(t) += 1;
         }
-        if self.world.referee.state != crate::game::GameState::Playing {
+        if self.world.referee.state != GameState::Playing {
             return;
         }
         self.playing_cycles += 1;
+        self.account_gm();
         for team in [Team::Home, Team::Away] {
             let of_team = || self.players.iter().filter(move |p| p.team == team);
             let attackers = of_team()
@@ -558,15 +657,20 @@ impl Match {
         }
     }
 
-    /// Play the whole match (real time with `realtime`).
+    /// Play the whole match, both halves and the breaks (real time with
+    /// `realtime`).
     pub fn run(&mut self) -> MatchSummary {
-        let cycles = (self.config.minutes * 60.0 * 1000.0 / PERIOD_MS as f64).round() as u64;
         let period = Duration::from_millis(PERIOD_MS);
+        // Playing time plus kick-offs, the break and a goal every 20 s at
+        // most: a bound, in case a referee never ends the game.
+        let cap = ((self.config.minutes * 60.0 * 3.0 + 120.0) * 1000.0 / PERIOD_MS as f64) as u64;
         let start = Instant::now();
-        for k in 0..cycles {
+        let mut k = 0u32;
+        while !self.world.referee.over && u64::from(k) < cap {
             self.step();
+            k += 1;
             if self.config.realtime {
-                let next = start + period * (k as u32 + 1);
+                let next = start + period * k;
                 if let Some(wait) = next.checked_duration_since(Instant::now()) {
                     std::thread::sleep(wait);
                 }
@@ -600,10 +704,24 @@ impl Match {
                     role_switches: stats.role_switches,
                     messages_sent: stats.sent,
                     script_errors: p.controller.script_errors(),
+                    pose_error_mm_median: median(&p.pose_error_mm).round(),
+                    pose_quality_median: (median(&p.pose_quality) * 100.0).round() / 100.0,
+                    ball_error_mm_median: median(&p.ball_error_mm).round(),
+                    team_ball_share: p.team_ball_cycles as f64 / playing,
                 }
             })
             .collect();
         let budget = |m: u64| m as f64 / f64::from(SPL_MESSAGE_BUDGET);
+        let all_pose: Vec<f32> = self
+            .players
+            .iter()
+            .flat_map(|p| p.pose_error_mm.iter().copied())
+            .collect();
+        let all_ball: Vec<f32> = self
+            .players
+            .iter()
+            .flat_map(|p| p.ball_error_mm.iter().copied())
+            .collect();
         MatchSummary {
             seed: self.config.seed,
             sim_seconds: self.world.time_s(),
@@ -634,6 +752,13 @@ impl Match {
             },
             messages,
             gamecontroller_packets: self.gc.sent,
+            kick_offs: self.kick_offs,
+            ball_outs: self.ball_outs,
+            playing_seconds: self.playing_cycles as f64 * PERIOD_MS as f64 / 1000.0,
+            pose_error_mm_median: median(&all_pose).round(),
+            lost_share: all_pose.iter().filter(|&&e| e > 500.0).count() as f64
+                / all_pose.len().max(1) as f64,
+            ball_error_mm_median: median(&all_ball).round(),
             robots,
         }
     }

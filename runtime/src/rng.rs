@@ -1,7 +1,7 @@
 //! Seeded, dependency-free randomness: the same seed gives the same run.
 //!
 //! `xoshiro256**` seeded through `SplitMix64`, with uniform, normal
-//! (Box–Muller) and Bernoulli draws. Every random source of the simulator and
+//! (Marsaglia's polar method) and Bernoulli draws. Every random source of the simulator and
 //! the GM owns one of these, forked from the run's seed with a stream tag so
 //! that adding draws in one place does not change the numbers of another.
 
@@ -72,13 +72,19 @@ impl Rng {
         if let Some(z) = self.spare_normal.take() {
             return z;
         }
-        // Box–Muller; 1 - unit() is in (0, 1], so the log is finite.
-        let u1 = 1.0 - self.unit();
-        let u2 = self.unit();
-        let r = (-2.0 * u1.ln()).sqrt();
-        let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
-        self.spare_normal = Some(r * s);
-        r * c
+        // Marsaglia's polar method: a pair per accepted point of the unit
+        // disc, without the sine and cosine of Box–Muller (the particle
+        // filter draws thousands a cycle).
+        loop {
+            let u = 2.0 * self.unit() - 1.0;
+            let v = 2.0 * self.unit() - 1.0;
+            let s = u * u + v * v;
+            if s > 0.0 && s < 1.0 {
+                let k = (-2.0 * s.ln() / s).sqrt();
+                self.spare_normal = Some(v * k);
+                return u * k;
+            }
+        }
     }
 
     /// Normal draw with mean `mean` and standard deviation `sd`.

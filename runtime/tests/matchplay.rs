@@ -6,12 +6,12 @@
 use std::path::Path;
 use std::process::Command;
 
-#[test]
-fn a_short_match_plays_within_the_rules_and_reports_its_summary() {
+fn play(args: &[&str]) -> serde_json::Value {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let project = root.join("projects/fieldplayer.hfsm.json");
     let out = Command::new(env!("CARGO_BIN_EXE_robot"))
-        .args(["match", "--players", "3", "--minutes", "1", "--seed", "4"])
+        .arg("match")
+        .args(args)
         .arg("--home")
         .arg(&project)
         .arg("--away")
@@ -25,12 +25,25 @@ fn a_short_match_plays_within_the_rules_and_reports_its_summary() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let s: serde_json::Value =
-        serde_json::from_str(String::from_utf8_lossy(&out.stdout).trim()).unwrap();
-    assert_eq!(s["sim_seconds"].as_f64(), Some(60.0));
+    serde_json::from_str(String::from_utf8_lossy(&out.stdout).trim()).unwrap()
+}
+
+#[test]
+fn a_short_match_plays_within_the_rules_and_reports_its_summary() {
+    let s = play(&["--players", "3", "--minutes", "1", "--seed", "4"]);
+    // Two halves of 30 s of play, each opened by a kick-off (3 s READY,
+    // 2 s SET), a 5 s break, and a kick-off after every goal.
+    assert_eq!(s["playing_seconds"].as_f64(), Some(60.0));
+    let goals = s["score"]["home"].as_u64().unwrap() + s["score"]["away"].as_u64().unwrap();
+    assert_eq!(s["kick_offs"].as_u64(), Some(2 + goals));
+    let sim = s["sim_seconds"].as_f64().unwrap();
+    let expected = 60.0 + 5.0 + 5.0 * (2 + goals) as f64;
+    assert!((sim - expected).abs() < 0.5, "{sim} s simulated, {expected} expected");
     assert_eq!(s["robots"].as_array().unwrap().len(), 6);
     // The referee spoke through the GameController: 2 packets/s to 6 robots.
-    assert_eq!(s["gamecontroller_packets"].as_u64(), Some(120 * 6));
+    let packets = s["gamecontroller_packets"].as_u64().unwrap();
+    let want = (sim * 2.0).ceil() as u64 * 6;
+    assert!(packets.abs_diff(want) <= 6, "{packets} packets, {want} expected");
     for side in ["home", "away"] {
         let sent = s["messages"][side].as_u64().unwrap();
         assert!(sent > 50, "{side} sent {sent} team messages");
@@ -61,4 +74,45 @@ fn a_short_match_plays_within_the_rules_and_reports_its_summary() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("nope.hfsm.json"));
+}
+
+/// The 4v4 checks on one match of 3 minutes: one attacker per side
+/// (zero or two under 5% of the playing time), localisation (median pose
+/// error under 150 mm, lost rarely), the team ball (near the truth, and
+/// used when a robot does not see the ball itself).
+#[test]
+fn a_4v4_match_keeps_one_attacker_localises_and_shares_the_ball() {
+    let s = play(&["--players", "4", "--minutes", "3", "--seed", "2"]);
+    for side in ["home", "away"] {
+        let conflicts = s["attacker_conflicts"][side].as_f64().unwrap();
+        assert!(conflicts < 0.05, "{side}: zero or two attackers {conflicts}");
+        assert_eq!(s["booking_conflicts"][side].as_u64(), Some(0), "{side}");
+    }
+    let err = s["pose_error_mm_median"].as_f64().unwrap();
+    assert!(err < 150.0, "median pose error {err} mm");
+    let lost = s["lost_share"].as_f64().unwrap();
+    assert!(lost < 0.15, "more than 500 mm off {:.0}% of the time", lost * 100.0);
+    let ball = s["ball_error_mm_median"].as_f64().unwrap();
+    assert!(ball < 300.0, "median global ball error {ball} mm");
+    let team_ball: f64 = s["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["team_ball_share"].as_f64().unwrap())
+        .sum();
+    assert!(team_ball > 0.1, "the team ball was hardly used: {team_ball}");
+}
+
+/// Ball booking over a lossy network: with 20% of the team messages lost,
+/// two robots of a side never both hold the ball for longer than one
+/// message period (500 ms: a 3-minute match leaves the budget unstretched).
+#[test]
+fn with_a_fifth_of_the_messages_lost_the_ball_is_never_held_twice_for_long() {
+    let s = play(&["--players", "4", "--minutes", "3", "--seed", "5", "--loss", "0.2"]);
+    for side in ["home", "away"] {
+        let booked = s["booked_cycles"][side].as_u64().unwrap();
+        assert!(booked > 50, "{side}: the ball was booked for {booked} cycles only");
+        let overlap = s["booking_overlap_max_ms"][side].as_u64().unwrap();
+        assert!(overlap <= 500, "{side}: two holders for {overlap} ms");
+    }
 }

@@ -34,6 +34,10 @@ pub struct GcConfig {
     pub player: u8,
     /// Where the status goes: the sender's address at this port.
     pub return_port: u16,
+    /// Length of a half, seconds (SPL: 600). The message budget is for the
+    /// whole game, so in the first half a half's time is still to come
+    /// after the seconds the packet says remain.
+    pub half_secs: u32,
 }
 
 impl GcConfig {
@@ -43,6 +47,7 @@ impl GcConfig {
             team,
             player,
             return_port: RETURN_PORT,
+            half_secs: 600,
         }
     }
 }
@@ -122,15 +127,19 @@ impl GcReceiver {
             .map(|(_, d, _)| d)
     }
 
-    /// Our team's message budget and the seconds left, from the newest
-    /// packet (what the team schedule spreads).
+    /// Our team's message budget and the seconds of the game left (this
+    /// half's, plus a whole half in the first), from the newest packet:
+    /// what the team schedule spreads.
     pub fn budget(&self, now: Instant) -> Option<(u32, u32)> {
         let d = self.current(now)?;
         let (ours, _) = d.teams_for(self.config.team)?;
-        Some((
-            u32::from(ours.message_budget),
-            u32::try_from(d.secs_remaining.max(0)).unwrap_or(0),
-        ))
+        let half = u32::try_from(d.secs_remaining.max(0)).unwrap_or(0);
+        let later = if d.first_half != 0 {
+            self.config.half_secs
+        } else {
+            0
+        };
+        Some((u32::from(ours.message_budget), half + later))
     }
 
     /// The referee as the control cycle sees it, from the newest packet.
@@ -200,6 +209,7 @@ mod tests {
             team,
             player,
             return_port: status.local_addr().unwrap().port(),
+            half_secs: 600,
         })
         .unwrap();
         let gc = UdpSocket::bind("127.0.0.1:0").unwrap();
@@ -216,6 +226,33 @@ mod tests {
                 return;
             }
         }
+    }
+
+    #[test]
+    fn the_budget_is_spread_over_the_whole_game() {
+        let (mut r, gc, _status) = receiver(12, 3);
+        let now = Instant::now();
+        let mut d = packet(GameState::Playing, 12, None);
+        d.teams[0].message_budget = 777;
+        d.first_half = 1;
+        gc.send(&d.encode()).unwrap();
+        settle(&mut r, now);
+        assert_eq!(
+            r.budget(now),
+            Some((777, 321 + 600)),
+            "a half still to come"
+        );
+        d.first_half = 0;
+        let before = r.stats.received;
+        gc.send(&d.encode()).unwrap();
+        for _ in 0..200 {
+            r.poll(now);
+            if r.stats.received > before {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        assert_eq!(r.budget(now), Some((777, 321)), "the last half");
     }
 
     #[test]

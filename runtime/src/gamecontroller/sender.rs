@@ -52,12 +52,8 @@ impl GcSender {
     }
 
     /// The packet for the referee's state now. Team 0 is home.
-    pub fn packet(
-        &self,
-        referee: &Referee,
-        kicking: Team,
-        penalties: &[Penalty],
-    ) -> GameControlData {
+    pub fn packet(&self, referee: &Referee, penalties: &[Penalty]) -> GameControlData {
+        let kicking = referee.kicking;
         let team = |side: Team| {
             let (number, score) = match side {
                 Team::Home => (self.sides.home_team, referee.home_score),
@@ -97,7 +93,7 @@ impl GcSender {
             packet_number: self.packet_number,
             players_per_team: self.sides.players_per_team,
             state: info.state,
-            first_half: 1,
+            first_half: u8::from(referee.first_half),
             kicking_team: match kicking {
                 Team::Home => self.sides.home_team,
                 Team::Away => self.sides.away_team,
@@ -109,8 +105,8 @@ impl GcSender {
     }
 
     /// Send the referee's state to every target; how many went out.
-    pub fn send(&mut self, referee: &Referee, kicking: Team, penalties: &[Penalty]) -> usize {
-        let bytes = self.packet(referee, kicking, penalties).encode();
+    pub fn send(&mut self, referee: &Referee, penalties: &[Penalty]) -> usize {
+        let bytes = self.packet(referee, penalties).encode();
         self.packet_number = self.packet_number.wrapping_add(1);
         let n = self
             .targets
@@ -155,7 +151,7 @@ mod tests {
         let mut referee = Referee::new(RefereeConfig::default());
         assert!(referee.goal(Team::Away));
         referee.state = GameState::Set;
-        assert_eq!(gc.send(&referee, Team::Home, &[(Team::Away, 3, 25)]), 2);
+        assert_eq!(gc.send(&referee, &[(Team::Away, 3, 25)]), 2);
         let now = Instant::now();
         for _ in 0..200 {
             home.poll(now);

@@ -13,7 +13,13 @@ use crate::rng::Rng;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct MclConfig {
+    /// Particles while the robot is unsure where it is, and while it is
+    /// well localised (quality above `confident`): adaptive sample size,
+    /// as in KLD sampling, with the cost of the filter halved most of the
+    /// time and the full cloud back as soon as the belief weakens.
     pub particles: usize,
+    pub particles_confident: usize,
+    pub confident: f64,
     /// Motion noise: relative sd of translation and rotation, plus absolute
     /// sd per cycle (mm, degrees).
     pub trans_sd_rel: f64,
@@ -42,6 +48,8 @@ impl Default for MclConfig {
     fn default() -> Self {
         Self {
             particles: 600,
+            particles_confident: 300,
+            confident: 0.6,
             trans_sd_rel: 0.12,
             rot_sd_rel: 0.12,
             trans_sd_abs: 6.0,
@@ -193,13 +201,23 @@ impl Mcl {
         let sds: Vec<f64> = marks.iter().map(|(d, _)| self.rho_sd(d.rho)).collect();
         let mut weighted_likelihood = 0.0;
         let mut total = 0.0;
+        // The observed bearings as unit vectors, once.
+        let seen_dirs: Vec<(f64, f64)> = marks.iter().map(|(d, _)| d.theta.sin_cos()).collect();
+        let inv_var_b = 1.0 / (bearing_sd * bearing_sd);
         for p in &mut self.particles {
             let mut l = 1.0;
-            for ((det, at), sd) in marks.iter().zip(&sds) {
-                let rel = p.pose.to_robot(*at);
-                let dr = (rel.norm() - det.rho) / sd;
-                let db = normalize_angle(rel.bearing() - det.theta) / bearing_sd;
-                l *= floor + (1.0 - floor) * (-0.5 * (dr * dr + db * db)).exp();
+            // The hot loop: one sin/cos per particle, no atan2: the bearing
+            // error enters as the chord 2(1 − cos Δ), which is Δ² for the
+            // small errors that matter and grows monotonically to 4.
+            let (s, c) = p.pose.theta.sin_cos();
+            for (((det, at), sd), (ds, dc)) in marks.iter().zip(&sds).zip(&seen_dirs) {
+                let (dx, dy) = (at.x - p.pose.x, at.y - p.pose.y);
+                let (rx, ry) = (c * dx + s * dy, -s * dx + c * dy);
+                let r = (rx * rx + ry * ry).sqrt().max(1e-9);
+                let dr = (r - det.rho) / sd;
+                let cos_delta = (rx * dc + ry * ds) / r;
+                let db2 = 2.0 * (1.0 - cos_delta) * inv_var_b;
+                l *= floor + (1.0 - floor) * (-0.5 * (dr * dr + db2)).exp();
             }
             if p.pose.x.abs() > bx || p.pose.y.abs() > by {
                 l *= 1e-3;
@@ -240,7 +258,14 @@ impl Mcl {
     /// likelihood dropped) is replaced by poses consistent with one of this
     /// cycle's observations (sensor resetting).
     fn resample(&mut self, marks: &[(Detection, Point<crate::geometry::Field>)]) {
-        let n = self.particles.len();
+        let n_old = self.particles.len();
+        let n = if self.estimate.quality > self.config.confident {
+            self.config
+                .particles_confident
+                .clamp(1, self.config.particles.max(1))
+        } else {
+            self.config.particles.max(1)
+        };
         let inject = if self.w_slow > 0.0 {
             (1.0 - self.w_fast / self.w_slow).clamp(0.0, 0.5)
         } else {
@@ -260,7 +285,7 @@ impl Mcl {
                 });
                 continue;
             }
-            while u > c && i + 1 < n {
+            while u > c && i + 1 < n_old {
                 i += 1;
                 c += self.particles[i].weight;
             }
@@ -315,34 +340,43 @@ impl Mcl {
     }
 
     fn refresh_estimate(&mut self) {
-        let mean_of = |ps: &[&Particle]| {
+        // Headings as unit vectors, once: the means below are circular.
+        let headings: Vec<(f64, f64)> = self
+            .particles
+            .iter()
+            .map(|p| p.pose.theta.sin_cos())
+            .collect();
+        let mean_of = |near: &mut dyn FnMut(usize) -> bool| {
             let (mut w, mut x, mut y, mut s, mut c) = (0.0, 0.0, 0.0, 0.0, 0.0);
-            for p in ps {
+            for (i, p) in self.particles.iter().enumerate() {
+                if !near(i) {
+                    continue;
+                }
                 w += p.weight;
                 x += p.weight * p.pose.x;
                 y += p.weight * p.pose.y;
-                s += p.weight * p.pose.theta.sin();
-                c += p.weight * p.pose.theta.cos();
+                s += p.weight * headings[i].0;
+                c += p.weight * headings[i].1;
             }
             if w <= 0.0 {
                 return None;
             }
-            Some((Pose::new(x / w, y / w, s.atan2(c)), w))
+            Some(Pose::new(x / w, y / w, s.atan2(c)))
         };
-        let all: Vec<&Particle> = self.particles.iter().collect();
-        let Some((mut mean, _)) = mean_of(&all) else {
+        let Some(mut mean) = mean_of(&mut |_| true) else {
             return;
         };
-        let radius = self.config.cluster_radius;
+        let r2 = self.config.cluster_radius * self.config.cluster_radius;
+        let close = |p: &Particle, m: Pose| {
+            let (dx, dy) = (p.pose.x - m.x, p.pose.y - m.y);
+            dx * dx + dy * dy < r2
+        };
         // Mean shift towards the densest cluster.
-        let mut cluster = all.clone();
+        let mut centre: Option<Pose> = None;
         for _ in 0..4 {
-            let near: Vec<&Particle> = self
-                .particles
-                .iter()
-                .filter(|p| p.pose.position().distance(mean.position()) < radius)
-                .collect();
-            if near.is_empty() {
+            let m = mean;
+            let any = self.particles.iter().any(|p| close(p, m));
+            if !any {
                 // The mean fell between clusters: restart at the heaviest particle.
                 let best = self
                     .particles
@@ -353,13 +387,15 @@ impl Mcl {
                 }
                 continue;
             }
-            if let Some((m, _)) = mean_of(&near) {
-                mean = m;
+            let particles = &self.particles;
+            if let Some(next) = mean_of(&mut |i| close(&particles[i], m)) {
+                mean = next;
             }
-            cluster = near;
+            centre = Some(m);
         }
+        let in_cluster = |p: &Particle| centre.is_none_or(|m| close(p, m));
         let (mut w, mut vx, mut vy, mut vt) = (0.0, 0.0, 0.0, 0.0);
-        for p in &cluster {
+        for p in self.particles.iter().filter(|p| in_cluster(p)) {
             w += p.weight;
             vx += p.weight * (p.pose.x - mean.x).powi(2);
             vy += p.weight * (p.pose.y - mean.y).powi(2);

@@ -3,6 +3,7 @@
 
 pub mod ball;
 pub mod mcl;
+pub mod team_ball;
 
 use serde::{Deserialize, Serialize};
 
@@ -14,12 +15,14 @@ use crate::pam::Lps;
 
 pub use ball::{BallVelocity, BallVelocityConfig};
 pub use mcl::{Mcl, MclConfig, PoseEstimate};
+pub use team_ball::{BallReport, FusedBall, TeamBallConfig};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct GmConfig {
     pub mcl: MclConfig,
     pub ball_velocity: BallVelocityConfig,
+    pub team_ball: TeamBallConfig,
     /// Below this pose quality the GM does not predict where static
     /// objects are.
     pub predict_min_quality: f64,
@@ -37,9 +40,9 @@ pub struct GmConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BallSource {
-    /// This robot's own LPS.
+    /// This robot's own LPS (possibly fused with agreeing teammates).
     Own,
-    /// Teammates' reports.
+    /// Teammates' reports only.
     Team,
     /// Nothing known.
     None,
@@ -64,6 +67,22 @@ pub struct GlobalState {
     pub ball_source: BallSource,
     /// Ball velocity over ground, field frame, mm/s.
     pub ball_velocity: Point<Field>,
+    /// Standard deviation of the global ball, mm (infinite when unknown).
+    pub ball_sd: f64,
+    /// Teammates' reports fused into the global ball this cycle.
+    pub ball_mates: usize,
+    /// This robot's own sighting alone (what it tells its team: a robot
+    /// passes on what it saw, never what it heard).
+    pub own_ball: Option<OwnBall>,
+}
+
+/// The own sighting of the ball in the field frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OwnBall {
+    pub position: Point<Field>,
+    pub velocity: Point<Field>,
+    /// Anchoring × pose quality.
+    pub quality: f64,
 }
 
 /// The GS in the units of the Lua API and the trace (mm, degrees).
@@ -112,6 +131,9 @@ impl GlobalMap {
             ball_quality: 0.0,
             ball_source: BallSource::None,
             ball_velocity: Point::default(),
+            ball_sd: f64::INFINITY,
+            ball_mates: 0,
+            own_ball: None,
         };
         Self {
             config,
@@ -132,8 +154,16 @@ impl GlobalMap {
     }
 
     /// One GM step after PAM: localisation from odometry and landmark
-    /// perceptions, then the global ball from the LPS.
-    pub fn update(&mut self, time_ms: u64, odometry: Motion, detections: &[Detection], lps: &Lps) {
+    /// perceptions, then the global ball from the LPS and the teammates'
+    /// reports (`mates`, field frame, aged to this cycle).
+    pub fn update(
+        &mut self,
+        time_ms: u64,
+        odometry: Motion,
+        detections: &[Detection],
+        lps: &Lps,
+        mates: &[BallReport],
+    ) {
         self.mcl.predict(odometry);
         self.mcl.observe(detections);
         let mut pose = self.mcl.estimate();
@@ -141,21 +171,59 @@ impl GlobalMap {
         let ball = lps.get(ObjectId::Ball);
         let seen = ball.seen.then_some(ball.position);
         self.ball_velocity.update(time_ms, odometry, seen);
-        let (position, quality, source) = if ball.anchoring > 0.0 {
-            (
-                pose.pose.to_field(ball.position),
-                ball.anchoring * pose.quality,
+        let own_ball = (ball.anchoring > 0.0).then(|| OwnBall {
+            position: pose.pose.to_field(ball.position),
+            velocity: pose.pose.vector_to_field(self.ball_velocity.velocity()),
+            quality: ball.anchoring * pose.quality,
+        });
+        let own = own_ball.map(|o| BallReport {
+            position: o.position,
+            velocity: o.velocity,
+            age_ms: 0,
+            quality: o.quality,
+        });
+        let fused = team_ball::fuse(&self.config.team_ball, own, mates);
+        let previous = self.state.ball;
+        let (position, velocity, quality, source, sd, used) = match (fused, own_ball) {
+            (Some(f), _) => (
+                f.position,
+                f.velocity,
+                f.quality,
+                if f.own_used {
+                    BallSource::Own
+                } else {
+                    BallSource::Team
+                },
+                f.sd,
+                f.mates_used,
+            ),
+            // Seen too faintly to fuse: still the own ball.
+            (None, Some(o)) => (
+                o.position,
+                o.velocity,
+                o.quality,
                 BallSource::Own,
-            )
-        } else {
-            (self.state.ball, 0.0, BallSource::None)
+                f64::INFINITY,
+                0,
+            ),
+            (None, None) => (
+                previous,
+                Point::default(),
+                0.0,
+                BallSource::None,
+                f64::INFINITY,
+                0,
+            ),
         };
         self.state = GlobalState {
             pose,
             ball: position,
             ball_quality: quality,
             ball_source: source,
-            ball_velocity: pose.pose.vector_to_field(self.ball_velocity.velocity()),
+            ball_velocity: velocity,
+            ball_sd: sd,
+            ball_mates: used,
+            own_ball,
         };
     }
 
@@ -192,7 +260,11 @@ impl GlobalMap {
             return (self.state.pose.quality >= self.config.predict_min_quality)
                 .then(|| pose.to_robot(at));
         }
-        (self.state.ball_source == BallSource::Team).then(|| pose.to_robot(self.state.ball))
+        // A team ball is placed in the robot frame through the pose: not
+        // when the robot does not know where it is.
+        (self.state.ball_source == BallSource::Team
+            && self.state.pose.quality >= self.config.predict_min_quality)
+            .then(|| pose.to_robot(self.state.ball))
     }
 }
 
@@ -201,6 +273,7 @@ impl Default for GmConfig {
         Self {
             mcl: MclConfig::default(),
             ball_velocity: BallVelocityConfig::default(),
+            team_ball: TeamBallConfig::default(),
             predict_min_quality: 0.3,
             smoothing: 0.3,
             smoothing_max_mm: 400.0,

@@ -62,6 +62,18 @@ pub enum WorldEvent {
         hit: bool,
         time_ms: u64,
     },
+    /// The referee's kick-off: the ball is on the centre spot.
+    KickOff {
+        kicking: Team,
+        time_ms: u64,
+    },
+    /// The ball left the field (not into a goal) and the referee put it
+    /// back at `to`.
+    BallOut {
+        at: Point<Field>,
+        to: Point<Field>,
+        time_ms: u64,
+    },
 }
 
 pub struct World {
@@ -77,6 +89,10 @@ pub struct World {
     rng_kick: Rng,
     rng_robots: Rng,
     events: Vec<WorldEvent>,
+    /// Seconds the ball has been out of the field.
+    ball_out_s: f64,
+    /// The side whose robot touched the ball last.
+    last_touch: Option<Team>,
 }
 
 impl World {
@@ -94,6 +110,8 @@ impl World {
             rng_kick: Rng::fork(seed, "kick"),
             rng_robots: Rng::fork(seed, "robots"),
             events: Vec::new(),
+            ball_out_s: 0.0,
+            last_touch: None,
         }
     }
 
@@ -162,6 +180,7 @@ impl World {
                     let rel = walker.pose.to_robot(self.ball.position);
                     let hit = spec.in_zone(rel.x, rel.y);
                     if hit {
+                        self.last_touch = Some(walker.team);
                         let dir = walker.pose.theta
                             + self
                                 .rng_kick
@@ -185,8 +204,14 @@ impl World {
         self.collide_robots_with_ball();
         self.collide_robots();
         self.check_goal(time_ms);
-        if self.referee.step(dt) == RefereeAction::PlaceBallForKickOff {
+        self.check_ball_out(time_ms, dt);
+        if self.referee.step(dt) == RefereeAction::KickOff {
             self.place_ball(Point::new(0.0, 0.0));
+            self.last_touch = None;
+            self.events.push(WorldEvent::KickOff {
+                kicking: self.referee.kicking,
+                time_ms,
+            });
         }
         self.steps += 1;
     }
@@ -210,6 +235,7 @@ impl World {
             if vn < 0.0 {
                 self.ball.velocity = self.ball.velocity - n.scale((1.0 + e) * vn);
             }
+            self.last_touch = Some(walker.team);
             self.ball.position = walker.pose.position() + n.scale(r_sum);
             self.ball
                 .bounce_off_walls(&self.config.ball, &self.config.field, &self.walls);
@@ -250,6 +276,46 @@ impl World {
                 }
             }
         }
+    }
+
+    /// A ball out of the field for `ball_out_secs` while PLAYING is put
+    /// back (a simplified SPL kick-in): over a side line, 300 mm inside it
+    /// and 1 m towards the goal of the side that touched it last; over a
+    /// goal line, 700 mm in front of that line. Positions are clamped
+    /// inside the field, so nobody is left pushing it along the boundary.
+    fn check_ball_out(&mut self, time_ms: u64, dt: f64) {
+        let f = &self.config.field;
+        let p = self.ball.position;
+        let (hx, hy) = (f.half_length(), f.half_width());
+        let out = p.x.abs() > hx + f.ball_radius || p.y.abs() > hy + f.ball_radius;
+        if !out || self.referee.state != crate::game::GameState::Playing {
+            self.ball_out_s = 0.0;
+            return;
+        }
+        self.ball_out_s += dt;
+        if self.ball_out_s < self.config.referee.ball_out_secs {
+            return;
+        }
+        self.ball_out_s = 0.0;
+        // Home defends -x: a home touch moves the ball towards -x.
+        let back = match self.last_touch {
+            Some(Team::Home) => -1000.0,
+            Some(Team::Away) => 1000.0,
+            None => 0.0,
+        };
+        let to = if p.y.abs() > hy + f.ball_radius {
+            Point::new(
+                (p.x + back).clamp(-(hx - 300.0), hx - 300.0),
+                p.y.signum() * (hy - 300.0),
+            )
+        } else {
+            Point::new(
+                p.x.signum() * (hx - 700.0),
+                p.y.clamp(-(hy - 300.0), hy - 300.0),
+            )
+        };
+        self.place_ball(to);
+        self.events.push(WorldEvent::BallOut { at: p, to, time_ms });
     }
 
     fn check_goal(&mut self, time_ms: u64) {

@@ -1,11 +1,11 @@
 //! The team message: what one robot tells its teammates, in a fixed
-//! 34-byte little-endian layout (the SPL limit is 128 bytes).
+//! 38-byte little-endian layout (the SPL limit is 128 bytes).
 
 use crate::role::Role;
 
 pub const HEADER: &[u8; 2] = b"TC";
-pub const VERSION: u8 = 1;
-pub const SIZE: usize = 34;
+pub const VERSION: u8 = 2;
+pub const SIZE: usize = 38;
 /// The SPL's limit for one team message.
 pub const MAX_SIZE: usize = 128;
 /// `ball_age_ms` of a ball never seen.
@@ -41,6 +41,9 @@ pub struct TeamMessage {
     pub ball_y: i16,
     pub ball_age_ms: u16,
     pub ball_quality: f32,
+    /// The ball's velocity over ground as the sender saw it, mm/s.
+    pub ball_vx: i16,
+    pub ball_vy: i16,
     /// Distance from the sender to the ball, mm (role allocation).
     pub ball_distance: u16,
     pub booking: BookingState,
@@ -85,6 +88,8 @@ impl TeamMessage {
         b[27] = self.booking as u8;
         b[28..32].copy_from_slice(&self.booking_stamp.to_le_bytes());
         b[32..34].copy_from_slice(&self.ball_distance.to_le_bytes());
+        b[34..36].copy_from_slice(&self.ball_vx.to_le_bytes());
+        b[36..38].copy_from_slice(&self.ball_vy.to_le_bytes());
         b
     }
 
@@ -123,6 +128,8 @@ impl TeamMessage {
             booking,
             booking_stamp: u32::from_le_bytes([b[28], b[29], b[30], b[31]]),
             ball_distance: u16_at(32),
+            ball_vx: i16_at(34),
+            ball_vy: i16_at(36),
         })
     }
 }
@@ -147,6 +154,8 @@ mod tests {
             ball_y: -40,
             ball_age_ms: 350,
             ball_quality: 0.6,
+            ball_vx: -1200,
+            ball_vy: 35,
             ball_distance: 2900,
             booking: BookingState::Requesting,
             booking_stamp: 120_000,
@@ -172,6 +181,7 @@ mod tests {
         );
         // Field layout: the player at byte 4, the booking at 27.
         assert_eq!((b[3], b[4], b[27]), (21, 3, 1));
+        assert_eq!(&b[34..38], &[0x50, 0xfb, 35, 0], "velocity at 34..38");
     }
 
     #[test]
@@ -181,7 +191,7 @@ mod tests {
         let mut long = b.to_vec();
         long.push(0);
         assert!(TeamMessage::decode(&long).is_none());
-        for (at, v) in [(0, b'X'), (2, 2), (5, 7), (19, 9), (27, 3)] {
+        for (at, v) in [(0, b'X'), (2, 1), (5, 7), (19, 9), (27, 3)] {
             let mut bad = b;
             bad[at] = v;
             assert!(TeamMessage::decode(&bad).is_none(), "byte {at} = {v}");

@@ -19,6 +19,7 @@
 use std::collections::BTreeMap;
 
 use super::message::{BALL_UNKNOWN, BookingState, TeamMessage};
+use crate::geometry::Point;
 use crate::role::Role;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,6 +61,8 @@ pub struct OwnState {
     pub pose_quality: f64,
     /// Global ball x, y (mm), age (ms), quality; None if never seen.
     pub ball: Option<(f64, f64, u64, f64)>,
+    /// Own ball velocity, field frame, mm/s.
+    pub ball_velocity: (f64, f64),
     /// Distance to the ball, mm (None: unknown).
     pub ball_distance: Option<f64>,
     pub penalized: bool,
@@ -160,7 +163,12 @@ impl TeamState {
 
     /// How long a teammate counts as alive: the timeout, or three of the
     /// team's message periods when the budget stretches them further.
+    /// Once the budget is spent the team is silent by rule, not gone: its
+    /// last news stands (and, with no fresh news, no booking is granted).
     fn alive_ms(&self) -> u64 {
+        if self.period_now().is_none() {
+            return u64::MAX;
+        }
         self.config.mate_timeout_ms.max(3 * self.period())
     }
 
@@ -170,6 +178,20 @@ impl TeamState {
         self.mates
             .values()
             .filter(move |m| now_ms.saturating_sub(m.heard_ms) < timeout)
+    }
+
+    /// What the live teammates saw of the ball, aged to `now_ms`, for the
+    /// GM's team ball (penalised robots and unknown balls left out).
+    pub fn ball_reports(&self, now_ms: u64) -> Vec<crate::gm::BallReport> {
+        self.mates(now_ms)
+            .filter(|m| !m.msg.penalized && m.msg.ball_age_ms != BALL_UNKNOWN)
+            .map(|m| crate::gm::BallReport {
+                position: Point::new(f64::from(m.msg.ball_x), f64::from(m.msg.ball_y)),
+                velocity: Point::new(f64::from(m.msg.ball_vx), f64::from(m.msg.ball_vy)),
+                age_ms: u64::from(m.msg.ball_age_ms) + now_ms.saturating_sub(m.heard_ms),
+                quality: f64::from(m.msg.ball_quality),
+            })
+            .collect()
     }
 
     pub fn role(&self) -> Role {
@@ -424,6 +446,8 @@ impl TeamState {
                 BALL_UNKNOWN
             },
             ball_quality: quality as f32,
+            ball_vx: clamp16(own.ball_velocity.0),
+            ball_vy: clamp16(own.ball_velocity.1),
             ball_distance: own
                 .ball_distance
                 .map_or(u16::MAX, |d| d.round().clamp(0.0, 65_000.0) as u16),
@@ -636,6 +660,36 @@ mod tests {
             "zero or two attackers {:.1}% of the time",
             share * 100.0
         );
+    }
+
+    #[test]
+    fn a_spent_budget_keeps_the_silent_team_and_grants_no_new_booking() {
+        let own = OwnState::default();
+        let mut t = TeamState::new(TcmConfig::new(5, 2));
+        t.receive(
+            TeamMessage {
+                team: 5,
+                player: 3,
+                booking: BookingState::Holding,
+                ..TeamMessage::default()
+            },
+            0,
+        );
+        // The budget is gone: nobody may send any more.
+        t.set_budget(0, 200);
+        t.book(1000);
+        for k in 0..600u64 {
+            t.update(1000 + k * CYCLE, &own);
+        }
+        // A minute later the silent holder still counts, so we never hold.
+        assert_eq!(t.mates(61_000).count(), 1, "the mate is silent, not gone");
+        assert_eq!(t.booking(), BookingState::Requesting);
+        // With a budget the silent mate lapses and the ball is ours.
+        t.set_budget(500, 200);
+        for k in 0..100u64 {
+            t.update(61_000 + k * CYCLE, &own);
+        }
+        assert_eq!(t.booking(), BookingState::Holding);
     }
 
     #[test]
