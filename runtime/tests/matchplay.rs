@@ -38,12 +38,18 @@ fn a_short_match_plays_within_the_rules_and_reports_its_summary() {
     assert_eq!(s["kick_offs"].as_u64(), Some(2 + goals));
     let sim = s["sim_seconds"].as_f64().unwrap();
     let expected = 60.0 + 5.0 + 5.0 * (2 + goals) as f64;
-    assert!((sim - expected).abs() < 0.5, "{sim} s simulated, {expected} expected");
+    assert!(
+        (sim - expected).abs() < 0.5,
+        "{sim} s simulated, {expected} expected"
+    );
     assert_eq!(s["robots"].as_array().unwrap().len(), 6);
     // The referee spoke through the GameController: 2 packets/s to 6 robots.
     let packets = s["gamecontroller_packets"].as_u64().unwrap();
     let want = (sim * 2.0).ceil() as u64 * 6;
-    assert!(packets.abs_diff(want) <= 6, "{packets} packets, {want} expected");
+    assert!(
+        packets.abs_diff(want) <= 6,
+        "{packets} packets, {want} expected"
+    );
     for side in ["home", "away"] {
         let sent = s["messages"][side].as_u64().unwrap();
         assert!(sent > 50, "{side} sent {sent} team messages");
@@ -85,13 +91,20 @@ fn a_4v4_match_keeps_one_attacker_localises_and_shares_the_ball() {
     let s = play(&["--players", "4", "--minutes", "3", "--seed", "2"]);
     for side in ["home", "away"] {
         let conflicts = s["attacker_conflicts"][side].as_f64().unwrap();
-        assert!(conflicts < 0.05, "{side}: zero or two attackers {conflicts}");
+        assert!(
+            conflicts < 0.05,
+            "{side}: zero or two attackers {conflicts}"
+        );
         assert_eq!(s["booking_conflicts"][side].as_u64(), Some(0), "{side}");
     }
     let err = s["pose_error_mm_median"].as_f64().unwrap();
     assert!(err < 150.0, "median pose error {err} mm");
     let lost = s["lost_share"].as_f64().unwrap();
-    assert!(lost < 0.15, "more than 500 mm off {:.0}% of the time", lost * 100.0);
+    assert!(
+        lost < 0.15,
+        "more than 500 mm off {:.0}% of the time",
+        lost * 100.0
+    );
     let ball = s["ball_error_mm_median"].as_f64().unwrap();
     assert!(ball < 300.0, "median global ball error {ball} mm");
     let team_ball: f64 = s["robots"]
@@ -100,7 +113,10 @@ fn a_4v4_match_keeps_one_attacker_localises_and_shares_the_ball() {
         .iter()
         .map(|r| r["team_ball_share"].as_f64().unwrap())
         .sum();
-    assert!(team_ball > 0.1, "the team ball was hardly used: {team_ball}");
+    assert!(
+        team_ball > 0.1,
+        "the team ball was hardly used: {team_ball}"
+    );
 }
 
 /// Ball booking over a lossy network: with 20% of the team messages lost,
@@ -108,10 +124,22 @@ fn a_4v4_match_keeps_one_attacker_localises_and_shares_the_ball() {
 /// message period (500 ms: a 3-minute match leaves the budget unstretched).
 #[test]
 fn with_a_fifth_of_the_messages_lost_the_ball_is_never_held_twice_for_long() {
-    let s = play(&["--players", "4", "--minutes", "3", "--seed", "5", "--loss", "0.2"]);
+    let s = play(&[
+        "--players",
+        "4",
+        "--minutes",
+        "3",
+        "--seed",
+        "5",
+        "--loss",
+        "0.2",
+    ]);
     for side in ["home", "away"] {
         let booked = s["booked_cycles"][side].as_u64().unwrap();
-        assert!(booked > 50, "{side}: the ball was booked for {booked} cycles only");
+        assert!(
+            booked > 50,
+            "{side}: the ball was booked for {booked} cycles only"
+        );
         let overlap = s["booking_overlap_max_ms"][side].as_u64().unwrap();
         assert!(overlap <= 500, "{side}: two holders for {overlap} ms");
     }
