@@ -209,6 +209,8 @@ pub struct MatchSummary {
     pub role_switches: PerTeam<u64>,
     /// Share of playing cycles with zero or two or more attackers.
     pub attacker_conflicts: PerTeam<f64>,
+    /// The longest stretch with zero or two attackers, ms.
+    pub attacker_conflict_max_ms: PerTeam<u64>,
     /// Cycles in which two robots of a side both held the ball, and the
     /// longest such stretch (ms).
     pub booking_conflicts: PerTeam<u64>,
@@ -363,6 +365,8 @@ pub struct Match {
     /// Cycles in a row with two holders now, and the longest run.
     booking_run: PerTeam<u64>,
     booking_run_max: PerTeam<u64>,
+    attacker_run: PerTeam<u64>,
+    attacker_run_max: PerTeam<u64>,
     booked: PerTeam<u64>,
     kick_offs: u64,
     ball_outs: u64,
@@ -456,6 +460,8 @@ impl Match {
             booking_conflicts: PerTeam::default(),
             booking_run: PerTeam::default(),
             booking_run_max: PerTeam::default(),
+            attacker_run: PerTeam::default(),
+            attacker_run_max: PerTeam::default(),
             booked: PerTeam::default(),
             kick_offs: 0,
             ball_outs: 0,
@@ -618,6 +624,9 @@ impl Match {
             *self.possession.get_mut(t) += 1;
         }
         if self.world.referee.state != GameState::Playing {
+            // A stretch ends with play.
+            self.attacker_run = PerTeam::default();
+            self.booking_run = PerTeam::default();
             return;
         }
         self.playing_cycles += 1;
@@ -631,7 +640,14 @@ impl Match {
                         .is_some_and(|t| t.role() == Role::Attacker)
                 })
                 .count();
-            if attackers != 1 {
+            if attackers == 1 {
+                *self.attacker_run.get_mut(team) = 0;
+            } else {
+                let run = self.attacker_run.get_mut(team);
+                *run += 1;
+                let run = *run;
+                let max = self.attacker_run_max.get_mut(team);
+                *max = (*max).max(run);
                 *self.attacker_conflicts.get_mut(team) += 1;
             }
             let holders = of_team()
@@ -741,6 +757,10 @@ impl Match {
                 away: self.attacker_conflicts.away as f64 / playing,
             },
             booking_conflicts: self.booking_conflicts,
+            attacker_conflict_max_ms: PerTeam {
+                home: self.attacker_run_max.home * PERIOD_MS,
+                away: self.attacker_run_max.away * PERIOD_MS,
+            },
             booking_overlap_max_ms: PerTeam {
                 home: self.booking_run_max.home * PERIOD_MS,
                 away: self.booking_run_max.away * PERIOD_MS,

@@ -102,6 +102,12 @@ pub struct TeamState {
     seq: u16,
     last_sent: Option<u64>,
     changed: bool,
+    /// Gained or lost the attacker role since the last message: the team
+    /// must know at once, or it runs with zero or two attackers.
+    urgent: bool,
+    /// An urgent message is sent twice (a lost one would leave the team
+    /// wrong for a whole period): when the repeat is due.
+    repeat_at: Option<u64>,
     booking: BookingState,
     stamp: u64,
     role: Role,
@@ -125,6 +131,8 @@ impl TeamState {
             seq: 0,
             last_sent: None,
             changed: false,
+            urgent: false,
+            repeat_at: None,
             booking: BookingState::Idle,
             stamp: 0,
             role: Role::for_player(config.player),
@@ -308,6 +316,9 @@ impl TeamState {
     fn update_role(&mut self, now_ms: u64, own: &OwnState) {
         let role = self.allocate(now_ms, own);
         if role != self.role {
+            if role == Role::Attacker || self.role == Role::Attacker {
+                self.urgent = true;
+            }
             self.role = role;
             self.role_since_ms = now_ms;
             self.stats.role_switches += 1;
@@ -316,6 +327,7 @@ impl TeamState {
     }
 
     fn allocate(&self, now_ms: u64, fresh: &OwnState) -> Role {
+        type Entry = (u8, f64, f64, bool, bool);
         const FAR: f64 = 1.0e6;
         if self.config.player == 1 {
             return Role::Goalkeeper;
@@ -325,14 +337,16 @@ impl TeamState {
             penalized: fresh.penalized,
             ..self.told.unwrap_or(*fresh)
         };
-        // (player, ball cost, x, claims attacker) of the field players.
-        let mut field: Vec<(u8, f64, f64, bool)> = Vec::new();
+        // (player, ball cost, x, claims attacker, claims defender) of the
+        // field players.
+        let mut field: Vec<Entry> = Vec::new();
         if !own.penalized {
             field.push((
                 self.config.player,
                 own.ball_distance.unwrap_or(FAR),
                 own.x,
                 self.role == Role::Attacker,
+                self.role == Role::Defender,
             ));
         }
         for m in self.mates(now_ms) {
@@ -351,14 +365,13 @@ impl TeamState {
                 cost,
                 f64::from(m.msg.x),
                 m.msg.role == Some(Role::Attacker),
+                m.msg.role == Some(Role::Defender),
             ));
         }
         if own.penalized || field.is_empty() {
             return self.role;
         }
-        let by_cost = |a: &&(u8, f64, f64, bool), b: &&(u8, f64, f64, bool)| {
-            a.1.total_cmp(&b.1).then(a.0.cmp(&b.0))
-        };
+        let by_cost = |a: &&Entry, b: &&Entry| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0));
         let Some(best) = field.iter().min_by(by_cost) else {
             return self.role;
         };
@@ -372,10 +385,15 @@ impl TeamState {
         if attacker == self.config.player {
             return Role::Attacker;
         }
-        let defender = field
-            .iter()
-            .filter(|f| f.0 != attacker)
-            .min_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)))
+        // The one furthest back defends; the robot that already defends
+        // keeps it unless another is further back by the margin (two
+        // supporters level with each other would swap every cycle).
+        let rest = || field.iter().filter(|f| f.0 != attacker);
+        let back = rest().min_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)));
+        let defender = rest()
+            .filter(|f| f.4)
+            .find(|f| back.is_some_and(|b| f.2 <= b.2 + self.config.role_hysteresis_mm))
+            .or(back)
             .map(|f| f.0);
         if defender == Some(self.config.player) {
             Role::Defender
@@ -411,7 +429,12 @@ impl TeamState {
             // A change goes out early, but at most at twice the rate the
             // budget allows: a robot whose booking flickers must not spend
             // its teammates' share.
-            Some(s) => s >= period || (self.changed && s >= self.config.min_gap_ms.max(period / 2)),
+            Some(s) => {
+                s >= period
+                    || (self.urgent && s >= self.config.min_gap_ms)
+                    || self.repeat_at.is_some_and(|t| now_ms >= t)
+                    || (self.changed && s >= self.config.min_gap_ms.max(period / 2))
+            }
         };
         if !due {
             return None;
@@ -419,6 +442,12 @@ impl TeamState {
         self.last_sent = Some(now_ms);
         self.told = Some(*own);
         self.changed = false;
+        self.repeat_at = if self.urgent {
+            Some(now_ms + 3 * self.config.min_gap_ms)
+        } else {
+            None
+        };
+        self.urgent = false;
         self.seq = self.seq.wrapping_add(1);
         self.stats.sent += 1;
         if let Some((left, _)) = &mut self.budget {
@@ -771,5 +800,89 @@ mod tests {
         }
         t.update(200, &own);
         assert_ne!(t.role(), Role::Attacker, "player 2 is nearer");
+    }
+
+    fn mate(player: u8, role: Role, ball_distance: u16, x: i16) -> TeamMessage {
+        TeamMessage {
+            team: 5,
+            player,
+            role: Some(role),
+            ball_distance,
+            x,
+            ball_age_ms: 0,
+            ..TeamMessage::default()
+        }
+    }
+
+    #[test]
+    fn gaining_or_losing_the_attacker_goes_out_at_once_and_twice() {
+        let mut t = TeamState::new(TcmConfig::new(5, 2));
+        let mut own = OwnState {
+            ball_distance: Some(3000.0),
+            ..OwnState::default()
+        };
+        // 1200 messages over 1200 s for 4 robots: one every 4 s each.
+        t.set_budget(1200, 1200);
+        t.receive(mate(3, Role::Attacker, 2000, 0), 0);
+        t.receive(mate(4, Role::Supporter, 2500, 0), 0);
+        t.update(0, &own);
+        assert!(t.outgoing(0, &own).is_some());
+        assert_ne!(t.role(), Role::Attacker);
+        // Settle: regular messages only.
+        for k in 1..50u64 {
+            t.update(k * CYCLE, &own);
+            t.outgoing(k * CYCLE, &own);
+        }
+        // Now we are far nearer the ball: once the team has been told, we
+        // attack, and say so at once, and again.
+        own.ball_distance = Some(300.0);
+        let mut sent = Vec::new();
+        for k in 50..150u64 {
+            let now = k * CYCLE;
+            t.receive(mate(3, Role::Attacker, 2000, 0), now);
+            t.receive(mate(4, Role::Supporter, 2500, 0), now);
+            t.update(now, &own);
+            if t.outgoing(now, &own).is_some() {
+                sent.push(now);
+            }
+        }
+        assert_eq!(t.role(), Role::Attacker);
+        let gaps: Vec<u64> = sent.windows(2).map(|w| w[1] - w[0]).collect();
+        // The regular message that tells the distance; the change 100 ms
+        // later; its repeat 300 ms after that; then the budget's period.
+        assert_eq!(gaps[..2], [100, 300], "sent at {sent:?}");
+        assert!(gaps[2] >= 2000, "sent at {sent:?}");
+    }
+
+    #[test]
+    fn two_robots_level_with_each_other_do_not_swap_the_defender() {
+        let mut t = TeamState::new(TcmConfig::new(5, 3));
+        let mut own = OwnState {
+            ball_distance: Some(2000.0),
+            x: -1500.0,
+            ..OwnState::default()
+        };
+        t.receive(mate(2, Role::Attacker, 300, 0), 0);
+        t.receive(mate(4, Role::Supporter, 2100, -1400), 0);
+        t.update(0, &own);
+        assert_eq!(t.role(), Role::Defender, "furthest back");
+        let mut switches = 0;
+        for k in 1..100u64 {
+            // The two wander 300 mm either side of each other.
+            own.x = -1500.0 + if k % 2 == 0 { 150.0 } else { -150.0 };
+            t.told = Some(own);
+            t.receive(mate(2, Role::Attacker, 300, 0), k * CYCLE);
+            t.receive(mate(4, Role::Supporter, 2100, -1400), k * CYCLE);
+            let before = t.role();
+            t.update(k * CYCLE, &own);
+            switches += u32::from(t.role() != before);
+        }
+        assert_eq!(switches, 0);
+        // Further back by more than the margin: the other defends.
+        t.receive(mate(4, Role::Supporter, 2100, -2100), 10_000);
+        own.x = -1500.0;
+        t.told = Some(own);
+        t.update(10_000, &own);
+        assert_eq!(t.role(), Role::Supporter);
     }
 }
