@@ -30,10 +30,15 @@ pub struct GmConfig {
     /// to the filter's estimate each cycle, so that corrections arrive
     /// smoothly instead of as jumps (behaviors react to the pose).
     pub smoothing: f64,
-    /// A correction larger than this (mm, degrees), or a filter quality
-    /// below `predict_min_quality`, is taken at once (the robot was moved).
+    /// A correction larger than this (mm, degrees) is a jump: taken only
+    /// once the filter has insisted on it for `jump_after_cycles` cycles in
+    /// a row (the robot was moved); until then the reported pose follows
+    /// odometry, so a belief that splits for a moment does not throw the
+    /// behaviors across the field. A filter quality below
+    /// `predict_min_quality` takes smaller corrections at once.
     pub smoothing_max_mm: f64,
     pub smoothing_max_deg: f64,
+    pub jump_after_cycles: u32,
 }
 
 /// Where the global ball estimate comes from.
@@ -120,6 +125,8 @@ pub struct GlobalMap {
     state: GlobalState,
     /// The reported (smoothed) pose.
     smoothed: Option<Pose>,
+    /// Cycles in a row the filter's estimate was a jump away.
+    far_cycles: u32,
 }
 
 impl GlobalMap {
@@ -142,6 +149,7 @@ impl GlobalMap {
             ball_velocity: BallVelocity::new(config.ball_velocity),
             state,
             smoothed: None,
+            far_cycles: 0,
         }
     }
 
@@ -230,22 +238,34 @@ impl GlobalMap {
     fn smooth(&mut self, target: Pose, quality: f64, odometry: Motion) -> Pose {
         let c = &self.config;
         let next = match self.smoothed {
-            Some(prev) if quality >= c.predict_min_quality => {
+            Some(prev) => {
                 let predicted = prev.compose(odometry);
                 let (dx, dy) = (target.x - predicted.x, target.y - predicted.y);
                 let dt = normalize_angle(target.theta - predicted.theta);
-                if dx.hypot(dy) > c.smoothing_max_mm || dt.abs() > c.smoothing_max_deg.to_radians()
-                {
-                    target
+                let jump = dx.hypot(dy) > c.smoothing_max_mm
+                    || dt.abs() > c.smoothing_max_deg.to_radians();
+                if jump {
+                    self.far_cycles += 1;
+                    if self.far_cycles >= c.jump_after_cycles {
+                        self.far_cycles = 0;
+                        target
+                    } else {
+                        predicted
+                    }
                 } else {
-                    Pose::new(
-                        predicted.x + c.smoothing * dx,
-                        predicted.y + c.smoothing * dy,
-                        normalize_angle(predicted.theta + c.smoothing * dt),
-                    )
+                    self.far_cycles = 0;
+                    if quality >= c.predict_min_quality {
+                        Pose::new(
+                            predicted.x + c.smoothing * dx,
+                            predicted.y + c.smoothing * dy,
+                            normalize_angle(predicted.theta + c.smoothing * dt),
+                        )
+                    } else {
+                        target
+                    }
                 }
             }
-            _ => target,
+            None => target,
         };
         self.smoothed = Some(next);
         next
@@ -278,6 +298,38 @@ impl Default for GmConfig {
             smoothing: 0.3,
             smoothing_max_mm: 400.0,
             smoothing_max_deg: 25.0,
+            jump_after_cycles: 4,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_momentary_jump_of_the_filter_is_ridden_out_and_a_lasting_one_taken() {
+        let mut gm = GlobalMap::new(GmConfig::default(), FieldConfig::default(), 1);
+        let here = Pose::new(-1000.0, 200.0, 0.5);
+        let step = Motion::new(20.0, 0.0, 0.0);
+        let first = gm.smooth(here, 0.9, Motion::ZERO);
+        assert_eq!(first, here, "the first estimate is taken");
+        // One cycle the belief splits and the filter's mean is 2 m away.
+        let away = Pose::new(1000.0, -300.0, 2.0);
+        let ridden = gm.smooth(away, 0.05, step);
+        let expected = here.compose(step);
+        assert!(ridden.position().distance(expected.position()) < 1e-9);
+        // Back, then away for good: taken after `jump_after_cycles`.
+        let back = gm.smooth(expected.compose(step), 0.9, step);
+        assert!(back.position().distance(expected.compose(step).position()) < 1.0);
+        let n = gm.config.jump_after_cycles;
+        let mut taken_at = None;
+        for k in 1..=10 {
+            let p = gm.smooth(away, 0.4, Motion::ZERO);
+            if taken_at.is_none() && p == away {
+                taken_at = Some(k);
+            }
+        }
+        assert_eq!(taken_at, Some(n));
     }
 }
