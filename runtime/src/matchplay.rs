@@ -6,6 +6,7 @@
 
 use std::net::SocketAddr;
 use std::path::PathBuf;
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use serde::Serialize;
@@ -351,10 +352,43 @@ fn start_player(
     })
 }
 
+/// A thread that thinks for a share of the robots, kept for the whole
+/// match (a thread spawned every cycle cost as much as a robot's cycle).
+struct Thinker {
+    jobs: mpsc::Sender<(Instant, Vec<(Player, Sensation, [f64; 5])>)>,
+    done: mpsc::Receiver<Vec<(Player, Actuation)>>,
+}
+
+impl Thinker {
+    fn start(k: usize) -> std::io::Result<Thinker> {
+        let (jobs, job_rx) = mpsc::channel::<(Instant, Vec<(Player, Sensation, [f64; 5])>)>();
+        let (done_tx, done) = mpsc::channel();
+        std::thread::Builder::new()
+            .name(format!("match-thinker-{k}"))
+            .spawn(move || {
+                // Ends when the match (the sender) is dropped.
+                while let Ok((now, job)) = job_rx.recv() {
+                    let out: Vec<(Player, Actuation)> = job
+                        .into_iter()
+                        .map(|(mut p, s, tr)| {
+                            let a = p.think(now, s, tr);
+                            (p, a)
+                        })
+                        .collect();
+                    if done_tx.send(out).is_err() {
+                        break;
+                    }
+                }
+            })?;
+        Ok(Thinker { jobs, done })
+    }
+}
+
 pub struct Match {
     pub config: MatchConfig,
     pub world: World,
     players: Vec<Player>,
+    thinkers: Vec<Thinker>,
     gc: GcSender,
     cycles: u64,
     playing_cycles: u64,
@@ -447,10 +481,21 @@ impl Match {
             addr: "0.0.0.0:0 (built-in GameController)".into(),
             source,
         })?;
+        // One thinking thread per further core (at most 3): this thread
+        // thinks too.
+        let extra = std::thread::available_parallelism()
+            .map_or(1, usize::from)
+            .clamp(1, 4)
+            - 1;
+        let thinkers = (0..extra)
+            .map(Thinker::start)
+            .collect::<std::io::Result<Vec<_>>>()
+            .map_err(RunError::Thread)?;
         Ok(Match {
             config,
             world,
             players,
+            thinkers,
             gc,
             cycles: 0,
             playing_cycles: 0,
@@ -513,33 +558,7 @@ impl Match {
                 [pose.x, pose.y, pose.theta.to_degrees(), ball.x, ball.y]
             })
             .collect();
-        let mut work: Vec<(&mut Player, Sensation, [f64; 5])> = self
-            .players
-            .iter_mut()
-            .zip(sensed)
-            .zip(truth)
-            .map(|((p, s), t)| (p, s, t))
-            .collect();
-        let threads = std::thread::available_parallelism()
-            .map_or(1, usize::from)
-            .min(4);
-        let chunk = work.len().div_ceil(threads).max(1);
-        let actions: Vec<Actuation> = std::thread::scope(|scope| {
-            let handles: Vec<_> = work
-                .chunks_mut(chunk)
-                .map(|part| {
-                    scope.spawn(move || {
-                        part.iter_mut()
-                            .map(|(p, sense, truth)| p.think(now, std::mem::take(sense), *truth))
-                            .collect::<Vec<_>>()
-                    })
-                })
-                .collect();
-            handles
-                .into_iter()
-                .flat_map(|h| h.join().unwrap_or_default())
-                .collect()
-        });
+        let actions = self.think_all(now, sensed, truth);
         for (p, a) in self.players.iter().zip(&actions) {
             self.world.body(p.world_index).actuate(a);
         }
@@ -588,6 +607,51 @@ impl Match {
                 p.team_ball_cycles += 1;
             }
         }
+    }
+
+    /// Every robot's cycle: a share of them on each thinking thread, the
+    /// first share on this one; robots come back in their order.
+    fn think_all(
+        &mut self,
+        now: Instant,
+        sensed: Vec<Sensation>,
+        truth: Vec<[f64; 5]>,
+    ) -> Vec<Actuation> {
+        let n = self.players.len();
+        let chunk = n.div_ceil(self.thinkers.len() + 1).max(1);
+        let mut inputs: Vec<(Sensation, [f64; 5])> = sensed.into_iter().zip(truth).collect();
+        let mut rest_players = self.players.split_off(chunk.min(n));
+        let mut rest_inputs = inputs.split_off(chunk.min(n));
+        let mut busy = 0;
+        for t in &self.thinkers {
+            if rest_players.is_empty() {
+                break;
+            }
+            let k = chunk.min(rest_players.len());
+            let job: Vec<(Player, Sensation, [f64; 5])> = rest_players
+                .drain(..k)
+                .zip(rest_inputs.drain(..k))
+                .map(|(p, (s, tr))| (p, s, tr))
+                .collect();
+            t.jobs
+                .send((now, job))
+                .expect("a thinking thread of the match died");
+            busy += 1;
+        }
+        let mut actions: Vec<Actuation> = self
+            .players
+            .iter_mut()
+            .zip(inputs)
+            .map(|(p, (s, tr))| p.think(now, s, tr))
+            .collect();
+        for t in self.thinkers.iter().take(busy) {
+            let done = t.done.recv().expect("a thinking thread of the match died");
+            for (p, a) in done {
+                self.players.push(p);
+                actions.push(a);
+            }
+        }
+        actions
     }
 
     /// The referee places every robot on its kick-off position (as SPL

@@ -80,6 +80,8 @@ pub enum RunError {
     },
     #[error("HFSM file {0} does not exist")]
     NoHfsm(String),
+    #[error("cannot start a thread: {0}")]
+    Thread(std::io::Error),
     #[error("cannot write the trace {path}: {source}")]
     Trace {
         path: String,
