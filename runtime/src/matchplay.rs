@@ -354,14 +354,17 @@ fn start_player(
 
 /// A thread that thinks for a share of the robots, kept for the whole
 /// match (a thread spawned every cycle cost as much as a robot's cycle).
+/// A cycle's work for one thread: robots with their sensation and truth.
+type Job = (Instant, Vec<(Player, Sensation, [f64; 5])>);
+
 struct Thinker {
-    jobs: mpsc::Sender<(Instant, Vec<(Player, Sensation, [f64; 5])>)>,
+    jobs: mpsc::Sender<Job>,
     done: mpsc::Receiver<Vec<(Player, Actuation)>>,
 }
 
 impl Thinker {
     fn start(k: usize) -> std::io::Result<Thinker> {
-        let (jobs, job_rx) = mpsc::channel::<(Instant, Vec<(Player, Sensation, [f64; 5])>)>();
+        let (jobs, job_rx) = mpsc::channel::<Job>();
         let (done_tx, done) = mpsc::channel();
         std::thread::Builder::new()
             .name(format!("match-thinker-{k}"))
