@@ -225,6 +225,8 @@ pub struct MatchSummary {
     /// Kick-offs (both halves and after goals), balls put back after
     /// leaving the field, and the seconds actually played.
     pub kick_offs: u64,
+    /// Robots the referee placed at a kick-off (not in a legal spot).
+    pub placements: u64,
     pub ball_outs: u64,
     pub playing_seconds: f64,
     /// Over every robot's playing cycles: median pose error (mm), the share
@@ -407,6 +409,7 @@ pub struct Match {
     booked: PerTeam<u64>,
     kick_offs: u64,
     ball_outs: u64,
+    placements: u64,
     started: Instant,
 }
 
@@ -513,6 +516,7 @@ impl Match {
             booked: PerTeam::default(),
             kick_offs: 0,
             ball_outs: 0,
+            placements: 0,
             started: Instant::now(),
         })
     }
@@ -657,19 +661,28 @@ impl Match {
         actions
     }
 
-    /// The referee places every robot on its kick-off position (as SPL
-    /// referees place robots manually): a kidnap their localisation must
-    /// notice. The kicking side's forward stands at the centre circle.
+    /// At SET the referee places the robots that are not in a legal
+    /// kick-off position (as SPL referees do by hand): in the opponent
+    /// half, off the field, or — for the side not kicking off — inside the
+    /// centre circle. They go to their manual-placement spot (the match's
+    /// start poses), which their localisation must notice; robots that
+    /// walked to their spot in READY keep it.
     fn place_for_kick_off(&mut self, kicking: Team) {
+        let f = &self.world.config.field;
+        let circle = f.center_circle_radius + self.world.config.robot_radius;
+        let (hx, hy) = (f.half_length(), f.half_width());
         for p in &self.players {
-            let number = p.controller.config.player;
-            let mut pose = start_pose(p.team, number);
-            if p.team == kicking && number == 2 {
-                let toward = if p.team == Team::Home { -1.0 } else { 1.0 };
-                pose = Pose::new(toward * 300.0, 0.0, pose.theta);
+            let at = self.world.pose_in_team_frame(p.world_index);
+            let illegal = at.x > 0.0
+                || at.x.abs() > hx
+                || at.y.abs() > hy
+                || (p.team != kicking && at.position().norm() < circle);
+            if !illegal {
+                continue;
             }
-            let w = &mut self.world.robots[p.world_index];
-            w.pose = pose;
+            let number = p.controller.config.player;
+            self.world.robots[p.world_index].pose = start_pose(p.team, number);
+            self.placements += 1;
         }
         self.kick_offs += 1;
     }
@@ -840,6 +853,7 @@ impl Match {
             messages,
             gamecontroller_packets: self.gc.sent,
             kick_offs: self.kick_offs,
+            placements: self.placements,
             ball_outs: self.ball_outs,
             playing_seconds: self.playing_cycles as f64 * PERIOD_MS as f64 / 1000.0,
             pose_error_mm_median: median(&all_pose).round(),

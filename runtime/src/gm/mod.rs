@@ -174,8 +174,20 @@ impl GlobalMap {
     ) {
         self.mcl.predict(odometry);
         self.mcl.observe(detections);
-        let mut pose = self.mcl.estimate();
-        pose.pose = self.smooth(pose.pose, pose.quality, odometry);
+        let filter = self.mcl.estimate();
+        let mut pose = filter;
+        pose.pose = self.smooth(filter.pose, filter.quality, odometry);
+        if self.far_cycles > 0 {
+            // Riding out a jump: the reported pose and the filter disagree,
+            // so the GM is unsure, whatever the filter's own confidence.
+            let (dx, dy) = (filter.pose.x - pose.pose.x, filter.pose.y - pose.pose.y);
+            pose.quality = pose.quality.min(self.config.predict_min_quality / 2.0);
+            pose.sx = pose.sx.max(dx.abs());
+            pose.sy = pose.sy.max(dy.abs());
+            pose.stheta = pose
+                .stheta
+                .max(normalize_angle(filter.pose.theta - pose.pose.theta).abs());
+        }
         let ball = lps.get(ObjectId::Ball);
         let seen = ball.seen.then_some(ball.position);
         self.ball_velocity.update(time_ms, odometry, seen);

@@ -145,6 +145,9 @@ fn fieldplayer_under_stock_lua() {
             "{ role = ROLE_DEFENDER }",
             "{ role = ROLE_SUPPORTER }",
             "{ role = ROLE_ATTACKER }",
+            "{ role = ROLE_ATTACKER, state = READY }",
+            "{ role = ROLE_DEFENDER, state = SET }",
+            "{ role = ROLE_DEFENDER }",
         ],
     );
     assert_eq!(
@@ -154,6 +157,9 @@ fn fieldplayer_under_stock_lua() {
             "FieldPlayer/Defender/Guard defendpos",
             "FieldPlayer/Supporter/Support supportpos",
             "FieldPlayer/Attacker/FaceBall faceball",
+            "FieldPlayer/KickOff kickoffpos",
+            "FieldPlayer/KickOff kickoffpos",
+            "FieldPlayer/Defender/Guard defendpos",
         ]
     );
 }
