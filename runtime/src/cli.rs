@@ -15,6 +15,8 @@ use crate::gamecontroller;
 use crate::lua::LoadStrategy;
 use crate::runner::{SimRunConfig, SimRunner};
 use crate::scenario;
+use crate::tcm::TcmConfig;
+use crate::tcm::udp::TeamSocket;
 
 #[derive(Parser)]
 #[command(
@@ -64,6 +66,17 @@ struct SimArgs {
     /// Do not listen to a GameController (the simulator referees).
     #[arg(long)]
     no_gamecontroller: bool,
+    /// Talk to teammates (roles, ball booking, team ball) over UDP on this
+    /// port; the flag alone takes 10000 + team, as in the SPL. Messages
+    /// are broadcast on it unless --mate is given.
+    #[arg(long, num_args = 0..=1, value_name = "PORT")]
+    // clap's way to say "absent / given alone / given with a value".
+    #[allow(clippy::option_option)]
+    team_port: Option<Option<u16>>,
+    /// A teammate's address (repeatable; implies --team-port): messages go
+    /// to each instead of the broadcast address.
+    #[arg(long = "mate")]
+    mates: Vec<std::net::SocketAddr>,
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Run in real time instead of as fast as possible.
@@ -220,6 +233,9 @@ where
     }
 }
 
+/// The SPL's team ports: 10000 + team number.
+pub const TEAM_PORT_BASE: u16 = 10_000;
+
 fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
     let SimArgs {
         behavior,
@@ -232,6 +248,8 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
         player,
         gamecontroller_port,
         no_gamecontroller,
+        team_port,
+        mates,
         seed,
         realtime,
         script_cache,
@@ -285,6 +303,21 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
         path.display()
     );
     let mut runner = SimRunner::new(config).context("cannot start the simulated robot")?;
+    if team_port.is_some() || !mates.is_empty() {
+        let port = team_port
+            .flatten()
+            .unwrap_or(TEAM_PORT_BASE + u16::from(team));
+        let listen = std::net::SocketAddr::from(([0, 0, 0, 0], port));
+        let peers = if mates.is_empty() {
+            vec![std::net::SocketAddr::from(([255, 255, 255, 255], port))]
+        } else {
+            mates
+        };
+        let socket = TeamSocket::bind(listen, peers).with_context(|| {
+            format!("cannot listen for teammates on UDP port {port} (pass --team-port PORT)")
+        })?;
+        runner.enable_team(None, TcmConfig::new(team, player), socket);
+    }
     if let Some(t) = &trace {
         runner.trace_to(t)?;
     }

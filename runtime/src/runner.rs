@@ -186,6 +186,21 @@ pub struct Summary {
     #[serde(rename = "final")]
     pub final_state: Final,
     pub cycle_us: CycleTimes,
+    /// Team communication, when the robot talks to teammates.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub team: Option<TeamSummary>,
+}
+
+/// The robot's team at the end of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TeamSummary {
+    pub sent: u64,
+    pub received: u64,
+    /// Teammates heard recently (player numbers).
+    pub mates: Vec<u8>,
+    pub role: String,
+    pub role_switches: u64,
+    pub booking: String,
 }
 
 #[derive(Serialize)]
@@ -697,6 +712,17 @@ impl SimRunner {
                 estimate: gs.pose.pose.into(),
             },
             cycle_us: CycleTimes { median, max },
+            team: self.controller.team().map(|t| {
+                let now = self.controller.now_ms();
+                TeamSummary {
+                    sent: t.stats.sent,
+                    received: t.stats.received,
+                    mates: t.mates(now).map(|m| m.msg.player).collect(),
+                    role: t.role().name().to_owned(),
+                    role_switches: t.stats.role_switches,
+                    booking: format!("{:?}", t.booking()).to_lowercase(),
+                }
+            }),
         }
     }
 }

@@ -516,3 +516,61 @@ fn sim_takes_its_game_state_from_the_gamecontroller_port_and_team_given() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--player"));
 }
+
+/// Two `robot sim` processes of one team talk over UDP: each hears the
+/// other, they agree on one attacker, and a taken team port is refused by
+/// number.
+#[test]
+fn two_sim_processes_play_as_a_team_over_udp() {
+    let free = || {
+        std::net::UdpSocket::bind("127.0.0.1:0")
+            .unwrap()
+            .local_addr()
+            .unwrap()
+            .port()
+    };
+    let (pa, pb) = (free(), free());
+    // Player 2 walks to its ball, player 3 stands: by the end 2 is
+    // nearer, and both must know it.
+    let start = |player: &str, port: u16, mate: u16, behavior: &str| {
+        robot()
+            .args(["sim", "--realtime", "--seconds", "4", "--quiet"])
+            .args(["--behavior", behavior])
+            .args(["--no-gamecontroller", "--team", "7", "--player", player])
+            .args(["--team-port", &port.to_string()])
+            .args(["--mate", &format!("127.0.0.1:{mate}")])
+            .arg("--behaviors")
+            .arg(behaviors())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let a = start("2", pa, pb, "go2ball");
+    let b = start("3", pb, pa, "stand");
+    let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+    let mut roles = Vec::new();
+    for (out, mate) in [(&a, 3), (&b, 2)] {
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let t = json_line(&out.stdout)["team"].clone();
+        assert!(t["sent"].as_u64().unwrap() >= 5, "{t}");
+        assert!(t["received"].as_u64().unwrap() >= 5, "{t}");
+        assert_eq!(t["mates"], serde_json::json!([mate]), "{t}");
+        roles.push(t["role"].as_str().unwrap().to_owned());
+    }
+    assert_eq!(roles, ["attacker", "defender"]);
+    // A team port in use: the robot says which and how to change it.
+    let taken = std::net::UdpSocket::bind("0.0.0.0:0").unwrap();
+    let port = taken.local_addr().unwrap().port().to_string();
+    let out = robot_with_behaviors(&["sim", "--seconds", "1", "--quiet", "--team-port", &port]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(&port) && err.contains("--team-port"), "{err}");
+    // Without any team flag there is no team in the summary.
+    let out = robot_with_behaviors(&["sim", "--seconds", "1", "--quiet", "--no-gamecontroller"]);
+    assert!(json_line(&out.stdout).get("team").is_none());
+}
