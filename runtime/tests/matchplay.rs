@@ -142,5 +142,14 @@ fn with_a_fifth_of_the_messages_lost_the_ball_is_never_held_twice_for_long() {
         );
         let overlap = s["booking_overlap_max_ms"][side].as_u64().unwrap();
         assert!(overlap <= 500, "{side}: two holders for {overlap} ms");
+        // Roles too stay consistent: zero or two attackers rarely and
+        // never for long.
+        let share = s["attacker_conflicts"][side].as_f64().unwrap();
+        assert!(share < 0.05, "{side}: zero or two attackers {share}");
+        let longest = s["attacker_conflict_max_ms"][side].as_u64().unwrap();
+        assert!(
+            longest <= 5000,
+            "{side}: zero or two attackers for {longest} ms"
+        );
     }
 }

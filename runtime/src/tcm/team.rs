@@ -410,7 +410,12 @@ impl TeamState {
             // in reserve so the team never goes over.
             Some((left, _)) if u64::from(left) <= 2 * players => None,
             Some((left, secs)) => {
-                let per_robot = u64::from(left) / players.max(1);
+                // The regular messages are planned on four fifths of what
+                // is left: the rest is headroom for the early ones (a role
+                // or booking change), so the team is never silenced before
+                // the end (the plan stays proportional, and the headroom
+                // shrinks with the budget, so little is left unused).
+                let per_robot = u64::from(left) * 4 / 5 / players.max(1);
                 let spread = u64::from(secs) * 1000 / per_robot.max(1);
                 Some(self.config.period_ms.max(spread))
             }
@@ -726,7 +731,8 @@ mod tests {
         let own = OwnState::default();
         let mut t = TeamState::new(TcmConfig::new(5, 2));
         // 100 messages left for 2 robots (us and one mate) over 100 s:
-        // one every 2 s each.
+        // 80 planned (a fifth is headroom for early messages), one every
+        // 2.5 s each.
         t.receive(
             TeamMessage {
                 team: 5,
@@ -739,7 +745,7 @@ mod tests {
         let sent = (0..200u64)
             .filter(|k| t.outgoing(k * CYCLE, &own).is_some())
             .count();
-        assert_eq!(sent, 10, "20 s at one message per 2 s");
+        assert_eq!(sent, 8, "20 s at one message per 2.5 s");
         // A spent budget, or the last few messages kept in reserve
         // (two a robot): silence.
         for left in [0, 4] {
