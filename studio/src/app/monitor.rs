@@ -123,7 +123,10 @@ fn header(ui: &mut egui::Ui, view: &RobotView<'_>, f: &TelemetryView) {
         chip(ui, "ball", &booking);
         chip(ui, "cycle", &format!("{} ({} µs)", f.cycle, f.cycle_us));
         chip(ui, "t", &format!("{:.1} s", f.t_ms as f64 / 1000.0));
-        chip(ui, "Lua", &format!("{} instr.", f.lua_instructions));
+        // The robot counts Lua instructions with its budget hook, so the
+        // figure is in whole hook intervals (1000 by default).
+        chip(ui, "Lua", &lua_instructions(f.lua_instructions))
+            .on_hover_text("VM instructions this cycle, counted by the budget hook in steps of its interval (1000 by default)");
         let errs = format!("{}", f.script_errors);
         ui.label("script errors");
         if f.script_errors > 0 {
@@ -142,9 +145,19 @@ fn header(ui: &mut egui::Ui, view: &RobotView<'_>, f: &TelemetryView) {
     });
 }
 
-fn chip(ui: &mut egui::Ui, name: &str, value: &str) {
+fn chip(ui: &mut egui::Ui, name: &str, value: &str) -> egui::Response {
     ui.label(RichText::new(name).weak());
-    ui.strong(value);
+    ui.strong(value)
+}
+
+/// The cycle's Lua instruction count as the hook sees it: under one
+/// interval it reads 0, so say "< 1k" rather than a misleading 0.
+pub fn lua_instructions(n: u64) -> String {
+    match n {
+        0 => "< 1k instr.".to_owned(),
+        n if n < 1_000_000 => format!("~{}k instr.", n.div_ceil(1000)),
+        n => format!("~{:.1}M instr.", n as f64 / 1e6),
+    }
 }
 
 /// LPS: object, anchoring (bar), ρ, θ, seen or age, need.
@@ -643,4 +656,17 @@ pub fn log_console(
                 });
             }
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lua_instructions;
+
+    #[test]
+    fn the_hook_counted_instructions_read_as_what_they_are() {
+        assert_eq!(lua_instructions(0), "< 1k instr.");
+        assert_eq!(lua_instructions(1000), "~1k instr.");
+        assert_eq!(lua_instructions(23_000), "~23k instr.");
+        assert_eq!(lua_instructions(4_500_000), "~4.5M instr.");
+    }
 }
