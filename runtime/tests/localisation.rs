@@ -103,7 +103,7 @@ fn kidnap(seed: u64) -> Kidnap {
 fn a_kidnapped_robot_finds_itself_within_ten_seconds_and_knows_when_it_is_lost() {
     let mut slowest: f64 = 0.0;
     let (mut lost, mut lost_low) = (0.0, 0.0);
-    for seed in 1..=8 {
+    for seed in 1..=16 {
         let k = kidnap(seed);
         eprintln!(
             "seed {seed}: found after {:?} s; lost cycles {}, {:.0}% of them with low quality",

@@ -42,6 +42,9 @@ pub struct MclConfig {
     pub cluster_radius: f64,
     /// Share of resampled particles moved onto an observation's ring.
     pub local_reset: f64,
+    /// The robot's body radius, mm: its centre stays this far inside the
+    /// wall around the carpet.
+    pub body_radius: f64,
 }
 
 impl Default for MclConfig {
@@ -63,6 +66,7 @@ impl Default for MclConfig {
             alpha_fast: 0.2,
             cluster_radius: 500.0,
             local_reset: 0.05,
+            body_radius: 110.0,
         }
     }
 }
@@ -143,6 +147,13 @@ impl Mcl {
         )
     }
 
+    /// How far from the centre the robot's centre can be: the wall around
+    /// the carpet less the body's radius.
+    pub fn reachable(&self) -> (f64, f64) {
+        let r = self.config.body_radius;
+        (self.field.boundary_x() - r, self.field.boundary_y() - r)
+    }
+
     fn rho_sd(&self, rho: f64) -> f64 {
         let c = &self.config;
         c.rho_sd_base + c.rho_sd_rel * rho + c.rho_sd_quad * rho * rho
@@ -151,6 +162,7 @@ impl Mcl {
     /// Move every particle by the odometry, with noise.
     pub fn predict(&mut self, odometry: Motion) {
         let c = self.config;
+        let (wx, wy) = self.reachable();
         let dist = odometry.dx.hypot(odometry.dy);
         let moving = dist > 1e-6 || odometry.dtheta.abs() > 1e-9;
         for p in &mut self.particles {
@@ -181,6 +193,10 @@ impl Mcl {
                 )
             };
             p.pose = p.pose.compose(noisy);
+            // The carpet ends at a wall: a robot pushing against it stays
+            // there whatever its legs report.
+            p.pose.x = p.pose.x.clamp(-wx, wx);
+            p.pose.y = p.pose.y.clamp(-wy, wy);
         }
     }
 

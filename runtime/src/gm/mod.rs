@@ -251,7 +251,10 @@ impl GlobalMap {
         let c = &self.config;
         let next = match self.smoothed {
             Some(prev) => {
-                let predicted = prev.compose(odometry);
+                let mut predicted = prev.compose(odometry);
+                let (wx, wy) = self.mcl.reachable();
+                predicted.x = predicted.x.clamp(-wx, wx);
+                predicted.y = predicted.y.clamp(-wy, wy);
                 let (dx, dy) = (target.x - predicted.x, target.y - predicted.y);
                 let dt = normalize_angle(target.theta - predicted.theta);
                 let jump = dx.hypot(dy) > c.smoothing_max_mm
