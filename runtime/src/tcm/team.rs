@@ -700,15 +700,11 @@ mod tests {
     fn a_spent_budget_keeps_the_silent_team_and_grants_no_new_booking() {
         let own = OwnState::default();
         let mut t = TeamState::new(TcmConfig::new(5, 2));
-        t.receive(
-            TeamMessage {
-                team: 5,
-                player: 3,
-                booking: BookingState::Holding,
-                ..TeamMessage::default()
-            },
-            0,
-        );
+        let holder = TeamMessage {
+            booking: BookingState::Holding,
+            ..mate(3, Role::Supporter, 2000, 0)
+        };
+        t.receive(holder, 0);
         // The budget is gone: nobody may send any more.
         t.set_budget(0, 200);
         t.book(1000);
@@ -733,14 +729,7 @@ mod tests {
         // 100 messages left for 2 robots (us and one mate) over 100 s:
         // 80 planned (a fifth is headroom for early messages), one every
         // 2.5 s each.
-        t.receive(
-            TeamMessage {
-                team: 5,
-                player: 3,
-                ..TeamMessage::default()
-            },
-            0,
-        );
+        t.receive(mate(3, Role::Supporter, 2000, 0), 0);
         t.set_budget(100, 100);
         let sent = (0..200u64)
             .filter(|k| t.outgoing(k * CYCLE, &own).is_some())
