@@ -169,6 +169,13 @@ impl<T> PerTeam<T> {
             Team::Away => &mut self.away,
         }
     }
+
+    fn map<U>(&self, f: impl Fn(&T) -> U) -> PerTeam<U> {
+        PerTeam {
+            home: f(&self.home),
+            away: f(&self.away),
+        }
+    }
 }
 
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -188,6 +195,32 @@ pub struct RobotSummary {
     /// and the share of playing cycles it came from teammates alone.
     pub ball_error_mm_median: f64,
     pub team_ball_share: f64,
+}
+
+/// Playing cycles with a conflict (zero or two attackers, two holders):
+/// how many, and the longest run of them in a row.
+#[derive(Debug, Clone, Copy, Default)]
+struct Conflicts {
+    cycles: u64,
+    run: u64,
+    longest: u64,
+}
+
+impl Conflicts {
+    fn cycle(&mut self, conflict: bool) {
+        if conflict {
+            self.cycles += 1;
+            self.run += 1;
+            self.longest = self.longest.max(self.run);
+        } else {
+            self.run = 0;
+        }
+    }
+
+    /// Play stopped: a run ends.
+    fn pause(&mut self) {
+        self.run = 0;
+    }
 }
 
 fn median(v: &[f32]) -> f64 {
@@ -354,11 +387,11 @@ fn start_player(
     })
 }
 
-/// A thread that thinks for a share of the robots, kept for the whole
-/// match (a thread spawned every cycle cost as much as a robot's cycle).
 /// A cycle's work for one thread: robots with their sensation and truth.
 type Job = (Instant, Vec<(Player, Sensation, [f64; 5])>);
 
+/// A thread that thinks for a share of the robots, kept for the whole
+/// match (a thread spawned every cycle cost as much as a robot's cycle).
 struct Thinker {
     jobs: mpsc::Sender<Job>,
     done: mpsc::Receiver<Vec<(Player, Actuation)>>,
@@ -399,13 +432,9 @@ pub struct Match {
     playing_cycles: u64,
     possession: PerTeam<u64>,
     shots: PerTeam<u64>,
-    attacker_conflicts: PerTeam<u64>,
-    booking_conflicts: PerTeam<u64>,
-    /// Cycles in a row with two holders now, and the longest run.
-    booking_run: PerTeam<u64>,
-    booking_run_max: PerTeam<u64>,
-    attacker_run: PerTeam<u64>,
-    attacker_run_max: PerTeam<u64>,
+    /// Zero or two attackers; two holders of the ball.
+    attackers: PerTeam<Conflicts>,
+    holders: PerTeam<Conflicts>,
     booked: PerTeam<u64>,
     kick_offs: u64,
     ball_outs: u64,
@@ -507,12 +536,8 @@ impl Match {
             playing_cycles: 0,
             possession: PerTeam::default(),
             shots: PerTeam::default(),
-            attacker_conflicts: PerTeam::default(),
-            booking_conflicts: PerTeam::default(),
-            booking_run: PerTeam::default(),
-            booking_run_max: PerTeam::default(),
-            attacker_run: PerTeam::default(),
-            attacker_run_max: PerTeam::default(),
+            attackers: PerTeam::default(),
+            holders: PerTeam::default(),
             booked: PerTeam::default(),
             kick_offs: 0,
             ball_outs: 0,
@@ -704,51 +729,27 @@ impl Match {
             *self.possession.get_mut(t) += 1;
         }
         if self.world.referee.state != GameState::Playing {
-            // A stretch ends with play.
-            self.attacker_run = PerTeam::default();
-            self.booking_run = PerTeam::default();
+            for team in [Team::Home, Team::Away] {
+                self.attackers.get_mut(team).pause();
+                self.holders.get_mut(team).pause();
+            }
             return;
         }
         self.playing_cycles += 1;
         self.account_gm();
         for team in [Team::Home, Team::Away] {
-            let of_team = || self.players.iter().filter(move |p| p.team == team);
-            let attackers = of_team()
-                .filter(|p| {
-                    p.controller
-                        .team()
-                        .is_some_and(|t| t.role() == Role::Attacker)
-                })
-                .count();
-            if attackers == 1 {
-                *self.attacker_run.get_mut(team) = 0;
-            } else {
-                let run = self.attacker_run.get_mut(team);
-                *run += 1;
-                let run = *run;
-                let max = self.attacker_run_max.get_mut(team);
-                *max = (*max).max(run);
-                *self.attacker_conflicts.get_mut(team) += 1;
-            }
-            let holders = of_team()
-                .filter(|p| {
-                    p.controller
-                        .team()
-                        .is_some_and(|t| t.booking() == BookingState::Holding)
-                })
-                .count();
+            let count = |pred: &dyn Fn(&crate::tcm::TeamState) -> bool| {
+                self.players
+                    .iter()
+                    .filter(|p| p.team == team && p.controller.team().is_some_and(pred))
+                    .count()
+            };
+            let attackers = count(&|t| t.role() == Role::Attacker);
+            let holders = count(&|t| t.booking() == BookingState::Holding);
+            self.attackers.get_mut(team).cycle(attackers != 1);
+            self.holders.get_mut(team).cycle(holders > 1);
             if holders > 0 {
                 *self.booked.get_mut(team) += 1;
-            }
-            if holders > 1 {
-                *self.booking_conflicts.get_mut(team) += 1;
-                let run = self.booking_run.get_mut(team);
-                *run += 1;
-                let run = *run;
-                let max = self.booking_run_max.get_mut(team);
-                *max = (*max).max(run);
-            } else {
-                *self.booking_run.get_mut(team) = 0;
             }
         }
     }
@@ -826,30 +827,15 @@ impl Match {
                 home: self.world.referee.home_score,
                 away: self.world.referee.away_score,
             },
-            possession: PerTeam {
-                home: self.possession.home as f64 / total,
-                away: self.possession.away as f64 / total,
-            },
+            possession: self.possession.map(|&c| c as f64 / total),
             shots: self.shots,
             role_switches,
-            attacker_conflicts: PerTeam {
-                home: self.attacker_conflicts.home as f64 / playing,
-                away: self.attacker_conflicts.away as f64 / playing,
-            },
-            booking_conflicts: self.booking_conflicts,
-            attacker_conflict_max_ms: PerTeam {
-                home: self.attacker_run_max.home * PERIOD_MS,
-                away: self.attacker_run_max.away * PERIOD_MS,
-            },
-            booking_overlap_max_ms: PerTeam {
-                home: self.booking_run_max.home * PERIOD_MS,
-                away: self.booking_run_max.away * PERIOD_MS,
-            },
+            attacker_conflicts: self.attackers.map(|c| c.cycles as f64 / playing),
+            booking_conflicts: self.holders.map(|c| c.cycles),
+            attacker_conflict_max_ms: self.attackers.map(|c| c.longest * PERIOD_MS),
+            booking_overlap_max_ms: self.holders.map(|c| c.longest * PERIOD_MS),
             booked_cycles: self.booked,
-            budget_used: PerTeam {
-                home: budget(messages.home),
-                away: budget(messages.away),
-            },
+            budget_used: messages.map(|&m| budget(m)),
             messages,
             gamecontroller_packets: self.gc.sent,
             kick_offs: self.kick_offs,
