@@ -29,8 +29,11 @@ impl TempDir {
         &self.0
     }
 
+    /// Write a file whole (atomically, as the studio's push and editors'
+    /// safe save do): a watcher never sees it half written.
     pub fn write(&self, name: &str, content: &str) {
-        std::fs::write(self.0.join(name), content).expect("write temp file");
+        crate::fsutil::write_atomic(&self.0.join(name), content.as_bytes())
+            .expect("write temp file");
     }
 }
 
