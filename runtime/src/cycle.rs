@@ -13,17 +13,19 @@ use crate::field::FieldConfig;
 use crate::game::{RefereeInfo, Team};
 use crate::geometry::to_degrees_normalized;
 use crate::gm::{GlobalMap, GmConfig, GsView};
-use crate::hbm::{self, HbmConfig, HbmNode};
+use crate::hbm::{HbmConfig, HbmNode};
 use crate::hfsm::explain::TransitionTest;
 use crate::lua::chaos::{BallView, ChaosInputs, MateView};
 use crate::lua::{HostError, LuaHost, LuaLimits, ScriptError, ScriptEvent, ScriptStore};
 use crate::objects::ObjectId;
 use crate::pam::lps::CameraView;
 use crate::pam::{
-    CameraControl, CameraControlConfig, HeadDecision, LpoSource, LpoView, Lps, LpsConfig, Needs,
+    CameraControl, CameraControlConfig, HeadDecision, LpoSource, LpoView, Lps, LpsConfig,
 };
 use crate::role::Role;
 use crate::tcm::{OwnState, TcmConfig, TeamMessage, TeamState};
+use crate::think::ThinkJob;
+use crate::watchdog::Watchdog;
 
 /// Everything that configures one robot's control software.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -51,6 +53,9 @@ pub struct ControllerConfig {
     pub walk: WalkLimits,
     pub lua: LuaLimits,
     pub hbm: HbmConfig,
+    /// The behavior that stands in for a disabled script (none: stand
+    /// still).
+    pub fallback: Option<String>,
 }
 
 impl Default for ControllerConfig {
@@ -71,6 +76,7 @@ impl Default for ControllerConfig {
             walk: WalkLimits::default(),
             lua: LuaLimits::default(),
             hbm: HbmConfig::default(),
+            fallback: Some("stand".into()),
         }
     }
 }
@@ -146,28 +152,14 @@ pub struct TeamEntry {
     pub mates: Vec<[f64; 5]>,
 }
 
-/// The outcome of the behavior steps of one cycle.
-#[derive(Debug, Default)]
-struct BehaviorPass {
-    ok: bool,
-    behavior: String,
-    hfsm_path: Option<String>,
-    needs: Needs,
-    setpoints: SetPoints,
-    errors: Vec<ScriptError>,
-    log: Vec<String>,
-    hbm: Option<HbmNode>,
-    hfsm_transitions: Vec<TransitionTest>,
-    booking: Option<bool>,
-}
-
 pub struct Controller {
     pub config: ControllerConfig,
     lps: Lps,
     gm: GlobalMap,
     camera: CameraControl,
     cm: Commander,
-    host: LuaHost,
+    /// The Lua state, behind the watchdog on its script thread.
+    lua: Watchdog,
     referee: RefereeInfo,
     /// The `GameController`'s view, which overrides the body's referee.
     referee_override: Option<RefereeInfo>,
@@ -185,14 +177,15 @@ pub struct Controller {
 }
 
 impl Controller {
-    pub fn new(config: ControllerConfig, store: ScriptStore) -> Result<Self, HostError> {
-        let host = LuaHost::new(store, config.lua)?;
+    pub fn new(config: ControllerConfig, mut store: ScriptStore) -> Result<Self, HostError> {
+        store.set_max_bytes(config.lua.script_bytes);
+        let lua = Watchdog::new(store, config.lua, config.id)?;
         Ok(Self {
             lps: Lps::new(config.lps),
             gm: GlobalMap::new(config.gm, config.field.clone(), config.seed),
             camera: CameraControl::new(config.camera),
             cm: Commander::new(config.walk),
-            host,
+            lua,
             referee: RefereeInfo::default(),
             referee_override: None,
             role: Role::for_player(config.player),
@@ -216,12 +209,39 @@ impl Controller {
         &self.gm
     }
 
-    pub fn host(&self) -> &LuaHost {
-        &self.host
+    /// The Lua state, when it is home between cycles (not out on a late
+    /// cycle, not being rebuilt).
+    pub fn host(&self) -> Option<&LuaHost> {
+        self.lua.host()
     }
 
-    pub fn host_mut(&mut self) -> &mut LuaHost {
-        &mut self.host
+    pub fn host_mut(&mut self) -> Option<&mut LuaHost> {
+        self.lua.host_mut()
+    }
+
+    /// Replace a script (compiled first, written to disk when accepted);
+    /// a disabled script runs again from its new version.
+    pub fn replace_script(&mut self, name: &str, source: &str) -> Result<u32, ScriptError> {
+        let Some(host) = self.lua.host_mut() else {
+            return Err(ScriptError::new(
+                crate::lua::ScriptErrorKind::Overrun,
+                name,
+                None,
+                "the robot's Lua state is being replaced after a script hung; push again in a second",
+            ));
+        };
+        let version = host.replace(name, source)?;
+        self.lua.lift(name);
+        Ok(version)
+    }
+
+    /// The watchdog over the scripts.
+    pub fn watchdog(&self) -> &Watchdog {
+        &self.lua
+    }
+
+    pub fn watchdog_mut(&mut self) -> &mut Watchdog {
+        &mut self.lua
     }
 
     pub fn cycles(&self) -> u64 {
@@ -381,62 +401,6 @@ impl Controller {
         }
     }
 
-    /// Steps 4–5: the high-level script (if any) selects the low-level
-    /// behavior, which then runs with its hierarchy (HBM). Outputs of a
-    /// failed step are dropped.
-    fn run_behaviors(&mut self, events: &mut Vec<ScriptEvent>) -> BehaviorPass {
-        let mut pass = BehaviorPass {
-            ok: true,
-            behavior: self.config.behavior.clone(),
-            ..BehaviorPass::default()
-        };
-        if let Some(high) = self.config.high_level.clone() {
-            let (result, event) = self.host.run_hfsm(&high);
-            events.extend(event);
-            if let Err(e) = result {
-                pass.errors.push(e);
-                pass.ok = false;
-            }
-            // The high-level step selects; its needs, kicks and log count.
-            if let Some(b) = self.host.peek_selected_behavior() {
-                pass.behavior = b;
-            }
-        }
-        // No behavior selected (an HFSM state that selects none): stand.
-        if pass.ok && !pass.behavior.is_empty() {
-            match hbm::step::run(
-                &mut self.host,
-                &pass.behavior.clone(),
-                self.config.hbm,
-                events,
-            ) {
-                Ok(tree) => {
-                    pass.setpoints = SetPoints {
-                        vlin: tree.output.go.unwrap_or(0.0),
-                        vlat: tree.output.strafe.unwrap_or(0.0),
-                        vrot: tree.output.turn.unwrap_or(0.0),
-                        kick: None,
-                    };
-                    pass.hbm = Some(tree);
-                }
-                Err(e) => {
-                    pass.errors.push(e);
-                    pass.ok = false;
-                }
-            }
-        }
-        let out = self.host.take_outputs();
-        if pass.ok {
-            pass.setpoints.kick = out.chosen_kick();
-            pass.needs = out.needs;
-        }
-        pass.hfsm_path = out.hfsm_path;
-        pass.hfsm_transitions = out.hfsm_transitions;
-        pass.booking = out.booking;
-        pass.log = out.log;
-        pass
-    }
-
     /// One control cycle against `body`.
     pub fn cycle(&mut self, body: &mut dyn Body) -> CycleRecord {
         let started = Instant::now();
@@ -446,7 +410,6 @@ impl Controller {
         if let Some(r) = self.referee_override.or(sense.referee) {
             self.referee = r;
         }
-        let mut events = self.host.apply_changes();
         // 2. PAM.
         let view = CameraView {
             pan: sense.head_pan,
@@ -472,10 +435,21 @@ impl Controller {
         if self.lps.get(ObjectId::Ball).seen {
             self.ball_seen_cycles += 1;
         }
-        // 4.–5. High-level step, then the selected low-level behavior.
-        self.host.begin_cycle(self.chaos_inputs(now));
-        let pass = self.run_behaviors(&mut events);
-        let rejections = events
+        // 4.–5. High-level step, then the selected low-level behavior, on
+        // the script thread; the loop waits at most Lua's share of the
+        // cycle for them.
+        let job = ThinkJob {
+            inputs: self.chaos_inputs(now),
+            behavior: self.config.behavior.clone(),
+            high_level: self.config.high_level.clone(),
+            hbm: self.config.hbm,
+            fallback: self.config.fallback.clone(),
+            deadline: started,
+        };
+        let thought = self.lua.think(job, now);
+        let pass = &thought.pass;
+        let rejections = thought
+            .events
             .iter()
             .filter(|e| matches!(e, ScriptEvent::Rejected { .. }))
             .count();
@@ -514,7 +488,7 @@ impl Controller {
         };
         body.actuate(&actuation);
         self.cycles += 1;
-        self.record(now, sense.head_pan, head, pass, events, started)
+        self.record(now, sense.head_pan, head, thought, started)
     }
 
     fn record(
@@ -522,10 +496,15 @@ impl Controller {
         now: u64,
         head_pan: f64,
         head: HeadDecision,
-        pass: BehaviorPass,
-        events: Vec<ScriptEvent>,
+        thought: crate::think::Thought,
         started: Instant,
     ) -> CycleRecord {
+        let crate::think::Thought {
+            pass,
+            events,
+            instructions: lua_instructions,
+            ..
+        } = thought;
         let gs = self.gm.state();
         let started_ms = self.lps.started_ms();
         CycleRecord {
@@ -568,7 +547,7 @@ impl Controller {
             script_events: events,
             log: pass.log,
             hbm: pass.hbm,
-            lua_instructions: self.host.instructions_used(),
+            lua_instructions,
             cycle_us: started.elapsed().as_micros() as u64,
             team: self.team.as_ref().map(|t| TeamEntry {
                 ball_holder: t.holder(now).map(u32::from),

@@ -33,6 +33,8 @@ pub mod runner;
 pub mod scenario;
 pub mod sim;
 pub mod tcm;
+pub mod think;
+pub mod watchdog;
 
 #[cfg(test)]
 pub(crate) mod testutil;

@@ -736,30 +736,28 @@ pub fn apply_command(controller: &mut Controller, cmd: CommandKind) -> Result<St
         column: None,
         message,
     };
-    let exists = |c: &Controller, name: &str| c.host().store().path_of(name).is_file();
+    let exists = |c: &Controller, name: &str| c.watchdog().path_of(name).is_file();
     match cmd {
-        CommandKind::Push { name, source, .. } => {
-            match controller.host_mut().replace(&name, &source) {
-                Ok(version) => Ok(format!(
-                    "{name} v{version} in place (compiled, saved as {name}.lua)"
-                )),
-                Err(e) => {
-                    let column = if e.kind == crate::lua::ScriptErrorKind::Syntax {
-                        crate::lua::syntax::check_source(&source)
-                            .err()
-                            .map(|s| s.column)
-                    } else {
-                        None
-                    };
-                    Err(Rejection {
-                        file: Some(format!("{name}.lua")),
-                        line: e.line,
-                        column,
-                        message: e.message,
-                    })
-                }
+        CommandKind::Push { name, source, .. } => match controller.replace_script(&name, &source) {
+            Ok(version) => Ok(format!(
+                "{name} v{version} in place (compiled, saved as {name}.lua)"
+            )),
+            Err(e) => {
+                let column = if e.kind == crate::lua::ScriptErrorKind::Syntax {
+                    crate::lua::syntax::check_source(&source)
+                        .err()
+                        .map(|s| s.column)
+                } else {
+                    None
+                };
+                Err(Rejection {
+                    file: Some(format!("{name}.lua")),
+                    line: e.line,
+                    column,
+                    message: e.message,
+                })
             }
-        }
+        },
         CommandKind::RunBehavior(name) => {
             if !exists(controller, &name) {
                 return Err(refuse(format!("this robot has no behavior {name}")));

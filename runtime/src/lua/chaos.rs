@@ -14,7 +14,8 @@ use crate::game::{GameState, PENALIZED_LUA};
 use crate::gm::GsView;
 use crate::hbm::terms::{ControlVar, TermSet};
 use crate::hfsm::explain::TransitionTest;
-use crate::lua::globals::{GlobalType, GlobalValue, Globals};
+use crate::lua::globals::{GlobalType, GlobalValue, SharedGlobals};
+use crate::lua::limits::LuaLimits;
 use crate::objects::ObjectId;
 use crate::pam::{LpoView, Needs};
 use crate::role::Role;
@@ -86,6 +87,8 @@ pub struct ChaosOutputs {
     /// The transitions the HFSM step tested, in checking order.
     pub hfsm_transitions: Vec<TransitionTest>,
     pub log: Vec<String>,
+    /// Log lines dropped this cycle (over the per-cycle limit).
+    pub log_dropped: u64,
 }
 
 impl ChaosOutputs {
@@ -163,8 +166,27 @@ pub struct BehaviorInfo {
     pub is_new: bool,
 }
 
-/// Lines kept per cycle from `print`/`chaos.log` (the rest are counted).
-pub const LOG_LINES_PER_CYCLE: usize = 64;
+/// Needs and kicks one run of a behavior records for the monitor (all of
+/// them count for the outputs).
+const MAX_TRACE: usize = 64;
+
+/// Transitions `setHfsmTransitions` keeps per step, and the bytes of each
+/// name in them.
+pub const TRANSITIONS_PER_STEP: usize = 64;
+const NAME_BYTES: usize = 64;
+
+/// `text` cut to at most `max` bytes (at a character boundary), saying
+/// how much was cut.
+pub fn truncate(text: &str, max: usize) -> String {
+    if text.len() <= max {
+        return text.to_owned();
+    }
+    let mut end = max.saturating_sub(24);
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{}… [{} bytes cut]", &text[..end], text.len() - end)
+}
 
 /// The state the library works on.
 #[derive(Debug, Clone, Default)]
@@ -172,11 +194,14 @@ pub struct ChaosState {
     pub inputs: ChaosInputs,
     pub outputs: ChaosOutputs,
     pub behavior_info: BehaviorInfo,
-    /// Typed globals; survive script reloads.
-    pub globals: Globals,
+    /// Typed globals; survive script reloads and a fresh Lua state.
+    pub globals: SharedGlobals,
     /// Ball booking of a robot without teammates (always succeeds).
     pub ball_booked: bool,
+    /// Log lines dropped since the start.
     pub log_dropped: u64,
+    /// The limits on what scripts can fill.
+    pub limits: LuaLimits,
     /// The behavior chunk running now.
     pub frame: Frame,
     /// The output terms of `GO`, `STRAFE`, `TURN`.
@@ -190,23 +215,33 @@ impl ChaosState {
     /// the chain.
     pub fn need(&mut self, object: ObjectId, truth: f64, rule: bool) {
         let t = clamp_truth(truth);
-        self.frame.needs.push((object, t, rule));
+        if self.frame.needs.len() < MAX_TRACE {
+            self.frame.needs.push((object, t, rule));
+        }
         self.outputs.needs.assert(object, t.min(self.frame.chain));
     }
 
     /// A kick's applicability: recorded in the frame, scaled by the chain.
     pub fn kick(&mut self, kick: Kick, truth: f64) {
         let t = clamp_truth(truth);
-        self.frame.kicks.push((kick, t));
+        if self.frame.kicks.len() < MAX_TRACE {
+            self.frame.kicks.push((kick, t));
+        }
         let slot = &mut self.outputs.kicks[kick.lua_value() as usize - 1];
         *slot = slot.max(t.min(self.frame.chain));
     }
 
+    /// Room for another log line this cycle?
+    fn log_room(&self) -> bool {
+        self.outputs.log.len() < self.limits.log_lines_per_cycle
+    }
+
     fn log(&mut self, line: String) {
-        if self.outputs.log.len() < LOG_LINES_PER_CYCLE {
+        if self.log_room() {
             self.outputs.log.push(line);
         } else {
             self.log_dropped += 1;
+            self.outputs.log_dropped += 1;
         }
     }
 }
@@ -225,8 +260,13 @@ pub(crate) fn caller_line(lua: &Lua) -> Option<u32> {
 
 /// An error raised by a library function, located at the calling line.
 pub(crate) fn api_error(lua: &Lua, msg: impl Into<String>) -> mlua::Error {
+    error_at(lua, 1, msg)
+}
+
+/// An error located at the Lua code `level` frames up.
+pub(crate) fn error_at(lua: &Lua, level: usize, msg: impl Into<String>) -> mlua::Error {
     let msg = msg.into();
-    let at = lua.inspect_stack(1, |d| {
+    let at = lua.inspect_stack(level, |d| {
         let src = d.source().short_src.map(std::borrow::Cow::into_owned);
         (src, d.current_line())
     });
@@ -438,9 +478,14 @@ pub const DOCS: &[(&str, &str, &str)] = &[
     ),
 ];
 
-/// Install `chaos`, its global aliases, the constants and `print` into `lua`.
-pub fn install(lua: &Lua) -> mlua::Result<()> {
-    lua.set_app_data(ChaosState::default());
+/// Install `chaos`, its global aliases, the constants and `print` into
+/// `lua`, with the robot's persistent globals and limits.
+pub fn install(lua: &Lua, globals: SharedGlobals, limits: LuaLimits) -> mlua::Result<()> {
+    lua.set_app_data(ChaosState {
+        globals,
+        limits,
+        ..ChaosState::default()
+    });
     let chaos = lua.create_table()?;
     let globals = lua.globals();
     for (name, value) in constants() {
@@ -590,7 +635,10 @@ fn control_actions(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
                     ),
                 ));
             };
-            let name = name.to_string_lossy();
+            // A name is at most 64 characters (anything longer fails to run).
+            let bytes = name.as_bytes();
+            let name =
+                String::from_utf8_lossy(&bytes[..bytes.len().min(NAME_BYTES + 1)]).into_owned();
             with_state(lua, |s| s.outputs.behavior = Some(name))
         })?,
     ));
@@ -676,18 +724,32 @@ fn persistence(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
             let Value::String(key) = key else {
                 return Err(api_error(lua, format!("setGlobal: the key must be a string, got {}", key.type_name())));
             };
+            let bound = with_state(lua, |s| s.limits.globals_bytes)?;
+            let value_len = match &value {
+                Value::String(v) => v.as_bytes().len(),
+                _ => 0,
+            };
+            if key.as_bytes().len() + value_len > bound {
+                return Err(api_error(lua, format!("setGlobal: {} bytes is more than the {bound} the globals may take", key.as_bytes().len() + value_len)));
+            }
             let key = key.to_string_lossy();
             let ty = as_integer(&ty).and_then(GlobalType::from_lua).ok_or_else(|| {
                 api_error(lua, format!("setGlobal(\"{key}\"): unknown type {ty:?} (use STRING, INTEGER or FLOAT)"))
             })?;
-            let result = with_state(lua, |s| s.globals.set(&key, ty, &value))?;
+            let globals = with_state(lua, |s| std::sync::Arc::clone(&s.globals))?;
+            let result = match globals.lock() {
+                Ok(mut g) => g.set(&key, ty, &value),
+                Err(_) => Err("setGlobal: the globals are unavailable".to_owned()),
+            };
             result.map_err(|msg| api_error(lua, msg))
         })?,
     ));
     functions.push((
         "getGlobal",
-        lua.create_function(|lua, key: String| {
-            let v = with_state(lua, |s| s.globals.get(&key).cloned())?;
+        lua.create_function(|lua, key: mlua::LuaString| {
+            let key = key.to_string_lossy();
+            let globals = with_state(lua, |s| std::sync::Arc::clone(&s.globals))?;
+            let v = globals.lock().ok().and_then(|g| g.get(&key).cloned());
             Ok(match v {
                 None => Value::Nil,
                 Some(GlobalValue::Integer(i)) => Value::Integer(i),
@@ -707,7 +769,13 @@ fn persistence(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
 fn beyond_the_paper(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
     functions.push((
         "setHfsmState",
-        lua.create_function(|lua, (path, entered): (String, Option<bool>)| {
+        lua.create_function(|lua, (path, entered): (mlua::LuaString, Option<bool>)| {
+            let max = with_state(lua, |s| s.limits.hfsm_path_bytes)?;
+            let bytes = path.as_bytes();
+            let path = truncate(
+                &String::from_utf8_lossy(&bytes[..bytes.len().min(max + 4)]),
+                max,
+            );
             with_state(lua, |s| {
                 s.outputs.hfsm_path = Some(path);
                 if entered == Some(true) {
@@ -726,14 +794,26 @@ fn beyond_the_paper(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
         "setHfsmTransitions",
         lua.create_function(|lua, list: Table| {
             let mut tests = Vec::new();
-            for t in list.sequence_values::<Table>() {
+            let text = |t: &Table, k: &str| -> mlua::Result<String> {
+                Ok(match t.get::<Value>(k)? {
+                    Value::String(s) => {
+                        let b = s.as_bytes();
+                        truncate(
+                            &String::from_utf8_lossy(&b[..b.len().min(NAME_BYTES + 4)]),
+                            NAME_BYTES,
+                        )
+                    }
+                    _ => String::new(),
+                })
+            };
+            for t in list.sequence_values::<Table>().take(TRANSITIONS_PER_STEP) {
                 let t = t?;
                 tests.push(TransitionTest {
                     level: t.get::<Option<u32>>("level")?.unwrap_or(0),
-                    machine: t.get::<Option<String>>("machine")?.unwrap_or_default(),
-                    name: t.get::<Option<String>>("name")?.unwrap_or_default(),
-                    from: t.get::<Option<String>>("from")?.unwrap_or_default(),
-                    to: t.get::<Option<String>>("to")?.unwrap_or_default(),
+                    machine: text(&t, "machine")?,
+                    name: text(&t, "name")?,
+                    from: text(&t, "from")?,
+                    to: text(&t, "to")?,
                     result: t.get::<Option<bool>>("result")?.unwrap_or(false),
                 });
             }
@@ -741,21 +821,47 @@ fn beyond_the_paper(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
         })?,
     ));
     let log = lua.create_function(|lua, args: Variadic<Value>| {
-        let mut parts = Vec::with_capacity(args.len());
-        for a in args.iter() {
+        let (room, max) = with_state(lua, |s| (s.log_room(), s.limits.log_line_bytes))?;
+        if !room {
+            return with_state(lua, |s| s.log(String::new()));
+        }
+        // Only what fits in a line is copied; the rest is counted.
+        let mut line: Vec<u8> = Vec::new();
+        let mut total = 0usize;
+        for (i, a) in args.iter().enumerate() {
             // Numbers as Lua's tostring writes them ("0.0" for a float zero).
             let text = match a {
                 Value::Integer(_) | Value::Number(_) | Value::String(_) => {
-                    lua.coerce_string(a.clone())?.map(|s| s.to_string_lossy())
+                    lua.coerce_string(a.clone())?.map(|s| s.as_bytes().to_vec())
                 }
                 _ => None,
             };
-            parts.push(match text {
+            let text = match text {
                 Some(t) => t,
-                None => a.to_string()?,
-            });
+                None => a.to_string()?.into_bytes(),
+            };
+            if i > 0 {
+                total += 1;
+                if line.len() < max + 4 {
+                    line.push(b'\t');
+                }
+            }
+            total += text.len();
+            let keep = (max + 4).saturating_sub(line.len()).min(text.len());
+            line.extend_from_slice(&text[..keep]);
         }
-        with_state(lua, |s| s.log(parts.join("\t")))
+        let text = String::from_utf8_lossy(&line);
+        let text = if total > max {
+            let mut end = max.saturating_sub(24).min(text.len());
+            while !text.is_char_boundary(end) {
+                end -= 1;
+            }
+            format!("{}… [{} bytes cut]", &text[..end], total - end)
+        } else {
+            text.into_owned()
+        };
+        crate::lua::limits::charge_bytes(lua, total as u64, 1)?;
+        with_state(lua, |s| s.log(text))
     })?;
     functions.push(("log", log.clone()));
     Ok(())

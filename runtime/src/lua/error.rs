@@ -23,6 +23,26 @@ pub enum ScriptErrorKind {
     Io,
     /// A behavior uses itself (directly or indirectly).
     Recursion,
+    /// The script is disabled after repeated offences, until a new
+    /// version of it is pushed or saved.
+    Disabled,
+    /// The scripts did not finish within Lua's share of the cycle; the
+    /// control loop went on without them.
+    Overrun,
+}
+
+impl ScriptErrorKind {
+    /// An offence: a limit tripped or the cycle overran (counted towards
+    /// disabling the script), as opposed to an ordinary error.
+    pub fn is_offence(self) -> bool {
+        matches!(
+            self,
+            ScriptErrorKind::Budget
+                | ScriptErrorKind::WallTime
+                | ScriptErrorKind::Memory
+                | ScriptErrorKind::Overrun
+        )
+    }
 }
 
 /// A script error, reported with file, line, message and traceback.

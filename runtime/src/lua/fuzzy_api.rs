@@ -14,6 +14,10 @@ use crate::lua::chaos::{
     with_state,
 };
 
+/// Rules and meta-rules one run of a behavior may record.
+pub const MAX_RULES: usize = 1024;
+pub const MAX_USES: usize = 64;
+
 fn truth_arg(lua: &Lua, func: &str, v: &Value) -> mlua::Result<f64> {
     match v {
         Value::Boolean(b) => Ok(if *b { 1.0 } else { 0.0 }),
@@ -129,28 +133,28 @@ fn membership_functions(lua: &Lua, fuzzy: &mlua::Table) -> mlua::Result<()> {
         "tri",
         lua.create_function(|lua, args: Variadic<Value>| {
             let [x, a, b, c] = numbers::<4>(lua, "fuzzy.tri(x, a, b, c)", &args)?;
-            Ok(membership::tri(x, a, b, c))
+            Ok(clamp_truth(membership::tri(x, a, b, c)))
         })?,
     )?;
     fuzzy.set(
         "trap",
         lua.create_function(|lua, args: Variadic<Value>| {
             let [x, a, b, c, d] = numbers::<5>(lua, "fuzzy.trap(x, a, b, c, d)", &args)?;
-            Ok(membership::trap(x, a, b, c, d))
+            Ok(clamp_truth(membership::trap(x, a, b, c, d)))
         })?,
     )?;
     fuzzy.set(
         "up",
         lua.create_function(|lua, args: Variadic<Value>| {
             let [x, a, b] = numbers::<3>(lua, "fuzzy.up(x, a, b)", &args)?;
-            Ok(membership::up(x, a, b))
+            Ok(clamp_truth(membership::up(x, a, b)))
         })?,
     )?;
     fuzzy.set(
         "down",
         lua.create_function(|lua, args: Variadic<Value>| {
             let [x, a, b] = numbers::<3>(lua, "fuzzy.down(x, a, b)", &args)?;
-            Ok(membership::down(x, a, b))
+            Ok(clamp_truth(membership::down(x, a, b)))
         })?,
     )?;
     fuzzy.set(
@@ -205,19 +209,40 @@ fn rule_functions(lua: &Lua, fuzzy: &mlua::Table) -> mlua::Result<()> {
                     ),
                 ));
             };
+            if term.as_bytes().len() > 64 {
+                return Err(api_error(
+                    lua,
+                    "fuzzy.rule: a term name is at most 64 characters",
+                ));
+            }
             let term = term.to_string_lossy();
             let found = with_state(lua, |s| {
                 let terms = s.terms.as_ref()?.var(var);
                 Some(terms.find(&term).ok_or_else(|| terms.names().join(", ")))
             })?;
             match found {
-                Some(Ok(index)) => with_state(lua, |s| {
-                    s.frame.rules.push(RuleFire {
-                        var,
-                        term: index,
-                        truth,
-                    });
-                }),
+                Some(Ok(index)) => {
+                    let full = with_state(lua, |s| {
+                        if s.frame.rules.len() >= MAX_RULES {
+                            return true;
+                        }
+                        s.frame.rules.push(RuleFire {
+                            var,
+                            term: index,
+                            truth,
+                        });
+                        false
+                    })?;
+                    if full {
+                        return Err(api_error(
+                            lua,
+                            format!(
+                                "fuzzy.rule: more than {MAX_RULES} rules in one run of a behavior"
+                            ),
+                        ));
+                    }
+                    Ok(())
+                }
                 Some(Err(known)) => Err(api_error(
                     lua,
                     format!(
@@ -269,6 +294,12 @@ fn perceptual_and_meta_functions(lua: &Lua, fuzzy: &mlua::Table) -> mlua::Result
                     ),
                 ));
             };
+            if name.as_bytes().len() > 64 {
+                return Err(api_error(
+                    lua,
+                    "fuzzy.use: a behavior name is at most 64 characters",
+                ));
+            }
             let name = name.to_string_lossy();
             if !crate::lua::scripts::valid_name(&name) {
                 return Err(api_error(
@@ -277,7 +308,20 @@ fn perceptual_and_meta_functions(lua: &Lua, fuzzy: &mlua::Table) -> mlua::Result
                 ));
             }
             let line = caller_line(lua);
-            with_state(lua, |s| s.frame.uses.push(UseCall { name, truth, line }))
+            let full = with_state(lua, |s| {
+                if s.frame.uses.len() >= MAX_USES {
+                    return true;
+                }
+                s.frame.uses.push(UseCall { name, truth, line });
+                false
+            })?;
+            if full {
+                return Err(api_error(
+                    lua,
+                    format!("fuzzy.use: more than {MAX_USES} meta-rules in one run of a behavior"),
+                ));
+            }
+            Ok(())
         })?,
     )?;
     // A helper for rules on a number: fuzzy.clamp(x, lo, hi).

@@ -1,7 +1,9 @@
 //! Typed persistent globals (`chaos.setGlobal` / `chaos.getGlobal`): a
-//! Rust-side table that survives script reloads.
+//! Rust-side table that survives script reloads and a fresh Lua state,
+//! bounded in count and bytes (part of the scripts' memory bound).
 
 use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex};
 
 use serde::{Deserialize, Serialize};
 
@@ -38,13 +40,65 @@ pub enum GlobalValue {
     String(String),
 }
 
+impl GlobalValue {
+    /// Bytes this value counts for, with its key, against the bound.
+    fn bytes(&self, key: &str) -> usize {
+        ENTRY_OVERHEAD
+            + key.len()
+            + match self {
+                GlobalValue::String(s) => s.len(),
+                _ => 8,
+            }
+    }
+}
+
+/// Bytes counted per global besides its key and value.
+const ENTRY_OVERHEAD: usize = 32;
+
+/// The bounds of the table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct GlobalBounds {
+    pub count: usize,
+    pub bytes: usize,
+}
+
+impl Default for GlobalBounds {
+    fn default() -> Self {
+        Self {
+            count: 256,
+            bytes: 64 << 10,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Globals {
     values: BTreeMap<String, GlobalValue>,
+    #[serde(skip)]
+    bounds: GlobalBounds,
+    #[serde(skip)]
+    bytes: usize,
 }
 
+/// The globals of a robot, shared by its Lua states (a fresh state after
+/// a script was disabled keeps them).
+pub type SharedGlobals = Arc<Mutex<Globals>>;
+
 impl Globals {
-    /// Store `value` under `key` as `ty`, checking the value fits the type.
+    pub fn with_bounds(bounds: GlobalBounds) -> Self {
+        Self {
+            bounds,
+            ..Self::default()
+        }
+    }
+
+    /// Bytes the table counts for.
+    pub fn bytes(&self) -> usize {
+        self.bytes
+    }
+
+    /// Store `value` under `key` as `ty`, checking the value fits the type
+    /// and the table its bounds.
     pub fn set(&mut self, key: &str, ty: GlobalType, value: &mlua::Value) -> Result<(), String> {
         let stored = match (ty, value) {
             (GlobalType::String, mlua::Value::String(s)) => {
@@ -57,7 +111,7 @@ impl Globals {
                 GlobalValue::Integer(*n as i64)
             }
             (GlobalType::Float, mlua::Value::Integer(i)) => GlobalValue::Float(*i as f64),
-            (GlobalType::Float, mlua::Value::Number(n)) => GlobalValue::Float(*n),
+            (GlobalType::Float, mlua::Value::Number(n)) if n.is_finite() => GlobalValue::Float(*n),
             (ty, v) => {
                 let got = match v {
                     mlua::Value::Number(n) => format!("number {n}"),
@@ -71,6 +125,21 @@ impl Globals {
                 ));
             }
         };
+        let old = self.values.get(key).map_or(0, |v| v.bytes(key));
+        let new_bytes = self.bytes - old + stored.bytes(key);
+        if old == 0 && self.values.len() >= self.bounds.count {
+            return Err(format!(
+                "setGlobal(\"{key}\"): already {} globals, the most a robot keeps",
+                self.bounds.count
+            ));
+        }
+        if new_bytes > self.bounds.bytes {
+            return Err(format!(
+                "setGlobal(\"{key}\"): the globals would take {new_bytes} bytes, more than the {} a robot keeps",
+                self.bounds.bytes
+            ));
+        }
+        self.bytes = new_bytes;
         self.values.insert(key.to_owned(), stored);
         Ok(())
     }

@@ -3,14 +3,15 @@
 //! per-cycle limits, and the activation bookkeeping behind
 //! `getBehaviorInfo()`.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
+use std::time::Instant;
 
 use mlua::Lua;
 
 use crate::hbm::terms::{DEFAULT_TERMS_SOURCE, TERMS_FILE, TermSet};
 use crate::lua::chaos::{self, BehaviorInfo, ChaosInputs, ChaosOutputs, ChaosState, Frame};
 use crate::lua::error::{ScriptError, ScriptErrorKind};
-use crate::lua::globals::Globals;
+use crate::lua::globals::{GlobalBounds, Globals, SharedGlobals};
 use crate::lua::limits::{CycleBudget, LuaLimits};
 use crate::lua::scripts::{ScriptEvent, ScriptStore, chunk_name};
 use crate::lua::{fuzzy_api, sandbox};
@@ -31,7 +32,13 @@ pub struct LuaHost {
     cycle: u64,
     now_ms: u64,
     activations: HashMap<String, Activation>,
+    /// Scripts that may not run, with why.
+    disabled: BTreeMap<String, String>,
 }
+
+/// Instruction equivalents charged for each run of a script (the host's
+/// own work around it: the frame, the activation, the call).
+const RUN_OVERHEAD: u64 = 500;
 
 /// Errors building the host (not script errors).
 #[derive(Debug, thiserror::Error)]
@@ -43,10 +50,26 @@ pub enum HostError {
 }
 
 impl LuaHost {
+    /// A host over `store`, with the behaviors directory's terms file read
+    /// (a broken one is an error here).
     pub fn new(store: ScriptStore, limits: LuaLimits) -> Result<Self, HostError> {
+        let mut host = Self::with_globals(store, limits, Self::new_globals(&limits))?;
+        host.load_terms_file().map_err(HostError::Terms)?;
+        Ok(host)
+    }
+
+    /// A host whose persistent globals are `globals` (shared with the
+    /// robot's earlier Lua states), with the built-in terms until
+    /// [`LuaHost::load_terms_file`].
+    pub fn with_globals(
+        store: ScriptStore,
+        limits: LuaLimits,
+        globals: SharedGlobals,
+    ) -> Result<Self, HostError> {
         let lua = sandbox::new_state(limits)?;
-        chaos::install(&lua)?;
+        chaos::install(&lua, globals, limits)?;
         fuzzy_api::install(&lua)?;
+        sandbox::seal(&lua)?;
         let default_terms = parse_terms(&lua, DEFAULT_TERMS_SOURCE, "fuzzy_terms.lua (built in)")
             .map_err(HostError::Terms)?;
         let mut host = Self {
@@ -57,12 +80,47 @@ impl LuaHost {
             cycle: 0,
             now_ms: 0,
             activations: HashMap::new(),
+            disabled: BTreeMap::new(),
         };
-        if host.store.path_of(TERMS_FILE).is_file() {
-            host.reload_terms().map_err(HostError::Terms)?;
-        }
         host.share_terms();
         Ok(host)
+    }
+
+    /// Read the behaviors directory's terms file, if there is one. A broken
+    /// one is returned as an error and the built-in terms stay (a robot
+    /// does not refuse to play over its terms file).
+    pub fn load_terms_file(&mut self) -> Result<(), ScriptError> {
+        if self.store.path_of(TERMS_FILE).is_file() {
+            self.reload_terms()?;
+        }
+        Ok(())
+    }
+
+    /// Fresh persistent globals within the limits' bounds.
+    pub fn new_globals(limits: &LuaLimits) -> SharedGlobals {
+        std::sync::Arc::new(std::sync::Mutex::new(Globals::with_bounds(GlobalBounds {
+            count: limits.globals_count,
+            bytes: limits.globals_bytes,
+        })))
+    }
+
+    /// Tell `progress` which script runs and where (for a watchdog).
+    pub fn set_progress(&mut self, progress: std::sync::Arc<crate::lua::limits::ScriptProgress>) {
+        if let Some(mut b) = self.lua.app_data_mut::<CycleBudget>() {
+            b.progress = Some(progress);
+        }
+    }
+
+    /// Scripts that may not run now, with why.
+    pub fn set_disabled(&mut self, disabled: BTreeMap<String, String>) {
+        self.disabled = disabled;
+    }
+
+    /// Has a limit tripped this cycle?
+    pub fn tripped(&self) -> Option<ScriptErrorKind> {
+        self.lua
+            .app_data_ref::<CycleBudget>()
+            .and_then(|b| b.tripped)
     }
 
     pub fn lua(&self) -> &Lua {
@@ -109,8 +167,16 @@ impl LuaHost {
         Ok(())
     }
 
-    /// Start a cycle: fresh inputs, empty outputs, a full budget.
+    /// Start a cycle: fresh inputs, empty outputs, a full budget with Lua's
+    /// share of the cycle from now.
     pub fn begin_cycle(&mut self, inputs: ChaosInputs) {
+        let deadline =
+            Instant::now() + std::time::Duration::from_millis(self.limits.wall_ms_per_cycle);
+        self.begin_cycle_until(inputs, deadline);
+    }
+
+    /// Start a cycle whose scripts must be done by `deadline`.
+    pub fn begin_cycle_until(&mut self, inputs: ChaosInputs, deadline: Instant) {
         self.cycle += 1;
         self.now_ms = inputs.now_ms;
         if let Some(mut s) = self.lua.app_data_mut::<ChaosState>() {
@@ -118,7 +184,7 @@ impl LuaHost {
             s.outputs = ChaosOutputs::default();
         }
         if let Some(mut b) = self.lua.app_data_mut::<CycleBudget>() {
-            b.reset();
+            b.reset_until(deadline);
         }
     }
 
@@ -196,6 +262,31 @@ impl LuaHost {
         chain: f64,
         info: BehaviorInfo,
     ) -> (Result<Frame, ScriptError>, Option<ScriptEvent>) {
+        let file = || Some(self.store.path_of(name).display().to_string());
+        if let Some(why) = self.disabled.get(name) {
+            return (
+                Err(ScriptError::new(
+                    ScriptErrorKind::Disabled,
+                    name,
+                    file(),
+                    why.clone(),
+                )),
+                None,
+            );
+        }
+        // After a tripped limit nothing more runs this cycle.
+        let tripped = self
+            .lua
+            .app_data_mut::<CycleBudget>()
+            .and_then(|mut b| b.charge(RUN_OVERHEAD).map(|k| (k, b.message(k))));
+        if let Some((kind, msg)) = tripped {
+            return (Err(ScriptError::new(kind, name, file(), msg)), None);
+        }
+        if let Some(b) = self.lua.app_data_ref::<CycleBudget>()
+            && let Some(p) = &b.progress
+        {
+            p.enter(name);
+        }
         let (function, event) = match self.store.chunk(&self.lua, name) {
             Ok(x) => x,
             Err(e) => return (Err(e), None),
@@ -210,13 +301,9 @@ impl LuaHost {
                 .app_data_ref::<CycleBudget>()
                 .and_then(|b| b.tripped);
             let file = Some(self.store.path_of(name).display().to_string());
-            let err = ScriptError::from_lua(&e, tripped, name, file, &chunk_name(name));
-            if err.kind == ScriptErrorKind::Memory {
-                // Whatever the script held is garbage now: give it back.
-                let _ = self.lua.gc_collect();
-            }
-            err
+            ScriptError::from_lua(&e, tripped, name, file, &chunk_name(name))
         });
+
         let frame = self
             .lua
             .app_data_mut::<ChaosState>()
@@ -254,20 +341,37 @@ impl LuaHost {
         events
     }
 
-    /// Replace a behavior's source (compiled first; atomic).
+    /// Replace a behavior's source: compiled (and for the terms file,
+    /// evaluated) first; written to disk only when accepted. A rejected
+    /// version changes nothing, on disk or in memory.
     pub fn replace(&mut self, name: &str, source: &str) -> Result<u32, ScriptError> {
-        let version = self.store.replace(&self.lua, name, source)?;
         if name == TERMS_FILE {
-            self.reload_terms()?;
+            if let Some(mut b) = self.lua.app_data_mut::<CycleBudget>() {
+                b.reset();
+            }
+            let label = self.store.path_of(TERMS_FILE).display().to_string();
+            let terms = parse_terms(&self.lua, source, &label)?;
+            let version = self.store.replace(&self.lua, name, source)?;
+            self.terms = terms;
+            self.share_terms();
+            return Ok(version);
         }
-        Ok(version)
+        self.store.replace(&self.lua, name, source)
     }
 
+    /// A copy of the persistent globals.
     pub fn globals(&self) -> Globals {
         self.lua
             .app_data_ref::<ChaosState>()
-            .map(|s| s.globals.clone())
+            .and_then(|s| s.globals.lock().ok().map(|g| g.clone()))
             .unwrap_or_default()
+    }
+
+    /// The persistent globals, shared with later Lua states.
+    pub fn shared_globals(&self) -> Option<SharedGlobals> {
+        self.lua
+            .app_data_ref::<ChaosState>()
+            .map(|s| std::sync::Arc::clone(&s.globals))
     }
 
     /// Instructions used in the current cycle.

@@ -1,38 +1,174 @@
-//! Per-cycle limits of the Lua state: an instruction budget and a
-//! wall-time check, enforced by a count hook. Once a limit trips, the hook
-//! keeps failing until the next cycle, so a script that catches the error
-//! with `pcall` is still stopped.
+//! Per-robot limits of the Lua host and the budget of one cycle.
+//!
+//! The budget counts VM instructions with a count hook and, for the C
+//! functions the hook cannot see (string building, table shifting,
+//! pattern matching, garbage collection), a charge in instruction
+//! equivalents taken before or while they work. Once a limit trips, the
+//! hook and every charge keep failing until the next cycle, so a script
+//! that catches the error with `pcall` is still stopped.
+//!
+//! The limits here bound the Lua work; the [`crate::watchdog`] bounds what
+//! the control loop waits for it, whatever the Lua work does.
 
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
 use crate::lua::error::ScriptErrorKind;
 
+/// Every limit of a robot's scripts, with defaults for a 100 ms cycle on
+/// a small robot. Serialised as JSON for `robot sim --lua-limits FILE`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct LuaLimits {
     /// VM instructions allowed per control cycle (all scripts together).
     pub instructions_per_cycle: u64,
-    /// Wall time allowed per control cycle, ms. The instruction budget is
-    /// the main guard against runaway scripts; this one catches slow C
-    /// calls (huge string operations) and is generous because a loaded or
-    /// virtualised machine stalls a thread for tens of ms now and then.
+    /// Lua's share of a cycle, ms of wall time: the scripts of one cycle
+    /// are stopped after this long, and the control loop waits for them
+    /// at most this plus [`LuaLimits::grace_ms`].
     pub wall_ms_per_cycle: u64,
-    /// Memory limit of the whole Lua state, bytes.
+    /// How much longer the control loop waits for a script thread that
+    /// was not scheduled in time, ms.
+    pub grace_ms: u64,
+    /// Everything scripts can fill, bytes: the Lua state, the persistent
+    /// globals, the log lines and the HFSM path of a cycle together.
     pub memory_bytes: usize,
-    /// The hook runs every this many instructions.
+    /// The count hook runs every this many instructions.
     pub hook_interval: u32,
+    /// Log lines (`print`, `chaos.log`) kept per cycle; the rest are
+    /// counted as dropped.
+    pub log_lines_per_cycle: usize,
+    /// Bytes of one log line; a longer one is cut and says how much.
+    pub log_line_bytes: usize,
+    /// Bytes of the HFSM path reported with `setHfsmState`.
+    pub hfsm_path_bytes: usize,
+    /// Persistent globals (`chaos.setGlobal`): how many, and their bytes.
+    pub globals_count: usize,
+    pub globals_bytes: usize,
+    /// The largest script file or pushed script, bytes.
+    pub script_bytes: usize,
+    /// Offences (a tripped limit or a cycle overrun) of one script within
+    /// [`LuaLimits::offence_window_ms`] that disable it.
+    pub offences_to_disable: u32,
+    pub offence_window_ms: u64,
+    /// A script thread not back after this long is abandoned and a fresh
+    /// Lua state takes over, ms.
+    pub abandon_after_ms: u64,
 }
 
 impl Default for LuaLimits {
     fn default() -> Self {
         Self {
-            instructions_per_cycle: 5_000_000,
-            wall_ms_per_cycle: 500,
-            memory_bytes: 64 << 20,
+            instructions_per_cycle: 2_000_000,
+            wall_ms_per_cycle: 40,
+            grace_ms: 20,
+            memory_bytes: 16 << 20,
             hook_interval: 1000,
+            log_lines_per_cycle: 32,
+            log_line_bytes: 512,
+            hfsm_path_bytes: 256,
+            globals_count: 256,
+            globals_bytes: 64 << 10,
+            script_bytes: 1 << 20,
+            offences_to_disable: 3,
+            offence_window_ms: 10_000,
+            abandon_after_ms: 1000,
         }
+    }
+}
+
+impl LuaLimits {
+    /// Bytes of host buffers a script can fill besides the Lua state:
+    /// globals, one cycle's log lines (kept twice: being filled and on
+    /// the way out) and the HFSM path.
+    pub fn host_buffer_bytes(&self) -> usize {
+        self.globals_bytes
+            + 2 * self.log_lines_per_cycle * (self.log_line_bytes + 64)
+            + self.hfsm_path_bytes
+    }
+
+    /// The memory limit of the Lua state itself.
+    pub fn lua_state_bytes(&self) -> usize {
+        self.memory_bytes
+            .saturating_sub(self.host_buffer_bytes())
+            .max(1 << 20)
+    }
+
+    /// Check the limits make sense (for a configuration file).
+    pub fn validate(&self) -> Result<(), String> {
+        let checks = [
+            (
+                self.instructions_per_cycle > 0,
+                "instructions_per_cycle must be > 0",
+            ),
+            (self.wall_ms_per_cycle > 0, "wall_ms_per_cycle must be > 0"),
+            (
+                self.memory_bytes >= 2 << 20,
+                "memory_bytes must be at least 2 MiB",
+            ),
+            (self.hook_interval > 0, "hook_interval must be > 0"),
+            (
+                self.log_line_bytes >= 16,
+                "log_line_bytes must be at least 16",
+            ),
+            (
+                self.hfsm_path_bytes >= 16,
+                "hfsm_path_bytes must be at least 16",
+            ),
+            (
+                self.script_bytes >= 1024,
+                "script_bytes must be at least 1024",
+            ),
+            (
+                self.offences_to_disable > 0,
+                "offences_to_disable must be > 0",
+            ),
+            (
+                self.abandon_after_ms >= self.wall_ms_per_cycle,
+                "abandon_after_ms must be at least wall_ms_per_cycle",
+            ),
+        ];
+        match checks.iter().find(|(ok, _)| !ok) {
+            Some((_, msg)) => Err((*msg).to_owned()),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Instruction equivalents charged per byte a C function builds or moves
+/// (one VM instruction costs about as much as copying 16 bytes).
+pub const BYTES_PER_INSTRUCTION: u64 = 16;
+
+/// Where the scripts are, as the script thread last said: read by the
+/// control thread when the scripts are late.
+#[derive(Debug, Default)]
+pub struct ScriptProgress {
+    /// The job being worked on (0: idle).
+    pub job: AtomicU64,
+    /// The script running, and the line the count hook last saw in it.
+    pub script: Mutex<String>,
+    pub line: AtomicU32,
+    /// The thread was given up on: it drops its state when done.
+    pub abandoned: AtomicBool,
+}
+
+impl ScriptProgress {
+    /// The script running and its line, as far as known.
+    pub fn location(&self) -> (String, Option<u32>) {
+        let script = self.script.lock().map(|s| s.clone()).unwrap_or_default();
+        let line = self.line.load(Ordering::Relaxed);
+        (script, (line > 0).then_some(line))
+    }
+
+    /// A script starts running.
+    pub fn enter(&self, name: &str) {
+        if let Ok(mut s) = self.script.lock() {
+            s.clear();
+            s.push_str(name);
+        }
+        self.line.store(0, Ordering::Relaxed);
     }
 }
 
@@ -43,6 +179,8 @@ pub struct CycleBudget {
     pub used: u64,
     pub deadline: Option<Instant>,
     pub tripped: Option<ScriptErrorKind>,
+    /// Told where the scripts are, when a watchdog listens.
+    pub progress: Option<Arc<ScriptProgress>>,
 }
 
 impl CycleBudget {
@@ -52,22 +190,29 @@ impl CycleBudget {
             used: 0,
             deadline: None,
             tripped: None,
+            progress: None,
         }
     }
 
-    /// Start a new cycle: full budget, deadline from now.
+    /// Start a new cycle: full budget, Lua's share of wall time from now.
     pub fn reset(&mut self) {
-        self.used = 0;
-        self.tripped = None;
-        self.deadline = Some(Instant::now() + Duration::from_millis(self.limits.wall_ms_per_cycle));
+        self.reset_until(Instant::now() + Duration::from_millis(self.limits.wall_ms_per_cycle));
     }
 
-    /// Count `n` instructions; returns the limit that is exceeded, if any.
+    /// Start a new cycle with the given wall-time deadline.
+    pub fn reset_until(&mut self, deadline: Instant) {
+        self.used = 0;
+        self.tripped = None;
+        self.deadline = Some(deadline);
+    }
+
+    /// Count `n` instructions (or equivalents); returns the limit that is
+    /// exceeded, if any.
     pub fn charge(&mut self, n: u64) -> Option<ScriptErrorKind> {
         if self.tripped.is_some() {
             return self.tripped;
         }
-        self.used += n;
+        self.used = self.used.saturating_add(n);
         if self.used > self.limits.instructions_per_cycle {
             self.tripped = Some(ScriptErrorKind::Budget);
         } else if self.deadline.is_some_and(|d| Instant::now() > d) {
@@ -76,11 +221,27 @@ impl CycleBudget {
         self.tripped
     }
 
+    /// Would charging `n` more trip the instruction budget?
+    pub fn would_exceed(&self, n: u64) -> bool {
+        self.used.saturating_add(n) > self.limits.instructions_per_cycle
+    }
+
+    /// Mark the cycle as out of memory (a memory error was raised).
+    pub fn trip_memory(&mut self) {
+        if self.tripped.is_none() {
+            self.tripped = Some(ScriptErrorKind::Memory);
+        }
+    }
+
     pub fn message(&self, kind: ScriptErrorKind) -> String {
         match kind {
             ScriptErrorKind::WallTime => format!(
-                "script aborted: wall-time limit of {} ms per cycle exceeded",
+                "script aborted: Lua's share of the cycle ({} ms) exceeded",
                 self.limits.wall_ms_per_cycle
+            ),
+            ScriptErrorKind::Memory => format!(
+                "script aborted: out of memory (the scripts' limit is {} MiB)",
+                self.limits.memory_bytes >> 20
             ),
             _ => format!(
                 "script aborted: instruction budget of {} per cycle exceeded (runaway loop?)",
@@ -96,9 +257,14 @@ pub fn install_hook(lua: &mlua::Lua, interval: u32) -> mlua::Result<()> {
     lua.set_hook(
         mlua::HookTriggers::new().every_nth_instruction(interval),
         move |lua, debug| {
-            let verdict = lua
-                .app_data_mut::<CycleBudget>()
-                .and_then(|mut b| b.charge(n).map(|k| b.message(k)));
+            let verdict = lua.app_data_mut::<CycleBudget>().and_then(|mut b| {
+                if let Some(p) = &b.progress {
+                    let line = debug.current_line().unwrap_or(0);
+                    p.line
+                        .store(u32::try_from(line).unwrap_or(0), Ordering::Relaxed);
+                }
+                b.charge(n).map(|k| b.message(k))
+            });
             match verdict {
                 Some(msg) => {
                     // Say where the script was when it was stopped.
@@ -112,6 +278,29 @@ pub fn install_hook(lua: &mlua::Lua, interval: u32) -> mlua::Result<()> {
             }
         },
     )
+}
+
+/// Charge `n` instruction equivalents from inside a library function: an
+/// error naming the limit, located at the calling line, when the budget
+/// trips.
+pub fn charge(lua: &mlua::Lua, n: u64) -> mlua::Result<()> {
+    charge_at(lua, n, 1)
+}
+
+/// [`charge`] for a function called through `level - 1` wrappers.
+pub fn charge_at(lua: &mlua::Lua, n: u64, level: usize) -> mlua::Result<()> {
+    let verdict = lua
+        .app_data_mut::<CycleBudget>()
+        .and_then(|mut b| b.charge(n).map(|k| b.message(k)));
+    match verdict {
+        Some(msg) => Err(crate::lua::chaos::error_at(lua, level, msg)),
+        None => Ok(()),
+    }
+}
+
+/// Charge for `bytes` built or moved by a C function, plus `items` steps.
+pub fn charge_bytes(lua: &mlua::Lua, bytes: u64, items: u64) -> mlua::Result<()> {
+    charge(lua, bytes / BYTES_PER_INSTRUCTION + items)
 }
 
 #[cfg(test)]
@@ -131,5 +320,34 @@ mod tests {
         assert_eq!(b.charge(0), Some(ScriptErrorKind::Budget));
         b.reset();
         assert_eq!(b.charge(1000), None);
+        b.trip_memory();
+        assert_eq!(b.charge(0), Some(ScriptErrorKind::Memory));
+    }
+
+    #[test]
+    fn a_passed_deadline_trips_as_wall_time() {
+        let mut b = CycleBudget::new(LuaLimits::default());
+        b.reset_until(
+            Instant::now()
+                .checked_sub(Duration::from_millis(1))
+                .unwrap(),
+        );
+        assert_eq!(b.charge(1), Some(ScriptErrorKind::WallTime));
+    }
+
+    #[test]
+    fn the_default_limits_fit_inside_the_memory_bound() {
+        let l = LuaLimits::default();
+        assert!(l.validate().is_ok());
+        assert_eq!(l.lua_state_bytes() + l.host_buffer_bytes(), l.memory_bytes);
+        assert!(
+            l.wall_ms_per_cycle + l.grace_ms < 100,
+            "the loop keeps its 10 Hz"
+        );
+        let bad = LuaLimits {
+            abandon_after_ms: 1,
+            ..l
+        };
+        assert!(bad.validate().is_err());
     }
 }

@@ -9,8 +9,10 @@ pub mod fuzzy_api;
 pub mod globals;
 pub mod host;
 pub mod limits;
+pub mod pattern;
 pub mod sandbox;
 pub mod scripts;
+pub mod stdlib;
 pub mod syntax;
 pub mod watch;
 

@@ -1,103 +1,263 @@
-//! The sandboxed Lua state (SPEC §4): base library without `dofile` and
-//! `loadfile`, `load` restricted to text chunks, `collectgarbage` limited to
-//! harmless options; `math`, `string`, `table`, `utf8`; no `io`, `os`,
-//! `debug`, `package`/`require`. `print` is redirected by the host; `pcall`
-//! and `xpcall` cannot swallow the abort of a tripped budget.
+//! The sandboxed Lua state (SPEC §4).
+//!
+//! Libraries: the base library without `dofile` and `loadfile`; `math`,
+//! `string` (without `dump`), `table`, `utf8`. No `io`, `os`, `debug`,
+//! `coroutine`, `package`/`require`. `print` is the host's.
+//!
+//! What a script can do to the host, and to the other scripts, is closed
+//! by design rather than patched case by case:
+//! * **Work the count hook cannot see is paid for.** Costly C functions
+//!   are charged before they run ([`crate::lua::stdlib`]), patterns run on
+//!   a budgeted matcher ([`crate::lua::pattern`]), compiling and
+//!   collecting are charged, and no script code can run with the hook off:
+//!   finalizers (`__gc`) are refused by `setmetatable`, and `xpcall`'s
+//!   message handler runs after the stack has unwound, like any other
+//!   code.
+//! * **A tripped limit is final for the cycle**: `pcall` and `xpcall`
+//!   cannot swallow it, nor a memory error.
+//! * **The API is shared and read-only.** The global table holds only the
+//!   scripts' own globals; the libraries, `chaos`, `fuzzy` and the
+//!   constants are read through it from a base no script can reach, and
+//!   the library tables themselves are read-only views. `rawset` refuses
+//!   them, their metatables (and the string metatable and the global
+//!   table's) are locked, so no behavior can change the API for another.
+//!   A script's own globals work as the paper's behaviors use them.
 
 use mlua::{Lua, LuaOptions, StdLib};
 
 use crate::lua::limits::{CycleBudget, LuaLimits, install_hook};
 
-/// Lua source run once at start-up to narrow the base library.
-const NARROW_BASE: &str = r#"
-local budget_tripped = ...
-local raw_load, raw_collect, raw_pcall, raw_xpcall, raw_error = load, collectgarbage, pcall, xpcall, error
--- A script cannot catch the abort of a tripped budget.
+/// Lua run once at start-up to narrow the base library.
+const NARROW_BASE: &str = r##"
+local tripped, trip_memory, charge_compile, charge_gc, script_bytes = ...
+local raw_load, raw_collect, raw_pcall, raw_error, raw_type, raw_select =
+  load, collectgarbage, pcall, error, type, select
+local raw_setmetatable, raw_rawget, raw_concat = setmetatable, rawget, table.concat
+local MEMERR = "not enough memory"
+
+-- A tripped limit, or running out of memory, is final for the cycle.
+local function final(e)
+  if e == MEMERR then trip_memory() end
+  if tripped() then raw_error(e, 0) end
+end
 local function rethrow(ok, ...)
-  if not ok and budget_tripped() then raw_error((...), 0) end
+  if not ok then final((...)) end
   return ok, ...
 end
 pcall = function(f, ...) return rethrow(raw_pcall(f, ...)) end
-xpcall = function(f, handler, ...) return rethrow(raw_xpcall(f, handler, ...)) end
-dofile, loadfile = nil, nil
-load = function(chunk, chunkname, _mode, env)
-  return raw_load(chunk, chunkname, "t", env)
+
+-- The message handler runs once the stack has unwound, under the budget
+-- like any other code (Lua runs it inside the error, where a hook that
+-- raised the error is off).
+local function handled(ok, ...)
+  if not ok then final((...)) end
+  return false, ...
 end
+xpcall = function(f, handler, ...)
+  local function after(ok, ...)
+    if ok then return true, ... end
+    local e = ...
+    final(e)
+    return handled(raw_pcall(handler, e))
+  end
+  return after(raw_pcall(f, ...))
+end
+
+dofile, loadfile = nil, nil
+
+-- Text chunks only, of a bounded size, paid for by their size.
+load = function(chunk, chunkname, _mode, ...)
+  if raw_type(chunk) == "function" then
+    local parts, n, size = {}, 0, 0
+    while true do
+      local piece = chunk()
+      if piece == nil or piece == "" then break end
+      if raw_type(piece) ~= "string" then
+        return nil, "reader function must return a string"
+      end
+      size = size + #piece
+      if size > script_bytes then
+        return nil, "chunk larger than the " .. script_bytes .. " bytes a script may have"
+      end
+      n = n + 1
+      parts[n] = piece
+    end
+    chunk = raw_concat(parts)
+  end
+  if raw_type(chunk) == "string" then
+    if #chunk > script_bytes then
+      return nil, "chunk of " .. #chunk .. " bytes is larger than the " .. script_bytes .. " bytes a script may have"
+    end
+    charge_compile(#chunk)
+  end
+  if raw_select("#", ...) == 0 then
+    return raw_load(chunk, chunkname, "t")
+  end
+  return raw_load(chunk, chunkname, "t", (...))
+end
+
 collectgarbage = function(opt, ...)
   opt = opt or "collect"
-  if opt == "collect" or opt == "count" or opt == "step" or opt == "isrunning" then
+  if opt == "collect" or opt == "step" then
+    charge_gc()
     return raw_collect(opt, ...)
   end
-  error("collectgarbage(\"" .. tostring(opt) .. "\") is not allowed on the robot", 2)
+  if opt == "count" or opt == "isrunning" then
+    return raw_collect(opt, ...)
+  end
+  raw_error("collectgarbage(\"" .. tostring(opt) .. "\") is not allowed on the robot", 2)
 end
+
+-- No finalizers and no to-be-closed values: Lua runs `__gc` with the
+-- hook off, and a `__close` that runs while a tripped budget unwinds runs
+-- with the hook off too. An object is marked for finalization only if its
+-- metatable has `__gc` when it is set; `__close` is looked up when the
+-- variable closes, so a metatable in use is guarded: neither key can be
+-- added to it later, by assignment or by `rawset`.
+local raw_rawset, raw_getmetatable = rawset, getmetatable
+local GUARDED = raw_setmetatable({}, { __mode = "k" })
+local function forbidden(k)
+  return k == "__gc" or k == "__close"
+end
+local function refuse(k, level)
+  raw_error("setmetatable: " .. k .. " metamethods are not allowed in robot scripts (they would run outside the cycle's budget)", level)
+end
+local GUARD = {
+  __newindex = function(t, k, v)
+    if forbidden(k) then refuse(k, 2) end
+    raw_rawset(t, k, v)
+  end,
+  __metatable = "locked: this table is a metatable in use",
+}
+setmetatable = function(t, mt)
+  if raw_type(mt) == "table" and not GUARDED[mt] then
+    if raw_rawget(mt, "__gc") ~= nil then refuse("__gc", 2) end
+    if raw_rawget(mt, "__close") ~= nil then refuse("__close", 2) end
+    if raw_getmetatable(mt) ~= nil then
+      raw_error("setmetatable: a table with a metatable of its own cannot be a metatable on the robot", 2)
+    end
+    raw_setmetatable(mt, GUARD)
+    GUARDED[mt] = true
+  end
+  return raw_setmetatable(t, mt)
+end
+rawset = function(t, k, v)
+  if GUARDED[t] and forbidden(k) then refuse(k, 2) end
+  return raw_rawset(t, k, v)
+end
+
+-- The sealing step sets its own metatables with the real function.
+return raw_setmetatable
+"##;
+
+/// Lua run once the API is installed: the global table keeps only the
+/// scripts' own globals, everything else is read through a locked base.
+const SEAL: &str = r#"
+local G, raw_setmetatable = ...
+local raw_getmetatable, raw_rawset, raw_next, raw_error, raw_type, raw_tostring, raw_ipairs =
+  getmetatable, rawset, next, error, type, tostring, ipairs
+local LOCKED = "locked: the API is shared by every behavior"
+
+local BASE, PROTECTED = {}, {}
+for k, v in raw_next, G do BASE[k] = v end
+for k in raw_next, BASE do raw_rawset(G, k, nil) end
+
+-- A read-only view of a library table.
+local function freeze(real, name)
+  local view = {}
+  raw_setmetatable(view, {
+    __index = real,
+    __newindex = function(_, k)
+      raw_error(name .. "." .. raw_tostring(k) .. " is read-only on the robot (the API is shared by every behavior)", 2)
+    end,
+    __pairs = function() return raw_next, real, nil end,
+    __len = function() return #real end,
+    __metatable = LOCKED,
+  })
+  PROTECTED[view] = true
+  return view
+end
+for _, name in raw_ipairs({ "string", "table", "math", "utf8", "chaos", "fuzzy" }) do
+  if raw_type(BASE[name]) == "table" then BASE[name] = freeze(BASE[name], name) end
+end
+BASE._G = G
+
+BASE.rawset = function(t, k, v)
+  if PROTECTED[t] or (t == G and BASE[k] ~= nil) then
+    raw_error("rawset: " .. raw_tostring(k) .. " is part of the robot's API and read-only", 2)
+  end
+  return raw_rawset(t, k, v)
+end
+
+raw_setmetatable(G, {
+  __index = BASE,
+  __newindex = function(t, k, v)
+    if BASE[k] ~= nil then
+      raw_error("'" .. raw_tostring(k) .. "' is part of the robot's API and cannot be replaced", 2)
+    end
+    raw_rawset(t, k, v)
+  end,
+  __metatable = LOCKED,
+})
+
+local smt = raw_getmetatable("")
+raw_rawset(smt, "__metatable", LOCKED)
 "#;
 
-/// A new sandboxed state with the memory limit set and the count hook
-/// installed (the budget itself is in the app data).
+/// A new sandboxed state with the memory limit set, the costly library
+/// functions charged and the count hook installed (the budget itself is
+/// in the app data). Call [`seal`] once the API is installed.
 pub fn new_state(limits: LuaLimits) -> mlua::Result<Lua> {
     let lua = Lua::new_with(
         StdLib::MATH | StdLib::STRING | StdLib::TABLE | StdLib::UTF8,
         LuaOptions::default(),
     )?;
-    let tripped = lua.create_function(|lua, ()| {
-        Ok(lua
-            .app_data_ref::<CycleBudget>()
-            .is_some_and(|b| b.tripped.is_some()))
+    let tripped = lua.create_function(|lua, ()| Ok(is_tripped(lua)))?;
+    let trip_memory = lua.create_function(|lua, ()| {
+        if let Some(mut b) = lua.app_data_mut::<CycleBudget>() {
+            b.trip_memory();
+        }
+        Ok(())
     })?;
-    lua.load(NARROW_BASE)
-        .set_name("=sandbox")
-        .call::<()>(tripped)?;
-    lua.set_memory_limit(limits.memory_bytes)?;
+    let charge_compile =
+        lua.create_function(|lua, n: usize| crate::lua::stdlib::charge_compile(lua, n))?;
+    let charge_gc = lua.create_function(|lua, ()| {
+        // A full collection visits the whole heap.
+        crate::lua::limits::charge_bytes(lua, lua.used_memory() as u64 * 4, 1)
+    })?;
+    crate::lua::stdlib::install(&lua)?;
+    let raw_setmetatable: mlua::Function = lua.load(NARROW_BASE).set_name("=sandbox").call((
+        tripped,
+        trip_memory,
+        charge_compile,
+        charge_gc,
+        limits.script_bytes,
+    ))?;
+    lua.set_memory_limit(limits.lua_state_bytes())?;
     lua.set_app_data(CycleBudget::new(limits));
+    lua.set_app_data(RawSetmetatable(raw_setmetatable));
     install_hook(&lua, limits.hook_interval)?;
     Ok(lua)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// Lua's own `setmetatable`, kept for sealing.
+struct RawSetmetatable(mlua::Function);
 
-    fn state() -> Lua {
-        let lua = new_state(LuaLimits::default()).unwrap();
-        if let Some(mut b) = lua.app_data_mut::<CycleBudget>() {
-            b.reset();
-        }
-        lua
-    }
-
-    #[test]
-    fn dangerous_libraries_are_absent() {
-        let lua = state();
-        let absent: Vec<String> = lua
-            .load(
-                r#"local out = {}
-                for _, n in ipairs({"io", "os", "debug", "package", "require", "dofile", "loadfile", "coroutine"}) do
-                  if _G[n] ~= nil then out[#out + 1] = n end
-                end
-                return table.concat(out, ",")"#,
-            )
-            .eval::<String>()
-            .map(|present| present.split(',').filter(|s| !s.is_empty()).map(str::to_owned).collect())
-            .unwrap();
-        assert!(absent.is_empty(), "present: {absent:?}");
-        let present: bool = lua
-            .load("return math.sqrt ~= nil and string.format ~= nil and table.insert ~= nil and utf8.char ~= nil")
-            .eval()
-            .unwrap();
-        assert!(present);
-    }
-
-    #[test]
-    fn load_accepts_text_and_refuses_bytecode() {
-        let lua = state();
-        let v: i64 = lua.load("return load('return 41 + 1')()").eval().unwrap();
-        assert_eq!(v, 42);
-        let refused: bool = lua
-            .load("local f, err = load(string.dump(function() return 1 end)); return f == nil and err:find('binary') ~= nil")
-            .eval()
-            .unwrap();
-        assert!(refused);
-        let stop = lua.load("collectgarbage('stop')").exec();
-        assert!(stop.is_err());
-    }
+/// Has the cycle's budget tripped (or is the state out of memory)?
+pub fn is_tripped(lua: &Lua) -> bool {
+    lua.app_data_ref::<CycleBudget>()
+        .is_some_and(|b| b.tripped.is_some())
 }
+
+/// Lock the API: call once `chaos`, `fuzzy` and the constants are in.
+pub fn seal(lua: &Lua) -> mlua::Result<()> {
+    let raw = lua
+        .remove_app_data::<RawSetmetatable>()
+        .ok_or_else(|| mlua::Error::runtime("sandbox: sealed twice"))?;
+    lua.load(SEAL)
+        .set_name("=sandbox")
+        .call::<()>((lua.globals(), raw.0))
+}
+
+#[cfg(test)]
+mod tests;

@@ -113,6 +113,95 @@ pub struct ScriptStore {
     /// Scripts that live outside the directory: a Lua file, or an HFSM
     /// project (`.json`) whose generated Lua is the script.
     externals: HashMap<String, PathBuf>,
+    /// The largest script file, bytes.
+    max_bytes: usize,
+    /// Projects under `reload`: the hash of the file last read and the Lua
+    /// generated from it (generated again only when the file changes).
+    generated: HashMap<String, (u64, Arc<str>)>,
+    /// A copy made for later stores: they watch if this one was watching.
+    wants_watch: bool,
+}
+
+/// Is `path` an HFSM project (its generated Lua is the script)?
+pub fn is_project_path(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e == "json")
+}
+
+/// Read a script file for `name`: a Lua file as it is, a project as the
+/// Lua generated from it. `None` when it is gone or unreadable; an error
+/// when it is too large or the project does not generate.
+pub fn read_script(
+    name: &str,
+    path: &Path,
+    max_bytes: usize,
+) -> Option<Result<String, ScriptError>> {
+    let file = path.display().to_string();
+    let len = std::fs::metadata(path).ok()?.len();
+    if len > max_bytes as u64 {
+        return Some(Err(too_large(name, Some(file), len, max_bytes)));
+    }
+    let raw = std::fs::read_to_string(path).ok()?;
+    if !is_project_path(path) {
+        return Some(Ok(raw));
+    }
+    Some(generate_project(name, &file, &raw))
+}
+
+/// The error for a script over the size limit.
+pub fn too_large(name: &str, file: Option<String>, len: u64, max: usize) -> ScriptError {
+    ScriptError::new(
+        ScriptErrorKind::Io,
+        name,
+        file,
+        format!(
+            "too large: {}, limit {}",
+            human_bytes(len),
+            human_bytes(max as u64)
+        ),
+    )
+}
+
+/// `1.1 MB`, `1 MiB`, `640 B`.
+pub fn human_bytes(n: u64) -> String {
+    if n >= 1 << 20 && n.is_multiple_of(1 << 20) {
+        format!("{} MiB", n >> 20)
+    } else if n >= 1_000_000 {
+        format!("{:.1} MB", n as f64 / 1e6)
+    } else if n >= 1 << 10 && n.is_multiple_of(1 << 10) {
+        format!("{} KiB", n >> 10)
+    } else if n >= 1000 {
+        format!("{:.1} kB", n as f64 / 1e3)
+    } else {
+        format!("{n} B")
+    }
+}
+
+/// The Lua of a project file's content, or why there is none.
+pub fn generate_project(name: &str, file: &str, raw: &str) -> Result<String, ScriptError> {
+    let project = crate::hfsm::Project::from_json(raw, file).map_err(|e| {
+        let mut err = ScriptError::new(
+            ScriptErrorKind::Syntax,
+            name,
+            Some(file.to_owned()),
+            e.to_string(),
+        );
+        err.line = u32::try_from(e.line).ok();
+        err
+    })?;
+    crate::hfsm::codegen::generate(&project, file).map_err(|e| {
+        let first = e
+            .findings
+            .iter()
+            .find(|f| f.severity == crate::hfsm::Severity::Error)
+            .map(|f| format!("{}: {}", f.location.describe(), f.message))
+            .unwrap_or_default();
+        ScriptError::new(
+            ScriptErrorKind::Syntax,
+            name,
+            Some(file.to_owned()),
+            format!("{e}: {first}"),
+        )
+    })
 }
 
 /// Is `name` a valid behavior name (a file name, not a path)?
@@ -137,7 +226,37 @@ impl ScriptStore {
             entries: HashMap::new(),
             watcher: None,
             externals: HashMap::new(),
+            max_bytes: 1 << 20,
+            generated: HashMap::new(),
+            wants_watch: false,
         }
+    }
+
+    /// The largest script file accepted, bytes.
+    pub fn set_max_bytes(&mut self, max: usize) {
+        self.max_bytes = max;
+    }
+
+    /// A copy of the configuration (directory, strategy, external
+    /// scripts, size limit, whether to watch) that loads and watches
+    /// nothing itself: what [`ScriptStore::fresh`] makes stores from.
+    pub fn template(&self) -> ScriptStore {
+        let mut store = ScriptStore::new(&self.dir, self.strategy);
+        store.externals.clone_from(&self.externals);
+        store.max_bytes = self.max_bytes;
+        store.wants_watch = self.wants_watch || self.watcher.is_some();
+        store
+    }
+
+    /// A new store over the same files with nothing loaded, watching if
+    /// this one watches (or is a template of one that did): for a fresh
+    /// Lua state.
+    pub fn fresh(&self) -> notify::Result<ScriptStore> {
+        let mut store = self.template();
+        if store.wants_watch {
+            store.watch()?;
+        }
+        Ok(store)
     }
 
     /// Make `name` the script in `path` (outside the directory). A `.json`
@@ -148,41 +267,7 @@ impl ScriptStore {
     }
 
     fn is_project(&self, name: &str) -> bool {
-        self.externals
-            .get(name)
-            .is_some_and(|p| p.extension().is_some_and(|e| e == "json"))
-    }
-
-    /// The Lua source of a script from its file content.
-    fn transform(&self, name: &str, raw: String) -> Result<String, ScriptError> {
-        if !self.is_project(name) {
-            return Ok(raw);
-        }
-        let file = self.file_label(name);
-        let project = crate::hfsm::Project::from_json(&raw, &file).map_err(|e| {
-            let mut err = ScriptError::new(
-                ScriptErrorKind::Syntax,
-                name,
-                Some(file.clone()),
-                e.to_string(),
-            );
-            err.line = u32::try_from(e.line).ok();
-            err
-        })?;
-        crate::hfsm::codegen::generate(&project, &file).map_err(|e| {
-            let first = e
-                .findings
-                .iter()
-                .find(|f| f.severity == crate::hfsm::Severity::Error)
-                .map(|f| format!("{}: {}", f.location.describe(), f.message))
-                .unwrap_or_default();
-            ScriptError::new(
-                ScriptErrorKind::Syntax,
-                name,
-                Some(file.clone()),
-                format!("{e}: {first}"),
-            )
-        })
+        self.externals.get(name).is_some_and(|p| is_project_path(p))
     }
 
     pub fn dir(&self) -> &Path {
@@ -208,7 +293,7 @@ impl ScriptStore {
             .iter()
             .map(|(name, path)| (path.clone(), name.clone()))
             .collect();
-        self.watcher = Some(ScriptWatcher::start(&self.dir, &externals)?);
+        self.watcher = Some(ScriptWatcher::start(&self.dir, &externals, self.max_bytes)?);
         Ok(())
     }
 
@@ -265,7 +350,7 @@ impl ScriptStore {
             })
     }
 
-    fn read(&self, name: &str) -> Result<String, ScriptError> {
+    fn read(&mut self, name: &str) -> Result<String, ScriptError> {
         if !valid_name(name) {
             return Err(ScriptError::new(
                 ScriptErrorKind::Io,
@@ -275,18 +360,39 @@ impl ScriptStore {
             ));
         }
         let path = self.path_of(name);
-        let raw = std::fs::read_to_string(&path).map_err(|e| {
+        let file = self.file_label(name);
+        let unreadable = |e: String| {
             ScriptError::new(
                 ScriptErrorKind::Io,
                 name,
-                Some(self.file_label(name)),
+                Some(file.clone()),
                 format!(
                     "cannot read behavior '{name}': {e} (is it in {}?)",
                     path.parent().unwrap_or(&self.dir).display()
                 ),
             )
-        })?;
-        self.transform(name, raw)
+        };
+        let len = std::fs::metadata(&path)
+            .map_err(|e| unreadable(e.to_string()))?
+            .len();
+        if len > self.max_bytes as u64 {
+            return Err(too_large(name, Some(file), len, self.max_bytes));
+        }
+        let raw = std::fs::read_to_string(&path).map_err(|e| unreadable(e.to_string()))?;
+        if !self.is_project(name) {
+            return Ok(raw);
+        }
+        // A project is generated again only when its file changed.
+        let hash = content_hash(&raw);
+        if let Some((h, lua)) = self.generated.get(name)
+            && *h == hash
+        {
+            return Ok(lua.to_string());
+        }
+        let lua = generate_project(name, &file, &raw)?;
+        self.generated
+            .insert(name.to_owned(), (hash, Arc::from(lua.as_str())));
+        Ok(lua)
     }
 
     fn install(&mut self, lua: &mlua::Lua, name: &str, source: String) -> Result<u32, ScriptError> {
@@ -371,19 +477,16 @@ impl ScriptStore {
             // Under `reload` the next call would read the file anyway; offering
             // it here as well reports a broken version at once.
             match change.content {
-                Some(raw) => match self.transform(&change.name, raw) {
-                    Ok(source) => events.extend(self.offer(lua, &change.name, source)),
-                    Err(error) if self.entries.contains_key(&change.name) => {
-                        events.push(ScriptEvent::Rejected { error });
-                    }
-                    Err(_) => {}
-                },
+                Some(Ok(source)) => events.extend(self.offer(lua, &change.name, source)),
+                Some(Err(error)) if self.entries.contains_key(&change.name) => {
+                    events.push(ScriptEvent::Rejected { error });
+                }
                 None if self.entries.contains_key(&change.name)
                     && !self.path_of(&change.name).exists() =>
                 {
                     events.push(ScriptEvent::Removed { name: change.name });
                 }
-                None => {}
+                Some(Err(_)) | None => {}
             }
         }
         events
@@ -405,6 +508,9 @@ impl ScriptStore {
                 None,
                 format!("'{name}' is not a behavior name (letters, digits, '_' and '-' only)"),
             ));
+        }
+        if source.len() > self.max_bytes {
+            return Err(too_large(name, None, source.len() as u64, self.max_bytes));
         }
         self.compile(lua, name, source)?;
         write_atomic(&self.path_of(name), source.as_bytes()).map_err(|e| {

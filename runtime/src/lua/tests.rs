@@ -75,7 +75,7 @@ fn the_papers_lookball_runs_and_turns_towards_the_ball_side() {
             .all(|c| c.setpoints.vlin == 0.0 && c.setpoints.vlat == 0.0)
     );
     assert_eq!(recs[0].lps[ObjectId::Ball.index()].need, 1.0);
-    let g = r.ctl.host().globals();
+    let g = r.ctl.host().unwrap().globals();
     assert_eq!(
         g.get("BALL_DIRECTION"),
         Some(&crate::lua::globals::GlobalValue::Integer(1))
@@ -165,61 +165,82 @@ chaos.log(b.anchoring, b.theta)
 }
 
 #[test]
-fn a_runaway_script_is_aborted_and_the_loop_goes_on() {
+fn a_runaway_script_is_aborted_then_disabled_and_a_new_version_runs() {
+    use ScriptErrorKind::{Budget, Disabled};
     let script = r"
 local t = chaos.getBehaviorInfo().timer
 if t >= 300 and t < 600 then
-  while true do end
-end
-if t >= 800 and t < 1000 then
   -- catching the abort does not help
   while true do pcall(function() while true do end end) end
 end
 chaos.setVlin(200)
 ";
     let mut r = Rig::new(RigOptions {
-        files: &[("b.lua", script)],
+        files: &[
+            ("b.lua", script),
+            ("stand.lua", "chaos.setVlin(0) chaos.setVrot(0)"),
+        ],
         config: crate::cycle::ControllerConfig {
             // Only the instruction budget may stop it here.
             lua: crate::lua::LuaLimits {
                 wall_ms_per_cycle: 60_000,
+                abandon_after_ms: 120_000,
                 ..crate::lua::LuaLimits::default()
             },
             ..crate::cycle::ControllerConfig::default()
         },
         ..RigOptions::default()
     });
-    let recs = r.cycles(14);
-    let failed: Vec<u64> = recs
+    let limit = r.ctl.host().unwrap().limits().instructions_per_cycle;
+    let recs = r.cycles(10);
+    let kinds: Vec<Option<ScriptErrorKind>> = recs
         .iter()
-        .filter(|c| !c.errors.is_empty())
-        .map(|c| c.t_ms)
+        .map(|c| c.errors.first().map(|e| e.kind))
         .collect();
-    assert_eq!(failed, vec![300, 400, 500, 800, 900]);
-    for c in &recs {
-        if c.errors.is_empty() {
-            assert_eq!(c.setpoints.vlin, 200.0);
-        } else {
-            assert_eq!(
-                c.errors[0].kind,
-                ScriptErrorKind::Budget,
-                "{:?}",
-                c.errors[0]
-            );
-            assert!(
-                matches!(c.errors[0].line, Some(4 | 8)),
-                "located in the loop: {:?}",
-                c.errors[0]
-            );
-            assert_eq!(
-                c.applied.vlin, 0.0,
-                "the robot stops walking for that cycle"
-            );
-            assert!(c.lua_instructions <= r.ctl.host().limits().instructions_per_cycle + 1000);
-        }
+    assert_eq!(
+        kinds,
+        vec![
+            None,
+            None,
+            None,
+            Some(Budget),
+            Some(Budget),
+            Some(Budget),
+            Some(Disabled),
+            Some(Disabled),
+            Some(Disabled),
+            Some(Disabled)
+        ]
+    );
+    for c in &recs[3..6] {
+        assert_eq!(
+            c.errors[0].line,
+            Some(5),
+            "located in the loop: {:?}",
+            c.errors[0]
+        );
+        assert_eq!(
+            c.applied.vlin, 0.0,
+            "the robot stops walking for that cycle"
+        );
+        assert!(c.lua_instructions <= limit + 1000);
     }
-    assert_eq!(r.ctl.script_errors(), 5);
-    assert!(recs.last().unwrap().applied.vlin > 0.0, "walks again");
+    // Disabled: the fallback stands in, and says why.
+    for c in &recs[6..] {
+        assert_eq!(c.behavior, "stand", "the fallback runs");
+        assert_eq!(c.applied.vlin, 0.0);
+        assert!(
+            c.errors[0].message.contains("disabled after 3 offences"),
+            "{}",
+            c.errors[0].message
+        );
+    }
+    assert_eq!(r.ctl.watchdog().stats.disabled, 1);
+    // A new version runs again.
+    r.ctl.replace_script("b", "chaos.setVlin(150)").unwrap();
+    let rec = r.cycle();
+    assert!(rec.errors.is_empty(), "{:?}", rec.errors);
+    assert_eq!(rec.setpoints.vlin, 150.0);
 }
 
 #[test]
@@ -249,16 +270,17 @@ fn a_slow_script_is_stopped_by_the_wall_time_limit() {
 
 #[test]
 fn a_memory_bomb_is_stopped() {
-    let script = r#"
+    let script = r"
 if chaos.getBehaviorInfo().timer == 100 then
   local t = {}
-  for i = 1, 1e9 do t[i] = string.rep("x", 1 << 20) .. i end
+  for i = 1, 1e9 do t[i] = {} end
 end
 if chaos.getBehaviorInfo().timer == 200 then
-  local s = string.rep("x", 1 << 28)
+  keep = {}
+  for i = 1, 1e9 do keep[i] = {i} end
 end
 chaos.setVlin(100)
-"#;
+";
     let mut r = rig(&[("b.lua", script)], "b");
     let recs = r.cycles(5);
     assert!(recs[0].errors.is_empty());
@@ -271,11 +293,14 @@ chaos.setVlin(100)
             c.errors[0]
         );
     }
-    assert!(recs[3].errors.is_empty() && recs[4].errors.is_empty());
+    // What the first bomb held is garbage; the second kept its table in a
+    // global, so the next cycle is short of memory too (a third offence
+    // would disable the script and give it a fresh state).
+    assert!(recs[4].errors.len() <= 1);
+    let used = r.ctl.host().unwrap().used_memory();
     assert!(
-        r.ctl.host().used_memory() < 8 << 20,
-        "memory given back: {}",
-        r.ctl.host().used_memory()
+        used <= r.ctl.host().unwrap().limits().lua_state_bytes(),
+        "within the limit: {used}"
     );
 }
 
@@ -418,14 +443,24 @@ fn a_broken_file_is_rejected_and_the_old_code_keeps_running() {
 fn an_api_replacement_is_compiled_first_and_applied_atomically() {
     let mut r = rig(&[("b.lua", "chaos.setVlin(100)")], "b");
     r.cycle();
-    let err = r.ctl.host_mut().replace("b", "chaos.setVlin(").unwrap_err();
+    let err = r
+        .ctl
+        .host_mut()
+        .unwrap()
+        .replace("b", "chaos.setVlin(")
+        .unwrap_err();
     assert_eq!(err.kind, ScriptErrorKind::Syntax);
     assert_eq!(
         std::fs::read_to_string(r.dir.path().join("b.lua")).unwrap(),
         "chaos.setVlin(100)"
     );
     assert_eq!(r.cycle().setpoints.vlin, 100.0);
-    let version = r.ctl.host_mut().replace("b", "chaos.setVlin(250)").unwrap();
+    let version = r
+        .ctl
+        .host_mut()
+        .unwrap()
+        .replace("b", "chaos.setVlin(250)")
+        .unwrap();
     assert_eq!(version, 2);
     assert_eq!(r.cycle().setpoints.vlin, 250.0);
     assert_eq!(
@@ -433,7 +468,11 @@ fn an_api_replacement_is_compiled_first_and_applied_atomically() {
         "chaos.setVlin(250)"
     );
     assert!(
-        r.ctl.host_mut().replace("../evil", "x = 1").is_err(),
+        r.ctl
+            .host_mut()
+            .unwrap()
+            .replace("../evil", "x = 1")
+            .is_err(),
         "no paths as names"
     );
 }
@@ -450,6 +489,7 @@ fn typed_globals_and_lua_globals_survive_a_reload() {
     r.cycles(3);
     r.ctl
         .host_mut()
+        .unwrap()
         .replace("b", "chaos.log(chaos.getGlobal(\"N\"), math.type(chaos.getGlobal(\"N\")), chaos.getGlobal(\"S\"), count, chaos.getGlobal(\"nope\"))")
         .unwrap();
     let rec = r.cycle();
@@ -701,7 +741,12 @@ fn shipped_behaviors_are_valid_for_stock_luac() {
 #[test]
 fn the_fuzzy_docs_list_exactly_the_installed_functions() {
     let lua = mlua::Lua::new();
-    super::chaos::install(&lua).unwrap();
+    super::chaos::install(
+        &lua,
+        super::LuaHost::new_globals(&super::LuaLimits::default()),
+        super::LuaLimits::default(),
+    )
+    .unwrap();
     super::fuzzy_api::install(&lua).unwrap();
     let fuzzy: mlua::Table = lua.globals().get("fuzzy").unwrap();
     let mut installed: Vec<String> = fuzzy
@@ -726,7 +771,12 @@ fn the_fuzzy_docs_list_exactly_the_installed_functions() {
 #[test]
 fn the_chaos_docs_list_exactly_the_installed_functions() {
     let lua = mlua::Lua::new();
-    super::chaos::install(&lua).unwrap();
+    super::chaos::install(
+        &lua,
+        super::LuaHost::new_globals(&super::LuaLimits::default()),
+        super::LuaLimits::default(),
+    )
+    .unwrap();
     let chaos: mlua::Table = lua.globals().get("chaos").unwrap();
     let mut installed: Vec<String> = chaos
         .pairs::<String, mlua::Value>()

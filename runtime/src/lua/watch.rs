@@ -1,7 +1,9 @@
 //! Watching the behaviors directory: a change of `<name>.lua` on disk is
 //! read (after a short quiet period, so a file being written is not read
 //! half-way) on a background thread and handed to the control loop through
-//! a channel; the loop never touches the disk for it.
+//! a channel; the loop never touches the disk for it. A changed HFSM
+//! project is validated and generated here too, off the control loop and
+//! off the script thread.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -11,11 +13,12 @@ use std::time::Duration;
 use notify::{EventKind, RecursiveMode, Watcher};
 
 /// A behavior file changed on disk.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FileChange {
     pub name: String,
-    /// The new content; `None` when the file was removed or unreadable.
-    pub content: Option<String>,
+    /// The new Lua source (for a project, the generated Lua), or why the
+    /// file cannot be used; `None` when it was removed or unreadable.
+    pub content: Option<Result<String, crate::lua::ScriptError>>,
 }
 
 /// Keeps the OS watcher alive; changes arrive on [`ScriptWatcher::changes`].
@@ -38,7 +41,11 @@ const QUIET: Duration = Duration::from_millis(30);
 impl ScriptWatcher {
     /// Watch `dir` for `<name>.lua` files, and each external file for the
     /// script name it stands for.
-    pub fn start(dir: &Path, externals: &[(PathBuf, String)]) -> notify::Result<Self> {
+    pub fn start(
+        dir: &Path,
+        externals: &[(PathBuf, String)],
+        max_bytes: usize,
+    ) -> notify::Result<Self> {
         let (raw_tx, raw_rx) = mpsc::channel::<PathBuf>();
         let mut watcher =
             notify::recommended_watcher(move |res: notify::Result<notify::Event>| {
@@ -103,7 +110,8 @@ impl ScriptWatcher {
                                 let name = external
                                     .or_else(|| if in_dir { behavior_name(&p) } else { None });
                                 if let Some(name) = name {
-                                    let content = std::fs::read_to_string(&p).ok();
+                                    let content =
+                                        crate::lua::scripts::read_script(&name, &p, max_bytes);
                                     if tx.send(FileChange { name, content }).is_err() {
                                         return;
                                     }

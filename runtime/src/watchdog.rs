@@ -1,0 +1,552 @@
+//! The guarantee that no script stalls, starves or kills the control loop.
+//!
+//! A robot's Lua state ([`LuaHost`]) lives on a script thread of its own.
+//! Each cycle the control thread sends it the cycle's inputs and waits for
+//! the scripts' outputs at most Lua's share of the cycle
+//! ([`LuaLimits::wall_ms_per_cycle`], plus [`LuaLimits::grace_ms`] for a
+//! thread that was not scheduled in time). Whatever a script does —
+//! loop, backtrack, allocate, run C code for seconds — the control loop
+//! goes on: a cycle without the scripts' answer stops the robot (zero
+//! walk, no kick) and reports the script and line that was running.
+//!
+//! Offences (a tripped limit, or an overrun) are counted per script: after
+//! [`LuaLimits::offences_to_disable`] within the window, the script is
+//! disabled until a new version of it arrives, the Lua state is replaced
+//! by a fresh one (whatever the offender left behind is gone; the
+//! persistent globals stay), and the robot's fallback behavior stands in
+//! for it. A script thread that does not come back within
+//! [`LuaLimits::abandon_after_ms`] is abandoned: its state is dropped when
+//! it finally returns, and a fresh state on a new thread takes over. At
+//! most one abandoned thread is kept waiting; while it still runs, no
+//! second one is abandoned and the robot stands — so the memory of the
+//! scripts is bounded by twice [`LuaLimits::memory_bytes`].
+
+use std::collections::BTreeMap;
+use std::sync::atomic::Ordering;
+use std::sync::{Arc, mpsc};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+
+use crate::lua::globals::SharedGlobals;
+use crate::lua::limits::{LuaLimits, ScriptProgress};
+use crate::lua::{HostError, LuaHost, ScriptError, ScriptErrorKind, ScriptEvent, ScriptStore};
+use crate::think::{BehaviorPass, ThinkJob, Thought, think};
+
+enum Request {
+    Think(u64, Box<LuaHost>, Box<ThinkJob>),
+    /// Drop this state (if any) and build a fresh one.
+    Build(Option<Box<LuaHost>>, Box<Recipe>),
+}
+
+enum Reply {
+    Thought(u64, Box<LuaHost>, Box<Thought>),
+    /// A fresh state, with what went wrong reading the terms file.
+    Built(Result<(Box<LuaHost>, Option<ScriptError>), String>),
+}
+
+/// What a fresh Lua state is made of.
+struct Recipe {
+    store: ScriptStore,
+    limits: LuaLimits,
+    globals: SharedGlobals,
+    disabled: BTreeMap<String, String>,
+}
+
+fn build(
+    recipe: Recipe,
+    progress: &Arc<ScriptProgress>,
+) -> Result<(Box<LuaHost>, Option<ScriptError>), String> {
+    let mut host = LuaHost::with_globals(recipe.store, recipe.limits, recipe.globals)
+        .map_err(|e| e.to_string())?;
+    host.set_progress(Arc::clone(progress));
+    host.set_disabled(recipe.disabled);
+    // A broken terms file: the built-in terms stay, and it is said.
+    let terms = host.load_terms_file().err();
+    Ok((Box::new(host), terms))
+}
+
+/// A script thread.
+struct Worker {
+    requests: mpsc::Sender<Request>,
+    replies: mpsc::Receiver<Reply>,
+    progress: Arc<ScriptProgress>,
+    thread: JoinHandle<()>,
+}
+
+/// Script threads get a large stack: Lua's C recursion and the pattern
+/// matcher's run on it.
+const STACK_BYTES: usize = 16 << 20;
+
+impl Worker {
+    fn start(robot: u32) -> std::io::Result<Worker> {
+        let (requests, rx) = mpsc::channel::<Request>();
+        let (tx, replies) = mpsc::channel::<Reply>();
+        let progress = Arc::new(ScriptProgress::default());
+        let p = Arc::clone(&progress);
+        let thread = std::thread::Builder::new()
+            .name(format!("robot-{robot}-lua"))
+            .stack_size(STACK_BYTES)
+            .spawn(move || {
+                while let Ok(request) = rx.recv() {
+                    let reply = match request {
+                        Request::Think(id, mut host, job) => {
+                            p.job.store(id, Ordering::Release);
+                            let thought = think(&mut host, *job);
+                            p.job.store(0, Ordering::Release);
+                            Reply::Thought(id, host, Box::new(thought))
+                        }
+                        Request::Build(old, recipe) => {
+                            drop(old);
+                            Reply::Built(build(*recipe, &p))
+                        }
+                    };
+                    if p.abandoned.load(Ordering::Acquire) {
+                        return; // the state goes with this thread
+                    }
+                    if tx.send(reply).is_err() {
+                        return;
+                    }
+                }
+            })?;
+        Ok(Worker {
+            requests,
+            replies,
+            progress,
+            thread,
+        })
+    }
+}
+
+/// The host is out on the script thread past its cycle.
+#[derive(Debug, Clone)]
+struct Away {
+    since: Instant,
+    script: String,
+    line: Option<u32>,
+}
+
+/// What the watchdog counted.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct WatchdogStats {
+    /// Cycles the control loop went on without the scripts' answer.
+    pub overruns: u64,
+    /// Of those, cycles the script thread had not even started (not
+    /// scheduled in time: not the script's fault).
+    pub late_starts: u64,
+    /// Script threads given up on.
+    pub abandoned: u64,
+    /// Fresh Lua states built after the first.
+    pub fresh_states: u64,
+    /// Scripts disabled.
+    pub disabled: u64,
+}
+
+/// A disabled script.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Disabled {
+    pub reason: String,
+}
+
+/// A robot's Lua state behind the watchdog.
+pub struct Watchdog {
+    limits: LuaLimits,
+    robot: u32,
+    /// The state, when it is home (between cycles).
+    host: Option<Box<LuaHost>>,
+    worker: Worker,
+    away: Option<Away>,
+    /// A fresh state is being built.
+    building: bool,
+    /// A script thread given up on, still running.
+    lost: Option<Worker>,
+    /// How to make a fresh store (the files are the same).
+    store_template: ScriptStore,
+    globals: SharedGlobals,
+    next_job: u64,
+    offences: BTreeMap<String, Vec<u64>>,
+    disabled: BTreeMap<String, Disabled>,
+    /// Errors the late scripts reported when they came back.
+    late_errors: Vec<ScriptError>,
+    pub stats: WatchdogStats,
+}
+
+impl Watchdog {
+    /// Build the first Lua state (on its script thread) over `store`.
+    pub fn new(store: ScriptStore, limits: LuaLimits, robot: u32) -> Result<Self, HostError> {
+        let template = store.template();
+        let worker = Worker::start(robot).map_err(|e| {
+            HostError::Lua(mlua::Error::runtime(format!(
+                "cannot start the script thread: {e}"
+            )))
+        })?;
+        let globals = LuaHost::new_globals(&limits);
+        let recipe = Recipe {
+            store,
+            limits,
+            globals: Arc::clone(&globals),
+            disabled: BTreeMap::new(),
+        };
+        worker
+            .requests
+            .send(Request::Build(None, Box::new(recipe)))
+            .map_err(|_| HostError::Lua(mlua::Error::runtime("the script thread died")))?;
+        let (host, terms_error) = match worker.replies.recv() {
+            Ok(Reply::Built(Ok(built))) => built,
+            Ok(Reply::Built(Err(e))) => return Err(HostError::Lua(mlua::Error::runtime(e))),
+            _ => {
+                return Err(HostError::Lua(mlua::Error::runtime(
+                    "the script thread died",
+                )));
+            }
+        };
+        Ok(Self {
+            limits,
+            robot,
+            host: Some(host),
+            worker,
+            away: None,
+            building: false,
+            lost: None,
+            store_template: template,
+            globals,
+            next_job: 1,
+            offences: BTreeMap::new(),
+            disabled: BTreeMap::new(),
+            late_errors: terms_error.into_iter().collect(),
+            stats: WatchdogStats::default(),
+        })
+    }
+
+    pub fn limits(&self) -> LuaLimits {
+        self.limits
+    }
+
+    /// The Lua state, when it is home (not out on a late cycle or being
+    /// built).
+    pub fn host(&self) -> Option<&LuaHost> {
+        self.host.as_deref()
+    }
+
+    pub fn host_mut(&mut self) -> Option<&mut LuaHost> {
+        self.host.as_deref_mut()
+    }
+
+    /// Where the script `name` is read from.
+    pub fn path_of(&self, name: &str) -> std::path::PathBuf {
+        self.store_template.path_of(name)
+    }
+
+    /// The robot's persistent globals (they outlive every Lua state).
+    pub fn globals(&self) -> &SharedGlobals {
+        &self.globals
+    }
+
+    /// Scripts disabled now.
+    pub fn disabled(&self) -> &BTreeMap<String, Disabled> {
+        &self.disabled
+    }
+
+    /// A new version of `name` is in place: it may run again.
+    pub fn lift(&mut self, name: &str) {
+        self.offences.remove(name);
+        if self.disabled.remove(name).is_some() {
+            self.share_disabled();
+        }
+    }
+
+    fn share_disabled(&mut self) {
+        let list = self.disabled_list();
+        if let Some(h) = &mut self.host {
+            h.set_disabled(list);
+        }
+    }
+
+    fn disabled_list(&self) -> BTreeMap<String, String> {
+        self.disabled
+            .iter()
+            .map(|(k, d)| (k.clone(), d.reason.clone()))
+            .collect()
+    }
+
+    /// Take the host back if it returned, give up on it if it is gone too
+    /// long, collect a fresh state.
+    fn collect(&mut self, now: Instant, now_ms: u64) {
+        if let Some(lost) = &self.lost
+            && lost.thread.is_finished()
+        {
+            self.lost = None;
+        }
+        while let Ok(reply) = self.worker.replies.try_recv() {
+            self.take_reply(reply, now_ms);
+        }
+        let Some(away) = self.away.clone() else {
+            return;
+        };
+        if now.duration_since(away.since) < Duration::from_millis(self.limits.abandon_after_ms) {
+            return;
+        }
+        if self.lost.is_some() {
+            return; // one abandoned thread at a time: the memory bound
+        }
+        // Give up on this thread; a fresh state on a new one takes over.
+        let Ok(fresh) = Worker::start(self.robot) else {
+            return;
+        };
+        let old = std::mem::replace(&mut self.worker, fresh);
+        old.progress.abandoned.store(true, Ordering::Release);
+        self.lost = Some(old);
+        self.stats.abandoned += 1;
+        self.away = None;
+        let reason = format!(
+            "its script thread hung ({}) and was abandoned after {} ms",
+            describe(&away.script, away.line),
+            self.limits.abandon_after_ms
+        );
+        self.disable(&away.script, reason);
+        self.rebuild(None);
+    }
+
+    /// A reply of the script thread outside a cycle's wait.
+    fn take_reply(&mut self, reply: Reply, now_ms: u64) {
+        match reply {
+            Reply::Thought(_, host, thought) => {
+                // A late cycle's answer: its outputs are stale, its
+                // errors are news.
+                self.host = Some(host);
+                self.away = None;
+                let errors: Vec<ScriptError> = thought.pass.errors;
+                if self.account(&errors, &thought.events, now_ms) {
+                    let old = self.host.take();
+                    self.rebuild(old);
+                }
+                self.late_errors.extend(errors);
+            }
+            Reply::Built(Ok((host, terms_error))) => {
+                self.host = Some(host);
+                self.building = false;
+                self.share_disabled();
+                self.late_errors.extend(terms_error);
+            }
+            Reply::Built(Err(e)) => {
+                self.building = false;
+                self.late_errors.push(ScriptError::new(
+                    ScriptErrorKind::Runtime,
+                    "lua",
+                    None,
+                    format!("cannot build a fresh Lua state: {e}"),
+                ));
+            }
+        }
+    }
+
+    /// Ask for a fresh state (dropping `old`, if given, on the script
+    /// thread).
+    fn rebuild(&mut self, old: Option<Box<LuaHost>>) {
+        let store = match self.store_template.fresh() {
+            Ok(s) => s,
+            Err(e) => {
+                self.late_errors.push(ScriptError::new(
+                    ScriptErrorKind::Io,
+                    "lua",
+                    None,
+                    format!("cannot watch the behaviors for a fresh Lua state: {e}"),
+                ));
+                return;
+            }
+        };
+        let recipe = Recipe {
+            store,
+            limits: self.limits,
+            globals: Arc::clone(&self.globals),
+            disabled: self.disabled_list(),
+        };
+        if self
+            .worker
+            .requests
+            .send(Request::Build(old, Box::new(recipe)))
+            .is_ok()
+        {
+            self.building = true;
+            self.stats.fresh_states += 1;
+        }
+    }
+
+    fn disable(&mut self, script: &str, reason: String) {
+        if script.is_empty() || self.disabled.contains_key(script) {
+            return;
+        }
+        self.disabled.insert(script.to_owned(), Disabled { reason });
+        self.stats.disabled += 1;
+    }
+
+    /// Count the offences among `errors`; new versions lift a disabling.
+    /// Returns true when a script was disabled (a fresh state is due).
+    fn account(&mut self, errors: &[ScriptError], events: &[ScriptEvent], now_ms: u64) -> bool {
+        for e in events {
+            if let ScriptEvent::Replaced { name, .. } = e {
+                self.lift(name);
+            }
+        }
+        let mut newly = false;
+        for e in errors.iter().filter(|e| e.kind.is_offence()) {
+            let window = self.limits.offence_window_ms;
+            let times = self.offences.entry(e.behavior.clone()).or_default();
+            times.retain(|&t| t + window > now_ms);
+            times.push(now_ms);
+            if times.len() >= self.limits.offences_to_disable as usize
+                && !self.disabled.contains_key(&e.behavior)
+            {
+                let reason = format!(
+                    "disabled after {} offences in {} s (last: {e}); push or save a new version to run it again",
+                    times.len(),
+                    window / 1000
+                );
+                self.disable(&e.behavior.clone(), reason);
+                newly = true;
+            }
+        }
+        newly
+    }
+
+    /// Run the scripts of one cycle, waiting for them at most Lua's share
+    /// of the cycle. Always returns within that time (plus the grace).
+    pub fn think(&mut self, mut job: ThinkJob, now_ms: u64) -> Thought {
+        let start = Instant::now();
+        let wait_until =
+            start + Duration::from_millis(self.limits.wall_ms_per_cycle + self.limits.grace_ms);
+        self.collect(start, now_ms);
+        if self.host.is_none() && self.building {
+            // A fresh state takes milliseconds: wait for it rather than
+            // stand a cycle.
+            if let Ok(reply) = self
+                .worker
+                .replies
+                .recv_timeout(wait_until.saturating_duration_since(Instant::now()))
+            {
+                self.take_reply(reply, now_ms);
+            }
+        }
+        let Some(host) = self.host.take() else {
+            return self.without_lua(now_ms);
+        };
+        job.deadline = start + Duration::from_millis(self.limits.wall_ms_per_cycle);
+        let id = self.next_job;
+        self.next_job += 1;
+        if let Err(mpsc::SendError(Request::Think(_, host, _))) = self
+            .worker
+            .requests
+            .send(Request::Think(id, host, Box::new(job)))
+        {
+            self.host = Some(host);
+            return self.without_lua(now_ms);
+        }
+        loop {
+            let left = wait_until.saturating_duration_since(Instant::now());
+            match self.worker.replies.recv_timeout(left) {
+                Ok(Reply::Thought(got, host, thought)) => {
+                    self.host = Some(host);
+                    if got != id {
+                        continue; // a stale one (cannot happen: one job at a time)
+                    }
+                    let mut thought = *thought;
+                    if self.account(&thought.pass.errors, &thought.events, now_ms) {
+                        let old = self.host.take();
+                        self.rebuild(old);
+                    }
+                    thought.pass.errors.append(&mut self.late_errors);
+                    return thought;
+                }
+                Ok(reply @ Reply::Built(_)) => self.take_reply(reply, now_ms),
+                Err(_) => break,
+            }
+        }
+        // The scripts are late: the loop goes on without them.
+        self.stats.overruns += 1;
+        let started = self.worker.progress.job.load(Ordering::Acquire) == id;
+        let (script, line) = self.worker.progress.location();
+        let script = if script.is_empty() {
+            "lua".to_owned()
+        } else {
+            script
+        };
+        self.away = Some(Away {
+            since: start,
+            script: script.clone(),
+            line,
+        });
+        let mut error = ScriptError::new(
+            ScriptErrorKind::Overrun,
+            &script,
+            None,
+            if started {
+                format!(
+                    "did not finish within Lua's share of the cycle ({} ms); the robot stands until it does",
+                    self.limits.wall_ms_per_cycle
+                )
+            } else {
+                "the script thread was not scheduled in time; the robot stands this cycle".into()
+            },
+        );
+        error.line = line;
+        if started {
+            self.account(std::slice::from_ref(&error), &[], now_ms);
+        } else {
+            self.stats.late_starts += 1;
+            error.kind = ScriptErrorKind::Runtime;
+        }
+        let mut errors = std::mem::take(&mut self.late_errors);
+        errors.push(error);
+        Thought {
+            pass: BehaviorPass {
+                ok: false,
+                errors,
+                ..BehaviorPass::default()
+            },
+            ..Thought::default()
+        }
+    }
+
+    /// A cycle while the state is away or being built.
+    fn without_lua(&mut self, _now_ms: u64) -> Thought {
+        self.stats.overruns += 1;
+        let mut errors = std::mem::take(&mut self.late_errors);
+        let message = match &self.away {
+            Some(a) => format!(
+                "still running {} since {} ms; the robot stands",
+                describe(&a.script, a.line),
+                a.since.elapsed().as_millis()
+            ),
+            None if self.lost.is_some() && !self.building => {
+                "Lua is off until an abandoned script thread ends; the robot stands".into()
+            }
+            None => "a fresh Lua state is being built; the robot stands".into(),
+        };
+        errors.push(ScriptError::new(
+            ScriptErrorKind::Overrun,
+            "lua",
+            None,
+            message,
+        ));
+        Thought {
+            pass: BehaviorPass {
+                ok: false,
+                errors,
+                ..BehaviorPass::default()
+            },
+            ..Thought::default()
+        }
+    }
+}
+
+fn describe(script: &str, line: Option<u32>) -> String {
+    match line {
+        Some(l) if !script.is_empty() => format!("{script}, line {l}"),
+        _ if !script.is_empty() => script.to_owned(),
+        _ => "a script".to_owned(),
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,262 @@
+//! The hostile suite: scripts written to stall, starve, kill or poison
+//! the robot, each run on the real runtime (controller, watchdog, script
+//! thread). For every one the loop holds its period, the scripts' memory
+//! stays within its bound, the offender is reported, and the robot goes
+//! on: the offender disabled with the fallback standing in, and a new
+//! version running normally.
+
+use crate::cycle::{ControllerConfig, CycleRecord};
+use crate::lua::{LuaLimits, ScriptErrorKind};
+use crate::testutil::{Rig, RigOptions};
+
+/// Hostile from the third cycle on (before: it walks).
+fn hostile(body: &str) -> String {
+    format!(
+        "if chaos.getBehaviorInfo().timer >= 200 then\n{body}\nend\nchaos.setVlin(100)\n"
+    )
+}
+
+const STAND: &str = "chaos.setVlin(0) chaos.setVlat(0) chaos.setVrot(0)";
+
+/// Every kind of attack, by name.
+const ATTACKS: &[(&str, &str)] = &[
+    ("loop", "while true do end"),
+    (
+        "pcall_loop",
+        "while true do pcall(function() while true do end end) end",
+    ),
+    (
+        "finalizer",
+        "local t = setmetatable({}, {__gc = function() while true do end end}) t = nil for i = 1, 1e6 do local x = {} end",
+    ),
+    (
+        "late_finalizer",
+        "local mt = {} local t = setmetatable({}, mt) mt.__gc = function() while true do end end",
+    ),
+    (
+        "handler_loop",
+        "xpcall(function() error('x') end, function() while true do end end)",
+    ),
+    (
+        "heavy_handler",
+        "for i = 1, 1e6 do xpcall(function() error('x') end, function(e) local s = 0 for j = 1, 1e4 do s = s + j end return s end) end",
+    ),
+    (
+        "close_loop",
+        "local ok = pcall(function() local g <close> = setmetatable({}, {__close = function() while true do end end}) while true do end end) while true do end",
+    ),
+    (
+        "late_close",
+        "local mt = {} local c = setmetatable({}, mt) mt.__close = function() while true do end end for k in next, {}, nil, c do end",
+    ),
+    ("pattern", r#"local r = string.find(("a"):rep(3000), ".-.-.-.-.-b")"#),
+    (
+        "pattern_small",
+        r#"local r = string.find(("a"):rep(100), ".-.-.-.-.-b")"#,
+    ),
+    (
+        "gsub_pattern",
+        r#"local r = string.gsub(("a"):rep(3000), "(.-)(.-)(.-)b", "%1")"#,
+    ),
+    (
+        "recursion",
+        "local function f(n) return 1 + f(n + 1) end local r = f(1)",
+    ),
+    (
+        "recursion_caught",
+        "local function f(n) return 1 + f(n + 1) end while true do pcall(f, 1) end",
+    ),
+    ("rep", "local s = string.rep('x', 60 * 1024 * 1024)"),
+    (
+        "rep_loop",
+        "for i = 1, 1e6 do local s = string.rep('x', 4 * 1024 * 1024) end",
+    ),
+    (
+        "format_q",
+        "local s = string.rep('\\0', 1e6) for i = 1, 1e6 do local q = string.format('%q', s) end",
+    ),
+    (
+        "concat_loop",
+        "local s = string.rep('x', 4e6) for i = 1, 1e6 do local t = s .. i end",
+    ),
+    ("memory", "keep = {} for i = 1, 1e9 do keep[i] = {i} end"),
+    (
+        "memory_strings",
+        "keep = {} for i = 1, 1e9 do keep[i] = string.rep('y', 1000) .. i end",
+    ),
+    (
+        "globals",
+        "for i = 1, 1e9 do chaos.setGlobal('k' .. i, STRING, string.rep('x', 1000)) end",
+    ),
+    (
+        "log_flood",
+        "local s = string.rep('x', 1024 * 1024) for i = 1, 1e9 do print(s) end",
+    ),
+    (
+        "path_flood",
+        "for i = 1, 1e9 do chaos.setHfsmState(string.rep('x', 1024 * 1024)) end",
+    ),
+    (
+        "rules_flood",
+        "for i = 1, 1e9 do fuzzy.rule(1, GO, 'fast') end",
+    ),
+    (
+        "insert_front",
+        "local t = {} for i = 1, 2e5 do t[i] = i end for i = 1, 1e6 do table.insert(t, 1, i) end",
+    ),
+    ("collect", "while true do collectgarbage() end"),
+    (
+        "load_loop",
+        "local s = string.rep('local a = 1 ', 8e4) while true do load(s) end",
+    ),
+    (
+        "sort",
+        "local t = {} for i = 1, 3e5 do t[i] = -i end table.sort(t) table.sort(t, function(a, b) while true do end end)",
+    ),
+];
+
+fn limits() -> LuaLimits {
+    LuaLimits {
+        // Three offences disable; the suite's scripts always offend.
+        ..LuaLimits::default()
+    }
+}
+
+fn rig(script: &str) -> Rig {
+    Rig::new(RigOptions {
+        files: &[
+            ("b.lua", script),
+            ("stand.lua", STAND),
+            (
+                "fuzzy_terms.lua",
+                include_str!("../../../behaviors/fuzzy_terms.lua"),
+            ),
+        ],
+        config: ControllerConfig {
+            lua: limits(),
+            ..ControllerConfig::default()
+        },
+        ..RigOptions::default()
+    })
+}
+
+/// The loop held its period in every cycle.
+fn assert_period(name: &str, recs: &[CycleRecord], period_ms: u64) {
+    for c in recs {
+        assert!(
+            c.cycle_us <= 2 * period_ms * 1000,
+            "{name}: cycle at {} ms took {} µs",
+            c.t_ms,
+            c.cycle_us
+        );
+    }
+}
+
+#[test]
+fn no_hostile_script_stalls_starves_or_kills_the_loop() {
+    let mut worst = 0u64;
+    for (name, body) in ATTACKS {
+        let mut r = rig(&hostile(body));
+        let period = r.ctl.config.period_ms;
+        let recs = r.cycles(12);
+        assert_period(name, &recs, period);
+        worst = worst.max(recs.iter().map(|c| c.cycle_us).max().unwrap_or(0));
+        // It walked before, and stands (or is stopped) once hostile.
+        assert_eq!(recs[1].setpoints.vlin, 100.0, "{name}: {:?}", recs[1].errors);
+        let hostile_cycles = &recs[2..];
+        let first = hostile_cycles
+            .iter()
+            .find(|c| !c.errors.is_empty())
+            .unwrap_or_else(|| panic!("{name}: no error reported"));
+        assert_eq!(first.applied.vlin, 0.0, "{name}: stopped at once");
+        assert!(
+            first.errors.iter().any(|e| e.behavior == "b" || e.message.contains("b.lua")),
+            "{name}: the offender is named: {:?}",
+            first.errors
+        );
+        // After repeated offences the script is disabled and the fallback
+        // stands in (an attack the sandbox refuses outright is an ordinary
+        // error, every cycle, and never walks).
+        let last = recs.last().unwrap_or_else(|| unreachable!());
+        assert_eq!(last.applied.vlin, 0.0, "{name}: {:?}", last.errors);
+        let watchdog = r.ctl.watchdog();
+        let offended = watchdog.stats.disabled > 0;
+        if offended {
+            assert_eq!(last.behavior, "stand", "{name}: the fallback runs");
+            assert!(
+                last.errors.iter().any(|e| e.kind == ScriptErrorKind::Disabled),
+                "{name}: {:?}",
+                last.errors
+            );
+        }
+        // Memory within the bound, globals within theirs.
+        if let Some(host) = r.ctl.host() {
+            assert!(
+                host.used_memory() <= host.limits().lua_state_bytes(),
+                "{name}: {} bytes",
+                host.used_memory()
+            );
+            assert!(host.globals().bytes() <= host.limits().globals_bytes);
+        }
+        for c in &recs {
+            assert!(c.log.len() <= limits().log_lines_per_cycle + 1, "{name}");
+            assert!(c.log.iter().all(|l| l.len() <= limits().log_line_bytes + 64));
+            assert!(c.hfsm_path.as_ref().is_none_or(|p| p.len() <= limits().hfsm_path_bytes + 8));
+        }
+        // A new version runs normally.
+        r.ctl.replace_script("b", "chaos.setVlin(150)").unwrap_or_else(|e| {
+            // The state may still be coming back from a hung thread.
+            r.cycles(15);
+            r.ctl.replace_script("b", "chaos.setVlin(150)").unwrap_or_else(|e2| {
+                panic!("{name}: cannot push a fix: {e} / {e2}")
+            })
+        });
+        let mut fixed = r.cycles(3);
+        let rec = fixed.pop().unwrap_or_else(|| unreachable!());
+        assert!(rec.errors.is_empty(), "{name}: {:?}", rec.errors);
+        assert_eq!(rec.setpoints.vlin, 150.0, "{name}");
+    }
+    eprintln!("worst cycle across the hostile suite: {worst} µs");
+}
+
+#[test]
+fn poisoning_leaves_every_other_behavior_unaffected() {
+    let victim = "local b = chaos.lps_getLpo(BALL) \
+                  chaos.setVlin(math.floor(10.7) * 10) \
+                  if ('x'):rep(2) ~= 'xx' or string.rep('y', 2) ~= 'yy' then error('string poisoned') end \
+                  if type(fuzzy.tri) ~= 'function' or b.rho == nil then error('api poisoned') end";
+    for poison in [
+        "rawset(chaos, 'lps_getLpo', function() return {} end)",
+        "chaos.lps_getLpo = function() return {} end",
+        "getmetatable('').__index = {rep = function() return 'no' end}",
+        "math = {floor = function() return 0 end}",
+        "math.floor = function() return 0 end",
+        "fuzzy = nil",
+        "rawset(_G, 'fuzzy', nil)",
+        "setmetatable(_G, {__index = function() return nil end, __metatable = 'mine'})",
+        "string.rep = function() return 'no' end",
+        "lps_getLpo = nil",
+        "_G.chaos = {}",
+        "local mt = getmetatable(chaos) if type(mt) == 'table' then mt.__index = {} end",
+    ] {
+        let mut r = Rig::new(RigOptions {
+            files: &[
+                ("poison.lua", &format!("{poison}\nchaos.setVlin(1)")),
+                ("victim.lua", victim),
+                (
+                    "fuzzy_terms.lua",
+                    include_str!("../../../behaviors/fuzzy_terms.lua"),
+                ),
+            ],
+            behavior: "poison",
+            ..RigOptions::default()
+        });
+        let rec = r.cycle();
+        assert!(!rec.errors.is_empty(), "{poison}: was allowed");
+        r.ctl.set_behavior("victim");
+        for rec in r.cycles(3) {
+            assert!(rec.errors.is_empty(), "{poison}: {:?}", rec.errors);
+            assert_eq!(rec.setpoints.vlin, 100.0, "{poison}");
+        }
+    }
+}
