@@ -17,8 +17,10 @@ const MAXCAPTURES: usize = 32;
 const MAXCCALLS: u32 = 200;
 const ESC: u8 = b'%';
 const SPECIALS: &[u8] = b"^$*+?.([%-";
-/// Matcher steps charged to the budget at a time.
+/// Matcher steps charged to the budget at a time, and what one step
+/// counts for (a step costs about two VM instructions, measured).
 const STEPS_PER_CHARGE: u64 = 512;
+const STEP_COST: u64 = 2;
 
 const CAP_UNFINISHED: isize = -1;
 const CAP_POSITION: isize = -2;
@@ -94,7 +96,7 @@ impl<'a> Matcher<'a> {
         self.steps += 1;
         if self.steps >= STEPS_PER_CHARGE {
             self.steps = 0;
-            charge_at(self.lua, STEPS_PER_CHARGE, 2)?;
+            charge_at(self.lua, STEPS_PER_CHARGE * STEP_COST, 2)?;
         }
         Ok(())
     }

@@ -91,14 +91,15 @@ fn rep_cost(lua: &Lua, a: &MultiValue) -> u64 {
 }
 
 fn format_cost(lua: &Lua, a: &MultiValue) -> u64 {
-    // `%q` writes up to four bytes per byte of a string; widths are at
-    // most two digits in Lua.
+    // `%q` looks at every byte of a string (an instruction's worth each,
+    // measured); widths are at most two digits in Lua.
     let strings: u64 = a.iter().map(|v| len_of(lua, Some(v))).sum();
-    a.len() as u64 + bytes(4 * strings + 128 * a.len() as u64)
+    a.len() as u64 * 8 + strings
 }
 
 fn whole_string_cost(lua: &Lua, a: &MultiValue) -> u64 {
-    1 + bytes(len_of(lua, a.front()))
+    // A byte at a time (`upper`, `lower`, `reverse`).
+    1 + len_of(lua, a.front()) / 4
 }
 
 fn sub_cost(lua: &Lua, a: &MultiValue) -> u64 {
@@ -183,7 +184,7 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
     wrap(lua, &string, "format", format_cost)?;
     wrap(lua, &string, "sub", sub_cost)?;
     wrap(lua, &string, "byte", byte_cost)?;
-    for name in ["upper", "lower", "reverse", "len"] {
+    for name in ["upper", "lower", "reverse"] {
         wrap(lua, &string, name, whole_string_cost)?;
     }
     for name in ["pack", "unpack", "packsize", "char"] {
