@@ -14,6 +14,35 @@ pub enum ScriptKind {
     Behavior,
     /// A generated HFSM file.
     Hfsm,
+    /// An HFSM project (`hfsm-project/1` JSON): the robot validates it,
+    /// generates its Lua and keeps the project as its file.
+    Project,
+}
+
+/// The script name a file pushes as: the file name without `.lua` or
+/// `.hfsm.json`, which must be letters, digits, `_` and `-` (so
+/// `go2ball.backup.lua` is refused rather than replacing `go2ball`).
+pub fn script_name(file_name: &str) -> Result<(ScriptKind, String), String> {
+    let (kind, stem) = if let Some(stem) = file_name.strip_suffix(".hfsm.json") {
+        (ScriptKind::Project, stem)
+    } else if let Some(stem) = file_name.strip_suffix(".lua") {
+        (ScriptKind::Behavior, stem)
+    } else {
+        return Err(format!(
+            "{file_name}: only behaviors (*.lua) and HFSM projects (*.hfsm.json) can be pushed"
+        ));
+    };
+    let valid = !stem.is_empty()
+        && stem.len() <= 64
+        && stem
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    if !valid {
+        return Err(format!(
+            "{file_name}: a script's name is its file name without the extension, in letters, digits, '_' and '-' (at most 64): rename the file"
+        ));
+    }
+    Ok((kind, stem.to_owned()))
 }
 
 /// What a telemetry subscription includes beyond the always-present core.

@@ -235,6 +235,29 @@ impl Controller {
         Ok(version)
     }
 
+    /// Replace the HFSM project `name`: `source` is the Lua generated from
+    /// `project` (off the control loop). The project file is written when
+    /// the Lua compiles; the version and the file are returned.
+    pub fn replace_project(
+        &mut self,
+        name: &str,
+        source: &str,
+        project: &str,
+    ) -> Result<(u32, String), ScriptError> {
+        let Some(host) = self.lua.host_mut() else {
+            return Err(ScriptError::new(
+                crate::lua::ScriptErrorKind::Overrun,
+                name,
+                None,
+                "the robot's Lua state is being replaced after a script hung; push again in a second",
+            ));
+        };
+        let (version, path) = host.replace_project(name, source, project)?;
+        self.lua.register_external(name, path.clone());
+        self.lua.lift(name);
+        Ok((version, path.display().to_string()))
+    }
+
     /// The watchdog over the scripts.
     pub fn watchdog(&self) -> &Watchdog {
         &self.lua

@@ -89,18 +89,20 @@ pub enum RunError {
     },
 }
 
-/// The script name an HFSM file runs under: its file name up to the first
-/// dot, reduced to behavior-name characters (`attacker.hfsm.json` →
-/// `attacker`).
+/// The script name an HFSM file runs under: its file name without
+/// `.hfsm.json` or `.lua` (`attacker.hfsm.json` → `attacker`), reduced to
+/// behavior-name characters.
 pub fn hfsm_script_name(path: &std::path::Path) -> String {
     let file = path
         .file_name()
         .map(|f| f.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let stem: String = file
-        .split('.')
-        .next()
-        .unwrap_or("")
+    let stem = file
+        .strip_suffix(".hfsm.json")
+        .or_else(|| file.strip_suffix(".json"))
+        .or_else(|| file.strip_suffix(".lua"))
+        .unwrap_or(&file);
+    let stem: String = stem
         .chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || c == '-' {
@@ -109,6 +111,7 @@ pub fn hfsm_script_name(path: &std::path::Path) -> String {
                 '_'
             }
         })
+        .take(64)
         .collect();
     if stem.is_empty() {
         "hfsm".to_owned()
@@ -738,6 +741,22 @@ pub fn apply_command(controller: &mut Controller, cmd: CommandKind) -> Result<St
     };
     let exists = |c: &Controller, name: &str| c.watchdog().path_of(name).is_file();
     match cmd {
+        CommandKind::Push {
+            name,
+            source,
+            project: Some(project),
+            ..
+        } => match controller.replace_project(&name, &source, &project) {
+            Ok((version, path)) => Ok(format!(
+                "{name} v{version} in place (project validated and generated, saved as {path})"
+            )),
+            Err(e) => Err(Rejection {
+                file: Some(format!("{name}.hfsm.json")),
+                line: e.line,
+                column: None,
+                message: e.message,
+            }),
+        },
         CommandKind::Push { name, source, .. } => match controller.replace_script(&name, &source) {
             Ok(version) => Ok(format!(
                 "{name} v{version} in place (compiled, saved as {name}.lua)"

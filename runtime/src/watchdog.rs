@@ -233,6 +233,11 @@ impl Watchdog {
         self.host.as_deref_mut()
     }
 
+    /// `name` is the project file `path` (for the Lua states to come).
+    pub fn register_external(&mut self, name: &str, path: std::path::PathBuf) {
+        self.store_template.register_external(name, path);
+    }
+
     /// Where the script `name` is read from.
     pub fn path_of(&self, name: &str) -> std::path::PathBuf {
         self.store_template.path_of(name)

@@ -40,22 +40,26 @@ pub fn connect(robot: &str, key: Option<TeamKey>) -> anyhow::Result<Client> {
     Ok(c)
 }
 
-/// What a file pushes as: (kind, name, source).
+/// What a file pushes as: (kind, name, source). A project
+/// (`*.hfsm.json`) is pushed as it is (the robot generates its Lua); a
+/// behavior (`*.lua`) as its source. Anything else is refused, and so is a
+/// name that is not a script name (`go2ball.backup.lua`).
 pub fn script_of(
     path: &Path,
     behaviors: Option<&Path>,
 ) -> anyhow::Result<(ScriptKind, String, String)> {
     let file = path.display().to_string();
-    let name_of = |p: &Path| runtime::runner::hfsm_script_name(p);
-    if path.extension().is_some_and(|e| e == "json") {
+    let file_name = path
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let (kind, name) = protocol::studio_to_robot::script_name(&file_name)
+        .map_err(|e| anyhow::anyhow!("not pushed: {e}"))?;
+    if kind == ScriptKind::Project {
         let findings = check_project(path, Some(&behaviors_dir_for(path, behaviors)));
         refuse_on_errors(&findings)?;
-        let project = runtime::hfsm::Project::load(path)?;
-        let source_label = path
-            .file_name()
-            .map_or(file.clone(), |n| n.to_string_lossy().into_owned());
-        let lua = runtime::hfsm::codegen::generate(&project, &source_label)?;
-        return Ok((ScriptKind::Hfsm, name_of(path), lua));
+        let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {file}"))?;
+        return Ok((ScriptKind::Project, name, text));
     }
     let findings = check_lua(path);
     refuse_on_errors(&findings)?;
@@ -70,7 +74,7 @@ pub fn script_of(
     } else {
         ScriptKind::Behavior
     };
-    Ok((kind, name_of(path), source))
+    Ok((kind, name, source))
 }
 
 fn refuse_on_errors(findings: &[crate::check::FileFinding]) -> anyhow::Result<()> {
@@ -114,9 +118,14 @@ pub fn hfsm(
     file: &Path,
     behaviors: Option<&Path>,
 ) -> anyhow::Result<()> {
-    let (_, name, source) = script_of(file, behaviors)?;
+    let (kind, name, source) = script_of(file, behaviors)?;
+    let kind = if kind == ScriptKind::Behavior {
+        ScriptKind::Hfsm
+    } else {
+        kind
+    };
     let mut c = connect(robot, key)?;
-    match c.push(ScriptKind::Hfsm, &name, &source, TIMEOUT) {
+    match c.push(kind, &name, &source, TIMEOUT) {
         Ok(msg) => println!("{name}: {msg}"),
         Err(LinkError::Rejected(r)) => {
             bail!("{name} rejected by the robot: {}", render_rejection(&r))

@@ -296,13 +296,39 @@ impl Endpoint {
                 name,
                 source,
             } => {
-                self.command(
-                    from,
-                    sender,
-                    request,
-                    CommandKind::Push { kind, name, source },
-                )
-                .await;
+                // A project is validated and generated here, off the
+                // control loop.
+                let push = if kind == s2r::ScriptKind::Project {
+                    let label = format!("{name}.hfsm.json");
+                    match crate::lua::scripts::generate_project(&name, &label, &source) {
+                        Ok(lua) => Ok(CommandKind::Push {
+                            kind,
+                            name,
+                            source: lua,
+                            project: Some(source),
+                        }),
+                        Err(e) => Err(Rejection {
+                            file: Some(label),
+                            line: e.line,
+                            column: None,
+                            message: e.message,
+                        }),
+                    }
+                } else {
+                    Ok(CommandKind::Push {
+                        kind,
+                        name,
+                        source,
+                        project: None,
+                    })
+                };
+                match push {
+                    Ok(cmd) => self.command(from, sender, request, cmd).await,
+                    Err(rejection) => {
+                        let m = r2s::Message::Reject { request, rejection };
+                        self.answer(from, (sender, request), m).await;
+                    }
+                }
             }
             s2r::Message::RunBehavior { request, name } => {
                 self.command(from, sender, request, CommandKind::RunBehavior(name))

@@ -39,7 +39,10 @@ pub enum CommandKind {
     Push {
         kind: ScriptKind,
         name: String,
+        /// The Lua to run (for a project, generated on the link's thread).
         source: String,
+        /// The project file's content, for a pushed project.
+        project: Option<String>,
     },
     RunBehavior(String),
     RunHfsm(String),

@@ -359,6 +359,17 @@ impl LuaHost {
         self.store.replace(&self.lua, name, source)
     }
 
+    /// Replace the HFSM project `name` with the Lua `source` generated
+    /// from `project` (see [`ScriptStore::replace_project`]).
+    pub fn replace_project(
+        &mut self,
+        name: &str,
+        source: &str,
+        project: &str,
+    ) -> Result<(u32, std::path::PathBuf), ScriptError> {
+        self.store.replace_project(&self.lua, name, source, project)
+    }
+
     /// A copy of the persistent globals.
     pub fn globals(&self) -> Globals {
         self.lua

@@ -492,6 +492,55 @@ impl ScriptStore {
         events
     }
 
+    /// Where a pushed project `name` is kept: its registered file, else
+    /// `<name>.hfsm.json` in the behaviors directory.
+    pub fn project_path(&self, name: &str) -> PathBuf {
+        match self.externals.get(name) {
+            Some(p) if is_project_path(p) => p.clone(),
+            _ => self.dir.join(format!("{name}.hfsm.json")),
+        }
+    }
+
+    /// Replace the HFSM project `name` (a network push): `lua` is what it
+    /// generated (validated off the control loop), `project` the file.
+    /// The Lua is compiled first; on success the project file is written
+    /// atomically and the Lua runs from the next call. On failure nothing
+    /// changes, on disk or in memory. Returns the version and the path.
+    pub fn replace_project(
+        &mut self,
+        lua: &mlua::Lua,
+        name: &str,
+        source: &str,
+        project: &str,
+    ) -> Result<(u32, PathBuf), ScriptError> {
+        if !valid_name(name) {
+            return Err(ScriptError::new(
+                ScriptErrorKind::Io,
+                name,
+                None,
+                format!("'{name}' is not a script name (letters, digits, '_' and '-' only)"),
+            ));
+        }
+        if project.len() > self.max_bytes {
+            return Err(too_large(name, None, project.len() as u64, self.max_bytes));
+        }
+        self.compile(lua, name, source)?;
+        let path = self.project_path(name);
+        write_atomic(&path, project.as_bytes()).map_err(|e| {
+            ScriptError::new(
+                ScriptErrorKind::Io,
+                name,
+                Some(path.display().to_string()),
+                format!("cannot write the project: {e}"),
+            )
+        })?;
+        self.externals.insert(name.to_owned(), path.clone());
+        self.generated
+            .insert(name.to_owned(), (content_hash(project), Arc::from(source)));
+        let version = self.install(lua, name, source.to_owned())?;
+        Ok((version, path))
+    }
+
     /// Replace `name` with `source` (a network push): compiled first; on
     /// success written to the behaviors directory atomically and used from
     /// the next call. On failure nothing changes.
@@ -511,6 +560,17 @@ impl ScriptStore {
         }
         if source.len() > self.max_bytes {
             return Err(too_large(name, None, source.len() as u64, self.max_bytes));
+        }
+        if self.is_project(name) {
+            return Err(ScriptError::new(
+                ScriptErrorKind::Io,
+                name,
+                Some(self.file_label(name)),
+                format!(
+                    "{name} is this robot's HFSM project ({}): push the project (.hfsm.json), not Lua generated from it",
+                    self.file_label(name)
+                ),
+            ));
         }
         self.compile(lua, name, source)?;
         write_atomic(&self.path_of(name), source.as_bytes()).map_err(|e| {

@@ -989,13 +989,15 @@ impl StudioApp {
         }
     }
 
-    /// Push the generated Lua to the selected robot and run it.
+    /// Push the project to the selected robot (it generates the Lua and
+    /// keeps the project as its file) and run it. Refused here while the
+    /// project has errors.
     fn push(&mut self) {
-        let Some((path, lua)) = self.generated("pushed") else {
+        let Some((path, _lua)) = self.generated("pushed") else {
             return;
         };
         let name = runtime::runner::hfsm_script_name(&path);
-        match self.robots.push_hfsm(&name, lua) {
+        match self.robots.push_hfsm(&name, self.doc.project.to_json()) {
             Ok(robot) => self.say(Level::Info, format!("pushing {name} to {robot}…")),
             Err(e) => self.say(Level::Error, format!("not pushed: {e}")),
         }

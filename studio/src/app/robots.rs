@@ -69,8 +69,15 @@ impl Shared {
 }
 
 enum Job {
-    PushHfsm { name: String, source: String },
-    PushBehavior { name: String, source: String },
+    /// An HFSM project (its JSON): the robot generates the Lua.
+    PushHfsm {
+        name: String,
+        source: String,
+    },
+    PushBehavior {
+        name: String,
+        source: String,
+    },
     RunBehavior(String),
     RunHfsm(String),
 }
@@ -297,7 +304,7 @@ impl Worker {
     fn push(&self, client: &mut Client, name: &str, source: &str) {
         self.with(|s| s.push = Some(PushState::Busy(format!("pushing {name}…"))));
         let outcome = client
-            .push(ScriptKind::Hfsm, name, source, PUSH_TIMEOUT)
+            .push(ScriptKind::Project, name, source, PUSH_TIMEOUT)
             .and_then(|pushed| {
                 client
                     .run_hfsm(name, PUSH_TIMEOUT)
