@@ -111,6 +111,38 @@ pub(crate) async fn run(
     }
 }
 
+/// The command for a push. A project is validated and generated here, off
+/// the control loop; a project that does not generate is rejected at once.
+fn push_command(
+    kind: s2r::ScriptKind,
+    name: String,
+    source: String,
+) -> Result<CommandKind, Rejection> {
+    if kind != s2r::ScriptKind::Project {
+        return Ok(CommandKind::Push {
+            kind,
+            name,
+            source,
+            project: None,
+        });
+    }
+    let label = format!("{name}.hfsm.json");
+    match crate::lua::scripts::generate_project(&name, &label, &source) {
+        Ok(lua) => Ok(CommandKind::Push {
+            kind,
+            name,
+            source: lua,
+            project: Some(source),
+        }),
+        Err(e) => Err(Rejection {
+            file: Some(label),
+            line: e.line,
+            column: None,
+            message: e.message,
+        }),
+    }
+}
+
 impl Endpoint {
     async fn send(&mut self, to: SocketAddr, m: &r2s::Message) {
         let id = self.next_msg_id;
@@ -296,32 +328,7 @@ impl Endpoint {
                 name,
                 source,
             } => {
-                // A project is validated and generated here, off the
-                // control loop.
-                let push = if kind == s2r::ScriptKind::Project {
-                    let label = format!("{name}.hfsm.json");
-                    match crate::lua::scripts::generate_project(&name, &label, &source) {
-                        Ok(lua) => Ok(CommandKind::Push {
-                            kind,
-                            name,
-                            source: lua,
-                            project: Some(source),
-                        }),
-                        Err(e) => Err(Rejection {
-                            file: Some(label),
-                            line: e.line,
-                            column: None,
-                            message: e.message,
-                        }),
-                    }
-                } else {
-                    Ok(CommandKind::Push {
-                        kind,
-                        name,
-                        source,
-                        project: None,
-                    })
-                };
+                let push = push_command(kind, name, source);
                 match push {
                     Ok(cmd) => self.command(from, sender, request, cmd).await,
                     Err(rejection) => {
