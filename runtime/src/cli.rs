@@ -91,6 +91,29 @@ struct SimArgs {
     /// Do not echo Lua prints and script errors to stderr.
     #[arg(long)]
     quiet: bool,
+    /// The scripts' limits as JSON (any of the fields of the README's
+    /// table; the others keep their defaults).
+    #[arg(long, value_name = "FILE.json")]
+    lua_limits: Option<PathBuf>,
+    /// The behavior that stands in for a disabled script ("" for none:
+    /// the robot then stands still).
+    #[arg(long, default_value = "stand")]
+    fallback: String,
+}
+
+/// Read and check a `--lua-limits` file.
+fn read_limits(path: &std::path::Path) -> anyhow::Result<crate::lua::LuaLimits> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read --lua-limits {}", path.display()))?;
+    let mut de = serde_json::Deserializer::from_str(&text);
+    let limits: crate::lua::LuaLimits = serde_path_to_error::deserialize(&mut de)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    de.end()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    limits
+        .validate()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    Ok(limits)
 }
 
 #[derive(Subcommand)]
@@ -255,7 +278,13 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
         script_cache,
         trace,
         quiet,
+        lua_limits,
+        fallback,
     } = args;
+    let lua = match &lua_limits {
+        Some(path) => read_limits(path)?,
+        None => crate::lua::LuaLimits::default(),
+    };
     let seconds = seconds.unwrap_or(if listen.is_some() {
         f64::INFINITY
     } else {
@@ -284,6 +313,8 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
         controller: ControllerConfig {
             behavior: behavior.clone(),
             player,
+            lua,
+            fallback: (!fallback.is_empty()).then_some(fallback),
             ..ControllerConfig::default()
         },
         echo_log: !quiet,

@@ -574,3 +574,141 @@ fn two_sim_processes_play_as_a_team_over_udp() {
     let out = robot_with_behaviors(&["sim", "--seconds", "1", "--quiet", "--no-gamecontroller"]);
     assert!(json_line(&out.stdout).get("team").is_none());
 }
+
+/// A behaviors directory with the shipped files and one hostile behavior.
+fn hostile_dir(name: &str, script: &str) -> PathBuf {
+    let dir = temp(name);
+    for e in std::fs::read_dir(behaviors()).unwrap().flatten() {
+        std::fs::copy(e.path(), dir.join(e.file_name())).unwrap();
+    }
+    std::fs::write(dir.join("hostile.lua"), script).unwrap();
+    dir
+}
+
+#[test]
+fn a_hostile_script_in_real_time_leaves_the_robot_cycling_at_its_period() {
+    // Catastrophic backtracking from the second cycle on: C code the count
+    // hook never sees.
+    let dir = hostile_dir(
+        "hostile-rt",
+        "if chaos.getBehaviorInfo().timer >= 100 then local r = string.find(('a'):rep(3000), '.-.-.-.-.-b') end\nchaos.setVlin(100)\n",
+    );
+    let trace = dir.join("trace.jsonl");
+    let out = robot()
+        .args([
+            "sim",
+            "--behavior",
+            "hostile",
+            "--realtime",
+            "--seconds",
+            "2",
+            "--trace",
+        ])
+        .arg(&trace)
+        .arg("--behaviors")
+        .arg(&dir)
+        .arg("--no-gamecontroller")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = json_line(&out.stdout);
+    assert_eq!(s["cycles"], 20, "10 Hz for 2 s");
+    assert!(s["wall_seconds"].as_f64().unwrap() < 2.5, "{s}");
+    assert!(s["script_errors"].as_u64().unwrap() >= 3);
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&trace)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    for l in &lines {
+        let us = l["cycle_us"].as_u64().unwrap();
+        assert!(us <= 200_000, "a cycle took {us} µs");
+        if !l["errors"].as_array().unwrap().is_empty() {
+            assert_eq!(l["applied"]["vlin"].as_f64().unwrap(), 0.0, "stopped");
+        }
+    }
+    // Named, and after three offences disabled with the fallback in place.
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("hostile.lua:1"), "{stderr}");
+    assert_eq!(lines.last().unwrap()["behavior"], "stand");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn lua_limits_come_from_a_file_and_a_bad_one_is_refused_by_name() {
+    let dir = hostile_dir(
+        "limits",
+        "local s = 0 for i = 1, 5e5 do s = s + i end\nchaos.setVlin(10)\n",
+    );
+    let limits = dir.join("limits.json");
+    std::fs::write(&limits, r#"{"instructions_per_cycle": 100000}"#).unwrap();
+    let out = robot()
+        .args([
+            "sim",
+            "--behavior",
+            "hostile",
+            "--seconds",
+            "1",
+            "--quiet",
+            "--lua-limits",
+        ])
+        .arg(&limits)
+        .arg("--behaviors")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        json_line(&out.stdout)["script_errors"].as_u64().unwrap() >= 3,
+        "the tight budget applies"
+    );
+    std::fs::write(&limits, r#"{"instructions_per_cycle": 0}"#).unwrap();
+    let out = robot()
+        .args([
+            "sim",
+            "--behavior",
+            "hostile",
+            "--seconds",
+            "1",
+            "--lua-limits",
+        ])
+        .arg(&limits)
+        .arg("--behaviors")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("limits.json") && err.contains("instructions_per_cycle"),
+        "{err}"
+    );
+    std::fs::write(&limits, r#"{"instructions_per_cyle": 5}"#).unwrap();
+    let out = robot()
+        .args([
+            "sim",
+            "--behavior",
+            "hostile",
+            "--seconds",
+            "1",
+            "--lua-limits",
+        ])
+        .arg(&limits)
+        .arg("--behaviors")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        !out.status.success(),
+        "an unknown field is a typo, not a default"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

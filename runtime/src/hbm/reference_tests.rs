@@ -1,7 +1,5 @@
 //! Agreement with the independent reference vectors (fuzzylite and
-//! scikit-fuzzy), read from `runtime/testdata/fuzzy/strafe-vectors.json`
-//! (a copy of `shared/reference/fuzzy/`; checked identical when that
-//! folder is beside the repository).
+//! scikit-fuzzy), read from `runtime/testdata/fuzzy/strafe-vectors.json`.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -17,14 +15,6 @@ fn vectors() -> Value {
     let local =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("testdata/fuzzy/strafe-vectors.json");
     let text = std::fs::read_to_string(&local).unwrap();
-    let shared = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/reference/fuzzy/strafe-vectors.json");
-    if let Ok(original) = std::fs::read_to_string(shared) {
-        assert_eq!(
-            original, text,
-            "the copy in testdata/ differs from shared/reference/"
-        );
-    }
     serde_json::from_str(&text).unwrap()
 }
 

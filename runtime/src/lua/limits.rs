@@ -21,7 +21,7 @@ use crate::lua::error::ScriptErrorKind;
 /// Every limit of a robot's scripts, with defaults for a 100 ms cycle on
 /// a small robot. Serialised as JSON for `robot sim --lua-limits FILE`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct LuaLimits {
     /// VM instructions allowed per control cycle (all scripts together).
     pub instructions_per_cycle: u64,

@@ -281,7 +281,20 @@ if chaos.getBehaviorInfo().timer == 200 then
 end
 chaos.setVlin(100)
 ";
-    let mut r = rig(&[("b.lua", script)], "b");
+    let mut r = Rig::new(RigOptions {
+        files: &[("b.lua", script)],
+        config: crate::cycle::ControllerConfig {
+            // The memory limit must stop it, not the wall clock of a
+            // loaded machine.
+            lua: crate::lua::LuaLimits {
+                wall_ms_per_cycle: 60_000,
+                abandon_after_ms: 120_000,
+                ..crate::lua::LuaLimits::default()
+            },
+            ..crate::cycle::ControllerConfig::default()
+        },
+        ..RigOptions::default()
+    });
     let recs = r.cycles(5);
     assert!(recs[0].errors.is_empty());
     for c in &recs[1..3] {

@@ -241,7 +241,8 @@ fn robot_state() -> Lua {
     let limits = LuaLimits::default();
     let lua = crate::lua::sandbox::new_state(limits).unwrap();
     if let Some(mut b) = lua.app_data_mut::<CycleBudget>() {
-        b.reset();
+        // Far away: a loaded machine must not trip the wall clock first.
+        b.reset_until(std::time::Instant::now() + std::time::Duration::from_secs(600));
     }
     lua
 }

@@ -13,9 +13,11 @@ fn state() -> Lua {
     lua
 }
 
+/// A new cycle whose wall-time deadline is far away: these tests are
+/// about the other limits, and a loaded machine must not trip this one.
 fn reset(lua: &Lua) {
     if let Some(mut b) = lua.app_data_mut::<CycleBudget>() {
-        b.reset();
+        b.reset_until(std::time::Instant::now() + std::time::Duration::from_secs(600));
     }
 }
 
