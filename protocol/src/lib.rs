@@ -1,4 +1,4 @@
-//! The UDP link between `ThinkingCap` Studio and robots (SPEC §7).
+//! The UDP link between `ThinkingCap` Studio and robots (the envelope and messages are described below).
 //!
 //! A datagram is a small binary envelope ([`envelope`]: magic, version,
 //! kind, sender id and counter, payload, optional HMAC-SHA256 tag) around a

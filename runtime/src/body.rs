@@ -104,7 +104,7 @@ pub trait Body {
     fn actuate(&mut self, actuation: &Actuation);
 }
 
-/// Walking limits of a body (SPEC §3): the commander clamps to these and
+/// Walking limits of a body (see the control cycle in ARCHITECTURE.md): the commander clamps to these and
 /// the simulator enforces them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]

@@ -1,4 +1,4 @@
-//! CM — the commander (SPEC §3 step 7): clamps the behaviors' set-points to
+//! CM — the commander (control-cycle step 7, see ARCHITECTURE.md): clamps the behaviors' set-points to
 //! the walking limits and acceleration limits, holds still when the game
 //! state forbids walking, and starts kicks.
 
@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::body::{Actuation, Kick, WalkLimits};
 use crate::game::RefereeInfo;
 
-/// Set-points as behaviors produce them, SPEC units (mm/s, deg/s).
+/// Set-points as behaviors produce them, API units (mm/s, deg/s).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct SetPoints {
     pub vlin: f64,
@@ -16,7 +16,7 @@ pub struct SetPoints {
     pub kick: Option<Kick>,
 }
 
-/// What the commander applied, SPEC units.
+/// What the commander applied, API units (mm, mm/s, deg/s).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Applied {
     pub vlin: f64,

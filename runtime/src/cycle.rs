@@ -1,4 +1,4 @@
-//! The control cycle of one robot (SPEC §3): sense → PAM → GM → high-level
+//! The control cycle of one robot (see the control cycle in ARCHITECTURE.md): sense → PAM → GM → high-level
 //! step → HBM step → camera control → CM → (TCM, telemetry with later
 //! issues). One [`Controller::cycle`] per period; it never blocks on disk
 //! or network, and a script error is data, never a panic.
@@ -219,17 +219,23 @@ impl Controller {
         self.lua.host_mut()
     }
 
-    /// Replace a script (compiled first, written to disk when accepted);
-    /// a disabled script runs again from its new version.
-    pub fn replace_script(&mut self, name: &str, source: &str) -> Result<u32, ScriptError> {
-        let Some(host) = self.lua.host_mut() else {
-            return Err(ScriptError::new(
+    /// The Lua state for a change of `name`: refused while the state is out
+    /// on a late cycle or being rebuilt.
+    fn home_host(&mut self, name: &str) -> Result<&mut LuaHost, ScriptError> {
+        self.lua.host_mut().ok_or_else(|| {
+            ScriptError::new(
                 crate::lua::ScriptErrorKind::Overrun,
                 name,
                 None,
                 "the robot's Lua state is being replaced after a script hung; push again in a second",
-            ));
-        };
+            )
+        })
+    }
+
+    /// Replace a script (compiled first, written to disk when accepted);
+    /// a disabled script runs again from its new version.
+    pub fn replace_script(&mut self, name: &str, source: &str) -> Result<u32, ScriptError> {
+        let host = self.home_host(name)?;
         let version = host.replace(name, source)?;
         self.lua.lift(name);
         Ok(version)
@@ -244,14 +250,7 @@ impl Controller {
         source: &str,
         project: &str,
     ) -> Result<(u32, String), ScriptError> {
-        let Some(host) = self.lua.host_mut() else {
-            return Err(ScriptError::new(
-                crate::lua::ScriptErrorKind::Overrun,
-                name,
-                None,
-                "the robot's Lua state is being replaced after a script hung; push again in a second",
-            ));
-        };
+        let host = self.home_host(name)?;
         let (version, path) = host.replace_project(name, source, project)?;
         self.lua.register_external(name, path.clone());
         self.lua.lift(name);

@@ -1,4 +1,4 @@
-//! Field geometry of the 2007 four-legged league (SPEC §2), in one config
+//! Field geometry of the 2007 four-legged league (units and frames: behaviors/README.md), in one config
 //! struct with those defaults.
 
 use serde::{Deserialize, Serialize};

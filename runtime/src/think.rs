@@ -58,6 +58,20 @@ pub struct Thought {
     pub memory: usize,
 }
 
+impl Thought {
+    /// A cycle without the scripts' outputs: these errors only.
+    pub fn failed(errors: Vec<ScriptError>) -> Self {
+        Self {
+            pass: BehaviorPass {
+                ok: false,
+                errors,
+                ..BehaviorPass::default()
+            },
+            ..Self::default()
+        }
+    }
+}
+
 /// Run the scripts of one cycle on `host`.
 pub fn think(host: &mut LuaHost, job: ThinkJob) -> Thought {
     let mut events = host.apply_changes();

@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 use crate::lua::globals::SharedGlobals;
 use crate::lua::limits::{LuaLimits, ScriptProgress};
 use crate::lua::{HostError, LuaHost, ScriptError, ScriptErrorKind, ScriptEvent, ScriptStore};
-use crate::think::{BehaviorPass, ThinkJob, Thought, think};
+use crate::think::{ThinkJob, Thought, think};
 
 enum Request {
     Think(u64, Box<LuaHost>, Box<ThinkJob>),
@@ -503,14 +503,7 @@ impl Watchdog {
         }
         let mut errors = std::mem::take(&mut self.late_errors);
         errors.push(error);
-        Thought {
-            pass: BehaviorPass {
-                ok: false,
-                errors,
-                ..BehaviorPass::default()
-            },
-            ..Thought::default()
-        }
+        Thought::failed(errors)
     }
 
     /// A cycle while the state is away or being built.
@@ -534,14 +527,7 @@ impl Watchdog {
             None,
             message,
         ));
-        Thought {
-            pass: BehaviorPass {
-                ok: false,
-                errors,
-                ..BehaviorPass::default()
-            },
-            ..Thought::default()
-        }
+        Thought::failed(errors)
     }
 }
 

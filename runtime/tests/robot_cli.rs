@@ -594,27 +594,19 @@ fn a_hostile_script_in_real_time_leaves_the_robot_cycling_at_its_period() {
         "if chaos.getBehaviorInfo().timer >= 100 then local r = string.find(('a'):rep(3000), '.-.-.-.-.-b') end\nchaos.setVlin(100)\n",
     );
     let trace = dir.join("trace.jsonl");
-    let out = robot()
-        .args([
-            "sim",
-            "--behavior",
-            "hostile",
+    let trace_arg = trace.display().to_string();
+    let out = sim_hostile(
+        &dir,
+        &[
             "--realtime",
             "--seconds",
             "2",
             "--trace",
-        ])
-        .arg(&trace)
-        .arg("--behaviors")
-        .arg(&dir)
-        .arg("--no-gamecontroller")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+            &trace_arg,
+            "--no-gamecontroller",
+        ],
     );
+    assert_ok(&out);
     let s = json_line(&out.stdout);
     assert_eq!(s["cycles"], 20, "10 Hz for 2 s");
     assert!(s["wall_seconds"].as_f64().unwrap() < 2.5, "{s}");
@@ -638,6 +630,30 @@ fn a_hostile_script_in_real_time_leaves_the_robot_cycling_at_its_period() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `robot sim` of the behavior `hostile` in `dir` with more arguments.
+fn sim_hostile(dir: &Path, args: &[&str]) -> std::process::Output {
+    robot()
+        .args(["sim", "--behavior", "hostile", "--behaviors"])
+        .arg(dir)
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn assert_ok(out: &std::process::Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A second of `hostile` in `dir` with the limits file `limits`.
+fn sim_with_limits(dir: &Path, limits: &Path) -> std::process::Output {
+    let limits = limits.display().to_string();
+    sim_hostile(dir, &["--seconds", "1", "--quiet", "--lua-limits", &limits])
+}
+
 #[test]
 fn lua_limits_come_from_a_file_and_a_bad_one_is_refused_by_name() {
     let dir = hostile_dir(
@@ -646,45 +662,14 @@ fn lua_limits_come_from_a_file_and_a_bad_one_is_refused_by_name() {
     );
     let limits = dir.join("limits.json");
     std::fs::write(&limits, r#"{"instructions_per_cycle": 100000}"#).unwrap();
-    let out = robot()
-        .args([
-            "sim",
-            "--behavior",
-            "hostile",
-            "--seconds",
-            "1",
-            "--quiet",
-            "--lua-limits",
-        ])
-        .arg(&limits)
-        .arg("--behaviors")
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = sim_with_limits(&dir, &limits);
+    assert_ok(&out);
     assert!(
         json_line(&out.stdout)["script_errors"].as_u64().unwrap() >= 3,
         "the tight budget applies"
     );
     std::fs::write(&limits, r#"{"instructions_per_cycle": 0}"#).unwrap();
-    let out = robot()
-        .args([
-            "sim",
-            "--behavior",
-            "hostile",
-            "--seconds",
-            "1",
-            "--lua-limits",
-        ])
-        .arg(&limits)
-        .arg("--behaviors")
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let out = sim_with_limits(&dir, &limits);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -692,20 +677,7 @@ fn lua_limits_come_from_a_file_and_a_bad_one_is_refused_by_name() {
         "{err}"
     );
     std::fs::write(&limits, r#"{"instructions_per_cyle": 5}"#).unwrap();
-    let out = robot()
-        .args([
-            "sim",
-            "--behavior",
-            "hostile",
-            "--seconds",
-            "1",
-            "--lua-limits",
-        ])
-        .arg(&limits)
-        .arg("--behaviors")
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let out = sim_with_limits(&dir, &limits);
     assert!(
         !out.status.success(),
         "an unknown field is a typo, not a default"

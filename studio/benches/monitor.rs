@@ -2,7 +2,7 @@
 //! (layout, plots, tessellation; no GPU), the latency from a robot's
 //! cycle to the frame on screen, and what the histories hold.
 //!
-//! Four embedded simulated robots send every cycle (10 Hz, SPEC §3); a
+//! Four embedded simulated robots send every cycle (10 Hz); a
 //! feeder thread adds 20 frames/s per robot (copies of the robot's own
 //! latest frame, stamped now) so each history receives 30 frames/s, the
 //! rate the monitor is specified for.

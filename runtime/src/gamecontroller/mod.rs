@@ -1,4 +1,4 @@
-//! The SPL `GameController` link of one robot (SPEC §8): `RGme` v18
+//! The SPL `GameController` link of one robot (the `RoboCup` SPL `GameController` protocol): `RGme` v18
 //! packets received on UDP (port 3838 unless told otherwise) become the
 //! referee the control cycle sees — game state, this robot's penalty,
 //! scores, seconds remaining — and the robot answers with its `RGrt` v4

@@ -1,4 +1,4 @@
-//! The SPL `GameController` wire formats (SPEC §8), byte for byte:
+//! The SPL `GameController` wire formats (the `RoboCup` SPL `GameController` protocol), byte for byte:
 //! `RoboCupGameControlData` version 18 (118 bytes, header `RGme`) from the
 //! `GameController`, and `RoboCupGameControlReturnData` version 4 (32
 //! bytes, header `RGrt`) from the robot. Little-endian throughout.
@@ -279,7 +279,7 @@ impl ReturnData {
 mod tests {
     use super::*;
 
-    /// A packet written byte by byte from the layout in SPEC §8 (and the
+    /// A packet written byte by byte from the SPL `GameController` layout (and the
     /// `RoboCupGameControlData.h` struct order), independent of `encode`.
     fn hand_built() -> Vec<u8> {
         let mut b = Vec::new();

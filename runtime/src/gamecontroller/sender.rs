@@ -1,6 +1,6 @@
 //! The built-in referee's `GameController`: it turns the simulator's
 //! referee into real `RGme` v18 packets sent over UDP, so simulated
-//! matches take the same code path as a real game (SPEC §8).
+//! matches take the same code path as a real game (the `RoboCup` SPL `GameController` protocol).
 
 use std::net::{SocketAddr, UdpSocket};
 

@@ -1,4 +1,4 @@
-//! GM — the global map (SPEC §3 step 3): the Global State of one robot:
+//! GM — the global map (control-cycle step 3, see ARCHITECTURE.md): the Global State of one robot:
 //! self-localisation with uncertainty, the global ball and its velocity.
 
 pub mod ball;
@@ -63,7 +63,7 @@ impl BallSource {
     }
 }
 
-/// The Global State (GS), field frame, SPEC units except angles in radians.
+/// The Global State (GS), field frame, API units (mm, mm/s) except angles in radians.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct GlobalState {
     pub pose: PoseEstimate,

@@ -1,4 +1,4 @@
-//! Context-dependent blending (SPEC §4.2): per control variable, the crisp
+//! Context-dependent blending (see behaviors/README.md): per control variable, the crisp
 //! weighted mean `Σ αᵢ·uᵢ / Σ αᵢ` of the contributions of the sub-behaviors
 //! that set the variable (αᵢ = the meta-rule's truth), plus the behavior's
 //! own rules or direct set-point as one more contribution of weight 1.

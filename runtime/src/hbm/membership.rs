@@ -1,4 +1,4 @@
-//! Membership functions and connectives (SPEC §4.2), with the conventions
+//! Membership functions and connectives (see behaviors/README.md), with the conventions
 //! of the reference vectors: a triangle is 1 at its peak, a trapezoid with
 //! `a == b` or `c == d` is a shoulder (1 at that edge), and everything is 0
 //! outside its support. A NaN input has membership 0.

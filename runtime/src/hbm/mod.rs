@@ -1,4 +1,4 @@
-//! HBM — the hierarchical behavior module (paper §4, SPEC §4.2): fuzzy
+//! HBM — the hierarchical behavior module (paper §4; behaviors/README.md): fuzzy
 //! membership and connectives, Mamdani inference with exact centroid
 //! defuzzification, context-dependent blending of sub-behaviors, the
 //! activation tree for introspection, and an FLL reader for controllers

@@ -8,7 +8,7 @@ use crate::body::Kick;
 use crate::hbm::terms::ControlVar;
 use crate::objects::ObjectId;
 
-/// Crisp values of the control variables, SPEC units; `None` = not set.
+/// Crisp values of the control variables, API units (mm, mm/s, deg/s); `None` = not set.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct VarValues {
     pub go: Option<f64>,

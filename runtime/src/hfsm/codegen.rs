@@ -1,8 +1,8 @@
-//! Generation of the single Lua file of a project (SPEC §5.3): self
+//! Generation of the single Lua file of a project (projects/README.md): self
 //! contained (the stepping engine is in the file), deterministic (same
 //! project, same bytes), readable (a comment names every machine, state and
 //! transition), and runnable on stock Lua 5.4 given only a `chaos` table and
-//! the constants. Running the chunk once performs one step of SPEC §5.2.
+//! the constants. Running the chunk once performs one step (projects/README.md).
 
 use std::fmt::Write as _;
 

@@ -1,5 +1,5 @@
 //! HFSM — hierarchical finite state machines on top of the HBM (paper §5,
-//! SPEC §5): the project model shared by the robot, the studio and its
+//! projects/README.md): the project model shared by the robot, the studio and its
 //! CLI; validation; generation of one self-contained Lua file that steps
 //! the machine once per run.
 

@@ -1,4 +1,4 @@
-//! The `hfsm-project/1` file format (SPEC §5.1): machines of states and
+//! The `hfsm-project/1` file format (projects/README.md): machines of states and
 //! transitions; a state runs code or is a meta-state (an instance of a
 //! machine). Unknown fields are kept through load and save; files are
 //! written deterministically and atomically.

@@ -1,4 +1,4 @@
-//! Step semantics of the generated code (SPEC §5.2), run on a plain Lua
+//! Step semantics of the generated code (projects/README.md), run on a plain Lua
 //! state with a stub `chaos` table; guards read the global `T` (the step
 //! number) and `F` (flags set by the test).
 

@@ -1,4 +1,4 @@
-//! Validation of a project (SPEC §5.4). Every finding has a severity, a
+//! Validation of a project (projects/README.md). Every finding has a severity, a
 //! location (machine, state or transition, and line:column inside the
 //! code) and a message that says what to do. Lua fragments are checked by
 //! compiling them; behavior names in `chaos.setBehavior("...")` against a

@@ -1,4 +1,4 @@
-//! One test per finding kind of SPEC §5.4.
+//! One test per finding kind listed in projects/README.md.
 
 use std::collections::BTreeSet;
 

@@ -1,4 +1,4 @@
-//! The robot's end of the studio link (SPEC §7): a tokio UDP endpoint on
+//! The robot's end of the studio link (its wire format is the `protocol` crate's): a tokio UDP endpoint on
 //! its own thread. The control loop never waits on it: commands come in
 //! and telemetry, logs and replies go out through bounded channels, and
 //! when the link cannot keep up, telemetry frames are dropped (and

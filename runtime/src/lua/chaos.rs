@@ -1,4 +1,4 @@
-//! `chaos` — the `ThinkingCap` library of SPEC §4.1, with the paper's names,
+//! `chaos` — the `ThinkingCap` library described in behaviors/README.md, with the paper's names,
 //! fields, constants and units. Every function is also a global of the
 //! same name and every constant a global too, so behaviors written as the
 //! paper writes them (with or without the `chaos.` prefix) run unchanged.
@@ -61,7 +61,7 @@ pub struct ChaosInputs {
     pub role_since_ms: u64,
     pub my_id: u32,
     /// Team communication runs: booking is the team's (else it always
-    /// succeeds, SPEC §4.1).
+    /// succeeds).
     pub team_booking: bool,
     /// Who holds the ball as the team view says: (player, is it me).
     pub ball_holder: Option<(u32, bool)>,
@@ -127,7 +127,7 @@ pub struct UseCall {
 pub struct Frame {
     /// Activation along the chain of meta-rules that led here (1 at the top).
     pub chain: f64,
-    /// Direct set-points (`chaos.setVlin` …), SPEC units; they fix the
+    /// Direct set-points (`chaos.setVlin` …), API units (mm, mm/s, deg/s); they fix the
     /// variable for this behavior.
     pub direct: [Option<f64>; 3],
     pub rules: Vec<RuleFire>,

@@ -1,4 +1,4 @@
-//! `fuzzy` — the HBM library of SPEC §4.2 for behaviors written with fuzzy
+//! `fuzzy` — the HBM library described in behaviors/README.md for behaviors written with fuzzy
 //! rules: membership helpers, connectives, Mamdani rules over the control
 //! variables `GO`, `STRAFE`, `TURN`, kick applicability, perceptual rules
 //! and meta-rules (`fuzzy.use`) for context-dependent blending. The

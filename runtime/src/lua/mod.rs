@@ -1,4 +1,4 @@
-//! The Lua host (SPEC §4): a sandboxed Lua 5.4 state per robot with the
+//! The Lua host (the README's section on scripts): a sandboxed Lua 5.4 state per robot with the
 //! `chaos` library, per-cycle instruction/wall-time budgets and a memory
 //! limit, the three loading strategies with hot replacement, and typed
 //! persistent globals.

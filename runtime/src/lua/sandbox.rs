@@ -1,4 +1,4 @@
-//! The sandboxed Lua state (SPEC §4).
+//! The sandboxed Lua state (the README's section on scripts).
 //!
 //! Libraries: the base library without `dofile` and `loadfile`; `math`,
 //! `string` (without `dump`), `table`, `utf8`. No `io`, `os`, `debug`,

@@ -213,6 +213,19 @@ pub fn valid_name(name: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
+/// `name` as a behavior name, or the error saying what one is.
+fn check_name(name: &str) -> Result<(), ScriptError> {
+    if valid_name(name) {
+        return Ok(());
+    }
+    Err(ScriptError::new(
+        ScriptErrorKind::Io,
+        name,
+        None,
+        format!("'{name}' is not a behavior name (letters, digits, '_' and '-' only)"),
+    ))
+}
+
 /// The chunk name used in error messages for `name`.
 pub fn chunk_name(name: &str) -> String {
     format!("{name}.lua")
@@ -351,14 +364,7 @@ impl ScriptStore {
     }
 
     fn read(&mut self, name: &str) -> Result<String, ScriptError> {
-        if !valid_name(name) {
-            return Err(ScriptError::new(
-                ScriptErrorKind::Io,
-                name,
-                None,
-                format!("'{name}' is not a behavior name (letters, digits, '_' and '-' only)"),
-            ));
-        }
+        check_name(name)?;
         let path = self.path_of(name);
         let file = self.file_label(name);
         let unreadable = |e: String| {
@@ -513,14 +519,7 @@ impl ScriptStore {
         source: &str,
         project: &str,
     ) -> Result<(u32, PathBuf), ScriptError> {
-        if !valid_name(name) {
-            return Err(ScriptError::new(
-                ScriptErrorKind::Io,
-                name,
-                None,
-                format!("'{name}' is not a script name (letters, digits, '_' and '-' only)"),
-            ));
-        }
+        check_name(name)?;
         if project.len() > self.max_bytes {
             return Err(too_large(name, None, project.len() as u64, self.max_bytes));
         }
@@ -550,14 +549,7 @@ impl ScriptStore {
         name: &str,
         source: &str,
     ) -> Result<u32, ScriptError> {
-        if !valid_name(name) {
-            return Err(ScriptError::new(
-                ScriptErrorKind::Io,
-                name,
-                None,
-                format!("'{name}' is not a behavior name (letters, digits, '_' and '-' only)"),
-            ));
-        }
+        check_name(name)?;
         if source.len() > self.max_bytes {
             return Err(too_large(name, None, source.len() as u64, self.max_bytes));
         }

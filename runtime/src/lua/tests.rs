@@ -10,7 +10,7 @@ use crate::lua::{LoadStrategy, ScriptErrorKind, ScriptEvent};
 use crate::objects::ObjectId;
 use crate::testutil::{Rig, RigOptions};
 
-/// The paper's lookball, as SPEC §4.1 describes it, without the `chaos.`
+/// The paper's lookball, as the paper writes it, without the `chaos.`
 /// prefix.
 const PAPER_LOOKBALL: &str = r#"
 if getBehaviorInfo().isNew > 0 then
@@ -26,6 +26,23 @@ else
 end
 setVlat(0)
 "#;
+
+/// A rig whose cycles only the other limits stop: the wall clock of a
+/// loaded machine stays out of the way.
+fn rig_without_wall_clock(files: &[(&str, &str)]) -> Rig {
+    Rig::new(RigOptions {
+        files,
+        config: crate::cycle::ControllerConfig {
+            lua: crate::lua::LuaLimits {
+                wall_ms_per_cycle: 60_000,
+                abandon_after_ms: 120_000,
+                ..crate::lua::LuaLimits::default()
+            },
+            ..crate::cycle::ControllerConfig::default()
+        },
+        ..RigOptions::default()
+    })
+}
 
 fn rig(files: &[(&str, &str)], behavior: &str) -> Rig {
     Rig::new(RigOptions {
@@ -175,22 +192,10 @@ if t >= 300 and t < 600 then
 end
 chaos.setVlin(200)
 ";
-    let mut r = Rig::new(RigOptions {
-        files: &[
-            ("b.lua", script),
-            ("stand.lua", "chaos.setVlin(0) chaos.setVrot(0)"),
-        ],
-        config: crate::cycle::ControllerConfig {
-            // Only the instruction budget may stop it here.
-            lua: crate::lua::LuaLimits {
-                wall_ms_per_cycle: 60_000,
-                abandon_after_ms: 120_000,
-                ..crate::lua::LuaLimits::default()
-            },
-            ..crate::cycle::ControllerConfig::default()
-        },
-        ..RigOptions::default()
-    });
+    let mut r = rig_without_wall_clock(&[
+        ("b.lua", script),
+        ("stand.lua", "chaos.setVlin(0) chaos.setVrot(0)"),
+    ]);
     let limit = r.ctl.host().unwrap().limits().instructions_per_cycle;
     let recs = r.cycles(10);
     let kinds: Vec<Option<ScriptErrorKind>> = recs
@@ -281,20 +286,7 @@ if chaos.getBehaviorInfo().timer == 200 then
 end
 chaos.setVlin(100)
 ";
-    let mut r = Rig::new(RigOptions {
-        files: &[("b.lua", script)],
-        config: crate::cycle::ControllerConfig {
-            // The memory limit must stop it, not the wall clock of a
-            // loaded machine.
-            lua: crate::lua::LuaLimits {
-                wall_ms_per_cycle: 60_000,
-                abandon_after_ms: 120_000,
-                ..crate::lua::LuaLimits::default()
-            },
-            ..crate::cycle::ControllerConfig::default()
-        },
-        ..RigOptions::default()
-    });
+    let mut r = rig_without_wall_clock(&[("b.lua", script)]);
     let recs = r.cycles(5);
     assert!(recs[0].errors.is_empty());
     for c in &recs[1..3] {

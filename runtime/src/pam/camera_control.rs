@@ -1,4 +1,4 @@
-//! Camera control (SPEC §3 step 6): the needs pick the fixation object
+//! Camera control (control-cycle step 6, see ARCHITECTURE.md): the needs pick the fixation object
 //! (highest need; on a tie the one seen least recently) and the head turns
 //! to where it is expected, or scans when it is lost or nothing is needed.
 

@@ -18,7 +18,7 @@ pub enum LpoSource {
     Unknown,
 }
 
-/// One LPO (SPEC §3 step 2).
+/// One LPO (control-cycle step 2, see ARCHITECTURE.md).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Lpo {
     pub object: ObjectId,
@@ -71,7 +71,7 @@ impl Lpo {
         }
     }
 
-    /// The values exposed to Lua and to the trace, in SPEC units.
+    /// The values exposed to Lua and to the trace, in API units (mm, mm/s, deg/s).
     pub fn view(&self, now_ms: u64, started_ms: u64) -> LpoView {
         LpoView {
             rho: self.rho(),

@@ -1,4 +1,4 @@
-//! PAM — perceptual anchoring (SPEC §3 steps 2 and 6): the Local Perceptual
+//! PAM — perceptual anchoring (control-cycle steps 2 and 6, see ARCHITECTURE.md): the Local Perceptual
 //! Space of LPOs, the needs array and camera control.
 
 pub mod camera_control;

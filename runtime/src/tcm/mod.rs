@@ -1,4 +1,4 @@
-//! TCM — team communication (SPEC §4.1 coordination, §8): the team
+//! TCM — team communication (the coordination calls of behaviors/README.md, and the SPL message budget): the team
 //! message (`message`, at most 128 bytes), and each robot's view of its
 //! team (`team`: teammates aged, dynamic roles, ball booking, a send
 //! schedule that respects the message budget). The transport between

@@ -1,4 +1,4 @@
-//! Live validation (SPEC §5.4): the findings of the document, recomputed
+//! Live validation (projects/README.md): the findings of the document, recomputed
 //! when it or the known behaviors change, and the panel that lists them
 //! next to the studio's messages. Clicking a finding selects its element
 //! and puts the editor at its line.

@@ -11,7 +11,7 @@ use runtime::field::FieldConfig;
 use crate::history::{LogEntry, Sample};
 use protocol::robot_to_studio::LogLevel;
 
-/// The camera's horizontal field of view (SPEC §3), degrees.
+/// The camera's horizontal field of view (see the control cycle in ARCHITECTURE.md), degrees.
 const FOV_DEG: f64 = 57.0;
 /// How far the robot-centric plot and its FOV rays reach (mm).
 const VIEW_RANGE: f64 = 3500.0;

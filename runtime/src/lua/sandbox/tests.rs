@@ -15,6 +15,11 @@ fn state() -> Lua {
 
 /// A new cycle whose wall-time deadline is far away: these tests are
 /// about the other limits, and a loaded machine must not trip this one.
+/// The value of a chunk that must run.
+fn eval<T: mlua::FromLuaMulti>(lua: &Lua, code: &str) -> T {
+    lua.load(code).eval().unwrap()
+}
+
 fn reset(lua: &Lua) {
     if let Some(mut b) = lua.app_data_mut::<CycleBudget>() {
         b.reset_until(std::time::Instant::now() + std::time::Duration::from_secs(600));
@@ -41,50 +46,44 @@ fn dangerous_libraries_are_absent() {
         .map(|present| present.split(',').filter(|s| !s.is_empty()).map(str::to_owned).collect())
         .unwrap();
     assert!(absent.is_empty(), "present: {absent:?}");
-    let present: bool = lua
-        .load("return math.sqrt ~= nil and string.format ~= nil and table.insert ~= nil and utf8.char ~= nil")
-        .eval()
-        .unwrap();
+    let present: bool = eval(
+        &lua,
+        "return math.sqrt ~= nil and string.format ~= nil and table.insert ~= nil and utf8.char ~= nil",
+    );
     assert!(present);
 }
 
 #[test]
 fn load_accepts_text_with_or_without_an_environment_and_refuses_bytecode() {
     let lua = state();
-    let v: i64 = lua.load("return load('return 41 + 1')()").eval().unwrap();
+    let v: i64 = eval(&lua, "return load('return 41 + 1')()");
     assert_eq!(v, 42);
     // Without an explicit environment the chunk sees the globals.
-    let v: i64 = lua
-        .load("answer = 7; return load('return answer * 6')()")
-        .eval()
-        .unwrap();
+    let v: i64 = eval(&lua, "answer = 7; return load('return answer * 6')()");
     assert_eq!(v, 42);
-    let v: i64 = lua
-        .load("return load('return x', 'c', 't', {x = 5})()")
-        .eval()
-        .unwrap();
+    let v: i64 = eval(&lua, "return load('return x', 'c', 't', {x = 5})()");
     assert_eq!(v, 5);
     // An explicit nil environment is an environment of nil, as in Lua.
-    let failed: bool = lua
-        .load("return not pcall(load('return answer', 'c', 't', nil))")
-        .eval()
-        .unwrap();
+    let failed: bool = eval(
+        &lua,
+        "return not pcall(load('return answer', 'c', 't', nil))",
+    );
     assert!(failed);
     // A reader function works, within the size limit.
-    let v: i64 = lua
-        .load("local parts = {'return ', '2 + ', '3'}; local i = 0; return load(function() i = i + 1; return parts[i] end)()")
-        .eval()
-        .unwrap();
+    let v: i64 = eval(
+        &lua,
+        "local parts = {'return ', '2 + ', '3'}; local i = 0; return load(function() i = i + 1; return parts[i] end)()",
+    );
     assert_eq!(v, 5);
-    let refused: bool = lua
-        .load("local f, err = load('\\27Lua'); return f == nil and err:find('binary') ~= nil")
-        .eval()
-        .unwrap();
+    let refused: bool = eval(
+        &lua,
+        "local f, err = load('\\27Lua'); return f == nil and err:find('binary') ~= nil",
+    );
     assert!(refused);
-    let too_big: bool = lua
-        .load("local f, err = load(string.rep(string.rep(' ', 1024), 2048) .. ' '); return f == nil and err:find('larger') ~= nil")
-        .eval()
-        .unwrap();
+    let too_big: bool = eval(
+        &lua,
+        "local f, err = load(string.rep(string.rep(' ', 1024), 2048) .. ' '); return f == nil and err:find('larger') ~= nil",
+    );
     assert!(too_big);
     let stop = lua.load("collectgarbage('stop')").exec();
     assert!(stop.is_err());
@@ -130,16 +129,16 @@ fn pcall_and_xpcall_cannot_swallow_a_tripped_budget() {
     }
     reset(&lua);
     // An ordinary error is caught, and xpcall's handler sees it.
-    let (ok, msg): (bool, String) = lua
-        .load("return xpcall(function() error('boom', 0) end, function(e) return 'handled ' .. e end)")
-        .eval()
-        .unwrap();
+    let (ok, msg): (bool, String) = eval(
+        &lua,
+        "return xpcall(function() error('boom', 0) end, function(e) return 'handled ' .. e end)",
+    );
     assert!(!ok);
     assert_eq!(msg, "handled boom");
-    let (ok, a, b): (bool, i64, i64) = lua
-        .load("return xpcall(function(x, y) return x, y end, print, 1, 2)")
-        .eval()
-        .unwrap();
+    let (ok, a, b): (bool, i64, i64) = eval(
+        &lua,
+        "return xpcall(function(x, y) return x, y end, print, 1, 2)",
+    );
     assert!(ok && a == 1 && b == 2);
 }
 
@@ -236,10 +235,10 @@ fn the_api_and_the_libraries_are_read_only() {
         .unwrap();
     assert!(intact);
     // Iterating the libraries still works.
-    let n: i64 = lua
-        .load("local n = 0 for k in pairs(math) do n = n + 1 end return n")
-        .eval()
-        .unwrap();
+    let n: i64 = eval(
+        &lua,
+        "local n = 0 for k in pairs(math) do n = n + 1 end return n",
+    );
     assert!(n > 20, "{n}");
 }
 
@@ -249,12 +248,12 @@ fn scripts_keep_their_own_globals() {
     lua.load("sgn = 1.0; function helper(x) return x * 2 end; HFSM = HFSM or {}")
         .exec()
         .unwrap();
-    let v: f64 = lua.load("sgn = -sgn; return helper(sgn)").eval().unwrap();
+    let v: f64 = eval(&lua, "sgn = -sgn; return helper(sgn)");
     assert_eq!(v, -2.0);
-    let raw: bool = lua
-        .load("rawset(_G, 'mine', 3); return rawget(_G, 'mine') == 3 and _G.mine == 3")
-        .eval()
-        .unwrap();
+    let raw: bool = eval(
+        &lua,
+        "rawset(_G, 'mine', 3); return rawget(_G, 'mine') == 3 and _G.mine == 3",
+    );
     assert!(raw);
 }
 
