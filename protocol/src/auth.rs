@@ -131,6 +131,42 @@ impl ReplayWindow {
     }
 }
 
+/// Replay windows for a few senders (the studio's side: the robot it
+/// talks to, one sender per robot boot). The least recently heard sender
+/// is forgotten first; datagrams of a forgotten sender are still bound to
+/// the studio's own session nonce, so they cannot be replayed into another
+/// conversation.
+#[derive(Debug, Default)]
+pub struct ReplayGuard {
+    windows: Vec<(u64, ReplayWindow)>,
+}
+
+/// Senders a [`ReplayGuard`] remembers.
+pub const GUARDED_SENDERS: usize = 16;
+
+impl ReplayGuard {
+    /// Accept `counter` from `sender` once.
+    pub fn admit(&mut self, sender: u64, counter: u64) -> bool {
+        let i = match self.windows.iter().position(|(s, _)| *s == sender) {
+            Some(i) => i,
+            None => {
+                if self.windows.len() >= GUARDED_SENDERS {
+                    self.windows.remove(0);
+                }
+                self.windows.push((sender, ReplayWindow::default()));
+                self.windows.len() - 1
+            }
+        };
+        let (s, mut w) = self.windows.remove(i);
+        let fresh = w.check(counter);
+        if fresh {
+            w.accept(counter);
+        }
+        self.windows.push((s, w));
+        fresh
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -149,6 +185,18 @@ mod tests {
         w.accept(200);
         assert!(!w.check(100), "too old");
         assert!(w.check(199));
+    }
+
+    #[test]
+    fn the_replay_guard_admits_each_counter_once_per_sender() {
+        let mut g = ReplayGuard::default();
+        assert!(g.admit(1, 1));
+        assert!(g.admit(2, 1), "another sender has its own window");
+        assert!(!g.admit(1, 1));
+        for s in 10..10 + GUARDED_SENDERS as u64 {
+            assert!(g.admit(s, 5));
+        }
+        assert!(g.admit(1, 1), "sender 1 was forgotten: bounded memory");
     }
 
     #[test]

@@ -123,7 +123,10 @@ struct Partial {
     checksum: [u8; 32],
     parts: Vec<Option<Vec<u8>>>,
     received: u16,
-    started: Instant,
+    /// Bytes this partial message holds (its chunks and its slot table).
+    held: usize,
+    /// When its last new chunk arrived.
+    active: Instant,
 }
 
 /// What adding a chunk did.
@@ -138,10 +141,11 @@ pub enum Progress {
 /// Limits of the reassembler.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ReassemblyLimits {
+    /// A partial message with no new chunk for this long is dropped.
     pub timeout: Duration,
     /// Total bytes of all partial messages.
     pub max_bytes: usize,
-    /// The largest message accepted.
+    /// The largest message accepted; also what one sender may hold.
     pub max_message: usize,
 }
 
@@ -150,11 +154,23 @@ impl Default for ReassemblyLimits {
         Self {
             timeout: Duration::from_secs(10),
             max_bytes: 4 << 20,
-            max_message: 1 << 20,
+            max_message: MAX_MESSAGE,
         }
     }
 }
 
+/// The largest message either side accepts by default (a push's JSON).
+pub const MAX_MESSAGE: usize = 1 << 20;
+
+/// Bytes charged per chunk slot of a partial message.
+const SLOT_BYTES: usize = 32;
+
+/// Reassembles chunked messages within a memory bound that no sender can
+/// take for itself: memory is charged for the chunks that arrived (not for
+/// the length a first chunk claims), one sender holds at most one
+/// message's worth, and when the whole budget is in use the partial message
+/// that has been idle longest makes room. Only datagrams a receiver
+/// admitted (tag, session, counter) should reach it.
 #[derive(Debug, Default)]
 pub struct Reassembler {
     pub limits: ReassemblyLimits,
@@ -172,15 +188,15 @@ impl Reassembler {
         }
     }
 
-    /// Forget partial messages older than the timeout.
+    /// Forget partial messages idle for longer than the timeout.
     pub fn expire(&mut self, now: Instant) {
         let timeout = self.limits.timeout;
         let before = self.partial.len();
         let mut freed = 0;
         self.partial.retain(|_, p| {
-            let keep = now.duration_since(p.started) < timeout;
+            let keep = now.saturating_duration_since(p.active) < timeout;
             if !keep {
-                freed += p.total_len as usize;
+                freed += p.held;
             }
             keep
         });
@@ -191,6 +207,59 @@ impl Reassembler {
     /// Bytes held by partial messages.
     pub fn held_bytes(&self) -> usize {
         self.bytes
+    }
+
+    /// Partial messages held.
+    pub fn partial_messages(&self) -> usize {
+        self.partial.len()
+    }
+
+    fn held_by(&self, sender: u64) -> usize {
+        self.partial
+            .iter()
+            .filter(|((s, _), _)| *s == sender)
+            .map(|(_, p)| p.held)
+            .sum()
+    }
+
+    /// Drop the partial message idle longest among those `eligible` picks;
+    /// false when there is none.
+    fn evict(&mut self, keep: (u64, u64), eligible: impl Fn(u64) -> bool) -> bool {
+        let victim = self
+            .partial
+            .iter()
+            .filter(|(k, _)| **k != keep && eligible(k.0))
+            .min_by_key(|(_, p)| p.active)
+            .map(|(k, _)| *k);
+        match victim.and_then(|k| self.partial.remove(&k)) {
+            Some(p) => {
+                self.bytes -= p.held;
+                self.dropped += 1;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Make room for `more` bytes of `key`'s sender: first within the
+    /// sender's own allowance, then within the whole budget.
+    fn make_room(&mut self, key: (u64, u64), more: usize) -> Result<(), ProtocolError> {
+        let sender = key.0;
+        let own_limit = self.limits.max_message + SLOT_BYTES * usize::from(u16::MAX);
+        while self.held_by(sender) + more > own_limit {
+            if !self.evict(key, |s| s == sender) {
+                break;
+            }
+        }
+        while self.bytes + more > self.limits.max_bytes {
+            if !self.evict(key, |_| true) {
+                self.dropped += 1;
+                return Err(ProtocolError::Malformed(
+                    "the reassembly budget is in use: try again".into(),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Add a chunk from `sender`.
@@ -204,19 +273,15 @@ impl Reassembler {
         let key = (sender, chunk.msg_id);
         let total = chunk.total_len as usize;
         if total > self.limits.max_message {
-            return Err(ProtocolError::Malformed(format!(
-                "message of {total} bytes is larger than {} accepted",
-                self.limits.max_message
-            )));
+            return Err(ProtocolError::TooLarge {
+                bytes: total as u64,
+                limit: self.limits.max_message as u64,
+            });
         }
         if !self.partial.contains_key(&key) {
-            if self.bytes + total > self.limits.max_bytes {
-                self.dropped += 1;
-                return Err(ProtocolError::Malformed(
-                    "too many partial messages: try again".into(),
-                ));
-            }
-            self.bytes += total;
+            let slots = SLOT_BYTES * usize::from(chunk.count);
+            self.make_room(key, slots + chunk.data.len())?;
+            self.bytes += slots;
             self.partial.insert(
                 key,
                 Partial {
@@ -225,11 +290,12 @@ impl Reassembler {
                     checksum: chunk.checksum,
                     parts: vec![None; usize::from(chunk.count)],
                     received: 0,
-                    started: now,
+                    held: slots,
+                    active: now,
                 },
             );
         }
-        let Some(p) = self.partial.get_mut(&key) else {
+        let Some(p) = self.partial.get(&key) else {
             return Err(ProtocolError::Malformed("lost partial message".into()));
         };
         if p.count != chunk.count || p.total_len != chunk.total_len || p.checksum != chunk.checksum
@@ -238,10 +304,19 @@ impl Reassembler {
                 "chunk does not belong to the message with its id".into(),
             ));
         }
-        let slot = &mut p.parts[usize::from(chunk.index)];
-        if slot.is_none() {
-            *slot = Some(chunk.data);
+        let new = p.parts[usize::from(chunk.index)].is_none();
+        if new {
+            self.make_room(key, chunk.data.len())?;
+        }
+        let Some(p) = self.partial.get_mut(&key) else {
+            return Err(ProtocolError::Malformed("lost partial message".into()));
+        };
+        if new {
+            p.held += chunk.data.len();
+            self.bytes += chunk.data.len();
+            p.parts[usize::from(chunk.index)] = Some(chunk.data);
             p.received += 1;
+            p.active = now;
         }
         if p.received < p.count {
             let missing = p
@@ -256,7 +331,7 @@ impl Reassembler {
         let Some(p) = self.partial.remove(&key) else {
             return Err(ProtocolError::Malformed("lost partial message".into()));
         };
-        self.bytes -= p.total_len as usize;
+        self.bytes -= p.held;
         let whole: Vec<u8> = p.parts.into_iter().flatten().flatten().collect();
         if checksum(&whole) != p.checksum {
             self.dropped += 1;
@@ -317,23 +392,89 @@ mod tests {
         });
         let now = Instant::now();
         let a = split(1, &vec![0u8; 6000]).unwrap();
-        let b = split(2, &vec![0u8; 6000]).unwrap();
-        r.add(9, a[0].clone(), now).unwrap();
-        assert!(
-            r.add(9, b[0].clone(), now).is_err(),
-            "over the memory bound"
-        );
-        assert!(
-            r.add(9, split(3, &vec![0u8; 9000]).unwrap()[0].clone(), now)
-                .is_err(),
-            "too large"
+        for c in &a[..5] {
+            r.add(9, c.clone(), now).unwrap();
+        }
+        assert!(r.held_bytes() >= 5 * CHUNK_DATA && r.held_bytes() <= r.limits.max_bytes);
+        assert_eq!(
+            r.add(9, split(3, &vec![0u8; 9000]).unwrap()[0].clone(), now),
+            Err(ProtocolError::TooLarge {
+                bytes: 9000,
+                limit: 8000
+            }),
+            "too large, with the figures"
         );
         r.expire(now + Duration::from_secs(2));
         assert_eq!(r.held_bytes(), 0);
+        assert_eq!(r.dropped, 1);
+    }
+
+    #[test]
+    fn forged_first_chunks_claiming_the_maximum_cannot_starve_a_real_push() {
+        // The default budget is four maximal messages. Five senders each
+        // send only the first chunk of a message claiming 1 MiB: that
+        // reserves nothing but what arrived, and a real push of 600 kB
+        // from a sixth completes at once.
+        let mut r = Reassembler::default();
+        let now = Instant::now();
+        for s in 0..5u64 {
+            let forged = Chunk {
+                msg_id: 1,
+                index: 0,
+                count: (MAX_MESSAGE / CHUNK_DATA) as u16,
+                total_len: MAX_MESSAGE as u32,
+                checksum: [0; 32],
+                data: vec![0; CHUNK_DATA],
+            };
+            r.add(100 + s, forged, now).unwrap();
+        }
+        let msg: Vec<u8> = (0..600_000u32).map(|i| (i % 253) as u8).collect();
+        let mut done = None;
+        for c in split(7, &msg).unwrap() {
+            if let Progress::Complete(m) = r.add(1, c, now).unwrap() {
+                done = Some(m);
+            }
+        }
+        assert_eq!(done.unwrap(), msg);
+    }
+
+    #[test]
+    fn one_sender_holds_at_most_one_message_and_idle_partials_make_room() {
+        let mut r = Reassembler::default();
+        let t0 = Instant::now();
+        // A greedy sender streams almost-complete messages without ever
+        // finishing one: it keeps at most one message's worth.
+        for id in 0..6u64 {
+            let chunks = split(id, &vec![id as u8; MAX_MESSAGE]).unwrap();
+            let n = chunks.len();
+            for c in chunks.into_iter().take(n - 1) {
+                r.add(66, c, t0).unwrap();
+            }
+        }
+        let own = r.held_bytes();
         assert!(
-            r.add(9, b[0].clone(), now + Duration::from_secs(2)).is_ok(),
-            "room again"
+            own <= MAX_MESSAGE + SLOT_BYTES * usize::from(u16::MAX),
+            "one sender holds {own}"
         );
+        // Three more stalled senders fill the rest of the budget ...
+        for s in 0..3u64 {
+            let chunks = split(1, &vec![1u8; MAX_MESSAGE]).unwrap();
+            let n = chunks.len();
+            for c in chunks.into_iter().take(n - 1) {
+                r.add(200 + s, c, t0).unwrap();
+            }
+        }
+        assert!(r.held_bytes() <= r.limits.max_bytes);
+        // ... and a whole new push a moment later still completes: the
+        // partials idle longest make room.
+        let later = t0 + Duration::from_millis(500);
+        let msg = vec![5u8; MAX_MESSAGE];
+        let mut done = false;
+        for c in split(9, &msg).unwrap() {
+            done |= matches!(r.add(1, c, later).unwrap(), Progress::Complete(_));
+        }
+        assert!(done);
+        assert!(r.held_bytes() <= r.limits.max_bytes);
     }
 
     #[test]

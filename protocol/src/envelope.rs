@@ -8,23 +8,24 @@
 //! | 6 | flags: bit 0 = HMAC tag present |
 //! | 7 | reserved, 0 |
 //! | 8..16 | sender id (random per endpoint) |
-//! | 16..24 | counter (per sender, increasing) |
-//! | 24..26 | payload length n |
-//! | 26..26+n | payload |
+//! | 16..24 | session (see [`crate::session`]; 0 only on a studio's hello) |
+//! | 24..32 | counter (per sender, increasing) |
+//! | 32..34 | payload length n |
+//! | 34..34+n | payload |
 //! | +32 | HMAC-SHA256 over everything before it (when flagged) |
 //!
 //! Nothing may follow; the whole datagram is at most [`crate::MAX_DATAGRAM`].
-
-use std::collections::HashMap;
+//! The opener checks layout and tag only; which counters and sessions are
+//! fresh is decided by the receiver's session table or replay guard.
 
 use hmac::{Hmac, KeyInit, Mac};
 use sha2::Sha256;
 
-use crate::auth::{ReplayWindow, TeamKey, random_u64};
+use crate::auth::{TeamKey, random_u64};
 use crate::{MAX_DATAGRAM, VERSION};
 
 pub const MAGIC: [u8; 4] = *b"TCSP";
-pub const HEADER_LEN: usize = 26;
+pub const HEADER_LEN: usize = 34;
 pub const TAG_LEN: usize = 32;
 /// The most payload one datagram can carry with a tag.
 pub const MAX_PAYLOAD: usize = MAX_DATAGRAM - HEADER_LEN - TAG_LEN;
@@ -59,6 +60,12 @@ pub enum ProtocolError {
     BadMac,
     #[error("replayed or too old (counter {0})")]
     Replayed(u64),
+    #[error("no such session (the robot restarted or forgot this studio): say hello again")]
+    UnknownSession,
+    #[error("only a hello may come without a session")]
+    SessionRequired,
+    #[error("too large: {}, limit {}", crate::human_bytes(*bytes), crate::human_bytes(*limit))]
+    TooLarge { bytes: u64, limit: u64 },
     #[error("malformed message: {0}")]
     Malformed(String),
 }
@@ -94,8 +101,13 @@ impl Sealer {
         self.sender
     }
 
-    /// One datagram around `payload` (at most [`MAX_PAYLOAD`] bytes).
-    pub fn seal(&mut self, kind: Kind, payload: &[u8]) -> Result<Vec<u8>, ProtocolError> {
+    /// One datagram of `session` around `payload` (at most [`MAX_PAYLOAD`] bytes).
+    pub fn seal(
+        &mut self,
+        kind: Kind,
+        session: u64,
+        payload: &[u8],
+    ) -> Result<Vec<u8>, ProtocolError> {
         let total = HEADER_LEN + payload.len() + if self.key.is_some() { TAG_LEN } else { 0 };
         if total > MAX_DATAGRAM {
             return Err(ProtocolError::Oversized(total));
@@ -108,6 +120,7 @@ impl Sealer {
         d.push(u8::from(self.key.is_some()));
         d.push(0);
         d.extend_from_slice(&self.sender.to_le_bytes());
+        d.extend_from_slice(&session.to_le_bytes());
         d.extend_from_slice(&self.counter.to_le_bytes());
         d.extend_from_slice(&(payload.len() as u16).to_le_bytes());
         d.extend_from_slice(payload);
@@ -124,29 +137,31 @@ impl Sealer {
 pub struct Opened {
     pub kind: Kind,
     pub sender: u64,
+    pub session: u64,
     pub counter: u64,
     pub payload: Vec<u8>,
 }
 
-/// A datagram's fields: kind, sender, counter, payload, tag.
-pub type Parsed<'a> = (Kind, u64, u64, &'a [u8], Option<&'a [u8]>);
+/// A datagram's fields, unchecked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Parsed<'a> {
+    pub kind: Kind,
+    pub sender: u64,
+    pub session: u64,
+    pub counter: u64,
+    pub payload: &'a [u8],
+    pub tag: Option<&'a [u8]>,
+}
 
-/// Checks datagrams: layout, version, tag, replay window per sender.
+/// Checks datagrams: layout, version, tag.
 #[derive(Debug)]
 pub struct Opener {
     key: Option<TeamKey>,
-    windows: HashMap<u64, ReplayWindow>,
 }
-
-/// Senders remembered for replay protection (the oldest are forgotten).
-const MAX_SENDERS: usize = 256;
 
 impl Opener {
     pub fn new(key: Option<TeamKey>) -> Self {
-        Self {
-            key,
-            windows: HashMap::new(),
-        }
+        Self { key }
     }
 
     /// Parse without checking the tag or the counter (for tests and tools).
@@ -178,8 +193,9 @@ impl Opener {
             u64::from_le_bytes(b)
         };
         let sender = u64_at(8);
-        let counter = u64_at(16);
-        let n = usize::from(u16::from_le_bytes([d[24], d[25]]));
+        let session = u64_at(16);
+        let counter = u64_at(24);
+        let n = usize::from(u16::from_le_bytes([d[32], d[33]]));
         let end = HEADER_LEN + n;
         let total = end + if tagged { TAG_LEN } else { 0 };
         if d.len() < total {
@@ -188,14 +204,20 @@ impl Opener {
         if d.len() > total {
             return Err(ProtocolError::TrailingBytes(d.len() - total));
         }
-        let tag = tagged.then(|| &d[end..total]);
-        Ok((kind, sender, counter, &d[HEADER_LEN..end], tag))
+        Ok(Parsed {
+            kind,
+            sender,
+            session,
+            counter,
+            payload: &d[HEADER_LEN..end],
+            tag: tagged.then(|| &d[end..total]),
+        })
     }
 
-    /// Check a datagram fully and record its counter.
-    pub fn open(&mut self, d: &[u8]) -> Result<Opened, ProtocolError> {
-        let (kind, sender, counter, payload, t) = Self::parse(d)?;
-        match (&self.key, t) {
+    /// Check a datagram's layout and tag (not whether it is fresh).
+    pub fn open(&self, d: &[u8]) -> Result<Opened, ProtocolError> {
+        let p = Self::parse(d)?;
+        match (&self.key, p.tag) {
             (Some(_), None) => return Err(ProtocolError::Unauthenticated),
             (None, Some(_)) => return Err(ProtocolError::UnexpectedTag),
             (Some(key), Some(t)) => {
@@ -206,22 +228,12 @@ impl Opener {
             }
             (None, None) => {}
         }
-        let window = self.windows.get(&sender).copied().unwrap_or_default();
-        if !window.check(counter) {
-            return Err(ProtocolError::Replayed(counter));
-        }
-        if !self.windows.contains_key(&sender) && self.windows.len() >= MAX_SENDERS {
-            // Forget an arbitrary old sender; it only re-opens its own window.
-            if let Some(&k) = self.windows.keys().next() {
-                self.windows.remove(&k);
-            }
-        }
-        self.windows.entry(sender).or_default().accept(counter);
         Ok(Opened {
-            kind,
-            sender,
-            counter,
-            payload: payload.to_vec(),
+            kind: p.kind,
+            sender: p.sender,
+            session: p.session,
+            counter: p.counter,
+            payload: p.payload.to_vec(),
         })
     }
 }
@@ -237,15 +249,16 @@ mod tests {
     #[test]
     fn sealed_datagrams_open() {
         let mut s = Sealer::new(Some(key()));
-        let mut o = Opener::new(Some(key()));
-        let d = s.seal(Kind::Message, b"{\"type\":\"ping\"}").unwrap();
+        let o = Opener::new(Some(key()));
+        let d = s.seal(Kind::Message, 7, b"{\"type\":\"ping\"}").unwrap();
         let opened = o.open(&d).unwrap();
         assert_eq!(opened.payload, b"{\"type\":\"ping\"}");
         assert_eq!(opened.sender, s.sender());
+        assert_eq!((opened.session, opened.counter), (7, 1));
         let mut s = Sealer::new(None);
-        let mut o = Opener::new(None);
+        let o = Opener::new(None);
         assert_eq!(
-            o.open(&s.seal(Kind::Chunk, b"x").unwrap()).unwrap().kind,
+            o.open(&s.seal(Kind::Chunk, 1, b"x").unwrap()).unwrap().kind,
             Kind::Chunk
         );
     }
@@ -253,8 +266,8 @@ mod tests {
     #[test]
     fn every_rejection_path_rejects() {
         let mut s = Sealer::new(Some(key()));
-        let good = s.seal(Kind::Message, b"hello").unwrap();
-        let mut o = Opener::new(Some(key()));
+        let good = s.seal(Kind::Message, 3, b"hello").unwrap();
+        let o = Opener::new(Some(key()));
         // Wrong version.
         let mut v = good.clone();
         v[4] = VERSION + 1;
@@ -287,12 +300,12 @@ mod tests {
         a[HEADER_LEN] ^= 1;
         assert_eq!(o.open(&a), Err(ProtocolError::BadMac));
         // Wrong key.
-        let mut other = Opener::new(Some(TeamKey::from_text("another key entirely")));
+        let other = Opener::new(Some(TeamKey::from_text("another key entirely")));
         assert_eq!(other.open(&good), Err(ProtocolError::BadMac));
         // Missing tag with a key configured, and a tag without a key.
         let mut plain = Sealer::new(None);
         assert_eq!(
-            o.open(&plain.seal(Kind::Message, b"x").unwrap()),
+            o.open(&plain.seal(Kind::Message, 3, b"x").unwrap()),
             Err(ProtocolError::Unauthenticated)
         );
         assert_eq!(
@@ -303,17 +316,20 @@ mod tests {
         let mut k = good.clone();
         k[5] = 9;
         assert_eq!(o.open(&k), Err(ProtocolError::BadKind(9)));
-        // Finally the good one opens, once.
-        assert!(o.open(&good).is_ok());
-        assert_eq!(o.open(&good), Err(ProtocolError::Replayed(1)));
+        // The session is inside the tag: changing it is an alteration.
+        let mut sess = good.clone();
+        sess[16] ^= 1;
+        assert_eq!(o.open(&sess), Err(ProtocolError::BadMac));
+        // Finally the good one opens (freshness is the session table's job).
+        assert_eq!(o.open(&good).unwrap().session, 3);
     }
 
     #[test]
     fn payloads_that_do_not_fit_are_refused_when_sealing() {
         let mut s = Sealer::new(Some(key()));
-        assert!(s.seal(Kind::Message, &vec![0; MAX_PAYLOAD]).is_ok());
+        assert!(s.seal(Kind::Message, 1, &vec![0; MAX_PAYLOAD]).is_ok());
         assert!(matches!(
-            s.seal(Kind::Message, &vec![0; MAX_PAYLOAD + 1]),
+            s.seal(Kind::Message, 1, &vec![0; MAX_PAYLOAD + 1]),
             Err(ProtocolError::Oversized(_))
         ));
     }

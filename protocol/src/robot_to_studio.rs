@@ -63,6 +63,17 @@ pub enum Message {
         /// The HFSM the robot runs, if any.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         hfsm: Option<String>,
+        /// The session the studio's datagrams carry from now on.
+        session: u64,
+    },
+    /// The robot holds no session for the datagram's sender and number
+    /// (it restarted, or forgot the studio among many): say hello again.
+    /// Sent with session 0; it only ever causes a new hello.
+    UnknownSession,
+    /// A chunked message the robot will not reassemble (too large).
+    ChunkRefused {
+        msg_id: u64,
+        reason: String,
     },
     /// The robot will not talk (incompatible version, not allowed).
     Refused {

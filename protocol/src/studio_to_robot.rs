@@ -70,11 +70,15 @@ impl Default for Include {
 #[serde(tag = "type", rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum Message {
-    /// Start of a conversation: the robot answers with its own hello, or
-    /// refuses an incompatible version.
+    /// Start of a conversation (the only message sent with session 0):
+    /// the robot answers with its own hello, sealed with `nonce` and naming
+    /// the session for the studio's next datagrams, or refuses an
+    /// incompatible version.
     Hello {
         version: u8,
         client: String,
+        /// The studio's random session nonce (not 0).
+        nonce: u64,
     },
     /// Telemetry at `rate_hz` (at most the control rate) for ~10 s; renew
     /// to keep it flowing.

@@ -52,10 +52,11 @@ fn s2r_samples() -> Vec<(s2r::Message, &'static str)> {
     vec![
         (
             s2r::Message::Hello {
-                version: 1,
+                version: 2,
                 client: "studio".into(),
+                nonce: 77,
             },
-            r#"{"type":"hello","version":1,"client":"studio"}"#,
+            r#"{"type":"hello","version":2,"client":"studio","nonce":77}"#,
         ),
         (
             s2r::Message::Subscribe {
@@ -125,8 +126,14 @@ fn r2s_samples() -> Vec<(r2s::Message, String)> {
                 script_cache: "bytecode".into(),
                 scripts: vec![ScriptInfo { name: "go2ball".into(), hash: "00ff00ff00ff00ff".into(), bytes: 1200 }],
                 hfsm: None,
+                session: 5,
             },
-            r#"{"type":"hello","version":1,"robot_id":0,"team":"home","player":2,"script_cache":"bytecode","scripts":[{"name":"go2ball","hash":"00ff00ff00ff00ff","bytes":1200}]}"#.into(),
+            r#"{"type":"hello","version":1,"robot_id":0,"team":"home","player":2,"script_cache":"bytecode","scripts":[{"name":"go2ball","hash":"00ff00ff00ff00ff","bytes":1200}],"session":5}"#.into(),
+        ),
+        (r2s::Message::UnknownSession, r#"{"type":"unknown_session"}"#.into()),
+        (
+            r2s::Message::ChunkRefused { msg_id: 4, reason: "too large: 1.1 MB, limit 1 MiB".into() },
+            r#"{"type":"chunk_refused","msg_id":4,"reason":"too large: 1.1 MB, limit 1 MiB"}"#.into(),
         ),
         (r2s::Message::Refused { reason: "protocol version 2".into() }, r#"{"type":"refused","reason":"protocol version 2"}"#.into()),
         (r2s::Message::Ack { request: 3, message: "lookball v2 in place".into() }, r#"{"type":"ack","request":3,"message":"lookball v2 in place"}"#.into()),
@@ -208,7 +215,13 @@ fn arb_s2r() -> impl Strategy<Value = s2r::Message> {
     let name = "[a-z][a-z0-9_]{0,15}";
     let text = "\\PC{0,200}";
     prop_oneof![
-        (any::<u8>(), text).prop_map(|(version, client)| s2r::Message::Hello { version, client }),
+        (any::<u8>(), text, any::<u64>()).prop_map(|(version, client, nonce)| {
+            s2r::Message::Hello {
+                version,
+                client,
+                nonce,
+            }
+        }),
         (0.0f64..100.0, any::<bool>(), any::<bool>(), any::<bool>()).prop_map(
             |(rate_hz, tree, transitions, log)| s2r::Message::Subscribe {
                 rate_hz,
@@ -260,8 +273,12 @@ fn arb_r2s() -> impl Strategy<Value = r2s::Message> {
                     bytes: 1
                 }],
                 hfsm: Some("attacker".into()),
+                session: u64::from(robot_id) << 20,
             }
         ),
+        Just(r2s::Message::UnknownSession),
+        (any::<u64>(), text)
+            .prop_map(|(msg_id, reason)| r2s::Message::ChunkRefused { msg_id, reason }),
         text.prop_map(|reason| r2s::Message::Refused { reason }),
         (any::<u64>(), text).prop_map(|(request, message)| r2s::Message::Ack { request, message }),
         (any::<u64>(), proptest::option::of(any::<u32>()), text).prop_map(
@@ -335,7 +352,7 @@ proptest! {
     fn any_message_survives_envelope_and_chunking(m in arb_s2r(), pad in 0usize..5000) {
         let key = TeamKey::from_text("the team key of the test");
         let mut sealer = Sealer::new(Some(key.clone()));
-        let mut opener = Opener::new(Some(key));
+        let opener = Opener::new(Some(key));
         let mut bytes = s2r::encode(&m);
         // Pad through the source so messages of every size go through chunking.
         if let s2r::Message::PushScript { request, kind, name, source } = &m {
@@ -345,7 +362,7 @@ proptest! {
         let mut r = Reassembler::default();
         let mut out = None;
         for c in chunks {
-            let d = sealer.seal(Kind::Chunk, &c.encode()).unwrap();
+            let d = sealer.seal(Kind::Chunk, 9, &c.encode()).unwrap();
             prop_assert!(d.len() <= MAX_DATAGRAM);
             let opened = opener.open(&d).unwrap();
             if let Progress::Complete(b) = r.add(opened.sender, Chunk::decode(&opened.payload).unwrap(), std::time::Instant::now()).unwrap() {

@@ -248,7 +248,7 @@ impl Controller {
         &mut self,
         name: &str,
         source: &str,
-        project: &str,
+        project: &crate::lua::scripts::PushedProject,
     ) -> Result<(u32, String), ScriptError> {
         let host = self.home_host(name)?;
         let (version, path) = host.replace_project(name, source, project)?;

@@ -753,7 +753,7 @@ pub fn apply_command(controller: &mut Controller, cmd: CommandKind) -> Result<St
             Err(e) => Err(Rejection {
                 file: Some(format!("{name}.hfsm.json")),
                 line: e.line,
-                column: None,
+                column: e.column,
                 message: e.message,
             }),
         },

@@ -3,18 +3,24 @@
 //! robot answers; large messages go as chunks and only the chunks the robot
 //! reports missing are sent again. Telemetry and log lines that arrive
 //! meanwhile are kept for [`Client::next_event`].
+//!
+//! The client draws a session nonce of its own and learns the robot's
+//! session number from the hello (see `protocol::session`); it admits only
+//! datagrams sealed with its nonce, and when the robot says it does not
+//! know the session (it restarted) the client says hello again by itself.
 
 use std::collections::{BTreeSet, VecDeque};
 use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
 
-use protocol::chunk::{Reassembler, ReassemblyLimits, split};
-use protocol::envelope::{Kind, MAX_PAYLOAD, Opener, ProtocolError, Sealer};
+use protocol::chunk::{MAX_MESSAGE, Reassembler, ReassemblyLimits, split};
+use protocol::envelope::{Kind, MAX_PAYLOAD, Opened, Opener, ProtocolError, Sealer};
 use protocol::robot_to_studio::{self as r2s, LogLine, Rejection, ScriptInfo};
+use protocol::session::nonce;
 use protocol::studio_to_robot::{self as s2r, Include, ScriptKind};
 use protocol::telemetry::TelemetryFrame;
 use protocol::transfer::{Inbox, Received};
-use protocol::{TeamKey, VERSION};
+use protocol::{ReplayGuard, TeamKey, VERSION};
 
 /// What went wrong talking to a robot.
 #[derive(Debug, thiserror::Error)]
@@ -90,6 +96,11 @@ pub struct Client {
     robot: SocketAddr,
     sealer: Sealer,
     inbox: Inbox,
+    guard: ReplayGuard,
+    /// This client's session nonce: what the robot's datagrams carry.
+    nonce: u64,
+    /// The robot's number for the session, once the hello is answered.
+    session: Option<u64>,
     next_request: u64,
     next_msg_id: u64,
     events: VecDeque<Event>,
@@ -99,6 +110,25 @@ pub struct Client {
 
 /// Kept unasked events, at most.
 const MAX_EVENTS: usize = 512;
+
+/// How long a renewal waits for a new hello after the robot restarted.
+const REHELLO: Duration = Duration::from_millis(300);
+
+/// Admission of a robot's datagram: sealed with this client's nonce and
+/// fresh, or a bare message outside any session (only an "unknown
+/// session" notice is taken from those).
+fn admit(guard: &mut ReplayGuard, nonce: u64, o: &Opened) -> Result<(), ProtocolError> {
+    if o.session == 0 && o.kind != Kind::Message {
+        return Err(ProtocolError::SessionRequired);
+    }
+    if o.session != 0 && o.session != nonce {
+        return Err(ProtocolError::UnknownSession);
+    }
+    if !guard.admit(o.sender, o.counter) {
+        return Err(ProtocolError::Replayed(o.counter));
+    }
+    Ok(())
+}
 
 impl Client {
     /// A client for the robot at `robot` (nothing is sent yet).
@@ -126,6 +156,9 @@ impl Client {
                 Opener::new(key),
                 Reassembler::new(ReassemblyLimits::default()),
             ),
+            guard: ReplayGuard::default(),
+            nonce: nonce(),
+            session: None,
             next_request: 1,
             next_msg_id: 1,
             events: VecDeque::new(),
@@ -177,7 +210,19 @@ impl Client {
             };
             self.stats.datagrams += 1;
             let datagram = self.buf[..n].to_vec();
-            match self.inbox.receive(&datagram, Instant::now()) {
+            let (guard, mine) = (&mut self.guard, self.nonce);
+            let admit = |o: &Opened| admit(guard, mine, o);
+            match self.inbox.receive(&datagram, Instant::now(), admit) {
+                Ok(Received::Message {
+                    bytes, session: 0, ..
+                }) => match r2s::decode(&bytes) {
+                    // All a robot says outside a session: it lost ours.
+                    Ok(r2s::Message::UnknownSession) => {
+                        self.session = None;
+                        return Ok(Some(r2s::Message::UnknownSession));
+                    }
+                    _ => self.stats.dropped += 1,
+                },
                 Ok(Received::Message { bytes, .. }) => match r2s::decode(&bytes) {
                     Ok(r2s::Message::Telemetry(frame)) => {
                         self.queue(Event::Telemetry {
@@ -220,6 +265,13 @@ impl Client {
         let request = self.next_request;
         self.next_request += 1;
         let bytes = s2r::encode(&make(request));
+        if bytes.len() > MAX_MESSAGE {
+            return Err(ProtocolError::TooLarge {
+                bytes: bytes.len() as u64,
+                limit: MAX_MESSAGE as u64,
+            }
+            .into());
+        }
         let msg_id = self.next_msg_id;
         self.next_msg_id += 1;
         let chunks = if bytes.len() > MAX_PAYLOAD {
@@ -236,16 +288,17 @@ impl Client {
         let mut wait = Duration::from_millis(30);
         let mut attempts = 0;
         loop {
+            let session = self.session_or_hello(deadline)?;
             match &chunks {
                 None => {
-                    let d = self.sealer.seal(Kind::Message, &bytes)?;
+                    let d = self.sealer.seal(Kind::Message, session, &bytes)?;
                     self.send_raw(&d);
                 }
                 Some(cs) => {
                     for &i in &missing {
-                        let d = self
-                            .sealer
-                            .seal(Kind::Chunk, &cs[usize::from(i)].encode())?;
+                        let d =
+                            self.sealer
+                                .seal(Kind::Chunk, session, &cs[usize::from(i)].encode())?;
                         self.send_raw(&d);
                     }
                 }
@@ -268,6 +321,19 @@ impl Client {
                         progress |= fewer;
                     }
                     r2s::Message::Refused { reason } => return Err(LinkError::Refused(reason)),
+                    r2s::Message::ChunkRefused { msg_id: id, reason } if id == msg_id => {
+                        return Err(LinkError::Refused(reason));
+                    }
+                    // The robot restarted: the next round says hello again
+                    // and sends everything (the robot lost the chunks too).
+                    r2s::Message::UnknownSession => {
+                        missing = chunks
+                            .as_ref()
+                            .map(|c| (0..c.len() as u16).collect())
+                            .unwrap_or_default();
+                        progress = true;
+                        break;
+                    }
                     r2s::Message::Reject {
                         request: r,
                         rejection,
@@ -294,18 +360,30 @@ impl Client {
         }
     }
 
-    /// The handshake.
+    /// The session number, saying hello first when there is none.
+    fn session_or_hello(&mut self, deadline: Instant) -> Result<u64, LinkError> {
+        if let Some(s) = self.session {
+            return Ok(s);
+        }
+        let left = deadline.saturating_duration_since(Instant::now());
+        self.hello(left.max(Duration::from_millis(50)))?;
+        self.session
+            .ok_or_else(|| LinkError::Unexpected("no session after hello".into()))
+    }
+
+    /// The handshake: opens (or renews) this client's session.
     pub fn hello(&mut self, timeout: Duration) -> Result<RobotHello, LinkError> {
         let hello = s2r::encode(&s2r::Message::Hello {
             version: VERSION,
             client: "studio".into(),
+            nonce: self.nonce,
         });
         let start = Instant::now();
         let deadline = start + timeout;
         let mut wait = Duration::from_millis(50);
         let mut attempts = 0;
         while Instant::now() < deadline {
-            let d = self.sealer.seal(Kind::Message, &hello)?;
+            let d = self.sealer.seal(Kind::Message, 0, &hello)?;
             self.send_raw(&d);
             attempts += 1;
             let round_end = (Instant::now() + wait).min(deadline);
@@ -318,8 +396,10 @@ impl Client {
                         script_cache,
                         scripts,
                         hfsm,
+                        session,
                         ..
                     } => {
+                        self.session = Some(session);
                         return Ok(RobotHello {
                             robot_id,
                             team,
@@ -439,10 +519,18 @@ impl Client {
         Ok(start.elapsed())
     }
 
-    /// Ask for telemetry (fire and forget; renew every few seconds).
+    /// Ask for telemetry (fire and forget; renew every few seconds). After
+    /// the robot restarted this says hello again first; a robot that does
+    /// not answer yet is retried at the next renewal.
     pub fn subscribe(&mut self, rate_hz: f64, include: Include) -> Result<(), LinkError> {
+        let session = match self.session_or_hello(Instant::now() + REHELLO) {
+            Ok(s) => s,
+            Err(LinkError::Timeout { .. }) => return Ok(()),
+            Err(e) => return Err(e),
+        };
         let d = self.sealer.seal(
             Kind::Message,
+            session,
             &s2r::encode(&s2r::Message::Subscribe { rate_hz, include }),
         )?;
         self.send_raw(&d);
@@ -450,9 +538,14 @@ impl Client {
     }
 
     pub fn unsubscribe(&mut self) -> Result<(), LinkError> {
-        let d = self
-            .sealer
-            .seal(Kind::Message, &s2r::encode(&s2r::Message::Unsubscribe))?;
+        let Some(session) = self.session else {
+            return Ok(());
+        };
+        let d = self.sealer.seal(
+            Kind::Message,
+            session,
+            &s2r::encode(&s2r::Message::Unsubscribe),
+        )?;
         self.send_raw(&d);
         Ok(())
     }

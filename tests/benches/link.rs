@@ -104,6 +104,7 @@ fn telemetry(c: &mut Criterion) {
     let sample = sealer
         .seal(
             Kind::Message,
+            1,
             &r2s::encode(&r2s::Message::Telemetry(Box::new(frame))),
         )
         .expect("fits");
@@ -119,27 +120,30 @@ fn telemetry(c: &mut Criterion) {
             sealer
                 .seal(
                     Kind::Message,
+                    1,
                     &r2s::encode(&r2s::Message::Telemetry(Box::new(f))),
                 )
                 .expect("fits")
         });
     });
-    let mut opener = Opener::new(Some(protocol::TeamKey::from_text(
+    let opener = Opener::new(Some(protocol::TeamKey::from_text(
         "a key for the telemetry bench",
     )));
     let mut resealer = Sealer::new(Some(protocol::TeamKey::from_text(
         "a key for the telemetry bench",
     )));
-    let payload = Opener::parse(&sample).expect("parses").3.to_vec();
+    let payload = Opener::parse(&sample).expect("parses").payload.to_vec();
+    let mut guard = protocol::ReplayGuard::default();
     group.bench_function("decode_frame", |b| {
         b.iter_custom(|iters| {
             // Fresh counters: each datagram must pass the replay window.
             let datagrams: Vec<Vec<u8>> = (0..iters)
-                .map(|_| resealer.seal(Kind::Message, &payload).expect("seal"))
+                .map(|_| resealer.seal(Kind::Message, 1, &payload).expect("seal"))
                 .collect();
             let start = Instant::now();
             for d in &datagrams {
                 let opened = opener.open(d).expect("opens");
+                assert!(guard.admit(opened.sender, opened.counter), "fresh");
                 if let r2s::Message::Telemetry(f) = r2s::decode(&opened.payload).expect("decodes") {
                     std::hint::black_box(TelemetryView::from(f.as_ref()));
                 }

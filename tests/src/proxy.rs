@@ -1,10 +1,11 @@
 //! A lossy UDP proxy between a studio and a robot, for tests: it drops,
 //! duplicates, reorders and truncates datagrams in both directions, with
-//! seeded randomness.
+//! seeded randomness, and keeps what the studio sent (as an eavesdropper
+//! would, to replay it).
 
 use std::net::{SocketAddr, UdpSocket};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
@@ -53,6 +54,8 @@ pub struct Proxy {
     stop: Arc<AtomicBool>,
     thread: Option<JoinHandle<()>>,
     pub stats: Arc<ProxyStats>,
+    /// Every datagram the studio side sent, as received.
+    pub captured: Arc<Mutex<Vec<Vec<u8>>>>,
 }
 
 impl Proxy {
@@ -63,7 +66,8 @@ impl Proxy {
         let addr = socket.local_addr()?;
         let stop = Arc::new(AtomicBool::new(false));
         let stats = Arc::new(ProxyStats::default());
-        let (s, st) = (Arc::clone(&stop), Arc::clone(&stats));
+        let captured = Arc::new(Mutex::new(Vec::new()));
+        let (s, st, cap) = (Arc::clone(&stop), Arc::clone(&stats), Arc::clone(&captured));
         let thread = std::thread::spawn(move || {
             let mut rng = Rng::new(faults.seed);
             let mut client: Option<SocketAddr> = None;
@@ -80,6 +84,9 @@ impl Proxy {
                     }
                 } else {
                     client = Some(from);
+                    if let Ok(mut c) = cap.lock() {
+                        c.push(buf[..n].to_vec());
+                    }
                     robot
                 };
                 let mut d = buf[..n].to_vec();
@@ -110,11 +117,17 @@ impl Proxy {
             stop,
             thread: Some(thread),
             stats,
+            captured,
         })
     }
 
     pub fn addr(&self) -> SocketAddr {
         self.addr
+    }
+
+    /// What the studio side sent so far.
+    pub fn captured(&self) -> Vec<Vec<u8>> {
+        self.captured.lock().map(|c| c.clone()).unwrap_or_default()
     }
 }
 

@@ -22,9 +22,20 @@ pub struct RobotThread {
 impl RobotThread {
     /// Start a robot running `behavior` in real time (100 ms cycles).
     pub fn start(tag: &str, behavior: &str, key: Option<TeamKey>) -> RobotThread {
+        Self::start_at(tag, behavior, key, SocketAddr::from(([127, 0, 0, 1], 0)))
+    }
+
+    /// The same, listening at `listen` (to restart a robot where it was).
+    pub fn start_at(
+        tag: &str,
+        behavior: &str,
+        key: Option<TeamKey>,
+        listen: SocketAddr,
+    ) -> RobotThread {
         let robot = EmbeddedRobot::start(EmbeddedConfig {
             behavior: behavior.to_owned(),
             key,
+            listen,
             ..EmbeddedConfig::loopback(&format!("e2e-{tag}"), &workspace_behaviors())
         })
         .expect("robot starts");

@@ -255,29 +255,35 @@ fn keys_are_required_checked_and_never_replayable() {
         T,
     )
     .unwrap();
-    // A captured datagram replayed: refused.
+    // A datagram sealed with the key but outside any session: refused
+    // (replays across sessions and restarts: tests/link_replay.rs).
     let mut sealer = protocol::Sealer::new(Some(key));
     let stop = protocol::studio_to_robot::encode(&protocol::studio_to_robot::Message::Stop {
         request: 99,
     });
-    let d = sealer.seal(protocol::Kind::Message, &stop).unwrap();
-    let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
-    s.send_to(&d, robot.addr).unwrap();
-    std::thread::sleep(Duration::from_millis(300));
     let before = robot
         .stats()
         .drops
         .load(std::sync::atomic::Ordering::Relaxed);
-    s.send_to(&d, robot.addr).unwrap();
-    std::thread::sleep(Duration::from_millis(300));
-    assert!(
-        robot
-            .stats()
-            .drops
-            .load(std::sync::atomic::Ordering::Relaxed)
-            > before,
-        "the replay was dropped and counted"
-    );
+    let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    for session in [0, 12345] {
+        let d = sealer
+            .seal(protocol::Kind::Message, session, &stop)
+            .unwrap();
+        s.send_to(&d, robot.addr).unwrap();
+    }
+    let end = Instant::now() + Duration::from_secs(3);
+    while robot
+        .stats()
+        .drops
+        .load(std::sync::atomic::Ordering::Relaxed)
+        < before + 2
+    {
+        assert!(Instant::now() < end, "both refused and counted");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let f = until_frame(&mut c, Duration::from_secs(2), |_| true);
+    assert!(!f.stopped, "the stop was not applied");
 }
 
 #[test]
@@ -341,16 +347,18 @@ fn an_incompatible_studio_is_refused_with_a_clear_message() {
     let hello = protocol::studio_to_robot::encode(&protocol::studio_to_robot::Message::Hello {
         version: 9,
         client: "old".into(),
+        nonce: 42,
     });
     s.send_to(
-        &sealer.seal(protocol::Kind::Message, &hello).unwrap(),
+        &sealer.seal(protocol::Kind::Message, 0, &hello).unwrap(),
         robot.addr,
     )
     .unwrap();
     let mut buf = [0u8; 2048];
     let n = s.recv(&mut buf).unwrap();
-    let mut opener = protocol::Opener::new(None);
+    let opener = protocol::Opener::new(None);
     let opened = opener.open(&buf[..n]).unwrap();
+    assert_eq!(opened.session, 42, "sealed with the studio's nonce");
     match protocol::robot_to_studio::decode(&opened.payload).unwrap() {
         protocol::robot_to_studio::Message::Refused { reason } => {
             assert!(reason.contains("version 9"), "{reason}");

@@ -85,7 +85,7 @@ fn an_error_in_generated_code_names_project_fragment_and_line() {
     assert_eq!(e.kind, ScriptErrorKind::Runtime);
     assert!(
         e.message
-            .contains("t: state Root/A, line 3: attempt to index"),
+            .starts_with("t: state Root/A, line 3: attempt to index"),
         "{}",
         e.message
     );
@@ -156,4 +156,91 @@ fn replacing_the_project_while_running_keeps_the_active_path() {
         assert!(start.elapsed().as_secs() < 5, "no rejection");
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
+}
+
+/// The file (line, column) where `needle` starts in `text`.
+fn find(text: &str, needle: &str) -> (u32, u32) {
+    let at = text.find(needle).expect("in the file");
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let col = before.chars().rev().take_while(|&c| c != '\n').count() + 1;
+    (line as u32, col as u32)
+}
+
+#[test]
+fn runtime_errors_point_into_the_project_file_with_the_state_path() {
+    // A nested machine, written over several lines, with indented code.
+    let doc = json!({
+        "format": "hfsm-project/1", "name": "t", "root": "Root",
+        "machines": [
+            { "name": "Root", "initial": "P", "states": [ { "name": "P", "machine": "Sub" } ], "transitions": [] },
+            { "name": "Sub", "initial": "X",
+              "states": [
+                { "name": "X", "code": "chaos.setBehavior(\"low\")\nif true then\n    local t = nil\n    return t.field\nend" },
+                { "name": "Y", "code": "chaos.setBehavior(\"low\")" } ],
+              "transitions": [
+                { "name": "Never", "from": "Y", "to": "X", "code": "return false" },
+                { "name": "XY", "from": "X", "to": "Y", "priority": 1, "code": "return chaos.getBehaviorInfo().timer >= 200 and\n  (nil) .. 1" } ] }
+        ]
+    });
+    let p = serde_json::to_string_pretty(&doc).unwrap();
+    let mut r = Rig::new(RigOptions {
+        files: &[("low.lua", "chaos.setVlin(100)")],
+        behavior: "",
+        hfsm: Some(("t.hfsm.json", &p)),
+        ..RigOptions::default()
+    });
+    let rec = r.cycle();
+    let e = &rec.errors[0];
+    assert_eq!(e.kind, ScriptErrorKind::Runtime);
+    // Line 4 of X's code, at its first character after the indentation.
+    let want = find(&p, "return t.field");
+    assert_eq!((e.line, e.column), (Some(want.0), Some(want.1)), "{e}");
+    assert!(
+        e.file
+            .as_deref()
+            .is_some_and(|f| f.ends_with("t.hfsm.json")),
+        "{e}"
+    );
+    assert!(
+        e.message
+            .starts_with("t: state Sub/X (at Root/P/X), line 4: attempt to index"),
+        "{}",
+        e.message
+    );
+    assert!(
+        e.to_string()
+            .contains(&format!("t.hfsm.json:{}:{}: t: state", want.0, want.1)),
+        "{e}"
+    );
+    // The guard fails on its second line once the timer reaches 200 ms.
+    let mut recs = r.cycles(3);
+    let e = recs.pop().unwrap().errors.remove(0);
+    let want = find(&p, "(nil) .. 1");
+    assert_eq!((e.line, e.column), (Some(want.0), Some(want.1)), "{e}");
+    assert!(
+        e.message
+            .starts_with("t: transition Sub/XY (from Root/P/X), line 2: attempt to concatenate"),
+        "{}",
+        e.message
+    );
+    // A pushed version (generated off the control loop, as the link does)
+    // is mapped as well: the error moves with the code.
+    let pushed = p.replace(
+        "return chaos.getBehaviorInfo().timer >= 200 and",
+        "local pad = 1\\nreturn chaos.getBehaviorInfo().timer >= 200 and",
+    );
+    assert_ne!(pushed, p);
+    let script = crate::lua::scripts::generate_project("t", "t.hfsm.json", &pushed).unwrap();
+    let project = crate::lua::scripts::PushedProject {
+        json: pushed.clone(),
+        map: script.map.unwrap(),
+    };
+    r.ctl.replace_project("t", &script.lua, &project).unwrap();
+    // The guard still fails, now on its third line, further right.
+    let e = r.cycle().errors.remove(0);
+    let want = find(&pushed, "(nil) .. 1");
+    assert_ne!(want, find(&p, "(nil) .. 1"));
+    assert_eq!((e.line, e.column), (Some(want.0), Some(want.1)), "{e}");
+    assert!(e.message.contains("line 3:"), "{e}");
 }

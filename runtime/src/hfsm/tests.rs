@@ -360,13 +360,15 @@ fn runtime_errors_name_the_fragment_and_its_line() {
     ));
     let r = Runner::new(&p);
     let e = r.step(1).unwrap_err();
+    // The generated file's position stays in front (the robot maps it to
+    // the project file), then the fragment and the line inside it.
     assert!(
-        e.contains("t: state Root/A, line 3: attempt to index"),
+        e.contains("t.lua:") && e.contains(": t: state Root/A, line 3: attempt to index"),
         "{e}"
     );
     let e = r.step(2).unwrap_err();
     assert!(
-        e.contains("t: transition Root/Bad, line 1: attempt to perform arithmetic"),
+        e.contains(": t: transition Root/Bad (from Root/A), line 1: attempt to perform arithmetic"),
         "{e}"
     );
 }

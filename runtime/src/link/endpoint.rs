@@ -3,6 +3,11 @@
 //! subscriptions), commands to the control loop, and telemetry, logs and
 //! replies out. Replies are cached so a repeated request is answered again
 //! without being applied twice.
+//!
+//! Every datagram is admitted by the session table first (see
+//! `protocol::session`): a hello opens or renews a studio's session, any
+//! other datagram must carry its sender's session number and a fresh
+//! counter, and only admitted datagrams reach reassembly or decoding.
 
 use std::collections::{HashMap, HashSet, VecDeque};
 use std::net::{IpAddr, SocketAddr};
@@ -11,8 +16,9 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use protocol::chunk::{Reassembler, ReassemblyLimits};
-use protocol::envelope::{MAX_PAYLOAD, Opener, ProtocolError, Sealer};
+use protocol::envelope::{Kind, MAX_PAYLOAD, Opened, Opener, ProtocolError, Sealer};
 use protocol::robot_to_studio::{self as r2s, LogLine, Rejection, ScriptInfo};
+use protocol::session::Sessions;
 use protocol::studio_to_robot::{self as s2r, Include};
 use protocol::transfer::{Inbox, Received, datagrams};
 use protocol::{MAX_DATAGRAM, VERSION};
@@ -25,9 +31,10 @@ use crate::lua::scripts::{content_hash, valid_name};
 const MAX_SUBSCRIBERS: usize = 8;
 const SUBSCRIPTION: Duration = Duration::from_secs(10);
 const CACHED_REPLIES: usize = 256;
-const LOG_LINES_PER_MESSAGE: usize = 16;
 
 struct Subscriber {
+    /// The studio's session nonce, carried by what is sent to it.
+    nonce: u64,
     interval: Duration,
     include: Include,
     last: Option<Instant>,
@@ -39,6 +46,7 @@ struct Endpoint {
     config: LinkConfig,
     sealer: Sealer,
     inbox: Inbox,
+    sessions: Sessions,
     stats: Arc<LinkStats>,
     shared: Arc<Mutex<Shared>>,
     commands: mpsc::Sender<Command>,
@@ -78,6 +86,7 @@ pub(crate) async fn run(
             Opener::new(key),
             Reassembler::new(ReassemblyLimits::default()),
         ),
+        sessions: Sessions::default(),
         config,
         stats,
         shared,
@@ -128,11 +137,13 @@ fn push_command(
     }
     let label = format!("{name}.hfsm.json");
     match crate::lua::scripts::generate_project(&name, &label, &source) {
-        Ok(lua) => Ok(CommandKind::Push {
+        Ok(script) => Ok(CommandKind::Push {
             kind,
             name,
-            source: lua,
-            project: Some(source),
+            source: script.lua,
+            project: script
+                .map
+                .map(|map| crate::lua::scripts::PushedProject { json: source, map }),
         }),
         Err(e) => Err(Rejection {
             file: Some(label),
@@ -144,15 +155,21 @@ fn push_command(
 }
 
 impl Endpoint {
-    async fn send(&mut self, to: SocketAddr, m: &r2s::Message) {
-        let id = self.next_msg_id;
-        self.next_msg_id += 1;
-        self.send_as(to, m, id).await;
+    /// The session nonce of what goes to `sender` (0 when forgotten: the
+    /// studio then drops it and says hello again).
+    fn nonce_of(&self, sender: u64) -> u64 {
+        self.sessions.studio_nonce(sender).unwrap_or(0)
     }
 
-    async fn send_as(&mut self, to: SocketAddr, m: &r2s::Message, id: u64) {
+    async fn send(&mut self, to: SocketAddr, nonce: u64, m: &r2s::Message) {
+        let id = self.next_msg_id;
+        self.next_msg_id += 1;
+        self.send_as(to, nonce, m, id).await;
+    }
+
+    async fn send_as(&mut self, to: SocketAddr, nonce: u64, m: &r2s::Message, id: u64) {
         let bytes = r2s::encode(m);
-        if let Ok(ds) = datagrams(&mut self.sealer, &bytes, id) {
+        if let Ok(ds) = datagrams(&mut self.sealer, nonce, &bytes, id) {
             for d in ds {
                 let _ = self.socket.send_to(&d, to).await;
             }
@@ -164,7 +181,7 @@ impl Endpoint {
             ProtocolError::Unauthenticated
             | ProtocolError::UnexpectedTag
             | ProtocolError::BadMac => &self.stats.unauthenticated,
-            ProtocolError::Replayed(_) => &self.stats.replayed,
+            ProtocolError::Replayed(_) | ProtocolError::UnknownSession => &self.stats.replayed,
             _ => &self.stats.malformed,
         };
         c.fetch_add(1, Ordering::Relaxed);
@@ -185,8 +202,15 @@ impl Endpoint {
             self.stats.malformed.fetch_add(1, Ordering::Relaxed);
             return;
         }
-        match self.inbox.receive(d, Instant::now()) {
-            Err(e) => self.count(&e),
+        let sessions = &mut self.sessions;
+        match self
+            .inbox
+            .receive(d, Instant::now(), |o| admit(sessions, o))
+        {
+            Err(e) => {
+                self.count(&e);
+                self.refusal(d, from, &e).await;
+            }
             Ok(Received::Partial {
                 sender,
                 msg_id,
@@ -198,11 +222,13 @@ impl Endpoint {
                     .iter()
                     .find(|(k, _)| *k == (sender, msg_id))
                     .map(|(_, r)| *r);
+                let nonce = self.nonce_of(sender);
                 match done.and_then(|r| self.cached(sender, r)) {
-                    Some((id, reply)) => self.send_as(from, &reply, id).await,
+                    Some((id, reply)) => self.send_as(from, nonce, &reply, id).await,
                     None => {
                         self.send(
                             from,
+                            nonce,
                             &r2s::Message::ChunkStatus {
                                 msg_id,
                                 count,
@@ -215,13 +241,64 @@ impl Endpoint {
             }
             Ok(Received::Message {
                 sender,
+                session,
+                counter,
                 msg_id,
                 bytes,
-            }) => match s2r::decode(&bytes) {
-                Err(e) => self.count(&e),
-                Ok(m) => self.message(sender, msg_id, from, m).await,
+            }) => match (s2r::decode(&bytes), session) {
+                (Err(e), _) => self.count(&e),
+                (Ok(s2r::Message::Hello { version, nonce, .. }), 0) => {
+                    self.hello(from, sender, counter, version, nonce).await;
+                }
+                (Ok(_), 0) => self.count(&ProtocolError::SessionRequired),
+                (Ok(m), _) => self.message(sender, msg_id, from, m).await,
             },
         }
+    }
+
+    /// What an authenticated studio is told when its datagram is refused:
+    /// to say hello again, or that its message is too large. Nothing is
+    /// said to datagrams that failed the envelope checks.
+    async fn refusal(&mut self, d: &[u8], from: SocketAddr, e: &ProtocolError) {
+        match e {
+            ProtocolError::UnknownSession => {
+                let m = r2s::encode(&r2s::Message::UnknownSession);
+                if let Ok(d) = self.sealer.seal(Kind::Message, 0, &m) {
+                    let _ = self.socket.send_to(&d, from).await;
+                }
+            }
+            ProtocolError::TooLarge { .. } => {
+                let Ok(p) = Opener::parse(d) else { return };
+                let Ok(chunk) = protocol::chunk::Chunk::decode(p.payload) else {
+                    return;
+                };
+                let m = r2s::Message::ChunkRefused {
+                    msg_id: chunk.msg_id,
+                    reason: e.to_string(),
+                };
+                let nonce = self.nonce_of(p.sender);
+                self.send(from, nonce, &m).await;
+            }
+            _ => {}
+        }
+    }
+
+    /// A hello: open or renew the sender's session and answer with its
+    /// number, sealed with the studio's nonce.
+    async fn hello(
+        &mut self,
+        from: SocketAddr,
+        sender: u64,
+        counter: u64,
+        version: u8,
+        nonce: u64,
+    ) {
+        let session = match self.sessions.hello(sender, counter, nonce) {
+            Ok(session) => session,
+            Err(e) => return self.count(&e),
+        };
+        let reply = self.hello_reply(version, session);
+        self.send(from, nonce, &reply).await;
     }
 
     fn cached(&self, sender: u64, request: u64) -> Option<(u64, r2s::Message)> {
@@ -238,7 +315,8 @@ impl Endpoint {
             self.replies.pop_front();
         }
         self.replies.push_back((key, id, m.clone()));
-        self.send_as(from, &m, id).await;
+        let nonce = self.nonce_of(key.0);
+        self.send_as(from, nonce, &m, id).await;
     }
 
     fn scripts(&self) -> Vec<ScriptInfo> {
@@ -276,7 +354,8 @@ impl Endpoint {
                 self.completed.push_back(((sender, id), request));
             }
             if let Some((id, reply)) = self.cached(sender, request) {
-                self.send_as(from, &reply, id).await;
+                let nonce = self.nonce_of(sender);
+                self.send_as(from, nonce, &reply, id).await;
                 return;
             }
             if self.pending.contains(&key) {
@@ -284,13 +363,14 @@ impl Endpoint {
             }
         }
         match m {
-            s2r::Message::Hello { version, .. } => {
-                let reply = self.hello_reply(version);
-                self.send(from, &reply).await;
+            s2r::Message::Hello { .. } => {
+                // A hello inside a session: hellos come with session 0.
+                self.count(&ProtocolError::SessionRequired);
             }
             s2r::Message::Subscribe { rate_hz, include } => {
-                if let Some(refusal) = self.subscribe(from, rate_hz, include) {
-                    self.send(from, &refusal).await;
+                let nonce = self.nonce_of(sender);
+                if let Some(refusal) = self.subscribe(from, nonce, rate_hz, include) {
+                    self.send(from, nonce, &refusal).await;
                 }
             }
             s2r::Message::Unsubscribe => {
@@ -354,7 +434,7 @@ impl Endpoint {
         }
     }
 
-    fn hello_reply(&self, version: u8) -> r2s::Message {
+    fn hello_reply(&self, version: u8, session: u64) -> r2s::Message {
         if version != VERSION {
             return r2s::Message::Refused {
                 reason: format!(
@@ -371,6 +451,7 @@ impl Endpoint {
             script_cache: self.config.script_cache.clone(),
             scripts: self.scripts(),
             hfsm,
+            session,
         }
     }
 
@@ -378,6 +459,7 @@ impl Endpoint {
     fn subscribe(
         &mut self,
         from: SocketAddr,
+        nonce: u64,
         rate_hz: f64,
         include: Include,
     ) -> Option<r2s::Message> {
@@ -395,6 +477,7 @@ impl Endpoint {
         self.subscribers.insert(
             from,
             Subscriber {
+                nonce,
                 interval: Duration::from_secs_f64(1.0 / rate),
                 include,
                 last,
@@ -450,7 +533,8 @@ impl Endpoint {
                     message: "the robot is busy; try again".into(),
                 },
             };
-            self.send(from, &busy).await;
+            let nonce = self.nonce_of(sender);
+            self.send(from, nonce, &busy).await;
         }
     }
 
@@ -481,7 +565,7 @@ impl Endpoint {
         let sent = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_millis() as u64);
-        let due: Vec<(SocketAddr, Include)> = self
+        let due: Vec<(SocketAddr, u64, Include)> = self
             .subscribers
             .iter_mut()
             .filter(|(_, s)| {
@@ -492,10 +576,10 @@ impl Endpoint {
             })
             .map(|(a, s)| {
                 s.last = Some(now);
-                (*a, s.include)
+                (*a, s.nonce, s.include)
             })
             .collect();
-        for (to, include) in due {
+        for (to, nonce, include) in due {
             let mut f = frame.clone();
             self.seq += 1;
             f.seq = self.seq;
@@ -512,7 +596,7 @@ impl Endpoint {
                 continue;
             }
             let bytes = r2s::encode(&r2s::Message::Telemetry(Box::new(f)));
-            match self.sealer.seal(protocol::Kind::Message, &bytes) {
+            match self.sealer.seal(Kind::Message, nonce, &bytes) {
                 Ok(d) => {
                     if self.socket.try_send_to(&d, to).is_ok() {
                         self.stats.telemetry_sent.fetch_add(1, Ordering::Relaxed);
@@ -528,19 +612,129 @@ impl Endpoint {
     }
 
     async fn log(&mut self, lines: Vec<LogLine>) {
-        let to: Vec<SocketAddr> = self
+        let to: Vec<(SocketAddr, u64)> = self
             .subscribers
             .iter()
             .filter(|(_, s)| s.include.log)
-            .map(|(a, _)| *a)
+            .map(|(a, s)| (*a, s.nonce))
             .collect();
-        for batch in lines.chunks(LOG_LINES_PER_MESSAGE) {
-            let m = r2s::Message::Log {
-                lines: batch.to_vec(),
-            };
-            for a in &to {
-                self.send(*a, &m).await;
+        if to.is_empty() {
+            return;
+        }
+        for m in log_messages(lines) {
+            let bytes = r2s::encode(&m);
+            for &(a, nonce) in &to {
+                if let Ok(d) = self.sealer.seal(Kind::Message, nonce, &bytes) {
+                    let _ = self.socket.send_to(&d, a).await;
+                }
             }
         }
+    }
+}
+
+/// Admission of an opened datagram: a hello (session 0, one datagram) is
+/// judged when decoded; anything else needs its sender's session.
+fn admit(sessions: &mut Sessions, o: &Opened) -> Result<(), ProtocolError> {
+    match (o.session, o.kind) {
+        (0, Kind::Message) => Ok(()),
+        (0, Kind::Chunk) => Err(ProtocolError::SessionRequired),
+        (session, _) => sessions.admit(o.sender, session, o.counter),
+    }
+}
+
+/// Log lines as messages that each fit one datagram, so a lost datagram
+/// loses only its own lines and an error line never waits behind a big
+/// print. A line too long for a datagram alone is cut, saying how much.
+pub(crate) fn log_messages(lines: Vec<LogLine>) -> Vec<r2s::Message> {
+    // The message wraps its lines in {"type":"log","lines":[...]}.
+    const ROOM: usize = MAX_PAYLOAD - 32;
+    let size = |l: &LogLine| serde_json::to_vec(l).map_or(usize::MAX, |v| v.len()) + 1;
+    let mut out = Vec::new();
+    let mut batch: Vec<LogLine> = Vec::new();
+    let mut used = 0;
+    for mut line in lines {
+        let mut n = size(&line);
+        if n > ROOM {
+            cut_to_fit(&mut line, ROOM, size);
+            n = size(&line);
+        }
+        if used + n > ROOM && !batch.is_empty() {
+            out.push(r2s::Message::Log {
+                lines: std::mem::take(&mut batch),
+            });
+            used = 0;
+        }
+        used += n;
+        batch.push(line);
+    }
+    if !batch.is_empty() {
+        out.push(r2s::Message::Log { lines: batch });
+    }
+    out
+}
+
+/// Shorten a line's text (on a character boundary) until it fits `room`.
+fn cut_to_fit(line: &mut LogLine, room: usize, size: impl Fn(&LogLine) -> usize) {
+    let original = line.text.len();
+    let mut keep = original.min(room);
+    loop {
+        while !line.text.is_char_boundary(keep) {
+            keep -= 1;
+        }
+        let candidate = LogLine {
+            text: format!("{}… [{} bytes cut]", &line.text[..keep], original - keep),
+            ..line.clone()
+        };
+        if size(&candidate) <= room || keep == 0 {
+            *line = candidate;
+            return;
+        }
+        // JSON escapes can take up to six bytes per byte of text.
+        let over = size(&candidate) - room;
+        keep = keep.saturating_sub(over.max(keep / 8).max(1));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use protocol::robot_to_studio::LogLevel;
+
+    fn line(level: LogLevel, text: String) -> LogLine {
+        LogLine {
+            t_ms: 1,
+            level,
+            behavior: Some("flood".into()),
+            text,
+        }
+    }
+
+    #[test]
+    fn log_batches_fit_one_datagram_and_the_error_after_big_prints_arrives() {
+        let mut lines: Vec<LogLine> = (0..40)
+            .map(|i| line(LogLevel::Print, format!("{i}:{}", "\u{1b}\"x".repeat(400))))
+            .collect();
+        lines.push(line(LogLevel::Error, "flood.lua:3: boom".into()));
+        let messages = log_messages(lines);
+        let mut seen = Vec::new();
+        for m in &messages {
+            let bytes = r2s::encode(m);
+            assert!(bytes.len() <= MAX_PAYLOAD, "{} bytes", bytes.len());
+            let r2s::Message::Log { lines } = m else {
+                panic!("{m:?}")
+            };
+            seen.extend(lines.iter().cloned());
+        }
+        assert_eq!(seen.len(), 41, "no line lost");
+        assert!(seen[0].text.ends_with("bytes cut]"), "{}", seen[0].text);
+        assert_eq!(seen[40].text, "flood.lua:3: boom");
+        assert_eq!(seen[40].level, LogLevel::Error);
+        // Small lines share a datagram.
+        let small = log_messages(
+            (0..10)
+                .map(|i| line(LogLevel::Print, i.to_string()))
+                .collect(),
+        );
+        assert_eq!(small.len(), 1);
     }
 }

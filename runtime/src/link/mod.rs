@@ -41,8 +41,9 @@ pub enum CommandKind {
         name: String,
         /// The Lua to run (for a project, generated on the link's thread).
         source: String,
-        /// The project file's content, for a pushed project.
-        project: Option<String>,
+        /// The project file's content and its source map, for a pushed
+        /// project.
+        project: Option<crate::lua::scripts::PushedProject>,
     },
     RunBehavior(String),
     RunHfsm(String),

@@ -54,6 +54,10 @@ pub struct ScriptError {
     /// Path of the file, when there is one.
     pub file: Option<String>,
     pub line: Option<u32>,
+    /// The column, when known (a project's code: where the failing line
+    /// starts in the project file).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub column: Option<u32>,
     pub message: String,
     pub traceback: Option<String>,
 }
@@ -61,9 +65,10 @@ pub struct ScriptError {
 impl fmt::Display for ScriptError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let file = self.file.as_deref().unwrap_or(&self.behavior);
-        match self.line {
-            Some(line) => write!(f, "{file}:{line}: {}", self.message),
-            None => write!(f, "{file}: {}", self.message),
+        match (self.line, self.column) {
+            (Some(line), Some(col)) => write!(f, "{file}:{line}:{col}: {}", self.message),
+            (Some(line), None) => write!(f, "{file}:{line}: {}", self.message),
+            _ => write!(f, "{file}: {}", self.message),
         }
     }
 }
@@ -80,6 +85,7 @@ impl ScriptError {
             behavior: behavior.to_owned(),
             file,
             line: None,
+            column: None,
             message: message.into(),
             traceback: None,
         }
@@ -107,6 +113,7 @@ impl ScriptError {
             behavior: behavior.to_owned(),
             file,
             line,
+            column: None,
             message,
             traceback,
         }
@@ -188,14 +195,17 @@ mod tests {
 
     #[test]
     fn display_names_file_and_line() {
-        let e = ScriptError {
+        let mut e = ScriptError {
             kind: ScriptErrorKind::Runtime,
             behavior: "b".into(),
             file: Some("behaviors/b.lua".into()),
             line: Some(4),
+            column: None,
             message: "boom".into(),
             traceback: None,
         };
         assert_eq!(e.to_string(), "behaviors/b.lua:4: boom");
+        e.column = Some(9);
+        assert_eq!(e.to_string(), "behaviors/b.lua:4:9: boom");
     }
 }

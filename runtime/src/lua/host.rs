@@ -301,7 +301,9 @@ impl LuaHost {
                 .app_data_ref::<CycleBudget>()
                 .and_then(|b| b.tripped);
             let file = Some(self.store.path_of(name).display().to_string());
-            ScriptError::from_lua(&e, tripped, name, file, &chunk_name(name))
+            let mut error = ScriptError::from_lua(&e, tripped, name, file, &chunk_name(name));
+            self.store.place_error(name, &mut error);
+            error
         });
 
         let frame = self
@@ -365,7 +367,7 @@ impl LuaHost {
         &mut self,
         name: &str,
         source: &str,
-        project: &str,
+        project: &crate::lua::scripts::PushedProject,
     ) -> Result<(u32, std::path::PathBuf), ScriptError> {
         self.store.replace_project(&self.lua, name, source, project)
     }

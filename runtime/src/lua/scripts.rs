@@ -18,6 +18,7 @@ use mlua::chunk::ChunkMode;
 use serde::{Deserialize, Serialize};
 
 use crate::fsutil::write_atomic;
+use crate::hfsm::locate::SourceMap;
 use crate::lua::error::{ScriptError, ScriptErrorKind};
 use crate::lua::watch::{FileChange, ScriptWatcher};
 
@@ -103,6 +104,34 @@ struct Entry {
     /// Hash of the last rejected content, so it is reported once.
     rejected: Option<u64>,
     version: u32,
+    /// For a project: where the generated code came from.
+    map: Option<Arc<SourceMap>>,
+}
+
+/// A script's Lua and, for a project, the map from its generated lines to
+/// the project file (so runtime errors point where the code was written).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Script {
+    pub lua: String,
+    pub map: Option<Arc<SourceMap>>,
+}
+
+impl Script {
+    /// A Lua file's content.
+    pub fn lua(lua: impl Into<String>) -> Script {
+        Script {
+            lua: lua.into(),
+            map: None,
+        }
+    }
+}
+
+/// A pushed project: its file's content and the map of the Lua generated
+/// from it (both made off the control loop).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PushedProject {
+    pub json: String,
+    pub map: Arc<SourceMap>,
 }
 
 pub struct ScriptStore {
@@ -117,7 +146,7 @@ pub struct ScriptStore {
     max_bytes: usize,
     /// Projects under `reload`: the hash of the file last read and the Lua
     /// generated from it (generated again only when the file changes).
-    generated: HashMap<String, (u64, Arc<str>)>,
+    generated: HashMap<String, (u64, Script)>,
     /// A copy made for later stores: they watch if this one was watching.
     wants_watch: bool,
 }
@@ -134,7 +163,7 @@ pub fn read_script(
     name: &str,
     path: &Path,
     max_bytes: usize,
-) -> Option<Result<String, ScriptError>> {
+) -> Option<Result<Script, ScriptError>> {
     let file = path.display().to_string();
     let len = std::fs::metadata(path).ok()?.len();
     if len > max_bytes as u64 {
@@ -142,7 +171,7 @@ pub fn read_script(
     }
     let raw = std::fs::read_to_string(path).ok()?;
     if !is_project_path(path) {
-        return Some(Ok(raw));
+        return Some(Ok(Script::lua(raw)));
     }
     Some(generate_project(name, &file, &raw))
 }
@@ -162,22 +191,10 @@ pub fn too_large(name: &str, file: Option<String>, len: u64, max: usize) -> Scri
 }
 
 /// `1.1 MB`, `1 MiB`, `640 B`.
-pub fn human_bytes(n: u64) -> String {
-    if n >= 1 << 20 && n.is_multiple_of(1 << 20) {
-        format!("{} MiB", n >> 20)
-    } else if n >= 1_000_000 {
-        format!("{:.1} MB", n as f64 / 1e6)
-    } else if n >= 1 << 10 && n.is_multiple_of(1 << 10) {
-        format!("{} KiB", n >> 10)
-    } else if n >= 1000 {
-        format!("{:.1} kB", n as f64 / 1e3)
-    } else {
-        format!("{n} B")
-    }
-}
+pub use protocol::human_bytes;
 
-/// The Lua of a project file's content, or why there is none.
-pub fn generate_project(name: &str, file: &str, raw: &str) -> Result<String, ScriptError> {
+/// The Lua of a project file's content and its map, or why there is none.
+pub fn generate_project(name: &str, file: &str, raw: &str) -> Result<Script, ScriptError> {
     let project = crate::hfsm::Project::from_json(raw, file).map_err(|e| {
         let mut err = ScriptError::new(
             ScriptErrorKind::Syntax,
@@ -188,7 +205,7 @@ pub fn generate_project(name: &str, file: &str, raw: &str) -> Result<String, Scr
         err.line = u32::try_from(e.line).ok();
         err
     })?;
-    crate::hfsm::codegen::generate(&project, file).map_err(|e| {
+    let (lua, fragments) = crate::hfsm::codegen::generate_mapped(&project, file).map_err(|e| {
         let first = e
             .findings
             .iter()
@@ -201,6 +218,10 @@ pub fn generate_project(name: &str, file: &str, raw: &str) -> Result<String, Scr
             Some(file.to_owned()),
             format!("{e}: {first}"),
         )
+    })?;
+    Ok(Script {
+        lua,
+        map: Some(Arc::new(SourceMap::new(raw, &fragments))),
     })
 }
 
@@ -363,7 +384,7 @@ impl ScriptStore {
             })
     }
 
-    fn read(&mut self, name: &str) -> Result<String, ScriptError> {
+    fn read(&mut self, name: &str) -> Result<Script, ScriptError> {
         check_name(name)?;
         let path = self.path_of(name);
         let file = self.file_label(name);
@@ -386,22 +407,23 @@ impl ScriptStore {
         }
         let raw = std::fs::read_to_string(&path).map_err(|e| unreadable(e.to_string()))?;
         if !self.is_project(name) {
-            return Ok(raw);
+            return Ok(Script::lua(raw));
         }
         // A project is generated again only when its file changed.
         let hash = content_hash(&raw);
-        if let Some((h, lua)) = self.generated.get(name)
+        if let Some((h, script)) = self.generated.get(name)
             && *h == hash
         {
-            return Ok(lua.to_string());
+            return Ok(script.clone());
         }
-        let lua = generate_project(name, &file, &raw)?;
+        let script = generate_project(name, &file, &raw)?;
         self.generated
-            .insert(name.to_owned(), (hash, Arc::from(lua.as_str())));
-        Ok(lua)
+            .insert(name.to_owned(), (hash, script.clone()));
+        Ok(script)
     }
 
-    fn install(&mut self, lua: &mlua::Lua, name: &str, source: String) -> Result<u32, ScriptError> {
+    fn install(&mut self, lua: &mlua::Lua, name: &str, script: Script) -> Result<u32, ScriptError> {
+        let Script { lua: source, map } = script;
         let function = self.compile(lua, name, &source)?;
         let keep = matches!(self.strategy, LoadStrategy::Bytecode).then_some(function);
         let version = self.entries.get(name).map_or(1, |e| e.version + 1);
@@ -413,15 +435,36 @@ impl ScriptStore {
                 function: keep,
                 rejected: None,
                 version,
+                map,
             },
         );
         Ok(version)
     }
 
+    /// Point a runtime error of project `name` at the project file: the
+    /// line and column where the failing line of a state's or
+    /// transition's code is written, or no line when the error is not in
+    /// such code (a line of the generated engine means nothing there).
+    pub fn place_error(&self, name: &str, error: &mut ScriptError) {
+        let Some(map) = self.entries.get(name).and_then(|e| e.map.as_ref()) else {
+            return;
+        };
+        match error.line.and_then(|l| map.place(l)) {
+            Some((line, column)) => {
+                error.line = Some(line);
+                error.column = Some(column);
+            }
+            None => {
+                error.line = None;
+                error.column = None;
+            }
+        }
+    }
+
     /// A new version offered for `name` (from disk or a push): install it,
     /// or reject it and keep the old one. `None` when nothing changed.
-    fn offer(&mut self, lua: &mlua::Lua, name: &str, source: String) -> Option<ScriptEvent> {
-        let hash = content_hash(&source);
+    fn offer(&mut self, lua: &mlua::Lua, name: &str, source: Script) -> Option<ScriptEvent> {
+        let hash = content_hash(&source.lua);
         let entry = self.entries.get(name)?;
         if entry.hash == hash || entry.rejected == Some(hash) {
             return None;
@@ -517,15 +560,20 @@ impl ScriptStore {
         lua: &mlua::Lua,
         name: &str,
         source: &str,
-        project: &str,
+        project: &PushedProject,
     ) -> Result<(u32, PathBuf), ScriptError> {
         check_name(name)?;
-        if project.len() > self.max_bytes {
-            return Err(too_large(name, None, project.len() as u64, self.max_bytes));
+        if project.json.len() > self.max_bytes {
+            return Err(too_large(
+                name,
+                None,
+                project.json.len() as u64,
+                self.max_bytes,
+            ));
         }
         self.compile(lua, name, source)?;
         let path = self.project_path(name);
-        write_atomic(&path, project.as_bytes()).map_err(|e| {
+        write_atomic(&path, project.json.as_bytes()).map_err(|e| {
             ScriptError::new(
                 ScriptErrorKind::Io,
                 name,
@@ -534,9 +582,15 @@ impl ScriptStore {
             )
         })?;
         self.externals.insert(name.to_owned(), path.clone());
-        self.generated
-            .insert(name.to_owned(), (content_hash(project), Arc::from(source)));
-        let version = self.install(lua, name, source.to_owned())?;
+        let script = Script {
+            lua: source.to_owned(),
+            map: Some(Arc::clone(&project.map)),
+        };
+        self.generated.insert(
+            name.to_owned(),
+            (content_hash(&project.json), script.clone()),
+        );
+        let version = self.install(lua, name, script)?;
         Ok((version, path))
     }
 
@@ -573,6 +627,6 @@ impl ScriptStore {
                 format!("cannot write behavior '{name}': {e}"),
             )
         })?;
-        self.install(lua, name, source.to_owned())
+        self.install(lua, name, Script::lua(source))
     }
 }

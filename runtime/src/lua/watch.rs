@@ -18,7 +18,7 @@ pub struct FileChange {
     pub name: String,
     /// The new Lua source (for a project, the generated Lua), or why the
     /// file cannot be used; `None` when it was removed or unreadable.
-    pub content: Option<Result<String, crate::lua::ScriptError>>,
+    pub content: Option<Result<crate::lua::scripts::Script, crate::lua::ScriptError>>,
 }
 
 /// Keeps the OS watcher alive; changes arrive on [`ScriptWatcher::changes`].

@@ -150,15 +150,23 @@ if S.version ~= VERSION then
 end
 local M = S.M
 
--- Raise an error that names the fragment and the line inside it.
+-- Raise an error that names the fragment and the line inside it, keeping
+-- the position in this file in front (the robot maps it to the project).
 local function raise(kind, where, frag, err)
   local msg = tostring(err)
-  local line, text = msg:match("^[^\n]-:(%d+): (.*)$")
+  local file, line, text = msg:match("^([^\n]-):(%d+): (.*)$")
   line = tonumber(line)
   if line and line >= frag.first and line <= frag.last then
-    error(string.format("%s: %s %s, line %d: %s", PROJECT, kind, where, line - frag.first + 1, text), 0)
+    error(string.format("%s:%d: %s: %s %s, line %d: %s", file, line, PROJECT, kind, where, line - frag.first + 1, text), 0)
   end
   error(string.format("%s: %s %s: %s", PROJECT, kind, where, msg), 0)
+end
+
+-- The active path down to `level`, for error messages.
+local function path_to(level)
+  local p = { ROOT }
+  for k = 1, level do p[#p + 1] = S.path[k] end
+  return table.concat(p, "/")
 end
 
 -- Enter `machine` at depth `level`: its initial state, recursively down
@@ -209,7 +217,9 @@ for level = 1, #S.path do
   for _, t in ipairs(m.transitions) do
     if t.from == active then
       local ok, result = pcall(t.guard)
-      if not ok then raise("transition", name .. "/" .. t.name, t, result) end
+      if not ok then
+        raise("transition", name .. "/" .. t.name .. " (from " .. path_to(level) .. ")", t, result)
+      end
       local fire = result == true
       tested[#tested + 1] = { level = level, machine = name, name = t.name, from = t.from, to = t.to, result = fire }
       if fire then
@@ -241,4 +251,8 @@ if chaos.setHfsmTransitions then chaos.setHfsmTransitions(tested) end
 local leaf_name = S.path[#S.path]
 local leaf = M[leaf_machine].states[leaf_name]
 local ok, err = pcall(leaf.code)
-if not ok then raise("state", leaf_machine .. "/" .. leaf_name, leaf, err) end
+if not ok then
+  local where, at = leaf_machine .. "/" .. leaf_name, table.concat(parts, "/")
+  if at ~= where then where = where .. " (at " .. at .. ")" end
+  raise("state", where, leaf, err)
+end
