@@ -1,6 +1,7 @@
 //! HFSM costs, side by side in one run:
 //! * validation and code generation of a synthetic project of 500 states
-//!   in 10 nested machines (10 levels deep);
+//!   in 10 nested machines (10 levels deep), and of a chain of 5000
+//!   machines each nested in the one before (5000 levels deep);
 //! * one HFSM step of `projects/attacker.hfsm.json` on the robot's Lua host
 //!   under the three loading strategies (the paper's Fig. 4 for a
 //!   high-level behavior).
@@ -78,6 +79,52 @@ fn synthetic() -> Project {
     }
 }
 
+/// `depth` machines, each with a meta-state of the next and a plain state.
+fn chain(depth: usize) -> Project {
+    let state = |name: &str, code: Option<String>, machine: Option<String>| State {
+        name: name.into(),
+        code,
+        machine,
+        pos: None,
+        extra: Map::new(),
+    };
+    let machines = (0..depth)
+        .map(|k| {
+            let inner = if k + 1 < depth {
+                state("In", None, Some(format!("M{}", k + 1)))
+            } else {
+                state("In", Some("chaos.setBehavior(\"stand\")".into()), None)
+            };
+            let transitions = ["In", "Out"]
+                .iter()
+                .zip(["Out", "In"])
+                .map(|(from, to)| Transition {
+                    name: format!("{from}{to}"),
+                    from: (*from).into(),
+                    to: to.into(),
+                    priority: 0,
+                    code: "return chaos.lps_getLpo(BALL).rho < 300".into(),
+                    extra: Map::new(),
+                })
+                .collect();
+            Machine {
+                name: format!("M{k}"),
+                initial: "In".into(),
+                states: vec![
+                    inner,
+                    state("Out", Some("chaos.setBehavior(\"stand\")".into()), None),
+                ],
+                transitions,
+                extra: Map::new(),
+            }
+        })
+        .collect();
+    let mut p = Project::new("deep");
+    p.root = "M0".into();
+    p.machines = machines;
+    p
+}
+
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("hfsm");
     let project = synthetic();
@@ -94,6 +141,14 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("generate_500_states", |b| {
         b.iter(|| generate(&project, "synthetic.hfsm.json").expect("valid"));
+    });
+    let deep = chain(5000);
+    group.sample_size(10);
+    group.bench_function("validate_chain_5000_deep", |b| {
+        b.iter(|| validate(&deep, &Context::default()));
+    });
+    group.bench_function("generate_chain_5000_deep", |b| {
+        b.iter(|| generate(&deep, "deep.hfsm.json").expect("valid"));
     });
 
     let dir = std::env::temp_dir().join(format!("hfsm-bench-{}", std::process::id()));

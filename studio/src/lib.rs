@@ -12,3 +12,4 @@ pub mod link;
 pub mod record;
 pub mod replay;
 pub mod robot_cmd;
+pub mod terminal;

@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 use studio::check::check_paths;
 use studio::gen_cmd::{GenOutcome, gen_project};
 use studio::robot_cmd::{self, TIMEOUT, connect, team_key};
+use studio::terminal;
 
 #[derive(Parser)]
 #[command(
@@ -218,11 +219,14 @@ enum Command {
         #[arg(long)]
         behaviors: Option<PathBuf>,
     },
-    /// Print the robot's current source of a script.
+    /// Print the robot's current source of a script (control characters
+    /// escaped for the terminal; `-o FILE` writes it exactly).
     Pull {
         #[command(flatten)]
         robot: RobotArgs,
         name: String,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
     },
     /// List the robot's scripts with their content hashes.
     Ls {
@@ -301,21 +305,35 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
             &files,
             behaviors.as_deref(),
         ),
-        Command::Pull { robot, name } => {
+        Command::Pull {
+            robot,
+            name,
+            output,
+        } => {
             let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
-            print!("{}", c.pull(&name, TIMEOUT)?);
+            let source = c.pull(&name, TIMEOUT)?;
+            match output {
+                Some(path) => std::fs::write(&path, source)
+                    .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?,
+                None => print!("{}", terminal::text(&source)),
+            }
             Ok(())
         }
         Command::Ls { robot } => {
             let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
             for s in c.list(TIMEOUT)? {
-                println!("{}\t{}\t{} bytes", s.name, s.hash, s.bytes);
+                println!(
+                    "{}\t{}\t{} bytes",
+                    terminal::line(&s.name),
+                    terminal::line(&s.hash),
+                    s.bytes
+                );
             }
             Ok(())
         }
         Command::Run { robot, behavior } => {
             let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
-            println!("{}", c.run_behavior(&behavior, TIMEOUT)?);
+            println!("{}", terminal::line(&c.run_behavior(&behavior, TIMEOUT)?));
             Ok(())
         }
         Command::Hfsm {
@@ -330,7 +348,7 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
         ),
         Command::Stop { robot } => {
             let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
-            println!("{}", c.stop(TIMEOUT)?);
+            println!("{}", terminal::line(&c.stop(TIMEOUT)?));
             Ok(())
         }
         Command::Watch {
@@ -382,7 +400,8 @@ fn main() -> ExitCode {
         | Command::Record { .. }) => match robot_command(c) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
-                eprintln!("studio: {e:#}");
+                // Errors may carry a robot's words.
+                eprintln!("studio: {}", terminal::text(&format!("{e:#}")));
                 ExitCode::from(1)
             }
         },

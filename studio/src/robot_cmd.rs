@@ -14,6 +14,7 @@ use runtime::hfsm::Severity;
 
 use crate::check::{behaviors_dir_for, check_lua, check_project};
 use crate::link::{Client, Event, LinkError, now_ms, render_rejection};
+use crate::terminal;
 
 /// How long a command waits for the robot.
 pub const TIMEOUT: Duration = Duration::from_secs(10);
@@ -101,7 +102,7 @@ pub fn push(
     let mut c = connect(robot, key)?;
     for (kind, name, source) in scripts {
         match c.push(kind, &name, &source, TIMEOUT) {
-            Ok(msg) => println!("{name}: {msg}"),
+            Ok(msg) => println!("{name}: {}", terminal::line(&msg)),
             Err(LinkError::Rejected(r)) => {
                 bail!("{name} rejected by the robot: {}", render_rejection(&r))
             }
@@ -126,13 +127,13 @@ pub fn hfsm(
     };
     let mut c = connect(robot, key)?;
     match c.push(kind, &name, &source, TIMEOUT) {
-        Ok(msg) => println!("{name}: {msg}"),
+        Ok(msg) => println!("{name}: {}", terminal::line(&msg)),
         Err(LinkError::Rejected(r)) => {
             bail!("{name} rejected by the robot: {}", render_rejection(&r))
         }
         Err(e) => return Err(e.into()),
     }
-    println!("{}", c.run_hfsm(&name, TIMEOUT)?);
+    println!("{}", terminal::line(&c.run_hfsm(&name, TIMEOUT)?));
     Ok(())
 }
 
@@ -199,6 +200,7 @@ pub fn watch(
                     summary_line(&view, latency)
                 };
                 // The reader went away (`| head`): a normal end.
+                let line = terminal::line(&line);
                 if writeln!(out, "{line}").and_then(|()| out.flush()).is_err() {
                     break;
                 }
@@ -207,10 +209,11 @@ pub fn watch(
                 for l in lines {
                     let who = l.behavior.as_deref().unwrap_or("robot");
                     eprintln!(
-                        "[{:.1}s {who} {:?}] {}",
+                        "[{:.1}s {} {:?}] {}",
                         l.t_ms as f64 / 1000.0,
+                        terminal::line(who),
                         l.level,
-                        l.text
+                        terminal::line(&l.text)
                     );
                 }
             }

@@ -118,6 +118,29 @@ fn a_malformed_project_names_the_line_and_json_path() {
 }
 
 #[test]
+fn text_after_the_project_is_refused_by_check_and_gen() {
+    let dir = temp("trailing");
+    let good = std::fs::read_to_string(root().join("projects/attacker.hfsm.json")).unwrap();
+    let p = dir.join("attacker.hfsm.json");
+    let lines = good.trim_end().lines().count();
+    // A bad merge left a second copy of the closing of the file behind.
+    std::fs::write(&p, format!("{}\n}}\n", good.trim_end())).unwrap();
+    for cmd in ["check", "gen"] {
+        let out = studio(
+            &[cmd, p.to_str().unwrap(), "-o", "/dev/null"][..if cmd == "gen" { 4 } else { 2 }],
+        );
+        assert_eq!(out.status.code(), Some(1), "{cmd}");
+        let all = format!("{}{}", text(&out.stdout), text(&out.stderr));
+        assert!(
+            all.contains(&format!("{}:{}:", p.display(), lines + 1))
+                && all.contains("text after the end of the project"),
+            "{cmd}: {all}"
+        );
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
 fn gen_writes_the_file_next_to_the_project_deterministically_and_refuses_errors() {
     let dir = temp("gen");
     let project = dir.join("attacker.hfsm.json");

@@ -336,3 +336,58 @@ fn a_push_is_named_by_its_file_and_a_rejected_one_changes_nothing_on_disk() {
     );
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn what_a_robot_says_reaches_the_terminal_with_its_control_characters_escaped() {
+    let (root, _project, robot) = robot_with_project("escapes");
+    // A behavior whose text and prints hold terminal escape sequences.
+    let evil = root.join("edit").join("lookball.lua");
+    std::fs::create_dir_all(evil.parent().unwrap()).unwrap();
+    let source =
+        "-- \u{1b}]0;pwned\u{7}\u{1b}[2J\nprint(\"\\27[31mred\\27[0m\\r\")\nchaos.setVlin(0)\n";
+    std::fs::write(&evil, source).unwrap();
+    let out = studio_out(&["push", "--robot", &robot], &[&evil]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = studio_out(&["run", "--robot", &robot, "lookball"], &[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // pull: escaped on the terminal, exact with -o.
+    let out = studio_out(&["pull", "--robot", &robot, "lookball"], &[]);
+    let printed = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        !printed.contains('\u{1b}') && !printed.contains('\u{7}'),
+        "{printed:?}"
+    );
+    assert!(
+        printed.contains("\\u001b]0;pwned\\u0007\\u001b[2J\n"),
+        "{printed:?}"
+    );
+    let copy = root.join("pulled.lua");
+    let out = studio_out(
+        &[
+            "pull",
+            "--robot",
+            &robot,
+            "lookball",
+            "-o",
+            &copy.display().to_string(),
+        ],
+        &[],
+    );
+    assert!(out.status.success());
+    assert_eq!(std::fs::read_to_string(&copy).unwrap(), source);
+    // watch: the print arrives on stderr, escaped.
+    let out = studio_out(&["watch", "--robot", &robot, "--seconds", "1.5"], &[]);
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("\\u001b[31mred\\u001b[0m\\u000d"), "{err:?}");
+    assert!(!err.contains('\u{1b}') && !err.contains('\r'));
+    assert!(!String::from_utf8(out.stdout).unwrap().contains('\u{1b}'));
+    let _ = std::fs::remove_dir_all(&root);
+}

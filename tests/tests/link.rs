@@ -366,3 +366,25 @@ fn an_incompatible_studio_is_refused_with_a_clear_message() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn a_dual_stack_listener_without_a_key_takes_ipv4_loopback_studios() {
+    // `[::]` sees an IPv4 peer as ::ffff:127.0.0.1, which is loopback too.
+    let Ok(probe) = std::net::UdpSocket::bind("[::]:0") else {
+        eprintln!("no IPv6 on this machine: nothing to test");
+        return;
+    };
+    let port = probe.local_addr().unwrap().port();
+    drop(probe);
+    let robot = RobotThread::start_at(
+        "dual-stack",
+        "lookball",
+        None,
+        std::net::SocketAddr::from((std::net::Ipv6Addr::UNSPECIFIED, port)),
+    );
+    let v4 = std::net::SocketAddr::from(([127, 0, 0, 1], robot.addr.port()));
+    let mut c = Client::new(v4, None).unwrap();
+    let hello = c.hello(T).unwrap();
+    assert!(hello.scripts.iter().any(|s| s.name == "lookball"));
+    c.run_behavior("faceball", T).unwrap();
+}

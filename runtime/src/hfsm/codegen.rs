@@ -21,8 +21,9 @@ pub fn lua_string(s: &str) -> String {
             '\n' => out.push_str("\\n"),
             '\r' => out.push_str("\\r"),
             '\t' => out.push_str("\\t"),
-            c if (c as u32) < 0x20 => {
-                let _ = write!(out, "\\{}", c as u32);
+            // Always three digits: `\7` followed by `45` would read `\745`.
+            c if (c as u32) < 0x20 || c == '\u{7f}' => {
+                let _ = write!(out, "\\{:03}", c as u32);
             }
             c => out.push(c),
         }

@@ -102,8 +102,8 @@ impl Project {
 
     /// Parse project JSON; `file` names the source in errors.
     pub fn from_json(text: &str, file: &str) -> Result<Project, ProjectError> {
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let project: Project = serde_path_to_error::deserialize(de).map_err(|e| {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let project: Project = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.inner();
             ProjectError {
@@ -118,6 +118,15 @@ impl Project {
                     .unwrap_or_default()
                     .to_owned(),
             }
+        })?;
+        // Exactly one JSON value: anything after it (a second object, a
+        // stray brace of a bad merge) is refused, not ignored.
+        de.end().map_err(|e| ProjectError {
+            file: file.to_owned(),
+            line: e.line(),
+            column: e.column(),
+            path: None,
+            message: "text after the end of the project; remove it (a bad merge?)".to_owned(),
         })?;
         if project.format != FORMAT {
             return Err(ProjectError {

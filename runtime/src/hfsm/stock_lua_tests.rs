@@ -180,3 +180,46 @@ fn the_attacker_generates_its_golden_file() {
         "generated code changed; if intended, run with UPDATE_GOLDEN=1"
     );
 }
+
+#[test]
+fn names_with_every_control_character_followed_by_digits_survive_stock_lua() {
+    // Every control character, alone and followed by digits (where a
+    // short decimal escape would swallow them), each as its own string.
+    let mut names = Vec::new();
+    for c in (0u8..0x20).chain([0x7f]) {
+        for tail in ["", "0", "45", "999", "x"] {
+            names.push(format!("S{}{tail}", c as char));
+        }
+    }
+    let mut lua = String::new();
+    for n in &names {
+        let _ = writeln!(
+            lua,
+            "io.write({}, \"\\n--\\n\")",
+            crate::hfsm::codegen::lua_string(n)
+        );
+    }
+    let dir = std::env::temp_dir().join(format!("stock-lua-escapes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("names.lua");
+    std::fs::write(&file, &lua).unwrap();
+    let out = std::process::Command::new("lua5.4")
+        .arg(&file)
+        .output()
+        .expect("lua5.4 not found: install the lua5.4 package (see README)");
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let printed: Vec<String> = String::from_utf8(out.stdout)
+        .unwrap()
+        .split("\n--\n")
+        .map(str::to_owned)
+        .collect();
+    assert_eq!(printed.len(), names.len() + 1);
+    for (got, want) in printed.iter().zip(&names) {
+        assert_eq!(got, want, "{:?}", crate::hfsm::codegen::lua_string(want));
+    }
+}

@@ -3,6 +3,10 @@
 //! code) and a message that says what to do. Lua fragments are checked by
 //! compiling them; behavior names in `chaos.setBehavior("...")` against a
 //! behaviors directory.
+//!
+//! Every check looks names up in indexes built once, so validation costs
+//! O(n log n) in the size of the project (plus compiling its code): a
+//! machine nested 5000 deep is as cheap as 5000 machines side by side.
 
 use std::collections::{BTreeSet, HashMap};
 use std::fmt::Write as _;
@@ -193,38 +197,96 @@ fn check_code(
     }
 }
 
-/// A containment cycle through `start`, as the chain of machine names.
-fn cycle_from(project: &Project, start: &str) -> Option<Vec<String>> {
-    fn walk(p: &Project, name: &str, stack: &mut Vec<String>) -> Option<Vec<String>> {
-        if let Some(i) = stack.iter().position(|n| n == name) {
-            let mut c = stack[i..].to_vec();
-            c.push(name.to_owned());
-            return Some(c);
+/// Machines by name (the first of duplicates).
+struct Index<'a> {
+    machines: HashMap<&'a str, usize>,
+}
+
+impl<'a> Index<'a> {
+    fn new(p: &'a Project) -> Self {
+        let mut machines = HashMap::with_capacity(p.machines.len());
+        for (i, m) in p.machines.iter().enumerate() {
+            machines.entry(m.name.as_str()).or_insert(i);
         }
-        let m = p.machine(name)?;
-        stack.push(name.to_owned());
-        for s in &m.states {
-            if let Some(sub) = &s.machine
-                && let Some(c) = walk(p, sub, stack)
-            {
-                return Some(c);
+        Self { machines }
+    }
+
+    fn machine(&self, name: &str) -> Option<usize> {
+        self.machines.get(name).copied()
+    }
+
+    /// The machines the meta-states of machine `i` use (known ones).
+    fn subs<'p>(&'p self, p: &'p Project, i: usize) -> impl Iterator<Item = usize> + 'p {
+        p.machines[i]
+            .states
+            .iter()
+            .filter_map(|s| s.machine.as_deref().and_then(|n| self.machine(n)))
+    }
+}
+
+/// Every containment cycle, once each, as chains of machine names (first
+/// name repeated at the end): one depth-first search over all machines,
+/// iterative so a deep nesting cannot overflow the stack.
+fn containment_cycles(p: &Project, index: &Index<'_>) -> Vec<Vec<String>> {
+    #[derive(Clone, Copy, PartialEq)]
+    enum Mark {
+        New,
+        OnStack,
+        Done,
+    }
+    let n = p.machines.len();
+    let mut mark = vec![Mark::New; n];
+    let mut cycles = Vec::new();
+    for start in 0..n {
+        if mark[start] != Mark::New {
+            continue;
+        }
+        // (machine, its known sub-machines, next to visit)
+        let mut stack: Vec<(usize, Vec<usize>, usize)> =
+            vec![(start, index.subs(p, start).collect(), 0)];
+        let mut depth_of: HashMap<usize, usize> = HashMap::from([(start, 0)]);
+        mark[start] = Mark::OnStack;
+        while let Some((m, subs, next)) = stack.last_mut() {
+            let Some(&sub) = subs.get(*next) else {
+                mark[*m] = Mark::Done;
+                depth_of.remove(m);
+                stack.pop();
+                continue;
+            };
+            *next += 1;
+            match mark[sub] {
+                Mark::New => {
+                    mark[sub] = Mark::OnStack;
+                    depth_of.insert(sub, stack.len());
+                    let subs = index.subs(p, sub).collect();
+                    stack.push((sub, subs, 0));
+                }
+                Mark::OnStack => {
+                    let from = depth_of.get(&sub).copied().unwrap_or(0);
+                    let mut chain: Vec<String> = stack[from..]
+                        .iter()
+                        .map(|(k, _, _)| p.machines[*k].name.clone())
+                        .collect();
+                    chain.push(p.machines[sub].name.clone());
+                    cycles.push(chain);
+                }
+                Mark::Done => {}
             }
         }
-        stack.pop();
-        None
     }
-    walk(project, start, &mut Vec::new())
+    cycles
 }
 
 fn check_machine(
     out: &mut Out,
     lua: &mlua::Lua,
-    p: &Project,
+    index: &Index<'_>,
     m: &Machine,
     is_root: bool,
     ctx: &Context,
 ) {
     let name = m.name.as_str();
+    let states: BTreeSet<&str> = m.states.iter().map(|s| s.name.as_str()).collect();
     for d in duplicates(m.states.iter().map(|s| s.name.as_str())) {
         out.error(
             Location::state(name, d),
@@ -237,7 +299,7 @@ fn check_machine(
             format!("two transitions are called {d} in machine {name}; rename one"),
         );
     }
-    if m.state(&m.initial).is_none() {
+    if !states.contains(m.initial.as_str()) {
         out.error(
             Location::machine(name),
             format!("the initial state {} is not a state of {name}; set the initial state to one of its states", m.initial),
@@ -255,7 +317,7 @@ fn check_machine(
                 "the state has neither code nor a machine; give it code or make it a meta-state"
                     .into(),
             ),
-            (_, Some(sub)) if p.machine(sub).is_none() => {
+            (_, Some(sub)) if index.machine(sub).is_none() => {
                 out.error(loc.clone(), format!("meta-state of unknown machine {sub}; create machine {sub} or pick an existing one"));
             }
             _ => {}
@@ -266,7 +328,7 @@ fn check_machine(
     }
     for t in &m.transitions {
         let loc = Location::transition(name, &t.name);
-        if m.state(&t.from).is_none() {
+        if !states.contains(t.from.as_str()) {
             out.error(
                 loc.clone(),
                 format!(
@@ -275,7 +337,7 @@ fn check_machine(
                 ),
             );
         }
-        if m.state(&t.to).is_none() {
+        if !states.contains(t.to.as_str()) {
             out.error(
                 loc.clone(),
                 format!(
@@ -297,11 +359,20 @@ fn check_machine(
 /// ends in nested machines, shadowed transitions.
 fn check_flow(out: &mut Out, m: &Machine, is_root: bool) {
     let name = m.name.as_str();
+    // Transitions by the state they leave, in checking order (priority,
+    // then file order).
+    let mut leaving: HashMap<&str, Vec<&crate::hfsm::model::Transition>> = HashMap::new();
+    for t in &m.transitions {
+        leaving.entry(t.from.as_str()).or_default().push(t);
+    }
+    for ts in leaving.values_mut() {
+        ts.sort_by_key(|t| t.priority); // stable: ties keep file order
+    }
     // Reachability inside the machine: from the initial state along transitions.
     let mut reached = BTreeSet::from([m.initial.as_str()]);
     let mut frontier = vec![m.initial.as_str()];
     while let Some(s) = frontier.pop() {
-        for t in m.transitions.iter().filter(|t| t.from == s) {
+        for t in leaving.get(s).into_iter().flatten() {
             if reached.insert(t.to.as_str()) {
                 frontier.push(t.to.as_str());
             }
@@ -317,7 +388,7 @@ fn check_flow(out: &mut Out, m: &Machine, is_root: bool) {
                 ),
             );
         }
-        if !is_root && !m.transitions.iter().any(|t| t.from == s.name) {
+        if !is_root && !leaving.contains_key(s.name.as_str()) {
             out.warning(
                 Location::state(name, &s.name),
                 "no transition leaves this state: only a transition of an outer machine can end it"
@@ -327,8 +398,12 @@ fn check_flow(out: &mut Out, m: &Machine, is_root: bool) {
     }
     // Shadowed transitions: same source, identical code, checked earlier.
     let mut by_key: HashMap<(&str, String), &str> = HashMap::new();
+    let mut seen_states = BTreeSet::new();
     for s in &m.states {
-        for t in m.transitions_from(&s.name) {
+        if !seen_states.insert(s.name.as_str()) {
+            continue; // a duplicate name: its transitions were checked once
+        }
+        for &t in leaving.get(s.name.as_str()).into_iter().flatten() {
             let key = (
                 t.from.as_str(),
                 t.code.split_whitespace().collect::<Vec<_>>().join(" "),
@@ -355,7 +430,8 @@ pub fn validate(project: &Project, ctx: &Context) -> Vec<Finding> {
             format!("two machines are called {d}; rename one"),
         );
     }
-    if project.machine(&project.root).is_none() {
+    let index = Index::new(project);
+    if index.machine(&project.root).is_none() {
         out.error(
             Location::project(),
             format!(
@@ -365,32 +441,30 @@ pub fn validate(project: &Project, ctx: &Context) -> Vec<Finding> {
         );
     }
     let mut reported_cycles = BTreeSet::new();
-    for m in &project.machines {
-        if let Some(chain) = cycle_from(project, &m.name) {
-            let mut key = chain[..chain.len() - 1].to_vec();
-            key.sort();
-            if reported_cycles.insert(key) {
-                out.error(
-                    Location::machine(&chain[0]),
-                    format!("machine contains itself: {}; a machine may not contain itself, directly or indirectly", chain.join(" → ")),
-                );
-            }
-        }
-    }
-    // Machines used from the root.
-    let mut used = BTreeSet::new();
-    let mut frontier = vec![project.root.as_str()];
-    while let Some(n) = frontier.pop() {
-        if !used.insert(n) {
+    for chain in containment_cycles(project, &index) {
+        let mut key = chain[..chain.len() - 1].to_vec();
+        key.sort();
+        if !reported_cycles.insert(key) {
             continue;
         }
-        if let Some(m) = project.machine(n) {
-            frontier.extend(m.states.iter().filter_map(|s| s.machine.as_deref()));
+        out.error(
+            Location::machine(&chain[0]),
+            format!("machine contains itself: {}; a machine may not contain itself, directly or indirectly", chain.join(" → ")),
+        );
+    }
+    // Machines used from the root.
+    let mut used = vec![false; project.machines.len()];
+    let mut frontier: Vec<usize> = index.machine(&project.root).into_iter().collect();
+    while let Some(i) = frontier.pop() {
+        if std::mem::replace(&mut used[i], true) {
+            continue;
         }
+        frontier.extend(index.subs(project, i));
     }
     for m in &project.machines {
-        check_machine(&mut out, &lua, project, m, m.name == project.root, ctx);
-        if !used.contains(m.name.as_str()) {
+        check_machine(&mut out, &lua, &index, m, m.name == project.root, ctx);
+        let used = index.machine(&m.name).is_some_and(|k| used[k]);
+        if !used {
             out.warning(
                 Location::machine(&m.name),
                 format!(

@@ -212,3 +212,67 @@ fn unused_machine_warning() {
     });
     only(&f, Severity::Warning, "not used from the root");
 }
+
+/// A chain of `depth` machines, each holding the next in a meta-state; the
+/// last holds a plain state, or (`closed`) the first machine again.
+fn chain(depth: usize, closed: bool) -> Project {
+    let machines: Vec<serde_json::Value> = (0..depth)
+        .map(|i| {
+            let inner = if i + 1 < depth {
+                json!({ "name": "In", "machine": format!("M{}", i + 1) })
+            } else if closed {
+                json!({ "name": "In", "machine": "M0" })
+            } else {
+                json!({ "name": "In", "code": "chaos.setBehavior(\"stand\")" })
+            };
+            json!({ "name": format!("M{i}"), "initial": "In", "states": [inner],
+                    "transitions": [ { "name": "Again", "from": "In", "to": "In", "code": "return false" } ] })
+        })
+        .collect();
+    let doc =
+        json!({ "format": "hfsm-project/1", "name": "deep", "root": "M0", "machines": machines });
+    Project::from_json(&doc.to_string(), "deep.hfsm.json").unwrap()
+}
+
+#[test]
+fn a_machine_nested_5000_deep_validates_and_generates() {
+    let p = chain(5000, false);
+    let f = validate(&p, &Context::default());
+    assert!(f.iter().all(|x| x.severity == Severity::Warning), "{f:?}");
+    let lua = crate::hfsm::codegen::generate(&p, "deep.hfsm.json").unwrap();
+    assert_eq!(lua.matches("-- Meta-state").count(), 4999);
+}
+
+#[test]
+fn a_containment_cycle_5000_long_is_reported_once_with_its_whole_chain() {
+    let p = chain(5000, true);
+    let f = validate(&p, &Context::default());
+    let cycles: Vec<&Finding> = f
+        .iter()
+        .filter(|x| x.message.contains("contains itself"))
+        .collect();
+    assert_eq!(cycles.len(), 1);
+    assert_eq!(cycles[0].message.matches('→').count(), 5000);
+    assert!(
+        cycles[0]
+            .message
+            .starts_with("machine contains itself: M0 → M1 → ")
+    );
+    // Two cycles sharing a machine are two findings; a machine that holds
+    // itself twice is one.
+    let mut p = chain(3, true);
+    let template = p.machines[1].states[0].clone();
+    for name in ["Back", "Back2"] {
+        p.machines[1].states.push(crate::hfsm::State {
+            name: name.into(),
+            machine: Some("M1".into()),
+            ..template.clone()
+        });
+    }
+    let f = validate(&p, &Context::default());
+    let n = f
+        .iter()
+        .filter(|x| x.message.contains("contains itself"))
+        .count();
+    assert_eq!(n, 2, "{f:?}");
+}

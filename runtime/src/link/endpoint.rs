@@ -189,7 +189,8 @@ impl Endpoint {
 
     async fn datagram(&mut self, d: &[u8], from: SocketAddr) {
         self.stats.datagrams.fetch_add(1, Ordering::Relaxed);
-        if self.config.key.is_none() && !from.ip().is_loopback() {
+        // A dual-stack `[::]` socket sees IPv4 peers as `::ffff:a.b.c.d`.
+        if self.config.key.is_none() && !from.ip().to_canonical().is_loopback() {
             self.stats.not_allowed.fetch_add(1, Ordering::Relaxed);
             if self.warned.len() < 64 && self.warned.insert(from.ip()) {
                 eprintln!(
