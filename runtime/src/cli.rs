@@ -256,6 +256,15 @@ where
     }
 }
 
+/// Success, or 130 when Ctrl+C ended the run early.
+fn exit_code() -> ExitCode {
+    if crate::interrupt::requested() {
+        ExitCode::from(crate::interrupt::EXIT_CODE)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
 /// The SPL's team ports: 10000 + team number.
 pub const TEAM_PORT_BASE: u16 = 10_000;
 
@@ -354,7 +363,7 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
     }
     let summary = runner.run(|_, _| {})?;
     println!("{}", serde_json::to_string(&summary)?);
-    Ok(ExitCode::SUCCESS)
+    Ok(exit_code())
 }
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -396,7 +405,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             }
             let summary = m.run();
             println!("{}", serde_json::to_string(&summary)?);
-            Ok(ExitCode::SUCCESS)
+            Ok(exit_code())
         }
         Command::Fuzzy {
             command:

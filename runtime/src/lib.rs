@@ -22,6 +22,7 @@ pub mod geometry;
 pub mod gm;
 pub mod hbm;
 pub mod hfsm;
+pub mod interrupt;
 pub mod link;
 pub mod lua;
 pub mod matchplay;

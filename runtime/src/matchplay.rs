@@ -763,7 +763,7 @@ impl Match {
         let cap = ((self.config.minutes * 60.0 * 3.0 + 120.0) * 1000.0 / PERIOD_MS as f64) as u64;
         let start = Instant::now();
         let mut k = 0u32;
-        while !self.world.referee.over && u64::from(k) < cap {
+        while !self.world.referee.over && u64::from(k) < cap && !crate::interrupt::requested() {
             self.step();
             k += 1;
             if self.config.realtime {

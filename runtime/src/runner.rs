@@ -670,6 +670,9 @@ impl SimRunner {
         let cycles =
             (self.config.seconds * 1000.0 / self.config.controller.period_ms as f64).round() as u64;
         for k in 0..cycles {
+            if crate::interrupt::requested() {
+                break;
+            }
             let (record, truth) = self.step()?;
             observe(&record, &truth);
             if self.config.realtime {

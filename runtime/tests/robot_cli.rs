@@ -684,3 +684,51 @@ fn lua_limits_come_from_a_file_and_a_bad_one_is_refused_by_name() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_a_robot_whose_script_hangs_with_its_summary() {
+    let dir = hostile_dir("sigint", "while true do end");
+    let child = robot()
+        .args([
+            "sim",
+            "--behavior",
+            "hostile",
+            "--realtime",
+            "--seconds",
+            "600",
+        ])
+        .arg("--behaviors")
+        .arg(&dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let sent = std::time::Instant::now();
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let took = sent.elapsed();
+    assert_eq!(
+        out.status.code(),
+        Some(130),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        took < std::time::Duration::from_secs(3),
+        "stopped after {took:?}"
+    );
+    let summary = json_line(&out.stdout);
+    let cycles = summary["cycles"].as_u64().unwrap();
+    assert!(
+        (10..=30).contains(&cycles),
+        "{cycles} cycles in about 1.5 s"
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted: finishing"));
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -205,7 +205,16 @@ impl Client {
                 {
                     return Ok(None);
                 }
-                Err(e) if e.kind() == std::io::ErrorKind::ConnectionRefused => continue,
+                // A refused port (robot not up yet) or a signal (Ctrl+C,
+                // handled by whoever installed the handler): wait on.
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::ConnectionRefused | std::io::ErrorKind::Interrupted
+                    ) =>
+                {
+                    continue;
+                }
                 Err(e) => return Err(e.into()),
             };
             self.stats.datagrams += 1;

@@ -358,6 +358,8 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
             rate,
         } => {
             let key = team_key(robot.key_file.as_deref())?;
+            // Ctrl+C unsubscribes before it ends the watch.
+            let _ = runtime::interrupt::install();
             robot_cmd::watch(
                 &robot.robot,
                 key,
@@ -375,6 +377,13 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
             rate,
         } => {
             let key = team_key(key_file.as_deref())?;
+            // Ctrl+C ends the recording with its summary written.
+            if let Err(e) = runtime::interrupt::install() {
+                eprintln!(
+                    "studio: cannot catch Ctrl+C ({e}); it would leave {} without its summary",
+                    output.display()
+                );
+            }
             let n = robot_cmd::record(&robots, key.as_ref(), &output, seconds, rate)?;
             eprintln!("{n} messages recorded to {}", output.display());
             Ok(())

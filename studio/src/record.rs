@@ -2,11 +2,18 @@
 //! (`/robot/<id>/telemetry`, JSON messages with a JSON-Schema, receive time
 //! as log time and send time as publish time) and one for its log lines,
 //! so recordings open in Foxglove, Lichtblick and `PlotJuggler` too.
+//!
+//! A robot is its address and its id: each channel's metadata holds the
+//! address, and a second robot with an id already recorded (from another
+//! address) gets its own topics, `/robot/<id>@<address>/…`. Messages go
+//! in chunks, and the open chunk is closed and written at least once a
+//! second, so a recorder that is killed loses at most its last second.
 
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 use mcap::records::MessageHeader;
 use protocol::robot_to_studio::LogLine;
@@ -20,10 +27,17 @@ pub struct Recorder {
     writer: mcap::Writer<BufWriter<File>>,
     telemetry_schema: u16,
     log_schema: u16,
-    channels: BTreeMap<(u32, bool), u16>,
+    /// By (address, robot id, is log).
+    channels: BTreeMap<(String, u32, bool), u16>,
+    /// Robot ids seen, with the address that has the plain topic.
+    ids: BTreeMap<u32, String>,
     sequence: u32,
+    flushed: Instant,
     pub messages: u64,
 }
+
+/// How often the open chunk is written out at least.
+const FLUSH_EVERY: Duration = Duration::from_secs(1);
 
 impl Recorder {
     pub fn create(path: &Path) -> anyhow::Result<Recorder> {
@@ -32,6 +46,8 @@ impl Recorder {
         let mut writer = mcap::WriteOptions::new()
             .compression(None)
             .profile("")
+            .use_chunks(true)
+            .chunk_size(Some(256 << 10))
             .create(BufWriter::new(file))?;
         let telemetry_schema = writer.add_schema(
             "thinkingcap.Telemetry",
@@ -45,24 +61,35 @@ impl Recorder {
             telemetry_schema,
             log_schema,
             channels: BTreeMap::new(),
+            ids: BTreeMap::new(),
             sequence: 0,
+            flushed: Instant::now(),
             messages: 0,
         })
     }
 
-    fn channel(&mut self, robot: u32, log: bool) -> anyhow::Result<u16> {
-        if let Some(&c) = self.channels.get(&(robot, log)) {
+    fn channel(&mut self, address: &str, robot: u32, log: bool) -> anyhow::Result<u16> {
+        let key = (address.to_owned(), robot, log);
+        if let Some(&c) = self.channels.get(&key) {
             return Ok(c);
         }
-        let (topic, schema) = if log {
-            (format!("/robot/{robot}/log"), self.log_schema)
+        let owner = self.ids.entry(robot).or_insert_with(|| address.to_owned());
+        let name = if owner == address {
+            robot.to_string()
         } else {
-            (format!("/robot/{robot}/telemetry"), self.telemetry_schema)
+            format!("{robot}@{address}")
         };
-        let c = self
-            .writer
-            .add_channel(schema, &topic, "json", &BTreeMap::new())?;
-        self.channels.insert((robot, log), c);
+        let (topic, schema) = if log {
+            (format!("/robot/{name}/log"), self.log_schema)
+        } else {
+            (format!("/robot/{name}/telemetry"), self.telemetry_schema)
+        };
+        let metadata = BTreeMap::from([
+            ("address".to_owned(), address.to_owned()),
+            ("robot_id".to_owned(), robot.to_string()),
+        ]);
+        let c = self.writer.add_channel(schema, &topic, "json", &metadata)?;
+        self.channels.insert(key, c);
         Ok(c)
     }
 
@@ -84,18 +111,39 @@ impl Recorder {
             data,
         )?;
         self.messages += 1;
+        if self.flushed.elapsed() >= FLUSH_EVERY {
+            self.flush()?;
+        }
         Ok(())
     }
 
-    /// A frame as received (`received_ms` since the Unix epoch).
-    pub fn telemetry(&mut self, view: &TelemetryView, received_ms: u64) -> anyhow::Result<()> {
-        let c = self.channel(view.robot, false)?;
+    /// Close the open chunk and write it to the file.
+    pub fn flush(&mut self) -> anyhow::Result<()> {
+        self.writer.flush()?;
+        self.flushed = Instant::now();
+        Ok(())
+    }
+
+    /// A frame as received from `address` (`received_ms` since the Unix epoch).
+    pub fn telemetry(
+        &mut self,
+        address: &str,
+        view: &TelemetryView,
+        received_ms: u64,
+    ) -> anyhow::Result<()> {
+        let c = self.channel(address, view.robot, false)?;
         let data = serde_json::to_vec(view)?;
         self.write(c, received_ms * 1_000_000, view.sent_ms * 1_000_000, &data)
     }
 
-    pub fn log(&mut self, robot: u32, line: &LogLine, received_ms: u64) -> anyhow::Result<()> {
-        let c = self.channel(robot, true)?;
+    pub fn log(
+        &mut self,
+        address: &str,
+        robot: u32,
+        line: &LogLine,
+        received_ms: u64,
+    ) -> anyhow::Result<()> {
+        let c = self.channel(address, robot, true)?;
         let data = serde_json::to_vec(line)?;
         self.write(c, received_ms * 1_000_000, received_ms * 1_000_000, &data)
     }

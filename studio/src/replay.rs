@@ -26,8 +26,15 @@ pub enum Mark {
 #[derive(Debug, Clone)]
 pub struct Recording {
     pub path: PathBuf,
-    /// Frames per robot id, by receive time.
+    /// Frames per robot, by receive time. A robot is keyed by its id; a
+    /// second robot with the same id (another address) gets a key of its
+    /// own above every id (see `labels`).
     pub robots: BTreeMap<u32, Vec<Sample>>,
+    /// The robots whose key is not their id: key → `id@address`.
+    pub labels: BTreeMap<u32, String>,
+    /// Why the end of the file could not be read (a recorder that was
+    /// killed): what came before it is all there.
+    pub damaged: Option<String>,
     /// Log lines of all robots, by receive time.
     pub logs: Vec<LogEntry>,
     pub start_ms: u64,
@@ -36,15 +43,43 @@ pub struct Recording {
     pub marks: Vec<(u64, u32, Mark)>,
 }
 
-/// The robot id of a topic `/robot/<id>/telemetry` or `/robot/<id>/log`.
-fn topic_robot(topic: &str) -> Option<(u32, bool)> {
+/// The robot of a topic `/robot/<id>[@<address>]/telemetry` or `…/log`:
+/// (its name in the topic, its id, whether it is the log).
+fn topic_robot(topic: &str) -> Option<(&str, u32, bool)> {
     let rest = topic.strip_prefix("/robot/")?;
-    let (id, kind) = rest.split_once('/')?;
-    let id = id.parse().ok()?;
+    let (name, kind) = rest.rsplit_once('/')?;
+    let id = name
+        .split_once('@')
+        .map_or(name, |(id, _)| id)
+        .parse()
+        .ok()?;
     match kind {
-        "telemetry" => Some((id, false)),
-        "log" => Some((id, true)),
+        "telemetry" => Some((name, id, false)),
+        "log" => Some((name, id, true)),
         _ => None,
+    }
+}
+
+/// Keys for the robots of a recording: the id, or for `id@address` a
+/// key above every id.
+#[derive(Default)]
+struct Keys {
+    by_name: BTreeMap<String, u32>,
+    labels: BTreeMap<u32, String>,
+}
+
+impl Keys {
+    fn key(&mut self, name: &str, id: u32) -> u32 {
+        if !name.contains('@') {
+            return id;
+        }
+        if let Some(&k) = self.by_name.get(name) {
+            return k;
+        }
+        let k = u32::MAX - self.by_name.len() as u32;
+        self.by_name.insert(name.to_owned(), k);
+        self.labels.insert(k, name.to_owned());
+        k
     }
 }
 
@@ -68,12 +103,25 @@ impl Recording {
         let mut robots: BTreeMap<u32, Vec<Sample>> = BTreeMap::new();
         let mut logs = Vec::new();
         let mut skipped = 0usize;
+        let mut keys = Keys::default();
+        let mut damaged = None;
         for m in stream {
-            let m = m.map_err(|e| anyhow::anyhow!("{}: damaged recording: {e}", path.display()))?;
-            let Some((robot, is_log)) = topic_robot(&m.channel.topic) else {
+            let m = match m {
+                Ok(m) => m,
+                // A recorder killed mid-chunk: keep what came before.
+                Err(e) if !robots.is_empty() => {
+                    damaged = Some(format!(
+                        "the end of the file is damaged ({e}); everything before it was read"
+                    ));
+                    break;
+                }
+                Err(e) => anyhow::bail!("{}: damaged recording: {e}", path.display()),
+            };
+            let Some((name, id, is_log)) = topic_robot(&m.channel.topic) else {
                 skipped += 1;
                 continue;
             };
+            let robot = keys.key(name, id);
             let received_ms = m.log_time / 1_000_000;
             if is_log {
                 match serde_json::from_slice::<LogLine>(&m.data) {
@@ -132,6 +180,8 @@ impl Recording {
         Ok(Recording {
             path: path.to_path_buf(),
             robots,
+            labels: keys.labels,
+            damaged,
             logs,
             start_ms,
             end_ms,
@@ -265,7 +315,7 @@ mod tests {
         for c in 0..100u64 {
             let path = if c < 50 { "A/FaceBall" } else { "A/GoToBall" };
             for robot in [1, 2] {
-                rec.telemetry(&view(robot, c, path), 1_000_005 + c * 100)
+                rec.telemetry("127.0.0.1:7700", &view(robot, c, path), 1_000_005 + c * 100)
                     .unwrap();
             }
             if c == 70 {
@@ -275,7 +325,8 @@ mod tests {
                     behavior: Some("go2ball".into()),
                     text: "go2ball.lua:3: boom".into(),
                 };
-                rec.log(1, &line, 1_000_005 + c * 100).unwrap();
+                rec.log("127.0.0.1:7700", 1, &line, 1_000_005 + c * 100)
+                    .unwrap();
             }
         }
         rec.finish().unwrap();
@@ -331,6 +382,8 @@ mod tests {
         let rec = Recording {
             path: PathBuf::new(),
             robots: BTreeMap::new(),
+            labels: BTreeMap::new(),
+            damaged: None,
             logs: Vec::new(),
             start_ms: 1000,
             end_ms: 5000,

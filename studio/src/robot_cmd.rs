@@ -181,7 +181,7 @@ pub fn watch(
     let mut renew = Instant::now();
     c.subscribe(rate, Include::default())?;
     let mut frames = 0u64;
-    while end.is_none_or(|e| Instant::now() < e) {
+    while end.is_none_or(|e| Instant::now() < e) && !runtime::interrupt::requested() {
         if renew.elapsed() > Duration::from_secs(2) {
             c.subscribe(rate, Include::default())?;
             renew = Instant::now();
@@ -249,7 +249,9 @@ pub fn record(
         c.subscribe(rate, Include::default())?;
     }
     let wait = Duration::from_millis((100 / clients.len().max(1)) as u64);
-    while end.is_none_or(|e| Instant::now() < e) {
+    // Ctrl+C (when the binary installed the handler) ends the recording
+    // cleanly: the file gets its summary.
+    while end.is_none_or(|e| Instant::now() < e) && !runtime::interrupt::requested() {
         let again = renew.elapsed() > Duration::from_secs(2);
         if again {
             renew = Instant::now();
@@ -262,11 +264,11 @@ pub fn record(
                 Some(Event::Telemetry { frame, received_ms }) => {
                     let view = TelemetryView::from(frame.as_ref());
                     *robot_id = Some(view.robot);
-                    rec.telemetry(&view, received_ms)?;
+                    rec.telemetry(&c.robot().to_string(), &view, received_ms)?;
                 }
                 Some(Event::Log(lines)) => {
                     for l in &lines {
-                        rec.log(robot_id.unwrap_or(0), l, now_ms())?;
+                        rec.log(&c.robot().to_string(), robot_id.unwrap_or(0), l, now_ms())?;
                     }
                 }
                 None => {}

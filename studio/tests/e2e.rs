@@ -391,3 +391,102 @@ fn what_a_robot_says_reaches_the_terminal_with_its_control_characters_escaped() 
     assert!(!String::from_utf8(out.stdout).unwrap().contains('\u{1b}'));
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// Two robots with the same id (1), at two addresses.
+fn two_robots_with_one_id(tag: &str) -> Vec<runtime::embedded::EmbeddedRobot> {
+    let ws = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    (0..2)
+        .map(|k| {
+            runtime::embedded::EmbeddedRobot::start(runtime::embedded::EmbeddedConfig {
+                id: 1,
+                ..runtime::embedded::EmbeddedConfig::loopback(
+                    &format!("{tag}-{k}"),
+                    &ws.join("behaviors"),
+                )
+            })
+            .unwrap()
+        })
+        .collect()
+}
+
+fn start_record(robots: &[runtime::embedded::EmbeddedRobot], path: &Path) -> std::process::Child {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_studio"));
+    cmd.arg("record");
+    for r in robots {
+        cmd.args(["--robot", &r.addr.to_string()]);
+    }
+    cmd.arg("-o")
+        .arg(path)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_ends_a_recording_cleanly_and_robots_are_told_apart_by_address() {
+    let robots = two_robots_with_one_id("record-ctrl-c");
+    let dir = std::env::temp_dir().join(format!("studio-record-int-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("run.mcap");
+    let child = start_record(&robots, &path);
+    std::thread::sleep(Duration::from_millis(2500));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("messages recorded"), "{err}");
+    // The file is finished: the mcap crate finds its summary, with a
+    // channel per robot address.
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+    let mut addresses: Vec<String> = summary
+        .channels
+        .values()
+        .filter(|c| c.topic.ends_with("/telemetry"))
+        .map(|c| c.metadata["address"].clone())
+        .collect();
+    addresses.sort();
+    let mut want: Vec<String> = robots.iter().map(|r| r.addr.to_string()).collect();
+    want.sort();
+    assert_eq!(addresses, want);
+    assert!(!summary.chunk_indexes.is_empty(), "written in chunks");
+    // Replay keeps them apart: two tracks, one labelled with its address.
+    let rec = studio::replay::Recording::open(&path).unwrap();
+    assert_eq!(rec.robots.len(), 2);
+    assert_eq!(rec.labels.len(), 1);
+    assert!(rec.damaged.is_none());
+    for frames in rec.robots.values() {
+        assert!(frames.len() >= 10, "{} frames", frames.len());
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[cfg(unix)]
+#[test]
+fn a_killed_recorder_loses_at_most_its_last_seconds() {
+    let robots = two_robots_with_one_id("record-kill");
+    let dir = std::env::temp_dir().join(format!("studio-record-kill-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("run.mcap");
+    let mut child = start_record(&robots, &path);
+    std::thread::sleep(Duration::from_secs(4));
+    child.kill().unwrap(); // SIGKILL: nothing is finished
+    child.wait().unwrap();
+    let rec = studio::replay::Recording::open(&path).unwrap();
+    let frames: usize = rec.robots.values().map(Vec::len).sum();
+    // 2 robots at 10 Hz for 4 s is about 80 frames; at most the last
+    // second (and the start-up) is missing.
+    assert!(frames >= 40, "{frames} frames survived");
+    assert!(
+        rec.end_ms - rec.start_ms >= 2000,
+        "{} ms",
+        rec.end_ms - rec.start_ms
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}

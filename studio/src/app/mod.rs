@@ -564,6 +564,9 @@ impl StudioApp {
                         (rec.end_ms - rec.start_ms) as f64 / 1000.0
                     ),
                 );
+                if let Some(why) = &rec.damaged {
+                    self.say(Level::Error, format!("{}: {why}", p.display()));
+                }
                 self.replay_robot = rec.robots.keys().next().copied();
                 self.replay = Some(Replay::new(rec));
                 self.persisted.view = View::Monitor;

@@ -205,7 +205,8 @@ impl Worker {
             match client.next_event(Duration::from_millis(20)) {
                 Ok(Some(Event::Telemetry { frame, received_ms })) => {
                     let view = Arc::new(TelemetryView::from(frame.as_ref()));
-                    self.record(|r| r.telemetry(&view, received_ms));
+                    let from = self.addr.to_string();
+                    self.record(|r| r.telemetry(&from, &view, received_ms));
                     self.with(|s| {
                         s.history.push_frame(Sample {
                             received_ms,
@@ -218,8 +219,9 @@ impl Worker {
                 Ok(Some(Event::Log(lines))) => {
                     let received_ms = now_ms();
                     let robot = self.with(|s| s.robot_id()).unwrap_or(0);
+                    let from = self.addr.to_string();
                     for line in &lines {
-                        self.record(|r| r.log(robot, line, received_ms));
+                        self.record(|r| r.log(&from, robot, line, received_ms));
                     }
                     self.with(|s| {
                         for line in lines {
