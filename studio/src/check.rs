@@ -115,7 +115,8 @@ pub fn check_project(path: &Path, behaviors: Option<&Path>) -> Vec<FileFinding> 
 /// Check a Lua file's syntax (by compiling it).
 pub fn check_lua(path: &Path) -> Vec<FileFinding> {
     let file = path.display().to_string();
-    match std::fs::read_to_string(path) {
+    // Bytes, as `luac` reads them: Lua source need not be UTF-8.
+    match std::fs::read(path) {
         Err(e) => vec![FileFinding {
             file,
             line: 1,
@@ -124,7 +125,7 @@ pub fn check_lua(path: &Path) -> Vec<FileFinding> {
             message: format!("cannot read: {e}"),
             location: None,
         }],
-        Ok(src) => match syntax::check_source(&src) {
+        Ok(src) => match syntax::check_file(&src) {
             Ok(()) => Vec::new(),
             Err(e) => vec![FileFinding {
                 file,

@@ -369,7 +369,8 @@ impl ScriptStore {
         source: &str,
     ) -> Result<mlua::Function, ScriptError> {
         let chunk = chunk_name(name);
-        lua.load(source)
+        // As `lua` reads a file: no byte-order mark, no shebang line.
+        lua.load(crate::lua::syntax::file_text(source))
             .set_name(format!("@{chunk}"))
             .set_mode(ChunkMode::Text)
             .into_function()

@@ -1,6 +1,13 @@
 //! Lua syntax checking by compiling (never by patterns): the line, an
 //! estimated column (from the token Lua names in its message) and the
 //! message of the first syntax error.
+//!
+//! Files are read as `lua` and `luac` read them (`luaL_loadfilex`): a
+//! UTF-8 byte-order mark is skipped, and so is a first line starting with
+//! `#` (a shebang), keeping its newline so line numbers stay right. The
+//! robot loads its script files the same way ([`file_text`]).
+
+use std::borrow::Cow;
 
 use serde::{Deserialize, Serialize};
 
@@ -23,6 +30,53 @@ pub fn check(lua: &mlua::Lua, source: &str) -> Result<(), SyntaxIssue> {
 pub fn check_source(source: &str) -> Result<(), SyntaxIssue> {
     let lua = mlua::Lua::new();
     check(&lua, source)
+}
+
+/// What Lua compiles of a file's bytes: without a leading byte-order mark
+/// and with a first `#` line emptied (its newline kept).
+pub fn file_bytes(bytes: &[u8]) -> Cow<'_, [u8]> {
+    let b = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    if b.first() != Some(&b'#') {
+        return if b.len() == bytes.len() {
+            Cow::Borrowed(bytes)
+        } else {
+            Cow::Borrowed(b)
+        };
+    }
+    let end = b.iter().position(|&c| c == b'\n').unwrap_or(b.len());
+    Cow::Borrowed(&b[end..])
+}
+
+/// [`file_bytes`] of a text.
+pub fn file_text(text: &str) -> &str {
+    let t = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if !t.starts_with('#') {
+        return t;
+    }
+    &t[t.find('\n').unwrap_or(t.len())..]
+}
+
+/// Check a Lua file's bytes as `luac -p` does (they need not be UTF-8). A
+/// precompiled chunk is refused: robots load source only.
+pub fn check_file(bytes: &[u8]) -> Result<(), SyntaxIssue> {
+    let code = file_bytes(bytes);
+    if code.starts_with(b"\x1bLua") {
+        return Err(SyntaxIssue {
+            line: 1,
+            column: 1,
+            message: "a precompiled (binary) chunk, not Lua source: robots load source only".into(),
+        });
+    }
+    let lua = mlua::Lua::new();
+    match lua
+        .load(code.as_ref())
+        .set_name("=fragment")
+        .set_mode(mlua::chunk::ChunkMode::Text)
+        .into_function()
+    {
+        Ok(_) => Ok(()),
+        Err(e) => Err(issue(&String::from_utf8_lossy(&code), &e)),
+    }
 }
 
 fn issue(source: &str, err: &mlua::Error) -> SyntaxIssue {
@@ -71,7 +125,12 @@ fn column_of(source: &str, line: u32, message: &str) -> u32 {
         .strip_prefix('\'')
         .and_then(|n| n.strip_suffix('\''))
         .unwrap_or(near);
-    let occurrences: Vec<usize> = text_line.match_indices(token).map(|(i, _)| i).collect();
+    // At most a few candidates: each costs a compile of the text before it.
+    let occurrences: Vec<usize> = text_line
+        .match_indices(token)
+        .map(|(i, _)| i)
+        .take(32)
+        .collect();
     // Lua gives no column: the culprit is the first occurrence of the token
     // at which the source, cut just after it, fails with the same message.
     let start = line_start(source, line);
@@ -104,5 +163,30 @@ mod tests {
         let e = check_source("return chaos.lps_getLpo(BALL).rho < 600)").unwrap_err();
         assert_eq!((e.line, e.column), (1, 40), "{e:?}");
         assert!(check_source("return 1").is_ok());
+    }
+
+    #[test]
+    fn files_are_read_as_luac_reads_them() {
+        // A shebang line is skipped and line numbers stay right.
+        assert!(check_file(b"#!/usr/bin/lua\nreturn 1\n").is_ok());
+        let e = check_file(b"#!/usr/bin/lua\nlocal x = = 1\n").unwrap_err();
+        assert_eq!(e.line, 2, "{e:?}");
+        // A byte-order mark, then possibly a shebang.
+        assert!(check_file(b"\xEF\xBB\xBFreturn 1").is_ok());
+        assert!(check_file(b"\xEF\xBB\xBF# comment line\nreturn 1").is_ok());
+        // '#' elsewhere is the length operator, and on line 1 only.
+        assert!(check_file(b"return #{}").is_ok());
+        assert!(check_file(b"return 1\n#!x\n").is_err());
+        // Not UTF-8: Lua strings are bytes.
+        assert!(check_file(b"return '\xff\xfe'").is_ok());
+        // Precompiled chunks are refused.
+        assert!(
+            check_file(b"\x1bLuaT\x00")
+                .unwrap_err()
+                .message
+                .contains("precompiled")
+        );
+        assert_eq!(file_text("#!lua\nx()"), "\nx()");
+        assert_eq!(file_text("\u{feff}x()"), "x()");
     }
 }
