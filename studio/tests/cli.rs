@@ -222,11 +222,10 @@ fn studio_check_and_luac_agree_on_lua_syntax() {
     for (name, src) in snippets {
         let p = dir.join(format!("{name}.lua"));
         std::fs::write(&p, src).unwrap();
-        let luac = Command::new("luac5.4")
-            .arg("-p")
+        let luac = stocklua::luac_parse()
             .arg(&p)
             .output()
-            .expect("luac5.4 not found: install the lua5.4 package (see README)");
+            .unwrap_or_else(|e| panic!("{}: {e}", stocklua::describe()));
         let ours = studio(&["check", p.to_str().unwrap()]);
         assert_eq!(
             luac.status.success(),

@@ -8,23 +8,20 @@
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used)]
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
 use runtime::lua::syntax::check_file;
 use runtime::rng::Rng;
+use std::path::{Path, PathBuf};
 
 /// What luac says of a file: `None` when it compiles, else the error line.
 fn luac(path: &Path) -> Option<u32> {
-    let out = Command::new("luac5.4")
-        .arg("-p")
+    let out = stocklua::luac_parse()
         .arg(path)
         .output()
-        .expect("luac5.4 not found: install the lua5.4 package (see README)");
+        .unwrap_or_else(|e| panic!("{}: {e}", stocklua::describe()));
     if out.status.success() {
         return None;
     }
-    // "luac5.4: <path>:<line>: <message>"
+    // "luac5.4: <path>:<line>: <message>" (or "luac: …" from the built one)
     let err = String::from_utf8_lossy(&out.stderr);
     let after = err
         .split_once(&format!("{}:", path.display()))
@@ -199,5 +196,8 @@ fn studio_check_agrees_with_luac_on_lua_test_suite_files_and_their_mutants() {
         broken > checked / 4 && broken < checked,
         "{broken} of {checked} broken"
     );
-    eprintln!("{checked} files, {broken} with syntax errors: all agree");
+    eprintln!(
+        "{checked} files, {broken} with syntax errors: all agree with {}",
+        stocklua::describe()
+    );
 }

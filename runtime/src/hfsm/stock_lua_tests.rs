@@ -1,5 +1,5 @@
 //! Independent reference: the generated file of every shipped project runs
-//! under Debian's stock `lua5.4` interpreter with a stub `chaos` table that
+//! under stock Lua 5.4 (Debian's `lua5.4`, or the one `stocklua` builds) with a stub `chaos` table that
 //! scripts perceptions step by step, and produces the expected sequence of
 //! active paths and `setBehavior` calls. Also the golden file of the
 //! attacker project (set `UPDATE_GOLDEN=1` to rewrite it after an intended
@@ -63,11 +63,11 @@ fn run_stock(project: &str, steps: &[&str]) -> Vec<String> {
     }
     let drv = dir.join("driver.lua");
     std::fs::write(&drv, driver).unwrap();
-    let out = std::process::Command::new("lua5.4")
+    let out = stocklua::lua()
         .arg(&drv)
         .arg(&generated)
         .output()
-        .expect("lua5.4 not found: install the lua5.4 package (see README)");
+        .unwrap_or_else(|e| panic!("{}: {e}", stocklua::describe()));
     std::fs::remove_dir_all(&dir).unwrap();
     assert!(
         out.status.success(),
@@ -203,10 +203,10 @@ fn names_with_every_control_character_followed_by_digits_survive_stock_lua() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("names.lua");
     std::fs::write(&file, &lua).unwrap();
-    let out = std::process::Command::new("lua5.4")
+    let out = stocklua::lua()
         .arg(&file)
         .output()
-        .expect("lua5.4 not found: install the lua5.4 package (see README)");
+        .unwrap_or_else(|e| panic!("{}: {e}", stocklua::describe()));
     std::fs::remove_dir_all(&dir).unwrap();
     assert!(
         out.status.success(),

@@ -729,11 +729,10 @@ fn shipped_behaviors_are_valid_for_stock_luac() {
     let dir = crate::scenario::default_behaviors_dir();
     for name in crate::lua::ScriptStore::new(&dir, LoadStrategy::Bytecode).names_on_disk() {
         let path = dir.join(format!("{name}.lua"));
-        let out = std::process::Command::new("luac5.4")
-            .arg("-p")
+        let out = stocklua::luac_parse()
             .arg(&path)
             .output()
-            .expect("luac5.4 not found: install the lua5.4 package (see README)");
+            .unwrap_or_else(|e| panic!("{}: {e}", stocklua::describe()));
         assert!(
             out.status.success(),
             "{}: {}",
