@@ -79,6 +79,50 @@ struct Worker {
 /// matcher's run on it.
 const STACK_BYTES: usize = 16 << 20;
 
+/// How long the control thread polls for the scripts' answer before it
+/// sleeps on the channel, and how long a script thread polls for the next
+/// job after answering. A normal think takes tens of microseconds: waking
+/// a sleeping thread costs about as much, so both sides poll first (on a
+/// machine with more than one core; with one, polling only delays the
+/// other thread).
+const CONTROL_POLL: Duration = Duration::from_millis(2);
+const WORKER_POLL: Duration = Duration::from_micros(300);
+
+fn may_poll() -> bool {
+    static CORES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *CORES.get_or_init(|| std::thread::available_parallelism().is_ok_and(|n| n.get() > 1))
+}
+
+/// Receive from `rx` by polling for up to `poll`, then sleeping until
+/// `until` (`None`: for as long as it takes).
+fn receive<T>(
+    rx: &mpsc::Receiver<T>,
+    poll: Duration,
+    until: Option<Instant>,
+) -> Result<T, mpsc::RecvTimeoutError> {
+    if may_poll() {
+        let start = Instant::now();
+        let stop = until.map_or(start + poll, |u| u.min(start + poll));
+        loop {
+            match rx.try_recv() {
+                Ok(v) => return Ok(v),
+                Err(mpsc::TryRecvError::Disconnected) => {
+                    return Err(mpsc::RecvTimeoutError::Disconnected);
+                }
+                Err(mpsc::TryRecvError::Empty) => {}
+            }
+            if Instant::now() >= stop {
+                break;
+            }
+            std::hint::spin_loop();
+        }
+    }
+    match until {
+        Some(u) => rx.recv_timeout(u.saturating_duration_since(Instant::now())),
+        None => rx.recv().map_err(|_| mpsc::RecvTimeoutError::Disconnected),
+    }
+}
+
 impl Worker {
     fn start(robot: u32) -> std::io::Result<Worker> {
         let (requests, rx) = mpsc::channel::<Request>();
@@ -89,7 +133,7 @@ impl Worker {
             .name(format!("robot-{robot}-lua"))
             .stack_size(STACK_BYTES)
             .spawn(move || {
-                while let Ok(request) = rx.recv() {
+                while let Ok(request) = receive(&rx, WORKER_POLL, None) {
                     let reply = match request {
                         Request::Think(id, mut host, job) => {
                             p.job.store(id, Ordering::Release);
@@ -448,8 +492,7 @@ impl Watchdog {
             return self.without_lua(now_ms);
         }
         loop {
-            let left = wait_until.saturating_duration_since(Instant::now());
-            match self.worker.replies.recv_timeout(left) {
+            match receive(&self.worker.replies, CONTROL_POLL, Some(wait_until)) {
                 Ok(Reply::Thought(got, host, thought)) => {
                     self.host = Some(host);
                     if got != id {
