@@ -22,7 +22,7 @@
 //! scripts is bounded by twice [`LuaLimits::memory_bytes`].
 
 use std::collections::BTreeMap;
-use std::sync::atomic::Ordering;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, mpsc};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -82,15 +82,37 @@ const STACK_BYTES: usize = 16 << 20;
 /// How long the control thread polls for the scripts' answer before it
 /// sleeps on the channel, and how long a script thread polls for the next
 /// job after answering. A normal think takes tens of microseconds: waking
-/// a sleeping thread costs about as much, so both sides poll first (on a
-/// machine with more than one core; with one, polling only delays the
-/// other thread).
+/// a sleeping thread costs about as much, so both sides poll first — but
+/// only while there are fewer script threads than cores (one robot on a
+/// two-core machine). With more (a match, the studio's simulated robots)
+/// polling threads would take the cores from the ones doing the work.
 const CONTROL_POLL: Duration = Duration::from_millis(2);
 const WORKER_POLL: Duration = Duration::from_micros(300);
 
+/// Script threads alive in this process.
+static LIVE_WORKERS: AtomicUsize = AtomicUsize::new(0);
+
 fn may_poll() -> bool {
-    static CORES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *CORES.get_or_init(|| std::thread::available_parallelism().is_ok_and(|n| n.get() > 1))
+    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    let cores = *CORES
+        .get_or_init(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
+    LIVE_WORKERS.load(Ordering::Relaxed) < cores
+}
+
+/// Counts a script thread as alive for as long as it is held.
+struct Alive;
+
+impl Alive {
+    fn new() -> Self {
+        LIVE_WORKERS.fetch_add(1, Ordering::Relaxed);
+        Alive
+    }
+}
+
+impl Drop for Alive {
+    fn drop(&mut self) {
+        LIVE_WORKERS.fetch_sub(1, Ordering::Relaxed);
+    }
 }
 
 /// Receive from `rx` by polling for up to `poll`, then sleeping until
@@ -133,6 +155,7 @@ impl Worker {
             .name(format!("robot-{robot}-lua"))
             .stack_size(STACK_BYTES)
             .spawn(move || {
+                let _alive = Alive::new();
                 while let Ok(request) = receive(&rx, WORKER_POLL, None) {
                     let reply = match request {
                         Request::Think(id, mut host, job) => {

@@ -14,6 +14,16 @@ fn project(states: &serde_json::Value, transitions: &serde_json::Value) -> Strin
     .to_string()
 }
 
+/// A robot running project `p` (as `t.hfsm.json`) over a behavior `low`.
+fn hfsm_rig(p: &str) -> Rig {
+    Rig::new(RigOptions {
+        files: &[("low.lua", "chaos.setVlin(100)")],
+        behavior: "",
+        hfsm: Some(("t.hfsm.json", p)),
+        ..RigOptions::default()
+    })
+}
+
 const LOG_INFO: &str = "local i = chaos.getBehaviorInfo()\nchaos.log('state', i.isNew, i.timer)\n";
 
 #[test]
@@ -74,12 +84,7 @@ fn an_error_in_generated_code_names_project_fragment_and_line() {
         &json!([ { "name": "A", "code": "chaos.setBehavior(\"low\")\nlocal x = nil\nreturn x.y" } ]),
         &json!([]),
     );
-    let mut r = Rig::new(RigOptions {
-        files: &[("low.lua", "chaos.setVlin(100)")],
-        behavior: "",
-        hfsm: Some(("t.hfsm.json", &p)),
-        ..RigOptions::default()
-    });
+    let mut r = hfsm_rig(&p);
     let rec = r.cycle();
     let e = &rec.errors[0];
     assert_eq!(e.kind, ScriptErrorKind::Runtime);
@@ -184,12 +189,7 @@ fn runtime_errors_point_into_the_project_file_with_the_state_path() {
         ]
     });
     let p = serde_json::to_string_pretty(&doc).unwrap();
-    let mut r = Rig::new(RigOptions {
-        files: &[("low.lua", "chaos.setVlin(100)")],
-        behavior: "",
-        hfsm: Some(("t.hfsm.json", &p)),
-        ..RigOptions::default()
-    });
+    let mut r = hfsm_rig(&p);
     let rec = r.cycle();
     let e = &rec.errors[0];
     assert_eq!(e.kind, ScriptErrorKind::Runtime);

@@ -44,6 +44,20 @@ function chaos.releaseBookedBall() OUT.booked = false end
 function chaos.haveBookedBall() return { booked = OUT.booked or false } end
 "#;
 
+/// Stock Lua on `args` (script first): its standard output, after success.
+fn stock_lua(args: &[&Path]) -> Vec<u8> {
+    let out = stocklua::lua()
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("{}: {e}", stocklua::describe()));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
 /// Run `steps` of the generated project under stock lua5.4; each step sets
 /// `P` from the Lua expression given, and prints "path behavior".
 fn run_stock(project: &str, steps: &[&str]) -> Vec<String> {
@@ -63,18 +77,9 @@ fn run_stock(project: &str, steps: &[&str]) -> Vec<String> {
     }
     let drv = dir.join("driver.lua");
     std::fs::write(&drv, driver).unwrap();
-    let out = stocklua::lua()
-        .arg(&drv)
-        .arg(&generated)
-        .output()
-        .unwrap_or_else(|e| panic!("{}: {e}", stocklua::describe()));
+    let out = stock_lua(&[&drv, &generated]);
     std::fs::remove_dir_all(&dir).unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout)
+    String::from_utf8_lossy(&out)
         .lines()
         .map(str::to_owned)
         .collect()
@@ -203,17 +208,9 @@ fn names_with_every_control_character_followed_by_digits_survive_stock_lua() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("names.lua");
     std::fs::write(&file, &lua).unwrap();
-    let out = stocklua::lua()
-        .arg(&file)
-        .output()
-        .unwrap_or_else(|e| panic!("{}: {e}", stocklua::describe()));
+    let out = stock_lua(&[&file]);
     std::fs::remove_dir_all(&dir).unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let printed: Vec<String> = String::from_utf8(out.stdout)
+    let printed: Vec<String> = String::from_utf8(out)
         .unwrap()
         .split("\n--\n")
         .map(str::to_owned)
