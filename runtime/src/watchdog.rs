@@ -86,7 +86,7 @@ const STACK_BYTES: usize = 16 << 20;
 /// only while there are fewer script threads than cores (one robot on a
 /// two-core machine). With more (a match, the studio's simulated robots)
 /// polling threads would take the cores from the ones doing the work.
-const CONTROL_POLL: Duration = Duration::from_millis(2);
+const CONTROL_POLL: Duration = Duration::from_millis(1);
 const WORKER_POLL: Duration = Duration::from_micros(300);
 
 /// Script threads alive in this process.
@@ -136,7 +136,9 @@ fn receive<T>(
             if Instant::now() >= stop {
                 break;
             }
-            std::hint::spin_loop();
+            // Give the core away if anything else wants it (on a loaded
+            // machine that may be the very thread being waited for).
+            std::thread::yield_now();
         }
     }
     match until {

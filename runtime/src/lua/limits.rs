@@ -172,6 +172,10 @@ impl ScriptProgress {
     }
 }
 
+/// How long into a cycle's scripts the count hook starts to record the
+/// running line for the watchdog (an overrun is tens of milliseconds).
+const TRACK_LINE_AFTER: Duration = Duration::from_millis(1);
+
 /// The budget of the running cycle, kept in the Lua state's app data.
 #[derive(Debug, Clone)]
 pub struct CycleBudget {
@@ -212,13 +216,37 @@ impl CycleBudget {
         if self.tripped.is_some() {
             return self.tripped;
         }
+        self.charge_at_time(n, self.deadline.map(|_| Instant::now()))
+    }
+
+    /// [`CycleBudget::charge`] with the clock read by the caller (`None`
+    /// when there is no deadline).
+    fn charge_at_time(&mut self, n: u64, now: Option<Instant>) -> Option<ScriptErrorKind> {
+        if self.tripped.is_some() {
+            return self.tripped;
+        }
         self.used = self.used.saturating_add(n);
         if self.used > self.limits.instructions_per_cycle {
             self.tripped = Some(ScriptErrorKind::Budget);
-        } else if self.deadline.is_some_and(|d| Instant::now() > d) {
+        } else if let (Some(d), Some(now)) = (self.deadline, now)
+            && now > d
+        {
             self.tripped = Some(ScriptErrorKind::WallTime);
         }
         self.tripped
+    }
+
+    /// Whether the scripts have run long enough in this cycle that the
+    /// watchdog may need to say where they are: the line is looked up from
+    /// then on only (a lookup costs more than the rest of the hook).
+    fn tracks_line(&self, now: Option<Instant>) -> bool {
+        match (self.deadline, now) {
+            (Some(d), Some(now)) => {
+                let budget = Duration::from_millis(self.limits.wall_ms_per_cycle);
+                now + budget >= d + TRACK_LINE_AFTER
+            }
+            _ => true,
+        }
     }
 
     /// Would charging `n` more trip the instruction budget?
@@ -258,12 +286,15 @@ pub fn install_hook(lua: &mlua::Lua, interval: u32) -> mlua::Result<()> {
         mlua::HookTriggers::new().every_nth_instruction(interval),
         move |lua, debug| {
             let verdict = lua.app_data_mut::<CycleBudget>().and_then(|mut b| {
-                if let Some(p) = &b.progress {
+                let now = b.deadline.map(|_| Instant::now());
+                if let Some(p) = &b.progress
+                    && b.tracks_line(now)
+                {
                     let line = debug.current_line().unwrap_or(0);
                     p.line
                         .store(u32::try_from(line).unwrap_or(0), Ordering::Relaxed);
                 }
-                b.charge(n).map(|k| b.message(k))
+                b.charge_at_time(n, now).map(|k| b.message(k))
             });
             match verdict {
                 Some(msg) => {
