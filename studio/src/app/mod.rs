@@ -1377,7 +1377,13 @@ fn robots_list(ui: &mut egui::Ui, robots: &robots::Robots, now: u64, actions: &m
 fn replay_robots(ui: &mut egui::Ui, r: &Replay, selected: Option<u32>, actions: &mut Vec<Action>) {
     ui.strong("Robots in the recording");
     for (id, frames) in &r.rec.robots {
-        let label = format!("robot {id} ({} frames)", frames.len());
+        // A second robot with the same id is named with its address.
+        let name = r
+            .rec
+            .labels
+            .get(id)
+            .map_or_else(|| id.to_string(), Clone::clone);
+        let label = format!("robot {name} ({} frames)", frames.len());
         if ui.selectable_label(selected == Some(*id), label).clicked() {
             actions.push(Action::Replay(ReplayAction::Robot(*id)));
         }
