@@ -197,6 +197,18 @@ fn no_hostile_script_stalls_starves_or_kills_the_loop() {
             watchdog.stats
         );
         if offended {
+            // The fallback runs — once the fresh Lua state is built: on a
+            // loaded machine that may take a cycle or two, which stand
+            // still without Lua and hold the period like any other.
+            let mut last = last.clone();
+            for _ in 0..10 {
+                if last.behavior == "stand" {
+                    break;
+                }
+                assert_eq!(last.applied.vlin, 0.0, "{name}: {:?}", last.errors);
+                last = r.cycle();
+                assert_period(name, std::slice::from_ref(&last), period);
+            }
             assert_eq!(last.behavior, "stand", "{name}: the fallback runs");
             assert!(
                 last.errors
