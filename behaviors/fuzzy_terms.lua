@@ -1,4 +1,5 @@
--- Output terms of the HBM control variables (SPEC §4.2). Edit to retune
+-- Output terms of the HBM control variables (the table of control variables
+-- and their terms in behaviors/README.md). Edit to retune
 -- every fuzzy behavior at once; the robot picks up a change while running.
 --
 --   GO      forward velocity, mm/s

@@ -82,41 +82,23 @@ mod tests {
         .unwrap();
         let bad = dir.join("bad.lua");
         std::fs::write(&bad, "local x = = 1\n").unwrap();
-        let out = Command::new(BUILT)
-            .args(["lua"])
-            .arg(&ok)
-            .arg("hello")
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        assert_eq!(String::from_utf8_lossy(&out.stdout), "hello 1 3");
-        let out = Command::new(BUILT)
-            .args(["luac", "-p"])
-            .arg(&ok)
-            .output()
-            .unwrap();
-        assert!(out.status.success());
-        let out = Command::new(BUILT)
-            .args(["luac", "-p"])
-            .arg(&bad)
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(1));
-        let err = String::from_utf8_lossy(&out.stderr);
+        // The built program on `args`: (exit code, stdout, stderr).
+        let built = |args: &[&std::ffi::OsStr]| {
+            let out = Command::new(BUILT).args(args).output().unwrap();
+            let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+            (out.status.code(), text(&out.stdout), text(&out.stderr))
+        };
+        let (lua, luac, p) = ("lua".as_ref(), "luac".as_ref(), "-p".as_ref());
+        let (code, stdout, stderr) = built(&[lua, ok.as_ref(), "hello".as_ref()]);
+        assert_eq!((code, stdout.as_str()), (Some(0), "hello 1 3"), "{stderr}");
+        assert_eq!(built(&[luac, p, ok.as_ref()]).0, Some(0));
+        let (code, _, err) = built(&[luac, p, bad.as_ref()]);
+        assert_eq!(code, Some(1));
         assert!(
             err.starts_with(&format!("luac: {}:1:", bad.display())),
             "{err}"
         );
-        let out = Command::new(BUILT)
-            .args(["lua"])
-            .arg(&bad)
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(1));
+        assert_eq!(built(&[lua, bad.as_ref()]).0, Some(1));
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -193,7 +193,7 @@ impl Machine {
 mod tests {
     use super::*;
 
-    const SPEC_EXAMPLE: &str = r#"{
+    const EXAMPLE_PROJECT: &str = r#"{
   "format": "hfsm-project/1",
   "name": "attacker",
   "root": "Attacker",
@@ -210,7 +210,7 @@ mod tests {
 
     #[test]
     fn the_spec_example_loads() {
-        let p = Project::from_json(SPEC_EXAMPLE, "x.json").unwrap();
+        let p = Project::from_json(EXAMPLE_PROJECT, "x.json").unwrap();
         assert_eq!(p.root, "Attacker");
         assert_eq!(p.machines[0].states[1].machine.as_deref(), Some("Score"));
         assert_eq!(p.machines[0].transitions[0].priority, 1);
@@ -218,7 +218,7 @@ mod tests {
 
     #[test]
     fn save_is_deterministic_and_keeps_unknown_fields() {
-        let text = SPEC_EXAMPLE
+        let text = EXAMPLE_PROJECT
             .replace(
                 "\"root\": \"Attacker\",",
                 "\"root\": \"Attacker\", \"author\": \"team chaos\",",
@@ -242,7 +242,7 @@ mod tests {
 
     #[test]
     fn malformed_files_name_file_line_and_json_path() {
-        let bad = SPEC_EXAMPLE.replace("\"priority\": 1", "\"priority\": \"high\"");
+        let bad = EXAMPLE_PROJECT.replace("\"priority\": 1", "\"priority\": \"high\"");
         let e = Project::from_json(&bad, "p.json").unwrap_err();
         assert_eq!(
             e.path.as_deref(),
@@ -254,13 +254,13 @@ mod tests {
         let e = Project::from_json("{ \"format\": \"hfsm-project/1\", ", "p.json").unwrap_err();
         assert!(e.message.contains("EOF"), "{e}");
         let e = Project::from_json(
-            &SPEC_EXAMPLE.replace("hfsm-project/1", "hfsm-project/9"),
+            &EXAMPLE_PROJECT.replace("hfsm-project/1", "hfsm-project/9"),
             "p.json",
         )
         .unwrap_err();
         assert!(e.message.contains("hfsm-project/9"), "{e}");
         let e = Project::from_json(
-            &SPEC_EXAMPLE.replace("\"initial\": \"FaceBall\",", ""),
+            &EXAMPLE_PROJECT.replace("\"initial\": \"FaceBall\",", ""),
             "p.json",
         )
         .unwrap_err();
@@ -269,7 +269,7 @@ mod tests {
 
     #[test]
     fn transitions_in_checking_order() {
-        let mut p = Project::from_json(SPEC_EXAMPLE, "x.json").unwrap();
+        let mut p = Project::from_json(EXAMPLE_PROJECT, "x.json").unwrap();
         let t = p.machines[0].transitions[0].clone();
         let mk = |name: &str, prio| Transition {
             name: name.into(),
