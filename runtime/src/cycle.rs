@@ -426,6 +426,7 @@ impl Controller {
     /// One control cycle against `body`.
     pub fn cycle(&mut self, body: &mut dyn Body) -> CycleRecord {
         let started = Instant::now();
+        self.lua.prepare();
         // 1. Sense.
         let sense = body.sense();
         let now = sense.time_ms;

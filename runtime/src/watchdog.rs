@@ -22,8 +22,8 @@
 //! scripts is bounded by twice [`LuaLimits::memory_bytes`].
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Arc, mpsc};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -33,6 +33,8 @@ use crate::lua::globals::SharedGlobals;
 use crate::lua::limits::{LuaLimits, ScriptProgress};
 use crate::lua::{HostError, LuaHost, ScriptError, ScriptErrorKind, ScriptEvent, ScriptStore};
 use crate::think::{ThinkJob, Thought, think};
+
+use mailbox::{Nothing, Receiver, Sender, mailbox};
 
 enum Request {
     Think(u64, Box<LuaHost>, Box<ThinkJob>),
@@ -69,8 +71,8 @@ fn build(
 
 /// A script thread.
 struct Worker {
-    requests: mpsc::Sender<Request>,
-    replies: mpsc::Receiver<Reply>,
+    requests: Sender<Request>,
+    replies: Receiver<Reply>,
     progress: Arc<ScriptProgress>,
     thread: JoinHandle<()>,
 }
@@ -84,19 +86,95 @@ const STACK_BYTES: usize = 16 << 20;
 /// job after answering. A normal think takes tens of microseconds: waking
 /// a sleeping thread costs about as much, so both sides poll first — but
 /// only while there are fewer script threads than cores (one robot on a
-/// two-core machine). With more (a match, the studio's simulated robots)
+/// two-core machine) and the machine is not busy with other work. With
+/// more (a match, the studio's simulated robots, a build running beside)
 /// polling threads would take the cores from the ones doing the work.
+/// The control thread also wakes a sleeping script thread at the start
+/// of a cycle ([`Watchdog::prepare`]), so that the wake-up overlaps the
+/// work before the job.
 const CONTROL_POLL: Duration = Duration::from_millis(1);
 const WORKER_POLL: Duration = Duration::from_micros(300);
 
 /// Script threads alive in this process.
 static LIVE_WORKERS: AtomicUsize = AtomicUsize::new(0);
 
-fn may_poll() -> bool {
+fn cores() -> usize {
     static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
-    let cores = *CORES
-        .get_or_init(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
-    LIVE_WORKERS.load(Ordering::Relaxed) < cores
+    *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get))
+}
+
+/// Whether waiting threads should spin: only while there are fewer
+/// script threads than cores and the machine is not busy with other work.
+fn may_poll() -> bool {
+    LIVE_WORKERS.load(Ordering::Relaxed) < cores() && !load::busy()
+}
+
+/// How busy the machine is, sampled at most every [`load::EVERY`].
+mod load {
+    use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+    use std::time::{Duration, Instant};
+
+    pub const EVERY: Duration = Duration::from_millis(100);
+
+    static BUSY: AtomicBool = AtomicBool::new(false);
+    static NEXT_NS: AtomicU64 = AtomicU64::new(0);
+
+    fn nanos() -> u64 {
+        static EPOCH: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
+        let epoch = *EPOCH.get_or_init(Instant::now);
+        u64::try_from(epoch.elapsed().as_nanos()).unwrap_or(u64::MAX)
+    }
+
+    /// More threads wanted to run than there are cores at the last
+    /// sample. A spinning thread then takes a core from one that has work
+    /// — on a loaded machine perhaps the very one it waits for.
+    pub fn busy() -> bool {
+        BUSY.load(Ordering::Relaxed)
+    }
+
+    /// Sample the load if it is due (a script thread does it after it
+    /// answered, off the cycle's critical path; reading costs µs).
+    pub fn sample(cores: usize) {
+        let now = nanos();
+        let next = NEXT_NS.load(Ordering::Relaxed);
+        if now < next
+            || NEXT_NS
+                .compare_exchange(
+                    next,
+                    now + EVERY.as_nanos() as u64,
+                    Ordering::Relaxed,
+                    Ordering::Relaxed,
+                )
+                .is_err()
+        {
+            return;
+        }
+        let runnable = std::fs::read_to_string("/proc/loadavg")
+            .ok()
+            .and_then(|s| runnable(&s));
+        BUSY.store(runnable.is_some_and(|r| r > cores), Ordering::Relaxed);
+    }
+
+    /// The runnable threads in `/proc/loadavg` ("0.52 0.58 0.59 3/467 12345").
+    pub fn runnable(loadavg: &str) -> Option<usize> {
+        loadavg
+            .split_whitespace()
+            .nth(3)?
+            .split('/')
+            .next()?
+            .parse()
+            .ok()
+    }
+
+    #[cfg(test)]
+    mod tests {
+        #[test]
+        fn the_runnable_count_is_read_from_loadavg() {
+            assert_eq!(super::runnable("0.52 0.58 0.59 3/467 12345\n"), Some(3));
+            assert_eq!(super::runnable("0.52 0.58 0.59"), None);
+            assert_eq!(super::runnable("a b c x/y"), None);
+        }
+    }
 }
 
 /// Counts a script thread as alive for as long as it is held.
@@ -115,42 +193,16 @@ impl Drop for Alive {
     }
 }
 
-/// Receive from `rx` by polling for up to `poll`, then sleeping until
-/// `until` (`None`: for as long as it takes).
-fn receive<T>(
-    rx: &mpsc::Receiver<T>,
-    poll: Duration,
-    until: Option<Instant>,
-) -> Result<T, mpsc::RecvTimeoutError> {
-    if may_poll() {
-        let start = Instant::now();
-        let stop = until.map_or(start + poll, |u| u.min(start + poll));
-        loop {
-            match rx.try_recv() {
-                Ok(v) => return Ok(v),
-                Err(mpsc::TryRecvError::Disconnected) => {
-                    return Err(mpsc::RecvTimeoutError::Disconnected);
-                }
-                Err(mpsc::TryRecvError::Empty) => {}
-            }
-            if Instant::now() >= stop {
-                break;
-            }
-            // Give the core away if anything else wants it (on a loaded
-            // machine that may be the very thread being waited for).
-            std::thread::yield_now();
-        }
-    }
-    match until {
-        Some(u) => rx.recv_timeout(u.saturating_duration_since(Instant::now())),
-        None => rx.recv().map_err(|_| mpsc::RecvTimeoutError::Disconnected),
-    }
+/// How long to spin for a value before sleeping: `poll` when polling
+/// pays, else not at all.
+fn spin(poll: Duration) -> Duration {
+    if may_poll() { poll } else { Duration::ZERO }
 }
 
 impl Worker {
     fn start(robot: u32) -> std::io::Result<Worker> {
-        let (requests, rx) = mpsc::channel::<Request>();
-        let (tx, replies) = mpsc::channel::<Reply>();
+        let (requests, rx) = mailbox::<Request>();
+        let (tx, replies) = mailbox::<Reply>();
         let progress = Arc::new(ScriptProgress::default());
         let p = Arc::clone(&progress);
         let thread = std::thread::Builder::new()
@@ -158,7 +210,13 @@ impl Worker {
             .stack_size(STACK_BYTES)
             .spawn(move || {
                 let _alive = Alive::new();
-                while let Ok(request) = receive(&rx, WORKER_POLL, None) {
+                loop {
+                    let request = match rx.receive(spin(WORKER_POLL), None) {
+                        Ok(r) => r,
+                        // The job follows: spin for it.
+                        Err(Nothing::Nudged) => continue,
+                        Err(_) => return,
+                    };
                     let reply = match request {
                         Request::Think(id, mut host, job) => {
                             p.job.store(id, Ordering::Release);
@@ -176,6 +234,9 @@ impl Worker {
                     }
                     if tx.send(reply).is_err() {
                         return;
+                    }
+                    if LIVE_WORKERS.load(Ordering::Relaxed) < cores() {
+                        load::sample(cores());
                     }
                 }
             })?;
@@ -261,7 +322,7 @@ impl Watchdog {
             .requests
             .send(Request::Build(None, Box::new(recipe)))
             .map_err(|_| HostError::Lua(mlua::Error::runtime("the script thread died")))?;
-        let (host, terms_error) = match worker.replies.recv() {
+        let (host, terms_error) = match worker.replies.receive(Duration::ZERO, None) {
             Ok(Reply::Built(Ok(built))) => built,
             Ok(Reply::Built(Err(e))) => return Err(HostError::Lua(mlua::Error::runtime(e))),
             _ => {
@@ -484,6 +545,15 @@ impl Watchdog {
         newly
     }
 
+    /// A cycle is starting: wake the script thread now if it sleeps, so
+    /// that it is spinning when the job comes (waking a thread costs more
+    /// than the work before the job). Only while polling pays.
+    pub fn prepare(&self) {
+        if self.host.is_some() && may_poll() {
+            self.worker.requests.nudge();
+        }
+    }
+
     /// Run the scripts of one cycle, waiting for them at most Lua's share
     /// of the cycle. Always returns within that time (plus the grace).
     pub fn think(&mut self, mut job: ThinkJob, now_ms: u64) -> Thought {
@@ -497,7 +567,7 @@ impl Watchdog {
             if let Ok(reply) = self
                 .worker
                 .replies
-                .recv_timeout(wait_until.saturating_duration_since(Instant::now()))
+                .receive(Duration::ZERO, Some(wait_until))
             {
                 self.take_reply(reply, now_ms);
             }
@@ -508,16 +578,20 @@ impl Watchdog {
         job.deadline = start + Duration::from_millis(self.limits.wall_ms_per_cycle);
         let id = self.next_job;
         self.next_job += 1;
-        if let Err(mpsc::SendError(Request::Think(_, host, _))) = self
-            .worker
-            .requests
-            .send(Request::Think(id, host, Box::new(job)))
+        if let Err(Request::Think(_, host, _)) =
+            self.worker
+                .requests
+                .send(Request::Think(id, host, Box::new(job)))
         {
             self.host = Some(host);
             return self.without_lua(now_ms);
         }
         loop {
-            match receive(&self.worker.replies, CONTROL_POLL, Some(wait_until)) {
+            match self
+                .worker
+                .replies
+                .receive(spin(CONTROL_POLL), Some(wait_until))
+            {
                 Ok(Reply::Thought(got, host, thought)) => {
                     self.host = Some(host);
                     if got != id {
@@ -606,6 +680,8 @@ fn describe(script: &str, line: Option<u32>) -> String {
         _ => "a script".to_owned(),
     }
 }
+
+mod mailbox;
 
 #[cfg(test)]
 mod tests;

@@ -460,7 +460,8 @@ fn sim_takes_its_game_state_from_the_gamecontroller_port_and_team_given() {
         .local_addr()
         .unwrap()
         .port();
-    let trace = temp("gc").join("trace.jsonl");
+    let dir = temp("gc");
+    let trace = dir.join("trace.jsonl");
     let mut child = robot()
         .args(["sim", "--realtime", "--seconds", "2", "--quiet"])
         .args([
@@ -511,6 +512,7 @@ fn sim_takes_its_game_state_from_the_gamecontroller_port_and_team_given() {
         !states.iter().any(|s| s == "STANDBY"),
         "another team's packet was taken"
     );
+    std::fs::remove_dir_all(dir).unwrap();
     // A player number out of range is refused by name.
     let out = robot_with_behaviors(&["sim", "--player", "0"]);
     assert!(!out.status.success());
