@@ -9,16 +9,14 @@
 //!
 //! Depends on `mlua` (vendored Lua 5.4), `notify`, `serde`; never on egui.
 
-pub mod body;
+pub use tc_base::{body, field, fsutil, game, geometry, objects, rng, role};
+pub use tc_sim as sim;
+
 pub mod cli;
 pub mod cm;
 pub mod cycle;
 pub mod embedded;
-pub mod field;
-pub mod fsutil;
-pub mod game;
 pub mod gamecontroller;
-pub mod geometry;
 pub mod gm;
 pub mod hbm;
 pub mod hfsm;
@@ -26,13 +24,9 @@ pub mod interrupt;
 pub mod link;
 pub mod lua;
 pub mod matchplay;
-pub mod objects;
 pub mod pam;
-pub mod rng;
-pub mod role;
 pub mod runner;
 pub mod scenario;
-pub mod sim;
 pub mod tcm;
 pub mod think;
 pub mod watchdog;

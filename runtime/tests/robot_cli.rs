@@ -247,7 +247,7 @@ fn scenario_prints_runs_successes_and_details() {
 fn fuzzy_eval_gives_fuzzylites_numbers_for_the_reference_controller() {
     let vectors: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("testdata/fuzzy/strafe-vectors.json"),
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzzy/testdata/fuzzy/strafe-vectors.json"),
         )
         .unwrap(),
     )

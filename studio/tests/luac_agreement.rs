@@ -147,7 +147,7 @@ fn studio_check_agrees_with_luac_on_lua_test_suite_files_and_their_mutants() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let mut files = Vec::new();
         lua_files(&root.join("behaviors"), &mut files);
-        lua_files(&root.join("runtime/testdata"), &mut files);
+        lua_files(&root.join("runtime/hfsm/testdata"), &mut files);
         for f in files {
             corpus.push((f.display().to_string(), std::fs::read(&f).unwrap()));
         }

@@ -6,8 +6,8 @@
 //! team as ours, are ignored and counted. The socket is non-blocking and
 //! read between cycles: a cycle never waits on it.
 
-pub mod packet;
-pub mod sender;
+pub use tc_base::gamecontroller as packet;
+pub use tc_sim::gc_sender as sender;
 
 use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};

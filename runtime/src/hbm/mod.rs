@@ -4,17 +4,11 @@
 //! activation tree for introspection, and an FLL reader for controllers
 //! designed with fuzzylite.
 
-pub mod blend;
-pub mod defuzz;
-pub mod fll;
-pub mod membership;
-#[cfg(test)]
-mod reference_tests;
+pub use tc_fuzzy::{blend, defuzz, fll, membership, terms, tree};
+
 pub mod step;
-pub mod terms;
 #[cfg(test)]
 mod tests;
-pub mod tree;
 
 pub use blend::BlendMode;
 pub use step::HbmConfig;

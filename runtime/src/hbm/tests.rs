@@ -4,7 +4,7 @@
 
 use crate::body::Kick;
 use crate::hbm::BlendMode;
-use crate::hbm::terms::{ControlVar, DEFAULT_TERMS_SOURCE, TermSet};
+use crate::hbm::terms::{ControlVar, DEFAULT_TERMS_SOURCE};
 use crate::lua::ScriptErrorKind;
 use crate::objects::ObjectId;
 use crate::testutil::{Rig, RigOptions};
@@ -34,7 +34,7 @@ fuzzy.rule(1.0, GO, "slow")
     let rec = r.cycle();
     assert!(rec.errors.is_empty(), "{:?}", rec.errors);
     let lua = mlua::Lua::new();
-    let terms = TermSet::from_lua_table(
+    let terms = crate::lua::terms_table::term_set(
         &lua.load(DEFAULT_TERMS_SOURCE)
             .eval::<mlua::Table>()
             .unwrap(),

@@ -161,7 +161,7 @@ impl LuaHost {
         let table: mlua::Table = function.call(()).map_err(|e| {
             ScriptError::from_lua(&e, None, TERMS_FILE, file.clone(), &chunk_name(TERMS_FILE))
         })?;
-        self.terms = TermSet::from_lua_table(&table)
+        self.terms = crate::lua::terms_table::term_set(&table)
             .map_err(|m| ScriptError::new(ScriptErrorKind::Runtime, TERMS_FILE, file, m))?;
         self.share_terms();
         Ok(())
@@ -405,7 +405,7 @@ fn parse_terms(lua: &Lua, source: &str, label: &str) -> Result<TermSet, ScriptEr
         .set_name(format!("={label}"))
         .eval()
         .map_err(|e| ScriptError::from_lua(&e, None, TERMS_FILE, Some(label.to_owned()), label))?;
-    TermSet::from_lua_table(&table).map_err(|m| {
+    crate::lua::terms_table::term_set(&table).map_err(|m| {
         ScriptError::new(
             ScriptErrorKind::Runtime,
             TERMS_FILE,

@@ -13,7 +13,8 @@ pub mod pattern;
 pub mod sandbox;
 pub mod scripts;
 pub mod stdlib;
-pub mod syntax;
+pub use tc_hfsm::syntax;
+pub mod terms_table;
 pub mod watch;
 
 #[cfg(test)]

@@ -9,7 +9,6 @@
 
 use std::collections::HashMap;
 use std::fmt;
-use std::hash::{Hash, Hasher};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::Arc;
@@ -75,25 +74,7 @@ pub enum ScriptEvent {
     Removed { name: String },
 }
 
-/// A stable content hash (FNV-1a over the bytes), used for change detection
-/// and reported to the studio.
-pub fn content_hash(source: &str) -> u64 {
-    let mut h = FnvHasher(0xcbf2_9ce4_8422_2325);
-    source.hash(&mut h);
-    h.finish()
-}
-
-struct FnvHasher(u64);
-impl Hasher for FnvHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.0 = (self.0 ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-}
+pub use tc_hfsm::syntax::content_hash;
 
 struct Entry {
     /// The last version that compiled.

@@ -6,9 +6,9 @@
 
 use std::fmt::Write as _;
 
-use crate::hfsm::model::Project;
-use crate::hfsm::validate::{Context, Finding, has_errors, validate};
-use crate::lua::scripts::content_hash;
+use crate::model::Project;
+use crate::syntax::content_hash;
+use crate::validate::{Context, Finding, has_errors, validate};
 
 /// A Lua string literal for `s`.
 pub fn lua_string(s: &str) -> String {
@@ -165,7 +165,7 @@ end
 
 /// Why a project cannot be generated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("the project has {} error(s); run `studio check` and fix them first", findings.iter().filter(|f| f.severity == crate::hfsm::Severity::Error).count())]
+#[error("the project has {} error(s); run `studio check` and fix them first", findings.iter().filter(|f| f.severity == crate::Severity::Error).count())]
 pub struct GenError {
     pub findings: Vec<Finding>,
 }

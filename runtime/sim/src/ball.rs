@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::field::FieldConfig;
-use crate::geometry::{Field, Point};
+use tc_base::field::FieldConfig;
+use tc_base::geometry::{Field, Point};
 
 /// Ball dynamics parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

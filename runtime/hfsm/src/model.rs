@@ -8,7 +8,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
-use crate::fsutil::write_atomic;
+use tc_base::fsutil::write_atomic;
 
 pub const FORMAT: &str = "hfsm-project/1";
 

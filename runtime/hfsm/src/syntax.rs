@@ -8,8 +8,29 @@
 //! robot loads its script files the same way ([`file_text`]).
 
 use std::borrow::Cow;
+use std::hash::{Hash, Hasher};
 
 use serde::{Deserialize, Serialize};
+
+/// A stable content hash (FNV-1a over the bytes), used for change detection
+/// and reported to the studio.
+pub fn content_hash(source: &str) -> u64 {
+    let mut h = FnvHasher(0xcbf2_9ce4_8422_2325);
+    source.hash(&mut h);
+    h.finish()
+}
+
+struct FnvHasher(u64);
+impl Hasher for FnvHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = (self.0 ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
 
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SyntaxIssue {

@@ -8,7 +8,7 @@
 //! area and first moment follow from its value at the interval's midpoint
 //! and its slope. [`centroid_midpoint`] is fuzzylite's rule with N samples.
 
-use crate::hbm::membership::Shape;
+use crate::membership::Shape;
 
 /// One clipped term of an aggregate.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -13,8 +13,8 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use crate::hfsm::model::{Machine, Project};
-use crate::lua::syntax;
+use crate::model::{Machine, Project};
+use crate::syntax;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -361,7 +361,7 @@ fn check_flow(out: &mut Out, m: &Machine, is_root: bool) {
     let name = m.name.as_str();
     // Transitions by the state they leave, in checking order (priority,
     // then file order).
-    let mut leaving: HashMap<&str, Vec<&crate::hfsm::model::Transition>> = HashMap::new();
+    let mut leaving: HashMap<&str, Vec<&crate::model::Transition>> = HashMap::new();
     for t in &m.transitions {
         leaving.entry(t.from.as_str()).or_default().push(t);
     }
@@ -487,11 +487,7 @@ impl Finding {
     /// Where the finding is in the project's JSON text (line, column):
     /// inside the code string when it has a line and column, else at the
     /// element.
-    pub fn file_position(
-        &self,
-        project: &Project,
-        map: &crate::hfsm::locate::JsonMap,
-    ) -> (usize, usize) {
+    pub fn file_position(&self, project: &Project, map: &crate::locate::JsonMap) -> (usize, usize) {
         let loc = &self.location;
         let Some(mi) = loc
             .machine

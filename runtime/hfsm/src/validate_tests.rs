@@ -4,8 +4,8 @@ use std::collections::BTreeSet;
 
 use serde_json::json;
 
-use crate::hfsm::model::Project;
-use crate::hfsm::validate::{Context, Finding, Severity, validate};
+use crate::model::Project;
+use crate::validate::{Context, Finding, Severity, validate};
 
 fn base() -> serde_json::Value {
     json!({
@@ -239,7 +239,7 @@ fn a_machine_nested_5000_deep_validates_and_generates() {
     let p = chain(5000, false);
     let f = validate(&p, &Context::default());
     assert!(f.iter().all(|x| x.severity == Severity::Warning), "{f:?}");
-    let lua = crate::hfsm::codegen::generate(&p, "deep.hfsm.json").unwrap();
+    let lua = crate::codegen::generate(&p, "deep.hfsm.json").unwrap();
     assert_eq!(lua.matches("-- Meta-state").count(), 4999);
 }
 
@@ -263,7 +263,7 @@ fn a_containment_cycle_5000_long_is_reported_once_with_its_whole_chain() {
     let mut p = chain(3, true);
     let template = p.machines[1].states[0].clone();
     for name in ["Back", "Back2"] {
-        p.machines[1].states.push(crate::hfsm::State {
+        p.machines[1].states.push(crate::State {
             name: name.into(),
             machine: Some("M1".into()),
             ..template.clone()

@@ -1,15 +1,15 @@
 //! Agreement with the independent reference vectors (fuzzylite and
-//! scikit-fuzzy), read from `runtime/testdata/fuzzy/strafe-vectors.json`.
+//! scikit-fuzzy), read from `runtime/fuzzy/testdata/fuzzy/strafe-vectors.json`.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use serde_json::Value;
 
-use crate::hbm::blend::blend;
-use crate::hbm::defuzz::{Clipped, centroid_exact, centroid_midpoint};
-use crate::hbm::fll;
-use crate::hbm::membership::Shape;
+use crate::blend::blend;
+use crate::defuzz::{Clipped, centroid_exact, centroid_midpoint};
+use crate::fll;
+use crate::membership::Shape;
 
 fn vectors() -> Value {
     let local =

@@ -8,11 +8,11 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::hfsm::codegen::generate;
-use crate::hfsm::model::Project;
+use crate::codegen::generate;
+use crate::model::Project;
 
 fn projects() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../projects")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../projects")
 }
 
 const STUB: &str = r#"
@@ -201,7 +201,7 @@ fn names_with_every_control_character_followed_by_digits_survive_stock_lua() {
         let _ = writeln!(
             lua,
             "io.write({}, \"\\n--\\n\")",
-            crate::hfsm::codegen::lua_string(n)
+            crate::codegen::lua_string(n)
         );
     }
     let dir = std::env::temp_dir().join(format!("stock-lua-escapes-{}", std::process::id()));
@@ -217,6 +217,6 @@ fn names_with_every_control_character_followed_by_digits_survive_stock_lua() {
         .collect();
     assert_eq!(printed.len(), names.len() + 1);
     for (got, want) in printed.iter().zip(&names) {
-        assert_eq!(got, want, "{:?}", crate::hfsm::codegen::lua_string(want));
+        assert_eq!(got, want, "{:?}", crate::codegen::lua_string(want));
     }
 }

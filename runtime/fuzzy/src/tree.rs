@@ -4,9 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::body::Kick;
-use crate::hbm::terms::ControlVar;
-use crate::objects::ObjectId;
+use crate::terms::ControlVar;
+use tc_base::body::Kick;
+use tc_base::objects::ObjectId;
 
 /// Crisp values of the control variables, API units (mm, mm/s, deg/s); `None` = not set.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

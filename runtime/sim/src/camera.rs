@@ -3,10 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::body::Detection;
-use crate::geometry::{Field, Point, Pose, normalize_angle};
-use crate::objects::{ObjectClass, ObjectId};
-use crate::rng::Rng;
+use tc_base::body::Detection;
+use tc_base::geometry::{Field, Point, Pose, normalize_angle};
+use tc_base::objects::{ObjectClass, ObjectId};
+use tc_base::rng::Rng;
 
 /// Camera and head parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

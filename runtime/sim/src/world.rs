@@ -3,17 +3,17 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::body::{Actuation, Body, Sensation, WalkLimits};
-use crate::field::FieldConfig;
-use crate::game::Team;
-use crate::geometry::{Field, Point, Pose};
-use crate::objects::ObjectId;
-use crate::rng::Rng;
-use crate::sim::ball::{Ball, BallConfig, Wall, goal_walls};
-use crate::sim::camera::CameraConfig;
-use crate::sim::kick::KickTable;
-use crate::sim::referee::{Referee, RefereeAction, RefereeConfig};
-use crate::sim::walker::{OdometryNoise, Walker};
+use crate::ball::{Ball, BallConfig, Wall, goal_walls};
+use crate::camera::CameraConfig;
+use crate::kick::KickTable;
+use crate::referee::{Referee, RefereeAction, RefereeConfig};
+use crate::walker::{OdometryNoise, Walker};
+use tc_base::body::{Actuation, Body, Sensation, WalkLimits};
+use tc_base::field::FieldConfig;
+use tc_base::game::Team;
+use tc_base::geometry::{Field, Point, Pose};
+use tc_base::objects::ObjectId;
+use tc_base::rng::Rng;
 
 /// Everything that parameterises a simulated world.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -58,7 +58,7 @@ pub enum WorldEvent {
     },
     Kick {
         robot: u32,
-        kick: crate::body::Kick,
+        kick: tc_base::body::Kick,
         hit: bool,
         time_ms: u64,
     },
@@ -288,7 +288,7 @@ impl World {
         let p = self.ball.position;
         let (hx, hy) = (f.half_length(), f.half_width());
         let out = p.x.abs() > hx + f.ball_radius || p.y.abs() > hy + f.ball_radius;
-        if !out || self.referee.state != crate::game::GameState::Playing {
+        if !out || self.referee.state != tc_base::game::GameState::Playing {
             self.ball_out_s = 0.0;
             return;
         }
@@ -366,7 +366,7 @@ impl World {
             Team::Away => Pose::new(
                 -r.pose.x,
                 -r.pose.y,
-                crate::geometry::normalize_angle(r.pose.theta + std::f64::consts::PI),
+                tc_base::geometry::normalize_angle(r.pose.theta + std::f64::consts::PI),
             ),
         }
     }
@@ -408,7 +408,7 @@ impl Body for SimBody<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::body::Kick;
+    use tc_base::body::Kick;
 
     fn world_with_robot(pose: Pose) -> World {
         let mut w = World::new(SimConfig::default(), 1);

@@ -7,9 +7,9 @@
 
 use serde_json::json;
 
-use crate::hfsm::codegen::generate;
-use crate::hfsm::model::Project;
-use crate::hfsm::validate::{Context, Severity, validate};
+use crate::codegen::generate;
+use crate::model::Project;
+use crate::validate::{Context, Severity, validate};
 
 const STUB: &str = r"
 chaos = {}

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::body::Kick;
+use tc_base::body::Kick;
 
 /// One kick's geometry and strength, robot frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

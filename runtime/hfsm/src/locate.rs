@@ -277,7 +277,7 @@ struct Placed {
 impl SourceMap {
     /// The map of a project's generated Lua: `raw` is the project file's
     /// text, `fragments` what generation reported.
-    pub fn new(raw: &str, fragments: &[crate::hfsm::codegen::Fragment]) -> SourceMap {
+    pub fn new(raw: &str, fragments: &[crate::codegen::Fragment]) -> SourceMap {
         let json = JsonMap::new(raw);
         let narrow = |(l, c): (usize, usize)| {
             (

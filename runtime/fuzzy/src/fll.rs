@@ -8,8 +8,8 @@
 use std::collections::BTreeMap;
 use std::fmt;
 
-use crate::hbm::defuzz::{Clipped, centroid_exact, centroid_midpoint};
-use crate::hbm::membership::Shape;
+use crate::defuzz::{Clipped, centroid_exact, centroid_midpoint};
+use crate::membership::Shape;
 
 /// A problem in an FLL file, at a line (1-based).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

@@ -3,11 +3,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::body::{Actuation, Kick, WalkLimits};
-use crate::game::Team;
-use crate::geometry::{Motion, Pose, normalize_angle};
-use crate::rng::Rng;
-use crate::sim::camera::Head;
+use crate::camera::Head;
+use tc_base::body::{Actuation, Kick, WalkLimits};
+use tc_base::game::Team;
+use tc_base::geometry::{Motion, Pose, normalize_angle};
+use tc_base::rng::Rng;
 
 /// Odometry error model: relative noise per cycle plus a per-robot bias.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

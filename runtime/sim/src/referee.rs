@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::game::{GameState, RefereeInfo, Team};
+use tc_base::game::{GameState, RefereeInfo, Team};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
