@@ -349,8 +349,7 @@ fn comparable(c: &CycleRecord) -> serde_json::Value {
 #[test]
 fn the_three_loading_strategies_give_identical_runs() {
     let go2ball =
-        std::fs::read_to_string(crate::scenario::default_behaviors_dir().join("go2ball.lua"))
-            .unwrap();
+        std::fs::read_to_string(crate::testutil::behaviors_dir().join("go2ball.lua")).unwrap();
     let run = |strategy| {
         let mut r = Rig::new(RigOptions {
             files: &[("go2ball.lua", &go2ball)],
@@ -689,7 +688,7 @@ fn needs_are_reset_every_cycle() {
 
 #[test]
 fn every_shipped_behavior_runs_without_errors() {
-    let dir = crate::scenario::default_behaviors_dir();
+    let dir = crate::testutil::behaviors_dir();
     let store = crate::lua::ScriptStore::new(&dir, LoadStrategy::Bytecode);
     let names = store.names_on_disk();
     assert!(names.len() >= 5, "{names:?}");
@@ -726,7 +725,7 @@ fn every_shipped_behavior_runs_without_errors() {
 #[test]
 fn shipped_behaviors_are_valid_for_stock_luac() {
     // Independent reference: the stock Lua 5.4 compiler (apt package lua5.4).
-    let dir = crate::scenario::default_behaviors_dir();
+    let dir = crate::testutil::behaviors_dir();
     for name in crate::lua::ScriptStore::new(&dir, LoadStrategy::Bytecode).names_on_disk() {
         let path = dir.join(format!("{name}.lua"));
         let out = stocklua::luac_parse()

@@ -5,6 +5,8 @@
 //! on: the offender disabled with the fallback standing in, and a new
 //! version running normally.
 
+use std::time::{Duration, Instant};
+
 use crate::cycle::{ControllerConfig, CycleRecord};
 use crate::lua::{LuaLimits, ScriptErrorKind};
 use crate::testutil::{Rig, RigOptions};
@@ -128,10 +130,7 @@ fn rig(script: &str) -> Rig {
         files: &[
             ("b.lua", script),
             ("stand.lua", STAND),
-            (
-                "fuzzy_terms.lua",
-                include_str!("../../../behaviors/fuzzy_terms.lua"),
-            ),
+            ("fuzzy_terms.lua", crate::hbm::terms::DEFAULT_TERMS_SOURCE),
         ],
         config: ControllerConfig {
             lua: limits(),
@@ -152,6 +151,14 @@ fn assert_period(name: &str, recs: &[CycleRecord], period_ms: u64) {
         );
     }
 }
+
+/// How long a test robot may take to settle after an attack (the state
+/// back, replaced or its fallback running): the abandon time, with room
+/// for a loaded machine.
+const SETTLE: Duration = Duration::from_secs(3);
+/// The test robot is not paced; while it waits for its state it cycles
+/// this often (a real one every 100 ms).
+const PACE: Duration = Duration::from_millis(5);
 
 #[test]
 fn no_hostile_script_stalls_starves_or_kills_the_loop() {
@@ -201,11 +208,10 @@ fn no_hostile_script_stalls_starves_or_kills_the_loop() {
             // loaded machine that may take a cycle or two, which stand
             // still without Lua and hold the period like any other.
             let mut last = last.clone();
-            for _ in 0..10 {
-                if last.behavior == "stand" {
-                    break;
-                }
+            let until = Instant::now() + SETTLE;
+            while last.behavior != "stand" && Instant::now() < until {
                 assert_eq!(last.applied.vlin, 0.0, "{name}: {:?}", last.errors);
+                std::thread::sleep(PACE);
                 last = r.cycle();
                 assert_period(name, std::slice::from_ref(&last), period);
             }
@@ -240,16 +246,18 @@ fn no_hostile_script_stalls_starves_or_kills_the_loop() {
                     .is_none_or(|p| p.len() <= limits().hfsm_path_bytes + 8)
             );
         }
-        // A new version runs normally.
+        // A new version runs normally (the state may still be coming back
+        // from a hung thread: a paced robot has it back, or replaced,
+        // within `abandon_after_ms`).
+        let until = Instant::now() + SETTLE;
+        while r.ctl.host().is_none() && Instant::now() < until {
+            std::thread::sleep(PACE);
+            let rec = r.cycle();
+            assert_period(name, std::slice::from_ref(&rec), period);
+        }
         r.ctl
             .replace_script("b", "chaos.setVlin(150)")
-            .unwrap_or_else(|e| {
-                // The state may still be coming back from a hung thread.
-                r.cycles(15);
-                r.ctl
-                    .replace_script("b", "chaos.setVlin(150)")
-                    .unwrap_or_else(|e2| panic!("{name}: cannot push a fix: {e} / {e2}"))
-            });
+            .unwrap_or_else(|e| panic!("{name}: cannot push a fix: {e}"));
         let mut fixed = r.cycles(3);
         let rec = fixed.pop().unwrap_or_else(|| unreachable!());
         assert!(rec.errors.is_empty(), "{name}: {:?}", rec.errors);
@@ -282,10 +290,7 @@ fn poisoning_leaves_every_other_behavior_unaffected() {
             files: &[
                 ("poison.lua", &format!("{poison}\nchaos.setVlin(1)")),
                 ("victim.lua", victim),
-                (
-                    "fuzzy_terms.lua",
-                    include_str!("../../../behaviors/fuzzy_terms.lua"),
-                ),
+                ("fuzzy_terms.lua", crate::hbm::terms::DEFAULT_TERMS_SOURCE),
             ],
             behavior: "poison",
             ..RigOptions::default()
@@ -298,4 +303,54 @@ fn poisoning_leaves_every_other_behavior_unaffected() {
             assert_eq!(rec.setpoints.vlin, 100.0, "{poison}");
         }
     }
+}
+
+/// A script disabled by overruns alone (the state was away each time, the
+/// budget never tripped: no hook runs in its loop) is gone from the state
+/// once the state is back: the state is replaced and the fallback runs.
+#[test]
+fn a_script_disabled_while_its_state_was_away_is_replaced_when_the_state_returns() {
+    let mut r = Rig::new(RigOptions {
+        files: &[
+            ("b.lua", "for i = 1, 3e7 do end chaos.setVlin(100)"),
+            ("stand.lua", STAND),
+            ("fuzzy_terms.lua", crate::hbm::terms::DEFAULT_TERMS_SOURCE),
+        ],
+        config: ControllerConfig {
+            lua: LuaLimits {
+                // The count hook never runs and no instruction budget
+                // trips: only the watchdog's wait sees the script.
+                hook_interval: u32::MAX,
+                instructions_per_cycle: u64::MAX / 2,
+                wall_ms_per_cycle: 5,
+                grace_ms: 5,
+                offences_to_disable: 2,
+                ..LuaLimits::default()
+            },
+            ..ControllerConfig::default()
+        },
+        ..RigOptions::default()
+    });
+    let until = Instant::now() + SETTLE * 4;
+    let mut last = r.cycle();
+    while last.behavior != "stand" && Instant::now() < until {
+        assert_ne!(last.applied.vlin, 100.0, "an overrunning cycle never walks");
+        std::thread::sleep(PACE);
+        last = r.cycle();
+    }
+    let stats = r.ctl.watchdog().stats;
+    assert_eq!(stats.disabled, 1, "{stats:?}");
+    assert!(stats.overruns >= 2, "{stats:?}");
+    assert_eq!(
+        last.behavior, "stand",
+        "the fallback runs: {:?}",
+        last.errors
+    );
+    assert!(
+        last.errors
+            .iter()
+            .any(|e| e.kind == ScriptErrorKind::Disabled),
+        "the state knows b is disabled: {:?}",
+        last.errors
+    );
 }

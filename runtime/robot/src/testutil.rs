@@ -97,7 +97,7 @@ impl Rig {
         if let Some((file, content)) = opts.hfsm {
             dir.write(file, content);
             let path = dir.path().join(file);
-            let name = crate::runner::hfsm_script_name(&path);
+            let name = crate::lua::scripts::hfsm_script_name(&path);
             store.register_external(&name, path);
             high_level = Some(name);
         }
@@ -133,4 +133,9 @@ impl Rig {
     pub fn cycles(&mut self, n: usize) -> Vec<CycleRecord> {
         (0..n).map(|_| self.cycle()).collect()
     }
+}
+
+/// The repository's behaviors.
+pub fn behaviors_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../behaviors")
 }

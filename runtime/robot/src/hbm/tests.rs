@@ -325,7 +325,7 @@ fn the_terms_file_is_hot_reloaded() {
 /// behavior alone for a cycle, count its own rules, follow its meta-rules.
 #[test]
 fn the_goalkeeper_hierarchy_has_the_papers_rule_counts() {
-    let dir = crate::scenario::default_behaviors_dir();
+    let dir = crate::testutil::behaviors_dir();
     let files: Vec<(String, String)> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())

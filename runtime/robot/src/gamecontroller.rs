@@ -7,7 +7,6 @@
 //! read between cycles: a cycle never waits on it.
 
 pub use tc_base::gamecontroller as packet;
-pub use tc_sim::gc_sender as sender;
 
 use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};

@@ -612,3 +612,34 @@ impl ScriptStore {
         self.install(lua, name, Script::lua(source))
     }
 }
+
+/// The script name an HFSM file runs under: its file name without
+/// `.hfsm.json` or `.lua` (`attacker.hfsm.json` → `attacker`), reduced to
+/// behavior-name characters.
+pub fn hfsm_script_name(path: &std::path::Path) -> String {
+    let file = path
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let stem = file
+        .strip_suffix(".hfsm.json")
+        .or_else(|| file.strip_suffix(".json"))
+        .or_else(|| file.strip_suffix(".lua"))
+        .unwrap_or(&file);
+    let stem: String = stem
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .take(64)
+        .collect();
+    if stem.is_empty() {
+        "hfsm".to_owned()
+    } else {
+        stem
+    }
+}

@@ -289,6 +289,9 @@ pub struct Watchdog {
     away: Option<Away>,
     /// A fresh state is being built.
     building: bool,
+    /// A script was disabled while the state was away: replace the state
+    /// as soon as it is back.
+    rebuild_due: bool,
     /// A script thread given up on, still running.
     lost: Option<Worker>,
     /// How to make a fresh store (the files are the same).
@@ -338,6 +341,7 @@ impl Watchdog {
             worker,
             away: None,
             building: false,
+            rebuild_due: false,
             lost: None,
             store_template: template,
             globals,
@@ -440,6 +444,7 @@ impl Watchdog {
             self.limits.abandon_after_ms
         );
         self.disable(&away.script, reason);
+        self.rebuild_due = false;
         self.rebuild(None);
     }
 
@@ -452,7 +457,9 @@ impl Watchdog {
                 self.host = Some(host);
                 self.away = None;
                 let errors: Vec<ScriptError> = thought.pass.errors;
-                if self.account(&errors, &thought.events, now_ms) {
+                if self.account(&errors, &thought.events, now_ms)
+                    || std::mem::take(&mut self.rebuild_due)
+                {
                     let old = self.host.take();
                     self.rebuild(old);
                 }
@@ -638,7 +645,8 @@ impl Watchdog {
         );
         error.line = line;
         if started {
-            self.account(std::slice::from_ref(&error), &[], now_ms);
+            // Disabled now: the state is replaced once it is back.
+            self.rebuild_due |= self.account(std::slice::from_ref(&error), &[], now_ms);
         } else {
             self.stats.late_starts += 1;
             error.kind = ScriptErrorKind::Runtime;
