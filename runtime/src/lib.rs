@@ -8,7 +8,7 @@
 
 pub use tc_base::{body, field, fsutil, game, geometry, objects, rng, role};
 pub use tc_robot::{
-    cm, cycle, gamecontroller, gm, hbm, hfsm, link, lua, pam, tcm, think, watchdog,
+    cm, cycle, gamecontroller, gm, hbm, hfsm, link, lua, pam, robot, tcm, think, watchdog,
 };
 pub use tc_sim as sim;
 

@@ -18,8 +18,9 @@ use crate::gamecontroller::{GcConfig, GcReceiver};
 use crate::geometry::Pose;
 use crate::link::{LinkConfig, RobotLink};
 use crate::lua::{LoadStrategy, ScriptStore};
+use crate::robot::{GroundTruth, Robot};
 use crate::role::Role;
-use crate::runner::{RunError, apply_command, hfsm_script_name};
+use crate::runner::{RunError, hfsm_script_name};
 use crate::sim::gc_sender::{GcSender, SPL_MESSAGE_BUDGET, Sides};
 use crate::sim::referee::RefereeConfig;
 use crate::sim::world::{SimConfig, World, WorldEvent};
@@ -69,14 +70,11 @@ impl MatchConfig {
     }
 }
 
-/// One robot of the match.
+/// One robot of the match, and what the match measures of it.
 struct Player {
     world_index: usize,
     team: Team,
-    controller: Controller,
-    tcm: TeamSocket,
-    gc: GcReceiver,
-    link: Option<RobotLink>,
+    robot: Robot,
     cycle_us: Vec<u64>,
     /// Playing cycles: distance from the GM pose to the truth, mm; the
     /// pose quality; the global ball's distance to the truth when known.
@@ -85,8 +83,6 @@ struct Player {
     ball_error_mm: Vec<f32>,
     /// Playing cycles whose global ball came from teammates only.
     team_ball_cycles: u64,
-    /// Drops incoming team messages with the configured loss.
-    loss: (f64, crate::rng::Rng),
 }
 
 /// A body that is a cycle's sensation in and its actuation out: robots
@@ -107,52 +103,19 @@ impl Body for BufferedBody {
 }
 
 impl Player {
-    /// One control cycle on `sense`: commands from studios, the
-    /// `GameController`, team messages in, the cycle, team message out,
-    /// telemetry. Returns what the body should do.
-    fn think(&mut self, now: Instant, sense: Sensation, truth: [f64; 5]) -> Actuation {
-        while let Some(cmd) = self.link.as_mut().and_then(RobotLink::try_command) {
-            let result = apply_command(&mut self.controller, cmd.kind);
-            if let Some(link) = &self.link {
-                link.reply(cmd.ticket, result);
-            }
-        }
-        self.gc.poll(now);
-        self.controller
-            .set_referee_override(self.gc.referee(now, self.team));
-        let budget = self.gc.budget(now);
-        if let (Some((left, secs)), Some(t)) = (budget, self.controller.team_mut()) {
-            t.set_budget(left, secs);
-        }
-        let t = self.controller.now_ms();
-        for m in self.tcm.receive() {
-            if self.loss.0 > 0.0 && self.loss.1.chance(self.loss.0) {
-                continue;
-            }
-            self.controller.team_receive(m, t);
-        }
+    /// One tick of the robot on `sense`; returns what the body should do.
+    fn think(&mut self, sense: Sensation, truth: GroundTruth) -> Actuation {
         let mut body = BufferedBody {
             sense: Some(sense),
             actuation: Actuation::default(),
         };
-        let record = self.controller.cycle(&mut body);
+        let record = self.robot.tick(&mut body, Some(truth));
         self.cycle_us.push(record.cycle_us);
-        if let Some(m) = self.controller.team_outgoing(record.t_ms) {
-            self.tcm.send(&m);
-        }
-        if let Some(link) = &self.link {
-            let mut frame = crate::link::frame::frame(
-                &record,
-                self.world_index as u32,
-                self.controller.script_errors(),
-                self.controller.stopped(),
-            );
-            frame.truth = Some(truth);
-            link.set_state(record.t_ms, self.controller.config.high_level.clone());
-            link.publish(frame);
-            link.log(crate::link::frame::log_lines(&record));
-        }
         body.actuation
+    }
+
+    fn controller(&self) -> &Controller {
+        self.robot.controller()
     }
 }
 
@@ -366,29 +329,30 @@ fn start_player(
         }
         None => None,
     };
-    let mut controller = controller;
-    controller.enable_team(TcmConfig::new(spl_team, number));
+    let mut robot = Robot::new(controller);
+    robot.set_team(TcmConfig::new(spl_team, number), tcm);
+    robot.set_team_loss(
+        config.loss,
+        crate::rng::Rng::fork(config.seed, &format!("tcm-loss-{world_index}")),
+    );
+    robot.set_gamecontroller(gc);
+    if let Some(link) = link {
+        robot.set_link(link);
+    }
     Ok(Player {
         world_index,
         team,
-        controller,
-        tcm,
-        gc,
-        link,
+        robot,
         cycle_us: Vec::new(),
         pose_error_mm: Vec::new(),
         pose_quality: Vec::new(),
         ball_error_mm: Vec::new(),
         team_ball_cycles: 0,
-        loss: (
-            config.loss,
-            crate::rng::Rng::fork(config.seed, &format!("tcm-loss-{world_index}")),
-        ),
     })
 }
 
 /// A cycle's work for one thread: robots with their sensation and truth.
-type Job = (Instant, Vec<(Player, Sensation, [f64; 5])>);
+type Job = Vec<(Player, Sensation, GroundTruth)>;
 
 /// A thread that thinks for a share of the robots, kept for the whole
 /// match (a thread spawned every cycle cost as much as a robot's cycle).
@@ -405,11 +369,11 @@ impl Thinker {
             .name(format!("match-thinker-{k}"))
             .spawn(move || {
                 // Ends when the match (the sender) is dropped.
-                while let Ok((now, job)) = job_rx.recv() {
+                while let Ok(job) = job_rx.recv() {
                     let out: Vec<(Player, Actuation)> = job
                         .into_iter()
                         .map(|(mut p, s, tr)| {
-                            let a = p.think(now, s, tr);
+                            let a = p.think(s, tr);
                             (p, a)
                         })
                         .collect();
@@ -485,8 +449,9 @@ impl Match {
             .map(|p| {
                 (
                     p.team,
-                    p.tcm
-                        .local_addr()
+                    p.robot
+                        .team_socket()
+                        .and_then(|s| s.local_addr().ok())
                         .unwrap_or(SocketAddr::from(([127, 0, 0, 1], 0))),
                 )
             })
@@ -498,11 +463,14 @@ impl Match {
                 .filter(|(j, (t, _))| *j != i && *t == p.team)
                 .map(|(_, (_, a))| *a)
                 .collect();
-            p.tcm.set_peers(peers);
+            if let Some(s) = p.robot.team_socket_mut() {
+                s.set_peers(peers);
+            }
         }
         let targets = players
             .iter()
-            .map(|p| SocketAddr::from(([127, 0, 0, 1], p.gc.local_port())))
+            .filter_map(|p| p.robot.gamecontroller())
+            .map(|gc| SocketAddr::from(([127, 0, 0, 1], gc.local_port())))
             .collect();
         let gc = GcSender::new(
             targets,
@@ -550,7 +518,7 @@ impl Match {
     pub fn link_addrs(&self) -> Vec<SocketAddr> {
         self.players
             .iter()
-            .filter_map(|p| p.link.as_ref().map(RobotLink::local_addr))
+            .filter_map(|p| p.robot.link().map(RobotLink::local_addr))
             .collect()
     }
 
@@ -562,7 +530,7 @@ impl Match {
                 self.players
                     .iter()
                     .filter(|p| p.team == team)
-                    .filter_map(|p| p.controller.team().map(|t| t.stats.sent))
+                    .filter_map(|p| p.controller().team().map(|t| t.stats.sent))
                     .sum()
             };
             let left = |team| {
@@ -571,7 +539,6 @@ impl Match {
             self.gc.budgets = [left(Team::Home), left(Team::Away)];
             self.gc.send(&self.world.referee, &[]);
         }
-        let now = Instant::now();
         // Sense in a fixed order (the world's randomness stays
         // reproducible), think in parallel (every robot has its own
         // controller and Lua state), act in the same order.
@@ -590,7 +557,7 @@ impl Match {
                 [pose.x, pose.y, pose.theta.to_degrees(), ball.x, ball.y]
             })
             .collect();
-        let actions = self.think_all(now, sensed, truth);
+        let actions = self.think_all(sensed, truth);
         for (p, a) in self.players.iter().zip(&actions) {
             self.world.body(p.world_index).actuate(a);
         }
@@ -628,7 +595,7 @@ impl Match {
             let truth = self.world.pose_in_team_frame(self.players[i].world_index);
             let ball = self.ball_in_team_frame(team);
             let p = &mut self.players[i];
-            let gs = p.controller.gm().state();
+            let gs = p.robot.controller().gm().state();
             let err = gs.pose.pose.position().distance(truth.position());
             p.pose_error_mm.push(err as f32);
             p.pose_quality.push(gs.pose.quality as f32);
@@ -643,12 +610,7 @@ impl Match {
 
     /// Every robot's cycle: a share of them on each thinking thread, the
     /// first share on this one; robots come back in their order.
-    fn think_all(
-        &mut self,
-        now: Instant,
-        sensed: Vec<Sensation>,
-        truth: Vec<[f64; 5]>,
-    ) -> Vec<Actuation> {
+    fn think_all(&mut self, sensed: Vec<Sensation>, truth: Vec<[f64; 5]>) -> Vec<Actuation> {
         let n = self.players.len();
         let chunk = n.div_ceil(self.thinkers.len() + 1).max(1);
         let mut inputs: Vec<(Sensation, [f64; 5])> = sensed.into_iter().zip(truth).collect();
@@ -666,7 +628,7 @@ impl Match {
                 .map(|(p, (s, tr))| (p, s, tr))
                 .collect();
             t.jobs
-                .send((now, job))
+                .send(job)
                 .expect("a thinking thread of the match died");
             busy += 1;
         }
@@ -674,7 +636,7 @@ impl Match {
             .players
             .iter_mut()
             .zip(inputs)
-            .map(|(p, (s, tr))| p.think(now, s, tr))
+            .map(|(p, (s, tr))| p.think(s, tr))
             .collect();
         for t in self.thinkers.iter().take(busy) {
             let done = t.done.recv().expect("a thinking thread of the match died");
@@ -705,7 +667,7 @@ impl Match {
             if !illegal {
                 continue;
             }
-            let number = p.controller.config.player;
+            let number = p.controller().config.player;
             self.world.robots[p.world_index].pose = start_pose(p.team, number);
             self.placements += 1;
         }
@@ -741,7 +703,7 @@ impl Match {
             let count = |pred: &dyn Fn(&crate::tcm::TeamState) -> bool| {
                 self.players
                     .iter()
-                    .filter(|p| p.team == team && p.controller.team().is_some_and(pred))
+                    .filter(|p| p.team == team && p.controller().team().is_some_and(pred))
                     .count()
             };
             let attackers = count(&|t| t.role() == Role::Attacker);
@@ -785,7 +747,7 @@ impl Match {
             .players
             .iter()
             .map(|p| {
-                let stats = p.controller.team().map(|t| t.stats).unwrap_or_default();
+                let stats = p.controller().team().map(|t| t.stats).unwrap_or_default();
                 *messages.get_mut(p.team) += stats.sent;
                 *role_switches.get_mut(p.team) += stats.role_switches;
                 let mut c = p.cycle_us.clone();
@@ -795,12 +757,12 @@ impl Match {
                         Team::Home => "home",
                         Team::Away => "away",
                     },
-                    player: p.controller.config.player,
+                    player: p.controller().config.player,
                     cycle_us_median: c.get(c.len() / 2).copied().unwrap_or(0),
                     cycle_us_max: c.last().copied().unwrap_or(0),
                     role_switches: stats.role_switches,
                     messages_sent: stats.sent,
-                    script_errors: p.controller.script_errors(),
+                    script_errors: p.controller().script_errors(),
                     pose_error_mm_median: median(&p.pose_error_mm).round(),
                     pose_quality_median: (median(&p.pose_quality) * 100.0).round() / 100.0,
                     ball_error_mm_median: median(&p.ball_error_mm).round(),

@@ -10,10 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::cycle::{Controller, ControllerConfig, CycleRecord};
 use crate::geometry::{Field, Point, Pose, to_degrees_normalized};
-use crate::link::{CommandKind, LinkConfig, RobotLink};
+use crate::link::{LinkConfig, RobotLink};
 use crate::lua::{HostError, LoadStrategy, ScriptStore};
+use crate::robot::Robot;
 use crate::sim::{SimConfig, World, WorldEvent};
-use protocol::robot_to_studio::Rejection;
 
 /// Cycle times kept for the summary (one hour at 10 Hz).
 const MAX_CYCLE_TIMES: usize = 36_000;
@@ -97,6 +97,19 @@ pub struct PoseOut {
     pub y: f64,
     /// Degrees.
     pub theta: f64,
+}
+
+impl Truth {
+    /// As the link carries it: robot x, y, θ (degrees), ball x, y.
+    pub fn frame(&self) -> crate::robot::GroundTruth {
+        [
+            self.robot.x,
+            self.robot.y,
+            self.robot.theta,
+            self.ball.x,
+            self.ball.y,
+        ]
+    }
 }
 
 impl From<Pose> for PoseOut {
@@ -187,8 +200,9 @@ struct TraceLine<'a> {
 pub struct SimRunner {
     pub config: SimRunConfig,
     world: World,
-    controller: Controller,
-    robot: usize,
+    /// The robot this run is about (its trace, summary and studio link).
+    robot: Robot,
+    robot_index: usize,
     trace: Option<(String, BufWriter<File>)>,
     cycle_us: Vec<u64>,
     kicks: u64,
@@ -196,13 +210,9 @@ pub struct SimRunner {
     started: Instant,
     last_echoed_error: Option<String>,
     last_hfsm_path: Option<String>,
-    /// More robots in the world, each with its own controller.
-    others: Vec<(usize, Controller)>,
-    link: Option<RobotLink>,
-    last_logged_error: Option<(String, u64)>,
-    gc: Option<crate::gamecontroller::GcReceiver>,
-    /// Team sockets: of the main robot, and of others by world index.
-    team_sockets: Vec<(Option<usize>, crate::tcm::udp::TeamSocket)>,
+    /// More robots in the world (a scenario's opponent, a test's
+    /// teammate), each a robot of its own, ticked the same way.
+    others: Vec<(usize, Robot)>,
 }
 
 impl SimRunner {
@@ -217,7 +227,7 @@ impl SimRunner {
         config.controller.field = config.sim.field.clone();
         config.controller.half_fov_deg = config.sim.camera.fov_deg / 2.0;
         config.controller.camera.pan_limit_deg = config.sim.camera.pan_limit_deg;
-        let robot = world.add_robot(
+        let robot_index = world.add_robot(
             config.controller.team,
             config.controller.player,
             config.robot_start,
@@ -238,9 +248,9 @@ impl SimRunner {
                 source,
             })?;
         }
-        let controller = Controller::new(config.controller.clone(), store)?;
-        let link = match config.listen {
-            Some(listen) => Some(
+        let mut robot = Robot::new(Controller::new(config.controller.clone(), store)?);
+        if let Some(listen) = config.listen {
+            robot.set_link(
                 RobotLink::start(LinkConfig {
                     listen,
                     key: config.key.clone(),
@@ -257,26 +267,24 @@ impl SimRunner {
                     addr: listen.to_string(),
                     source,
                 })?,
-            ),
-            None => None,
-        };
+            );
+        }
         // A robot does not die because the port is taken: it says so and
         // plays on with the simulator's referee.
-        let gc = config.gamecontroller.and_then(|c| {
-            crate::gamecontroller::GcReceiver::bind(c)
-                .map_err(|e| {
-                    eprintln!(
-                        "GameController: cannot listen on UDP {}: {e}; playing without it (choose another with --gamecontroller-port)",
-                        c.port
-                    );
-                })
-                .ok()
-        });
+        if let Some(c) = config.gamecontroller {
+            match crate::gamecontroller::GcReceiver::bind(c) {
+                Ok(gc) => robot.set_gamecontroller(gc),
+                Err(e) => eprintln!(
+                    "GameController: cannot listen on UDP {}: {e}; playing without it (choose another with --gamecontroller-port)",
+                    c.port
+                ),
+            }
+        }
         Ok(Self {
             config,
             world,
-            controller,
             robot,
+            robot_index,
             trace: None,
             cycle_us: Vec::new(),
             kicks: 0,
@@ -285,10 +293,6 @@ impl SimRunner {
             last_echoed_error: None,
             last_hfsm_path: None,
             others: Vec::new(),
-            link,
-            last_logged_error: None,
-            gc,
-            team_sockets: Vec::new(),
         })
     }
 
@@ -300,99 +304,22 @@ impl SimRunner {
         config: crate::tcm::TcmConfig,
         socket: crate::tcm::udp::TeamSocket,
     ) {
-        if let Some(c) = self.controller_of(robot) {
-            c.enable_team(config);
-            self.team_sockets.push((robot, socket));
-        }
-    }
-
-    fn controller_of(&mut self, robot: Option<usize>) -> Option<&mut Controller> {
-        match robot {
-            None => Some(&mut self.controller),
+        let robot = match robot {
+            None => Some(&mut self.robot),
             Some(i) => self
                 .others
                 .iter_mut()
                 .find(|(index, _)| *index == i)
-                .map(|(_, c)| c),
+                .map(|(_, r)| r),
+        };
+        if let Some(r) = robot {
+            r.set_team(config, socket);
         }
-    }
-
-    /// Team messages in, before the cycles; the budget from the
-    /// `GameController` when it speaks.
-    fn team_receive(&mut self) {
-        let budget = self.gc.as_ref().and_then(|gc| gc.budget(Instant::now()));
-        let mut sockets = std::mem::take(&mut self.team_sockets);
-        for (robot, socket) in &mut sockets {
-            let msgs = socket.receive();
-            if let Some(c) = self.controller_of(*robot) {
-                let now = c.now_ms();
-                for m in msgs {
-                    c.team_receive(m, now);
-                }
-                if let (Some((left, secs)), Some(t)) = (budget, c.team_mut()) {
-                    t.set_budget(left, secs);
-                }
-            }
-        }
-        self.team_sockets = sockets;
-    }
-
-    /// Team messages out, after the cycles.
-    fn team_send(&mut self) {
-        let mut sockets = std::mem::take(&mut self.team_sockets);
-        for (robot, socket) in &mut sockets {
-            if let Some(c) = self.controller_of(*robot) {
-                let now = c.now_ms();
-                if let Some(m) = c.team_outgoing(now) {
-                    socket.send(&m);
-                }
-            }
-        }
-        self.team_sockets = sockets;
     }
 
     /// The `GameController` receiver, if one listens.
     pub fn gamecontroller(&self) -> Option<&crate::gamecontroller::GcReceiver> {
-        self.gc.as_ref()
-    }
-
-    /// Take the `GameController`'s newest packet before a cycle.
-    fn poll_gamecontroller(&mut self) {
-        if let Some(gc) = &mut self.gc {
-            let now = Instant::now();
-            gc.poll(now);
-            self.controller
-                .set_referee_override(gc.referee(now, self.controller.config.team));
-        }
-    }
-
-    /// The robot's `RGrt` status after a cycle (sent once a second).
-    fn report_to_gamecontroller(&mut self, record: &CycleRecord) {
-        let Some(gc) = &mut self.gc else { return };
-        let ball = record
-            .lps
-            .iter()
-            .find(|e| e.object == crate::objects::ObjectId::Ball);
-        let (ball_age, ball_xy) = match ball {
-            Some(b) if b.view.anchoring > 0.0 => (
-                b.view.age as f32 / 1000.0,
-                [b.view.x as f32, b.view.y as f32],
-            ),
-            _ => (-1.0, [0.0, 0.0]),
-        };
-        let status = crate::gamecontroller::ReturnData {
-            player_num: self.controller.config.player,
-            team_num: gc.config().team,
-            fallen: 0,
-            pose: [
-                record.gs.x as f32,
-                record.gs.y as f32,
-                record.gs.theta.to_radians() as f32,
-            ],
-            ball_age,
-            ball: ball_xy,
-        };
-        gc.send_status(Instant::now(), &status);
+        self.robot.gamecontroller()
     }
 
     /// Add another robot (world pose) running `config.behavior` (and
@@ -415,8 +342,8 @@ impl SimRunner {
             store.register_external(&name, path);
             config.high_level = Some(name);
         }
-        let controller = Controller::new(config, store)?;
-        self.others.push((index, controller));
+        let robot = Robot::new(Controller::new(config, store)?);
+        self.others.push((index, robot));
         Ok(index)
     }
 
@@ -425,7 +352,7 @@ impl SimRunner {
         self.others
             .iter()
             .find(|(i, _)| *i == index)
-            .map(|(_, c)| c)
+            .map(|(_, r)| r.controller())
     }
 
     /// Write one JSON line per cycle to `path`.
@@ -448,15 +375,20 @@ impl SimRunner {
     }
 
     pub fn controller(&self) -> &Controller {
-        &self.controller
+        self.robot.controller()
     }
 
     pub fn controller_mut(&mut self) -> &mut Controller {
-        &mut self.controller
+        self.robot.controller_mut()
     }
 
     pub fn truth(&self) -> Truth {
-        let r = &self.world.robots[self.robot];
+        self.truth_of(self.robot_index)
+    }
+
+    /// The ground truth of robot `index` of the world.
+    fn truth_of(&self, index: usize) -> Truth {
+        let r = &self.world.robots[index];
         Truth {
             robot: r.pose.into(),
             ball: XY {
@@ -468,22 +400,22 @@ impl SimRunner {
 
     /// The studio endpoint's address, when listening.
     pub fn link_addr(&self) -> Option<std::net::SocketAddr> {
-        self.link.as_ref().map(RobotLink::local_addr)
+        self.robot.link().map(RobotLink::local_addr)
     }
 
     pub fn link(&self) -> Option<&RobotLink> {
-        self.link.as_ref()
+        self.robot.link()
     }
 
     /// Between cycles in real time: wait for the next cycle, carrying out
     /// studio commands as they arrive (still between two cycles).
     pub fn idle_until(&mut self, deadline: Instant) {
         loop {
-            self.serve_commands();
+            self.robot.serve_commands();
             let Some(left) = deadline.checked_duration_since(Instant::now()) else {
                 return;
             };
-            let nap = if self.link.is_some() {
+            let nap = if self.robot.link().is_some() {
                 left.min(Duration::from_millis(2))
             } else {
                 left
@@ -492,79 +424,18 @@ impl SimRunner {
         }
     }
 
-    /// Carry out the studios' commands (at a cycle boundary).
-    fn serve_commands(&mut self) {
-        let Some(mut link) = self.link.take() else {
-            return;
-        };
-        while let Some(cmd) = link.try_command() {
-            let result = self.apply(cmd.kind);
-            link.reply(cmd.ticket, result);
-        }
-        self.link = Some(link);
-    }
-
-    fn apply(&mut self, cmd: CommandKind) -> Result<String, Rejection> {
-        apply_command(&mut self.controller, cmd)
-    }
-
-    /// Telemetry and log lines of a cycle to the studios.
-    fn publish(&mut self, record: &CycleRecord, truth: &Truth) {
-        let Some(link) = &self.link else { return };
-        let errors = self.controller.script_errors();
-        link.set_state(record.t_ms, self.controller.config.high_level.clone());
-        let mut frame = crate::link::frame::frame(
-            record,
-            self.controller.config.id,
-            errors,
-            self.controller.stopped(),
-        );
-        frame.truth = Some([
-            protocol::telemetry::round1(truth.robot.x),
-            protocol::telemetry::round1(truth.robot.y),
-            protocol::telemetry::round1(truth.robot.theta),
-            protocol::telemetry::round1(truth.ball.x),
-            protocol::telemetry::round1(truth.ball.y),
-        ]);
-        link.publish(frame);
-        let mut lines = crate::link::frame::log_lines(record);
-        // The same error every cycle is sent once a second.
-        lines.retain(|l| {
-            if l.level != protocol::robot_to_studio::LogLevel::Error {
-                return true;
-            }
-            let fresh = match &self.last_logged_error {
-                Some((text, at)) => *text != l.text || record.t_ms >= at + 1000,
-                None => true,
-            };
-            if fresh {
-                self.last_logged_error = Some((l.text.clone(), record.t_ms));
-            }
-            fresh
-        });
-        if let Some(link) = &self.link {
-            link.log(lines);
-        }
-    }
-
     /// One control cycle, then physics for one period. Returns the cycle's
     /// record and the ground truth at the time the cycle sensed.
     pub fn step(&mut self) -> Result<(CycleRecord, Truth), RunError> {
-        self.serve_commands();
-        self.poll_gamecontroller();
-        self.team_receive();
         let truth = self.truth();
         let record = {
-            let mut body = self.world.body(self.robot);
-            self.controller.cycle(&mut body)
+            let mut body = self.world.body(self.robot_index);
+            self.robot.tick(&mut body, Some(truth.frame()))
         };
-        self.report_to_gamecontroller(&record);
-        for (index, controller) in &mut self.others {
+        for (index, robot) in &mut self.others {
             let mut body = self.world.body(*index);
-            controller.cycle(&mut body);
+            robot.tick(&mut body, None);
         }
-        self.team_send();
-        self.publish(&record, &truth);
         // Bounded for endless runs (the embedded robot): the summary's
         // figures are over the last hour of cycles at most.
         if self.cycle_us.len() >= MAX_CYCLE_TIMES {
@@ -665,17 +536,18 @@ impl SimRunner {
         times.sort_unstable();
         let median = times.get(times.len() / 2).copied().unwrap_or(0);
         let max = times.last().copied().unwrap_or(0);
-        let gs = self.controller.gm().state();
+        let controller = self.robot.controller();
+        let gs = controller.gm().state();
         let truth = self.truth();
         Summary {
             behavior: self.config.controller.behavior.clone(),
             seed: self.config.seed,
             script_cache: self.config.strategy,
-            cycles: self.controller.cycles(),
+            cycles: controller.cycles(),
             sim_seconds: self.world.time_s(),
             wall_seconds: self.started.elapsed().as_secs_f64(),
-            script_errors: self.controller.script_errors(),
-            ball_seen_cycles: self.controller.ball_seen_cycles(),
+            script_errors: controller.script_errors(),
+            ball_seen_cycles: controller.ball_seen_cycles(),
             goals: Goals {
                 home: self.world.referee.home_score,
                 away: self.world.referee.away_score,
@@ -689,8 +561,8 @@ impl SimRunner {
                 estimate: gs.pose.pose.into(),
             },
             cycle_us: CycleTimes { median, max },
-            team: self.controller.team().map(|t| {
-                let now = self.controller.now_ms();
+            team: controller.team().map(|t| {
+                let now = controller.now_ms();
                 TeamSummary {
                     sent: t.stats.sent,
                     received: t.stats.received,
@@ -704,76 +576,4 @@ impl SimRunner {
     }
 }
 
-/// Carry out a studio's command on a robot's controller (at a cycle
-/// boundary): push, run alone, run an HFSM, stop.
-pub fn apply_command(controller: &mut Controller, cmd: CommandKind) -> Result<String, Rejection> {
-    let refuse = |message: String| Rejection {
-        file: None,
-        line: None,
-        column: None,
-        message,
-    };
-    let exists = |c: &Controller, name: &str| c.watchdog().path_of(name).is_file();
-    match cmd {
-        CommandKind::Push {
-            name,
-            source,
-            project: Some(project),
-            ..
-        } => match controller.replace_project(&name, &source, &project) {
-            Ok((version, path)) => Ok(format!(
-                "{name} v{version} in place (project validated and generated, saved as {path})"
-            )),
-            Err(e) => Err(Rejection {
-                file: Some(format!("{name}.hfsm.json")),
-                line: e.line,
-                column: e.column,
-                message: e.message,
-            }),
-        },
-        CommandKind::Push { name, source, .. } => match controller.replace_script(&name, &source) {
-            Ok(version) => Ok(format!(
-                "{name} v{version} in place (compiled, saved as {name}.lua)"
-            )),
-            Err(e) => {
-                let column = if e.kind == crate::lua::ScriptErrorKind::Syntax {
-                    crate::lua::syntax::check_source(&source)
-                        .err()
-                        .map(|s| s.column)
-                } else {
-                    None
-                };
-                Err(Rejection {
-                    file: Some(format!("{name}.lua")),
-                    line: e.line,
-                    column,
-                    message: e.message,
-                })
-            }
-        },
-        CommandKind::RunBehavior(name) => {
-            if !exists(controller, &name) {
-                return Err(refuse(format!("this robot has no behavior {name}")));
-            }
-            controller.set_high_level(None);
-            controller.set_behavior(&name);
-            controller.set_stopped(false);
-            Ok(format!("running {name} alone"))
-        }
-        CommandKind::RunHfsm(name) => {
-            if !exists(controller, &name) {
-                return Err(refuse(format!(
-                    "this robot has no HFSM {name} (push it first)"
-                )));
-            }
-            controller.set_high_level(Some(name.clone()));
-            controller.set_behavior("");
-            controller.set_stopped(false);
-            Ok(format!("running the HFSM {name}"))
-        }
-        CommandKind::Stop => {
-            controller.set_stopped(true);
-            Ok("stopped: set-points zero until a run command".into())
-        }
-    }
-}
+pub use crate::robot::apply_command;

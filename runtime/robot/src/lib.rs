@@ -5,7 +5,8 @@
 //! control → [`cm`] against a [`body::Body`]. Behaviors are Lua, run by
 //! the sandboxed [`lua`] host behind the [`watchdog`]; [`tcm`] is team
 //! communication, [`link`] the studio link endpoint, [`gamecontroller`]
-//! the `GameController` receiver.
+//! the `GameController` receiver, and [`robot::Robot`] the one robot
+//! process every harness ticks.
 //!
 //! Never depends on the simulator (`.ci/run` checks it): a body is
 //! anything that implements [`body::Body`].
@@ -21,6 +22,7 @@ pub mod hfsm;
 pub mod link;
 pub mod lua;
 pub mod pam;
+pub mod robot;
 pub mod tcm;
 pub mod think;
 pub mod watchdog;

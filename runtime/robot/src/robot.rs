@@ -1,0 +1,285 @@
+//! One robot process: its controller with the links around it — the
+//! studio link, the `GameController` receiver, the team socket — and one
+//! [`Robot::tick`] that every harness runs (the single simulated robot,
+//! every robot of a match, the robots embedded in the studio; a real
+//! robot would run the same against its own body).
+//!
+//! A tick, at a cycle boundary:
+//! 1. the studios' commands (push, run, stop) are carried out;
+//! 2. the `GameController`'s newest packet sets the referee (while packets
+//!    arrive) and the team's message budget;
+//! 3. team messages in (optionally losing a share of them, seeded);
+//! 4. the control cycle against the body;
+//! 5. the `RGrt` status to the `GameController` (once a second);
+//! 6. the team message out;
+//! 7. telemetry (with the simulator's truth, rounded, when there is one)
+//!    and log lines to the studios — the same error every cycle at most
+//!    once a second.
+
+use std::time::Instant;
+
+use protocol::robot_to_studio::{LogLevel, Rejection};
+
+use crate::body::Body;
+use crate::cycle::{Controller, CycleRecord};
+use crate::gamecontroller::{GcReceiver, ReturnData};
+use crate::link::{CommandKind, RobotLink};
+use crate::objects::ObjectId;
+use crate::rng::Rng;
+use crate::tcm::TcmConfig;
+use crate::tcm::udp::TeamSocket;
+
+/// The simulator's ground truth of a cycle: robot x, y (mm), θ (degrees),
+/// ball x, y (mm).
+pub type GroundTruth = [f64; 5];
+
+/// Team messages lost on the way, to try the team logic on a bad network.
+struct Loss {
+    share: f64,
+    rng: Rng,
+}
+
+/// A robot: a controller and its links.
+pub struct Robot {
+    controller: Controller,
+    link: Option<RobotLink>,
+    gc: Option<GcReceiver>,
+    team: Option<TeamSocket>,
+    loss: Option<Loss>,
+    /// The error line last sent to the studios, and when (robot ms).
+    last_logged_error: Option<(String, u64)>,
+}
+
+impl Robot {
+    pub fn new(controller: Controller) -> Self {
+        Self {
+            controller,
+            link: None,
+            gc: None,
+            team: None,
+            loss: None,
+            last_logged_error: None,
+        }
+    }
+
+    /// Serve studios through `link`.
+    pub fn set_link(&mut self, link: RobotLink) {
+        self.link = Some(link);
+    }
+
+    /// Listen to the `GameController` through `gc`.
+    pub fn set_gamecontroller(&mut self, gc: GcReceiver) {
+        self.gc = Some(gc);
+    }
+
+    /// Talk to teammates over `socket`.
+    pub fn set_team(&mut self, config: TcmConfig, socket: TeamSocket) {
+        self.controller.enable_team(config);
+        self.team = Some(socket);
+    }
+
+    /// Lose this share (0..1) of the incoming team messages, drawn from
+    /// `rng`.
+    pub fn set_team_loss(&mut self, share: f64, rng: Rng) {
+        self.loss = (share > 0.0).then_some(Loss { share, rng });
+    }
+
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
+    pub fn controller_mut(&mut self) -> &mut Controller {
+        &mut self.controller
+    }
+
+    pub fn link(&self) -> Option<&RobotLink> {
+        self.link.as_ref()
+    }
+
+    pub fn gamecontroller(&self) -> Option<&GcReceiver> {
+        self.gc.as_ref()
+    }
+
+    pub fn team_socket(&self) -> Option<&TeamSocket> {
+        self.team.as_ref()
+    }
+
+    pub fn team_socket_mut(&mut self) -> Option<&mut TeamSocket> {
+        self.team.as_mut()
+    }
+
+    /// Carry out the studios' commands (at a cycle boundary; also called
+    /// between cycles by a robot that waits for its next period).
+    pub fn serve_commands(&mut self) {
+        let Some(link) = &mut self.link else { return };
+        while let Some(cmd) = link.try_command() {
+            let result = apply_command(&mut self.controller, cmd.kind);
+            link.reply(cmd.ticket, result);
+        }
+    }
+
+    /// One tick against `body` (see the module's steps). `truth` is the
+    /// simulator's ground truth when the cycle senses, if there is one.
+    pub fn tick(&mut self, body: &mut dyn Body, truth: Option<GroundTruth>) -> CycleRecord {
+        self.serve_commands();
+        let now = Instant::now();
+        if let Some(gc) = &mut self.gc {
+            gc.poll(now);
+            self.controller
+                .set_referee_override(gc.referee(now, self.controller.config.team));
+            if let (Some((left, secs)), Some(t)) = (gc.budget(now), self.controller.team_mut()) {
+                t.set_budget(left, secs);
+            }
+        }
+        if let Some(socket) = &mut self.team {
+            let t = self.controller.now_ms();
+            for m in socket.receive() {
+                if let Some(loss) = &mut self.loss
+                    && loss.rng.chance(loss.share)
+                {
+                    continue;
+                }
+                self.controller.team_receive(m, t);
+            }
+        }
+        let record = self.controller.cycle(body);
+        self.report_to_gamecontroller(&record);
+        if let Some(socket) = &mut self.team
+            && let Some(m) = self.controller.team_outgoing(record.t_ms)
+        {
+            socket.send(&m);
+        }
+        self.publish(&record, truth);
+        record
+    }
+
+    /// The robot's `RGrt` status (the receiver sends it once a second).
+    fn report_to_gamecontroller(&mut self, record: &CycleRecord) {
+        let Some(gc) = &mut self.gc else { return };
+        let ball = record.lps.iter().find(|e| e.object == ObjectId::Ball);
+        let (ball_age, ball_xy) = match ball {
+            Some(b) if b.view.anchoring > 0.0 => (
+                b.view.age as f32 / 1000.0,
+                [b.view.x as f32, b.view.y as f32],
+            ),
+            _ => (-1.0, [0.0, 0.0]),
+        };
+        let status = ReturnData {
+            player_num: self.controller.config.player,
+            team_num: gc.config().team,
+            fallen: 0,
+            pose: [
+                record.gs.x as f32,
+                record.gs.y as f32,
+                record.gs.theta.to_radians() as f32,
+            ],
+            ball_age,
+            ball: ball_xy,
+        };
+        gc.send_status(Instant::now(), &status);
+    }
+
+    /// Telemetry and log lines of a cycle to the studios.
+    fn publish(&mut self, record: &CycleRecord, truth: Option<GroundTruth>) {
+        let Some(link) = &self.link else { return };
+        link.set_state(record.t_ms, self.controller.config.high_level.clone());
+        let mut frame = crate::link::frame::frame(
+            record,
+            self.controller.config.id,
+            self.controller.script_errors(),
+            self.controller.stopped(),
+        );
+        frame.truth = truth.map(|t| t.map(protocol::telemetry::round1));
+        link.publish(frame);
+        let mut lines = crate::link::frame::log_lines(record);
+        // The same error every cycle is sent once a second.
+        lines.retain(|l| {
+            if l.level != LogLevel::Error {
+                return true;
+            }
+            let fresh = match &self.last_logged_error {
+                Some((text, at)) => *text != l.text || record.t_ms >= at + 1000,
+                None => true,
+            };
+            if fresh {
+                self.last_logged_error = Some((l.text.clone(), record.t_ms));
+            }
+            fresh
+        });
+        link.log(lines);
+    }
+}
+
+/// Carry out a studio's command on a robot's controller (at a cycle
+/// boundary): push, run alone, run an HFSM, stop.
+pub fn apply_command(controller: &mut Controller, cmd: CommandKind) -> Result<String, Rejection> {
+    let refuse = |message: String| Rejection {
+        file: None,
+        line: None,
+        column: None,
+        message,
+    };
+    let exists = |c: &Controller, name: &str| c.watchdog().path_of(name).is_file();
+    match cmd {
+        CommandKind::Push {
+            name,
+            source,
+            project: Some(project),
+            ..
+        } => match controller.replace_project(&name, &source, &project) {
+            Ok((version, path)) => Ok(format!(
+                "{name} v{version} in place (project validated and generated, saved as {path})"
+            )),
+            Err(e) => Err(Rejection {
+                file: Some(format!("{name}.hfsm.json")),
+                line: e.line,
+                column: e.column,
+                message: e.message,
+            }),
+        },
+        CommandKind::Push { name, source, .. } => match controller.replace_script(&name, &source) {
+            Ok(version) => Ok(format!(
+                "{name} v{version} in place (compiled, saved as {name}.lua)"
+            )),
+            Err(e) => {
+                let column = if e.kind == crate::lua::ScriptErrorKind::Syntax {
+                    crate::lua::syntax::check_source(&source)
+                        .err()
+                        .map(|s| s.column)
+                } else {
+                    None
+                };
+                Err(Rejection {
+                    file: Some(format!("{name}.lua")),
+                    line: e.line,
+                    column,
+                    message: e.message,
+                })
+            }
+        },
+        CommandKind::RunBehavior(name) => {
+            if !exists(controller, &name) {
+                return Err(refuse(format!("this robot has no behavior {name}")));
+            }
+            controller.set_high_level(None);
+            controller.set_behavior(&name);
+            controller.set_stopped(false);
+            Ok(format!("running {name} alone"))
+        }
+        CommandKind::RunHfsm(name) => {
+            if !exists(controller, &name) {
+                return Err(refuse(format!(
+                    "this robot has no HFSM {name} (push it first)"
+                )));
+            }
+            controller.set_high_level(Some(name.clone()));
+            controller.set_behavior("");
+            controller.set_stopped(false);
+            Ok(format!("running the HFSM {name}"))
+        }
+        CommandKind::Stop => {
+            controller.set_stopped(true);
+            Ok("stopped: set-points zero until a run command".into())
+        }
+    }
+}
