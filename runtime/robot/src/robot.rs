@@ -283,3 +283,64 @@ pub fn apply_command(controller: &mut Controller, cmd: CommandKind) -> Result<St
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::net::SocketAddr;
+
+    use super::*;
+    use crate::cycle::ControllerConfig;
+    use crate::game::Team;
+    use crate::geometry::Pose;
+    use crate::lua::{LoadStrategy, ScriptStore};
+    use crate::sim::{SimConfig, World};
+
+    fn robot(world: &mut World, player: u8, x: f64) -> (usize, Robot) {
+        let index = world.add_robot(Team::Home, player, Pose::new(x, 0.0, 0.0));
+        let store = ScriptStore::new(crate::testutil::behaviors_dir(), LoadStrategy::Bytecode);
+        let controller = Controller::new(
+            ControllerConfig {
+                behavior: "stand".into(),
+                id: index as u32,
+                player,
+                ..ControllerConfig::default()
+            },
+            store,
+        )
+        .expect("controller");
+        (index, Robot::new(controller))
+    }
+
+    fn socket() -> TeamSocket {
+        TeamSocket::bind(SocketAddr::from(([127, 0, 0, 1], 0)), Vec::new()).expect("socket")
+    }
+
+    /// Two robots of a team, each ticked the same way; the second loses
+    /// every message that comes to it, the first none.
+    #[test]
+    fn a_tick_carries_team_messages_both_ways_and_loses_the_share_asked_for() {
+        let mut world = World::new(SimConfig::default(), 1);
+        let (ia, mut a) = robot(&mut world, 2, -1000.0);
+        let (ib, mut b) = robot(&mut world, 3, -2000.0);
+        let (mut sa, mut sb) = (socket(), socket());
+        let (addr_a, addr_b) = (
+            sa.local_addr().expect("addr"),
+            sb.local_addr().expect("addr"),
+        );
+        sa.set_peers(vec![addr_b]);
+        sb.set_peers(vec![addr_a]);
+        a.set_team(TcmConfig::new(9, 2), sa);
+        b.set_team(TcmConfig::new(9, 3), sb);
+        b.set_team_loss(1.0, Rng::new(7));
+        for _ in 0..30 {
+            a.tick(&mut world.body(ia), None);
+            b.tick(&mut world.body(ib), None);
+            world.advance(0.1);
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        let stats = |r: &Robot| r.controller().team().expect("team").stats;
+        assert!(stats(&a).sent > 0 && stats(&b).sent > 0);
+        assert!(stats(&a).received > 0, "{:?}", stats(&a));
+        assert_eq!(stats(&b).received, 0, "every message to b is lost");
+    }
+}
