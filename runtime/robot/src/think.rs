@@ -1,7 +1,7 @@
 //! Steps 4–5 of the control cycle, the Lua part: the high-level script
 //! (if any) selects the low-level behavior, which then runs with its
 //! hierarchy (HBM). This runs on the robot's script thread
-//! ([`crate::watchdog`]), never on the control thread: a [`ThinkJob`] goes
+//! (the watchdog's), never on the control thread: a [`ThinkJob`] goes
 //! in with the cycle's inputs, a [`Thought`] comes back.
 
 use std::time::Instant;

@@ -12,13 +12,13 @@ use mlua::{Lua, Table, Value, Variadic};
 use crate::body::Kick;
 use crate::game::{GameState, PENALIZED_LUA};
 use crate::gm::GsView;
-use crate::hbm::terms::{ControlVar, TermSet};
 use crate::hfsm::explain::TransitionTest;
 use crate::lua::globals::{GlobalType, GlobalValue, SharedGlobals};
 use crate::lua::limits::LuaLimits;
 use crate::objects::ObjectId;
 use crate::pam::{LpoView, Needs};
 use crate::role::Role;
+use tc_fuzzy::terms::{ControlVar, TermSet};
 
 /// The global ball in API units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -2,17 +2,17 @@
 //! rules: membership helpers, connectives, Mamdani rules over the control
 //! variables `GO`, `STRAFE`, `TURN`, kick applicability, perceptual rules
 //! and meta-rules (`fuzzy.use`) for context-dependent blending. The
-//! inference itself happens in [`crate::hbm`] after the chunk ran.
+//! inference itself happens in the HBM step (`hbm::step`) after the chunk ran.
 
 use mlua::{Lua, Value, Variadic};
 
 use crate::body::Kick;
-use crate::hbm::membership;
-use crate::hbm::terms::ControlVar;
 use crate::lua::chaos::{
     RuleFire, UseCall, api_error, as_integer, caller_line, clamp_truth, number_arg, object_arg,
     with_state,
 };
+use tc_fuzzy::membership;
+use tc_fuzzy::terms::ControlVar;
 
 /// Rules and meta-rules one run of a behavior may record.
 pub const MAX_RULES: usize = 1024;

@@ -8,13 +8,13 @@ use std::time::Instant;
 
 use mlua::Lua;
 
-use crate::hbm::terms::{DEFAULT_TERMS_SOURCE, TERMS_FILE, TermSet};
 use crate::lua::chaos::{self, BehaviorInfo, ChaosInputs, ChaosOutputs, ChaosState, Frame};
 use crate::lua::error::{ScriptError, ScriptErrorKind};
 use crate::lua::globals::{GlobalBounds, Globals, SharedGlobals};
 use crate::lua::limits::{CycleBudget, LuaLimits};
 use crate::lua::scripts::{ScriptEvent, ScriptStore, chunk_name};
 use crate::lua::{fuzzy_api, sandbox};
+use tc_fuzzy::terms::{DEFAULT_TERMS_SOURCE, TERMS_FILE, TermSet};
 
 /// When a behavior became active and when it last ran.
 #[derive(Debug, Clone, Copy, PartialEq)]

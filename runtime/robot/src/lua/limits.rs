@@ -7,7 +7,7 @@
 //! hook and every charge keep failing until the next cycle, so a script
 //! that catches the error with `pcall` is still stopped.
 //!
-//! The limits here bound the Lua work; the [`crate::watchdog`] bounds what
+//! The limits here bound the Lua work; the watchdog (one layer up) bounds what
 //! the control loop waits for it, whatever the Lua work does.
 
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};

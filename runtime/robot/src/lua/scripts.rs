@@ -333,7 +333,7 @@ impl ScriptStore {
             .flatten()
             .flatten()
             .filter_map(|e| crate::lua::watch::behavior_name(&e.path()))
-            .filter(|n| valid_name(n) && n != crate::hbm::terms::TERMS_FILE)
+            .filter(|n| valid_name(n) && n != tc_fuzzy::terms::TERMS_FILE)
             .collect();
         names.sort();
         names

@@ -1,8 +1,8 @@
 //! The terms file as Lua gives it: the table `behaviors/fuzzy_terms.lua`
 //! returns, read into a [`TermSet`].
 
-use crate::hbm::membership::Shape;
-use crate::hbm::terms::{ControlVar, Term, TermSet, VariableTerms};
+use tc_fuzzy::membership::Shape;
+use tc_fuzzy::terms::{ControlVar, Term, TermSet, VariableTerms};
 
 /// Read the table a terms file returns:
 /// `{ GO = { range = {lo, hi}, terms = { name = {"tri", a, b, c}, ... } }, ... }`
