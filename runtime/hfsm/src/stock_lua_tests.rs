@@ -220,3 +220,25 @@ fn names_with_every_control_character_followed_by_digits_survive_stock_lua() {
         assert_eq!(got, want, "{:?}", crate::codegen::lua_string(want));
     }
 }
+
+/// The stepping engine's own file compiles under stock `luac -p` (it is
+/// Lua text checked as such, not a string inside Rust), and a file with a
+/// syntax error is refused by the same command (the check can fail).
+#[test]
+fn the_engine_file_compiles_under_stock_luac() {
+    let engine = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/engine.lua");
+    let ok = stocklua::luac_parse()
+        .arg(&engine)
+        .output()
+        .unwrap_or_else(|e| panic!("{}: {e}", stocklua::describe()));
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let broken = std::env::temp_dir().join(format!("engine-broken-{}.lua", std::process::id()));
+    std::fs::write(&broken, "local = 1\n").unwrap();
+    let bad = stocklua::luac_parse().arg(&broken).output().unwrap();
+    std::fs::remove_file(&broken).unwrap();
+    assert!(!bad.status.success());
+}
