@@ -187,7 +187,7 @@ pub struct TeamSummary {
     pub mates: Vec<u8>,
     pub role: String,
     pub role_switches: u64,
-    pub booking: String,
+    pub booking: crate::tcm::BookingState,
 }
 
 #[derive(Serialize)]
@@ -569,7 +569,7 @@ impl SimRunner {
                     mates: t.mates(now).map(|m| m.msg.player).collect(),
                     role: t.role().name().to_owned(),
                     role_switches: t.stats.role_switches,
-                    booking: format!("{:?}", t.booking()).to_lowercase(),
+                    booking: t.booking(),
                 }
             }),
         }

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use runtime::cycle::ControllerConfig;
-use runtime::game::GameState;
+use runtime::game::{GameState, RobotState};
 use runtime::gamecontroller::{GameControlData, GcConfig, ReturnData};
 use runtime::runner::{SimRunConfig, SimRunner};
 
@@ -44,7 +44,7 @@ fn packet(state: GameState, team: u8, penalised: Option<u8>) -> [u8; 118] {
 }
 
 /// Send `bytes` and run cycles until the probe prints `want`.
-fn until_state(runner: &mut SimRunner, gc: &UdpSocket, bytes: &[u8], want: &str) -> String {
+fn until_state(runner: &mut SimRunner, gc: &UdpSocket, bytes: &[u8], want: &str) -> RobotState {
     gc.send(bytes).unwrap();
     for _ in 0..50 {
         std::thread::sleep(Duration::from_millis(5));
@@ -87,7 +87,7 @@ fn gamecontroller_packets_set_the_state_the_behavior_sees() {
             &packet(GameState::Ready, 7, None),
             "state 1"
         ),
-        "READY"
+        RobotState::Ready
     );
     assert_eq!(
         until_state(
@@ -96,7 +96,7 @@ fn gamecontroller_packets_set_the_state_the_behavior_sees() {
             &packet(GameState::Playing, 7, None),
             "state 3"
         ),
-        "PLAYING"
+        RobotState::Playing
     );
     // Our player 3 penalised: PENALIZED (6) overrides the game state.
     assert_eq!(
@@ -106,7 +106,7 @@ fn gamecontroller_packets_set_the_state_the_behavior_sees() {
             &packet(GameState::Playing, 7, Some(3)),
             "state 6"
         ),
-        "PENALIZED"
+        RobotState::Penalized
     );
     // Another team's packet, a bad size, a wrong version: ignored, counted.
     let mut v17 = packet(GameState::Finished, 7, None);
@@ -117,7 +117,7 @@ fn gamecontroller_packets_set_the_state_the_behavior_sees() {
     std::thread::sleep(Duration::from_millis(20));
     for _ in 0..5 {
         let (record, _) = runner.step().unwrap();
-        assert_eq!(record.game_state, "PENALIZED");
+        assert_eq!(record.game_state, RobotState::Penalized);
     }
     let stats = runner.gamecontroller().unwrap().stats;
     assert_eq!((stats.other_teams, stats.malformed), (1, 2));

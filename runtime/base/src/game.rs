@@ -46,6 +46,42 @@ impl GameState {
     }
 }
 
+/// The game state as one robot lives it: the referee's state, or
+/// `PENALIZED` while this robot is penalised (traces and telemetry carry
+/// the upper-case name).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "SCREAMING_SNAKE_CASE")]
+pub enum RobotState {
+    #[default]
+    Initial,
+    Ready,
+    Set,
+    Playing,
+    Finished,
+    Standby,
+    Penalized,
+}
+
+impl RobotState {
+    pub const fn name(self) -> &'static str {
+        match self {
+            RobotState::Initial => "INITIAL",
+            RobotState::Ready => "READY",
+            RobotState::Set => "SET",
+            RobotState::Playing => "PLAYING",
+            RobotState::Finished => "FINISHED",
+            RobotState::Standby => "STANDBY",
+            RobotState::Penalized => "PENALIZED",
+        }
+    }
+}
+
+impl std::fmt::Display for RobotState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// Which side a robot plays for. `Home` attacks NET1 (+x).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -84,13 +120,24 @@ impl RefereeInfo {
         }
     }
 
+    /// The state this robot is in: `PENALIZED` overrides the game state.
+    pub fn robot_state(&self) -> RobotState {
+        if self.penalized {
+            return RobotState::Penalized;
+        }
+        match self.state {
+            GameState::Initial => RobotState::Initial,
+            GameState::Ready => RobotState::Ready,
+            GameState::Set => RobotState::Set,
+            GameState::Playing => RobotState::Playing,
+            GameState::Finished => RobotState::Finished,
+            GameState::Standby => RobotState::Standby,
+        }
+    }
+
     /// The state name shown in traces: `PENALIZED` overrides the game state.
     pub fn state_name(&self) -> &'static str {
-        if self.penalized {
-            "PENALIZED"
-        } else {
-            self.state.name()
-        }
+        self.robot_state().name()
     }
 
     /// May the robot walk? Not in INITIAL, SET, FINISHED, STANDBY or penalised.

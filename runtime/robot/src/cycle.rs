@@ -10,9 +10,9 @@ use serde::{Deserialize, Serialize};
 use crate::body::{Body, WalkLimits};
 use crate::cm::{Applied, Commander, SetPoints};
 use crate::field::FieldConfig;
-use crate::game::{RefereeInfo, Team};
+use crate::game::{RefereeInfo, RobotState, Team};
 use crate::geometry::to_degrees_normalized;
-use crate::gm::{GlobalMap, GmConfig, GsView};
+use crate::gm::{BallSource, GlobalMap, GmConfig, GsView};
 use crate::hbm::{HbmConfig, HbmNode};
 use crate::hfsm::explain::TransitionTest;
 use crate::lua::chaos::{BallView, ChaosInputs, MateView};
@@ -23,7 +23,7 @@ use crate::pam::{
     CameraControl, CameraControlConfig, HeadDecision, LpoSource, LpoView, Lps, LpsConfig,
 };
 use crate::role::Role;
-use crate::tcm::{OwnState, TcmConfig, TeamMessage, TeamState};
+use crate::tcm::{BookingState, OwnState, TcmConfig, TeamMessage, TeamState};
 use crate::think::ThinkJob;
 use crate::watchdog::Watchdog;
 
@@ -96,7 +96,7 @@ pub struct BallEntry {
     pub x: f64,
     pub y: f64,
     pub quality: f64,
-    pub source: String,
+    pub source: BallSource,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -115,7 +115,7 @@ pub struct CycleRecord {
     pub hfsm_path: Option<String>,
     /// The transitions the HFSM step tested, in checking order.
     pub hfsm_transitions: Vec<TransitionTest>,
-    pub game_state: String,
+    pub game_state: RobotState,
     pub role: Role,
     pub lps: Vec<LpsEntry>,
     pub fixation: Option<ObjectId>,
@@ -147,7 +147,7 @@ pub struct TeamEntry {
     /// Who holds the ball (player number).
     pub ball_holder: Option<u32>,
     /// This robot's booking: idle, requesting, holding.
-    pub booking: String,
+    pub booking: BookingState,
     /// Teammates heard recently: player, x, y, theta, role.
     pub mates: Vec<[f64; 5]>,
 }
@@ -536,7 +536,7 @@ impl Controller {
             behavior: pass.behavior,
             hfsm_path: pass.hfsm_path,
             hfsm_transitions: pass.hfsm_transitions,
-            game_state: self.referee.state_name().to_owned(),
+            game_state: self.referee.robot_state(),
             role: self.role,
             lps: ObjectId::ALL
                 .iter()
@@ -558,7 +558,7 @@ impl Controller {
                 x: gs.ball.x,
                 y: gs.ball.y,
                 quality: gs.ball_quality,
-                source: gs.ball_source.name().to_owned(),
+                source: gs.ball_source,
             },
             ball_vel: BallVelEntry {
                 vx: gs.ball_velocity.x,
@@ -574,12 +574,7 @@ impl Controller {
             cycle_us: started.elapsed().as_micros() as u64,
             team: self.team.as_ref().map(|t| TeamEntry {
                 ball_holder: t.holder(now).map(u32::from),
-                booking: match t.booking() {
-                    crate::tcm::BookingState::Idle => "idle",
-                    crate::tcm::BookingState::Requesting => "requesting",
-                    crate::tcm::BookingState::Holding => "holding",
-                }
-                .to_owned(),
+                booking: t.booking(),
                 mates: t
                     .mates(now)
                     .map(|m| {

@@ -36,7 +36,7 @@ pub fn frame(
             .iter()
             .map(|t| (t.level, t.name.clone(), t.result))
             .collect(),
-        state: record.game_state.clone(),
+        state: record.game_state.name().to_owned(),
         role: record.role.name().to_owned(),
         book: record
             .team
@@ -74,7 +74,7 @@ pub fn frame(
             round1(record.ball.y),
             round2(record.ball.quality),
         ],
-        bsrc: record.ball.source.clone(),
+        bsrc: record.ball.source.name().to_owned(),
         bvel: [round1(record.ball_vel.vx), round1(record.ball_vel.vy)],
         mates: record
             .team

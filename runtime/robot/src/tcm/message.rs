@@ -11,8 +11,9 @@ pub const MAX_SIZE: usize = 128;
 /// `ball_age_ms` of a ball never seen.
 pub const BALL_UNKNOWN: u16 = u16::MAX;
 
-/// This robot's part in the ball booking.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// This robot's part in the ball booking (traces name it in lower case).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum BookingState {
     #[default]
     Idle = 0,
