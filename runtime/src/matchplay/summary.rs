@@ -1,0 +1,120 @@
+//! What `robot match` prints, and the counters behind it.
+
+use serde::Serialize;
+
+use crate::game::Team;
+
+#[derive(Debug, Clone, Copy, Serialize, Default, PartialEq)]
+pub struct PerTeam<T> {
+    pub home: T,
+    pub away: T,
+}
+
+impl<T> PerTeam<T> {
+    pub(super) fn get_mut(&mut self, t: Team) -> &mut T {
+        match t {
+            Team::Home => &mut self.home,
+            Team::Away => &mut self.away,
+        }
+    }
+
+    pub(super) fn map<U>(&self, f: impl Fn(&T) -> U) -> PerTeam<U> {
+        PerTeam {
+            home: f(&self.home),
+            away: f(&self.away),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RobotSummary {
+    pub team: &'static str,
+    pub player: u8,
+    pub cycle_us_median: u64,
+    pub cycle_us_max: u64,
+    pub role_switches: u64,
+    pub messages_sent: u64,
+    pub script_errors: u64,
+    /// Localisation while playing: median distance of the GM pose from the
+    /// truth (mm), and median pose quality.
+    pub pose_error_mm_median: f64,
+    pub pose_quality_median: f64,
+    /// Median distance of the global ball from the truth while known (mm),
+    /// and the share of playing cycles it came from teammates alone.
+    pub ball_error_mm_median: f64,
+    pub team_ball_share: f64,
+}
+
+/// Playing cycles with a conflict (zero or two attackers, two holders):
+/// how many, and the longest run of them in a row.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Conflicts {
+    pub(super) cycles: u64,
+    run: u64,
+    pub(super) longest: u64,
+}
+
+impl Conflicts {
+    pub(super) fn cycle(&mut self, conflict: bool) {
+        if conflict {
+            self.cycles += 1;
+            self.run += 1;
+            self.longest = self.longest.max(self.run);
+        } else {
+            self.run = 0;
+        }
+    }
+
+    /// Play stopped: a run ends.
+    pub(super) fn pause(&mut self) {
+        self.run = 0;
+    }
+}
+
+pub(super) fn median(v: &[f32]) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f32::total_cmp);
+    v.get(v.len() / 2).map_or(0.0, |&x| f64::from(x))
+}
+
+/// What `robot match` prints.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct MatchSummary {
+    pub seed: u64,
+    pub sim_seconds: f64,
+    pub wall_seconds: f64,
+    pub score: PerTeam<u32>,
+    /// Share of cycles in which a robot of the side was nearest the ball.
+    pub possession: PerTeam<f64>,
+    /// Kicks that touched the ball.
+    pub shots: PerTeam<u64>,
+    pub role_switches: PerTeam<u64>,
+    /// Share of playing cycles with zero or two or more attackers.
+    pub attacker_conflicts: PerTeam<f64>,
+    /// The longest stretch with zero or two attackers, ms.
+    pub attacker_conflict_max_ms: PerTeam<u64>,
+    /// Cycles in which two robots of a side both held the ball, and the
+    /// longest such stretch (ms).
+    pub booking_conflicts: PerTeam<u64>,
+    pub booking_overlap_max_ms: PerTeam<u64>,
+    /// Cycles in which a robot of the side held the ball.
+    pub booked_cycles: PerTeam<u64>,
+    /// Team messages sent, and the share of the SPL budget (1200) used.
+    pub messages: PerTeam<u64>,
+    pub budget_used: PerTeam<f64>,
+    pub gamecontroller_packets: u64,
+    /// Kick-offs (both halves and after goals), balls put back after
+    /// leaving the field, and the seconds actually played.
+    pub kick_offs: u64,
+    /// Robots the referee placed at a kick-off (not in a legal spot).
+    pub placements: u64,
+    pub ball_outs: u64,
+    pub playing_seconds: f64,
+    /// Over every robot's playing cycles: median pose error (mm), the share
+    /// of cycles with an error above 500 mm (lost), and the median global
+    /// ball error (mm).
+    pub pose_error_mm_median: f64,
+    pub lost_share: f64,
+    pub ball_error_mm_median: f64,
+    pub robots: Vec<RobotSummary>,
+}
