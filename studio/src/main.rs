@@ -359,7 +359,11 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
         } => {
             let key = team_key(robot.key_file.as_deref())?;
             // Ctrl+C unsubscribes before it ends the watch.
-            let _ = runtime::interrupt::install();
+            if let Err(e) = runtime::interrupt::install() {
+                eprintln!(
+                    "studio: cannot catch Ctrl+C ({e}); it would end the watch without unsubscribing (the robot stops sending after about 10 s)"
+                );
+            }
             robot_cmd::watch(
                 &robot.robot,
                 key,

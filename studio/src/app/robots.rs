@@ -107,7 +107,7 @@ impl Connection {
         key: Option<TeamKey>,
         reports: Sender<Message>,
         recording: SharedRecording,
-    ) -> Connection {
+    ) -> Result<Connection, String> {
         let shared = Arc::new(Mutex::new(Shared::default()));
         let (jobs, rx) = mpsc::channel();
         let worker = Worker {
@@ -121,15 +121,16 @@ impl Connection {
             ctx: ctx.clone(),
         };
         // The worker ends when the connection (its job sender) is dropped.
-        let _ = std::thread::Builder::new()
+        std::thread::Builder::new()
             .name(format!("robot {label}"))
-            .spawn(move || worker.run());
-        Connection {
+            .spawn(move || worker.run())
+            .map_err(|e| format!("cannot start the network thread for {label}: {e}"))?;
+        Ok(Connection {
             label,
             addr,
             shared,
             jobs,
-        }
+        })
     }
 
     pub fn shared(&self) -> std::sync::MutexGuard<'_, Shared> {
@@ -486,7 +487,7 @@ impl Robots {
             config.key.clone(),
             self.reports.0.clone(),
             Arc::clone(&self.recording),
-        );
+        )?;
         let text = format!("{label} running {} on {}", kind.project(), robot.addr);
         self.list.push(conn);
         self.simulated.push(Simulated {
@@ -543,16 +544,25 @@ impl Robots {
         let mut labels = Vec::new();
         for (name, addr) in &game.robots {
             let label = format!("match {n} {name}");
-            let conn = Connection::start(
+            match Connection::start(
                 ctx,
                 label.clone(),
                 *addr,
                 None,
                 self.reports.0.clone(),
                 Arc::clone(&self.recording),
-            );
-            self.list.push(conn);
-            labels.push(label);
+            ) {
+                Ok(conn) => {
+                    self.list.push(conn);
+                    labels.push(label);
+                }
+                Err(text) => {
+                    let _ = self.reports.0.send(Message {
+                        level: Level::Error,
+                        text,
+                    });
+                }
+            }
         }
         if self.selected.is_none() {
             self.selected = labels.first().cloned();
@@ -599,16 +609,20 @@ impl Robots {
             drop(robot);
             match EmbeddedRobot::start(config.clone()) {
                 Ok(robot) => {
-                    let conn = Connection::start(
+                    match Connection::start(
                         ctx,
                         label.clone(),
                         robot.addr,
                         config.key.clone(),
                         self.reports.0.clone(),
                         Arc::clone(&self.recording),
-                    );
-                    self.list.push(conn);
-                    out.push(Ok(format!("{label} restarted on {}", robot.addr)));
+                    ) {
+                        Ok(conn) => {
+                            self.list.push(conn);
+                            out.push(Ok(format!("{label} restarted on {}", robot.addr)));
+                        }
+                        Err(e) => out.push(Err(e)),
+                    }
                     self.simulated.push(Simulated {
                         label,
                         kind,
@@ -666,7 +680,7 @@ impl Robots {
             key,
             self.reports.0.clone(),
             Arc::clone(&self.recording),
-        );
+        )?;
         self.list.push(conn);
         Ok(addr.to_owned())
     }
