@@ -68,6 +68,8 @@ pub enum ProtocolError {
     TooLarge { bytes: u64, limit: u64 },
     #[error("malformed message: {0}")]
     Malformed(String),
+    #[error("cannot encode the message: {0}")]
+    Unencodable(String),
 }
 
 type HmacSha256 = Hmac<Sha256>;

@@ -138,8 +138,10 @@ impl Message {
     }
 }
 
-pub fn encode(m: &Message) -> Vec<u8> {
-    serde_json::to_vec(m).unwrap_or_default()
+/// The message as JSON. (Today's messages always encode; an error is
+/// still an error, never an empty datagram.)
+pub fn encode(m: &Message) -> Result<Vec<u8>, ProtocolError> {
+    serde_json::to_vec(m).map_err(|e| ProtocolError::Unencodable(e.to_string()))
 }
 
 /// Decode one message; anything but exactly one well-formed message is refused.

@@ -159,7 +159,10 @@ fn r2s_samples() -> Vec<(r2s::Message, String)> {
 #[test]
 fn json_snapshots_studio_to_robot() {
     for (m, want) in s2r_samples() {
-        assert_eq!(String::from_utf8(s2r::encode(&m)).unwrap(), want);
+        assert_eq!(
+            String::from_utf8(s2r::encode(&m).expect("a message encodes")).unwrap(),
+            want
+        );
         assert_eq!(s2r::decode(want.as_bytes()).unwrap(), m);
     }
 }
@@ -167,7 +170,10 @@ fn json_snapshots_studio_to_robot() {
 #[test]
 fn json_snapshots_robot_to_studio() {
     for (m, want) in r2s_samples() {
-        assert_eq!(String::from_utf8(r2s::encode(&m)).unwrap(), want);
+        assert_eq!(
+            String::from_utf8(r2s::encode(&m).expect("a message encodes")).unwrap(),
+            want
+        );
         assert_eq!(r2s::decode(want.as_bytes()).unwrap(), m);
     }
 }
@@ -340,12 +346,12 @@ proptest! {
 
     #[test]
     fn every_studio_message_round_trips(m in arb_s2r()) {
-        prop_assert_eq!(s2r::decode(&s2r::encode(&m)).unwrap(), m);
+        prop_assert_eq!(s2r::decode(&s2r::encode(&m).expect("a message encodes")).unwrap(), m);
     }
 
     #[test]
     fn every_robot_message_round_trips(m in arb_r2s()) {
-        prop_assert_eq!(r2s::decode(&r2s::encode(&m)).unwrap(), m);
+        prop_assert_eq!(r2s::decode(&r2s::encode(&m).expect("a message encodes")).unwrap(), m);
     }
 
     #[test]
@@ -353,10 +359,10 @@ proptest! {
         let key = TeamKey::from_text("the team key of the test");
         let mut sealer = Sealer::new(Some(key.clone()));
         let opener = Opener::new(Some(key));
-        let mut bytes = s2r::encode(&m);
+        let mut bytes = s2r::encode(&m).expect("a message encodes");
         // Pad through the source so messages of every size go through chunking.
         if let s2r::Message::PushScript { request, kind, name, source } = &m {
-            bytes = s2r::encode(&s2r::Message::PushScript { request: *request, kind: *kind, name: name.clone(), source: format!("{source}{}", "-".repeat(pad)) });
+            bytes = s2r::encode(&s2r::Message::PushScript { request: *request, kind: *kind, name: name.clone(), source: format!("{source}{}", "-".repeat(pad)) }).expect("a message encodes");
         }
         let chunks = split(1, &bytes).unwrap();
         let mut r = Reassembler::default();
@@ -375,7 +381,7 @@ proptest! {
 
 #[test]
 fn anything_but_exactly_one_message_is_refused() {
-    let good = s2r::encode(&s2r::Message::Stop { request: 1 });
+    let good = s2r::encode(&s2r::Message::Stop { request: 1 }).expect("a message encodes");
     let mut trailing = good.clone();
     trailing.extend_from_slice(b"{}");
     assert!(s2r::decode(&trailing).is_err(), "trailing garbage");

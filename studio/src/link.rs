@@ -273,7 +273,7 @@ impl Client {
     ) -> Result<r2s::Message, LinkError> {
         let request = self.next_request;
         self.next_request += 1;
-        let bytes = s2r::encode(&make(request));
+        let bytes = s2r::encode(&make(request))?;
         if bytes.len() > MAX_MESSAGE {
             return Err(ProtocolError::TooLarge {
                 bytes: bytes.len() as u64,
@@ -386,7 +386,7 @@ impl Client {
             version: VERSION,
             client: "studio".into(),
             nonce: self.nonce,
-        });
+        })?;
         let start = Instant::now();
         let deadline = start + timeout;
         let mut wait = Duration::from_millis(50);
@@ -540,7 +540,7 @@ impl Client {
         let d = self.sealer.seal(
             Kind::Message,
             session,
-            &s2r::encode(&s2r::Message::Subscribe { rate_hz, include }),
+            &s2r::encode(&s2r::Message::Subscribe { rate_hz, include })?,
         )?;
         self.send_raw(&d);
         Ok(())
@@ -553,7 +553,7 @@ impl Client {
         let d = self.sealer.seal(
             Kind::Message,
             session,
-            &s2r::encode(&s2r::Message::Unsubscribe),
+            &s2r::encode(&s2r::Message::Unsubscribe)?,
         )?;
         self.send_raw(&d);
         Ok(())

@@ -105,7 +105,7 @@ fn telemetry(c: &mut Criterion) {
         .seal(
             Kind::Message,
             1,
-            &r2s::encode(&r2s::Message::Telemetry(Box::new(frame))),
+            &r2s::encode(&r2s::Message::Telemetry(Box::new(frame))).expect("a message encodes"),
         )
         .expect("fits");
     eprintln!(
@@ -121,7 +121,7 @@ fn telemetry(c: &mut Criterion) {
                 .seal(
                     Kind::Message,
                     1,
-                    &r2s::encode(&r2s::Message::Telemetry(Box::new(f))),
+                    &r2s::encode(&r2s::Message::Telemetry(Box::new(f))).expect("a message encodes"),
                 )
                 .expect("fits")
         });

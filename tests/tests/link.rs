@@ -260,7 +260,8 @@ fn keys_are_required_checked_and_never_replayable() {
     let mut sealer = protocol::Sealer::new(Some(key));
     let stop = protocol::studio_to_robot::encode(&protocol::studio_to_robot::Message::Stop {
         request: 99,
-    });
+    })
+    .expect("a message encodes");
     let before = robot
         .stats()
         .drops
@@ -348,7 +349,8 @@ fn an_incompatible_studio_is_refused_with_a_clear_message() {
         version: 9,
         client: "old".into(),
         nonce: 42,
-    });
+    })
+    .expect("a message encodes");
     s.send_to(
         &sealer.seal(protocol::Kind::Message, 0, &hello).unwrap(),
         robot.addr,

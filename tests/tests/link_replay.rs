@@ -135,7 +135,8 @@ fn raw_session(robot: SocketAddr, key: TeamKey) -> (UdpSocket, Sealer, u64) {
         version: protocol::VERSION,
         client: "forger".into(),
         nonce,
-    });
+    })
+    .expect("a message encodes");
     // The robot's hello lists its scripts: it may come in chunks.
     let mut inbox = Inbox::new(Opener::new(Some(key)), Reassembler::default());
     let mut buf = [0u8; 2048];

@@ -168,10 +168,22 @@ impl Endpoint {
     }
 
     async fn send_as(&mut self, to: SocketAddr, nonce: u64, m: &r2s::Message, id: u64) {
-        let bytes = r2s::encode(m);
+        let Some(bytes) = self.encoded(m) else { return };
         if let Ok(ds) = datagrams(&mut self.sealer, nonce, &bytes, id) {
             for d in ds {
                 let _ = self.socket.send_to(&d, to).await;
+            }
+        }
+    }
+
+    /// A message as JSON; one that cannot be encoded is counted and not
+    /// sent.
+    fn encoded(&self, m: &r2s::Message) -> Option<Vec<u8>> {
+        match r2s::encode(m) {
+            Ok(b) => Some(b),
+            Err(_) => {
+                self.stats.unencodable.fetch_add(1, Ordering::Relaxed);
+                None
             }
         }
     }
@@ -263,7 +275,9 @@ impl Endpoint {
     async fn refusal(&mut self, d: &[u8], from: SocketAddr, e: &ProtocolError) {
         match e {
             ProtocolError::UnknownSession => {
-                let m = r2s::encode(&r2s::Message::UnknownSession);
+                let Some(m) = self.encoded(&r2s::Message::UnknownSession) else {
+                    return;
+                };
                 if let Ok(d) = self.sealer.seal(Kind::Message, 0, &m) {
                     let _ = self.socket.send_to(&d, from).await;
                 }
@@ -596,7 +610,10 @@ impl Endpoint {
                 self.stats.telemetry_dropped.fetch_add(1, Ordering::Relaxed);
                 continue;
             }
-            let bytes = r2s::encode(&r2s::Message::Telemetry(Box::new(f)));
+            let Some(bytes) = self.encoded(&r2s::Message::Telemetry(Box::new(f))) else {
+                self.stats.telemetry_dropped.fetch_add(1, Ordering::Relaxed);
+                continue;
+            };
             match self.sealer.seal(Kind::Message, nonce, &bytes) {
                 Ok(d) => {
                     if self.socket.try_send_to(&d, to).is_ok() {
@@ -623,7 +640,9 @@ impl Endpoint {
             return;
         }
         for m in log_messages(lines) {
-            let bytes = r2s::encode(&m);
+            let Some(bytes) = self.encoded(&m) else {
+                continue;
+            };
             for &(a, nonce) in &to {
                 if let Ok(d) = self.sealer.seal(Kind::Message, nonce, &bytes) {
                     let _ = self.socket.send_to(&d, a).await;
@@ -719,7 +738,7 @@ mod tests {
         let messages = log_messages(lines);
         let mut seen = Vec::new();
         for m in &messages {
-            let bytes = r2s::encode(m);
+            let bytes = r2s::encode(m).unwrap();
             assert!(bytes.len() <= MAX_PAYLOAD, "{} bytes", bytes.len());
             let r2s::Message::Log { lines } = m else {
                 panic!("{m:?}")

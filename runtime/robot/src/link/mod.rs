@@ -75,6 +75,8 @@ pub struct LinkStats {
     pub telemetry_sent: AtomicU64,
     pub telemetry_dropped: AtomicU64,
     pub commands: AtomicU64,
+    /// Messages to studios that could not be encoded (not sent).
+    pub unencodable: AtomicU64,
 }
 
 impl LinkStats {
@@ -85,6 +87,7 @@ impl LinkStats {
             + self.replayed.load(Ordering::Relaxed)
             + self.not_allowed.load(Ordering::Relaxed)
             + self.telemetry_dropped.load(Ordering::Relaxed)
+            + self.unencodable.load(Ordering::Relaxed)
     }
 }
 
