@@ -139,3 +139,19 @@ impl Rig {
 pub fn behaviors_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../behaviors")
 }
+
+/// Every `.lua` file of `dir`: its file name and content.
+pub fn lua_files(dir: &Path) -> Vec<(String, String)> {
+    let mut files: Vec<(String, String)> = std::fs::read_dir(dir)
+        .expect("read the behaviors directory")
+        .map(|e| e.expect("a directory entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "lua"))
+        .map(|p| {
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            let text = std::fs::read_to_string(&p).expect("read a behavior");
+            (name.unwrap_or_default(), text)
+        })
+        .collect();
+    files.sort();
+    files
+}

@@ -326,17 +326,7 @@ fn the_terms_file_is_hot_reloaded() {
 #[test]
 fn the_goalkeeper_hierarchy_has_the_papers_rule_counts() {
     let dir = crate::testutil::behaviors_dir();
-    let files: Vec<(String, String)> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "lua"))
-        .map(|p| {
-            (
-                p.file_name().unwrap().to_string_lossy().into_owned(),
-                std::fs::read_to_string(&p).unwrap(),
-            )
-        })
-        .collect();
+    let files = crate::testutil::lua_files(&dir);
     let files: Vec<(&str, &str)> = files
         .iter()
         .map(|(a, b)| (a.as_str(), b.as_str()))

@@ -693,17 +693,7 @@ fn every_shipped_behavior_runs_without_errors() {
     let names = store.names_on_disk();
     assert!(names.len() >= 5, "{names:?}");
     // Every file, so sub-behaviors and the terms file are there too.
-    let files: Vec<(String, String)> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "lua"))
-        .map(|p| {
-            (
-                p.file_name().unwrap().to_string_lossy().into_owned(),
-                std::fs::read_to_string(&p).unwrap(),
-            )
-        })
-        .collect();
+    let files = crate::testutil::lua_files(&dir);
     let files: Vec<(&str, &str)> = files
         .iter()
         .map(|(a, b)| (a.as_str(), b.as_str()))
