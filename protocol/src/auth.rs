@@ -56,6 +56,21 @@ impl TeamKey {
         Ok(key)
     }
 
+    /// The variable a key can come from when no key file is given.
+    pub const ENV: &'static str = "TCS_TEAM_KEY";
+
+    /// The key of a command line: from `file` when given, else from
+    /// `TCS_TEAM_KEY` when set and not blank, else none.
+    pub fn from_file_or_env(file: Option<&std::path::Path>) -> Result<Option<TeamKey>, KeyError> {
+        if let Some(f) = file {
+            return Self::from_file(f).map(Some);
+        }
+        Ok(std::env::var(Self::ENV)
+            .ok()
+            .filter(|k| !k.trim().is_empty())
+            .map(|k| Self::from_text(&k)))
+    }
+
     /// A fresh random key (for the studio's embedded robot).
     pub fn generate() -> TeamKey {
         let mut bytes = Vec::with_capacity(32);

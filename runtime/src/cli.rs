@@ -1,5 +1,7 @@
-//! The `robot` command line (the binary is a thin wrapper, so tests can run
-//! the same code in-process).
+//! The `robot` command line: parses the arguments and runs the harness's
+//! library (the single-robot runner, the match, the scenarios, the fuzzy
+//! tools). Part of the binary, so errors are `anyhow` here and typed in
+//! the library below.
 
 // The doc comments are the CLI help text, shown verbatim: no Markdown.
 #![allow(clippy::doc_markdown)]
@@ -10,13 +12,13 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 
-use crate::cycle::ControllerConfig;
-use crate::gamecontroller;
-use crate::lua::LoadStrategy;
-use crate::runner::{SimRunConfig, SimRunner};
-use crate::scenario;
-use crate::tcm::TcmConfig;
-use crate::tcm::udp::TeamSocket;
+use runtime::cycle::ControllerConfig;
+use runtime::gamecontroller;
+use runtime::lua::LoadStrategy;
+use runtime::runner::{SimRunConfig, SimRunner};
+use runtime::scenario;
+use runtime::tcm::TcmConfig;
+use runtime::tcm::udp::TeamSocket;
 
 #[derive(Parser)]
 #[command(
@@ -102,11 +104,11 @@ struct SimArgs {
 }
 
 /// Read and check a `--lua-limits` file.
-fn read_limits(path: &std::path::Path) -> anyhow::Result<crate::lua::LuaLimits> {
+fn read_limits(path: &std::path::Path) -> anyhow::Result<runtime::lua::LuaLimits> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read --lua-limits {}", path.display()))?;
     let mut de = serde_json::Deserializer::from_str(&text);
-    let limits: crate::lua::LuaLimits = serde_path_to_error::deserialize(&mut de)
+    let limits: runtime::lua::LuaLimits = serde_path_to_error::deserialize(&mut de)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     de.end()
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
@@ -177,17 +179,6 @@ enum Command {
     },
 }
 
-/// The team key from a file, else from `TCS_TEAM_KEY`, else none.
-pub fn team_key(file: Option<&std::path::Path>) -> anyhow::Result<Option<protocol::TeamKey>> {
-    if let Some(f) = file {
-        return Ok(Some(protocol::TeamKey::from_file(f)?));
-    }
-    Ok(std::env::var("TCS_TEAM_KEY")
-        .ok()
-        .filter(|k| !k.trim().is_empty())
-        .map(|k| protocol::TeamKey::from_text(&k)))
-}
-
 #[derive(Subcommand)]
 enum FuzzyCommand {
     /// Evaluate a Mamdani controller written in fuzzylite's FLL format and
@@ -208,7 +199,7 @@ enum FuzzyCommand {
 fn fuzzy_eval(file: &std::path::Path, inputs: &[String], exact: bool) -> anyhow::Result<String> {
     let text =
         std::fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
-    let engine = crate::hbm::fll::parse(&text).map_err(|e| match e.line {
+    let engine = runtime::hbm::fll::parse(&text).map_err(|e| match e.line {
         0 => anyhow::anyhow!("{}: {}", file.display(), e.message),
         line => anyhow::anyhow!("{}:{line}: {}", file.display(), e.message),
     })?;
@@ -235,7 +226,7 @@ fn fuzzy_eval(file: &std::path::Path, inputs: &[String], exact: bool) -> anyhow:
 }
 
 /// Run the `robot` command line with `args` (the first is the program name).
-pub fn main_with<I, T>(args: I) -> ExitCode
+pub(crate) fn main_with<I, T>(args: I) -> ExitCode
 where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
@@ -258,15 +249,15 @@ where
 
 /// Success, or 130 when Ctrl+C ended the run early.
 fn exit_code() -> ExitCode {
-    if crate::interrupt::requested() {
-        ExitCode::from(crate::interrupt::EXIT_CODE)
+    if runtime::interrupt::requested() {
+        ExitCode::from(runtime::interrupt::EXIT_CODE)
     } else {
         ExitCode::SUCCESS
     }
 }
 
 /// The SPL's team ports: 10000 + team number.
-pub const TEAM_PORT_BASE: u16 = 10_000;
+const TEAM_PORT_BASE: u16 = 10_000;
 
 fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
     let SimArgs {
@@ -292,7 +283,7 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
     } = args;
     let lua = match &lua_limits {
         Some(path) => read_limits(path)?,
-        None => crate::lua::LuaLimits::default(),
+        None => runtime::lua::LuaLimits::default(),
     };
     let seconds = seconds.unwrap_or(if listen.is_some() {
         f64::INFINITY
@@ -303,7 +294,7 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
         seconds > 0.0 && !seconds.is_nan(),
         "--seconds must be a positive number"
     );
-    let key = team_key(key_file.as_deref())?;
+    let key = protocol::TeamKey::from_file_or_env(key_file.as_deref())?;
     let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
     let behavior = behavior.unwrap_or_else(|| {
         if hfsm.is_some() {
@@ -392,14 +383,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
             let goalie =
                 goalie.unwrap_or_else(|| scenario::default_projects_dir().join("goalie.hfsm.json"));
-            let mut config = crate::matchplay::MatchConfig::new(home, away, goalie, dir);
+            let mut config = runtime::matchplay::MatchConfig::new(home, away, goalie, dir);
             config.players = players;
             config.minutes = minutes;
             config.seed = seed;
             config.realtime = realtime;
             config.listen_base = listen_base;
             config.loss = loss;
-            let mut m = crate::matchplay::Match::new(config).context("cannot start the match")?;
+            let mut m = runtime::matchplay::Match::new(config).context("cannot start the match")?;
             for (k, a) in m.link_addrs().iter().enumerate() {
                 eprintln!("robot {k} serves studios on {a}");
             }

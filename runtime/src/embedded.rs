@@ -16,6 +16,23 @@ use crate::cycle::ControllerConfig;
 use crate::lua::LoadStrategy;
 use crate::runner::{SimRunConfig, SimRunner};
 
+/// Why an embedded robot or match did not start.
+#[derive(Debug, thiserror::Error)]
+pub enum EmbeddedError {
+    #[error("cannot copy {} to {}: {source}", from.display(), to.display())]
+    Copy {
+        from: PathBuf,
+        to: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot start its thread: {0}")]
+    Spawn(std::io::Error),
+    #[error("it did not start within {0} s")]
+    Timeout(u64),
+    #[error("{0}")]
+    Failed(String),
+}
+
 /// How to start an embedded robot.
 #[derive(Debug, Clone)]
 pub struct EmbeddedConfig {
@@ -92,13 +109,13 @@ pub fn copy_behaviors(from: &Path, to: &Path) -> std::io::Result<usize> {
 
 impl EmbeddedRobot {
     /// Start the robot; returns once it listens (or with why it cannot).
-    pub fn start(config: EmbeddedConfig) -> anyhow::Result<EmbeddedRobot> {
-        copy_behaviors(&config.behaviors_from, &config.behaviors_dir).map_err(|e| {
-            anyhow::anyhow!(
-                "cannot copy the behaviors of {} to {}: {e}",
-                config.behaviors_from.display(),
-                config.behaviors_dir.display()
-            )
+    pub fn start(config: EmbeddedConfig) -> Result<EmbeddedRobot, EmbeddedError> {
+        copy_behaviors(&config.behaviors_from, &config.behaviors_dir).map_err(|source| {
+            EmbeddedError::Copy {
+                from: config.behaviors_from.clone(),
+                to: config.behaviors_dir.clone(),
+                source,
+            }
         })?;
         // The robot runs its own copy of the HFSM: edits in the studio
         // reach it by a push, as they would reach a real robot.
@@ -108,8 +125,10 @@ impl EmbeddedRobot {
                 h.file_name()
                     .unwrap_or_else(|| std::ffi::OsStr::new("hfsm.json")),
             );
-            std::fs::copy(h, &copy).map_err(|e| {
-                anyhow::anyhow!("cannot copy {} to {}: {e}", h.display(), copy.display())
+            std::fs::copy(h, &copy).map_err(|source| EmbeddedError::Copy {
+                from: h.clone(),
+                to: copy.clone(),
+                source,
             })?;
             config.hfsm = Some(copy);
         }
@@ -152,11 +171,12 @@ impl EmbeddedRobot {
                 };
                 let _ = tx.send(Ok(addr));
                 run_realtime(&mut runner, &s, &p, &st);
-            })?;
+            })
+            .map_err(EmbeddedError::Spawn)?;
         let addr = rx
             .recv_timeout(Duration::from_secs(20))
-            .map_err(|_| anyhow::anyhow!("the embedded robot did not start within 20 s"))?
-            .map_err(|e| anyhow::anyhow!("the embedded robot did not start: {e}"))?;
+            .map_err(|_| EmbeddedError::Timeout(20))?
+            .map_err(EmbeddedError::Failed)?;
         Ok(EmbeddedRobot {
             addr,
             dir,
@@ -246,14 +266,15 @@ impl EmbeddedMatch {
     /// Start `config` (its behaviors are copied to a private folder under
     /// the temporary directory named after `tag`); returns once every
     /// robot listens.
-    pub fn start(mut config: crate::matchplay::MatchConfig, tag: &str) -> anyhow::Result<Self> {
+    pub fn start(
+        mut config: crate::matchplay::MatchConfig,
+        tag: &str,
+    ) -> Result<Self, EmbeddedError> {
         let dir = std::env::temp_dir().join(format!("thinkingcap-{tag}-{}", std::process::id()));
-        copy_behaviors(&config.behaviors_dir, &dir).map_err(|e| {
-            anyhow::anyhow!(
-                "cannot copy the behaviors of {} to {}: {e}",
-                config.behaviors_dir.display(),
-                dir.display()
-            )
+        copy_behaviors(&config.behaviors_dir, &dir).map_err(|source| EmbeddedError::Copy {
+            from: config.behaviors_dir.clone(),
+            to: dir.clone(),
+            source,
         })?;
         config.behaviors_dir.clone_from(&dir);
         config.listen_base = Some(0);
@@ -287,11 +308,12 @@ impl EmbeddedMatch {
                         std::thread::sleep(wait);
                     }
                 }
-            })?;
+            })
+            .map_err(EmbeddedError::Spawn)?;
         let addrs = rx
             .recv_timeout(Duration::from_secs(30))
-            .map_err(|_| anyhow::anyhow!("the embedded match did not start within 30 s"))?
-            .map_err(|e| anyhow::anyhow!("the embedded match did not start: {e}"))?;
+            .map_err(|_| EmbeddedError::Timeout(30))?
+            .map_err(EmbeddedError::Failed)?;
         let robots = addrs
             .into_iter()
             .enumerate()

@@ -1,7 +1,8 @@
 //! `ThinkingCap` robot runtime: the harness that runs the robot's control
 //! software ([`tc_robot`]) on the simulated field ([`tc_sim`]) — the single
 //! robot runner, simulated matches, the robots embedded in the studio,
-//! the scenarios and the `robot` binary's CLI.
+//! the scenarios (the `robot` binary's command line is in `src/cli.rs`,
+//! part of the binary).
 //!
 //! The modules of the crates below are re-exported under their old paths
 //! (`runtime::cycle`, `runtime::sim`, …). Never depends on egui.
@@ -12,7 +13,6 @@ pub use tc_robot::{
 };
 pub use tc_sim as sim;
 
-pub mod cli;
 pub mod embedded;
 pub mod interrupt;
 pub mod matchplay;

@@ -16,6 +16,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use studio::app::{Action, Persisted, StartOptions, StudioApp, View};
 use studio::history::Sample;
 use studio::link::now_ms;
+use studio::services::connection::Datum;
 
 const WIDTH: f32 = 1280.0;
 const HEIGHT: f32 = 800.0;
@@ -40,30 +41,32 @@ fn percentile(v: &mut [f64], p: f64) -> f64 {
     v[((v.len() - 1) as f64 * p).round() as usize]
 }
 
-/// Extra frames for every robot's history until `stop`.
+/// Extra frames for every robot's history until `stop`: copies of the
+/// robot's latest frame, stamped now, sent into its connection's queue
+/// as its worker would.
 fn feeder(app: &StudioApp, stop: Arc<AtomicBool>) -> std::thread::JoinHandle<()> {
-    let shared: Vec<_> = app
+    let feeds: Vec<_> = app
         .robots
-        .list
+        .connections
         .iter()
-        .map(|c| Arc::clone(&c.shared))
+        .filter_map(|c| {
+            let latest = c.status().history.latest()?;
+            Some((c.feed(), (*latest.frame).clone()))
+        })
         .collect();
     std::thread::spawn(move || {
         let period = Duration::from_millis(50); // 20 Hz per robot
         let start = Instant::now();
         let mut k = 1u32;
         while !stop.load(Ordering::Relaxed) {
-            for s in &shared {
-                let mut s = s.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-                if let Some(latest) = s.history.latest().cloned() {
-                    let mut f = (*latest.frame).clone();
-                    let now = now_ms();
-                    f.sent_ms = now;
-                    s.history.push_frame(Sample {
-                        received_ms: now,
-                        frame: Arc::new(f),
-                    });
-                }
+            for (feed, frame) in &feeds {
+                let mut f = frame.clone();
+                let now = now_ms();
+                f.sent_ms = now;
+                feed.send(Datum::Frame(Sample {
+                    received_ms: now,
+                    frame: Arc::new(f),
+                }));
             }
             std::thread::sleep((start + period * k).saturating_duration_since(Instant::now()));
             k += 1;
@@ -85,9 +88,9 @@ fn monitor_frames(c: &mut Criterion) {
     let deadline = Instant::now() + Duration::from_secs(30);
     while app
         .robots
-        .list
+        .connections
         .iter()
-        .any(|c| c.shared().telemetry().is_none())
+        .any(|c| c.status().telemetry().is_none())
     {
         assert!(Instant::now() < deadline, "the robots never streamed");
         frame(&ctx, &mut app);
@@ -108,9 +111,9 @@ fn monitor_frames(c: &mut Criterion) {
     let mut drawn: Vec<f64> = app.screen_latency.iter().map(|l| l.1 as f64).collect();
     let arrival: Vec<f64> = app
         .robots
-        .list
+        .connections
         .iter()
-        .filter_map(|c| c.shared().history.latency_ms(100))
+        .filter_map(|c| c.status().history.latency_ms(100))
         .map(|l| l as f64)
         .collect();
     println!(
@@ -140,9 +143,9 @@ fn monitor_frames(c: &mut Criterion) {
     }
     let rates: Vec<String> = app
         .robots
-        .list
+        .connections
         .iter()
-        .map(|c| format!("{:.1}", c.shared().history.rate_hz(now_ms(), 2000)))
+        .map(|c| format!("{:.1}", c.status().history.rate_hz(now_ms(), 2000)))
         .collect();
     println!(
         "monitor frame, 4 robots at {} frames/s: median {:.0} µs, p99 {:.0} µs",
@@ -155,9 +158,9 @@ fn monitor_frames(c: &mut Criterion) {
     });
     let held: usize = app
         .robots
-        .list
+        .connections
         .iter()
-        .map(|c| c.shared().history.samples())
+        .map(|c| c.status().history.samples())
         .sum();
     println!("samples held by the 4 histories: {held}");
     stop.store(true, Ordering::Relaxed);

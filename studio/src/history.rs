@@ -108,6 +108,12 @@ impl<T> Ring<T> {
         self.items.make_contiguous()
     }
 
+    /// The items as one slice when the ring is contiguous (after
+    /// [`Ring::as_slice`] and before the next push); else the older part.
+    pub fn as_contiguous(&self) -> &[T] {
+        self.items.as_slices().0
+    }
+
     pub fn iter(&self) -> impl DoubleEndedIterator<Item = &T> {
         self.items.iter()
     }

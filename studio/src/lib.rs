@@ -11,5 +11,5 @@ pub mod history;
 pub mod link;
 pub mod record;
 pub mod replay;
-pub mod robot_cmd;
+pub mod services;
 pub mod terminal;

@@ -10,7 +10,7 @@
 //! know the session (it restarted) the client says hello again by itself.
 
 use std::collections::{BTreeSet, VecDeque};
-use std::net::{SocketAddr, UdpSocket};
+use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
 use std::time::{Duration, Instant};
 
 use protocol::chunk::{MAX_MESSAGE, Reassembler, ReassemblyLimits, split};
@@ -44,6 +44,29 @@ pub enum LinkError {
     Protocol(#[from] ProtocolError),
     #[error("unexpected answer: {0}")]
     Unexpected(String),
+}
+
+/// A robot address the user typed that is not one.
+#[derive(Debug, thiserror::Error)]
+pub enum AddressError {
+    #[error("{text}: expected HOST:PORT ({source})")]
+    Invalid {
+        text: String,
+        source: std::io::Error,
+    },
+    #[error("{0}: no address")]
+    Unresolved(String),
+}
+
+/// `HOST:PORT` to an address.
+pub fn resolve(text: &str) -> Result<SocketAddr, AddressError> {
+    text.to_socket_addrs()
+        .map_err(|source| AddressError::Invalid {
+            text: text.to_owned(),
+            source,
+        })?
+        .next()
+        .ok_or_else(|| AddressError::Unresolved(text.to_owned()))
 }
 
 /// `file:line:col: message`, as far as known.

@@ -8,10 +8,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+use robot_cmd::{TIMEOUT, connect, team_key};
 use studio::check::check_paths;
 use studio::gen_cmd::{GenOutcome, gen_project};
-use studio::robot_cmd::{self, TIMEOUT, connect, team_key};
 use studio::terminal;
+
+mod robot_cmd;
 
 #[derive(Parser)]
 #[command(
@@ -162,7 +164,7 @@ impl eframe::App for FirstFrame {
                 .app
                 .robots
                 .selected()
-                .is_none_or(|c| c.shared().telemetry().is_some());
+                .is_none_or(|c| c.status().telemetry().is_some());
             if live {
                 self.reported = true;
                 if self.app.robots.selected().is_some() {

@@ -36,13 +36,29 @@ pub struct Recorder {
     pub messages: u64,
 }
 
+/// Why a recording cannot be written.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    #[error("cannot create {}: {source}", path.display())]
+    Create {
+        path: std::path::PathBuf,
+        source: std::io::Error,
+    },
+    #[error("MCAP: {0}")]
+    Mcap(#[from] mcap::McapError),
+    #[error("cannot encode a message: {0}")]
+    Encode(#[from] serde_json::Error),
+}
+
 /// How often the open chunk is written out at least.
 const FLUSH_EVERY: Duration = Duration::from_secs(1);
 
 impl Recorder {
-    pub fn create(path: &Path) -> anyhow::Result<Recorder> {
-        let file = File::create(path)
-            .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", path.display()))?;
+    pub fn create(path: &Path) -> Result<Recorder, RecordError> {
+        let file = File::create(path).map_err(|source| RecordError::Create {
+            path: path.to_path_buf(),
+            source,
+        })?;
         let mut writer = mcap::WriteOptions::new()
             .compression(None)
             .profile("")
@@ -68,7 +84,7 @@ impl Recorder {
         })
     }
 
-    fn channel(&mut self, address: &str, robot: u32, log: bool) -> anyhow::Result<u16> {
+    fn channel(&mut self, address: &str, robot: u32, log: bool) -> Result<u16, RecordError> {
         let key = (address.to_owned(), robot, log);
         if let Some(&c) = self.channels.get(&key) {
             return Ok(c);
@@ -99,7 +115,7 @@ impl Recorder {
         log_time_ns: u64,
         publish_time_ns: u64,
         data: &[u8],
-    ) -> anyhow::Result<()> {
+    ) -> Result<(), RecordError> {
         self.sequence += 1;
         self.writer.write_to_known_channel(
             &MessageHeader {
@@ -118,7 +134,7 @@ impl Recorder {
     }
 
     /// Close the open chunk and write it to the file.
-    pub fn flush(&mut self) -> anyhow::Result<()> {
+    pub fn flush(&mut self) -> Result<(), RecordError> {
         self.writer.flush()?;
         self.flushed = Instant::now();
         Ok(())
@@ -130,7 +146,7 @@ impl Recorder {
         address: &str,
         view: &TelemetryView,
         received_ms: u64,
-    ) -> anyhow::Result<()> {
+    ) -> Result<(), RecordError> {
         let c = self.channel(address, view.robot, false)?;
         let data = serde_json::to_vec(view)?;
         self.write(c, received_ms * 1_000_000, view.sent_ms * 1_000_000, &data)
@@ -142,13 +158,13 @@ impl Recorder {
         robot: u32,
         line: &LogLine,
         received_ms: u64,
-    ) -> anyhow::Result<()> {
+    ) -> Result<(), RecordError> {
         let c = self.channel(address, robot, true)?;
         let data = serde_json::to_vec(line)?;
         self.write(c, received_ms * 1_000_000, received_ms * 1_000_000, &data)
     }
 
-    pub fn finish(mut self) -> anyhow::Result<()> {
+    pub fn finish(mut self) -> Result<(), RecordError> {
         self.writer.finish()?;
         Ok(())
     }

@@ -83,22 +83,58 @@ impl Keys {
     }
 }
 
+/// Why a recording cannot be replayed; each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{} is not an MCAP recording ({why}); record one with Record or `studio record`", path.display())]
+    NotMcap { path: PathBuf, why: String },
+    #[error("{}: damaged recording: {why}", path.display())]
+    Damaged { path: PathBuf, why: String },
+    #[error("{} holds no telemetry ({skipped} other message(s)): record one with Record or `studio record`", path.display())]
+    NoTelemetry { path: PathBuf, skipped: usize },
+}
+
+/// The moments the timeline jumps to, in time order: script errors (from
+/// the log) and HFSM transitions (a frame whose path differs from the
+/// one before).
+fn marks(robots: &BTreeMap<u32, Vec<Sample>>, logs: &[LogEntry]) -> Vec<(u64, u32, Mark)> {
+    let mut marks: Vec<(u64, u32, Mark)> = logs
+        .iter()
+        .filter(|l| l.line.level == LogLevel::Error)
+        .map(|l| (l.received_ms, l.robot, Mark::ScriptError))
+        .collect();
+    for (id, frames) in robots {
+        for w in frames.windows(2) {
+            if w[0].frame.hfsm_path != w[1].frame.hfsm_path {
+                marks.push((w[1].received_ms, *id, Mark::Transition));
+            }
+        }
+    }
+    marks.sort_unstable_by_key(|m| m.0);
+    marks
+}
+
 impl Recording {
     /// Read a recording; errors name the file and what is wrong with it.
-    pub fn open(path: &Path) -> anyhow::Result<Recording> {
-        let bytes = std::fs::read(path)
-            .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+    pub fn open(path: &Path) -> Result<Recording, OpenError> {
+        let bytes = std::fs::read(path).map_err(|source| OpenError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
         if !bytes.starts_with(mcap::MAGIC) {
-            anyhow::bail!(
-                "{} is not an MCAP recording (it does not start with the MCAP magic); record one with Record or `studio record`",
-                path.display()
-            );
+            return Err(OpenError::NotMcap {
+                path: path.to_path_buf(),
+                why: "it does not start with the MCAP magic".into(),
+            });
         }
-        let stream = mcap::MessageStream::new(&bytes).map_err(|e| {
-            anyhow::anyhow!(
-                "{} is not an MCAP recording ({e}); record one with Record or `studio record`",
-                path.display()
-            )
+        let stream = mcap::MessageStream::new(&bytes).map_err(|e| OpenError::NotMcap {
+            path: path.to_path_buf(),
+            why: e.to_string(),
         })?;
         let mut robots: BTreeMap<u32, Vec<Sample>> = BTreeMap::new();
         let mut logs = Vec::new();
@@ -115,7 +151,12 @@ impl Recording {
                     ));
                     break;
                 }
-                Err(e) => anyhow::bail!("{}: damaged recording: {e}", path.display()),
+                Err(e) => {
+                    return Err(OpenError::Damaged {
+                        path: path.to_path_buf(),
+                        why: e.to_string(),
+                    });
+                }
             };
             let Some((name, id, is_log)) = topic_robot(&m.channel.topic) else {
                 skipped += 1;
@@ -143,10 +184,10 @@ impl Recording {
             }
         }
         if robots.is_empty() {
-            anyhow::bail!(
-                "{} holds no telemetry ({skipped} other message(s)): record one with Record or `studio record`",
-                path.display()
-            );
+            return Err(OpenError::NoTelemetry {
+                path: path.to_path_buf(),
+                skipped,
+            });
         }
         for frames in robots.values_mut() {
             frames.sort_by_key(|s| s.received_ms);
@@ -164,19 +205,7 @@ impl Recording {
             .map(|s| s.received_ms)
             .max()
             .unwrap_or(0);
-        let mut marks: Vec<(u64, u32, Mark)> = logs
-            .iter()
-            .filter(|l| l.line.level == LogLevel::Error)
-            .map(|l| (l.received_ms, l.robot, Mark::ScriptError))
-            .collect();
-        for (id, frames) in &robots {
-            for w in frames.windows(2) {
-                if w[0].frame.hfsm_path != w[1].frame.hfsm_path {
-                    marks.push((w[1].received_ms, *id, Mark::Transition));
-                }
-            }
-        }
-        marks.sort_unstable_by_key(|m| m.0);
+        let marks = marks(&robots, &logs);
         Ok(Recording {
             path: path.to_path_buf(),
             robots,

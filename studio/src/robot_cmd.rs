@@ -1,8 +1,9 @@
 //! The studio's robot commands: `push`, `pull`, `ls`, `run`, `hfsm`,
-//! `stop`, `watch`, `record`.
+//! `stop`, `watch`, `record`. Part of the `studio` binary (errors are
+//! `anyhow` here), on the library's link client, checks and recorder.
 
 use std::io::Write;
-use std::net::{SocketAddr, ToSocketAddrs};
+use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -12,25 +13,21 @@ use protocol::studio_to_robot::{Include, ScriptKind};
 use protocol::telemetry::TelemetryView;
 use runtime::hfsm::Severity;
 
-use crate::check::{behaviors_dir_for, check_lua, check_project};
-use crate::link::{Client, Event, LinkError, now_ms, render_rejection};
-use crate::terminal;
+use studio::check::{behaviors_dir_for, check_lua, check_project};
+use studio::link::{Client, Event, LinkError, now_ms, render_rejection};
+use studio::terminal;
 
 /// How long a command waits for the robot.
 pub const TIMEOUT: Duration = Duration::from_secs(10);
 
 /// `HOST:PORT` to an address.
 pub fn resolve(robot: &str) -> anyhow::Result<SocketAddr> {
-    robot
-        .to_socket_addrs()
-        .with_context(|| format!("--robot {robot}: expected HOST:PORT"))?
-        .next()
-        .with_context(|| format!("--robot {robot}: no address"))
+    studio::link::resolve(robot).with_context(|| format!("--robot {robot}"))
 }
 
 /// The team key from a file, else `TCS_TEAM_KEY`, else none.
 pub fn team_key(file: Option<&Path>) -> anyhow::Result<Option<TeamKey>> {
-    runtime::cli::team_key(file)
+    Ok(TeamKey::from_file_or_env(file)?)
 }
 
 pub fn connect(robot: &str, key: Option<TeamKey>) -> anyhow::Result<Client> {
@@ -78,7 +75,7 @@ pub fn script_of(
     Ok((kind, name, source))
 }
 
-fn refuse_on_errors(findings: &[crate::check::FileFinding]) -> anyhow::Result<()> {
+fn refuse_on_errors(findings: &[studio::check::FileFinding]) -> anyhow::Result<()> {
     for f in findings {
         eprintln!("{}", f.render());
     }
@@ -242,7 +239,7 @@ pub fn record(
         let c = connect(r, key.cloned())?;
         clients.push((c, None::<u32>));
     }
-    let mut rec = crate::record::Recorder::create(path)?;
+    let mut rec = studio::record::Recorder::create(path)?;
     let end = seconds.map(|s| Instant::now() + Duration::from_secs_f64(s));
     let mut renew = Instant::now();
     for (c, _) in &mut clients {

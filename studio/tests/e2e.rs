@@ -1,5 +1,5 @@
-//! End to end with the real command lines: `robot sim --listen` (the
-//! runtime's CLI code, run in-process on a thread) and the `studio` binary.
+//! End to end with the real command lines: the `robot sim --listen` and
+//! the `studio` binaries.
 
 // Test code: a failed unwrap is a failed test.
 #![allow(clippy::unwrap_used)]
@@ -15,6 +15,54 @@ fn free_port() -> u16 {
         .local_addr()
         .unwrap()
         .port()
+}
+
+/// A `robot` process, stopped when dropped.
+struct RobotProcess(std::process::Child);
+
+impl Drop for RobotProcess {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// The workspace's `robot` binary, beside the `studio` under test: a
+/// workspace test run builds it; a run of the studio's tests alone builds
+/// it here first, in a target folder of its own (the outer cargo holds
+/// the main one).
+fn robot_binary() -> PathBuf {
+    static BINARY: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BINARY
+        .get_or_init(|| {
+            let exe = format!("robot{}", std::env::consts::EXE_SUFFIX);
+            let studio = Path::new(env!("CARGO_BIN_EXE_studio"));
+            let beside = studio.with_file_name(&exe);
+            if beside.is_file() {
+                return beside;
+            }
+            let target = studio.parent().unwrap().join("robot-for-studio-tests");
+            let status = Command::new(env!("CARGO"))
+                .args(["build", "-q", "-p", "runtime", "--bin", "robot"])
+                .env("CARGO_TARGET_DIR", &target)
+                .current_dir(env!("CARGO_MANIFEST_DIR"))
+                .status()
+                .unwrap();
+            assert!(status.success(), "cannot build the robot binary");
+            target.join("debug").join(exe)
+        })
+        .clone()
+}
+
+/// Start `robot` with `args` (without the program name).
+fn start_robot(args: &[String]) -> RobotProcess {
+    RobotProcess(
+        Command::new(robot_binary())
+            .args(args)
+            .stdout(Stdio::null())
+            .spawn()
+            .unwrap(),
+    )
 }
 
 fn behaviors_copy() -> PathBuf {
@@ -36,8 +84,7 @@ fn push_a_changed_lookball_and_watch_its_effect_within_a_second() {
     let port = free_port();
     let robot = format!("127.0.0.1:{port}");
     let args = vec![
-        "robot".to_owned(),
-        "sim".into(),
+        "sim".to_owned(),
         "--behavior".into(),
         "lookball".into(),
         "--behaviors".into(),
@@ -49,7 +96,7 @@ fn push_a_changed_lookball_and_watch_its_effect_within_a_second() {
         "30".into(),
         "--quiet".into(),
     ];
-    std::thread::spawn(move || runtime::cli::main_with(args));
+    let _robot = start_robot(&args);
     // The studio's watch, started first, prints one JSON object per frame.
     let mut watch = Command::new(env!("CARGO_BIN_EXE_studio"))
         .args(["watch", "--robot", &robot, "--json", "--seconds", "8"])
@@ -200,8 +247,8 @@ fn studio_record_takes_several_robots_into_one_file() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
-/// A robot running `--hfsm` on a project in a project folder, on a thread.
-fn robot_with_project(tag: &str) -> (PathBuf, PathBuf, String) {
+/// A robot running `--hfsm` on a project in a project folder.
+fn robot_with_project(tag: &str) -> (PathBuf, PathBuf, String, RobotProcess) {
     let root = std::env::temp_dir().join(format!("studio-e2e-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
     let behaviors = root.join("behaviors");
@@ -216,8 +263,7 @@ fn robot_with_project(tag: &str) -> (PathBuf, PathBuf, String) {
     std::fs::copy(src.join("projects/attacker.hfsm.json"), &project).unwrap();
     let robot = format!("127.0.0.1:{}", free_port());
     let args = vec![
-        "robot".to_owned(),
-        "sim".into(),
+        "sim".to_owned(),
         "--hfsm".into(),
         project.display().to_string(),
         "--behaviors".into(),
@@ -229,8 +275,8 @@ fn robot_with_project(tag: &str) -> (PathBuf, PathBuf, String) {
         "20".into(),
         "--quiet".into(),
     ];
-    std::thread::spawn(move || runtime::cli::main_with(args));
-    (root, project, robot)
+    let process = start_robot(&args);
+    (root, project, robot, process)
 }
 
 fn studio_out(args: &[&str], files: &[&Path]) -> std::process::Output {
@@ -243,7 +289,7 @@ fn studio_out(args: &[&str], files: &[&Path]) -> std::process::Output {
 
 #[test]
 fn pushing_a_project_keeps_it_a_project_on_the_robot() {
-    let (root, project, robot) = robot_with_project("project");
+    let (root, project, robot, _process) = robot_with_project("project");
     // An edited copy of the project, elsewhere, with a new initial state.
     let edited_dir = root.join("edit");
     std::fs::create_dir_all(&edited_dir).unwrap();
@@ -293,7 +339,7 @@ fn pushing_a_project_keeps_it_a_project_on_the_robot() {
 
 #[test]
 fn a_push_is_named_by_its_file_and_a_rejected_one_changes_nothing_on_disk() {
-    let (root, _project, robot) = robot_with_project("names");
+    let (root, _project, robot, _process) = robot_with_project("names");
     let behaviors = root.join("behaviors");
     let elsewhere = root.join("edit");
     std::fs::create_dir_all(&elsewhere).unwrap();
@@ -339,7 +385,7 @@ fn a_push_is_named_by_its_file_and_a_rejected_one_changes_nothing_on_disk() {
 
 #[test]
 fn what_a_robot_says_reaches_the_terminal_with_its_control_characters_escaped() {
-    let (root, _project, robot) = robot_with_project("escapes");
+    let (root, _project, robot, _process) = robot_with_project("escapes");
     // A behavior whose text and prints hold terminal escape sequences.
     let evil = root.join("edit").join("lookball.lua");
     std::fs::create_dir_all(evil.parent().unwrap()).unwrap();

@@ -60,7 +60,7 @@ fn retype(h: &mut Harness<'_, StudioApp>, label: &str, text: &str) {
 fn machine(h: &Harness<'_, StudioApp>, name: &str) -> runtime::hfsm::Machine {
     h.state()
         .doc
-        .project
+        .project()
         .machine(name)
         .cloned()
         .unwrap_or_else(|| panic!("no machine {name}"))
@@ -155,11 +155,11 @@ fn undo_and_redo_restore_the_document() {
     let project = ws.join("projects/attacker.hfsm.json");
     let mut h = harness(options(&ws, &project, false));
     h.run();
-    let original = h.state().doc.project.clone();
+    let original = h.state().doc.project().clone();
     click(&mut h, "▣ Score");
     click(&mut h, "Add state");
     retype(&mut h, "Name", "Celebrate\n");
-    let edited = h.state().doc.project.clone();
+    let edited = h.state().doc.project().clone();
     assert!(machine(&h, "Score").state("Celebrate").is_some());
     assert!(h.state().doc.dirty());
 
@@ -169,11 +169,11 @@ fn undo_and_redo_restore_the_document() {
         "the rename is undone first"
     );
     shortcut(&mut h, Modifiers::COMMAND, Key::Z);
-    assert_eq!(h.state().doc.project, original);
+    assert_eq!(*h.state().doc.project(), original);
     assert!(!h.state().doc.dirty());
     shortcut(&mut h, Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
     shortcut(&mut h, Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
-    assert_eq!(h.state().doc.project, edited);
+    assert_eq!(*h.state().doc.project(), edited);
     let _ = std::fs::remove_dir_all(&ws);
 }
 
@@ -265,7 +265,7 @@ fn pushing_from_the_editor_runs_the_new_hfsm_on_the_embedded_robot() {
     // A change the robot can show: the root machine gets a new name.
     click(&mut h, "▣ Attacker (root)");
     retype(&mut h, "Name", "Striker\n");
-    assert_eq!(h.state().doc.project.root, "Striker");
+    assert_eq!(h.state().doc.project().root, "Striker");
     shortcut(&mut h, Modifiers::COMMAND, Key::S);
     shortcut(&mut h, Modifiers::COMMAND, Key::Enter);
     let deadline = Instant::now() + Duration::from_secs(30);
@@ -275,7 +275,7 @@ fn pushing_from_the_editor_runs_the_new_hfsm_on_the_embedded_robot() {
             .state()
             .robots
             .selected()
-            .and_then(|c| c.shared().telemetry().and_then(|t| t.hfsm_path.clone()));
+            .and_then(|c| c.status().telemetry().and_then(|t| t.hfsm_path.clone()));
         if let Some(p) = path.filter(|p| p.starts_with("Striker/")) {
             break p;
         }

@@ -58,7 +58,7 @@ fn latest(h: &Harness<'_, StudioApp>) -> Option<TelemetryView> {
     h.state()
         .robots
         .selected()
-        .and_then(|c| c.shared().telemetry().cloned())
+        .and_then(|c| c.status().telemetry().cloned())
 }
 
 /// The anchoring the LPS table shows for BALL (from its bar's label).
@@ -194,7 +194,7 @@ fn a_recorded_moment_replays_exactly_as_recorded() {
         .type_text(&file.display().to_string());
     h.run();
     click(&mut h, "Record");
-    assert!(h.state().robots.recording_status().is_some(), "recording");
+    assert!(h.state().robots.recording.is_recording(), "recording");
     let started = Instant::now();
     while started.elapsed() < Duration::from_secs(10) {
         h.step();
@@ -202,7 +202,7 @@ fn a_recorded_moment_replays_exactly_as_recorded() {
     }
     click(&mut h, "File");
     click(&mut h, "Stop recording");
-    assert!(h.state().robots.recording_status().is_none());
+    assert!(!h.state().robots.recording.is_recording());
     // Read the file independently of the studio's reader.
     let bytes = std::fs::read(&file).unwrap();
     let recorded: Vec<(u64, TelemetryView)> = mcap::MessageStream::new(&bytes)
@@ -270,7 +270,7 @@ fn the_simulation_menu_starts_a_two_team_match_the_monitor_shows() {
     h.run();
     click(&mut h, "Simulation");
     click(&mut h, "Start a two-team match (2 v 2)");
-    let labels: Vec<String> = h.state().robots.matches[0].labels.clone();
+    let labels: Vec<String> = h.state().robots.simulations.matches[0].labels.clone();
     assert_eq!(
         labels,
         [
@@ -289,10 +289,10 @@ fn the_simulation_menu_starts_a_two_team_match_the_monitor_shows() {
             labels.iter().all(|l| {
                 h.state()
                     .robots
-                    .list
+                    .connections
                     .iter()
                     .find(|c| c.label == *l)
-                    .and_then(|c| c.shared().telemetry().map(|t| !t.mates.is_empty()))
+                    .and_then(|c| c.status().telemetry().map(|t| !t.mates.is_empty()))
                     .unwrap_or(false)
             })
         },
@@ -300,10 +300,10 @@ fn the_simulation_menu_starts_a_two_team_match_the_monitor_shows() {
     let role_of = |h: &Harness<'_, StudioApp>, label: &str| {
         h.state()
             .robots
-            .list
+            .connections
             .iter()
             .find(|c| c.label == label)
-            .and_then(|c| c.shared().telemetry().map(|t| t.role.clone()))
+            .and_then(|c| c.status().telemetry().map(|t| t.role.clone()))
             .unwrap()
     };
     assert_eq!(role_of(&h, "match 1 home 1"), "goalkeeper");

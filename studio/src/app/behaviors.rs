@@ -10,8 +10,8 @@ use egui::{Color32, RichText};
 use runtime::lua::syntax::{SyntaxIssue, check_source};
 
 use super::lua_text::{self, CodeRequest};
-use super::robots::PushState;
 use crate::history::LogEntry;
+use crate::services::connection::PushState;
 use protocol::robot_to_studio::LogLevel;
 
 /// An open behavior file.
@@ -31,6 +31,18 @@ pub struct Tab {
 impl Tab {
     pub fn dirty(&self) -> bool {
         self.text != self.saved
+    }
+
+    /// Write the text to the file atomically.
+    fn save(&mut self) -> Result<(), BehaviorError> {
+        runtime::fsutil::write_atomic(&self.path, self.text.as_bytes()).map_err(|source| {
+            BehaviorError::Save {
+                path: self.path.clone(),
+                source,
+            }
+        })?;
+        self.saved.clone_from(&self.text);
+        Ok(())
     }
 
     /// Check the syntax again if the text changed since the last check.
@@ -53,6 +65,29 @@ pub struct BehaviorEditor {
     confirm_close: Option<usize>,
 }
 
+/// Why the HBM editor could not do what it was asked.
+#[derive(Debug, thiserror::Error)]
+pub enum BehaviorError {
+    #[error("no behavior open")]
+    NoneOpen,
+    #[error("cannot open {}: {source}", path.display())]
+    Open {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot save {}: {source}", path.display())]
+    Save {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{name} not pushed: {}:{}:{}: {} (fix the syntax error first)", path.display(), issue.line, issue.column, issue.message)]
+    Syntax {
+        name: String,
+        path: PathBuf,
+        issue: SyntaxIssue,
+    },
+}
+
 /// What the HBM editor asks the app for.
 #[derive(Debug, Clone, PartialEq)]
 pub enum BehaviorAction {
@@ -66,14 +101,16 @@ pub enum BehaviorAction {
 
 impl BehaviorEditor {
     /// Open `dir/<name>.lua` in a tab (or show its tab).
-    pub fn open(&mut self, dir: &Path, name: &str) -> Result<(), String> {
+    pub fn open(&mut self, dir: &Path, name: &str) -> Result<(), BehaviorError> {
         if let Some(i) = self.tabs.iter().position(|t| t.name == name) {
             self.active = i;
             return Ok(());
         }
         let path = dir.join(format!("{name}.lua"));
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+        let text = match std::fs::read_to_string(&path) {
+            Ok(t) => t,
+            Err(source) => return Err(BehaviorError::Open { path, source }),
+        };
         let mut tab = Tab {
             name: name.to_owned(),
             path,
@@ -100,27 +137,20 @@ impl BehaviorEditor {
         self.tabs.iter().any(Tab::dirty)
     }
 
-    /// Save the current tab atomically; what happened.
-    pub fn save(&mut self) -> Result<String, String> {
-        let tab = self.current_mut().ok_or("no behavior open")?;
-        runtime::fsutil::write_atomic(&tab.path, tab.text.as_bytes())
-            .map_err(|e| format!("cannot save {}: {e}", tab.path.display()))?;
-        tab.saved.clone_from(&tab.text);
-        Ok(format!("saved {}", tab.path.display()))
+    /// Save the current tab atomically; the file saved.
+    pub fn save(&mut self) -> Result<PathBuf, BehaviorError> {
+        let tab = self.current_mut().ok_or(BehaviorError::NoneOpen)?;
+        tab.save()?;
+        Ok(tab.path.clone())
     }
 
     /// Save every tab with changes; the errors.
-    pub fn save_all(&mut self) -> Vec<String> {
-        let mut errors = Vec::new();
-        for t in &mut self.tabs {
-            if t.dirty() {
-                match runtime::fsutil::write_atomic(&t.path, t.text.as_bytes()) {
-                    Ok(()) => t.saved.clone_from(&t.text),
-                    Err(e) => errors.push(format!("cannot save {}: {e}", t.path.display())),
-                }
-            }
-        }
-        errors
+    pub fn save_all(&mut self) -> Vec<BehaviorError> {
+        self.tabs
+            .iter_mut()
+            .filter(|t| t.dirty())
+            .filter_map(|t| t.save().err())
+            .collect()
     }
 
     pub fn close(&mut self, i: usize) {
@@ -137,18 +167,15 @@ impl BehaviorEditor {
     }
 
     /// The current tab's name and source for a push, or why not.
-    pub fn pushable(&mut self) -> Result<(String, String), String> {
-        let tab = self.current_mut().ok_or("no behavior open")?;
+    pub fn pushable(&mut self) -> Result<(String, String), BehaviorError> {
+        let tab = self.current_mut().ok_or(BehaviorError::NoneOpen)?;
         tab.recheck();
         if let Some(i) = &tab.issue {
-            return Err(format!(
-                "{} not pushed: {}:{}:{}: {} (fix the syntax error first)",
-                tab.name,
-                tab.path.display(),
-                i.line,
-                i.column,
-                i.message
-            ));
+            return Err(BehaviorError::Syntax {
+                name: tab.name.clone(),
+                path: tab.path.clone(),
+                issue: i.clone(),
+            });
         }
         Ok((tab.name.clone(), tab.text.clone()))
     }

@@ -58,9 +58,9 @@ impl Catalog {
     }
 
     /// Re-read the directory now and then; take the robot's names.
-    pub fn refresh(&mut self, robot: Vec<String>) {
-        if robot != self.robot {
-            self.robot = robot;
+    pub fn refresh(&mut self, robot: &[String]) {
+        if robot != self.robot.as_slice() {
+            self.robot = robot.to_vec();
             self.version += 1;
         }
         if self.checked.elapsed() < REFRESH {
@@ -152,7 +152,7 @@ mod tests {
         std::fs::write(dir.join("plain.lua"), "chaos.setVrot(0)\n").unwrap();
         let mut c = Catalog::new(dir.clone());
         let v = c.version();
-        c.refresh(vec!["turn".into(), "remote".into()]);
+        c.refresh(&["turn".into(), "remote".into()]);
         assert!(c.version() > v);
         let b = c.behaviors();
         let names: Vec<&str> = b.iter().map(|e| e.name.as_str()).collect();

@@ -3,8 +3,8 @@
 
 use egui::{Key, KeyboardShortcut, Modifiers};
 
-use super::robots::SimKind;
 use super::{Action, Document, View};
+use crate::services::simulation::SimKind;
 
 /// What the menus need to know beyond the document.
 #[derive(Debug, Clone, Copy)]

@@ -172,20 +172,55 @@ impl StudioCommand {
 }
 
 /// Why an edit was refused.
-pub type EditError = String;
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum EditError {
+    #[error("'{0}' is not a name: use letters, digits and spaces, no '/'")]
+    BadName(String),
+    #[error("there is no machine {0}")]
+    NoMachine(String),
+    #[error("a machine {0} exists already")]
+    MachineExists(String),
+    #[error("{0} is the root machine; make another machine the root first")]
+    DeleteRoot(String),
+    #[error("there is no state {0}")]
+    NoState(String),
+    #[error("{machine} has a state {name} already")]
+    StateExists { machine: String, name: String },
+    #[error("there is no transition {0}")]
+    NoTransition(String),
+    #[error("{machine} has a transition {name} already")]
+    TransitionExists { machine: String, name: String },
+    #[error("a transition links two states of the same machine")]
+    ForeignState,
+}
+
+/// The code a new state runs.
+const NEW_STATE_CODE: &str = "chaos.setBehavior(\"lookball\")";
 
 fn machine_mut<'a>(p: &'a mut Project, name: &str) -> Result<&'a mut Machine, EditError> {
     p.machines
         .iter_mut()
         .find(|m| m.name == name)
-        .ok_or_else(|| format!("there is no machine {name}"))
+        .ok_or_else(|| EditError::NoMachine(name.to_owned()))
+}
+
+fn state_mut<'a>(m: &'a mut Machine, name: &str) -> Result<&'a mut State, EditError> {
+    m.states
+        .iter_mut()
+        .find(|s| s.name == name)
+        .ok_or_else(|| EditError::NoState(name.to_owned()))
+}
+
+fn transition_mut<'a>(m: &'a mut Machine, name: &str) -> Result<&'a mut Transition, EditError> {
+    m.transitions
+        .iter_mut()
+        .find(|t| t.name == name)
+        .ok_or_else(|| EditError::NoTransition(name.to_owned()))
 }
 
 fn check_name(name: &str) -> Result<(), EditError> {
     if name.trim().is_empty() || name.contains('/') {
-        return Err(format!(
-            "'{name}' is not a name: use letters, digits and spaces, no '/'"
-        ));
+        return Err(EditError::BadName(name.to_owned()));
     }
     Ok(())
 }
@@ -201,21 +236,37 @@ pub fn fresh_name(taken: impl Fn(&str) -> bool, base: &str) -> String {
         .unwrap_or_else(|| base.to_owned())
 }
 
-/// Apply `cmd` to `p`.
-#[allow(clippy::too_many_lines)] // one arm per command, each short
+/// Apply `cmd` to `p`: machine, state and transition edits each have
+/// their own function.
 pub fn apply(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
+    match cmd {
+        StudioCommand::AddMachine { .. }
+        | StudioCommand::RenameMachine { .. }
+        | StudioCommand::DeleteMachine { .. }
+        | StudioCommand::SetRoot { .. } => apply_machine(p, cmd),
+        StudioCommand::AddTransition { .. }
+        | StudioCommand::RenameTransition { .. }
+        | StudioCommand::DeleteTransition { .. }
+        | StudioCommand::SetTransitionCode { .. }
+        | StudioCommand::SetTransitionTarget { .. }
+        | StudioCommand::SetTransitionPriority { .. } => apply_transition(p, cmd),
+        _ => apply_state(p, cmd),
+    }
+}
+
+fn apply_machine(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
     match cmd {
         StudioCommand::AddMachine { name } => {
             check_name(name)?;
             if p.machine(name).is_some() {
-                return Err(format!("a machine {name} exists already"));
+                return Err(EditError::MachineExists(name.clone()));
             }
             p.machines.push(Machine {
                 name: name.clone(),
                 initial: "Start".into(),
                 states: vec![State {
                     name: "Start".into(),
-                    code: Some("chaos.setBehavior(\"lookball\")".into()),
+                    code: Some(NEW_STATE_CODE.into()),
                     machine: None,
                     pos: Some([0.0, 0.0]),
                     extra: Map::new(),
@@ -227,74 +278,57 @@ pub fn apply(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
         StudioCommand::RenameMachine { from, to } => {
             check_name(to)?;
             if p.machine(to).is_some() {
-                return Err(format!("a machine {to} exists already"));
+                return Err(EditError::MachineExists(to.clone()));
             }
             machine_mut(p, from)?.name.clone_from(to);
             if p.root == *from {
                 p.root.clone_from(to);
             }
-            for m in &mut p.machines {
-                for s in &mut m.states {
-                    if s.machine.as_deref() == Some(from) {
-                        s.machine = Some(to.clone());
-                    }
+            for s in p.machines.iter_mut().flat_map(|m| &mut m.states) {
+                if s.machine.as_deref() == Some(from) {
+                    s.machine = Some(to.clone());
                 }
             }
         }
         StudioCommand::DeleteMachine { name } => {
             if p.root == *name {
-                return Err(format!(
-                    "{name} is the root machine; make another machine the root first"
-                ));
+                return Err(EditError::DeleteRoot(name.clone()));
             }
             let before = p.machines.len();
             p.machines.retain(|m| m.name != *name);
             if p.machines.len() == before {
-                return Err(format!("there is no machine {name}"));
+                return Err(EditError::NoMachine(name.clone()));
             }
         }
         StudioCommand::SetRoot { machine } => {
             if p.machine(machine).is_none() {
-                return Err(format!("there is no machine {machine}"));
+                return Err(EditError::NoMachine(machine.clone()));
             }
             p.root.clone_from(machine);
         }
+        _ => unreachable!("apply sends only machine edits here"),
+    }
+    Ok(())
+}
+
+fn apply_state(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
+    match cmd {
         StudioCommand::AddState {
             machine,
             name,
             pos,
             meta,
-        } => {
-            check_name(name)?;
-            let m = machine_mut(p, machine)?;
-            if m.state(name).is_some() {
-                return Err(format!("{machine} has a state {name} already"));
-            }
-            m.states.push(State {
-                name: name.clone(),
-                code: meta
-                    .is_none()
-                    .then(|| "chaos.setBehavior(\"lookball\")".to_owned()),
-                machine: meta.clone(),
-                pos: Some(*pos),
-                extra: Map::new(),
-            });
-            if m.states.len() == 1 {
-                m.initial.clone_from(name);
-            }
-        }
+        } => add_state(machine_mut(p, machine)?, name, *pos, meta.as_ref())?,
         StudioCommand::RenameState { machine, from, to } => {
             check_name(to)?;
             let m = machine_mut(p, machine)?;
             if m.state(to).is_some() {
-                return Err(format!("{machine} has a state {to} already"));
+                return Err(EditError::StateExists {
+                    machine: machine.clone(),
+                    name: to.clone(),
+                });
             }
-            let s = m
-                .states
-                .iter_mut()
-                .find(|s| s.name == *from)
-                .ok_or_else(|| format!("there is no state {from}"))?;
-            s.name.clone_from(to);
+            state_mut(m, from)?.name.clone_from(to);
             if m.initial == *from {
                 m.initial.clone_from(to);
             }
@@ -312,7 +346,7 @@ pub fn apply(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
             let before = m.states.len();
             m.states.retain(|s| s.name != *name);
             if m.states.len() == before {
-                return Err(format!("there is no state {name}"));
+                return Err(EditError::NoState(name.clone()));
             }
             m.transitions.retain(|t| t.from != *name && t.to != *name);
             if m.initial == *name
@@ -324,7 +358,7 @@ pub fn apply(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
         StudioCommand::SetInitial { machine, state } => {
             let m = machine_mut(p, machine)?;
             if m.state(state).is_none() {
-                return Err(format!("there is no state {state}"));
+                return Err(EditError::NoState(state.clone()));
             }
             m.initial.clone_from(state);
         }
@@ -332,24 +366,11 @@ pub fn apply(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
             machine,
             state,
             pos,
-        } => {
-            let m = machine_mut(p, machine)?;
-            let s = m
-                .states
-                .iter_mut()
-                .find(|s| s.name == *state)
-                .ok_or_else(|| format!("there is no state {state}"))?;
-            s.pos = Some(*pos);
-        }
+        } => state_mut(machine_mut(p, machine)?, state)?.pos = Some(*pos),
         StudioCommand::MoveStates { machine, moves } => {
             let m = machine_mut(p, machine)?;
             for (state, pos) in moves {
-                let s = m
-                    .states
-                    .iter_mut()
-                    .find(|s| s.name == *state)
-                    .ok_or_else(|| format!("there is no state {state}"))?;
-                s.pos = Some(*pos);
+                state_mut(m, state)?.pos = Some(*pos);
             }
         }
         StudioCommand::SetStateCode {
@@ -357,12 +378,7 @@ pub fn apply(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
             state,
             code,
         } => {
-            let m = machine_mut(p, machine)?;
-            let s = m
-                .states
-                .iter_mut()
-                .find(|s| s.name == *state)
-                .ok_or_else(|| format!("there is no state {state}"))?;
+            let s = state_mut(machine_mut(p, machine)?, state)?;
             s.code = Some(code.clone());
             s.machine = None;
         }
@@ -371,23 +387,43 @@ pub fn apply(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
             state,
             target,
         } => {
-            let m = machine_mut(p, machine)?;
-            let s = m
-                .states
-                .iter_mut()
-                .find(|s| s.name == *state)
-                .ok_or_else(|| format!("there is no state {state}"))?;
-            match target {
-                Some(t) => {
-                    s.machine = Some(t.clone());
-                    s.code = None;
-                }
-                None => {
-                    s.machine = None;
-                    s.code = Some("chaos.setBehavior(\"lookball\")".into());
-                }
-            }
+            let s = state_mut(machine_mut(p, machine)?, state)?;
+            s.code = target.is_none().then(|| NEW_STATE_CODE.to_owned());
+            s.machine.clone_from(target);
         }
+        _ => unreachable!("apply sends only state edits here"),
+    }
+    Ok(())
+}
+
+fn add_state(
+    m: &mut Machine,
+    name: &str,
+    pos: [f64; 2],
+    meta: Option<&String>,
+) -> Result<(), EditError> {
+    check_name(name)?;
+    if m.state(name).is_some() {
+        return Err(EditError::StateExists {
+            machine: m.name.clone(),
+            name: name.to_owned(),
+        });
+    }
+    m.states.push(State {
+        name: name.to_owned(),
+        code: meta.is_none().then(|| NEW_STATE_CODE.to_owned()),
+        machine: meta.cloned(),
+        pos: Some(pos),
+        extra: Map::new(),
+    });
+    if m.states.len() == 1 {
+        name.clone_into(&mut m.initial);
+    }
+    Ok(())
+}
+
+fn apply_transition(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
+    match cmd {
         StudioCommand::AddTransition {
             machine,
             name,
@@ -397,10 +433,13 @@ pub fn apply(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
             check_name(name)?;
             let m = machine_mut(p, machine)?;
             if m.transitions.iter().any(|t| t.name == *name) {
-                return Err(format!("{machine} has a transition {name} already"));
+                return Err(EditError::TransitionExists {
+                    machine: machine.clone(),
+                    name: name.clone(),
+                });
             }
             if m.state(from).is_none() || m.state(to).is_none() {
-                return Err("a transition links two states of the same machine".into());
+                return Err(EditError::ForeignState);
             }
             let priority = m
                 .transitions
@@ -422,61 +461,41 @@ pub fn apply(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
             check_name(to)?;
             let m = machine_mut(p, machine)?;
             if m.transitions.iter().any(|t| t.name == *to) {
-                return Err(format!("{machine} has a transition {to} already"));
+                return Err(EditError::TransitionExists {
+                    machine: machine.clone(),
+                    name: to.clone(),
+                });
             }
-            let t = m
-                .transitions
-                .iter_mut()
-                .find(|t| t.name == *from)
-                .ok_or_else(|| format!("there is no transition {from}"))?;
-            t.name.clone_from(to);
+            transition_mut(m, from)?.name.clone_from(to);
         }
         StudioCommand::DeleteTransition { machine, name } => {
             let m = machine_mut(p, machine)?;
             let before = m.transitions.len();
             m.transitions.retain(|t| t.name != *name);
             if m.transitions.len() == before {
-                return Err(format!("there is no transition {name}"));
+                return Err(EditError::NoTransition(name.clone()));
             }
         }
         StudioCommand::SetTransitionCode {
             machine,
             name,
             code,
-        } => {
-            let m = machine_mut(p, machine)?;
-            let t = m
-                .transitions
-                .iter_mut()
-                .find(|t| t.name == *name)
-                .ok_or_else(|| format!("there is no transition {name}"))?;
-            t.code.clone_from(code);
-        }
+        } => transition_mut(machine_mut(p, machine)?, name)?
+            .code
+            .clone_from(code),
         StudioCommand::SetTransitionTarget { machine, name, to } => {
             let m = machine_mut(p, machine)?;
             if m.state(to).is_none() {
-                return Err(format!("there is no state {to}"));
+                return Err(EditError::NoState(to.clone()));
             }
-            let t = m
-                .transitions
-                .iter_mut()
-                .find(|t| t.name == *name)
-                .ok_or_else(|| format!("there is no transition {name}"))?;
-            t.to.clone_from(to);
+            transition_mut(m, name)?.to.clone_from(to);
         }
         StudioCommand::SetTransitionPriority {
             machine,
             name,
             priority,
-        } => {
-            let m = machine_mut(p, machine)?;
-            let t = m
-                .transitions
-                .iter_mut()
-                .find(|t| t.name == *name)
-                .ok_or_else(|| format!("there is no transition {name}"))?;
-            t.priority = *priority;
-        }
+        } => transition_mut(machine_mut(p, machine)?, name)?.priority = *priority,
+        _ => unreachable!("apply sends only transition edits here"),
     }
     Ok(())
 }
@@ -485,14 +504,14 @@ const UNDO_DEPTH: usize = 200;
 
 /// The project being edited, with undo and redo.
 pub struct Document {
-    pub project: Project,
-    pub path: Option<PathBuf>,
+    project: Project,
+    path: Option<PathBuf>,
     /// The project as last saved (or loaded).
     saved: Project,
     undo: Vec<(Project, StudioCommand)>,
     redo: Vec<(Project, StudioCommand)>,
     /// Increases with every change (caches key on it).
-    pub version: u64,
+    version: u64,
 }
 
 impl Document {
@@ -509,6 +528,21 @@ impl Document {
 
     pub fn open(path: &Path) -> Result<Self, runtime::hfsm::ProjectError> {
         Ok(Self::new(Project::load(path)?, Some(path.to_path_buf())))
+    }
+
+    /// The project as edited.
+    pub fn project(&self) -> &Project {
+        &self.project
+    }
+
+    /// The file it was opened from or saved to.
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    /// Increases with every change (caches key on it).
+    pub fn version(&self) -> u64 {
+        self.version
     }
 
     /// Replace the project with recovered edits (not saved yet, so dirty).
@@ -586,6 +620,9 @@ impl Document {
         self.project.save(path)?;
         self.path = Some(path.to_path_buf());
         self.saved = self.project.clone();
+        // The autosave held edits that are now saved. The project is
+        // saved either way; an autosave that cannot be deleted is offered
+        // back on the next open, where the user sees it and can discard it.
         let _ = std::fs::remove_file(autosave_path(path));
         Ok(())
     }

@@ -16,12 +16,12 @@ pub struct FindingsCache {
 
 impl FindingsCache {
     pub fn get(&mut self, doc: &Document, catalog: &Catalog) -> &[Finding] {
-        let key = (doc.version, catalog.version());
+        let key = (doc.version(), catalog.version());
         if self.key != Some(key) {
             let ctx = Context {
                 behaviors: catalog.disk_names(),
             };
-            self.findings = validate(&doc.project, &ctx);
+            self.findings = validate(doc.project(), &ctx);
             self.key = Some(key);
         }
         &self.findings

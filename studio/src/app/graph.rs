@@ -130,11 +130,11 @@ impl GraphView {
         {
             self.fitted.remove(m);
         }
-        let Some(m) = path.last().and_then(|m| doc.project.machine(m)) else {
+        let Some(m) = path.last().and_then(|m| doc.project().machine(m)) else {
             ui.label("No machine to show: add one with + Machine.");
             return;
         };
-        let key = (doc.version, m.name.clone());
+        let key = (doc.version(), m.name.clone());
         if self.key.as_ref() != Some(&key) {
             self.snarl = build(m);
             self.key = Some(key);
@@ -146,7 +146,7 @@ impl GraphView {
         let active = self
             .active_path
             .as_deref()
-            .and_then(|p| active_state(&doc.project, p, &m.name));
+            .and_then(|p| active_state(doc.project(), p, &m.name));
         let mut viewer = Viewer {
             fit,
             active,
@@ -154,9 +154,9 @@ impl GraphView {
             findings,
             selection,
             actions,
-            root: doc.project.root == m.name,
+            root: doc.project().root == m.name,
             machines: doc
-                .project
+                .project()
                 .machines
                 .iter()
                 .map(|x| x.name.clone())

@@ -33,7 +33,7 @@ pub fn show(
     findings: &[Finding],
     actions: &mut Vec<Action>,
 ) {
-    let p = &doc.project;
+    let p = doc.project();
     egui::Panel::bottom("library")
         .resizable(true)
         .default_size(220.0)

@@ -589,7 +589,7 @@ pub fn behavior_and_hfsm(ui: &mut egui::Ui, f: &TelemetryView) {
 /// The log console: every robot's prints and script errors, newest last.
 pub fn log_console(
     ui: &mut egui::Ui,
-    entries: &[(String, LogEntry)],
+    entries: &[(&str, &LogEntry)],
     state: &mut MonitorState,
     robots: &[String],
 ) {
@@ -618,11 +618,11 @@ pub fn log_console(
             });
     });
     let needle = state.log_filter.to_lowercase();
-    let rows: Vec<&(String, LogEntry)> = entries
+    let rows: Vec<&(&str, &LogEntry)> = entries
         .iter()
         .filter(|(label, e)| {
             (!state.errors_only || e.line.level == LogLevel::Error)
-                && state.log_robot.as_ref().is_none_or(|r| r == label)
+                && state.log_robot.as_deref().is_none_or(|r| r == *label)
                 && (needle.is_empty() || e.line.text.to_lowercase().contains(&needle))
         })
         .collect();
@@ -648,7 +648,7 @@ pub fn log_console(
                     ui.monospace(
                         RichText::new(format!("{:>8.1}", e.line.t_ms as f64 / 1000.0)).weak(),
                     );
-                    ui.monospace(RichText::new(label).weak());
+                    ui.monospace(RichText::new(*label).weak());
                     if let Some(b) = &e.line.behavior {
                         ui.monospace(RichText::new(b).weak());
                     }

@@ -1,0 +1,376 @@
+//! Carrying out what the panels asked for: every [`Action`] queued in a
+//! frame is applied here once the panels are drawn, one small method per
+//! kind of action (editing and navigation, robots and simulations,
+//! recording, behavior files); file operations are in `files`, replay
+//! control in `replay_ui`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use super::behaviors::BehaviorAction;
+use super::dialogs::{self, Dialog};
+use super::{Action, Level, Selection, StudioApp, StudioCommand, UiCommand, View, machine_path};
+use crate::link::now_ms;
+use crate::services::Message;
+
+impl StudioApp {
+    /// Carry out the queued actions (once per frame, after the panels).
+    pub fn apply(&mut self, ctx: &egui::Context) {
+        let actions = std::mem::take(&mut self.actions);
+        if !actions.is_empty() {
+            // The frame was drawn before the change: show the new state.
+            ctx.request_repaint();
+        }
+        for a in actions {
+            self.apply_one(ctx, a);
+        }
+        self.keep_view_valid();
+    }
+
+    fn apply_one(&mut self, ctx: &egui::Context, action: Action) {
+        match action {
+            Action::Edit(cmd) => self.edit(cmd),
+            Action::Select(s) => self.select(s),
+            Action::SelectLine(s, line) => {
+                self.select(s);
+                self.editor.goto_line = Some(line);
+            }
+            Action::Descend(m) => {
+                if self.doc.project().machine(&m).is_some() {
+                    self.path.push(m.clone());
+                    self.selection = Selection::Machine(m);
+                }
+            }
+            Action::ShowMachine(m) => self.show_machine(&m),
+            Action::Breadcrumb(i) => {
+                self.path.truncate(i + 1);
+                if let Some(m) = self.path.last() {
+                    self.selection = Selection::Machine(m.clone());
+                }
+            }
+            Action::Command(c) => self.run_command(ctx, c),
+            Action::OpenPath(p) => self.guarded(ctx, dialogs::Pending::Open(p)),
+            Action::NewPath(p) => self.guarded(ctx, dialogs::Pending::New(p)),
+            Action::SaveAsPath(p) => self.save_as(&p),
+            Action::Recover(auto) => self.recover(&auto),
+            Action::DiscardRecovery(auto) => self.discard_recovery(&auto),
+            Action::Guard { save, then } => self.answer_guard(ctx, save, then),
+            Action::CloseDialog => self.dialog = None,
+            Action::AddRobot(addr) => self.add_robot(&addr),
+            Action::SelectRobot(label) => {
+                self.robots.select(&label);
+                self.persisted.selected_robot = Some(label);
+            }
+            Action::RemoveRobot(label) => {
+                self.robots.remove(&label);
+                self.persisted.robots.retain(|r| *r != label);
+            }
+            Action::View(v) => self.persisted.view = v,
+            Action::Behavior(b) => self.behavior_action(b),
+            Action::AddSimulated(kind) => {
+                let r = self.robots.add_simulated(kind);
+                self.report(r);
+            }
+            Action::StartMatch(players) => {
+                let r = self.robots.start_match(players);
+                self.report(r);
+            }
+            Action::PauseSimulation(p) => {
+                self.robots.simulations.pause(p);
+                self.say(
+                    Level::Info,
+                    if p {
+                        "simulation paused"
+                    } else {
+                        "simulation resumed"
+                    },
+                );
+            }
+            Action::RestartSimulation => {
+                for r in self.robots.restart_simulation() {
+                    self.report(r.map(|s| format!("restarted: {s}")));
+                }
+            }
+            Action::AskRecord => self.ask_record(),
+            Action::AskReplay => self.ask_replay(),
+            Action::StartRecording(p) => self.start_recording(&p),
+            Action::StopRecording => {
+                let r = self.robots.recording.stop();
+                self.report(r);
+            }
+            Action::OpenRecording(p) => self.open_recording(&p),
+            Action::CloseReplay => {
+                self.replay = None;
+                self.say(Level::Info, "back to live telemetry");
+            }
+            Action::Replay(r) => self.replay_action(r),
+        }
+    }
+
+    /// Say how something went: its outcome, or why not.
+    fn report<T: std::fmt::Display, E: std::fmt::Display>(&mut self, r: Result<T, E>) {
+        let m = match r {
+            Ok(done) => Message::info(done.to_string()),
+            Err(e) => Message::error(e.to_string()),
+        };
+        self.say(m.level, m.text);
+    }
+
+    fn edit(&mut self, cmd: StudioCommand) {
+        let follow = cmd.clone();
+        match self.doc.apply(cmd) {
+            Ok(()) => {
+                self.changed_at = Instant::now();
+                self.follow_edit(&follow);
+            }
+            Err(e) => self.say(Level::Error, e.to_string()),
+        }
+    }
+
+    fn add_robot(&mut self, addr: &str) {
+        let addr = addr.trim().to_owned();
+        match self.robots.add(&addr, self.options.key.clone()) {
+            Ok(label) => {
+                if !self.persisted.robots.contains(&addr) {
+                    self.persisted.robots.push(addr);
+                }
+                self.persisted.selected_robot = Some(label.clone());
+                self.robots.select(&label);
+                self.say(Level::Info, format!("connecting to {label}"));
+            }
+            Err(e) => self.say(Level::Error, e.to_string()),
+        }
+    }
+
+    fn ask_record(&mut self) {
+        let dir = self.options.workspace.join("recordings");
+        let name = format!("session-{}.mcap", now_ms() / 1000);
+        self.dialog = Some(Dialog::path(
+            dialogs::PathKind::Record,
+            dir.join(name).display().to_string(),
+        ));
+    }
+
+    fn ask_replay(&mut self) {
+        let last = self
+            .robots
+            .recording
+            .status()
+            .map(|s| s.path)
+            .or_else(|| self.replay.as_ref().map(|r| r.rec.path.clone()));
+        self.dialog = Some(Dialog::path(
+            dialogs::PathKind::Replay,
+            last.map_or_else(String::new, |p| p.display().to_string()),
+        ));
+    }
+
+    fn start_recording(&mut self, p: &Path) {
+        match self.robots.recording.start(p) {
+            Ok(()) => {
+                self.dialog = None;
+                self.say(Level::Info, format!("recording to {}", p.display()));
+            }
+            Err(e) => {
+                self.dialog = Some(Dialog::path_with_error(
+                    dialogs::PathKind::Record,
+                    p.display().to_string(),
+                    e.to_string(),
+                ));
+            }
+        }
+    }
+
+    /// The behaviors directory of the current project.
+    pub fn behaviors_dir(&self) -> PathBuf {
+        self.catalog.dir().to_path_buf()
+    }
+
+    pub(super) fn behavior_action(&mut self, b: BehaviorAction) {
+        match b {
+            BehaviorAction::Open(name) => {
+                let dir = self.behaviors_dir();
+                if let Err(e) = self.behaviors.open(&dir, &name) {
+                    self.say(Level::Error, e.to_string());
+                }
+            }
+            BehaviorAction::Close(i) => self.behaviors.close(i),
+            BehaviorAction::Save => match self.behaviors.save() {
+                Ok(path) => {
+                    self.catalog.invalidate();
+                    self.say(Level::Info, format!("saved {}", path.display()));
+                }
+                Err(e) => self.say(Level::Error, e.to_string()),
+            },
+            BehaviorAction::Push => {
+                let r = match self.behaviors.pushable() {
+                    Ok((name, src)) => self
+                        .robots
+                        .push_behavior(&name, src)
+                        .map(|robot| format!("pushing {name} to {robot}…"))
+                        .map_err(|e| e.to_string()),
+                    Err(e) => Err(e.to_string()),
+                };
+                self.report(r);
+            }
+            BehaviorAction::RunAlone => {
+                let Some(name) = self.behaviors.current().map(|t| t.name.clone()) else {
+                    self.say(Level::Error, "no behavior open to run");
+                    return;
+                };
+                let r = self.robots.run_behavior(&name);
+                self.report(r.map(|robot| format!("{robot}: running {name} alone…")));
+            }
+            BehaviorAction::RunHfsm => {
+                let name = self
+                    .robots
+                    .selected()
+                    .and_then(|c| c.status().hello.as_ref().and_then(|h| h.hfsm.clone()))
+                    .or_else(|| self.doc.path().map(runtime::runner::hfsm_script_name));
+                let Some(name) = name else {
+                    self.say(
+                        Level::Error,
+                        "no HFSM to run: push one from the HFSM editor",
+                    );
+                    return;
+                };
+                let r = self.robots.run_hfsm(&name);
+                self.report(r.map(|robot| format!("{robot}: running the HFSM {name}…")));
+            }
+        }
+    }
+
+    pub(super) fn select(&mut self, s: Selection) {
+        if let Some(m) = s.machine()
+            && self.current_machine() != Some(m)
+        {
+            let m = m.to_owned();
+            self.show_machine(&m);
+        }
+        self.selection = s;
+    }
+
+    /// Breadcrumbs for `machine`: its path of meta-states from the root,
+    /// or the machine alone when the root does not reach it.
+    pub(super) fn show_machine(&mut self, machine: &str) {
+        if let Some(i) = self.path.iter().position(|m| m == machine) {
+            self.path.truncate(i + 1);
+        } else {
+            self.path = machine_path(self.doc.project(), machine);
+        }
+        self.selection = Selection::Machine(machine.to_owned());
+    }
+
+    /// After an edit: names in the selection and breadcrumbs follow renames.
+    pub(super) fn follow_edit(&mut self, cmd: &StudioCommand) {
+        match cmd {
+            StudioCommand::RenameMachine { from, to } => {
+                for m in &mut self.path {
+                    if m == from {
+                        m.clone_from(to);
+                    }
+                }
+                if self.selection.machine() == Some(from) {
+                    self.selection = match std::mem::take(&mut self.selection) {
+                        Selection::Machine(_) => Selection::Machine(to.clone()),
+                        Selection::State { state, .. } => Selection::State {
+                            machine: to.clone(),
+                            state,
+                        },
+                        Selection::Transition { name, .. } => Selection::Transition {
+                            machine: to.clone(),
+                            name,
+                        },
+                        Selection::None => Selection::None,
+                    };
+                }
+            }
+            StudioCommand::AddMachine { name } => self.show_machine(name),
+            StudioCommand::RenameState { machine, from, to }
+                if self.selection
+                    == (Selection::State {
+                        machine: machine.clone(),
+                        state: from.clone(),
+                    }) =>
+            {
+                self.selection = Selection::State {
+                    machine: machine.clone(),
+                    state: to.clone(),
+                };
+            }
+            StudioCommand::RenameTransition { machine, from, to }
+                if self.selection
+                    == (Selection::Transition {
+                        machine: machine.clone(),
+                        name: from.clone(),
+                    }) =>
+            {
+                self.selection = Selection::Transition {
+                    machine: machine.clone(),
+                    name: to.clone(),
+                };
+            }
+            StudioCommand::AddState { machine, name, .. } => {
+                self.selection = Selection::State {
+                    machine: machine.clone(),
+                    state: name.clone(),
+                };
+            }
+            StudioCommand::AddTransition { machine, name, .. } => {
+                self.selection = Selection::Transition {
+                    machine: machine.clone(),
+                    name: name.clone(),
+                };
+            }
+            _ => {}
+        }
+    }
+
+    /// Drop breadcrumbs and selections that undo, delete or rename removed.
+    pub(super) fn keep_view_valid(&mut self) {
+        let p = self.doc.project();
+        self.path.retain(|m| p.machine(m).is_some());
+        if self.path.is_empty() {
+            let first = p
+                .machine(&p.root)
+                .map(|m| m.name.clone())
+                .or_else(|| p.machines.first().map(|m| m.name.clone()));
+            self.path.extend(first);
+        }
+        let valid = match &self.selection {
+            Selection::None => true,
+            Selection::Machine(m) => p.machine(m).is_some(),
+            Selection::State { machine, state } => {
+                p.machine(machine).is_some_and(|m| m.state(state).is_some())
+            }
+            Selection::Transition { machine, name } => p
+                .machine(machine)
+                .is_some_and(|m| m.transitions.iter().any(|t| t.name == *name)),
+        };
+        if !valid {
+            self.selection = Selection::None;
+        }
+    }
+
+    /// Shortcuts first, so that text fields do not see them.
+    /// In the HBM editor Save and Push act on the behavior file, and the
+    /// text editor keeps its own undo.
+    pub(super) fn shortcuts(&mut self, ctx: &egui::Context) {
+        let view = self.persisted.view;
+        for c in UiCommand::ALL {
+            let action = match (view, c) {
+                (View::Hfsm, c) => Action::Command(c),
+                (View::Behaviors, UiCommand::Save) => Action::Behavior(BehaviorAction::Save),
+                (View::Behaviors, UiCommand::Push) => Action::Behavior(BehaviorAction::Push),
+                (_, UiCommand::Undo | UiCommand::Redo | UiCommand::Generate | UiCommand::Push) => {
+                    continue;
+                }
+                (_, c) => Action::Command(c),
+            };
+            if let Some(s) = c.shortcut()
+                && ctx.input_mut(|i| i.consume_shortcut(&s))
+            {
+                self.queue(action);
+            }
+        }
+    }
+}

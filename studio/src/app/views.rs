@@ -1,0 +1,277 @@
+//! The window's three views, laid out from the state the app owns: the
+//! HFSM editor (tree, graph, inspector, findings), the HBM editor and the
+//! monitor (live or replayed). Nothing here changes state; panels push
+//! [`Action`]s.
+
+use super::replay_ui::{rate, replay_robots, timeline};
+use super::{Action, StudioApp, behaviors, findings, inspector, monitor, robots, tree};
+use crate::history::{FRAME_BOUNDS, LogEntry, Sample};
+use crate::link::now_ms;
+use crate::services::fleet::Fleet;
+
+impl StudioApp {
+    pub(super) fn hfsm_view(
+        &mut self,
+        ui: &mut egui::Ui,
+        findings: &[runtime::hfsm::Finding],
+        actions: &mut Vec<Action>,
+    ) {
+        let active = self
+            .robots
+            .selected()
+            .and_then(|c| c.status().telemetry().and_then(|t| t.hfsm_path.clone()));
+        let Self {
+            doc,
+            selection,
+            path,
+            messages,
+            catalog,
+            graph,
+            editor,
+            ..
+        } = self;
+        egui::Panel::bottom("status")
+            .resizable(true)
+            .default_size(150.0)
+            .show(ui, |ui| {
+                findings::panel(ui, findings, messages, actions);
+            });
+        egui::Panel::left("tree")
+            .resizable(true)
+            .default_size(240.0)
+            .show(ui, |ui| {
+                tree::show(ui, doc.project(), selection, path, findings, actions);
+            });
+        egui::Panel::right("inspector")
+            .resizable(true)
+            .default_size(420.0)
+            .show(ui, |ui| {
+                inspector::show(ui, doc, selection, editor, catalog, findings, actions);
+            });
+        graph.active_path = active;
+        egui::CentralPanel::default_margins().show(ui, |ui| {
+            graph.show(ui, doc, path, selection, findings, actions);
+        });
+    }
+
+    pub(super) fn behaviors_view(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        egui::Panel::bottom("behavior-messages")
+            .resizable(true)
+            .default_size(110.0)
+            .show(ui, |ui| findings::messages_list(ui, &self.messages));
+        let conn = self.robots.selected();
+        let status = conn.map(crate::services::connection::Connection::status);
+        let name = self.behaviors.current().map(|t| t.name.clone());
+        let side = behaviors::RobotSide {
+            label: conn.map(|c| c.label.as_str()),
+            push: status
+                .zip(name.as_ref())
+                .and_then(|(s, n)| s.behavior_push.get(n)),
+            run: status.and_then(|s| s.run.as_ref()),
+            behavior: status
+                .and_then(|s| s.telemetry())
+                .map(|t| t.behavior.as_str()),
+            hfsm: status
+                .and_then(|s| s.telemetry())
+                .and_then(|t| t.hfsm_path.as_deref()),
+            errors: status
+                .map(|s| s.history.logs.iter().collect())
+                .unwrap_or_default(),
+        };
+        let mut out = Vec::new();
+        behaviors::show(
+            ui,
+            &mut self.behaviors,
+            self.catalog.files(),
+            &side,
+            &mut out,
+        );
+        drop(side);
+        actions.extend(out.into_iter().map(Action::Behavior));
+    }
+
+    pub(super) fn monitor_view(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let now = now_ms();
+        // The log lines of every robot (live) or of the recording, by
+        // reference: nothing is copied per frame.
+        let robot_labels: Vec<String> = match &self.replay {
+            Some(r) => r
+                .rec
+                .robots
+                .keys()
+                .map(|id| format!("robot {id}"))
+                .collect(),
+            None => self
+                .robots
+                .connections
+                .iter()
+                .map(|c| c.label.clone())
+                .collect(),
+        };
+        let mut logs: Vec<(&str, &LogEntry)> = Vec::new();
+        if let Some(r) = &self.replay {
+            let ids: Vec<u32> = r.rec.robots.keys().copied().collect();
+            logs.extend(r.rec.logs_at(r.cursor_ms).iter().map(|e| {
+                let label = ids
+                    .iter()
+                    .position(|id| *id == e.robot)
+                    .map_or("robot ?", |i| robot_labels[i].as_str());
+                (label, e)
+            }));
+        } else {
+            for c in &self.robots.connections {
+                logs.extend(
+                    c.status()
+                        .history
+                        .logs
+                        .iter()
+                        .map(|e| (c.label.as_str(), e)),
+                );
+            }
+            logs.sort_by_key(|(_, e)| e.received_ms);
+        }
+        egui::Panel::bottom("log-console")
+            .resizable(true)
+            .default_size(170.0)
+            .show(ui, |ui| {
+                monitor::log_console(ui, &logs, &mut self.monitor, &robot_labels);
+            });
+        if let Some(r) = &self.replay {
+            egui::Panel::top("timeline").show(ui, |ui| timeline(ui, r, self.replay_robot, actions));
+        }
+        egui::Panel::left("robots-list")
+            .resizable(true)
+            .default_size(230.0)
+            .show(ui, |ui| match &self.replay {
+                Some(r) => replay_robots(ui, r, self.replay_robot, actions),
+                None => robots_list(ui, &self.robots, now, actions),
+            });
+        let monitor = &mut self.monitor;
+        egui::CentralPanel::default_margins().show(ui, |ui| {
+            if let Some(r) = &self.replay {
+                let Some(id) = self.replay_robot else {
+                    ui.label("The recording has no robot.");
+                    return;
+                };
+                let frames = r.rec.frames_at(id, r.cursor_ms, FRAME_BOUNDS);
+                let label = format!("robot {id} (replay)");
+                let view = monitor::RobotView {
+                    label: &label,
+                    frames,
+                    now_ms: r.cursor_ms,
+                    rate_hz: rate(frames, r.cursor_ms),
+                    latency_ms: frames.last().map(Sample::latency_ms),
+                };
+                monitor::show(ui, &view, monitor);
+                return;
+            }
+            let Some(c) = self.robots.selected_mut() else {
+                ui.heading("No robot");
+                ui.label("Add a robot in the bar above, or start a simulated one from the Simulation menu.");
+                return;
+            };
+            let label = c.label.clone();
+            let (s, frames) = c.status_and_frames();
+            let rate_hz = s.history.rate_hz(now, 2000);
+            let latency_ms = s.history.latency_ms(30);
+            if let Some(latest) = s.history.latest() {
+                note_screen_latency(
+                    &mut self.screen_latency,
+                    &mut self.last_drawn_seq,
+                    &label,
+                    latest,
+                    now,
+                );
+            }
+            let view = monitor::RobotView {
+                label: &label,
+                frames,
+                now_ms: now,
+                rate_hz,
+                latency_ms,
+            };
+            monitor::show(ui, &view, monitor);
+        });
+    }
+}
+
+/// The latency of a frame drawn on screen for the first time: from the
+/// robot's send time and from its arrival.
+fn note_screen_latency(
+    log: &mut std::collections::VecDeque<(i64, i64)>,
+    last: &mut Option<(String, u64)>,
+    label: &str,
+    latest: &Sample,
+    now: u64,
+) {
+    let key = (label.to_owned(), latest.frame.seq);
+    if last.as_ref() != Some(&key) {
+        log.push_back((
+            now as i64 - latest.frame.sent_ms as i64,
+            now as i64 - latest.received_ms as i64,
+        ));
+        if log.len() > 10_000 {
+            log.pop_front();
+        }
+        *last = Some(key);
+    }
+}
+
+/// Every connected robot with its health: messages/s, last seen, latency.
+fn robots_list(ui: &mut egui::Ui, robots: &Fleet, now: u64, actions: &mut Vec<Action>) {
+    ui.strong("Robots");
+    for c in &robots.connections {
+        let s = c.status();
+        let (color, health) = robots::health(s);
+        let selected = robots.selected.as_deref() == Some(c.label.as_str());
+        ui.horizontal(|ui| {
+            let r = ui
+                .selectable_label(
+                    selected,
+                    egui::RichText::new(format!("🔴 {}", c.label)).color(color),
+                )
+                .on_hover_text(format!("{} — {health}", c.addr));
+            if r.clicked() {
+                actions.push(Action::SelectRobot(c.label.clone()));
+            }
+            if ui
+                .small_button("✖")
+                .on_hover_text(format!("remove {}", c.label))
+                .clicked()
+            {
+                actions.push(Action::RemoveRobot(c.label.clone()));
+            }
+        });
+        let seen = s.last_seen.map_or_else(
+            || "never".to_owned(),
+            |t| format!("{:.1} s ago", t.elapsed().as_secs_f64()),
+        );
+        ui.label(
+            egui::RichText::new(format!(
+                "   {:.1} msg/s · seen {seen} · latency {}",
+                s.history.rate_hz(now, 2000),
+                s.history
+                    .latency_ms(30)
+                    .map_or_else(|| "-".to_owned(), |l| format!("{l} ms"))
+            ))
+            .small(),
+        );
+        if let Some(t) = s.telemetry() {
+            ui.label(
+                egui::RichText::new(format!(
+                    "   {} · {}",
+                    t.hfsm_path.as_deref().unwrap_or("-"),
+                    if t.behavior.is_empty() {
+                        "-"
+                    } else {
+                        &t.behavior
+                    }
+                ))
+                .small()
+                .weak(),
+            );
+        }
+    }
+    ui.separator();
+    ui.weak("Add robots by address in the bar above; the Simulation menu starts simulated ones.");
+}
