@@ -86,6 +86,17 @@ pub enum Shape {
     },
 }
 
+/// A shape whose parameters are out of order or not finite.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum ShapeError {
+    #[error("triangle needs a <= b <= c, got {a} {b} {c}")]
+    Triangle { a: f64, b: f64, c: f64 },
+    #[error("trapezoid needs a <= b <= c <= d, got {a} {b} {c} {d}")]
+    Trapezoid { a: f64, b: f64, c: f64, d: f64 },
+    #[error("ramp needs finite ends, got {start} {end}")]
+    Ramp { start: f64, end: f64 },
+}
+
 impl Shape {
     pub fn eval(&self, x: f64) -> f64 {
         match *self {
@@ -103,18 +114,16 @@ impl Shape {
         }
     }
 
-    /// Check the parameters are ordered; the message says what is wrong.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Check the parameters are finite and ordered.
+    pub fn validate(&self) -> Result<(), ShapeError> {
         let ok = |v: &[f64]| v.iter().all(|x| x.is_finite()) && v.windows(2).all(|w| w[0] <= w[1]);
         match *self {
-            Shape::Triangle { a, b, c } if !ok(&[a, b, c]) => {
-                Err(format!("triangle needs a <= b <= c, got {a} {b} {c}"))
+            Shape::Triangle { a, b, c } if !ok(&[a, b, c]) => Err(ShapeError::Triangle { a, b, c }),
+            Shape::Trapezoid { a, b, c, d } if !ok(&[a, b, c, d]) => {
+                Err(ShapeError::Trapezoid { a, b, c, d })
             }
-            Shape::Trapezoid { a, b, c, d } if !ok(&[a, b, c, d]) => Err(format!(
-                "trapezoid needs a <= b <= c <= d, got {a} {b} {c} {d}"
-            )),
             Shape::Ramp { start, end } if !(start.is_finite() && end.is_finite()) => {
-                Err(format!("ramp needs finite ends, got {start} {end}"))
+                Err(ShapeError::Ramp { start, end })
             }
             _ => Ok(()),
         }

@@ -209,12 +209,32 @@ fn state_line(ui: &mut egui::Ui, what: &str, s: &PushState) {
     }
 }
 
-#[allow(clippy::too_many_lines)] // the editor's layout in one place
 pub fn show(
     ui: &mut egui::Ui,
     ed: &mut BehaviorEditor,
     files: &[(String, String)],
     robot: &RobotSide<'_>,
+    out: &mut Vec<BehaviorAction>,
+) {
+    file_list(ui, ed, files, out);
+    completion_list(ui, ed);
+    egui::CentralPanel::default_margins().show(ui, |ui| {
+        if ed.tabs.is_empty() {
+            ui.heading("No behavior open");
+            ui.label("Pick a file on the left to edit it; Push sends it to the selected robot while it runs.");
+            return;
+        }
+        tabs(ui, ed, out);
+        toolbar(ui, ed, robot, out);
+        code(ui, ed, robot);
+    });
+}
+
+/// The behavior files, on the left.
+fn file_list(
+    ui: &mut egui::Ui,
+    ed: &BehaviorEditor,
+    files: &[(String, String)],
     out: &mut Vec<BehaviorAction>,
 ) {
     egui::Panel::left("behavior-files")
@@ -240,6 +260,10 @@ pub fn show(
                     }
                 });
         });
+}
+
+/// The `chaos` and `fuzzy` functions to insert, on the right.
+fn completion_list(ui: &mut egui::Ui, ed: &mut BehaviorEditor) {
     egui::Panel::right("completion")
         .resizable(true)
         .default_size(320.0)
@@ -278,129 +302,153 @@ pub fn show(
                     }
                 });
         });
-    egui::CentralPanel::default_margins().show(ui, |ui| {
-        if ed.tabs.is_empty() {
-            ui.heading("No behavior open");
-            ui.label("Pick a file on the left to edit it; Push sends it to the selected robot while it runs.");
-            return;
-        }
-        ui.horizontal_wrapped(|ui| {
-            for (i, t) in ed.tabs.iter().enumerate() {
-                let title = format!("{}{}.lua", if t.dirty() { "● " } else { "" }, t.name);
-                let r = ui.selectable_label(i == ed.active, title);
-                if r.clicked() {
-                    ed.active = i;
-                }
-                if ui.small_button("✖").on_hover_text(format!("close {}", t.name)).clicked() {
-                    out.push(BehaviorAction::Close(i));
-                }
-            }
-        });
-        if let Some(i) = ed.confirm_close {
-            ui.horizontal(|ui| {
-                ui.colored_label(
-                    super::robots::AMBER,
-                    format!("{}.lua has unsaved changes.", ed.tabs.get(i).map_or("", |t| t.name.as_str())),
-                );
-                if ui.button("Save").clicked() {
-                    ed.active = i;
-                    out.push(BehaviorAction::Save);
-                    ed.confirm_close = None;
-                }
-                if ui.button("Discard and close").clicked() {
-                    out.push(BehaviorAction::Close(i));
-                }
-                if ui.button("Keep open").clicked() {
-                    ed.confirm_close = None;
-                }
-            });
-        }
-        ui.horizontal(|ui| {
-            if ui.button("Save (Ctrl+S)").clicked() {
-                out.push(BehaviorAction::Save);
-            }
-            let has_error = ed.current().is_some_and(|t| t.issue.is_some());
-            let push = ui.add_enabled(robot.label.is_some(), egui::Button::new("Push (Ctrl+Enter)"));
-            if push.clicked() {
-                out.push(BehaviorAction::Push);
-            }
-            if has_error {
-                push.on_hover_text("refused while the file has a syntax error");
+}
+
+/// The open files' tabs and the unsaved-close question.
+fn tabs(ui: &mut egui::Ui, ed: &mut BehaviorEditor, out: &mut Vec<BehaviorAction>) {
+    ui.horizontal_wrapped(|ui| {
+        for (i, t) in ed.tabs.iter().enumerate() {
+            let title = format!("{}{}.lua", if t.dirty() { "● " } else { "" }, t.name);
+            let r = ui.selectable_label(i == ed.active, title);
+            if r.clicked() {
+                ed.active = i;
             }
             if ui
-                .add_enabled(robot.label.is_some(), egui::Button::new("Run alone"))
-                .on_hover_text("the robot runs only this behavior (no HFSM)")
+                .small_button("✖")
+                .on_hover_text(format!("close {}", t.name))
                 .clicked()
             {
-                out.push(BehaviorAction::RunAlone);
-            }
-            if ui
-                .add_enabled(robot.label.is_some(), egui::Button::new("Run HFSM"))
-                .on_hover_text("back to the project's HFSM")
-                .clicked()
-            {
-                out.push(BehaviorAction::RunHfsm);
-            }
-            match robot.label {
-                Some(l) => ui.weak(format!(
-                    "to {l}: running {}{}",
-                    robot.behavior.unwrap_or("-"),
-                    robot.hfsm.map(|h| format!(" under {h}")).unwrap_or_default()
-                )),
-                None => ui.weak("no robot selected"),
-            };
-        });
-        let request = CodeRequest {
-            insert: ed.insert.take(),
-            goto_line: ed.goto_line.take(),
-        };
-        let Some(tab) = ed.tabs.get_mut(ed.active) else {
-            return;
-        };
-        let bad: Vec<u32> = tab.issue.iter().map(|i| i.line).collect();
-        let label = ui.label(RichText::new(tab.path.display().to_string()).weak());
-        let id = ui.make_persistent_id(("behavior-code", &tab.name));
-        let max_height = (ui.available_height() - 150.0).max(200.0);
-        if lua_text::code_area(ui, id, &mut tab.text, &bad, label.id, max_height, request) {
-            tab.recheck();
-        }
-        match &tab.issue {
-            Some(i) => {
-                let r = ui.add(
-                    egui::Label::new(
-                        RichText::new(format!("line {}:{}: {}", i.line, i.column, i.message))
-                            .color(ui.visuals().error_fg_color),
-                    )
-                    .sense(egui::Sense::click()),
-                );
-                if r.on_hover_text("click to go to the line").clicked() {
-                    ed.goto_line = Some(i.line);
-                }
-            }
-            None => {
-                ui.colored_label(Color32::from_rgb(80, 190, 110), "compiles");
-            }
-        }
-        if let Some(p) = robot.push {
-            state_line(ui, "push", p);
-        }
-        if let Some(r) = robot.run {
-            state_line(ui, "run", r);
-        }
-        let name = tab.name.clone();
-        let mine: Vec<&&LogEntry> = robot
-            .errors
-            .iter()
-            .filter(|e| e.line.level == LogLevel::Error && e.line.behavior.as_deref() == Some(&name))
-            .collect();
-        if !mine.is_empty() {
-            ui.label(RichText::new(format!("Runtime errors of {name} on the robot")).strong());
-            for e in mine.iter().rev().take(5) {
-                ui.colored_label(
-                    ui.visuals().error_fg_color,
-                    format!("{:.1} s: {}", e.line.t_ms as f64 / 1000.0, e.line.text),
-                );
+                out.push(BehaviorAction::Close(i));
             }
         }
     });
+    if let Some(i) = ed.confirm_close {
+        ui.horizontal(|ui| {
+            ui.colored_label(
+                super::robots::AMBER,
+                format!(
+                    "{}.lua has unsaved changes.",
+                    ed.tabs.get(i).map_or("", |t| t.name.as_str())
+                ),
+            );
+            if ui.button("Save").clicked() {
+                ed.active = i;
+                out.push(BehaviorAction::Save);
+                ed.confirm_close = None;
+            }
+            if ui.button("Discard and close").clicked() {
+                out.push(BehaviorAction::Close(i));
+            }
+            if ui.button("Keep open").clicked() {
+                ed.confirm_close = None;
+            }
+        });
+    }
+}
+
+/// Save, Push, Run alone, Run HFSM, and what the robot runs.
+fn toolbar(
+    ui: &mut egui::Ui,
+    ed: &BehaviorEditor,
+    robot: &RobotSide<'_>,
+    out: &mut Vec<BehaviorAction>,
+) {
+    ui.horizontal(|ui| {
+        if ui.button("Save (Ctrl+S)").clicked() {
+            out.push(BehaviorAction::Save);
+        }
+        let has_error = ed.current().is_some_and(|t| t.issue.is_some());
+        let push = ui.add_enabled(
+            robot.label.is_some(),
+            egui::Button::new("Push (Ctrl+Enter)"),
+        );
+        if push.clicked() {
+            out.push(BehaviorAction::Push);
+        }
+        if has_error {
+            push.on_hover_text("refused while the file has a syntax error");
+        }
+        if ui
+            .add_enabled(robot.label.is_some(), egui::Button::new("Run alone"))
+            .on_hover_text("the robot runs only this behavior (no HFSM)")
+            .clicked()
+        {
+            out.push(BehaviorAction::RunAlone);
+        }
+        if ui
+            .add_enabled(robot.label.is_some(), egui::Button::new("Run HFSM"))
+            .on_hover_text("back to the project's HFSM")
+            .clicked()
+        {
+            out.push(BehaviorAction::RunHfsm);
+        }
+        match robot.label {
+            Some(l) => ui.weak(format!(
+                "to {l}: running {}{}",
+                robot.behavior.unwrap_or("-"),
+                robot
+                    .hfsm
+                    .map(|h| format!(" under {h}"))
+                    .unwrap_or_default()
+            )),
+            None => ui.weak("no robot selected"),
+        };
+    });
+}
+
+/// The code of the current tab, its syntax check, the robot's answers and
+/// the file's runtime errors on the robot.
+fn code(ui: &mut egui::Ui, ed: &mut BehaviorEditor, robot: &RobotSide<'_>) {
+    let request = CodeRequest {
+        insert: ed.insert.take(),
+        goto_line: ed.goto_line.take(),
+    };
+    let Some(tab) = ed.tabs.get_mut(ed.active) else {
+        return;
+    };
+    let bad: Vec<u32> = tab.issue.iter().map(|i| i.line).collect();
+    let label = ui.label(RichText::new(tab.path.display().to_string()).weak());
+    let id = ui.make_persistent_id(("behavior-code", &tab.name));
+    let max_height = (ui.available_height() - 150.0).max(200.0);
+    if lua_text::code_area(ui, id, &mut tab.text, &bad, label.id, max_height, request) {
+        tab.recheck();
+    }
+    match &tab.issue {
+        Some(i) => {
+            let r = ui.add(
+                egui::Label::new(
+                    RichText::new(format!("line {}:{}: {}", i.line, i.column, i.message))
+                        .color(ui.visuals().error_fg_color),
+                )
+                .sense(egui::Sense::click()),
+            );
+            if r.on_hover_text("click to go to the line").clicked() {
+                ed.goto_line = Some(i.line);
+            }
+        }
+        None => {
+            ui.colored_label(Color32::from_rgb(80, 190, 110), "compiles");
+        }
+    }
+    if let Some(p) = robot.push {
+        state_line(ui, "push", p);
+    }
+    if let Some(r) = robot.run {
+        state_line(ui, "run", r);
+    }
+    let name = tab.name.clone();
+    let mine: Vec<&&LogEntry> = robot
+        .errors
+        .iter()
+        .filter(|e| e.line.level == LogLevel::Error && e.line.behavior.as_deref() == Some(&name))
+        .collect();
+    if !mine.is_empty() {
+        ui.label(RichText::new(format!("Runtime errors of {name} on the robot")).strong());
+        for e in mine.iter().rev().take(5) {
+            ui.colored_label(
+                ui.visuals().error_fg_color,
+                format!("{:.1} s: {}", e.line.t_ms as f64 / 1000.0, e.line.text),
+            );
+        }
+    }
 }

@@ -192,7 +192,7 @@ fn machine_props(
     }
 }
 
-#[allow(clippy::too_many_arguments, clippy::too_many_lines)]
+#[allow(clippy::too_many_arguments)] // the inspector's whole context
 fn state_props(
     ui: &mut egui::Ui,
     p: &Project,
@@ -228,7 +228,34 @@ fn state_props(
             }));
         }
     });
-    // Outgoing transitions, and adding one.
+    outgoing(ui, m, s, sel, editor, actions);
+    ui.separator();
+    match &s.machine {
+        Some(sub) => meta_state(ui, p, m, s, sub, actions),
+        None => {
+            ui.label("Runs every cycle while the state is active:");
+            let code = s.code.clone().unwrap_or_default();
+            if let Some(new) = code_editor(ui, editor, sel, &code, findings) {
+                actions.push(Action::Edit(StudioCommand::SetStateCode {
+                    machine: m.name.clone(),
+                    state: s.name.clone(),
+                    code: new,
+                }));
+            }
+        }
+    }
+    other_findings(ui, findings, sel);
+}
+
+/// A state's outgoing transitions, and adding one to a chosen target.
+fn outgoing(
+    ui: &mut egui::Ui,
+    m: &Machine,
+    s: &runtime::hfsm::State,
+    sel: &Selection,
+    editor: &mut EditorState,
+    actions: &mut Vec<Action>,
+) {
     let names: Vec<&str> = m.states.iter().map(|x| x.name.as_str()).collect();
     let here = names.iter().position(|n| *n == s.name).unwrap_or(0);
     let next = names[(here + 1) % names.len()].to_owned();
@@ -266,52 +293,47 @@ fn state_props(
             }));
         }
     }
-    ui.separator();
-    match &s.machine {
-        Some(sub) => {
-            ui.label(format!("Meta-state: runs machine {sub} while active."));
-            let mut to = sub.clone();
-            ui.horizontal(|ui| {
-                if ui.button("Open machine").clicked() {
-                    actions.push(Action::Descend(sub.clone()));
+}
+
+/// The machine a meta-state runs: open it, change it, or turn the state
+/// into a code state.
+fn meta_state(
+    ui: &mut egui::Ui,
+    p: &Project,
+    m: &Machine,
+    s: &runtime::hfsm::State,
+    sub: &str,
+    actions: &mut Vec<Action>,
+) {
+    ui.label(format!("Meta-state: runs machine {sub} while active."));
+    let mut to = sub.to_owned();
+    ui.horizontal(|ui| {
+        if ui.button("Open machine").clicked() {
+            actions.push(Action::Descend(sub.to_owned()));
+        }
+        ui.label("machine");
+        egui::ComboBox::from_id_salt("state-machine")
+            .selected_text(to.clone())
+            .show_ui(ui, |ui| {
+                for x in p.machines.iter().filter(|x| x.name != m.name) {
+                    ui.selectable_value(&mut to, x.name.clone(), &x.name);
                 }
-                ui.label("machine");
-                egui::ComboBox::from_id_salt("state-machine")
-                    .selected_text(to.clone())
-                    .show_ui(ui, |ui| {
-                        for x in p.machines.iter().filter(|x| x.name != m.name) {
-                            ui.selectable_value(&mut to, x.name.clone(), &x.name);
-                        }
-                    });
             });
-            if to != *sub {
-                actions.push(Action::Edit(StudioCommand::SetStateMachine {
-                    machine: m.name.clone(),
-                    state: s.name.clone(),
-                    target: Some(to),
-                }));
-            }
-            if ui.button("Turn into a code state").clicked() {
-                actions.push(Action::Edit(StudioCommand::SetStateMachine {
-                    machine: m.name.clone(),
-                    state: s.name.clone(),
-                    target: None,
-                }));
-            }
-        }
-        None => {
-            ui.label("Runs every cycle while the state is active:");
-            let code = s.code.clone().unwrap_or_default();
-            if let Some(new) = code_editor(ui, editor, sel, &code, findings) {
-                actions.push(Action::Edit(StudioCommand::SetStateCode {
-                    machine: m.name.clone(),
-                    state: s.name.clone(),
-                    code: new,
-                }));
-            }
-        }
+    });
+    if to != *sub {
+        actions.push(Action::Edit(StudioCommand::SetStateMachine {
+            machine: m.name.clone(),
+            state: s.name.clone(),
+            target: Some(to),
+        }));
     }
-    other_findings(ui, findings, sel);
+    if ui.button("Turn into a code state").clicked() {
+        actions.push(Action::Edit(StudioCommand::SetStateMachine {
+            machine: m.name.clone(),
+            state: s.name.clone(),
+            target: None,
+        }));
+    }
 }
 
 fn transition_props(

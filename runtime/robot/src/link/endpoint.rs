@@ -169,10 +169,22 @@ impl Endpoint {
 
     async fn send_as(&mut self, to: SocketAddr, nonce: u64, m: &r2s::Message, id: u64) {
         let Some(bytes) = self.encoded(m) else { return };
-        if let Ok(ds) = datagrams(&mut self.sealer, nonce, &bytes, id) {
-            for d in ds {
-                let _ = self.socket.send_to(&d, to).await;
+        match datagrams(&mut self.sealer, nonce, &bytes, id) {
+            Ok(ds) => {
+                for d in ds {
+                    self.transmit(&d, to).await;
+                }
             }
+            Err(_) => {
+                self.stats.unencodable.fetch_add(1, Ordering::Relaxed);
+            }
+        }
+    }
+
+    /// Send one datagram; a failure is counted (UDP: like a loss).
+    async fn transmit(&self, d: &[u8], to: SocketAddr) {
+        if self.socket.send_to(d, to).await.is_err() {
+            self.stats.send_failed.fetch_add(1, Ordering::Relaxed);
         }
     }
 
@@ -278,8 +290,11 @@ impl Endpoint {
                 let Some(m) = self.encoded(&r2s::Message::UnknownSession) else {
                     return;
                 };
-                if let Ok(d) = self.sealer.seal(Kind::Message, 0, &m) {
-                    let _ = self.socket.send_to(&d, from).await;
+                match self.sealer.seal(Kind::Message, 0, &m) {
+                    Ok(d) => self.transmit(&d, from).await,
+                    Err(_) => {
+                        self.stats.unencodable.fetch_add(1, Ordering::Relaxed);
+                    }
                 }
             }
             ProtocolError::TooLarge { .. } => {
@@ -644,8 +659,11 @@ impl Endpoint {
                 continue;
             };
             for &(a, nonce) in &to {
-                if let Ok(d) = self.sealer.seal(Kind::Message, nonce, &bytes) {
-                    let _ = self.socket.send_to(&d, a).await;
+                match self.sealer.seal(Kind::Message, nonce, &bytes) {
+                    Ok(d) => self.transmit(&d, a).await,
+                    Err(_) => {
+                        self.stats.unencodable.fetch_add(1, Ordering::Relaxed);
+                    }
                 }
             }
         }

@@ -77,6 +77,8 @@ pub struct LinkStats {
     pub commands: AtomicU64,
     /// Messages to studios that could not be encoded (not sent).
     pub unencodable: AtomicU64,
+    /// Datagrams the socket would not send (a studio's network gone).
+    pub send_failed: AtomicU64,
 }
 
 impl LinkStats {
@@ -88,6 +90,7 @@ impl LinkStats {
             + self.not_allowed.load(Ordering::Relaxed)
             + self.telemetry_dropped.load(Ordering::Relaxed)
             + self.unencodable.load(Ordering::Relaxed)
+            + self.send_failed.load(Ordering::Relaxed)
     }
 }
 

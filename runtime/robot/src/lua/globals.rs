@@ -71,6 +71,27 @@ impl Default for GlobalBounds {
     }
 }
 
+/// Why `setGlobal` refused a value.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum GlobalError {
+    #[error("setGlobal(\"{key}\"): a {ty} global cannot hold {got}")]
+    WrongType {
+        key: String,
+        ty: &'static str,
+        got: String,
+    },
+    #[error("setGlobal(\"{key}\"): already {count} globals, the most a robot keeps")]
+    TooMany { key: String, count: usize },
+    #[error(
+        "setGlobal(\"{key}\"): the globals would take {bytes} bytes, more than the {max} a robot keeps"
+    )]
+    TooBig {
+        key: String,
+        bytes: usize,
+        max: usize,
+    },
+}
+
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Globals {
     values: BTreeMap<String, GlobalValue>,
@@ -99,7 +120,12 @@ impl Globals {
 
     /// Store `value` under `key` as `ty`, checking the value fits the type
     /// and the table its bounds.
-    pub fn set(&mut self, key: &str, ty: GlobalType, value: &mlua::Value) -> Result<(), String> {
+    pub fn set(
+        &mut self,
+        key: &str,
+        ty: GlobalType,
+        value: &mlua::Value,
+    ) -> Result<(), GlobalError> {
         let stored = match (ty, value) {
             (GlobalType::String, mlua::Value::String(s)) => {
                 GlobalValue::String(s.to_string_lossy())
@@ -119,25 +145,27 @@ impl Globals {
                     mlua::Value::String(s) => format!("string \"{}\"", s.to_string_lossy()),
                     other => other.type_name().to_owned(),
                 };
-                return Err(format!(
-                    "setGlobal(\"{key}\"): a {} global cannot hold {got}",
-                    ty.name()
-                ));
+                return Err(GlobalError::WrongType {
+                    key: key.to_owned(),
+                    ty: ty.name(),
+                    got,
+                });
             }
         };
         let old = self.values.get(key).map_or(0, |v| v.bytes(key));
         let new_bytes = self.bytes - old + stored.bytes(key);
         if old == 0 && self.values.len() >= self.bounds.count {
-            return Err(format!(
-                "setGlobal(\"{key}\"): already {} globals, the most a robot keeps",
-                self.bounds.count
-            ));
+            return Err(GlobalError::TooMany {
+                key: key.to_owned(),
+                count: self.bounds.count,
+            });
         }
         if new_bytes > self.bounds.bytes {
-            return Err(format!(
-                "setGlobal(\"{key}\"): the globals would take {new_bytes} bytes, more than the {} a robot keeps",
-                self.bounds.bytes
-            ));
+            return Err(GlobalError::TooBig {
+                key: key.to_owned(),
+                bytes: new_bytes,
+                max: self.bounds.bytes,
+            });
         }
         self.bytes = new_bytes;
         self.values.insert(key.to_owned(), stored);

@@ -97,7 +97,7 @@ impl LuaLimits {
     }
 
     /// Check the limits make sense (for a configuration file).
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), LimitsError> {
         let checks = [
             (
                 self.instructions_per_cycle > 0,
@@ -131,11 +131,16 @@ impl LuaLimits {
             ),
         ];
         match checks.iter().find(|(ok, _)| !ok) {
-            Some((_, msg)) => Err((*msg).to_owned()),
+            Some((_, rule)) => Err(LimitsError(rule)),
             None => Ok(()),
         }
     }
 }
+
+/// A limit that breaks its rule (the rule, as the message).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct LimitsError(pub &'static str);
 
 /// Instruction equivalents charged per byte a C function builds or moves
 /// (one VM instruction costs about as much as copying 16 bytes).

@@ -238,7 +238,7 @@ pub(super) fn persistence(lua: &Lua, functions: &mut Registry) -> mlua::Result<(
             })?;
             let globals = with_state(lua, |s| std::sync::Arc::clone(&s.globals))?;
             let result = match globals.lock() {
-                Ok(mut g) => g.set(&key, ty, &value),
+                Ok(mut g) => g.set(&key, ty, &value).map_err(|e| e.to_string()),
                 Err(_) => Err("setGlobal: the globals are unavailable".to_owned()),
             };
             result.map_err(|msg| api_error(lua, msg))
