@@ -14,7 +14,7 @@ use runtime::sim::{SimConfig, World};
 
 fn bench(c: &mut Criterion) {
     let mut world = World::new(SimConfig::default(), 1);
-    world.add_robot(Team::Home, 2, Pose::new(-1500.0, -600.0, 0.0));
+    world.add_robot(Team::Home, 2, Pose::in_world(-1500.0, -600.0, 0.0));
     world.place_ball(Point::new(0.0, 0.0));
     let store = ScriptStore::new(default_behaviors_dir(), LoadStrategy::Bytecode);
     let config = ControllerConfig {

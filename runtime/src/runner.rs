@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use crate::cycle::{Controller, ControllerConfig, CycleRecord};
-use crate::geometry::{Field, Point, Pose, to_degrees_normalized};
+use crate::geometry::{Field, Point, Pose, WorldFrame, to_degrees_normalized};
 use crate::link::{LinkConfig, RobotLink};
 use crate::lua::{HostError, LoadStrategy, ScriptStore};
 use crate::robot::Robot;
@@ -29,6 +29,8 @@ pub struct SimRunConfig {
     pub watch: bool,
     pub controller: ControllerConfig,
     pub sim: SimConfig,
+    /// Where the robot and the ball start, in the robot's team's field
+    /// frame (converted to the world at the door).
     pub robot_start: Pose,
     pub ball_start: Point<Field>,
     /// Echo Lua `print`s and script errors to stderr.
@@ -128,7 +130,8 @@ pub struct XY {
     pub y: f64,
 }
 
-/// Ground truth of the simulator, added to trace lines.
+/// Ground truth of the simulator in the robot's own team's field frame
+/// (what its GM estimates), added to trace lines.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Truth {
     pub robot: PoseOut,
@@ -227,12 +230,13 @@ impl SimRunner {
         config.controller.field = config.sim.field.clone();
         config.controller.half_fov_deg = config.sim.camera.fov_deg / 2.0;
         config.controller.camera.pan_limit_deg = config.sim.camera.pan_limit_deg;
+        let frame = config.controller.team.frame();
         let robot_index = world.add_robot(
             config.controller.team,
             config.controller.player,
-            config.robot_start,
+            frame.pose_to_world(config.robot_start),
         );
-        world.place_ball(config.ball_start);
+        world.place_ball(frame.point_to_world(config.ball_start));
         let mut store = ScriptStore::new(&config.behaviors_dir, config.strategy);
         if let Some(path) = &config.hfsm {
             if !path.is_file() {
@@ -322,12 +326,12 @@ impl SimRunner {
         self.robot.gamecontroller()
     }
 
-    /// Add another robot (world pose) running `config.behavior` (and
+    /// Add another robot (at a world pose) running `config.behavior` (and
     /// `hfsm`, if given) with behaviors from the same directory.
     pub fn add_robot(
         &mut self,
         mut config: ControllerConfig,
-        pose: Pose,
+        pose: Pose<WorldFrame>,
         hfsm: Option<PathBuf>,
     ) -> Result<usize, RunError> {
         let index = self.world.add_robot(config.team, config.player, pose);
@@ -366,6 +370,18 @@ impl SimRunner {
         Ok(())
     }
 
+    /// The ball, in the robot's team's field frame.
+    pub fn ball(&self) -> Point<Field> {
+        self.world
+            .ball_in_team_frame(self.world.robots[self.robot_index].team)
+    }
+
+    /// Put the ball, still, at `at` of the robot's team's field frame.
+    pub fn place_ball(&mut self, at: Point<Field>) {
+        let frame = self.world.robots[self.robot_index].team.frame();
+        self.world.place_ball(frame.point_to_world(at));
+    }
+
     pub fn world(&self) -> &World {
         &self.world
     }
@@ -388,12 +404,13 @@ impl SimRunner {
 
     /// The ground truth of robot `index` of the world.
     fn truth_of(&self, index: usize) -> Truth {
-        let r = &self.world.robots[index];
+        let team = self.world.robots[index].team;
+        let ball = self.world.ball_in_team_frame(team);
         Truth {
-            robot: r.pose.into(),
+            robot: self.world.pose_in_team_frame(index).into(),
             ball: XY {
-                x: self.world.ball.position.x,
-                y: self.world.ball.position.y,
+                x: ball.x,
+                y: ball.y,
             },
         }
     }

@@ -58,7 +58,7 @@ fn kidnap(seed: u64) -> Kidnap {
     }
     let here = runner.world().robots[0].pose;
     let to = loop {
-        let p = Pose::new(
+        let p = Pose::in_world(
             rng.uniform(-2200.0, 2200.0),
             rng.uniform(-1400.0, 1400.0),
             rng.uniform(-3.1, 3.1),

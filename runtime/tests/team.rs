@@ -59,7 +59,7 @@ fn two_runtimes_agree_on_the_ball_and_the_roles_over_udp() {
     })
     .unwrap();
     let other = runner
-        .add_robot(player(3), Pose::new(-2500.0, 800.0, 0.0), None)
+        .add_robot(player(3), Pose::in_world(-2500.0, 800.0, 0.0), None)
         .unwrap();
     let (mut a, mut b) = (socket(), socket());
     let (addr_a, addr_b) = (a.local_addr().unwrap(), b.local_addr().unwrap());

@@ -91,6 +91,14 @@ pub enum Team {
 }
 
 impl Team {
+    /// Where this team's field frame sits in the simulator's world.
+    pub fn frame(self) -> crate::geometry::TeamFrame {
+        match self {
+            Team::Home => crate::geometry::TeamFrame::HOME,
+            Team::Away => crate::geometry::TeamFrame::AWAY,
+        }
+    }
+
     pub fn other(self) -> Team {
         match self {
             Team::Home => Team::Away,

@@ -1,13 +1,24 @@
 //! Planar geometry with typed frames.
 //!
 //! Distances are millimetres, angles radians inside Rust (degrees only at the
-//! Lua and wire boundary). A [`Point`] carries its frame as a type parameter
-//! so a robot-frame point cannot be used where a field-frame point is meant
-//! (the habit of HULKs' `linear_algebra::framed`).
+//! Lua and wire boundary). Points, vectors and poses carry their frame as a
+//! type parameter, so a robot-frame point cannot be used where a
+//! field-frame point is meant (the habit of HULKs' `linear_algebra::framed`):
+//!
+//! * [`Robot`]: x forward, y left, origin at the body centre;
+//! * [`Field`]: a team's own field frame — origin at the centre spot, x
+//!   towards the net the team attacks. Everything a robot knows is here;
+//! * [`WorldFrame`]: the simulator's frame — the home team's field frame. The
+//!   away team's field frame is the world turned by 180°; [`TeamFrame`]
+//!   converts, and is the only place that sign flip is written.
+//!
+//! A [`Point`] is a position, a [`Vector`] a displacement or a velocity:
+//! point − point is a vector, point + vector a point, and two points do not
+//! add.
 
 use std::f64::consts::{PI, TAU};
 use std::marker::PhantomData;
-use std::ops::{Add, Sub};
+use std::ops::{Add, Mul, Neg, Sub};
 
 use serde::{Deserialize, Serialize};
 
@@ -15,11 +26,51 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Robot;
 
-/// Marker of the field frame: origin at the centre spot, x towards NET1.
+/// Marker of a team's field frame: origin at the centre spot, x towards
+/// the net the team attacks (NET1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Field;
 
-/// A point (or displacement) in frame `F`, millimetres.
+/// Marker of the simulator's world frame (the home team's field frame).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct WorldFrame;
+
+/// The boilerplate of a two-coordinate type tagged with a frame.
+macro_rules! framed_xy {
+    ($name:ident) => {
+        impl<F> Clone for $name<F> {
+            fn clone(&self) -> Self {
+                *self
+            }
+        }
+        impl<F> Copy for $name<F> {}
+        impl<F> PartialEq for $name<F> {
+            fn eq(&self, other: &Self) -> bool {
+                self.x == other.x && self.y == other.y
+            }
+        }
+        impl<F> Default for $name<F> {
+            fn default() -> Self {
+                Self::new(0.0, 0.0)
+            }
+        }
+        impl<F> $name<F> {
+            pub const fn new(x: f64, y: f64) -> Self {
+                Self {
+                    x,
+                    y,
+                    frame: PhantomData,
+                }
+            }
+
+            pub fn is_finite(self) -> bool {
+                self.x.is_finite() && self.y.is_finite()
+            }
+        }
+    };
+}
+
+/// A position in frame `F`, millimetres.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(bound = "")]
 pub struct Point<F> {
@@ -29,54 +80,78 @@ pub struct Point<F> {
     frame: PhantomData<F>,
 }
 
-impl<F> Clone for Point<F> {
-    fn clone(&self) -> Self {
-        *self
-    }
+/// A displacement or a velocity in frame `F` (mm, or mm/s).
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct Vector<F> {
+    pub x: f64,
+    pub y: f64,
+    #[serde(skip)]
+    frame: PhantomData<F>,
 }
-impl<F> Copy for Point<F> {}
-impl<F> PartialEq for Point<F> {
-    fn eq(&self, other: &Self) -> bool {
-        self.x == other.x && self.y == other.y
-    }
-}
-impl<F> Default for Point<F> {
-    fn default() -> Self {
-        Self::new(0.0, 0.0)
-    }
-}
+
+framed_xy!(Point);
+framed_xy!(Vector);
 
 impl<F> Point<F> {
-    pub const fn new(x: f64, y: f64) -> Self {
-        Self {
-            x,
-            y,
-            frame: PhantomData,
-        }
+    /// The point at distance `rho` and bearing `theta` (radians) from the
+    /// frame's origin.
+    pub fn from_polar(rho: f64, theta: f64) -> Self {
+        Self::origin() + Vector::from_polar(rho, theta)
     }
 
-    /// From polar coordinates: distance and bearing (radians).
+    pub const fn origin() -> Self {
+        Self::new(0.0, 0.0)
+    }
+
+    /// The vector from the frame's origin to this point.
+    pub fn coords(self) -> Vector<F> {
+        Vector::new(self.x, self.y)
+    }
+
+    /// Distance from the frame's origin (from the robot, in its frame).
+    pub fn norm(self) -> f64 {
+        self.coords().norm()
+    }
+
+    /// Bearing from the frame's origin, radians in (-π, π].
+    pub fn bearing(self) -> f64 {
+        self.coords().bearing()
+    }
+
+    pub fn distance(self, other: Self) -> f64 {
+        (self - other).norm()
+    }
+
+    /// Rotated counter-clockwise by `angle` radians about the origin.
+    pub fn rotate(self, angle: f64) -> Self {
+        Self::origin() + self.coords().rotate(angle)
+    }
+
+    /// The point a share `t` of the way from `self` to `to`.
+    pub fn lerp(self, to: Self, t: f64) -> Self {
+        self + (to - self) * t
+    }
+}
+
+impl<F> Vector<F> {
+    /// The vector of length `rho` at angle `theta` (radians).
     pub fn from_polar(rho: f64, theta: f64) -> Self {
         let (s, c) = theta.sin_cos();
         Self::new(rho * c, rho * s)
     }
 
-    /// Distance from the frame's origin.
     pub fn norm(self) -> f64 {
         self.x.hypot(self.y)
     }
 
-    /// Bearing from the frame's origin, radians in (-π, π].
+    /// Its direction, radians in (-π, π] (0 for the zero vector).
     pub fn bearing(self) -> f64 {
         if self.x == 0.0 && self.y == 0.0 {
             0.0
         } else {
             self.y.atan2(self.x)
         }
-    }
-
-    pub fn distance(self, other: Self) -> f64 {
-        (self - other).norm()
     }
 
     pub fn scale(self, k: f64) -> Self {
@@ -87,76 +162,214 @@ impl<F> Point<F> {
         self.x * other.x + self.y * other.y
     }
 
-    /// Rotated counter-clockwise by `angle` radians about the origin.
+    /// Rotated counter-clockwise by `angle` radians.
     pub fn rotate(self, angle: f64) -> Self {
         let (s, c) = angle.sin_cos();
         Self::new(c * self.x - s * self.y, s * self.x + c * self.y)
     }
+}
 
-    pub fn is_finite(self) -> bool {
-        self.x.is_finite() && self.y.is_finite()
+impl<F> Sub for Point<F> {
+    type Output = Vector<F>;
+    fn sub(self, o: Self) -> Vector<F> {
+        Vector::new(self.x - o.x, self.y - o.y)
     }
 }
 
-impl<F> Add for Point<F> {
+impl<F> Add<Vector<F>> for Point<F> {
+    type Output = Self;
+    fn add(self, v: Vector<F>) -> Self {
+        Self::new(self.x + v.x, self.y + v.y)
+    }
+}
+
+impl<F> Sub<Vector<F>> for Point<F> {
+    type Output = Self;
+    fn sub(self, v: Vector<F>) -> Self {
+        Self::new(self.x - v.x, self.y - v.y)
+    }
+}
+
+impl<F> Add for Vector<F> {
     type Output = Self;
     fn add(self, o: Self) -> Self {
         Self::new(self.x + o.x, self.y + o.y)
     }
 }
 
-impl<F> Sub for Point<F> {
+impl<F> Sub for Vector<F> {
     type Output = Self;
     fn sub(self, o: Self) -> Self {
         Self::new(self.x - o.x, self.y - o.y)
     }
 }
 
-/// A robot pose in the field frame: position (mm) and heading (radians).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct Pose {
+impl<F> Neg for Vector<F> {
+    type Output = Self;
+    fn neg(self) -> Self {
+        Self::new(-self.x, -self.y)
+    }
+}
+
+impl<F> Mul<f64> for Vector<F> {
+    type Output = Self;
+    fn mul(self, k: f64) -> Self {
+        self.scale(k)
+    }
+}
+
+/// A robot pose in frame `F` (a team's field frame unless said otherwise):
+/// position (mm) and heading (radians).
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct Pose<F = Field> {
     pub x: f64,
     pub y: f64,
     pub theta: f64,
+    #[serde(skip)]
+    frame: PhantomData<F>,
 }
 
-impl Pose {
+impl<F> Clone for Pose<F> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<F> Copy for Pose<F> {}
+impl<F> PartialEq for Pose<F> {
+    fn eq(&self, other: &Self) -> bool {
+        self.x == other.x && self.y == other.y && self.theta == other.theta
+    }
+}
+impl<F> Default for Pose<F> {
+    fn default() -> Self {
+        Self::framed(0.0, 0.0, 0.0)
+    }
+}
+
+impl Pose<Field> {
+    /// A pose in a team's field frame.
     pub const fn new(x: f64, y: f64, theta: f64) -> Self {
-        Self { x, y, theta }
+        Self::framed(x, y, theta)
+    }
+}
+
+impl Pose<WorldFrame> {
+    /// A pose in the simulator's world frame.
+    pub const fn in_world(x: f64, y: f64, theta: f64) -> Self {
+        Self::framed(x, y, theta)
+    }
+}
+
+impl<F> Pose<F> {
+    /// A pose in frame `F` (named by the context).
+    pub const fn framed(x: f64, y: f64, theta: f64) -> Self {
+        Self {
+            x,
+            y,
+            theta,
+            frame: PhantomData,
+        }
     }
 
-    pub fn position(self) -> Point<Field> {
+    /// A pose at `at` facing `theta`.
+    pub const fn at(at: Point<F>, theta: f64) -> Self {
+        Self::framed(at.x, at.y, theta)
+    }
+
+    pub fn position(self) -> Point<F> {
         Point::new(self.x, self.y)
     }
 
-    /// A robot-frame point expressed in the field frame.
-    pub fn to_field(self, p: Point<Robot>) -> Point<Field> {
+    /// A robot-frame point expressed in the pose's frame `F`.
+    pub fn to_field(self, p: Point<Robot>) -> Point<F> {
         let (s, c) = self.theta.sin_cos();
         Point::new(self.x + c * p.x - s * p.y, self.y + s * p.x + c * p.y)
     }
 
-    /// A field-frame point expressed in this robot's frame.
-    pub fn to_robot(self, p: Point<Field>) -> Point<Robot> {
+    /// A point of frame `F` expressed in this robot's frame.
+    pub fn to_robot(self, p: Point<F>) -> Point<Robot> {
         let (s, c) = self.theta.sin_cos();
         let dx = p.x - self.x;
         let dy = p.y - self.y;
         Point::new(c * dx + s * dy, -s * dx + c * dy)
     }
 
-    /// A robot-frame vector (a velocity, say) expressed in the field frame.
-    pub fn vector_to_field(self, v: Point<Robot>) -> Point<Field> {
+    /// A robot-frame vector (a velocity, say) expressed in frame `F`.
+    pub fn vector_to_field(self, v: Vector<Robot>) -> Vector<F> {
         let r = v.rotate(self.theta);
-        Point::new(r.x, r.y)
+        Vector::new(r.x, r.y)
+    }
+
+    /// A vector of frame `F` expressed in this robot's frame.
+    pub fn vector_to_robot(self, v: Vector<F>) -> Vector<Robot> {
+        let r = v.rotate(-self.theta);
+        Vector::new(r.x, r.y)
     }
 
     /// This pose moved by a displacement given in its own robot frame.
-    pub fn compose(self, m: Motion) -> Pose {
+    pub fn compose(self, m: Motion) -> Self {
         let (s, c) = self.theta.sin_cos();
-        Pose::new(
+        Self::framed(
             self.x + c * m.dx - s * m.dy,
             self.y + s * m.dx + c * m.dy,
             normalize_angle(self.theta + m.dtheta),
         )
+    }
+}
+
+/// How a team's field frame sits in the world frame: the home team's is
+/// the world frame itself, the away team's the world turned by 180° about
+/// the centre spot. The one place the sign flip between them is written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TeamFrame {
+    turned: bool,
+}
+
+impl TeamFrame {
+    /// The home team's field frame: the world frame.
+    pub const HOME: TeamFrame = TeamFrame { turned: false };
+    /// The away team's field frame: the world turned by 180°.
+    pub const AWAY: TeamFrame = TeamFrame { turned: true };
+
+    fn sign(self) -> f64 {
+        if self.turned { -1.0 } else { 1.0 }
+    }
+
+    /// A world point in this team's field frame.
+    pub fn point(self, p: Point<WorldFrame>) -> Point<Field> {
+        Point::new(self.sign() * p.x, self.sign() * p.y)
+    }
+
+    /// A world vector in this team's field frame.
+    pub fn vector(self, v: Vector<WorldFrame>) -> Vector<Field> {
+        Vector::new(self.sign() * v.x, self.sign() * v.y)
+    }
+
+    /// A world pose in this team's field frame.
+    pub fn pose(self, p: Pose<WorldFrame>) -> Pose<Field> {
+        if !self.turned {
+            return Pose::framed(p.x, p.y, p.theta);
+        }
+        Pose::framed(-p.x, -p.y, normalize_angle(p.theta + PI))
+    }
+
+    /// A point of this team's field frame in the world.
+    pub fn point_to_world(self, p: Point<Field>) -> Point<WorldFrame> {
+        Point::new(self.sign() * p.x, self.sign() * p.y)
+    }
+
+    /// A vector of this team's field frame in the world.
+    pub fn vector_to_world(self, v: Vector<Field>) -> Vector<WorldFrame> {
+        Vector::new(self.sign() * v.x, self.sign() * v.y)
+    }
+
+    /// A pose of this team's field frame in the world.
+    pub fn pose_to_world(self, p: Pose<Field>) -> Pose<WorldFrame> {
+        if !self.turned {
+            return Pose::framed(p.x, p.y, p.theta);
+        }
+        Pose::framed(-p.x, -p.y, normalize_angle(p.theta + PI))
     }
 }
 
@@ -190,8 +403,8 @@ impl Motion {
         )
     }
 
-    /// The displacement between two field poses, in the frame of `from`.
-    pub fn between(from: Pose, to: Pose) -> Motion {
+    /// The displacement between two poses of one frame, in the frame of `from`.
+    pub fn between<F>(from: Pose<F>, to: Pose<F>) -> Motion {
         let d = from.to_robot(to.position());
         Motion::new(d.x, d.y, normalize_angle(to.theta - from.theta))
     }
@@ -242,6 +455,52 @@ mod tests {
         let p = Point::<Robot>::new(300.0, 120.0);
         let back = pose.to_robot(pose.to_field(p));
         assert!(close(back.x, p.x) && close(back.y, p.y));
+        let v = Vector::<Robot>::new(-40.0, 7.0);
+        let back = pose.vector_to_robot(pose.vector_to_field(v));
+        assert!(close(back.x, v.x) && close(back.y, v.y));
+    }
+
+    #[test]
+    fn points_and_vectors_combine_as_positions_and_displacements() {
+        let a = Point::<Field>::new(100.0, 200.0);
+        let b = Point::<Field>::new(400.0, -200.0);
+        let d = b - a;
+        assert_eq!(d, Vector::new(300.0, -400.0));
+        assert!(close(d.norm(), 500.0));
+        assert_eq!(a + d, b);
+        assert_eq!(b - d, a);
+        assert_eq!(a.lerp(b, 0.5), Point::new(250.0, 0.0));
+        assert_eq!(-d * 2.0, Vector::new(-600.0, 800.0));
+    }
+
+    #[test]
+    fn the_away_frame_is_the_world_turned_and_back() {
+        let ball = Point::<WorldFrame>::new(1200.0, -300.0);
+        let robot = Pose::in_world(-2000.0, 500.0, 0.25);
+        // The home team's field frame is the world frame.
+        assert_eq!(TeamFrame::HOME.point(ball), Point::new(1200.0, -300.0));
+        assert_eq!(TeamFrame::HOME.pose(robot), Pose::new(-2000.0, 500.0, 0.25));
+        // The away team sees everything turned by 180°.
+        assert_eq!(TeamFrame::AWAY.point(ball), Point::new(-1200.0, 300.0));
+        let away = TeamFrame::AWAY.pose(robot);
+        assert!(close(away.x, 2000.0) && close(away.y, -500.0));
+        assert!(close(away.theta, 0.25 - PI));
+        let back = TeamFrame::AWAY.pose_to_world(away);
+        assert!(close(back.x, robot.x) && close(back.y, robot.y) && close(back.theta, robot.theta));
+        assert_eq!(
+            TeamFrame::AWAY.point_to_world(TeamFrame::AWAY.point(ball)),
+            ball
+        );
+        // A point the robot sees is the same place in either frame.
+        let seen = Point::<Robot>::new(800.0, 100.0);
+        let in_world = robot.to_field(seen);
+        let in_team = away.to_field(seen);
+        let w = TeamFrame::AWAY.point(in_world);
+        assert!(close(w.x, in_team.x) && close(w.y, in_team.y));
+        assert_eq!(
+            TeamFrame::AWAY.vector(Vector::<WorldFrame>::new(10.0, -5.0)),
+            Vector::new(-10.0, 5.0)
+        );
     }
 
     #[test]

@@ -291,12 +291,15 @@ mod tests {
     use super::*;
     use crate::cycle::ControllerConfig;
     use crate::game::Team;
-    use crate::geometry::Pose;
     use crate::lua::{LoadStrategy, ScriptStore};
     use crate::sim::{SimConfig, World};
 
     fn robot(world: &mut World, player: u8, x: f64) -> (usize, Robot) {
-        let index = world.add_robot(Team::Home, player, Pose::new(x, 0.0, 0.0));
+        let index = world.add_robot(
+            Team::Home,
+            player,
+            crate::geometry::Pose::in_world(x, 0.0, 0.0),
+        );
         let store = ScriptStore::new(crate::testutil::behaviors_dir(), LoadStrategy::Bytecode);
         let controller = Controller::new(
             ControllerConfig {

@@ -90,8 +90,11 @@ impl Rig {
             dir.write(name, content);
         }
         let mut world = World::new(SimConfig::default(), opts.seed);
-        world.add_robot(Team::Home, 2, opts.robot);
-        world.place_ball(opts.ball);
+        // The rig's robot plays for the home team; its options are in that
+        // team's field frame.
+        let frame = Team::Home.frame();
+        world.add_robot(Team::Home, 2, frame.pose_to_world(opts.robot));
+        world.place_ball(frame.point_to_world(opts.ball));
         let mut store = ScriptStore::new(dir.path(), opts.strategy);
         let mut high_level = opts.config.high_level.clone();
         if let Some((file, content)) = opts.hfsm {

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use tc_base::field::FieldConfig;
-use tc_base::geometry::{Field, Point};
+use tc_base::geometry::{Point, Vector, WorldFrame};
 
 /// Ball dynamics parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -33,22 +33,22 @@ impl Default for BallConfig {
 
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Ball {
-    pub position: Point<Field>,
-    pub velocity: Point<Field>,
+    pub position: Point<WorldFrame>,
+    pub velocity: Vector<WorldFrame>,
 }
 
 /// A wall piece the ball and robots collide with: a capsule around the
 /// segment `a`–`b` (a post is a capsule of length zero).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wall {
-    pub a: Point<Field>,
-    pub b: Point<Field>,
+    pub a: Point<WorldFrame>,
+    pub b: Point<WorldFrame>,
     pub radius: f64,
 }
 
 impl Wall {
     /// Closest point of the segment to `p`.
-    pub fn closest(&self, p: Point<Field>) -> Point<Field> {
+    pub fn closest(&self, p: Point<WorldFrame>) -> Point<WorldFrame> {
         let ab = self.b - self.a;
         let len2 = ab.dot(ab);
         let t = if len2 > 0.0 {
@@ -61,7 +61,7 @@ impl Wall {
 
     /// If a disc at `p` of radius `r` overlaps, the outward unit normal
     /// and the penetration depth.
-    pub fn contact(&self, p: Point<Field>, r: f64) -> Option<(Point<Field>, f64)> {
+    pub fn contact(&self, p: Point<WorldFrame>, r: f64) -> Option<(Vector<WorldFrame>, f64)> {
         let c = self.closest(p);
         let d = p - c;
         let dist = d.norm();
@@ -75,7 +75,7 @@ impl Wall {
             // Centre exactly on the segment: push perpendicular to it.
             let ab = self.b - self.a;
             let l = ab.norm().max(1e-9);
-            Point::new(-ab.y / l, ab.x / l)
+            Vector::new(-ab.y / l, ab.x / l)
         };
         Some((n, reach - dist))
     }
@@ -165,7 +165,7 @@ mod tests {
     fn rolling_friction_stops_the_ball() {
         let mut ball = Ball {
             position: Point::new(0.0, 0.0),
-            velocity: Point::new(1000.0, 0.0),
+            velocity: Vector::new(1000.0, 0.0),
         };
         roll(&mut ball, 10.0);
         assert_eq!(ball.velocity.norm(), 0.0);
@@ -182,7 +182,7 @@ mod tests {
         let f = FieldConfig::default();
         let mut ball = Ball {
             position: Point::new(0.0, 1800.0),
-            velocity: Point::new(0.0, 2000.0),
+            velocity: Vector::new(0.0, 2000.0),
         };
         roll(&mut ball, 0.3);
         assert!(ball.velocity.y < 0.0, "moving back after the bounce");
@@ -194,7 +194,7 @@ mod tests {
         let f = FieldConfig::default();
         let mut ball = Ball {
             position: Point::new(2600.0, 0.0),
-            velocity: Point::new(2500.0, 0.0),
+            velocity: Vector::new(2500.0, 0.0),
         };
         roll(&mut ball, 0.4);
         assert!(ball.position.x <= f.half_length() + f.goal_depth - f.ball_radius + 1e-9);
@@ -207,7 +207,7 @@ mod tests {
         let post_y = f.goal_width / 2.0;
         let mut ball = Ball {
             position: Point::new(2400.0, post_y),
-            velocity: Point::new(2000.0, 0.0),
+            velocity: Vector::new(2000.0, 0.0),
         };
         roll(&mut ball, 0.3);
         assert!(ball.velocity.x < 0.0, "bounced back from the post");

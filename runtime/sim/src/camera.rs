@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use tc_base::body::Detection;
-use tc_base::geometry::{Field, Point, Pose, normalize_angle};
+use tc_base::geometry::{Point, Pose, normalize_angle};
 use tc_base::objects::{ObjectClass, ObjectId};
 use tc_base::rng::Rng;
 
@@ -74,12 +74,12 @@ impl CameraConfig {
 
     /// One camera frame: what the robot at `pose` with head at `pan` sees
     /// of the objects at the given field positions.
-    pub fn detect(
+    pub fn detect<F>(
         &self,
         rng: &mut Rng,
-        pose: Pose,
+        pose: Pose<F>,
         pan: f64,
-        objects: &[(ObjectId, Point<Field>)],
+        objects: &[(ObjectId, Point<F>)],
     ) -> Vec<Detection> {
         let mut out = Vec::new();
         for &(object, at) in objects {
@@ -155,7 +155,7 @@ mod tests {
     fn noise_grows_with_distance_and_far_objects_are_missed_more() {
         let cam = CameraConfig::default();
         let mut rng = Rng::new(11);
-        let pose = Pose::default();
+        let pose = Pose::new(0.0, 0.0, 0.0);
         let spread = |d: f64, rng: &mut Rng| {
             let mut errs = Vec::new();
             let mut seen = 0;

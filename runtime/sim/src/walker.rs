@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::camera::Head;
 use tc_base::body::{Actuation, Kick, WalkLimits};
 use tc_base::game::Team;
-use tc_base::geometry::{Motion, Pose, normalize_angle};
+use tc_base::geometry::{Motion, Pose, WorldFrame, normalize_angle};
 use tc_base::rng::Rng;
 
 /// Odometry error model: relative noise per cycle plus a per-robot bias.
@@ -52,7 +52,7 @@ pub struct Walker {
     /// SPL player number (1 = goalkeeper).
     pub player: u8,
     /// Ground truth pose.
-    pub pose: Pose,
+    pub pose: Pose<WorldFrame>,
     /// Current velocity in the robot frame: mm/s, mm/s, rad/s.
     pub vx: f64,
     pub vy: f64,
@@ -72,7 +72,7 @@ impl Walker {
         id: u32,
         team: Team,
         player: u8,
-        pose: Pose,
+        pose: Pose<WorldFrame>,
         rng: &mut Rng,
         noise: &OdometryNoise,
     ) -> Self {

@@ -11,7 +11,7 @@ use crate::walker::{OdometryNoise, Walker};
 use tc_base::body::{Actuation, Body, Sensation, WalkLimits};
 use tc_base::field::FieldConfig;
 use tc_base::game::Team;
-use tc_base::geometry::{Field, Point, Pose};
+use tc_base::geometry::{Point, Pose, TeamFrame, Vector, WorldFrame};
 use tc_base::objects::ObjectId;
 use tc_base::rng::Rng;
 
@@ -70,8 +70,8 @@ pub enum WorldEvent {
     /// The ball left the field (not into a goal) and the referee put it
     /// back at `to`.
     BallOut {
-        at: Point<Field>,
-        to: Point<Field>,
+        at: Point<WorldFrame>,
+        to: Point<WorldFrame>,
         time_ms: u64,
     },
 }
@@ -116,7 +116,7 @@ impl World {
     }
 
     /// Add a robot; returns its index (also its id).
-    pub fn add_robot(&mut self, team: Team, player: u8, pose: Pose) -> usize {
+    pub fn add_robot(&mut self, team: Team, player: u8, pose: Pose<WorldFrame>) -> usize {
         let id = self.robots.len();
         let walker = Walker::new(
             id as u32,
@@ -130,10 +130,10 @@ impl World {
         id
     }
 
-    pub fn place_ball(&mut self, at: Point<Field>) {
+    pub fn place_ball(&mut self, at: Point<WorldFrame>) {
         self.ball = Ball {
             position: at,
-            velocity: Point::default(),
+            velocity: Vector::default(),
         };
     }
 
@@ -188,7 +188,7 @@ impl World {
                                 .to_radians();
                         let speed =
                             spec.speed * (1.0 + self.rng_kick.normal(0.0, spec.speed_sd)).max(0.1);
-                        self.ball.velocity = Point::from_polar(speed, dir);
+                        self.ball.velocity = Vector::from_polar(speed, dir);
                     }
                     self.events.push(WorldEvent::Kick {
                         robot: walker.id,
@@ -227,9 +227,11 @@ impl World {
             }
             let n = d.scale(1.0 / dist);
             // Velocity of the body surface at the contact point, field frame.
-            let v_body = Point::<Field>::new(walker.vx, walker.vy).rotate(walker.pose.theta);
+            let v_body = walker
+                .pose
+                .vector_to_field(Vector::new(walker.vx, walker.vy));
             let contact = n.scale(self.config.robot_radius);
-            let v_contact = v_body + Point::new(-contact.y, contact.x).scale(walker.omega);
+            let v_contact = v_body + Vector::new(-contact.y, contact.x).scale(walker.omega);
             let v_rel = self.ball.velocity - v_contact;
             let vn = v_rel.dot(n);
             if vn < 0.0 {
@@ -337,14 +339,15 @@ impl World {
         }
     }
 
-    /// Field positions of every perceivable object.
-    pub fn object_positions(&self) -> [(ObjectId, Point<Field>); ObjectId::COUNT] {
+    /// World positions of every perceivable object (the landmarks are
+    /// laid out in the home team's field frame, which is the world's).
+    pub fn object_positions(&self) -> [(ObjectId, Point<WorldFrame>); ObjectId::COUNT] {
         ObjectId::ALL.map(|o| {
             let at = self
                 .config
                 .field
                 .landmark_position(o)
-                .unwrap_or(self.ball.position);
+                .map_or(self.ball.position, |p| TeamFrame::HOME.point_to_world(p));
             (o, at)
         })
     }
@@ -361,14 +364,12 @@ impl World {
     /// is the world turned by 180°).
     pub fn pose_in_team_frame(&self, index: usize) -> Pose {
         let r = &self.robots[index];
-        match r.team {
-            Team::Home => r.pose,
-            Team::Away => Pose::new(
-                -r.pose.x,
-                -r.pose.y,
-                tc_base::geometry::normalize_angle(r.pose.theta + std::f64::consts::PI),
-            ),
-        }
+        r.team.frame().pose(r.pose)
+    }
+
+    /// The ball in a team's field frame.
+    pub fn ball_in_team_frame(&self, team: Team) -> Point<tc_base::geometry::Field> {
+        team.frame().point(self.ball.position)
     }
 }
 
@@ -410,7 +411,7 @@ mod tests {
     use super::*;
     use tc_base::body::Kick;
 
-    fn world_with_robot(pose: Pose) -> World {
+    fn world_with_robot(pose: Pose<WorldFrame>) -> World {
         let mut w = World::new(SimConfig::default(), 1);
         w.add_robot(Team::Home, 2, pose);
         w
@@ -418,7 +419,7 @@ mod tests {
 
     #[test]
     fn walking_into_the_ball_pushes_it() {
-        let mut w = world_with_robot(Pose::new(0.0, 0.0, 0.0));
+        let mut w = world_with_robot(Pose::in_world(0.0, 0.0, 0.0));
         w.place_ball(Point::new(300.0, 0.0));
         w.body(0).actuate(&Actuation {
             vlin: 300.0,
@@ -436,7 +437,7 @@ mod tests {
 
     #[test]
     fn forward_kick_sends_the_ball_far_and_straight() {
-        let mut w = world_with_robot(Pose::new(0.0, 0.0, 0.0));
+        let mut w = world_with_robot(Pose::in_world(0.0, 0.0, 0.0));
         w.place_ball(Point::new(170.0, 0.0));
         w.body(0).actuate(&Actuation {
             kick: Some(Kick::Forward),
@@ -457,7 +458,7 @@ mod tests {
     fn kicks_have_distinct_directions_and_strengths() {
         // Ball velocity right after contact.
         let launch = |kick: Kick| {
-            let mut w = world_with_robot(Pose::new(0.0, 0.0, 0.0));
+            let mut w = world_with_robot(Pose::in_world(0.0, 0.0, 0.0));
             w.place_ball(Point::new(170.0, 0.0));
             w.body(0).actuate(&Actuation {
                 kick: Some(kick),
@@ -492,7 +493,7 @@ mod tests {
 
     #[test]
     fn a_kick_misses_a_ball_out_of_reach() {
-        let mut w = world_with_robot(Pose::new(0.0, 0.0, 0.0));
+        let mut w = world_with_robot(Pose::in_world(0.0, 0.0, 0.0));
         w.place_ball(Point::new(600.0, 0.0));
         w.body(0).actuate(&Actuation {
             kick: Some(Kick::Forward),
@@ -509,10 +510,10 @@ mod tests {
 
     #[test]
     fn a_goal_is_counted_once_and_the_ball_returns_to_the_centre() {
-        let mut w = world_with_robot(Pose::new(0.0, 1000.0, 0.0));
+        let mut w = world_with_robot(Pose::in_world(0.0, 1000.0, 0.0));
         w.ball = Ball {
             position: Point::new(2500.0, 0.0),
-            velocity: Point::new(1500.0, 0.0),
+            velocity: Vector::new(1500.0, 0.0),
         };
         w.advance(1.0);
         assert_eq!(w.referee.home_score, 1);
@@ -524,10 +525,10 @@ mod tests {
 
     #[test]
     fn a_shot_wide_of_the_posts_is_no_goal() {
-        let mut w = world_with_robot(Pose::new(0.0, 1000.0, 0.0));
+        let mut w = world_with_robot(Pose::in_world(0.0, 1000.0, 0.0));
         w.ball = Ball {
             position: Point::new(2500.0, 900.0),
-            velocity: Point::new(1500.0, 0.0),
+            velocity: Vector::new(1500.0, 0.0),
         };
         w.advance(2.0);
         assert_eq!(w.referee.home_score, 0);
@@ -537,8 +538,8 @@ mod tests {
     fn same_seed_same_world() {
         let run = |seed| {
             let mut w = World::new(SimConfig::default(), seed);
-            w.add_robot(Team::Home, 2, Pose::new(-1000.0, 0.0, 0.0));
-            w.add_robot(Team::Away, 2, Pose::new(1000.0, 0.0, 3.1));
+            w.add_robot(Team::Home, 2, Pose::in_world(-1000.0, 0.0, 0.0));
+            w.add_robot(Team::Away, 2, Pose::in_world(1000.0, 0.0, 3.1));
             w.place_ball(Point::new(0.0, 0.0));
             let mut seen = Vec::new();
             for _ in 0..20 {
@@ -562,8 +563,12 @@ mod tests {
     #[test]
     fn two_robots_do_not_overlap() {
         let mut w = World::new(SimConfig::default(), 1);
-        w.add_robot(Team::Home, 2, Pose::new(-500.0, 0.0, 0.0));
-        w.add_robot(Team::Away, 2, Pose::new(500.0, 0.0, std::f64::consts::PI));
+        w.add_robot(Team::Home, 2, Pose::in_world(-500.0, 0.0, 0.0));
+        w.add_robot(
+            Team::Away,
+            2,
+            Pose::in_world(500.0, 0.0, std::f64::consts::PI),
+        );
         w.place_ball(Point::new(0.0, 1500.0));
         for i in 0..2 {
             w.body(i).actuate(&Actuation {

@@ -13,7 +13,7 @@ use crate::body::{Actuation, Body, Sensation};
 use crate::cycle::{Controller, ControllerConfig};
 use crate::game::{GameState, Team};
 use crate::gamecontroller::{GcConfig, GcReceiver};
-use crate::geometry::Pose;
+use crate::geometry::{Pose, WorldFrame};
 use crate::link::{LinkConfig, RobotLink};
 use crate::lua::{LoadStrategy, ScriptStore};
 use crate::robot::{GroundTruth, Robot};
@@ -122,9 +122,9 @@ mod summary;
 use summary::{Conflicts, median};
 pub use summary::{MatchSummary, PerTeam, RobotSummary};
 
-/// Where the robots start: the goalkeeper in its goal, the others spread
-/// over their half (home attacks +x).
-fn start_pose(team: Team, player: u8) -> Pose {
+/// Where the robots start, in the world: the goalkeeper in its goal, the
+/// others spread over their own half.
+fn start_pose(team: Team, player: u8) -> Pose<WorldFrame> {
     let (x, y) = match player {
         1 => (-2600.0, 0.0),
         2 => (-1200.0, 0.0),
@@ -132,10 +132,8 @@ fn start_pose(team: Team, player: u8) -> Pose {
         4 => (-1800.0, -900.0),
         p => (-900.0, if p % 2 == 0 { 600.0 } else { -600.0 }),
     };
-    match team {
-        Team::Home => Pose::new(x, y, 0.0),
-        Team::Away => Pose::new(-x, -y, std::f64::consts::PI),
-    }
+    // The same place in each team's own field frame.
+    team.frame().pose_to_world(Pose::new(x, y, 0.0))
 }
 
 /// One robot runtime of the match: its controller running `hfsm`, its
@@ -469,11 +467,7 @@ impl Match {
     }
 
     fn ball_in_team_frame(&self, team: Team) -> crate::geometry::Point<crate::geometry::Field> {
-        let b = self.world.ball.position;
-        match team {
-            Team::Home => b,
-            Team::Away => crate::geometry::Point::new(-b.x, -b.y),
-        }
+        self.world.ball_in_team_frame(team)
     }
 
     /// Localisation and the global ball against the truth, robot by robot.

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use crate::geometry::{Field, Point, Pose, normalize_angle};
+use crate::geometry::{Field, Point, Pose, Vector, normalize_angle};
 use crate::objects::ObjectId;
 use crate::rng::Rng;
 use crate::runner::SimRunner;
@@ -23,7 +23,7 @@ fn random_robot(rng: &mut Rng) -> Pose {
 pub fn lookball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
     let robot = random_robot(rng);
     let behind = robot.theta + std::f64::consts::PI + rng.uniform(-0.6, 0.6);
-    let ball = robot.position() + Point::from_polar(rng.uniform(500.0, 1500.0), behind);
+    let ball = robot.position() + Vector::from_polar(rng.uniform(500.0, 1500.0), behind);
     let mut sim = runner("lookball", seed, dir, 8.0, robot, ball)?;
     let mut anchored_at = None;
     sim.run(|rec, _| {
@@ -44,7 +44,7 @@ pub fn lookball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Sce
 pub fn faceball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
     let robot = random_robot(rng);
     let ball = robot.position()
-        + Point::from_polar(
+        + Vector::from_polar(
             rng.uniform(600.0, 1800.0),
             robot.theta + rng.uniform(-2.5, 2.5),
         );
@@ -76,7 +76,7 @@ pub fn alignbnet1(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, S
     let behind = (ball - net).bearing();
     let side = if rng.chance(0.5) { 1.0 } else { -1.0 };
     let around = behind + side * rng.uniform(0.7, 1.6);
-    let at = ball + Point::from_polar(350.0, around);
+    let at = ball + Vector::from_polar(350.0, around);
     let robot = Pose::new(at.x, at.y, (ball - at).bearing());
     let mut sim = runner("alignbnet1", seed, dir, 15.0, robot, ball)?;
     let mut aligned_at = None;
@@ -112,7 +112,7 @@ fn gap(sim: &SimRunner) -> f64 {
 pub fn go2ball(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
     let robot = random_robot(rng);
     let ball = robot.position()
-        + Point::from_polar(
+        + Vector::from_polar(
             rng.uniform(800.0, 2000.0),
             robot.theta + rng.uniform(-2.0, 2.0),
         );
@@ -145,7 +145,7 @@ pub fn dokick(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scena
         rng.uniform(-0.5, 0.5),
     );
     let ball = robot.position()
-        + Point::from_polar(
+        + Vector::from_polar(
             rng.uniform(300.0, 700.0),
             robot.theta + rng.uniform(-0.5, 0.5),
         );
@@ -160,7 +160,7 @@ pub fn dokick(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scena
     let period = sim.config.controller.period_ms;
     for k in 0..200_u64 {
         sim.step()?;
-        let moved = (sim.world().ball.position - ball).dot(towards);
+        let moved = (sim.ball() - ball).dot(towards);
         best = best.max(moved);
         if moved >= 1000.0 && done_at.is_none() {
             done_at = Some((k + 1) * period);

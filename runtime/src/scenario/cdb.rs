@@ -85,8 +85,7 @@ fn run_mode(
     };
     for k in 0..steps + 20 {
         let t = (k as f64 / steps as f64).min(1.0);
-        let at = from + (to - from).scale(t);
-        runner.world_mut().place_ball(at);
+        runner.place_ball(from.lerp(to, t));
         let (rec, _) = runner.step()?;
         if let Some(prev) = &previous
             && prev.errors.is_empty()

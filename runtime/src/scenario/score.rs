@@ -54,7 +54,7 @@ pub fn score(
                 player: 1,
                 ..ControllerConfig::default()
             },
-            Pose::new(2450.0, 0.0, std::f64::consts::PI),
+            Pose::in_world(2450.0, 0.0, std::f64::consts::PI),
             None,
         )?;
     }

@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use crate::cycle::ControllerConfig;
 use crate::game::Team;
-use crate::geometry::{Field, Point, Pose};
+use crate::geometry::{Point, Pose, TeamFrame, Vector, WorldFrame};
 use crate::lua::LoadStrategy;
 use crate::rng::Rng;
 use crate::runner::{SimRunConfig, SimRunner};
@@ -25,14 +25,15 @@ use crate::sim::{SimConfig, World};
 /// Shots per run.
 pub const SHOTS: usize = 100;
 /// Time the keeper gets to settle before each shot, and the time a shot is
-/// watched for, seconds.
+/// watched for, seconds. Shots are laid out in the world frame, whose
+/// −x net the home keeper defends.
 const SETTLE_S: f64 = 3.0;
 const WATCH_S: f64 = 5.0;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Shot {
-    from: Point<Field>,
-    velocity: Point<Field>,
+    from: Point<WorldFrame>,
+    velocity: Vector<WorldFrame>,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -91,7 +92,7 @@ fn roll(world: &mut World, shot: Shot) -> bool {
 }
 
 /// Physics-only worlds: an empty field, or one robot standing still.
-fn static_world(sim: &SimConfig, seed: u64, keeper: Option<Pose>) -> World {
+fn static_world(sim: &SimConfig, seed: u64, keeper: Option<Pose<WorldFrame>>) -> World {
     let mut w = World::new(sim.clone(), seed);
     if let Some(pose) = keeper {
         w.add_robot(Team::Home, 1, pose);
@@ -107,7 +108,7 @@ pub fn shots(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scenar
     let mut baseline = static_world(
         &sim,
         seed,
-        Some(Pose::new(goal_line + sim.robot_radius, 0.0, 0.0)),
+        Some(Pose::in_world(goal_line + sim.robot_radius, 0.0, 0.0)),
     );
     let mut keeper = SimRunner::new(SimRunConfig {
         seconds: 0.0,
@@ -122,7 +123,7 @@ pub fn shots(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scenar
         },
         sim: sim.clone(),
         robot_start: Pose::new(goal_line + 250.0, 300.0, 0.0),
-        ball_start: shots[0].from,
+        ball_start: TeamFrame::HOME.point(shots[0].from),
         ..SimRunConfig::default()
     })?;
     let cycles = |s: f64| (s * 10.0).round() as usize;
@@ -227,7 +228,7 @@ mod tests {
         let v0 = launch_speed(&config, 2000.0, 600.0);
         let mut ball = crate::sim::ball::Ball {
             position: Point::new(0.0, 0.0),
-            velocity: Point::new(v0, 0.0),
+            velocity: Vector::new(v0, 0.0),
         };
         let mut t = 0.0;
         while ball.position.x < 2000.0 && t < 20.0 {

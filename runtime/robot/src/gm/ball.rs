@@ -7,7 +7,7 @@ use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{Motion, Point, Robot};
+use crate::geometry::{Motion, Point, Robot, Vector};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -37,7 +37,7 @@ impl Default for BallVelocityConfig {
 pub struct BallVelocity {
     pub config: BallVelocityConfig,
     samples: VecDeque<(u64, Point<Robot>)>,
-    velocity: Point<Robot>,
+    velocity: Vector<Robot>,
 }
 
 impl BallVelocity {
@@ -45,12 +45,12 @@ impl BallVelocity {
         Self {
             config,
             samples: VecDeque::new(),
-            velocity: Point::default(),
+            velocity: Vector::default(),
         }
     }
 
     /// Velocity over ground in the current robot frame, mm/s.
-    pub fn velocity(&self) -> Point<Robot> {
+    pub fn velocity(&self) -> Vector<Robot> {
         self.velocity
     }
 
@@ -83,7 +83,7 @@ impl BallVelocity {
         Some(p + self.velocity.scale(dt))
     }
 
-    fn fit(&self) -> Option<Point<Robot>> {
+    fn fit(&self) -> Option<Vector<Robot>> {
         let n = self.samples.len();
         let (first, last) = (self.samples.front()?.0, self.samples.back()?.0);
         if n < self.config.min_samples || last - first < self.config.min_span_ms {
@@ -99,7 +99,7 @@ impl BallVelocity {
             stx += dt * (p.x - x_mean);
             sty += dt * (p.y - y_mean);
         }
-        (stt > 0.0).then(|| Point::new(stx / stt, sty / stt))
+        (stt > 0.0).then(|| Vector::new(stx / stt, sty / stt))
     }
 }
 
@@ -137,7 +137,7 @@ mod tests {
     fn a_still_ball_has_no_velocity_and_too_few_samples_give_zero() {
         let mut bv = BallVelocity::new(BallVelocityConfig::default());
         bv.update(0, Motion::ZERO, Some(Point::new(800.0, 100.0)));
-        assert_eq!(bv.velocity(), Point::default());
+        assert_eq!(bv.velocity(), crate::geometry::Vector::default());
         for k in 1..6 {
             bv.update(
                 k * 100,

@@ -346,7 +346,7 @@ impl Mcl {
         let alpha = self
             .rng
             .uniform(-std::f64::consts::PI, std::f64::consts::PI);
-        let pos = at + Point::from_polar(rho, alpha);
+        let pos = at + crate::geometry::Vector::from_polar(rho, alpha);
         let towards = (at - pos).bearing();
         let theta = towards - det.theta
             + self

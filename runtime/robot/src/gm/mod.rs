@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::body::Detection;
 use crate::field::FieldConfig;
-use crate::geometry::{Field, Motion, Point, Pose, Robot, normalize_angle, to_degrees_normalized};
+use crate::geometry::{
+    Field, Motion, Point, Pose, Robot, Vector, normalize_angle, to_degrees_normalized,
+};
 use crate::objects::ObjectId;
 use crate::pam::Lps;
 
@@ -71,7 +73,7 @@ pub struct GlobalState {
     pub ball_quality: f64,
     pub ball_source: BallSource,
     /// Ball velocity over ground, field frame, mm/s.
-    pub ball_velocity: Point<Field>,
+    pub ball_velocity: Vector<Field>,
     /// Standard deviation of the global ball, mm (infinite when unknown).
     pub ball_sd: f64,
     /// Teammates' reports fused into the global ball this cycle.
@@ -85,7 +87,7 @@ pub struct GlobalState {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OwnBall {
     pub position: Point<Field>,
-    pub velocity: Point<Field>,
+    pub velocity: Vector<Field>,
     /// Anchoring × pose quality.
     pub quality: f64,
 }
@@ -137,7 +139,7 @@ impl GlobalMap {
             ball: Point::default(),
             ball_quality: 0.0,
             ball_source: BallSource::None,
-            ball_velocity: Point::default(),
+            ball_velocity: Vector::default(),
             ball_sd: f64::INFINITY,
             ball_mates: 0,
             own_ball: None,
@@ -228,7 +230,7 @@ impl GlobalMap {
             ),
             (None, None) => (
                 previous,
-                Point::default(),
+                Vector::default(),
                 0.0,
                 BallSource::None,
                 f64::INFINITY,

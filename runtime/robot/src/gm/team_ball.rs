@@ -15,7 +15,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{Field, Point};
+use crate::geometry::{Field, Point, Vector};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -54,7 +54,7 @@ impl Default for TeamBallConfig {
 pub struct BallReport {
     pub position: Point<Field>,
     /// mm/s, field frame (zero when unknown).
-    pub velocity: Point<Field>,
+    pub velocity: Vector<Field>,
     /// How long ago the robot saw it, ms.
     pub age_ms: u64,
     /// Its anchoring × its pose quality, in [0, 1].
@@ -65,7 +65,7 @@ pub struct BallReport {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FusedBall {
     pub position: Point<Field>,
-    pub velocity: Point<Field>,
+    pub velocity: Vector<Field>,
     /// Standard deviation, mm.
     pub sd: f64,
     pub quality: f64,
@@ -78,7 +78,7 @@ pub struct FusedBall {
 
 struct Source {
     position: Point<Field>,
-    velocity: Point<Field>,
+    velocity: Vector<Field>,
     sd: f64,
     own: bool,
 }
@@ -141,7 +141,7 @@ pub fn fuse(
     let sd = 1.0 / w.sqrt();
     Some(FusedBall {
         position: Point::new(x / w, y / w),
-        velocity: Point::new(vx / w, vy / w),
+        velocity: Vector::new(vx / w, vy / w),
         sd,
         quality: (config.sd_floor / sd).clamp(0.0, 1.0),
         own_used,
@@ -158,7 +158,7 @@ mod tests {
     fn report(x: f64, y: f64, age_ms: u64, quality: f64) -> BallReport {
         BallReport {
             position: Point::new(x, y),
-            velocity: Point::default(),
+            velocity: Vector::default(),
             age_ms,
             quality,
         }
@@ -197,7 +197,7 @@ mod tests {
     fn a_reported_velocity_carries_the_ball_forward() {
         let c = TeamBallConfig::default();
         let mut r = report(0.0, 0.0, 1000, 0.9);
-        r.velocity = Point::new(1000.0, 0.0);
+        r.velocity = Vector::new(1000.0, 0.0);
         let f = fuse(&c, None, &[r]).unwrap();
         // 1 s at 1000 mm/s slowed with tau 1 s: 632 mm, at 368 mm/s.
         assert!((f.position.x - 632.1).abs() < 1.0, "{}", f.position.x);

@@ -195,7 +195,10 @@ impl TeamState {
             .filter(|m| !m.msg.penalized && m.msg.ball_age_ms != BALL_UNKNOWN)
             .map(|m| crate::gm::BallReport {
                 position: Point::new(f64::from(m.msg.ball_x), f64::from(m.msg.ball_y)),
-                velocity: Point::new(f64::from(m.msg.ball_vx), f64::from(m.msg.ball_vy)),
+                velocity: crate::geometry::Vector::new(
+                    f64::from(m.msg.ball_vx),
+                    f64::from(m.msg.ball_vy),
+                ),
                 age_ms: u64::from(m.msg.ball_age_ms) + now_ms.saturating_sub(m.heard_ms),
                 quality: f64::from(m.msg.ball_quality),
             })
