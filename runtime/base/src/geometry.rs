@@ -336,6 +336,15 @@ impl TeamFrame {
         if self.turned { -1.0 } else { 1.0 }
     }
 
+    /// The turn is its own inverse: one function each way for each type.
+    fn turn_pose<A, B>(self, p: Pose<A>) -> Pose<B> {
+        if self.turned {
+            Pose::framed(-p.x, -p.y, normalize_angle(p.theta + PI))
+        } else {
+            Pose::framed(p.x, p.y, p.theta)
+        }
+    }
+
     /// A world point in this team's field frame.
     pub fn point(self, p: Point<WorldFrame>) -> Point<Field> {
         Point::new(self.sign() * p.x, self.sign() * p.y)
@@ -348,10 +357,7 @@ impl TeamFrame {
 
     /// A world pose in this team's field frame.
     pub fn pose(self, p: Pose<WorldFrame>) -> Pose<Field> {
-        if !self.turned {
-            return Pose::framed(p.x, p.y, p.theta);
-        }
-        Pose::framed(-p.x, -p.y, normalize_angle(p.theta + PI))
+        self.turn_pose(p)
     }
 
     /// A point of this team's field frame in the world.
@@ -366,10 +372,7 @@ impl TeamFrame {
 
     /// A pose of this team's field frame in the world.
     pub fn pose_to_world(self, p: Pose<Field>) -> Pose<WorldFrame> {
-        if !self.turned {
-            return Pose::framed(p.x, p.y, p.theta);
-        }
-        Pose::framed(-p.x, -p.y, normalize_angle(p.theta + PI))
+        self.turn_pose(p)
     }
 }
 

@@ -109,15 +109,8 @@ fn selected_robot(ui: &mut egui::Ui, label: &str, s: &Status) {
     let (_, health) = health(s);
     ui.label(format!("{label}: {health}"));
     if let Some(t) = s.telemetry() {
-        ui.label(format!(
-            "HFSM {} · behavior {}",
-            t.hfsm_path.as_deref().unwrap_or("-"),
-            if t.behavior.is_empty() {
-                "-"
-            } else {
-                &t.behavior
-            }
-        ));
+        let (path, behavior) = running(t);
+        ui.label(format!("HFSM {path} · behavior {behavior}"));
     }
     match &s.push {
         Some(PushState::Busy(m)) => {
@@ -132,6 +125,19 @@ fn selected_robot(ui: &mut egui::Ui, label: &str, s: &Status) {
         }
         None => {}
     }
+}
+
+/// What a robot runs, as its last frame says: the HFSM path and the
+/// behavior ("-" for none).
+pub fn running(t: &protocol::telemetry::TelemetryView) -> (&str, &str) {
+    (
+        t.hfsm_path.as_deref().unwrap_or("-"),
+        if t.behavior.is_empty() {
+            "-"
+        } else {
+            &t.behavior
+        },
+    )
 }
 
 pub const GREEN: egui::Color32 = egui::Color32::from_rgb(80, 190, 110);

@@ -257,18 +257,11 @@ fn robots_list(ui: &mut egui::Ui, robots: &Fleet, now: u64, actions: &mut Vec<Ac
             .small(),
         );
         if let Some(t) = s.telemetry() {
+            let (path, behavior) = robots::running(t);
             ui.label(
-                egui::RichText::new(format!(
-                    "   {} · {}",
-                    t.hfsm_path.as_deref().unwrap_or("-"),
-                    if t.behavior.is_empty() {
-                        "-"
-                    } else {
-                        &t.behavior
-                    }
-                ))
-                .small()
-                .weak(),
+                egui::RichText::new(format!("   {path} · {behavior}"))
+                    .small()
+                    .weak(),
             );
         }
     }

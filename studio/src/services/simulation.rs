@@ -167,6 +167,16 @@ impl Simulations {
                 &self.workspace.join("behaviors"),
             )
         };
+        self.launch(label, kind, config)
+    }
+
+    /// Start the embedded robot of `config` and keep it.
+    fn launch(
+        &mut self,
+        label: String,
+        kind: SimKind,
+        config: EmbeddedConfig,
+    ) -> Result<Started, SimulationError> {
         let robot = EmbeddedRobot::start(config.clone()).map_err(|source| SimulationError {
             what: label.clone(),
             source,
@@ -270,28 +280,7 @@ impl Simulations {
             } = s;
             // The old robot stops (and frees its port) before the new one starts.
             drop(robot);
-            match EmbeddedRobot::start(config.clone()) {
-                Ok(robot) => {
-                    out.push(Ok(Started::Robot {
-                        endpoint: Endpoint {
-                            label: label.clone(),
-                            addr: robot.addr,
-                            key: config.key.clone(),
-                        },
-                        project: kind.project(),
-                    }));
-                    self.robots.push(Simulated {
-                        label,
-                        kind,
-                        robot,
-                        config,
-                    });
-                }
-                Err(source) => out.push(Err(SimulationError {
-                    what: label,
-                    source,
-                })),
-            }
+            out.push(self.launch(label, kind, config));
         }
         for m in std::mem::take(&mut self.matches) {
             let SimulatedMatch {
