@@ -3,7 +3,7 @@
 //! | bytes | field |
 //! |---|---|
 //! | 0..4 | magic `TCSP` |
-//! | 4 | protocol version |
+//! | 4 | datagram layout version (`ENVELOPE_VERSION`; the message set's version is in the hello) |
 //! | 5 | kind: 0 message (JSON), 1 chunk |
 //! | 6 | flags: bit 0 = HMAC tag present |
 //! | 7 | reserved, 0 |
@@ -22,7 +22,7 @@ use hmac::{Hmac, KeyInit, Mac};
 use sha2::Sha256;
 
 use crate::auth::{TeamKey, random_u64};
-use crate::{MAX_DATAGRAM, VERSION};
+use crate::{ENVELOPE_VERSION, MAX_DATAGRAM};
 
 pub const MAGIC: [u8; 4] = *b"TCSP";
 pub const HEADER_LEN: usize = 34;
@@ -46,7 +46,7 @@ pub enum ProtocolError {
     Oversized(usize),
     #[error("not a ThinkingCap Studio datagram")]
     BadMagic,
-    #[error("protocol version {got}, this side speaks {VERSION}")]
+    #[error("datagram layout version {got}, this side speaks {ENVELOPE_VERSION}")]
     WrongVersion { got: u8 },
     #[error("unknown datagram kind {0}")]
     BadKind(u8),
@@ -117,7 +117,7 @@ impl Sealer {
         self.counter += 1;
         let mut d = Vec::with_capacity(total);
         d.extend_from_slice(&MAGIC);
-        d.push(VERSION);
+        d.push(ENVELOPE_VERSION);
         d.push(kind as u8);
         d.push(u8::from(self.key.is_some()));
         d.push(0);
@@ -177,7 +177,7 @@ impl Opener {
         if d[0..4] != MAGIC {
             return Err(ProtocolError::BadMagic);
         }
-        if d[4] != VERSION {
+        if d[4] != ENVELOPE_VERSION {
             return Err(ProtocolError::WrongVersion { got: d[4] });
         }
         let kind = match d[5] {
@@ -272,10 +272,12 @@ mod tests {
         let o = Opener::new(Some(key()));
         // Wrong version.
         let mut v = good.clone();
-        v[4] = VERSION + 1;
+        v[4] = ENVELOPE_VERSION + 1;
         assert_eq!(
             o.open(&v),
-            Err(ProtocolError::WrongVersion { got: VERSION + 1 })
+            Err(ProtocolError::WrongVersion {
+                got: ENVELOPE_VERSION + 1
+            })
         );
         // Bad magic.
         let mut m = good.clone();

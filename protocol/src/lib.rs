@@ -14,6 +14,7 @@
 
 pub mod auth;
 pub mod chunk;
+pub mod debug;
 pub mod envelope;
 pub mod robot_to_studio;
 pub mod session;
@@ -24,8 +25,16 @@ pub mod transfer;
 pub use auth::{ReplayGuard, ReplayWindow, TeamKey};
 pub use envelope::{Kind, Opened, Opener, ProtocolError, Sealer};
 
-/// The protocol version carried by every datagram and the handshake.
-pub const VERSION: u8 = 2;
+/// The version of the message set, carried by the handshake: a robot
+/// refuses the hello of a studio that speaks another one, in words the
+/// older studio can read. 3 added the debugger.
+pub const VERSION: u8 = 3;
+
+/// The version of the datagram layout (the envelope), carried by every
+/// datagram. It changes only when the layout does, so studios and robots
+/// of different message versions still understand each other's hello
+/// and refusal.
+pub const ENVELOPE_VERSION: u8 = 2;
 
 /// The largest datagram either side sends or accepts, bytes.
 pub const MAX_DATAGRAM: usize = 1200;

@@ -107,6 +107,11 @@ pub enum Message {
         sent_ms: u64,
         robot_ms: u64,
     },
+    /// The answer to a debug command.
+    DebugState {
+        request: u64,
+        state: Box<crate::debug::DebugState>,
+    },
     Telemetry(Box<TelemetryFrame>),
     Log {
         lines: Vec<LogLine>,
@@ -121,7 +126,8 @@ impl Message {
             | Message::Reject { request, .. }
             | Message::Script { request, .. }
             | Message::Scripts { request, .. }
-            | Message::Pong { request, .. } => Some(*request),
+            | Message::Pong { request, .. }
+            | Message::DebugState { request, .. } => Some(*request),
             _ => None,
         }
     }

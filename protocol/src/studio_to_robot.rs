@@ -120,6 +120,11 @@ pub enum Message {
         request: u64,
         sent_ms: u64,
     },
+    /// A debugger command (breakpoints, pause, step, continue, status).
+    Debug {
+        request: u64,
+        command: crate::debug::DebugCommand,
+    },
 }
 
 impl Message {
@@ -132,7 +137,8 @@ impl Message {
             | Message::RunBehavior { request, .. }
             | Message::RunHfsm { request, .. }
             | Message::Stop { request }
-            | Message::Ping { request, .. } => Some(*request),
+            | Message::Ping { request, .. }
+            | Message::Debug { request, .. } => Some(*request),
             _ => None,
         }
     }

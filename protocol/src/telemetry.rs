@@ -81,6 +81,9 @@ pub struct TelemetryFrame {
     pub lua: u64,
     /// Whether the robot is stopped by a `stop` command.
     pub stopped: bool,
+    /// Why the debugger paused the robot, while it is paused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paused: Option<String>,
     /// Datagrams the robot's link dropped since start (malformed, bad tag,
     /// replayed, not allowed) and telemetry frames it could not send.
     pub drops: u64,
@@ -222,6 +225,9 @@ pub struct TelemetryView {
     pub script_errors: u64,
     pub lua_instructions: u64,
     pub stopped: bool,
+    /// Why the debugger paused the robot, while it is paused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paused: Option<String>,
     pub link_drops: u64,
     /// Ground truth (simulated robots only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -323,6 +329,7 @@ impl From<&TelemetryFrame> for TelemetryView {
             script_errors: f.errs,
             lua_instructions: f.lua,
             stopped: f.stopped,
+            paused: f.paused.clone(),
             link_drops: f.drops,
             truth: f.truth.map(|t| TruthView {
                 x: t[0],

@@ -43,6 +43,7 @@ fn frame() -> TelemetryFrame {
         errs: 0,
         lua: 2100,
         stopped: false,
+        paused: None,
         drops: 0,
         truth: None,
     }

@@ -226,12 +226,19 @@ fn run_realtime(
                 .fetch_max(now.duration_since(l).as_micros() as u64, Ordering::Relaxed);
         }
         last = Some(now);
-        if let Err(e) = runner.step() {
+        match runner.try_step() {
+            // Held by the debugger: the world waits with the robot.
+            Ok(None) => last = None,
+            Ok(Some(_)) => {
+                stats.cycles.fetch_add(1, Ordering::Relaxed);
+            }
             // A cycle error is reported by the link as a log line; the
             // thread carries on like a robot would.
-            eprintln!("embedded robot: {e}");
+            Err(e) => {
+                eprintln!("embedded robot: {e}");
+                stats.cycles.fetch_add(1, Ordering::Relaxed);
+            }
         }
-        stats.cycles.fetch_add(1, Ordering::Relaxed);
         if let Some(link) = runner.link() {
             stats.drops.store(link.stats().drops(), Ordering::Relaxed);
         }

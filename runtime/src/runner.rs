@@ -442,12 +442,43 @@ impl SimRunner {
     }
 
     /// One control cycle, then physics for one period. Returns the cycle's
-    /// record and the ground truth at the time the cycle sensed.
+    /// record and the ground truth at the time the cycle sensed. While the
+    /// debugger holds the robot, this waits (the world with it), carrying
+    /// out studio commands; loops that must stay responsive to a stop use
+    /// [`SimRunner::try_step`].
     pub fn step(&mut self) -> Result<(CycleRecord, Truth), RunError> {
+        let period = Duration::from_millis(self.config.controller.period_ms);
+        loop {
+            if let Some(done) = self.try_step()? {
+                return Ok(done);
+            }
+            self.idle_until(Instant::now() + period);
+        }
+    }
+
+    /// One control cycle and physics for one period, or None when the
+    /// debugger holds a robot: then no robot cycles and the world stands
+    /// still, so stepping is exact.
+    pub fn try_step(&mut self) -> Result<Option<(CycleRecord, Truth)>, RunError> {
+        self.robot.serve_commands();
+        for (_, robot) in &mut self.others {
+            robot.serve_commands();
+        }
+        if self.robot.is_paused() || self.others.iter().any(|(_, r)| r.is_paused()) {
+            let mut body = self.world.body(self.robot_index);
+            self.robot.hold(&mut body);
+            for (index, robot) in &mut self.others {
+                let mut body = self.world.body(*index);
+                robot.hold(&mut body);
+            }
+            return Ok(None);
+        }
         let truth = self.truth();
-        let record = {
+        let Some(record) = ({
             let mut body = self.world.body(self.robot_index);
             self.robot.tick(&mut body, Some(truth.frame()))
+        }) else {
+            return Ok(None);
         };
         for (index, robot) in &mut self.others {
             let mut body = self.world.body(*index);
@@ -488,7 +519,7 @@ impl SimRunner {
                 self.kicks_hit += u64::from(hit);
             }
         }
-        Ok((record, truth))
+        Ok(Some((record, truth)))
     }
 
     fn echo(&mut self, record: &CycleRecord) {
@@ -528,14 +559,22 @@ impl SimRunner {
         let period = Duration::from_millis(self.config.controller.period_ms);
         let cycles =
             (self.config.seconds * 1000.0 / self.config.controller.period_ms as f64).round() as u64;
-        for k in 0..cycles {
+        let mut done = 0;
+        let mut due = self.started;
+        while done < cycles {
             if crate::interrupt::requested() {
                 break;
             }
-            let (record, truth) = self.step()?;
+            let Some((record, truth)) = self.try_step()? else {
+                // Held by the debugger: time runs, the world does not.
+                due = Instant::now() + period;
+                self.idle_until(due);
+                continue;
+            };
+            done += 1;
             observe(&record, &truth);
             if self.config.realtime {
-                let due = self.started + period * (k as u32 + 1);
+                due += period;
                 self.idle_until(due);
             }
         }

@@ -537,6 +537,23 @@ impl Client {
         Self::ack(m)
     }
 
+    /// A debugger command; the robot's debugger state after it (a step
+    /// is answered once its cycles have run: give `timeout` room for them).
+    pub fn debug(
+        &mut self,
+        command: protocol::debug::DebugCommand,
+        timeout: Duration,
+    ) -> Result<protocol::debug::DebugState, LinkError> {
+        match self.request(
+            "debug",
+            |request| s2r::Message::Debug { request, command },
+            timeout,
+        )? {
+            r2s::Message::DebugState { state, .. } => Ok(*state),
+            other => Err(LinkError::Unexpected(format!("{other:?}"))),
+        }
+    }
+
     /// Round-trip time of a ping.
     pub fn ping(&mut self, timeout: Duration) -> Result<Duration, LinkError> {
         let start = Instant::now();

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use protocol::debug::DebugCommand;
 
 use robot_cmd::{TIMEOUT, connect, team_key};
 use studio::check::check_paths;
@@ -268,6 +269,65 @@ enum Command {
         #[arg(long, default_value_t = 10.0)]
         rate: f64,
     },
+    /// Set breakpoints, let the robot run until one stops it, and print
+    /// where it stopped (exit status 1 when none does within --timeout).
+    Debug {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Stop on entering a state: a path or a prefix of whole segments
+        /// (Attacker/Score stops in Attacker/Score/Align).
+        #[arg(long = "break-state", value_name = "PATH")]
+        states: Vec<String>,
+        /// Stop on a transition, MACHINE/NAME; add :tested, :true or
+        /// :false to stop when it is tested (default: when it fires).
+        #[arg(long = "break-transition", value_name = "MACHINE/NAME[:WHEN]")]
+        transitions: Vec<String>,
+        /// Stop on a script error.
+        #[arg(long)]
+        break_error: bool,
+        /// Each breakpoint stops the robot once, then turns itself off.
+        #[arg(long)]
+        once: bool,
+        /// Seconds to wait for a stop.
+        #[arg(long, default_value_t = 30.0)]
+        timeout: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run a paused (or running) robot exactly N cycles, then pause it and
+    /// print where it is (a simulation's world steps with it).
+    Step {
+        #[command(flatten)]
+        robot: RobotArgs,
+        #[arg(long, default_value_t = 1)]
+        cycles: u32,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Let a paused robot run on (until a breakpoint).
+    Continue {
+        #[command(flatten)]
+        robot: RobotArgs,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Pause the robot at its next cycle boundary (zero walk, no kick)
+    /// and print where it is.
+    Pause {
+        #[command(flatten)]
+        robot: RobotArgs,
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the robot's breakpoints with their hit counts, or clear them.
+    Breakpoints {
+        #[command(flatten)]
+        robot: RobotArgs,
+        #[arg(long)]
+        clear: bool,
+        #[arg(long)]
+        json: bool,
+    },
     /// Record the telemetry of one or more robots to one MCAP file.
     Record {
         /// A robot, HOST:PORT (repeat for several; one file, a channel each).
@@ -311,16 +371,12 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
             robot,
             name,
             output,
-        } => {
-            let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
-            let source = c.pull(&name, TIMEOUT)?;
-            match output {
-                Some(path) => std::fs::write(&path, source)
-                    .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?,
-                None => print!("{}", terminal::text(&source)),
-            }
-            Ok(())
-        }
+        } => robot_cmd::pull(
+            &robot.robot,
+            team_key(robot.key_file.as_deref())?,
+            &name,
+            output.as_deref(),
+        ),
         Command::Ls { robot } => {
             let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
             for s in c.list(TIMEOUT)? {
@@ -394,7 +450,75 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
             eprintln!("{n} messages recorded to {}", output.display());
             Ok(())
         }
+        c @ (Command::Debug { .. }
+        | Command::Step { .. }
+        | Command::Continue { .. }
+        | Command::Pause { .. }
+        | Command::Breakpoints { .. }) => debug_command(c),
         Command::Gen { .. } | Command::Check { .. } => Ok(()),
+    }
+}
+
+/// The debugger's commands: `debug`, `step`, `continue`, `pause`,
+/// `breakpoints`.
+fn debug_command(command: Command) -> anyhow::Result<()> {
+    match command {
+        Command::Debug {
+            robot,
+            states,
+            transitions,
+            break_error,
+            once,
+            timeout,
+            json,
+        } => {
+            if !(timeout > 0.0 && timeout.is_finite()) {
+                anyhow::bail!("--timeout must be a positive number of seconds");
+            }
+            let breakpoints = robot_cmd::breakpoints_of(&states, &transitions, break_error, once);
+            let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
+            if let Err(e) = runtime::interrupt::install() {
+                eprintln!("studio: cannot catch Ctrl+C ({e}); it ends the wait at once");
+            }
+            robot_cmd::debug(
+                &mut c,
+                breakpoints,
+                std::time::Duration::from_secs_f64(timeout),
+                json,
+            )
+        }
+        Command::Step {
+            robot,
+            cycles,
+            json,
+        } => {
+            let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
+            let state = c.debug(
+                DebugCommand::Step { cycles },
+                robot_cmd::step_timeout(cycles),
+            )?;
+            robot_cmd::print_state(&state, json)
+        }
+        Command::Continue { robot, json } => {
+            let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
+            robot_cmd::print_state(&c.debug(DebugCommand::Continue, TIMEOUT)?, json)
+        }
+        Command::Pause { robot, json } => {
+            let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
+            robot_cmd::print_state(&c.debug(DebugCommand::Pause, TIMEOUT)?, json)
+        }
+        Command::Breakpoints { robot, clear, json } => {
+            let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
+            let command = if clear {
+                DebugCommand::SetBreakpoints {
+                    breakpoints: Vec::new(),
+                }
+            } else {
+                DebugCommand::Status
+            };
+            robot_cmd::print_state(&c.debug(command, TIMEOUT)?, json)
+        }
+        _ => Ok(()),
     }
 }
 
@@ -412,6 +536,11 @@ fn main() -> ExitCode {
         | Command::Hfsm { .. }
         | Command::Stop { .. }
         | Command::Watch { .. }
+        | Command::Debug { .. }
+        | Command::Step { .. }
+        | Command::Continue { .. }
+        | Command::Pause { .. }
+        | Command::Breakpoints { .. }
         | Command::Record { .. }) => match robot_command(c) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {

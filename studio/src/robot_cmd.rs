@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
 use protocol::TeamKey;
+use protocol::debug::{Breakpoint, BreakpointKind, DebugCommand, DebugState, TransitionWhen};
 use protocol::studio_to_robot::{Include, ScriptKind};
 use protocol::telemetry::TelemetryView;
 use runtime::hfsm::Severity;
@@ -278,4 +279,125 @@ pub fn record(
     let n = rec.messages;
     rec.finish()?;
     Ok(n)
+}
+
+/// `studio pull`: the robot's source of a script, to `output` exactly or
+/// to the terminal with control characters escaped.
+pub fn pull(
+    robot: &str,
+    key: Option<TeamKey>,
+    name: &str,
+    output: Option<&Path>,
+) -> anyhow::Result<()> {
+    let mut c = connect(robot, key)?;
+    let source = c.pull(name, TIMEOUT)?;
+    match output {
+        Some(path) => std::fs::write(path, source)
+            .with_context(|| format!("cannot write {}", path.display()))?,
+        None => print!("{}", terminal::text(&source)),
+    }
+    Ok(())
+}
+
+/// The breakpoints of `studio debug`'s flags.
+pub fn breakpoints_of(
+    states: &[String],
+    transitions: &[String],
+    on_error: bool,
+    once: bool,
+) -> Vec<Breakpoint> {
+    let with = |kind| Breakpoint {
+        once,
+        ..Breakpoint::new(kind)
+    };
+    states
+        .iter()
+        .map(|path| with(BreakpointKind::State { path: path.clone() }))
+        .chain(transitions.iter().map(|t| {
+            // MACHINE/NAME[:fired|tested|true|false]
+            let (name, when) = match t.rsplit_once(':') {
+                Some((n, "tested")) => (n, TransitionWhen::Tested),
+                Some((n, "true")) => (n, TransitionWhen::True),
+                Some((n, "false")) => (n, TransitionWhen::False),
+                Some((n, "fired")) => (n, TransitionWhen::Fired),
+                _ => (t.as_str(), TransitionWhen::Fired),
+            };
+            with(BreakpointKind::Transition {
+                transition: name.to_owned(),
+                when,
+            })
+        }))
+        .chain(on_error.then(|| with(BreakpointKind::Error)))
+        .collect()
+}
+
+/// Print a debugger state: one JSON line, or a line for people.
+pub fn print_state(state: &DebugState, json: bool) -> anyhow::Result<()> {
+    if json {
+        println!("{}", serde_json::to_string(state)?);
+        return Ok(());
+    }
+    let what = match &state.reason {
+        Some(r) => format!("paused ({}): {}", r.kind, r.detail),
+        None if state.paused => "paused".to_owned(),
+        None => "running".to_owned(),
+    };
+    println!(
+        "{} at cycle {} (t {:.1} s), HFSM {}, behavior {}",
+        terminal::line(&what),
+        state.cycle,
+        state.t_ms as f64 / 1000.0,
+        terminal::line(state.hfsm_path.as_deref().unwrap_or("-")),
+        terminal::line(if state.behavior.is_empty() {
+            "-"
+        } else {
+            &state.behavior
+        }),
+    );
+    for (i, b) in state.breakpoints.iter().enumerate() {
+        println!(
+            "  breakpoint {}: {}{}{}, {} hit(s)",
+            i + 1,
+            terminal::line(&b.breakpoint.describe()),
+            if b.breakpoint.once { ", once" } else { "" },
+            if b.breakpoint.enabled { "" } else { " (off)" },
+            b.hits
+        );
+    }
+    Ok(())
+}
+
+/// `studio debug`: set the breakpoints, let the robot run, wait until it
+/// pauses (an error after `timeout`), and print where it stopped.
+pub fn debug(
+    c: &mut Client,
+    breakpoints: Vec<Breakpoint>,
+    timeout: Duration,
+    json: bool,
+) -> anyhow::Result<()> {
+    if breakpoints.is_empty() {
+        bail!("no breakpoint: give --break-state, --break-transition or --break-error");
+    }
+    c.debug(DebugCommand::SetBreakpoints { breakpoints }, TIMEOUT)?;
+    c.debug(DebugCommand::Continue, TIMEOUT)?;
+    let until = Instant::now() + timeout;
+    loop {
+        let state = c.debug(DebugCommand::Status, TIMEOUT)?;
+        if state.paused {
+            return print_state(&state, json);
+        }
+        if Instant::now() >= until || runtime::interrupt::requested() {
+            bail!(
+                "no breakpoint hit within {:.0} s (the robot runs on, breakpoints set; `studio breakpoints --clear` removes them)",
+                timeout.as_secs_f64()
+            );
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// How long a step of `cycles` may take to be answered (100 ms cycles,
+/// and room for a slow robot).
+pub fn step_timeout(cycles: u32) -> Duration {
+    TIMEOUT + Duration::from_millis(100) * cycles.saturating_mul(2)
 }

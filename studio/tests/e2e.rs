@@ -536,3 +536,66 @@ fn a_killed_recorder_loses_at_most_its_last_seconds() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn studio_debug_stops_at_a_state_and_step_moves_exactly_n_cycles() {
+    let (root, _project, robot, _process) = robot_with_project("debug");
+    let out = studio_out(
+        &[
+            "debug",
+            "--robot",
+            &robot,
+            "--break-state",
+            "Attacker/GoToBall",
+            "--timeout",
+            "30",
+            "--json",
+        ],
+        &[],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let paused: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(paused["paused"], true);
+    assert_eq!(paused["reason"]["kind"], "state");
+    assert_eq!(paused["hfsm_path"], "Attacker/GoToBall");
+    assert!(paused["lps"]["BALL"]["rho"].is_number());
+    assert_eq!(paused["commanded"]["vlin"], 0.0);
+    let cycle = paused["cycle"].as_u64().unwrap();
+    let clear = studio_out(
+        &["breakpoints", "--robot", &robot, "--clear", "--json"],
+        &[],
+    );
+    assert!(clear.status.success());
+    let step = studio_out(&["step", "--robot", &robot, "--cycles", "4", "--json"], &[]);
+    assert!(
+        step.status.success(),
+        "{}",
+        String::from_utf8_lossy(&step.stderr)
+    );
+    let stepped: serde_json::Value = serde_json::from_slice(&step.stdout).unwrap();
+    assert_eq!(stepped["cycle"].as_u64(), Some(cycle + 4));
+    assert_eq!(stepped["reason"]["kind"], "step");
+    // A state the robot never enters: exit status 1 after the timeout,
+    // with a reason on stderr.
+    let cont = studio_out(&["continue", "--robot", &robot], &[]);
+    assert!(cont.status.success());
+    let never = studio_out(
+        &[
+            "debug",
+            "--robot",
+            &robot,
+            "--break-state",
+            "Nowhere",
+            "--timeout",
+            "1",
+        ],
+        &[],
+    );
+    assert_eq!(never.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&never.stderr).contains("no breakpoint hit within 1 s"));
+    let _ = std::fs::remove_dir_all(root);
+}

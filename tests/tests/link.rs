@@ -299,7 +299,7 @@ fn a_flood_of_random_datagrams_changes_nothing_but_the_counters() {
     let start = Instant::now();
     let mut header = Vec::new();
     header.extend_from_slice(b"TCSP");
-    header.push(protocol::VERSION);
+    header.push(protocol::ENVELOPE_VERSION);
     for k in 0..100_000u32 {
         let n = rng.index(1400);
         let mut d: Vec<u8> = (0..n).map(|_| rng.next_u64() as u8).collect();
@@ -342,30 +342,36 @@ fn a_flood_of_random_datagrams_changes_nothing_but_the_counters() {
 #[test]
 fn an_incompatible_studio_is_refused_with_a_clear_message() {
     let robot = RobotThread::start("version", "lookball", None);
-    let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
-    s.set_read_timeout(Some(Duration::from_secs(2))).unwrap();
-    let mut sealer = protocol::Sealer::new(None);
-    let hello = protocol::studio_to_robot::encode(&protocol::studio_to_robot::Message::Hello {
-        version: 9,
-        client: "old".into(),
-        nonce: 42,
-    })
-    .expect("a message encodes");
-    s.send_to(
-        &sealer.seal(protocol::Kind::Message, 0, &hello).unwrap(),
-        robot.addr,
-    )
-    .unwrap();
-    let mut buf = [0u8; 2048];
-    let n = s.recv(&mut buf).unwrap();
-    let opener = protocol::Opener::new(None);
-    let opened = opener.open(&buf[..n]).unwrap();
-    assert_eq!(opened.session, 42, "sealed with the studio's nonce");
-    match protocol::robot_to_studio::decode(&opened.payload).unwrap() {
-        protocol::robot_to_studio::Message::Refused { reason } => {
-            assert!(reason.contains("version 9"), "{reason}");
+    // The studio of the version before the debugger, and one from the future.
+    for version in [protocol::VERSION - 1, 9] {
+        let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+        s.set_read_timeout(Some(Duration::from_secs(2))).unwrap();
+        let mut sealer = protocol::Sealer::new(None);
+        let hello = protocol::studio_to_robot::encode(&protocol::studio_to_robot::Message::Hello {
+            version,
+            client: "old".into(),
+            nonce: 42,
+        })
+        .expect("a message encodes");
+        s.send_to(
+            &sealer.seal(protocol::Kind::Message, 0, &hello).unwrap(),
+            robot.addr,
+        )
+        .unwrap();
+        let mut buf = [0u8; 2048];
+        let n = s.recv(&mut buf).unwrap();
+        // The datagram layout is the one every version reads.
+        assert_eq!(buf[4], protocol::ENVELOPE_VERSION);
+        let opener = protocol::Opener::new(None);
+        let opened = opener.open(&buf[..n]).unwrap();
+        assert_eq!(opened.session, 42, "sealed with the studio's nonce");
+        match protocol::robot_to_studio::decode(&opened.payload).unwrap() {
+            protocol::robot_to_studio::Message::Refused { reason } => {
+                assert!(reason.contains(&format!("version {version}")), "{reason}");
+                assert!(reason.contains("update one of them"), "{reason}");
+            }
+            other => panic!("{other:?}"),
         }
-        other => panic!("{other:?}"),
     }
 }
 

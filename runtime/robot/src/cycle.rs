@@ -591,3 +591,42 @@ impl Controller {
         }
     }
 }
+
+/// A record of nothing, for tests of what reads records.
+#[cfg(test)]
+pub(crate) mod tests_support {
+    use super::{BallEntry, BallVelEntry, CycleRecord};
+
+    pub fn empty_record() -> CycleRecord {
+        CycleRecord {
+            cycle: 0,
+            t_ms: 0,
+            behavior: String::new(),
+            hfsm_path: None,
+            hfsm_transitions: Vec::new(),
+            game_state: crate::game::RobotState::default(),
+            role: crate::role::Role::Attacker,
+            lps: Vec::new(),
+            fixation: None,
+            scanning: false,
+            head_pan: 0.0,
+            gs: crate::gm::GsView::default(),
+            ball: BallEntry {
+                x: 0.0,
+                y: 0.0,
+                quality: 0.0,
+                source: crate::gm::BallSource::None,
+            },
+            ball_vel: BallVelEntry { vx: 0.0, vy: 0.0 },
+            setpoints: crate::cm::SetPoints::default(),
+            applied: crate::cm::Applied::default(),
+            errors: Vec::new(),
+            script_events: Vec::new(),
+            log: Vec::new(),
+            hbm: None,
+            lua_instructions: 0,
+            cycle_us: 0,
+            team: None,
+        }
+    }
+}

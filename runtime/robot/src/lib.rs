@@ -15,6 +15,7 @@ pub use tc_base::{body, field, fsutil, game, geometry, objects, rng, role};
 
 pub mod cm;
 pub mod cycle;
+pub mod debug;
 pub mod gamecontroller;
 pub mod gm;
 pub mod hbm;

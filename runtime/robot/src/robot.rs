@@ -12,18 +12,24 @@
 //! 4. the control cycle against the body;
 //! 5. the `RGrt` status to the `GameController` (once a second);
 //! 6. the team message out;
-//! 7. telemetry (with the simulator's truth, rounded, when there is one)
+//! 7. the debugger sees the cycle's record: a breakpoint hit or the end
+//!    of a step pauses the robot, which then holds its body still (zero
+//!    walk, no kick) and runs no cycle until a studio says continue or
+//!    step (see [`crate::debug`]);
+//! 8. telemetry (with the simulator's truth, rounded, when there is one)
 //!    and log lines to the studios — the same error every cycle at most
 //!    once a second.
 
 use std::time::Instant;
 
 use protocol::robot_to_studio::{LogLevel, Rejection};
+use protocol::telemetry::TelemetryFrame;
 
-use crate::body::Body;
+use crate::body::{Actuation, Body};
 use crate::cycle::{Controller, CycleRecord};
+use crate::debug::{Answer, Debugger};
 use crate::gamecontroller::{GcReceiver, ReturnData};
-use crate::link::{CommandKind, RobotLink};
+use crate::link::{CommandKind, RobotLink, Ticket};
 use crate::objects::ObjectId;
 use crate::rng::Rng;
 use crate::tcm::TcmConfig;
@@ -48,6 +54,14 @@ pub struct Robot {
     loss: Option<Loss>,
     /// The error line last sent to the studios, and when (robot ms).
     last_logged_error: Option<(String, u64)>,
+    debugger: Debugger,
+    /// A step command answered once its cycles have run.
+    owed_step: Option<Ticket>,
+    /// The last telemetry frame (the debugger answers from it; a paused
+    /// robot sends it again).
+    last_frame: Option<TelemetryFrame>,
+    /// What a paused robot commands: no walk, no kick, the head where it was.
+    hold: Actuation,
 }
 
 impl Robot {
@@ -59,7 +73,37 @@ impl Robot {
             team: None,
             loss: None,
             last_logged_error: None,
+            debugger: Debugger::default(),
+            owed_step: None,
+            last_frame: None,
+            hold: Actuation::default(),
         }
+    }
+
+    /// Whether the debugger holds the robot (it runs no cycle).
+    pub fn is_paused(&self) -> bool {
+        self.debugger.is_paused()
+    }
+
+    pub fn debugger(&self) -> &Debugger {
+        &self.debugger
+    }
+
+    /// While paused: carry out the studios' commands and keep the body
+    /// still; the last frame goes out again, marked paused. Returns
+    /// whether the robot is still paused.
+    pub fn hold(&mut self, body: &mut dyn Body) -> bool {
+        self.serve_commands();
+        if !self.is_paused() {
+            return false;
+        }
+        body.actuate(&self.hold);
+        if let (Some(link), Some(frame)) = (&self.link, &self.last_frame) {
+            let mut f = frame.clone();
+            f.paused = self.debugger.pause_detail().map(str::to_owned);
+            link.publish(f);
+        }
+        true
     }
 
     /// Serve studios through `link`.
@@ -113,15 +157,50 @@ impl Robot {
     pub fn serve_commands(&mut self) {
         let Some(link) = &mut self.link else { return };
         while let Some(cmd) = link.try_command() {
-            let result = apply_command(&mut self.controller, cmd.kind);
-            link.reply(cmd.ticket, result);
+            let CommandKind::Debug(command) = cmd.kind else {
+                let result = apply_command(&mut self.controller, cmd.kind);
+                link.reply(cmd.ticket, result);
+                continue;
+            };
+            let was_stepping = self.debugger.is_stepping();
+            match self.debugger.command(command) {
+                Ok(Answer::AfterStep) => {
+                    // A step that replaces a step answers the first one now.
+                    if let Some(t) = self.owed_step.replace(cmd.ticket) {
+                        link.reply_debug(t, Ok(self.debugger.state(self.last_frame.as_ref())));
+                    }
+                }
+                Ok(Answer::Now) => {
+                    let state = self.debugger.state(self.last_frame.as_ref());
+                    if was_stepping
+                        && !self.debugger.is_stepping()
+                        && let Some(t) = self.owed_step.take()
+                    {
+                        link.reply_debug(t, Ok(state.clone()));
+                    }
+                    link.reply_debug(cmd.ticket, Ok(state));
+                }
+                Err(message) => link.reply_debug(
+                    cmd.ticket,
+                    Err(Rejection {
+                        file: None,
+                        line: None,
+                        column: None,
+                        message,
+                    }),
+                ),
+            }
         }
     }
 
     /// One tick against `body` (see the module's steps). `truth` is the
     /// simulator's ground truth when the cycle senses, if there is one.
-    pub fn tick(&mut self, body: &mut dyn Body, truth: Option<GroundTruth>) -> CycleRecord {
-        self.serve_commands();
+    /// None when the robot is paused: it ran no cycle and held the body
+    /// still (its harness holds the world too).
+    pub fn tick(&mut self, body: &mut dyn Body, truth: Option<GroundTruth>) -> Option<CycleRecord> {
+        if self.hold(body) {
+            return None;
+        }
         let now = Instant::now();
         if let Some(gc) = &mut self.gc {
             gc.poll(now);
@@ -149,8 +228,22 @@ impl Robot {
         {
             socket.send(&m);
         }
+        if self.debugger.after_cycle(&record) {
+            // Stop now: zero walk, no kick, before anything else moves.
+            self.hold = Actuation {
+                head_pan: record.head_pan.to_radians(),
+                ..Actuation::default()
+            };
+            body.actuate(&self.hold);
+        }
         self.publish(&record, truth);
-        record
+        if !self.debugger.is_stepping()
+            && let (Some(t), Some(link)) = (self.owed_step, &self.link)
+        {
+            self.owed_step = None;
+            link.reply_debug(t, Ok(self.debugger.state(self.last_frame.as_ref())));
+        }
+        Some(record)
     }
 
     /// The robot's `RGrt` status (the receiver sends it once a second).
@@ -190,6 +283,8 @@ impl Robot {
             self.controller.stopped(),
         );
         frame.truth = truth.map(|t| t.map(protocol::telemetry::round1));
+        frame.paused = self.debugger.pause_detail().map(str::to_owned);
+        self.last_frame = Some(frame.clone());
         link.publish(frame);
         let mut lines = crate::link::frame::log_lines(record);
         // The same error every cycle is sent once a second.
@@ -281,6 +376,9 @@ pub fn apply_command(controller: &mut Controller, cmd: CommandKind) -> Result<St
             controller.set_stopped(true);
             Ok("stopped: set-points zero until a run command".into())
         }
+        CommandKind::Debug(_) => Err(refuse(
+            "debug commands are carried out by the robot's debugger".into(),
+        )),
     }
 }
 

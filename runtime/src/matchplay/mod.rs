@@ -107,8 +107,9 @@ impl Player {
             sense: Some(sense),
             actuation: Actuation::default(),
         };
-        let record = self.robot.tick(&mut body, Some(truth));
-        self.cycle_us.push(record.cycle_us);
+        if let Some(record) = self.robot.tick(&mut body, Some(truth)) {
+            self.cycle_us.push(record.cycle_us);
+        }
         body.actuation
     }
 
@@ -408,8 +409,21 @@ impl Match {
             .collect()
     }
 
-    /// One control cycle of every robot, then physics for one period.
-    pub fn step(&mut self) {
+    /// One control cycle of every robot, then physics for one period —
+    /// unless the debugger holds a robot: then the whole match (every
+    /// robot, the ball, the referee and its clock) waits, and only the
+    /// studios' commands are carried out. False when it waited.
+    pub fn step(&mut self) -> bool {
+        for p in &mut self.players {
+            p.robot.serve_commands();
+        }
+        if self.players.iter().any(|p| p.robot.is_paused()) {
+            for p in &mut self.players {
+                let mut body = self.world.body(p.world_index);
+                p.robot.hold(&mut body);
+            }
+            return false;
+        }
         if self.cycles.is_multiple_of(GC_EVERY) {
             // The GameController counts the team messages it hears.
             let sent = |team: Team| -> u64 {
@@ -464,6 +478,7 @@ impl Match {
             }
         }
         self.cycles += 1;
+        true
     }
 
     fn ball_in_team_frame(&self, team: Team) -> crate::geometry::Point<crate::geometry::Field> {
@@ -605,13 +620,18 @@ impl Match {
         // Playing time plus kick-offs, the break and a goal every 20 s at
         // most: a bound, in case a referee never ends the game.
         let cap = ((self.config.minutes * 60.0 * 3.0 + 120.0) * 1000.0 / PERIOD_MS as f64) as u64;
-        let start = Instant::now();
-        let mut k = 0u32;
-        while !self.world.referee.over && u64::from(k) < cap && !crate::interrupt::requested() {
-            self.step();
+        let mut next = Instant::now();
+        let mut k = 0u64;
+        while !self.world.referee.over && k < cap && !crate::interrupt::requested() {
+            if !self.step() {
+                // Held by the debugger: time runs, the match does not.
+                std::thread::sleep(Duration::from_millis(2));
+                next = Instant::now();
+                continue;
+            }
             k += 1;
             if self.config.realtime {
-                let next = start + period * k;
+                next += period;
                 if let Some(wait) = next.checked_duration_since(Instant::now()) {
                     std::thread::sleep(wait);
                 }

@@ -458,6 +458,10 @@ impl Endpoint {
             s2r::Message::Stop { request } => {
                 self.command(from, sender, request, CommandKind::Stop).await;
             }
+            s2r::Message::Debug { request, command } => {
+                self.command(from, sender, request, CommandKind::Debug(command))
+                    .await;
+            }
             _ => {
                 self.stats.malformed.fetch_add(1, Ordering::Relaxed);
             }
@@ -574,9 +578,13 @@ impl Endpoint {
                 let key = (ticket.sender, ticket.request);
                 self.pending.remove(&key);
                 let m = match result {
-                    Ok(message) => r2s::Message::Ack {
+                    Ok(super::ReplyBody::Text(message)) => r2s::Message::Ack {
                         request: ticket.request,
                         message,
+                    },
+                    Ok(super::ReplyBody::Debug(state)) => r2s::Message::DebugState {
+                        request: ticket.request,
+                        state,
                     },
                     Err(rejection) => r2s::Message::Reject {
                         request: ticket.request,

@@ -101,6 +101,7 @@ pub fn frame(
         errs: script_errors,
         lua: record.lua_instructions,
         stopped,
+        paused: None,
         drops: 0,
         truth: None,
     }

@@ -48,6 +48,16 @@ pub enum CommandKind {
     RunBehavior(String),
     RunHfsm(String),
     Stop,
+    Debug(protocol::debug::DebugCommand),
+}
+
+/// What a command is answered with.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ReplyBody {
+    /// An acknowledgement in words.
+    Text(String),
+    /// The debugger's state.
+    Debug(Box<protocol::debug::DebugState>),
 }
 
 /// Who to answer.
@@ -102,7 +112,7 @@ pub(crate) struct Shared {
 }
 
 pub(crate) enum Outbound {
-    Reply(Ticket, Result<String, Rejection>),
+    Reply(Ticket, Result<ReplyBody, Rejection>),
     Telemetry(Box<TelemetryFrame>),
     Log(Vec<LogLine>),
 }
@@ -185,8 +195,22 @@ impl RobotLink {
 
     /// Answer a command.
     pub fn reply(&self, ticket: Ticket, result: Result<String, Rejection>) {
+        self.answer(ticket, result.map(ReplyBody::Text));
+    }
+
+    /// Answer a debug command with the debugger's state.
+    pub fn reply_debug(
+        &self,
+        ticket: Ticket,
+        result: Result<protocol::debug::DebugState, Rejection>,
+    ) {
+        self.answer(ticket, result.map(|s| ReplyBody::Debug(Box::new(s))));
+    }
+
+    fn answer(&self, ticket: Ticket, result: Result<ReplyBody, Rejection>) {
         // A reply must not be lost to a full queue: it is small and rare, so
-        // it may wait for room (the endpoint drains the queue continuously).
+        // it may wait for room (the endpoint drains the queue continuously);
+        // an error here means the endpoint is gone, and the studio with it.
         if let Err(mpsc::error::TrySendError::Full(o)) =
             self.outbound.try_send(Outbound::Reply(ticket, result))
         {

@@ -1,0 +1,393 @@
+//! The robot's debugger: breakpoints checked after every cycle, and
+//! pause / step / continue at cycle granularity.
+//!
+//! [`Debugger`] is owned by the [`crate::robot::Robot`]; it sees each
+//! cycle's record after the cycle and decides whether the robot goes on.
+//! A paused robot runs no cycle: its harness holds the body still (zero
+//! walk, no kick — a real robot must not keep walking on its last
+//! set-point) and, in a simulation, holds the world too, so stepping is
+//! exact. Checking costs nothing while no breakpoint is set and nothing
+//! is stepping.
+
+use protocol::debug::{
+    Breakpoint, BreakpointKind, BreakpointStatus, DebugCommand, DebugState, GsSnapshot,
+    LpoSnapshot, MAX_BREAKPOINTS, MAX_STEP, PauseReason, SetpointSnapshot, TransitionWhen,
+};
+use protocol::telemetry::{OBJECTS, TelemetryFrame};
+
+use crate::cycle::CycleRecord;
+
+/// Where the debugger is.
+#[derive(Debug, Clone, PartialEq)]
+enum Run {
+    Running,
+    /// `left` more cycles, then pause.
+    Stepping {
+        left: u32,
+    },
+    Paused(PauseReason),
+}
+
+/// A debug command's outcome: answer now, or once the step has run.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Answer {
+    Now,
+    AfterStep,
+}
+
+#[derive(Debug)]
+pub struct Debugger {
+    breakpoints: Vec<BreakpointStatus>,
+    run: Run,
+    /// The HFSM path of the cycle before (for "entered").
+    previous_path: Option<String>,
+}
+
+impl Default for Debugger {
+    fn default() -> Self {
+        Self {
+            breakpoints: Vec::new(),
+            run: Run::Running,
+            previous_path: None,
+        }
+    }
+}
+
+/// `path` is `prefix` or below it, by whole segments.
+fn path_under(path: &str, prefix: &str) -> bool {
+    let prefix = prefix.trim_end_matches('/');
+    path == prefix
+        || path
+            .strip_prefix(prefix)
+            .is_some_and(|rest| rest.starts_with('/'))
+}
+
+impl Debugger {
+    pub fn is_paused(&self) -> bool {
+        matches!(self.run, Run::Paused(_))
+    }
+
+    /// Why it is paused, in words.
+    pub fn pause_detail(&self) -> Option<&str> {
+        match &self.run {
+            Run::Paused(r) => Some(&r.detail),
+            _ => None,
+        }
+    }
+
+    /// Whether a step is under way (its answer is still owed).
+    pub fn is_stepping(&self) -> bool {
+        matches!(self.run, Run::Stepping { .. })
+    }
+
+    /// Carry out a command; whether to answer it now or after the step.
+    pub fn command(&mut self, command: DebugCommand) -> Result<Answer, String> {
+        match command {
+            DebugCommand::SetBreakpoints { breakpoints } => {
+                if breakpoints.len() > MAX_BREAKPOINTS {
+                    return Err(format!(
+                        "{} breakpoints: a robot keeps at most {MAX_BREAKPOINTS}",
+                        breakpoints.len()
+                    ));
+                }
+                for (i, b) in breakpoints.iter().enumerate() {
+                    b.check()
+                        .map_err(|e| format!("breakpoint {}: {e}", i + 1))?;
+                }
+                self.breakpoints = breakpoints
+                    .into_iter()
+                    .map(|breakpoint| BreakpointStatus {
+                        breakpoint,
+                        hits: 0,
+                    })
+                    .collect();
+                Ok(Answer::Now)
+            }
+            DebugCommand::Pause => {
+                if !self.is_paused() {
+                    self.run = Run::Paused(PauseReason {
+                        kind: "pause".into(),
+                        breakpoint: None,
+                        detail: "paused by the studio".into(),
+                    });
+                }
+                Ok(Answer::Now)
+            }
+            DebugCommand::Step { cycles } => {
+                if cycles == 0 || cycles > MAX_STEP {
+                    return Err(format!("step {cycles} cycles: give 1 to {MAX_STEP}"));
+                }
+                self.run = Run::Stepping { left: cycles };
+                Ok(Answer::AfterStep)
+            }
+            DebugCommand::Continue => {
+                self.run = Run::Running;
+                Ok(Answer::Now)
+            }
+            DebugCommand::Status => Ok(Answer::Now),
+        }
+    }
+
+    /// After a cycle: count a step down, check the breakpoints; true when
+    /// the robot pauses now.
+    pub fn after_cycle(&mut self, record: &CycleRecord) -> bool {
+        let path = record.hfsm_path.as_deref();
+        let entered = path.filter(|p| self.previous_path.as_deref() != Some(*p));
+        let hit = if self.breakpoints.is_empty() {
+            None
+        } else {
+            self.check(record, entered)
+        };
+        if self.previous_path.as_deref() != path {
+            self.previous_path = path.map(str::to_owned);
+        }
+        if let Some(reason) = hit {
+            self.run = Run::Paused(reason);
+            return true;
+        }
+        if let Run::Stepping { left } = &mut self.run {
+            *left -= 1;
+            if *left == 0 {
+                self.run = Run::Paused(PauseReason {
+                    kind: "step".into(),
+                    breakpoint: None,
+                    detail: format!("stepped to cycle {}", record.cycle),
+                });
+                return true;
+            }
+        }
+        false
+    }
+
+    /// The first enabled breakpoint this cycle hits, counted.
+    fn check(&mut self, record: &CycleRecord, entered: Option<&str>) -> Option<PauseReason> {
+        for (i, b) in self.breakpoints.iter_mut().enumerate() {
+            if !b.breakpoint.enabled {
+                continue;
+            }
+            let (kind, detail) = match &b.breakpoint.kind {
+                BreakpointKind::State { path } => match entered {
+                    Some(p) if path_under(p, path) => ("state", format!("entered {p}")),
+                    _ => continue,
+                },
+                BreakpointKind::Transition { transition, when } => {
+                    let Some(t) = record.hfsm_transitions.iter().find(|t| {
+                        transition
+                            .split_once('/')
+                            .is_some_and(|(m, n)| t.machine == m && t.name == n)
+                    }) else {
+                        continue;
+                    };
+                    let stops = match when {
+                        TransitionWhen::Fired | TransitionWhen::True => t.result,
+                        TransitionWhen::Tested => true,
+                        TransitionWhen::False => !t.result,
+                    };
+                    if !stops {
+                        continue;
+                    }
+                    let what = if t.result { "fired" } else { "tested false" };
+                    (
+                        "transition",
+                        format!("{transition} {what} ({} → {})", t.from, t.to),
+                    )
+                }
+                BreakpointKind::Error => match record.errors.first() {
+                    Some(e) => ("error", format!("script error: {e}")),
+                    None => continue,
+                },
+            };
+            b.hits += 1;
+            if b.breakpoint.once {
+                b.breakpoint.enabled = false;
+            }
+            return Some(PauseReason {
+                kind: kind.into(),
+                breakpoint: Some(i),
+                detail,
+            });
+        }
+        None
+    }
+
+    /// The state to answer with, from the robot's last telemetry frame.
+    pub fn state(&self, last: Option<&TelemetryFrame>) -> DebugState {
+        let f = last.cloned().unwrap_or_default();
+        let lps = OBJECTS
+            .iter()
+            .zip(&f.lps)
+            .map(|(name, o)| {
+                (
+                    (*name).to_owned(),
+                    LpoSnapshot {
+                        rho: o[0],
+                        theta: o[1],
+                        anchoring: o[2],
+                    },
+                )
+            })
+            .collect();
+        let setpoints = SetpointSnapshot {
+            vlin: f.sp[0],
+            vlat: f.sp[1],
+            vrot: f.sp[2],
+            kick: f.kick.clone(),
+        };
+        let commanded = if self.is_paused() {
+            SetpointSnapshot {
+                vlin: 0.0,
+                vlat: 0.0,
+                vrot: 0.0,
+                kick: None,
+            }
+        } else {
+            SetpointSnapshot {
+                vlin: f.app[0],
+                vlat: f.app[1],
+                vrot: f.app[2],
+                kick: f.kick.clone(),
+            }
+        };
+        DebugState {
+            paused: self.is_paused(),
+            reason: match &self.run {
+                Run::Paused(r) => Some(r.clone()),
+                _ => None,
+            },
+            cycle: f.cycle,
+            t_ms: f.t,
+            hfsm_path: f.path,
+            behavior: f.beh,
+            lps,
+            gs: GsSnapshot {
+                x: f.pose[0],
+                y: f.pose[1],
+                theta: f.pose[2],
+                quality: f.pose[3],
+                ball_x: f.ball[0],
+                ball_y: f.ball[1],
+                ball_quality: f.ball[2],
+            },
+            setpoints,
+            commanded,
+            breakpoints: self.breakpoints.clone(),
+        }
+    }
+
+    /// The breakpoints, with their hit counts.
+    pub fn breakpoints(&self) -> &[BreakpointStatus] {
+        &self.breakpoints
+    }
+}
+
+/// A breakpoint on entering `path`, for tests and callers.
+pub fn state_breakpoint(path: &str) -> Breakpoint {
+    Breakpoint::new(BreakpointKind::State { path: path.into() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hfsm::explain::TransitionTest;
+
+    fn record(cycle: u64, path: &str) -> CycleRecord {
+        let mut r = crate::cycle::tests_support::empty_record();
+        r.cycle = cycle;
+        r.hfsm_path = Some(path.into());
+        r
+    }
+
+    #[test]
+    fn a_state_breakpoint_stops_on_entering_by_whole_segments() {
+        let mut d = Debugger::default();
+        d.command(DebugCommand::SetBreakpoints {
+            breakpoints: vec![state_breakpoint("Attacker/Score")],
+        })
+        .unwrap();
+        assert!(!d.after_cycle(&record(1, "Attacker/Scored")));
+        assert!(d.after_cycle(&record(2, "Attacker/Score/Align")));
+        assert_eq!(
+            d.state(None).reason.unwrap().detail,
+            "entered Attacker/Score/Align"
+        );
+        d.command(DebugCommand::Continue).unwrap();
+        // Staying in the state is not entering it again; moving within is.
+        assert!(!d.after_cycle(&record(3, "Attacker/Score/Align")));
+        assert!(d.after_cycle(&record(4, "Attacker/Score/DoKick")));
+        assert_eq!(d.breakpoints()[0].hits, 2);
+    }
+
+    #[test]
+    fn a_step_pauses_after_exactly_its_cycles() {
+        let mut d = Debugger::default();
+        assert_eq!(
+            d.command(DebugCommand::Step { cycles: 3 }),
+            Ok(Answer::AfterStep)
+        );
+        assert!(!d.after_cycle(&record(10, "A")));
+        assert!(!d.after_cycle(&record(11, "A")));
+        assert!(d.after_cycle(&record(12, "A")));
+        assert!(d.is_paused());
+        assert!(d.command(DebugCommand::Step { cycles: 0 }).is_err());
+        assert!(
+            d.command(DebugCommand::Step {
+                cycles: MAX_STEP + 1
+            })
+            .is_err()
+        );
+    }
+
+    #[test]
+    fn transition_breakpoints_follow_their_when_and_once() {
+        let mut d = Debugger::default();
+        let mut b = Breakpoint::new(BreakpointKind::Transition {
+            transition: "Attacker/BallAhead".into(),
+            when: TransitionWhen::False,
+        });
+        b.once = true;
+        d.command(DebugCommand::SetBreakpoints {
+            breakpoints: vec![b],
+        })
+        .unwrap();
+        let mut r = record(1, "Attacker/FaceBall");
+        r.hfsm_transitions.push(TransitionTest {
+            level: 1,
+            machine: "Attacker".into(),
+            name: "BallAhead".into(),
+            from: "FaceBall".into(),
+            to: "GoToBall".into(),
+            result: true,
+        });
+        assert!(!d.after_cycle(&r), "it fired: not false");
+        r.hfsm_transitions[0].result = false;
+        r.cycle = 2;
+        assert!(d.after_cycle(&r));
+        d.command(DebugCommand::Continue).unwrap();
+        r.cycle = 3;
+        assert!(!d.after_cycle(&r), "once: disabled after its stop");
+        assert!(!d.breakpoints()[0].breakpoint.enabled);
+    }
+
+    #[test]
+    fn bad_breakpoint_lists_are_refused_whole() {
+        let mut d = Debugger::default();
+        let e = d
+            .command(DebugCommand::SetBreakpoints {
+                breakpoints: vec![
+                    state_breakpoint("A"),
+                    Breakpoint::new(BreakpointKind::Transition {
+                        transition: "NoMachine".into(),
+                        when: TransitionWhen::Fired,
+                    }),
+                ],
+            })
+            .unwrap_err();
+        assert!(e.starts_with("breakpoint 2:"), "{e}");
+        assert!(d.breakpoints().is_empty());
+        let many = vec![state_breakpoint("A"); MAX_BREAKPOINTS + 1];
+        assert!(
+            d.command(DebugCommand::SetBreakpoints { breakpoints: many })
+                .is_err()
+        );
+    }
+}

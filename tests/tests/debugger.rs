@@ -1,0 +1,329 @@
+//! The debugger on real robot runtimes over the real link: breakpoints,
+//! pause, step and continue, with the world held while a robot is paused.
+
+// Test code: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used)]
+
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, channel};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use protocol::debug::{Breakpoint, BreakpointKind, DebugCommand, DebugState, TransitionWhen};
+use protocol::studio_to_robot::ScriptKind;
+use runtime::body::Actuation;
+use runtime::cycle::ControllerConfig;
+use runtime::lua::LoadStrategy;
+use runtime::matchplay::{Match, MatchConfig};
+use runtime::runner::{SimRunConfig, SimRunner};
+use studio::link::Client;
+
+const T: Duration = Duration::from_secs(10);
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// A private copy of the workspace's behaviors (pushes write into it).
+fn behaviors(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("e2e-debug-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    runtime::embedded::copy_behaviors(&workspace().join("behaviors"), &dir).unwrap();
+    dir
+}
+
+/// What the world looked like after one pass of the runner's loop.
+#[derive(Debug, Clone, Copy)]
+struct Seen {
+    world_ms: u64,
+    command: Actuation,
+}
+
+/// A simulated robot running the attacker HFSM, stepped as fast as it
+/// goes on a thread; every pass reports the world's clock and what the
+/// body was last told.
+struct Rig {
+    addr: SocketAddr,
+    seen: Receiver<Seen>,
+    stop: Arc<AtomicBool>,
+}
+
+impl Rig {
+    fn start(tag: &str) -> Rig {
+        let mut runner = SimRunner::new(SimRunConfig {
+            seconds: f64::INFINITY,
+            behaviors_dir: behaviors(tag),
+            strategy: LoadStrategy::Bytecode,
+            watch: false,
+            controller: ControllerConfig::default(),
+            hfsm: Some(workspace().join("projects/attacker.hfsm.json")),
+            listen: Some(SocketAddr::from(([127, 0, 0, 1], 0))),
+            ..SimRunConfig::default()
+        })
+        .unwrap();
+        let addr = runner.link_addr().unwrap();
+        let (tx, seen) = channel();
+        let stop = Arc::new(AtomicBool::new(false));
+        let s = Arc::clone(&stop);
+        std::thread::spawn(move || {
+            while !s.load(Ordering::Relaxed) {
+                runner.try_step().unwrap();
+                let w = runner.world();
+                let seen = Seen {
+                    world_ms: w.time_ms(),
+                    command: w.robots[0].command,
+                };
+                if tx.send(seen).is_err() {
+                    return;
+                }
+                // Five times real time: fast, and commands still get in.
+                std::thread::sleep(Duration::from_millis(20));
+            }
+        });
+        Rig { addr, seen, stop }
+    }
+
+    /// The latest pass, after draining the older ones.
+    fn latest(&self) -> Seen {
+        let mut last = self.seen.recv_timeout(T).unwrap();
+        while let Ok(s) = self.seen.try_recv() {
+            last = s;
+        }
+        last
+    }
+
+    /// Wait until the world's clock reads `ms` (the runner reports after
+    /// the physics of a cycle, a moment after the robot answered), then
+    /// check it stays there.
+    fn settles_at(&self, ms: u64) {
+        let end = Instant::now() + T;
+        while self.latest().world_ms != ms {
+            assert!(Instant::now() < end, "the world never reached {ms} ms");
+        }
+        std::thread::sleep(Duration::from_millis(200));
+        assert_eq!(self.latest().world_ms, ms, "the world ran on");
+    }
+
+    fn client(&self) -> Client {
+        let mut c = Client::new(self.addr, None).unwrap();
+        c.hello(T).unwrap();
+        c
+    }
+}
+
+impl Drop for Rig {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+    }
+}
+
+/// Poll the debugger until the robot pauses.
+fn until_paused(c: &mut Client, within: Duration) -> DebugState {
+    let end = Instant::now() + within;
+    loop {
+        let s = c.debug(DebugCommand::Status, T).unwrap();
+        if s.paused {
+            return s;
+        }
+        assert!(Instant::now() < end, "the robot never paused: {s:?}");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn breakpoint(kind: BreakpointKind) -> Vec<Breakpoint> {
+    vec![Breakpoint::new(kind)]
+}
+
+#[test]
+fn a_state_breakpoint_holds_robot_and_world_until_a_step_of_exactly_n_cycles() {
+    let rig = Rig::start("state");
+    let mut c = rig.client();
+    c.debug(
+        DebugCommand::SetBreakpoints {
+            breakpoints: breakpoint(BreakpointKind::State {
+                path: "Attacker/GoToBall".into(),
+            }),
+        },
+        T,
+    )
+    .unwrap();
+    let paused = until_paused(&mut c, Duration::from_secs(60));
+    let reason = paused.reason.clone().unwrap();
+    assert_eq!(reason.kind, "state");
+    assert_eq!(reason.breakpoint, Some(0));
+    assert_eq!(paused.hfsm_path.as_deref(), Some("Attacker/GoToBall"));
+    assert_eq!(paused.breakpoints[0].hits, 1);
+    // The body is told to stand still, and the world stands still with it.
+    let first = rig.latest();
+    std::thread::sleep(Duration::from_millis(400));
+    let later = rig.latest();
+    assert_eq!(
+        first.world_ms, later.world_ms,
+        "the world moved while paused"
+    );
+    assert_eq!(
+        (later.command.vlin, later.command.vlat, later.command.vrot),
+        (0.0, 0.0, 0.0)
+    );
+    assert!(later.command.kick.is_none());
+    assert_eq!((paused.commanded.vlin, paused.commanded.vrot), (0.0, 0.0));
+    // The paused robot still answers and keeps its place.
+    let again = c.debug(DebugCommand::Status, T).unwrap();
+    assert_eq!(again.cycle, paused.cycle);
+    // Three cycles exactly, the world 300 ms on, then paused again.
+    c.debug(
+        DebugCommand::SetBreakpoints {
+            breakpoints: Vec::new(),
+        },
+        T,
+    )
+    .unwrap();
+    let stepped = c.debug(DebugCommand::Step { cycles: 3 }, T).unwrap();
+    assert!(stepped.paused);
+    assert_eq!(stepped.reason.unwrap().kind, "step");
+    assert_eq!(stepped.cycle, paused.cycle + 3);
+    assert_eq!(stepped.t_ms, paused.t_ms + 300);
+    rig.settles_at(later.world_ms + 300);
+    let after = rig.latest();
+    // Continue: the robot and its world run again.
+    let running = c.debug(DebugCommand::Continue, T).unwrap();
+    assert!(!running.paused);
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(rig.latest().world_ms > after.world_ms);
+}
+
+#[test]
+fn transition_and_error_breakpoints_stop_where_they_say() {
+    let rig = Rig::start("transition");
+    let mut c = rig.client();
+    // The root's first state tests BallAhead every cycle until it fires.
+    c.debug(
+        DebugCommand::SetBreakpoints {
+            breakpoints: breakpoint(BreakpointKind::Transition {
+                transition: "Attacker/BallAhead".into(),
+                when: TransitionWhen::Fired,
+            }),
+        },
+        T,
+    )
+    .unwrap();
+    let fired = until_paused(&mut c, Duration::from_secs(60));
+    let reason = fired.reason.unwrap();
+    assert_eq!(reason.kind, "transition");
+    assert!(
+        reason.detail.starts_with("Attacker/BallAhead fired"),
+        "{}",
+        reason.detail
+    );
+    // A behavior that fails at run time stops the robot on the error.
+    c.debug(
+        DebugCommand::SetBreakpoints {
+            breakpoints: breakpoint(BreakpointKind::Error),
+        },
+        T,
+    )
+    .unwrap();
+    c.push(
+        ScriptKind::Behavior,
+        "broken",
+        "local n = nil\nreturn n.x\n",
+        T,
+    )
+    .unwrap();
+    c.run_behavior("broken", T).unwrap();
+    c.debug(DebugCommand::Continue, T).unwrap();
+    let failed = until_paused(&mut c, Duration::from_secs(20));
+    let reason = failed.reason.unwrap();
+    assert_eq!(reason.kind, "error");
+    assert!(reason.detail.contains("broken"), "{}", reason.detail);
+    assert_eq!(failed.behavior, "broken");
+}
+
+#[test]
+fn bad_debug_commands_are_refused_with_a_reason() {
+    let rig = Rig::start("refuse");
+    let mut c = rig.client();
+    let e = c
+        .debug(DebugCommand::Step { cycles: 0 }, T)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("give 1 to"), "{e}");
+    let e = c
+        .debug(
+            DebugCommand::SetBreakpoints {
+                breakpoints: breakpoint(BreakpointKind::Transition {
+                    transition: "NoMachine".into(),
+                    when: TransitionWhen::Fired,
+                }),
+            },
+            T,
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("MACHINE/NAME"), "{e}");
+    // Nothing was set, and the robot runs on.
+    let s = c.debug(DebugCommand::Status, T).unwrap();
+    assert!(s.breakpoints.is_empty() && !s.paused);
+}
+
+#[test]
+fn a_match_waits_as_a_whole_while_one_robot_is_paused() {
+    let mut config = MatchConfig::new(
+        workspace().join("projects/fieldplayer.hfsm.json"),
+        workspace().join("projects/fieldplayer.hfsm.json"),
+        workspace().join("projects/goalie.hfsm.json"),
+        behaviors("match"),
+    );
+    config.players = 2;
+    config.listen_base = Some(0);
+    let mut m = Match::new(config).unwrap();
+    let addrs = m.link_addrs();
+    let clock = Arc::new(Mutex::new(0u64));
+    let stop = Arc::new(AtomicBool::new(false));
+    let (c2, s2) = (Arc::clone(&clock), Arc::clone(&stop));
+    let thread = std::thread::spawn(move || {
+        while !s2.load(Ordering::Relaxed) {
+            m.step();
+            *c2.lock().unwrap() = m.world.time_ms();
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    });
+    let connect = |a: SocketAddr| {
+        let mut c = Client::new(a, None).unwrap();
+        c.hello(T).unwrap();
+        c
+    };
+    let (mut first, mut other) = (connect(addrs[0]), connect(addrs[3]));
+    std::thread::sleep(Duration::from_millis(300));
+    let paused = first.debug(DebugCommand::Pause, T).unwrap();
+    assert!(paused.paused);
+    let held = *clock.lock().unwrap();
+    let other_before = other.debug(DebugCommand::Status, T).unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    assert_eq!(
+        *clock.lock().unwrap(),
+        held,
+        "the match ran while a robot was paused"
+    );
+    let other_still = other.debug(DebugCommand::Status, T).unwrap();
+    assert_eq!(other_still.cycle, other_before.cycle);
+    assert!(!other_still.paused, "only the first robot is paused");
+    // Stepping the paused robot steps the whole match.
+    let stepped = first.debug(DebugCommand::Step { cycles: 2 }, T).unwrap();
+    assert_eq!(stepped.cycle, paused.cycle + 2);
+    let other_after = other.debug(DebugCommand::Status, T).unwrap();
+    assert_eq!(other_after.cycle, other_before.cycle + 2);
+    let end = Instant::now() + T;
+    while *clock.lock().unwrap() != held + 200 {
+        assert!(Instant::now() < end, "the match did not step 200 ms");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    std::thread::sleep(Duration::from_millis(200));
+    assert_eq!(*clock.lock().unwrap(), held + 200, "the match ran on");
+    first.debug(DebugCommand::Continue, T).unwrap();
+    stop.store(true, Ordering::Relaxed);
+    thread.join().unwrap();
+}
