@@ -17,6 +17,10 @@ pub const MAX_BREAKPOINTS: usize = 64;
 pub const MAX_STEP: u32 = 10_000;
 /// The longest state path or transition name in a breakpoint, bytes.
 pub const MAX_BREAKPOINT_TEXT: usize = 256;
+/// The most watch expressions a robot keeps.
+pub const MAX_WATCH: usize = 16;
+/// The longest expression, bytes.
+pub const MAX_EXPR: usize = 1024;
 
 /// When a transition breakpoint stops the robot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -49,6 +53,14 @@ pub enum BreakpointKind {
     },
     /// A script error in any behavior or the HFSM.
     Error,
+    /// A read-only Lua expression, evaluated after each cycle, is `true`
+    /// (e.g. `chaos.lps_getLpo(BALL).rho < 300`) — while the HFSM is at or
+    /// below `state`, when one is given.
+    When {
+        expr: String,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        state: Option<String>,
+    },
 }
 
 /// A breakpoint as a studio sets it.
@@ -83,6 +95,18 @@ impl Breakpoint {
             BreakpointKind::State { path } => path,
             BreakpointKind::Transition { transition, .. } => transition,
             BreakpointKind::Error => return Ok(()),
+            BreakpointKind::When { expr, state } => {
+                if expr.len() > MAX_EXPR {
+                    return Err(format!(
+                        "an expression of {} bytes (at most {MAX_EXPR})",
+                        expr.len()
+                    ));
+                }
+                match state {
+                    Some(s) => s,
+                    None => return Ok(()),
+                }
+            }
         };
         if text.trim().is_empty() {
             return Err("an empty state path or transition name".into());
@@ -117,6 +141,11 @@ impl Breakpoint {
                 format!("transition {transition} ({when})")
             }
             BreakpointKind::Error => "script error".into(),
+            BreakpointKind::When { expr, state: None } => format!("when {expr}"),
+            BreakpointKind::When {
+                expr,
+                state: Some(s),
+            } => format!("when {expr} in {s}"),
         }
     }
 }
@@ -133,6 +162,12 @@ pub enum DebugCommand {
     Step { cycles: u32 },
     /// Run until a breakpoint.
     Continue,
+    /// Replace the watch expressions (read-only Lua, evaluated after each
+    /// cycle; their values come with the state).
+    Watch { expressions: Vec<String> },
+    /// Evaluate a read-only Lua expression once, now (against the last
+    /// cycle's inputs); its value comes back as the state's `eval`.
+    Eval { expr: String },
     /// Only the state.
     Status,
 }
@@ -210,6 +245,13 @@ pub struct DebugState {
     /// What the robot actually commands now (zero while paused).
     pub commanded: SetpointSnapshot,
     pub breakpoints: Vec<BreakpointStatus>,
+    /// Watch expression → its value after the last cycle (`{"error": …}`
+    /// when it failed).
+    #[serde(default)]
+    pub watch: BTreeMap<String, serde_json::Value>,
+    /// The value of an `eval` command (only in its answer).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub eval: Option<serde_json::Value>,
 }
 
 #[cfg(test)]

@@ -1,48 +1,89 @@
 //! One full control cycle (sense, PAM, GM, behavior, camera control, CM)
-//! of a robot running `go2ball` on the simulated field. The physics between
-//! cycles is not timed.
+//! of a robot running `go2ball` on the simulated field: the controller's
+//! cycle alone, and the robot's whole tick without and with the debugger
+//! at work (one conditional breakpoint, whose expression runs after every
+//! cycle and never holds). The physics between cycles is not timed.
 
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use protocol::debug::{Breakpoint, BreakpointKind, DebugCommand};
 use runtime::cycle::{Controller, ControllerConfig};
 use runtime::game::Team;
 use runtime::geometry::{Point, Pose};
 use runtime::lua::{LoadStrategy, ScriptStore};
+use runtime::robot::Robot;
 use runtime::scenario::default_behaviors_dir;
 use runtime::sim::{SimConfig, World};
 
-fn bench(c: &mut Criterion) {
+fn world() -> World {
     let mut world = World::new(SimConfig::default(), 1);
     world.add_robot(Team::Home, 2, Pose::in_world(-1500.0, -600.0, 0.0));
     world.place_ball(Point::new(0.0, 0.0));
+    world
+}
+
+fn controller() -> Controller {
     let store = ScriptStore::new(default_behaviors_dir(), LoadStrategy::Bytecode);
     let config = ControllerConfig {
         behavior: "go2ball".into(),
         ..ControllerConfig::default()
     };
-    let mut ctl = Controller::new(config, store).expect("controller");
+    Controller::new(config, store).expect("controller")
+}
+
+/// Time `cycle` over `iters` cycles, moving the ball now and then so the
+/// situation stays varied.
+fn timed(world: &mut World, iters: u64, mut cycle: impl FnMut(&mut World)) -> Duration {
+    let mut total = Duration::ZERO;
+    for _ in 0..iters {
+        let start = Instant::now();
+        cycle(world);
+        total += start.elapsed();
+        world.advance(0.1);
+        if world.time_s() > 60.0 {
+            let t = world.time_s();
+            world.place_ball(Point::new(1500.0 * t.sin(), 1000.0 * t.cos()));
+        }
+    }
+    total
+}
+
+fn bench(c: &mut Criterion) {
+    let mut w = world();
+    let mut ctl = controller();
     c.bench_function("control_cycle/go2ball", |b| {
         b.iter_custom(|iters| {
-            let mut total = Duration::ZERO;
-            for _ in 0..iters {
-                let start = Instant::now();
-                let rec = {
-                    let mut body = world.body(0);
-                    ctl.cycle(&mut body)
-                };
-                total += start.elapsed();
+            timed(&mut w, iters, |w| {
+                let rec = ctl.cycle(&mut w.body(0));
                 assert!(rec.errors.is_empty(), "{:?}", rec.errors);
-                world.advance(0.1);
-                if world.time_s() > 60.0 {
-                    // Keep the situation varied: put the ball somewhere else.
-                    let t = world.time_s();
-                    world.place_ball(Point::new(1500.0 * t.sin(), 1000.0 * t.cos()));
-                }
-            }
-            total
+            })
         });
     });
+    for (name, breakpoints) in [
+        ("control_cycle/go2ball_tick", Vec::new()),
+        (
+            "control_cycle/go2ball_tick_conditional_breakpoint",
+            vec![Breakpoint::new(BreakpointKind::When {
+                expr: "chaos.lps_getLpo(BALL).rho < 0".into(),
+                state: None,
+            })],
+        ),
+    ] {
+        let mut w = world();
+        let mut robot = Robot::new(controller());
+        robot
+            .debug(DebugCommand::SetBreakpoints { breakpoints })
+            .expect("breakpoints");
+        c.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                timed(&mut w, iters, |w| {
+                    let rec = robot.tick(&mut w.body(0), None).expect("not paused");
+                    assert!(rec.errors.is_empty(), "{:?}", rec.errors);
+                })
+            });
+        });
+    }
 }
 
 criterion_group!(benches, bench);

@@ -285,6 +285,17 @@ enum Command {
         /// Stop on a script error.
         #[arg(long)]
         break_error: bool,
+        /// Stop when a read-only Lua expression is true after a cycle,
+        /// e.g. 'chaos.lps_getLpo(BALL).rho < 300'.
+        #[arg(long = "break-when", value_name = "LUA_EXPR")]
+        when: Vec<String>,
+        /// Only while the HFSM is at or below this state (for --break-when).
+        #[arg(long = "when-in", value_name = "PATH")]
+        when_in: Option<String>,
+        /// Watch a read-only Lua expression: its value comes with the
+        /// snapshot (repeat for several).
+        #[arg(long = "watch", value_name = "LUA_EXPR")]
+        watch: Vec<String>,
         /// Each breakpoint stops the robot once, then turns itself off.
         #[arg(long)]
         once: bool,
@@ -318,6 +329,15 @@ enum Command {
         robot: RobotArgs,
         #[arg(long)]
         json: bool,
+    },
+    /// Evaluate a read-only Lua expression on the robot, now, and print
+    /// its value as JSON (exit status 1 when it does not compile, writes,
+    /// or fails).
+    Eval {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// E.g. 'chaos.lps_getLpo(BALL).rho'.
+        expr: String,
     },
     /// List the robot's breakpoints with their hit counts, or clear them.
     Breakpoints {
@@ -454,7 +474,8 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
         | Command::Step { .. }
         | Command::Continue { .. }
         | Command::Pause { .. }
-        | Command::Breakpoints { .. }) => debug_command(c),
+        | Command::Breakpoints { .. }
+        | Command::Eval { .. }) => debug_command(c),
         Command::Gen { .. } | Command::Check { .. } => Ok(()),
     }
 }
@@ -468,6 +489,9 @@ fn debug_command(command: Command) -> anyhow::Result<()> {
             states,
             transitions,
             break_error,
+            when,
+            when_in,
+            watch,
             once,
             timeout,
             json,
@@ -475,11 +499,20 @@ fn debug_command(command: Command) -> anyhow::Result<()> {
             if !(timeout > 0.0 && timeout.is_finite()) {
                 anyhow::bail!("--timeout must be a positive number of seconds");
             }
-            let breakpoints = robot_cmd::breakpoints_of(&states, &transitions, break_error, once);
+            let mut breakpoints =
+                robot_cmd::breakpoints_of(&states, &transitions, break_error, once);
+            breakpoints.extend(when.into_iter().map(|expr| protocol::debug::Breakpoint {
+                once,
+                ..protocol::debug::Breakpoint::new(protocol::debug::BreakpointKind::When {
+                    expr,
+                    state: when_in.clone(),
+                })
+            }));
             let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
             if let Err(e) = runtime::interrupt::install() {
                 eprintln!("studio: cannot catch Ctrl+C ({e}); it ends the wait at once");
             }
+            c.debug(DebugCommand::Watch { expressions: watch }, TIMEOUT)?;
             robot_cmd::debug(
                 &mut c,
                 breakpoints,
@@ -506,6 +539,13 @@ fn debug_command(command: Command) -> anyhow::Result<()> {
         Command::Pause { robot, json } => {
             let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
             robot_cmd::print_state(&c.debug(DebugCommand::Pause, TIMEOUT)?, json)
+        }
+        Command::Eval { robot, expr } => {
+            let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
+            let state = c.debug(DebugCommand::Eval { expr }, TIMEOUT)?;
+            let value = state.eval.unwrap_or(serde_json::Value::Null);
+            println!("{}", terminal::line(&value.to_string()));
+            Ok(())
         }
         Command::Breakpoints { robot, clear, json } => {
             let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
@@ -541,6 +581,7 @@ fn main() -> ExitCode {
         | Command::Continue { .. }
         | Command::Pause { .. }
         | Command::Breakpoints { .. }
+        | Command::Eval { .. }
         | Command::Record { .. }) => match robot_command(c) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {

@@ -354,6 +354,13 @@ pub fn print_state(state: &DebugState, json: bool) -> anyhow::Result<()> {
             &state.behavior
         }),
     );
+    for (expr, value) in &state.watch {
+        println!(
+            "  watch {} = {}",
+            terminal::line(expr),
+            terminal::line(&value.to_string())
+        );
+    }
     for (i, b) in state.breakpoints.iter().enumerate() {
         println!(
             "  breakpoint {}: {}{}{}, {} hit(s)",
@@ -376,7 +383,9 @@ pub fn debug(
     json: bool,
 ) -> anyhow::Result<()> {
     if breakpoints.is_empty() {
-        bail!("no breakpoint: give --break-state, --break-transition or --break-error");
+        bail!(
+            "no breakpoint: give --break-state, --break-transition, --break-when or --break-error"
+        );
     }
     c.debug(DebugCommand::SetBreakpoints { breakpoints }, TIMEOUT)?;
     c.debug(DebugCommand::Continue, TIMEOUT)?;

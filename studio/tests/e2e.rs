@@ -599,3 +599,27 @@ fn studio_debug_stops_at_a_state_and_step_moves_exactly_n_cycles() {
     assert!(String::from_utf8_lossy(&never.stderr).contains("no breakpoint hit within 1 s"));
     let _ = std::fs::remove_dir_all(root);
 }
+
+#[test]
+fn studio_eval_prints_a_value_and_refuses_writes_and_statements() {
+    let (root, _project, robot, _process) = robot_with_project("eval");
+    let ok = studio_out(&["eval", "--robot", &robot, "2 * 21"], &[]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    assert_eq!(String::from_utf8_lossy(&ok.stdout).trim(), "42");
+    let table = studio_out(&["eval", "--robot", &robot, "chaos.lps_getLpo(BALL)"], &[]);
+    assert!(table.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&table.stdout).unwrap();
+    assert!(v["rho"].is_number(), "{v}");
+    let write = studio_out(&["eval", "--robot", &robot, "chaos.setVlin(100)"], &[]);
+    assert_eq!(write.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&write.stderr).contains("read-only"));
+    let statement = studio_out(&["eval", "--robot", &robot, "x = "], &[]);
+    assert_eq!(statement.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&statement.stderr).into_owned();
+    assert!(err.contains("not an expression: 1:"), "{err}");
+    let _ = std::fs::remove_dir_all(root);
+}

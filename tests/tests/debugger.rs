@@ -327,3 +327,95 @@ fn a_match_waits_as_a_whole_while_one_robot_is_paused() {
     stop.store(true, Ordering::Relaxed);
     thread.join().unwrap();
 }
+
+#[test]
+fn a_conditional_breakpoint_stops_in_perception_space_and_watches_come_with_the_state() {
+    let rig = Rig::start("when");
+    let mut c = rig.client();
+    let rho = "chaos.lps_getLpo(BALL).rho";
+    c.debug(
+        DebugCommand::Watch {
+            expressions: vec![rho.into(), "gsGetMyPos().quality >= 0".into()],
+        },
+        T,
+    )
+    .unwrap();
+    c.debug(
+        DebugCommand::SetBreakpoints {
+            breakpoints: breakpoint(BreakpointKind::When {
+                expr: format!("{rho} < 600"),
+                state: Some("Attacker".into()),
+            }),
+        },
+        T,
+    )
+    .unwrap();
+    let paused = until_paused(&mut c, Duration::from_secs(60));
+    assert_eq!(paused.reason.as_ref().unwrap().kind, "when");
+    let seen = paused.watch[rho].as_f64().unwrap();
+    assert!(seen < 600.0, "paused with the ball at {seen} mm");
+    assert_eq!(paused.watch["gsGetMyPos().quality >= 0"], true);
+    // What the snapshot's LPS says agrees with the watch, to the wire's
+    // decimal.
+    assert!((paused.lps["BALL"].rho - seen).abs() < 0.1);
+    // A statement, or a write, is refused when it is set.
+    for bad in ["x = 1", "chaos.lps_getLpo(BALL"] {
+        let e = c
+            .debug(
+                DebugCommand::Watch {
+                    expressions: vec![bad.into()],
+                },
+                T,
+            )
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not an expression"), "{e}");
+    }
+    let writes = c
+        .debug(
+            DebugCommand::Watch {
+                expressions: vec!["chaos.setVlin(100)".into()],
+            },
+            T,
+        )
+        .unwrap();
+    assert!(writes.watch.is_empty(), "values come after the next cycle");
+    let stepped = c.debug(DebugCommand::Step { cycles: 1 }, T).unwrap();
+    let refused = stepped.watch["chaos.setVlin(100)"]["error"]
+        .as_str()
+        .unwrap()
+        .to_owned();
+    assert!(refused.contains("read-only"), "{refused}");
+}
+
+#[test]
+fn eval_answers_now_running_or_paused_and_refuses_what_is_not_a_read() {
+    let rig = Rig::start("eval");
+    let mut c = rig.client();
+    let eval = |c: &mut Client, e: &str| {
+        c.debug(DebugCommand::Eval { expr: e.into() }, T)
+            .map(|s| (s.eval.unwrap(), s.cycle))
+    };
+    assert_eq!(eval(&mut c, "2 * 21").unwrap().0, 42);
+    let (rho, _) = eval(&mut c, "chaos.lps_getLpo(BALL).rho").unwrap();
+    assert!(rho.is_number(), "{rho}");
+    // Paused: the answer comes without a cycle, from the paused cycle's inputs.
+    let paused = c.debug(DebugCommand::Pause, T).unwrap();
+    let (quality, cycle) = eval(&mut c, "gsGetMyPos().quality").unwrap();
+    assert_eq!(cycle, paused.cycle);
+    assert!((quality.as_f64().unwrap() - paused.gs.quality).abs() < 0.01);
+    assert_eq!(
+        c.debug(DebugCommand::Status, T).unwrap().cycle,
+        paused.cycle
+    );
+    // Writes and statements are refused, with where for the statement.
+    let e = eval(&mut c, "chaos.setVlin(100)").unwrap_err().to_string();
+    assert!(e.contains("read-only"), "{e}");
+    let e = eval(&mut c, "x = 1").unwrap_err().to_string();
+    assert!(e.contains("not an expression: 1:"), "{e}");
+    let e = eval(&mut c, "(function() y = 2 end)()")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cannot assign y"), "{e}");
+    c.debug(DebugCommand::Continue, T).unwrap();
+}

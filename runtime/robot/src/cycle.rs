@@ -135,6 +135,10 @@ pub struct CycleRecord {
     /// The HBM activation tree with every rule's truth.
     pub hbm: Option<HbmNode>,
     pub lua_instructions: u64,
+    /// The values of the debugger's expressions (see
+    /// [`Controller::set_expressions`]), in their order.
+    #[serde(skip)]
+    pub values: Vec<Result<serde_json::Value, String>>,
     pub cycle_us: u64,
     /// The team view, when team communication runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -174,6 +178,8 @@ pub struct Controller {
     script_errors: u64,
     ball_seen_cycles: u64,
     stopped: bool,
+    /// Read-only expressions evaluated after every cycle's scripts.
+    exprs: std::sync::Arc<[String]>,
 }
 
 impl Controller {
@@ -197,6 +203,7 @@ impl Controller {
             script_errors: 0,
             ball_seen_cycles: 0,
             stopped: false,
+            exprs: std::sync::Arc::from(Vec::new()),
             config,
         })
     }
@@ -339,6 +346,31 @@ impl Controller {
         self.config.high_level = name;
     }
 
+    /// The read-only expressions to evaluate after every cycle's scripts
+    /// (the record's `values` follow their order).
+    pub fn set_expressions(&mut self, exprs: Vec<String>) {
+        if *self.exprs != *exprs {
+            self.exprs = std::sync::Arc::from(exprs);
+        }
+    }
+
+    /// Evaluate read-only expressions once, now, against the last cycle's
+    /// inputs (on the script thread, behind the watchdog like a cycle's
+    /// scripts; no script runs). Empty when Lua is not available.
+    pub fn eval(&mut self, exprs: Vec<String>) -> Vec<Result<serde_json::Value, String>> {
+        let job = ThinkJob {
+            inputs: crate::lua::chaos::ChaosInputs::default(),
+            behavior: String::new(),
+            high_level: None,
+            hbm: self.config.hbm,
+            fallback: None,
+            deadline: Instant::now(),
+            exprs: std::sync::Arc::from(exprs),
+            eval_only: true,
+        };
+        self.lua.think(job, self.last_now_ms).values
+    }
+
     /// Stopped: the cycle runs, but set-points are zero and no kick starts.
     pub fn set_stopped(&mut self, stopped: bool) {
         self.stopped = stopped;
@@ -468,6 +500,8 @@ impl Controller {
             hbm: self.config.hbm,
             fallback: self.config.fallback.clone(),
             deadline: started,
+            exprs: std::sync::Arc::clone(&self.exprs),
+            eval_only: false,
         };
         let thought = self.lua.think(job, now);
         let pass = &thought.pass;
@@ -526,6 +560,7 @@ impl Controller {
             pass,
             events,
             instructions: lua_instructions,
+            values,
             ..
         } = thought;
         let gs = self.gm.state();
@@ -571,6 +606,7 @@ impl Controller {
             log: pass.log,
             hbm: pass.hbm,
             lua_instructions,
+            values,
             cycle_us: started.elapsed().as_micros() as u64,
             team: self.team.as_ref().map(|t| TeamEntry {
                 ball_holder: t.holder(now).map(u32::from),
@@ -625,6 +661,7 @@ pub(crate) mod tests_support {
             log: Vec::new(),
             hbm: None,
             lua_instructions: 0,
+            values: Vec::new(),
             cycle_us: 0,
             team: None,
         }

@@ -11,9 +11,11 @@
 
 use protocol::debug::{
     Breakpoint, BreakpointKind, BreakpointStatus, DebugCommand, DebugState, GsSnapshot,
-    LpoSnapshot, MAX_BREAKPOINTS, MAX_STEP, PauseReason, SetpointSnapshot, TransitionWhen,
+    LpoSnapshot, MAX_BREAKPOINTS, MAX_STEP, MAX_WATCH, PauseReason, SetpointSnapshot,
+    TransitionWhen,
 };
 use protocol::telemetry::{OBJECTS, TelemetryFrame};
+use serde_json::Value as Json;
 
 use crate::cycle::CycleRecord;
 
@@ -41,6 +43,9 @@ pub struct Debugger {
     run: Run,
     /// The HFSM path of the cycle before (for "entered").
     previous_path: Option<String>,
+    watch: Vec<String>,
+    /// The watch expressions' values after the last cycle.
+    watch_values: Vec<Json>,
 }
 
 impl Default for Debugger {
@@ -49,6 +54,8 @@ impl Default for Debugger {
             breakpoints: Vec::new(),
             run: Run::Running,
             previous_path: None,
+            watch: Vec::new(),
+            watch_values: Vec::new(),
         }
     }
 }
@@ -92,6 +99,10 @@ impl Debugger {
                 }
                 for (i, b) in breakpoints.iter().enumerate() {
                     b.check()
+                        .and_then(|()| match &b.kind {
+                            BreakpointKind::When { expr, .. } => crate::lua::eval::check(expr),
+                            _ => Ok(()),
+                        })
                         .map_err(|e| format!("breakpoint {}: {e}", i + 1))?;
                 }
                 self.breakpoints = breakpoints
@@ -124,8 +135,41 @@ impl Debugger {
                 self.run = Run::Running;
                 Ok(Answer::Now)
             }
-            DebugCommand::Status => Ok(Answer::Now),
+            DebugCommand::Watch { expressions } => {
+                if expressions.len() > MAX_WATCH {
+                    return Err(format!(
+                        "{} watch expressions: a robot keeps at most {MAX_WATCH}",
+                        expressions.len()
+                    ));
+                }
+                for e in &expressions {
+                    crate::lua::eval::check(e).map_err(|why| format!("watch {e}: {why}"))?;
+                }
+                self.watch = expressions;
+                self.watch_values.clear();
+                Ok(Answer::Now)
+            }
+            // Carried out by the robot, which has the Lua state.
+            DebugCommand::Eval { .. } | DebugCommand::Status => Ok(Answer::Now),
         }
+    }
+
+    /// The read-only expressions the robot evaluates after each cycle:
+    /// the watches, then the conditions of the conditional breakpoints, in
+    /// order (the cycle record's `values` follow it).
+    pub fn expressions(&self) -> Vec<String> {
+        self.watch
+            .iter()
+            .cloned()
+            .chain(
+                self.breakpoints
+                    .iter()
+                    .filter_map(|b| match &b.breakpoint.kind {
+                        BreakpointKind::When { expr, .. } => Some(expr.clone()),
+                        _ => None,
+                    }),
+            )
+            .collect()
     }
 
     /// After a cycle: count a step down, check the breakpoints; true when
@@ -133,6 +177,17 @@ impl Debugger {
     pub fn after_cycle(&mut self, record: &CycleRecord) -> bool {
         let path = record.hfsm_path.as_deref();
         let entered = path.filter(|p| self.previous_path.as_deref() != Some(*p));
+        if !self.watch.is_empty() {
+            self.watch_values = (0..self.watch.len())
+                .map(|i| match record.values.get(i) {
+                    Some(Ok(v)) => v.clone(),
+                    Some(Err(e)) => serde_json::json!({ "error": e }),
+                    None => {
+                        serde_json::json!({ "error": "not evaluated (the scripts did not run)" })
+                    }
+                })
+                .collect();
+        }
         let hit = if self.breakpoints.is_empty() {
             None
         } else {
@@ -161,7 +216,15 @@ impl Debugger {
 
     /// The first enabled breakpoint this cycle hits, counted.
     fn check(&mut self, record: &CycleRecord, entered: Option<&str>) -> Option<PauseReason> {
+        // The conditions' values follow the watches' in the record.
+        let mut condition = self.watch.len();
         for (i, b) in self.breakpoints.iter_mut().enumerate() {
+            let value = if matches!(b.breakpoint.kind, BreakpointKind::When { .. }) {
+                condition += 1;
+                record.values.get(condition - 1)
+            } else {
+                None
+            };
             if !b.breakpoint.enabled {
                 continue;
             }
@@ -196,6 +259,19 @@ impl Debugger {
                     Some(e) => ("error", format!("script error: {e}")),
                     None => continue,
                 },
+                BreakpointKind::When { expr, state } => {
+                    let holds = matches!(value, Some(Ok(Json::Bool(true))));
+                    let within = state.as_deref().is_none_or(|s| {
+                        record
+                            .hfsm_path
+                            .as_deref()
+                            .is_some_and(|p| path_under(p, s))
+                    });
+                    if !(holds && within) {
+                        continue;
+                    }
+                    ("when", format!("{expr} is true"))
+                }
             };
             b.hits += 1;
             if b.breakpoint.once {
@@ -271,6 +347,13 @@ impl Debugger {
             setpoints,
             commanded,
             breakpoints: self.breakpoints.clone(),
+            watch: self
+                .watch
+                .iter()
+                .cloned()
+                .zip(self.watch_values.iter().cloned())
+                .collect(),
+            eval: None,
         }
     }
 

@@ -89,6 +89,24 @@ impl Robot {
         &self.debugger
     }
 
+    /// A debugger command given on the robot itself (no studio): the
+    /// state after it, or why not. A step starts here and runs with the
+    /// following ticks.
+    pub fn debug(
+        &mut self,
+        command: protocol::debug::DebugCommand,
+    ) -> Result<protocol::debug::DebugState, String> {
+        if let protocol::debug::DebugCommand::Eval { expr } = command {
+            let value = eval_once(&mut self.controller, expr).map_err(|r| r.message)?;
+            let mut state = self.debugger.state(self.last_frame.as_ref());
+            state.eval = Some(value);
+            return Ok(state);
+        }
+        self.debugger.command(command)?;
+        self.controller.set_expressions(self.debugger.expressions());
+        Ok(self.debugger.state(self.last_frame.as_ref()))
+    }
+
     /// While paused: carry out the studios' commands and keep the body
     /// still; the last frame goes out again, marked paused. Returns
     /// whether the robot is still paused.
@@ -162,8 +180,19 @@ impl Robot {
                 link.reply(cmd.ticket, result);
                 continue;
             };
+            if let protocol::debug::DebugCommand::Eval { expr } = command {
+                let result = eval_once(&mut self.controller, expr).map(|value| {
+                    let mut state = self.debugger.state(self.last_frame.as_ref());
+                    state.eval = Some(value);
+                    state
+                });
+                link.reply_debug(cmd.ticket, result);
+                continue;
+            }
             let was_stepping = self.debugger.is_stepping();
-            match self.debugger.command(command) {
+            let outcome = self.debugger.command(command);
+            self.controller.set_expressions(self.debugger.expressions());
+            match outcome {
                 Ok(Answer::AfterStep) => {
                     // A step that replaces a step answers the first one now.
                     if let Some(t) = self.owed_step.replace(cmd.ticket) {
@@ -302,6 +331,23 @@ impl Robot {
             fresh
         });
         link.log(lines);
+    }
+}
+
+/// A one-shot read-only expression: its value, or why not (it does not
+/// compile — with line and column — or it failed, a write among others).
+fn eval_once(controller: &mut Controller, expr: String) -> Result<serde_json::Value, Rejection> {
+    let refuse = |message: String| Rejection {
+        file: None,
+        line: None,
+        column: None,
+        message,
+    };
+    crate::lua::eval::check(&expr).map_err(refuse)?;
+    match controller.eval(vec![expr]).pop() {
+        Some(Ok(v)) => Ok(v),
+        Some(Err(e)) => Err(refuse(e)),
+        None => Err(refuse("Lua is not available on the robot right now".into())),
     }
 }
 

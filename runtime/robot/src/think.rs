@@ -27,6 +27,12 @@ pub struct ThinkJob {
     pub fallback: Option<String>,
     /// When the scripts must be done.
     pub deadline: Instant,
+    /// Read-only expressions to evaluate after the scripts (the
+    /// debugger's watches and conditions; usually none).
+    pub exprs: std::sync::Arc<[String]>,
+    /// Only evaluate `exprs`, against the last cycle's inputs: no script
+    /// runs (the debugger's one-shot `eval`, also while paused).
+    pub eval_only: bool,
 }
 
 /// The outcome of the behavior steps of one cycle.
@@ -56,6 +62,8 @@ pub struct Thought {
     pub instructions: u64,
     /// Bytes used by the Lua state afterwards.
     pub memory: usize,
+    /// The job's expressions' values, in its order.
+    pub values: Vec<Result<serde_json::Value, String>>,
 }
 
 impl Thought {
@@ -74,6 +82,12 @@ impl Thought {
 
 /// Run the scripts of one cycle on `host`.
 pub fn think(host: &mut LuaHost, job: ThinkJob) -> Thought {
+    if job.eval_only {
+        return Thought {
+            values: job.exprs.iter().map(|e| host.eval(e)).collect(),
+            ..Thought::default()
+        };
+    }
     let mut events = host.apply_changes();
     host.begin_cycle_until(job.inputs, job.deadline);
     let mut pass = run_behaviors(
@@ -110,11 +124,14 @@ pub fn think(host: &mut LuaHost, job: ThinkJob) -> Thought {
             ));
         }
     }
+    let instructions = host.instructions_used();
+    let values = job.exprs.iter().map(|e| host.eval(e)).collect();
     Thought {
         pass,
         events,
-        instructions: host.instructions_used(),
+        instructions,
         memory: host.used_memory(),
+        values,
     }
 }
 

@@ -34,6 +34,8 @@ pub struct LuaHost {
     activations: HashMap<String, Activation>,
     /// Scripts that may not run, with why.
     disabled: BTreeMap<String, String>,
+    /// The read-only environment of debugger expressions (built on first use).
+    readonly: Option<crate::lua::eval::ReadOnly>,
 }
 
 /// Instruction equivalents charged for each run of a script (the host's
@@ -81,6 +83,7 @@ impl LuaHost {
             now_ms: 0,
             activations: HashMap::new(),
             disabled: BTreeMap::new(),
+            readonly: None,
         };
         host.share_terms();
         Ok(host)
@@ -312,6 +315,21 @@ impl LuaHost {
             .map(|mut s| std::mem::take(&mut s.frame))
             .unwrap_or_default();
         (result.map(|()| frame), event)
+    }
+
+    /// Evaluate a read-only expression (see [`crate::lua::eval`]) against
+    /// this cycle's inputs; its value as JSON, or why not.
+    pub fn eval(&mut self, expr: &str) -> Result<serde_json::Value, String> {
+        if self.readonly.is_none() {
+            let env = crate::lua::eval::ReadOnly::new(&self.lua)
+                .map_err(|e| format!("cannot set up read-only expressions: {e}"))?;
+            self.readonly = Some(env);
+        }
+        let lua = &self.lua;
+        self.readonly.as_mut().map_or_else(
+            || Err("no read-only environment".into()),
+            |r| r.eval(lua, expr),
+        )
     }
 
     /// The behavior selected with `chaos.setBehavior` so far this cycle.

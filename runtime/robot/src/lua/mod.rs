@@ -5,6 +5,7 @@
 
 pub mod chaos;
 pub mod error;
+pub mod eval;
 pub mod fuzzy_api;
 pub mod globals;
 pub mod host;
