@@ -50,16 +50,20 @@ fn timed(world: &mut World, iters: u64, mut cycle: impl FnMut(&mut World)) -> Du
 }
 
 fn bench(c: &mut Criterion) {
-    let mut w = world();
-    let mut ctl = controller();
-    c.bench_function("control_cycle/go2ball", |b| {
-        b.iter_custom(|iters| {
-            timed(&mut w, iters, |w| {
-                let rec = ctl.cycle(&mut w.body(0));
-                assert!(rec.errors.is_empty(), "{:?}", rec.errors);
-            })
+    // One robot at a time: an idle robot's script thread would take a
+    // core from the measured one.
+    {
+        let mut w = world();
+        let mut ctl = controller();
+        c.bench_function("control_cycle/go2ball", |b| {
+            b.iter_custom(|iters| {
+                timed(&mut w, iters, |w| {
+                    let rec = ctl.cycle(&mut w.body(0));
+                    assert!(rec.errors.is_empty(), "{:?}", rec.errors);
+                })
+            });
         });
-    });
+    }
     for (name, breakpoints) in [
         ("control_cycle/go2ball_tick", Vec::new()),
         (
