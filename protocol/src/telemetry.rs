@@ -74,6 +74,14 @@ pub struct TelemetryFrame {
     /// HBM activation tree.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tree: Option<TreeNode>,
+    /// The fuzzy rules of the behaviors that ran, in order: behavior,
+    /// rule number (1-based, in the behavior's order), output variable,
+    /// the term it fires, its truth.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rules: Vec<(String, u32, String, String, f64)>,
+    /// The debugger's watch expressions and their values.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub watch: Vec<(String, serde_json::Value)>,
     pub cyc_us: u64,
     /// Script errors since start.
     pub errs: u64,
@@ -115,9 +123,14 @@ impl TelemetryFrame {
         serde_json::to_vec(self).map_or(usize::MAX, |v| v.len())
     }
 
-    /// Drop detail until the JSON is at most `limit` bytes: the tree's
-    /// deeper levels first, then the tested transitions, then the tree.
+    /// Drop detail until the JSON is at most `limit` bytes: the rules
+    /// first (those of the deepest behaviors first), then the tree's deeper
+    /// levels, the tested transitions, the tree, the teammates, the watches.
     pub fn fit(&mut self, limit: usize) -> bool {
+        while self.encoded_len() > limit && !self.rules.is_empty() {
+            let keep = self.rules.len() / 2;
+            self.rules.truncate(keep);
+        }
         for depth in [3, 2, 1, 0] {
             if self.encoded_len() <= limit {
                 return true;
@@ -134,6 +147,9 @@ impl TelemetryFrame {
         }
         if self.encoded_len() > limit {
             self.mates.clear();
+        }
+        if self.encoded_len() > limit {
+            self.watch.clear();
         }
         self.encoded_len() <= limit
     }
@@ -174,6 +190,44 @@ pub struct TreeView {
     pub activation: f64,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub children: Vec<TreeView>,
+}
+
+/// One fuzzy rule of a behavior that ran: its number in the behavior,
+/// the output variable and term it fires, and its truth.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RuleView {
+    pub behavior: String,
+    pub rule: u32,
+    pub output: String,
+    pub term: String,
+    pub truth: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WatchView {
+    pub expr: String,
+    pub value: serde_json::Value,
+}
+
+impl From<&(String, u32, String, String, f64)> for RuleView {
+    fn from((behavior, rule, output, term, truth): &(String, u32, String, String, f64)) -> Self {
+        RuleView {
+            behavior: behavior.clone(),
+            rule: *rule,
+            output: output.clone(),
+            term: term.clone(),
+            truth: *truth,
+        }
+    }
+}
+
+impl From<&(String, serde_json::Value)> for WatchView {
+    fn from((expr, value): &(String, serde_json::Value)) -> Self {
+        WatchView {
+            expr: expr.clone(),
+            value: value.clone(),
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -221,6 +275,12 @@ pub struct TelemetryView {
     pub applied: SetPointsView,
     pub kick: Option<String>,
     pub activation_tree: Option<TreeView>,
+    /// The fuzzy rules of the behaviors that ran, with their truths.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rules: Vec<RuleView>,
+    /// The debugger's watch expressions and their values.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub watch: Vec<WatchView>,
     pub cycle_us: u64,
     pub script_errors: u64,
     pub lua_instructions: u64,
@@ -325,6 +385,8 @@ impl From<&TelemetryFrame> for TelemetryView {
             applied: sp(f.app),
             kick: f.kick.clone(),
             activation_tree: f.tree.as_ref().map(tree_view),
+            rules: f.rules.iter().map(RuleView::from).collect(),
+            watch: f.watch.iter().map(WatchView::from).collect(),
             cycle_us: f.cyc_us,
             script_errors: f.errs,
             lua_instructions: f.lua,

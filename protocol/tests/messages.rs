@@ -44,6 +44,8 @@ fn frame() -> TelemetryFrame {
         lua: 2100,
         stopped: false,
         paused: None,
+        rules: Vec::new(),
+        watch: Vec::new(),
         drops: 0,
         truth: None,
     }
@@ -216,6 +218,40 @@ fn a_big_tree_is_pruned_to_fit_one_datagram() {
     assert!(f.fit(1100));
     assert!(f.encoded_len() <= 1100);
     assert!(f.tree.is_some(), "kept the upper levels");
+}
+
+#[test]
+fn rule_truths_go_first_and_the_top_behaviors_rules_last_when_a_frame_shrinks() {
+    let mut f = frame();
+    f.tree = Some(TreeNode("goalkeeper".into(), 1.0, vec![]));
+    f.rules = (0..60)
+        .map(|k| {
+            (
+                if k < 10 { "goalkeeper" } else { "gkcutb" }.to_owned(),
+                k + 1,
+                "TURN".to_owned(),
+                "LEFT".to_owned(),
+                0.25,
+            )
+        })
+        .collect();
+    f.watch = vec![(
+        "chaos.lps_getLpo(BALL).rho".into(),
+        serde_json::json!(512.5),
+    )];
+    assert!(f.encoded_len() > 1100);
+    assert!(f.fit(1100));
+    assert!(f.encoded_len() <= 1100);
+    assert!(!f.rules.is_empty(), "some rules fit");
+    assert!(f.rules.len() < 60);
+    assert_eq!(f.rules[0].0, "goalkeeper", "the top behavior's rules stay");
+    assert!(
+        f.tree.is_some() && !f.watch.is_empty(),
+        "kept before the rules went"
+    );
+    let view = TelemetryView::from(&f);
+    assert_eq!(view.rules[0].output, "TURN");
+    assert_eq!(view.watch[0].value, 512.5);
 }
 
 fn arb_s2r() -> impl Strategy<Value = s2r::Message> {

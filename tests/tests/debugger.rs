@@ -419,3 +419,60 @@ fn eval_answers_now_running_or_paused_and_refuses_what_is_not_a_read() {
     assert!(e.contains("cannot assign y"), "{e}");
     c.debug(DebugCommand::Continue, T).unwrap();
 }
+
+#[test]
+fn telemetry_carries_the_rule_truths_and_the_watch_values() {
+    use protocol::studio_to_robot::Include;
+    use studio::link::Event;
+    let rig = Rig::start("rules");
+    let mut c = rig.client();
+    c.debug(
+        DebugCommand::Watch {
+            expressions: vec!["chaos.lps_getLpo(BALL).anchoring".into()],
+        },
+        T,
+    )
+    .unwrap();
+    let end = Instant::now() + Duration::from_secs(30);
+    let mut renewed: Option<Instant> = None;
+    loop {
+        assert!(Instant::now() < end, "no frame with rules and watches");
+        if renewed.is_none_or(|r| r.elapsed() > Duration::from_secs(2)) {
+            c.subscribe(10.0, Include::default()).unwrap();
+            renewed = Some(Instant::now());
+        }
+        let Some(Event::Telemetry { frame, .. }) =
+            c.next_event(Duration::from_millis(100)).unwrap()
+        else {
+            continue;
+        };
+        if frame.rules.is_empty() || frame.watch.is_empty() {
+            continue;
+        }
+        // Every rule belongs to a behavior of the frame's tree, is numbered
+        // from 1, fires a term of a control variable, with a truth in [0, 1].
+        let tree = frame.tree.as_ref().unwrap();
+        for (behavior, rule, output, term, truth) in &frame.rules {
+            assert!(
+                tree.0 == *behavior || tree.2.iter().any(|c| c.0 == *behavior),
+                "{behavior} is not in the tree"
+            );
+            assert!(*rule >= 1);
+            assert!(
+                ["GO", "STRAFE", "TURN"].contains(&output.as_str()),
+                "{output}"
+            );
+            assert!(!term.is_empty());
+            assert!((0.0..=1.0).contains(truth), "{truth}");
+        }
+        let (expr, value) = &frame.watch[0];
+        assert_eq!(expr, "chaos.lps_getLpo(BALL).anchoring");
+        let anchoring = value.as_f64().unwrap();
+        assert!(
+            (anchoring - frame.lps[0][2]).abs() < 0.06,
+            "{anchoring} vs {}",
+            frame.lps[0][2]
+        );
+        return;
+    }
+}

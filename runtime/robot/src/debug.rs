@@ -347,14 +347,18 @@ impl Debugger {
             setpoints,
             commanded,
             breakpoints: self.breakpoints.clone(),
-            watch: self
-                .watch
-                .iter()
-                .cloned()
-                .zip(self.watch_values.iter().cloned())
-                .collect(),
+            watch: self.watch_values().into_iter().collect(),
             eval: None,
         }
+    }
+
+    /// The watch expressions with their values after the last cycle.
+    pub fn watch_values(&self) -> Vec<(String, Json)> {
+        self.watch
+            .iter()
+            .cloned()
+            .zip(self.watch_values.iter().cloned())
+            .collect()
     }
 
     /// The breakpoints, with their hit counts.

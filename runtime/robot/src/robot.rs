@@ -313,6 +313,7 @@ impl Robot {
         );
         frame.truth = truth.map(|t| t.map(protocol::telemetry::round1));
         frame.paused = self.debugger.pause_detail().map(str::to_owned);
+        frame.watch = self.debugger.watch_values();
         self.last_frame = Some(frame.clone());
         link.publish(frame);
         let mut lines = crate::link::frame::log_lines(record);

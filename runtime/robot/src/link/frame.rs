@@ -15,6 +15,29 @@ fn tree(n: &HbmNode) -> TreeNode {
     )
 }
 
+/// The rules of the behaviors that ran, top behavior first (so a frame
+/// that must shrink loses the deepest behaviors' rules first).
+fn rules(top: &HbmNode) -> Vec<(String, u32, String, String, f64)> {
+    let mut out = Vec::new();
+    let mut queue = std::collections::VecDeque::from([top]);
+    while let Some(n) = queue.pop_front() {
+        if !n.ran {
+            continue;
+        }
+        for (i, r) in n.rules.iter().enumerate() {
+            out.push((
+                n.behavior.clone(),
+                i as u32 + 1,
+                r.var.name().to_owned(),
+                r.term.clone(),
+                round2(r.truth),
+            ));
+        }
+        queue.extend(n.children.iter());
+    }
+    out
+}
+
 /// The frame for `record` (sequence and send time are set by the link).
 pub fn frame(
     record: &CycleRecord,
@@ -97,6 +120,8 @@ pub fn frame(
             .or(record.setpoints.kick)
             .map(|k| k.name().to_owned()),
         tree: record.hbm.as_ref().map(tree),
+        rules: record.hbm.as_ref().map(rules).unwrap_or_default(),
+        watch: Vec::new(),
         cyc_us: record.cycle_us,
         errs: script_errors,
         lua: record.lua_instructions,
