@@ -323,3 +323,48 @@ fn the_simulation_menu_starts_a_two_team_match_the_monitor_shows() {
     );
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn a_state_breakpoint_set_in_the_inspector_pauses_the_robot_and_the_keys_step_and_continue() {
+    let ws = workspace("debugger");
+    let mut h = harness(&ws);
+    wait_for(&mut h, 30, "the robot's telemetry", |h| latest(h).is_some());
+    h.state_mut()
+        .queue(studio::app::Action::Select(studio::app::Selection::State {
+            machine: "Attacker".into(),
+            state: "GoToBall".into(),
+        }));
+    h.run();
+    click(&mut h, "🔴 Break on entering");
+    assert_eq!(h.state().breakpoints.len(), 1);
+    wait_for(&mut h, 60, "the robot pauses on entering GoToBall", |h| {
+        h.query_by_label_contains("paused at cycle").is_some()
+    });
+    let paused = latest(&h).unwrap();
+    assert_eq!(paused.hfsm_path.as_deref(), Some("Attacker/GoToBall"));
+    let reason = paused.paused.clone().unwrap();
+    assert!(reason.contains("entered Attacker/GoToBall"), "{reason}");
+    // F10 steps one cycle exactly; the robot is paused again after it.
+    h.key_press(Key::F10);
+    wait_for(&mut h, 20, "one step", |h| {
+        latest(h).is_some_and(|t| t.cycle == paused.cycle + 1 && t.paused.is_some())
+    });
+    // The monitor lists the breakpoint; a watch gets its value live.
+    h.state_mut().queue(studio::app::Action::View(studio::app::View::Monitor));
+    h.run();
+    assert!(h.query_by_label_contains("state Attacker/GoToBall").is_some());
+    h.state_mut()
+        .queue(studio::app::Action::AddWatch("gsGetMyPos().quality > 0".into()));
+    h.run();
+    h.key_press(Key::F10);
+    wait_for(&mut h, 20, "the watch's value", |h| {
+        latest(h).is_some_and(|t| t.watch.iter().any(|w| w.value == true))
+    });
+    // F5: the robot runs on.
+    h.key_press(Key::F5);
+    wait_for(&mut h, 20, "the robot running again", |h| {
+        latest(h).is_some_and(|t| t.paused.is_none() && t.cycle > paused.cycle + 2)
+    });
+    assert!(h.query_by_label_contains("paused at cycle").is_none());
+    let _ = std::fs::remove_dir_all(ws);
+}

@@ -104,6 +104,86 @@ impl StudioApp {
                 self.say(Level::Info, "back to live telemetry");
             }
             Action::Replay(r) => self.replay_action(r),
+            a @ (Action::Debug(_)
+            | Action::ToggleStateBreakpoint(_)
+            | Action::AddConditionalBreakpoint(_)
+            | Action::RemoveBreakpoint(_)
+            | Action::EnableBreakpoint(..)
+            | Action::AddWatch(_)
+            | Action::RemoveWatch(_)) => self.debug_action(a),
+        }
+    }
+
+    /// The debugger's actions: a command to the selected robot, or a change
+    /// of the window's breakpoints or watches, which go to it whole.
+    fn debug_action(&mut self, action: Action) {
+        use protocol::debug::{Breakpoint, BreakpointKind, DebugCommand};
+        let command = match action {
+            Action::Debug(c) => c,
+            Action::ToggleStateBreakpoint(path) => {
+                let before = self.breakpoints.len();
+                self.breakpoints.retain(
+                    |b| !matches!(&b.kind, BreakpointKind::State { path: p } if *p == path),
+                );
+                if self.breakpoints.len() == before {
+                    self.breakpoints
+                        .push(Breakpoint::new(BreakpointKind::State { path }));
+                }
+                DebugCommand::SetBreakpoints {
+                    breakpoints: self.breakpoints.clone(),
+                }
+            }
+            Action::AddConditionalBreakpoint(expr) => {
+                if let Err(e) = runtime::lua::eval::check(&expr) {
+                    self.say(Level::Error, format!("pause when {expr}: {e}"));
+                    return;
+                }
+                self.breakpoints
+                    .push(Breakpoint::new(BreakpointKind::When { expr, state: None }));
+                DebugCommand::SetBreakpoints {
+                    breakpoints: self.breakpoints.clone(),
+                }
+            }
+            Action::RemoveBreakpoint(i) => {
+                if i < self.breakpoints.len() {
+                    self.breakpoints.remove(i);
+                }
+                DebugCommand::SetBreakpoints {
+                    breakpoints: self.breakpoints.clone(),
+                }
+            }
+            Action::EnableBreakpoint(i, on) => {
+                if let Some(b) = self.breakpoints.get_mut(i) {
+                    b.enabled = on;
+                }
+                DebugCommand::SetBreakpoints {
+                    breakpoints: self.breakpoints.clone(),
+                }
+            }
+            Action::AddWatch(expr) => {
+                if let Err(e) = runtime::lua::eval::check(&expr) {
+                    self.say(Level::Error, format!("watch {expr}: {e}"));
+                    return;
+                }
+                if !self.watches.contains(&expr) {
+                    self.watches.push(expr);
+                }
+                DebugCommand::Watch {
+                    expressions: self.watches.clone(),
+                }
+            }
+            Action::RemoveWatch(i) => {
+                if i < self.watches.len() {
+                    self.watches.remove(i);
+                }
+                DebugCommand::Watch {
+                    expressions: self.watches.clone(),
+                }
+            }
+            _ => return,
+        };
+        if let Err(e) = self.robots.debug(command) {
+            self.say(Level::Error, e.to_string());
         }
     }
 
@@ -355,6 +435,9 @@ impl StudioApp {
     /// In the HBM editor Save and Push act on the behavior file, and the
     /// text editor keeps its own undo.
     pub(super) fn shortcuts(&mut self, ctx: &egui::Context) {
+        if let Some(c) = super::debug_ui::shortcuts(ctx) {
+            self.queue(Action::Debug(c));
+        }
         let view = self.persisted.view;
         for c in UiCommand::ALL {
             let action = match (view, c) {

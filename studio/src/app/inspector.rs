@@ -22,6 +22,8 @@ pub struct EditorState {
     target: Option<(Selection, String)>,
     /// The machine new meta-states instantiate.
     meta_machine: String,
+    /// The HFSM paths that have a state breakpoint (set by the app).
+    pub state_breakpoints: Vec<String>,
 }
 
 pub fn show(
@@ -205,6 +207,18 @@ fn state_props(
 ) {
     let Some(s) = m.state(state) else { return };
     ui.heading(format!("State {}/{}", m.name, s.name));
+    if let Some(path) = super::state_path(p, &m.name, &s.name) {
+        let mut on = editor.state_breakpoints.contains(&path);
+        if ui
+            .checkbox(&mut on, "🔴 Break on entering")
+            .on_hover_text(format!(
+                "pause the selected robot when its HFSM enters {path} (or a state below it)"
+            ))
+            .changed()
+        {
+            actions.push(Action::ToggleStateBreakpoint(path));
+        }
+    }
     if let Some(to) = name_field(ui, editor, sel, &s.name) {
         actions.push(Action::Edit(StudioCommand::RenameState {
             machine: m.name.clone(),

@@ -15,6 +15,7 @@
 pub mod behaviors;
 pub mod catalog;
 pub mod commands;
+mod debug_ui;
 pub mod dialogs;
 mod dispatch;
 pub mod document;
@@ -197,6 +198,18 @@ pub enum Action {
     OpenRecording(PathBuf),
     CloseReplay,
     Replay(ReplayAction),
+    /// A debugger command for the selected robot.
+    Debug(protocol::debug::DebugCommand),
+    /// Set or clear the breakpoint on entering this HFSM path.
+    ToggleStateBreakpoint(String),
+    /// A conditional breakpoint ("pause when …").
+    AddConditionalBreakpoint(String),
+    /// Remove the breakpoint at this index of the list.
+    RemoveBreakpoint(usize),
+    /// Turn the breakpoint at this index on or off.
+    EnableBreakpoint(usize, bool),
+    AddWatch(String),
+    RemoveWatch(usize),
 }
 
 const MAX_MESSAGES: usize = 200;
@@ -238,6 +251,30 @@ pub struct StudioApp {
     started: Instant,
     /// Time from start to the end of the first frame.
     pub first_frame: Option<Duration>,
+    /// The breakpoints the window sets on the selected robot.
+    pub breakpoints: Vec<protocol::debug::Breakpoint>,
+    /// The watch expressions the window sets on the selected robot.
+    pub watches: Vec<String>,
+    /// The text fields of the debug panel, and Step N's N.
+    pub debug_ui: DebugUi,
+}
+
+/// The debug panel's own fields.
+#[derive(Debug, Clone)]
+pub struct DebugUi {
+    pub watch_text: String,
+    pub when_text: String,
+    pub step_n: u32,
+}
+
+impl Default for DebugUi {
+    fn default() -> Self {
+        Self {
+            watch_text: String::new(),
+            when_text: String::new(),
+            step_n: 10,
+        }
+    }
 }
 
 impl StudioApp {
@@ -299,6 +336,9 @@ impl StudioApp {
             shown_title: String::new(),
             started,
             first_frame: None,
+            breakpoints: Vec::new(),
+            watches: Vec::new(),
+            debug_ui: DebugUi::default(),
             options,
             doc,
         };
@@ -384,6 +424,23 @@ impl StudioApp {
         egui::Panel::top("robots").show(ui, |ui| {
             robots::bar(ui, &self.robots, &mut self.add_robot_text, &mut actions);
         });
+        let paused = self.robots.selected().and_then(|c| {
+            let t = c.status().telemetry()?;
+            Some((c.label.clone(), t.paused.clone()?, t.cycle))
+        });
+        if let Some((label, reason, cycle)) = paused {
+            egui::Panel::top("paused").show(ui, |ui| {
+                debug_ui::paused_bar(ui, &label, &reason, cycle, &mut self.debug_ui, &mut actions);
+            });
+        }
+        self.editor.state_breakpoints = self
+            .breakpoints
+            .iter()
+            .filter_map(|b| match &b.kind {
+                protocol::debug::BreakpointKind::State { path } => Some(path.clone()),
+                _ => None,
+            })
+            .collect();
         match self.persisted.view {
             View::Hfsm => self.hfsm_view(ui, &findings, &mut actions),
             View::Behaviors => self.behaviors_view(ui, &mut actions),
@@ -427,6 +484,29 @@ pub(super) fn behaviors_dir(options: &StartOptions, project: Option<&Path>) -> P
             .clone()
             .unwrap_or_else(|| options.workspace.join("behaviors")),
     }
+}
+
+/// The HFSM path of `state` of `machine` as the robot reports it: the
+/// root machine's name, the meta-states down to `machine`, the state
+/// (breadth first; None when the root does not reach the machine).
+pub fn state_path(p: &Project, machine: &str, state: &str) -> Option<String> {
+    let mut queue = std::collections::VecDeque::from([(p.root.clone(), p.root.clone())]);
+    let mut seen = std::collections::HashSet::new();
+    while let Some((m, path)) = queue.pop_front() {
+        if !seen.insert(m.clone()) {
+            continue;
+        }
+        let Some(here) = p.machine(&m) else { continue };
+        if m == machine {
+            return Some(format!("{path}/{state}"));
+        }
+        for s in &here.states {
+            if let Some(sub) = &s.machine {
+                queue.push_back((sub.clone(), format!("{path}/{}", s.name)));
+            }
+        }
+    }
+    None
 }
 
 /// The machines from the root down to `machine` through meta-states

@@ -142,10 +142,7 @@ impl StudioApp {
         egui::Panel::left("robots-list")
             .resizable(true)
             .default_size(230.0)
-            .show(ui, |ui| match &self.replay {
-                Some(r) => replay_robots(ui, r, self.replay_robot, actions),
-                None => robots_list(ui, &self.robots, now, actions),
-            });
+            .show(ui, |ui| self.monitor_side(ui, now, actions));
         let monitor = &mut self.monitor;
         egui::CentralPanel::default_margins().show(ui, |ui| {
             if let Some(r) = &self.replay {
@@ -192,6 +189,32 @@ impl StudioApp {
             };
             monitor::show(ui, &view, monitor);
         });
+    }
+}
+
+impl StudioApp {
+    /// The monitor's left side: the robots (live, with the debugger
+    /// panel) or the recording's robots.
+    fn monitor_side(&mut self, ui: &mut egui::Ui, now: u64, actions: &mut Vec<Action>) {
+        if let Some(r) = &self.replay {
+            replay_robots(ui, r, self.replay_robot, actions);
+            return;
+        }
+        robots_list(ui, &self.robots, now, actions);
+        ui.separator();
+        let values = self
+            .robots
+            .selected()
+            .and_then(|c| c.status().telemetry())
+            .map_or(&[][..], |t| t.watch.as_slice());
+        super::debug_ui::panel(
+            ui,
+            &self.breakpoints,
+            &self.watches,
+            values,
+            &mut self.debug_ui,
+            actions,
+        );
     }
 }
 

@@ -62,6 +62,8 @@ pub struct Status {
     /// Frames and log batches dropped because the window did not drain
     /// them in time.
     pub dropped: u64,
+    /// The robot debugger's last answer.
+    pub debug: Option<protocol::debug::DebugState>,
 }
 
 impl Status {
@@ -88,6 +90,7 @@ enum Job {
     },
     RunBehavior(String),
     RunHfsm(String),
+    Debug(protocol::debug::DebugCommand),
 }
 
 /// Rare news from the worker: none is dropped.
@@ -99,6 +102,7 @@ enum Update {
     Push(PushState),
     BehaviorPush(String, PushState),
     Run(PushState),
+    Debug(Box<protocol::debug::DebugState>),
     Say(Message),
 }
 
@@ -252,6 +256,7 @@ impl Connection {
                     s.behavior_push.insert(name, p);
                 }
                 Update::Run(p) => s.run = Some(p),
+                Update::Debug(d) => s.debug = Some(*d),
                 Update::Say(m) => said.push(m),
             }
         }
@@ -301,6 +306,11 @@ impl Connection {
 
     pub fn run_hfsm(&self, name: &str) -> Result<(), ConnectionError> {
         self.send(Job::RunHfsm(name.to_owned()))
+    }
+
+    /// Queue a debugger command; its answer becomes the status's `debug`.
+    pub fn debug(&self, command: protocol::debug::DebugCommand) -> Result<(), ConnectionError> {
+        self.send(Job::Debug(command))
     }
 }
 
@@ -463,6 +473,28 @@ impl Worker {
             Job::RunHfsm(name) => {
                 let r = client.run_hfsm(&name, PUSH_TIMEOUT);
                 self.ran(&format!("run the HFSM {name}"), r);
+            }
+            Job::Debug(command) => {
+                let timeout = match &command {
+                    // A step is answered once its cycles have run.
+                    protocol::debug::DebugCommand::Step { cycles } => {
+                        PUSH_TIMEOUT + Duration::from_millis(200) * *cycles
+                    }
+                    _ => PUSH_TIMEOUT,
+                };
+                match client.debug(command, timeout) {
+                    Ok(state) => self.update(Update::Debug(Box::new(state))),
+                    Err(e) => {
+                        let why = match &e {
+                            LinkError::Rejected(r) => render_rejection(r),
+                            other => other.to_string(),
+                        };
+                        self.update(Update::Say(Message::error(format!(
+                            "{}: debugger: {why}",
+                            self.label
+                        ))));
+                    }
+                }
             }
         }
     }

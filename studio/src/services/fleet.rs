@@ -179,6 +179,13 @@ impl Fleet {
         Ok(c.label.clone())
     }
 
+    /// Queue a debugger command for the selected robot; its label.
+    pub fn debug(&self, command: protocol::debug::DebugCommand) -> Result<String, FleetError> {
+        let c = self.target()?;
+        c.debug(command)?;
+        Ok(c.label.clone())
+    }
+
     pub fn run_hfsm(&self, name: &str) -> Result<String, FleetError> {
         let c = self.target()?;
         c.run_hfsm(name)?;
