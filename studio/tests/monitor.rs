@@ -327,8 +327,20 @@ fn the_simulation_menu_starts_a_two_team_match_the_monitor_shows() {
 #[test]
 fn a_state_breakpoint_set_in_the_inspector_pauses_the_robot_and_the_keys_step_and_continue() {
     let ws = workspace("debugger");
-    let mut h = harness(&ws);
+    // Two simulated robots: the breakpoint goes to the first, then the
+    // user looks at the second; the window comes back when the first pauses.
+    let opts = StartOptions {
+        project: Some(ws.join("projects/attacker.hfsm.json")),
+        simulated: 2,
+        ..StartOptions::new(&ws)
+    };
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_step_dt(1.0 / 60.0)
+        .with_max_steps(120)
+        .build_eframe(move |cc| StudioApp::with_state(&cc.egui_ctx, opts, Persisted::default()));
     wait_for(&mut h, 30, "the robot's telemetry", |h| latest(h).is_some());
+    let first = h.state().robots.selected.clone().unwrap();
     h.state_mut()
         .queue(studio::app::Action::Select(studio::app::Selection::State {
             machine: "Attacker".into(),
@@ -337,9 +349,28 @@ fn a_state_breakpoint_set_in_the_inspector_pauses_the_robot_and_the_keys_step_an
     h.run();
     click(&mut h, "🔴 Break on entering");
     assert_eq!(h.state().breakpoints.len(), 1);
+    let second = h
+        .state()
+        .robots
+        .connections
+        .iter()
+        .map(|c| c.label.clone())
+        .find(|l| *l != first)
+        .unwrap();
+    h.state_mut()
+        .queue(studio::app::Action::SelectRobot(second));
+    h.run();
     wait_for(&mut h, 60, "the robot pauses on entering GoToBall", |h| {
         h.query_by_label_contains("paused at cycle").is_some()
     });
+    assert_eq!(h.state().robots.selected.as_deref(), Some(first.as_str()));
+    assert!(
+        h.state().messages.iter().any(|m| m
+            .text
+            .starts_with(&format!("{first} paused: entered Attacker/GoToBall"))),
+        "{:?}",
+        h.state().messages
+    );
     let paused = latest(&h).unwrap();
     assert_eq!(paused.hfsm_path.as_deref(), Some("Attacker/GoToBall"));
     let reason = paused.paused.clone().unwrap();
@@ -350,11 +381,20 @@ fn a_state_breakpoint_set_in_the_inspector_pauses_the_robot_and_the_keys_step_an
         latest(h).is_some_and(|t| t.cycle == paused.cycle + 1 && t.paused.is_some())
     });
     // The monitor lists the breakpoint; a watch gets its value live.
-    h.state_mut().queue(studio::app::Action::View(studio::app::View::Monitor));
-    h.run();
-    assert!(h.query_by_label_contains("state Attacker/GoToBall").is_some());
     h.state_mut()
-        .queue(studio::app::Action::AddWatch("gsGetMyPos().quality > 0".into()));
+        .queue(studio::app::Action::View(studio::app::View::Monitor));
+    h.run();
+    assert!(
+        h.query_by_label_contains("state Attacker/GoToBall")
+            .is_some()
+    );
+    assert!(
+        h.query_by_label_contains("PAUSED: commanding zero walk")
+            .is_some()
+    );
+    h.state_mut().queue(studio::app::Action::AddWatch(
+        "gsGetMyPos().quality > 0".into(),
+    ));
     h.run();
     h.key_press(Key::F10);
     wait_for(&mut h, 20, "the watch's value", |h| {

@@ -257,6 +257,8 @@ pub struct StudioApp {
     pub watches: Vec<String>,
     /// The text fields of the debug panel, and Step N's N.
     pub debug_ui: DebugUi,
+    /// The robots whose last frame said paused (to notice a new pause).
+    paused_robots: std::collections::BTreeSet<String>,
 }
 
 /// The debug panel's own fields.
@@ -339,6 +341,7 @@ impl StudioApp {
             breakpoints: Vec::new(),
             watches: Vec::new(),
             debug_ui: DebugUi::default(),
+            paused_robots: std::collections::BTreeSet::new(),
             options,
             doc,
         };
@@ -360,6 +363,30 @@ impl StudioApp {
         if let Some(p) = self.doc.path() {
             self.persisted.last_project = Some(p.to_path_buf());
         }
+    }
+
+    /// A robot that has just paused is said, and selected (its snapshot
+    /// is what the user wants to see).
+    fn notice_pauses(&mut self) {
+        let now: Vec<(String, String)> = self
+            .robots
+            .connections
+            .iter()
+            .filter_map(|c| {
+                let reason = c.status().telemetry()?.paused.clone()?;
+                Some((c.label.clone(), reason))
+            })
+            .collect();
+        for (label, reason) in &now {
+            if !self.paused_robots.contains(label) {
+                self.say(Level::Info, format!("{label} paused: {reason}"));
+                if self.robots.selected.as_deref() != Some(label) {
+                    self.robots.select(label);
+                    self.persisted.selected_robot = Some(label.clone());
+                }
+            }
+        }
+        self.paused_robots = now.into_iter().map(|(l, _)| l).collect();
     }
 
     pub fn say(&mut self, level: Level, text: impl Into<String>) {
@@ -403,6 +430,7 @@ impl StudioApp {
         for m in self.robots.drain() {
             self.say(m.level, m.text);
         }
+        self.notice_pauses();
         self.catalog.refresh(self.robots.selected_scripts());
         let findings = self.findings.get(&self.doc, &self.catalog).to_vec();
         if let Some(r) = self.replay.as_mut() {

@@ -142,6 +142,10 @@ fn header(ui: &mut egui::Ui, view: &RobotView<'_>, f: &TelemetryView) {
         if f.stopped {
             ui.colored_label(super::robots::AMBER, "STOPPED");
         }
+        if f.paused.is_some() {
+            ui.colored_label(super::robots::AMBER, "PAUSED: commanding zero walk, no kick")
+                .on_hover_text("the set-points below are the last cycle's; the body is held still");
+        }
     });
 }
 
