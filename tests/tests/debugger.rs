@@ -133,21 +133,24 @@ fn until_paused(c: &mut Client, within: Duration) -> DebugState {
     }
 }
 
-fn breakpoint(kind: BreakpointKind) -> Vec<Breakpoint> {
-    vec![Breakpoint::new(kind)]
+/// Replace the robot's breakpoints with these (each on, not once).
+fn set_breakpoints(
+    c: &mut Client,
+    kinds: Vec<BreakpointKind>,
+) -> Result<DebugState, studio::link::LinkError> {
+    let breakpoints = kinds.into_iter().map(Breakpoint::new).collect();
+    c.debug(DebugCommand::SetBreakpoints { breakpoints }, T)
 }
 
 #[test]
 fn a_state_breakpoint_holds_robot_and_world_until_a_step_of_exactly_n_cycles() {
     let rig = Rig::start("state");
     let mut c = rig.client();
-    c.debug(
-        DebugCommand::SetBreakpoints {
-            breakpoints: breakpoint(BreakpointKind::State {
-                path: "Attacker/GoToBall".into(),
-            }),
-        },
-        T,
+    set_breakpoints(
+        &mut c,
+        vec![BreakpointKind::State {
+            path: "Attacker/GoToBall".into(),
+        }],
     )
     .unwrap();
     let paused = until_paused(&mut c, Duration::from_secs(60));
@@ -174,13 +177,7 @@ fn a_state_breakpoint_holds_robot_and_world_until_a_step_of_exactly_n_cycles() {
     let again = c.debug(DebugCommand::Status, T).unwrap();
     assert_eq!(again.cycle, paused.cycle);
     // Three cycles exactly, the world 300 ms on, then paused again.
-    c.debug(
-        DebugCommand::SetBreakpoints {
-            breakpoints: Vec::new(),
-        },
-        T,
-    )
-    .unwrap();
+    set_breakpoints(&mut c, Vec::new()).unwrap();
     let stepped = c.debug(DebugCommand::Step { cycles: 3 }, T).unwrap();
     assert!(stepped.paused);
     assert_eq!(stepped.reason.unwrap().kind, "step");
@@ -200,14 +197,12 @@ fn transition_and_error_breakpoints_stop_where_they_say() {
     let rig = Rig::start("transition");
     let mut c = rig.client();
     // The root's first state tests BallAhead every cycle until it fires.
-    c.debug(
-        DebugCommand::SetBreakpoints {
-            breakpoints: breakpoint(BreakpointKind::Transition {
-                transition: "Attacker/BallAhead".into(),
-                when: TransitionWhen::Fired,
-            }),
-        },
-        T,
+    set_breakpoints(
+        &mut c,
+        vec![BreakpointKind::Transition {
+            transition: "Attacker/BallAhead".into(),
+            when: TransitionWhen::Fired,
+        }],
     )
     .unwrap();
     let fired = until_paused(&mut c, Duration::from_secs(60));
@@ -219,13 +214,7 @@ fn transition_and_error_breakpoints_stop_where_they_say() {
         reason.detail
     );
     // A behavior that fails at run time stops the robot on the error.
-    c.debug(
-        DebugCommand::SetBreakpoints {
-            breakpoints: breakpoint(BreakpointKind::Error),
-        },
-        T,
-    )
-    .unwrap();
+    set_breakpoints(&mut c, vec![BreakpointKind::Error]).unwrap();
     c.push(
         ScriptKind::Behavior,
         "broken",
@@ -251,18 +240,15 @@ fn bad_debug_commands_are_refused_with_a_reason() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("give 1 to"), "{e}");
-    let e = c
-        .debug(
-            DebugCommand::SetBreakpoints {
-                breakpoints: breakpoint(BreakpointKind::Transition {
-                    transition: "NoMachine".into(),
-                    when: TransitionWhen::Fired,
-                }),
-            },
-            T,
-        )
-        .unwrap_err()
-        .to_string();
+    let e = set_breakpoints(
+        &mut c,
+        vec![BreakpointKind::Transition {
+            transition: "NoMachine".into(),
+            when: TransitionWhen::Fired,
+        }],
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("MACHINE/NAME"), "{e}");
     // Nothing was set, and the robot runs on.
     let s = c.debug(DebugCommand::Status, T).unwrap();
@@ -340,14 +326,12 @@ fn a_conditional_breakpoint_stops_in_perception_space_and_watches_come_with_the_
         T,
     )
     .unwrap();
-    c.debug(
-        DebugCommand::SetBreakpoints {
-            breakpoints: breakpoint(BreakpointKind::When {
-                expr: format!("{rho} < 600"),
-                state: Some("Attacker".into()),
-            }),
-        },
-        T,
+    set_breakpoints(
+        &mut c,
+        vec![BreakpointKind::When {
+            expr: format!("{rho} < 600"),
+            state: Some("Attacker".into()),
+        }],
     )
     .unwrap();
     let paused = until_paused(&mut c, Duration::from_secs(60));

@@ -14,7 +14,7 @@ use protocol::debug::{
     LpoSnapshot, MAX_BREAKPOINTS, MAX_STEP, MAX_WATCH, PauseReason, SetpointSnapshot,
     TransitionWhen,
 };
-use protocol::telemetry::{OBJECTS, TelemetryFrame};
+use protocol::telemetry::{SetPointsView, TelemetryFrame, TelemetryView};
 use serde_json::Value as Json;
 
 use crate::cycle::CycleRecord;
@@ -288,41 +288,40 @@ impl Debugger {
 
     /// The state to answer with, from the robot's last telemetry frame.
     pub fn state(&self, last: Option<&TelemetryFrame>) -> DebugState {
-        let f = last.cloned().unwrap_or_default();
-        let lps = OBJECTS
+        // The frame's named view: its wire arrays are read in one place.
+        let f = TelemetryView::from(&last.cloned().unwrap_or_default());
+        let lps = f
+            .lps
             .iter()
-            .zip(&f.lps)
-            .map(|(name, o)| {
+            .map(|o| {
                 (
-                    (*name).to_owned(),
+                    o.object.clone(),
                     LpoSnapshot {
-                        rho: o[0],
-                        theta: o[1],
-                        anchoring: o[2],
+                        rho: o.rho,
+                        theta: o.theta,
+                        anchoring: o.anchoring,
                     },
                 )
             })
             .collect();
-        let setpoints = SetpointSnapshot {
-            vlin: f.sp[0],
-            vlat: f.sp[1],
-            vrot: f.sp[2],
-            kick: f.kick.clone(),
+        let snapshot = |v: &SetPointsView, kick: Option<String>| SetpointSnapshot {
+            vlin: v.vlin,
+            vlat: v.vlat,
+            vrot: v.vrot,
+            kick,
         };
+        let setpoints = snapshot(&f.setpoints, f.kick.clone());
         let commanded = if self.is_paused() {
-            SetpointSnapshot {
-                vlin: 0.0,
-                vlat: 0.0,
-                vrot: 0.0,
-                kick: None,
-            }
+            snapshot(
+                &SetPointsView {
+                    vlin: 0.0,
+                    vlat: 0.0,
+                    vrot: 0.0,
+                },
+                None,
+            )
         } else {
-            SetpointSnapshot {
-                vlin: f.app[0],
-                vlat: f.app[1],
-                vrot: f.app[2],
-                kick: f.kick.clone(),
-            }
+            snapshot(&f.applied, f.kick.clone())
         };
         DebugState {
             paused: self.is_paused(),
@@ -331,18 +330,18 @@ impl Debugger {
                 _ => None,
             },
             cycle: f.cycle,
-            t_ms: f.t,
-            hfsm_path: f.path,
-            behavior: f.beh,
+            t_ms: f.t_ms,
+            hfsm_path: f.hfsm_path,
+            behavior: f.behavior,
             lps,
             gs: GsSnapshot {
-                x: f.pose[0],
-                y: f.pose[1],
-                theta: f.pose[2],
-                quality: f.pose[3],
-                ball_x: f.ball[0],
-                ball_y: f.ball[1],
-                ball_quality: f.ball[2],
+                x: f.pose.x,
+                y: f.pose.y,
+                theta: f.pose.theta,
+                quality: f.pose.quality,
+                ball_x: f.global_ball[0],
+                ball_y: f.global_ball[1],
+                ball_quality: f.global_ball_quality,
             },
             setpoints,
             commanded,

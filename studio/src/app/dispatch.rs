@@ -118,8 +118,14 @@ impl StudioApp {
     /// of the window's breakpoints or watches, which go to it whole.
     fn debug_action(&mut self, action: Action) {
         use protocol::debug::{Breakpoint, BreakpointKind, DebugCommand};
-        let command = match action {
-            Action::Debug(c) => c,
+        /// What goes to the robot after the change.
+        enum Send {
+            Command(DebugCommand),
+            Breakpoints,
+            Watches,
+        }
+        let send = match action {
+            Action::Debug(c) => Send::Command(c),
             Action::ToggleStateBreakpoint(path) => {
                 let before = self.breakpoints.len();
                 self.breakpoints.retain(
@@ -129,9 +135,7 @@ impl StudioApp {
                     self.breakpoints
                         .push(Breakpoint::new(BreakpointKind::State { path }));
                 }
-                DebugCommand::SetBreakpoints {
-                    breakpoints: self.breakpoints.clone(),
-                }
+                Send::Breakpoints
             }
             Action::AddConditionalBreakpoint(expr) => {
                 if let Err(e) = runtime::lua::eval::check(&expr) {
@@ -140,25 +144,19 @@ impl StudioApp {
                 }
                 self.breakpoints
                     .push(Breakpoint::new(BreakpointKind::When { expr, state: None }));
-                DebugCommand::SetBreakpoints {
-                    breakpoints: self.breakpoints.clone(),
-                }
+                Send::Breakpoints
             }
             Action::RemoveBreakpoint(i) => {
                 if i < self.breakpoints.len() {
                     self.breakpoints.remove(i);
                 }
-                DebugCommand::SetBreakpoints {
-                    breakpoints: self.breakpoints.clone(),
-                }
+                Send::Breakpoints
             }
             Action::EnableBreakpoint(i, on) => {
                 if let Some(b) = self.breakpoints.get_mut(i) {
                     b.enabled = on;
                 }
-                DebugCommand::SetBreakpoints {
-                    breakpoints: self.breakpoints.clone(),
-                }
+                Send::Breakpoints
             }
             Action::AddWatch(expr) => {
                 if let Err(e) = runtime::lua::eval::check(&expr) {
@@ -168,19 +166,24 @@ impl StudioApp {
                 if !self.watches.contains(&expr) {
                     self.watches.push(expr);
                 }
-                DebugCommand::Watch {
-                    expressions: self.watches.clone(),
-                }
+                Send::Watches
             }
             Action::RemoveWatch(i) => {
                 if i < self.watches.len() {
                     self.watches.remove(i);
                 }
-                DebugCommand::Watch {
-                    expressions: self.watches.clone(),
-                }
+                Send::Watches
             }
             _ => return,
+        };
+        let command = match send {
+            Send::Command(c) => c,
+            Send::Breakpoints => DebugCommand::SetBreakpoints {
+                breakpoints: self.breakpoints.clone(),
+            },
+            Send::Watches => DebugCommand::Watch {
+                expressions: self.watches.clone(),
+            },
         };
         if let Err(e) = self.robots.debug(command) {
             self.say(Level::Error, e.to_string());
