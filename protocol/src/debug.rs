@@ -61,6 +61,30 @@ pub enum BreakpointKind {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         state: Option<String>,
     },
+    /// Pause inside the scripts when `line` of `script` is about to run.
+    /// `script` names a behavior or a generated HFSM file by its script
+    /// name (`go2ball`, also given as `go2ball.lua` or a path to it).
+    Line { script: String, line: u32 },
+}
+
+/// How to step inside a script paused at a line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LineStep {
+    /// To the next line of this function (calls run through), or of its
+    /// caller once it returns.
+    Over,
+    /// To the next line that runs, inside a called function too.
+    Into,
+    /// To the next line of the caller, once this function returns.
+    Out,
+}
+
+/// The script name a line breakpoint's file means: `behaviors/go2ball.lua`
+/// and `go2ball.lua` are the script `go2ball`.
+pub fn script_name(file: &str) -> &str {
+    let base = file.rsplit(['/', '\\']).next().unwrap_or(file);
+    base.strip_suffix(".lua").unwrap_or(base)
 }
 
 /// A breakpoint as a studio sets it.
@@ -95,6 +119,18 @@ impl Breakpoint {
             BreakpointKind::State { path } => path,
             BreakpointKind::Transition { transition, .. } => transition,
             BreakpointKind::Error => return Ok(()),
+            BreakpointKind::Line { script, line } => {
+                if *line == 0 {
+                    return Err(format!("line breakpoint in {script}: lines count from 1"));
+                }
+                if script_name(script) != script {
+                    return Err(format!(
+                        "line breakpoint in '{script}': name the script ({})",
+                        script_name(script)
+                    ));
+                }
+                script
+            }
             BreakpointKind::When { expr, state } => {
                 if expr.len() > MAX_EXPR {
                     return Err(format!(
@@ -141,6 +177,7 @@ impl Breakpoint {
                 format!("transition {transition} ({when})")
             }
             BreakpointKind::Error => "script error".into(),
+            BreakpointKind::Line { script, line } => format!("line {script}.lua:{line}"),
             BreakpointKind::When { expr, state: None } => format!("when {expr}"),
             BreakpointKind::When {
                 expr,
@@ -160,6 +197,9 @@ pub enum DebugCommand {
     Pause,
     /// Run exactly `cycles` cycles, then stop (answered after them).
     Step { cycles: u32 },
+    /// Step inside the script the robot is paused in (at a line);
+    /// answered at the next pause, or when the cycle's scripts end.
+    StepLine { step: LineStep },
     /// Run until a breakpoint.
     Continue,
     /// Replace the watch expressions (read-only Lua, evaluated after each
@@ -252,6 +292,27 @@ pub struct DebugState {
     /// The value of an `eval` command (only in its answer).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub eval: Option<serde_json::Value>,
+    /// Paused inside a script: the call stack, innermost first.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stack: Vec<StackFrame>,
+}
+
+/// One frame of a paused script's call stack.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StackFrame {
+    /// The function's name as its caller knows it (`?` when unknown,
+    /// `main chunk` for a file's body).
+    pub function: String,
+    /// The script (`go2ball.lua`), or `[C]` for a library function.
+    pub source: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub line: Option<u32>,
+    /// The locals visible at this point (an inner one hides an outer one
+    /// of the same name), values as JSON, tables to a bounded depth.
+    #[serde(default)]
+    pub locals: BTreeMap<String, serde_json::Value>,
+    #[serde(default)]
+    pub upvalues: BTreeMap<String, serde_json::Value>,
 }
 
 #[cfg(test)]

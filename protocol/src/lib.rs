@@ -27,8 +27,9 @@ pub use envelope::{Kind, Opened, Opener, ProtocolError, Sealer};
 
 /// The version of the message set, carried by the handshake: a robot
 /// refuses the hello of a studio that speaks another one, in words the
-/// older studio can read. 3 added the debugger.
-pub const VERSION: u8 = 3;
+/// older studio can read. 3 added the debugger, 4 its line breakpoints
+/// and call stacks.
+pub const VERSION: u8 = 4;
 
 /// The version of the datagram layout (the envelope), carried by every
 /// datagram. It changes only when the layout does, so studios and robots

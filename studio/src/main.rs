@@ -289,6 +289,11 @@ enum Command {
         /// e.g. 'chaos.lps_getLpo(BALL).rho < 300'.
         #[arg(long = "break-when", value_name = "LUA_EXPR")]
         when: Vec<String>,
+        /// Pause inside a script when this line is about to run:
+        /// FILE:LINE of a behavior or generated HFSM file (go2ball.lua:12);
+        /// the snapshot then has the call stack with locals.
+        #[arg(long = "break-line", value_name = "FILE:LINE")]
+        lines: Vec<String>,
         /// Only while the HFSM is at or below this state (for --break-when).
         #[arg(long = "when-in", value_name = "PATH")]
         when_in: Option<String>,
@@ -312,6 +317,15 @@ enum Command {
         robot: RobotArgs,
         #[arg(long, default_value_t = 1)]
         cycles: u32,
+        /// Paused inside a script: to its next line (calls run through).
+        #[arg(long, conflicts_with_all = ["into", "out", "cycles"])]
+        over: bool,
+        /// Paused inside a script: to the next line that runs, into calls.
+        #[arg(long, conflicts_with_all = ["over", "out", "cycles"])]
+        into: bool,
+        /// Paused inside a script: until the function returns.
+        #[arg(long, conflicts_with_all = ["over", "into", "cycles"])]
+        out: bool,
         #[arg(long)]
         json: bool,
     },
@@ -490,6 +504,7 @@ fn debug_command(command: Command) -> anyhow::Result<()> {
             transitions,
             break_error,
             when,
+            lines,
             when_in,
             watch,
             once,
@@ -501,6 +516,7 @@ fn debug_command(command: Command) -> anyhow::Result<()> {
             }
             let mut breakpoints =
                 robot_cmd::breakpoints_of(&states, &transitions, break_error, once);
+            breakpoints.extend(robot_cmd::line_breakpoints_of(&lines, once)?);
             breakpoints.extend(when.into_iter().map(|expr| protocol::debug::Breakpoint {
                 once,
                 ..protocol::debug::Breakpoint::new(protocol::debug::BreakpointKind::When {
@@ -523,13 +539,27 @@ fn debug_command(command: Command) -> anyhow::Result<()> {
         Command::Step {
             robot,
             cycles,
+            over,
+            into,
+            out,
             json,
         } => {
+            use protocol::debug::LineStep;
+            let line_step = [
+                (over, LineStep::Over),
+                (into, LineStep::Into),
+                (out, LineStep::Out),
+            ]
+            .into_iter()
+            .find_map(|(on, step)| on.then_some(step));
             let mut c = connect(&robot.robot, team_key(robot.key_file.as_deref())?)?;
-            let state = c.debug(
-                DebugCommand::Step { cycles },
-                robot_cmd::step_timeout(cycles),
-            )?;
+            let state = match line_step {
+                Some(step) => c.debug(DebugCommand::StepLine { step }, TIMEOUT)?,
+                None => c.debug(
+                    DebugCommand::Step { cycles },
+                    robot_cmd::step_timeout(cycles),
+                )?,
+            };
             robot_cmd::print_state(&state, json)
         }
         Command::Continue { robot, json } => {

@@ -331,6 +331,34 @@ pub fn breakpoints_of(
         .collect()
 }
 
+/// The line breakpoints of `studio debug --break-line FILE:LINE` (FILE a
+/// behavior or generated HFSM file: `go2ball.lua`, `behaviors/go2ball.lua`
+/// or the script name `go2ball`).
+pub fn line_breakpoints_of(lines: &[String], once: bool) -> anyhow::Result<Vec<Breakpoint>> {
+    lines
+        .iter()
+        .map(|spec| {
+            let (file, line) = spec.rsplit_once(':').ok_or_else(|| {
+                anyhow::anyhow!("--break-line {spec}: give FILE:LINE, e.g. go2ball.lua:12")
+            })?;
+            let line: u32 = line.trim().parse().ok().filter(|l| *l > 0).ok_or_else(|| {
+                anyhow::anyhow!("--break-line {spec}: '{line}' is not a line number (1 or more)")
+            })?;
+            let script = protocol::debug::script_name(file.trim());
+            if script.is_empty() {
+                bail!("--break-line {spec}: name the script file before the ':'");
+            }
+            Ok(Breakpoint {
+                once,
+                ..Breakpoint::new(BreakpointKind::Line {
+                    script: script.to_owned(),
+                    line,
+                })
+            })
+        })
+        .collect()
+}
+
 /// Print a debugger state: one JSON line, or a line for people.
 pub fn print_state(state: &DebugState, json: bool) -> anyhow::Result<()> {
     if json {
@@ -354,6 +382,28 @@ pub fn print_state(state: &DebugState, json: bool) -> anyhow::Result<()> {
             &state.behavior
         }),
     );
+    for (i, f) in state.stack.iter().enumerate() {
+        let at = f.line.map(|l| format!(":{l}")).unwrap_or_default();
+        println!(
+            "  #{i} {} ({}{at})",
+            terminal::line(&f.function),
+            terminal::line(&f.source)
+        );
+        for (name, value) in &f.locals {
+            println!(
+                "      local {} = {}",
+                terminal::line(name),
+                terminal::line(&value.to_string())
+            );
+        }
+        for (name, value) in &f.upvalues {
+            println!(
+                "      upvalue {} = {}",
+                terminal::line(name),
+                terminal::line(&value.to_string())
+            );
+        }
+    }
     for (expr, value) in &state.watch {
         println!(
             "  watch {} = {}",
@@ -384,7 +434,7 @@ pub fn debug(
 ) -> anyhow::Result<()> {
     if breakpoints.is_empty() {
         bail!(
-            "no breakpoint: give --break-state, --break-transition, --break-when or --break-error"
+            "no breakpoint: give --break-state, --break-transition, --break-when, --break-line or --break-error"
         );
     }
     c.debug(DebugCommand::SetBreakpoints { breakpoints }, TIMEOUT)?;

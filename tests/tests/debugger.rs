@@ -460,3 +460,102 @@ fn telemetry_carries_the_rule_truths_and_the_watch_values() {
         return;
     }
 }
+
+#[test]
+fn line_breakpoints_pause_inside_a_behavior_and_inside_state_code_with_the_call_stack() {
+    use protocol::debug::LineStep;
+    let rig = Rig::start("line");
+    let mut c = rig.client();
+    // go2ball.lua line 6 runs after the ball, its bearing and distance are read.
+    set_breakpoints(
+        &mut c,
+        vec![BreakpointKind::Line {
+            script: "go2ball".into(),
+            line: 6,
+        }],
+    )
+    .unwrap();
+    let paused = until_paused(&mut c, Duration::from_secs(60));
+    let reason = paused.reason.clone().unwrap();
+    assert_eq!((reason.kind.as_str(), reason.breakpoint), ("line", Some(0)));
+    let top = &paused.stack[0];
+    assert_eq!(
+        (top.source.as_str(), top.line, top.function.as_str()),
+        ("go2ball.lua", Some(6), "main chunk")
+    );
+    let rho = top.locals["rho"].as_f64().unwrap();
+    assert_eq!(top.locals["ball"]["rho"].as_f64(), Some(rho));
+    assert!(top.locals["th"].is_number());
+    assert!(!top.locals.contains_key("known"), "declared on line 6");
+    // Stopped mid-cycle: the body stands and the world waits.
+    let first = rig.latest();
+    std::thread::sleep(Duration::from_millis(300));
+    let held = rig.latest();
+    assert_eq!(
+        first.world_ms, held.world_ms,
+        "the world moved while paused"
+    );
+    assert_eq!(
+        (held.command.vlin, held.command.vlat, held.command.vrot),
+        (0.0, 0.0, 0.0)
+    );
+    assert!(held.command.kick.is_none());
+    // Over line 6: `known` is a truth value now.
+    let over = c
+        .debug(
+            DebugCommand::StepLine {
+                step: LineStep::Over,
+            },
+            T,
+        )
+        .unwrap();
+    assert_eq!(over.reason.unwrap().kind, "step_line");
+    assert_eq!(over.stack[0].line, Some(7));
+    let known = over.stack[0].locals["known"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&known), "{known}");
+    assert_eq!(rig.latest().world_ms, held.world_ms);
+    // Continue: the cycle ends and the next one stops on the same line.
+    c.debug(DebugCommand::Continue, T).unwrap();
+    let again = until_paused(&mut c, T);
+    assert_eq!(again.cycle, paused.cycle + 1);
+    assert_eq!(again.breakpoints[0].hits, 2);
+    rig.settles_at(held.world_ms + 100);
+    // State code: GoToBall's line 7 (after net1 and net2 are read), at its
+    // line in the generated attacker.lua.
+    let path = workspace().join("projects/attacker.hfsm.json");
+    let project = runtime::hfsm::Project::load(&path).unwrap();
+    let (_, fragments) =
+        runtime::hfsm::codegen::generate_mapped(&project, "attacker.hfsm.json").unwrap();
+    let line = fragments
+        .iter()
+        .find(|f| f.json_path == "machines[0].states[1].code")
+        .and_then(|f| f.generated_line(7))
+        .unwrap();
+    set_breakpoints(
+        &mut c,
+        vec![BreakpointKind::Line {
+            script: "attacker".into(),
+            line,
+        }],
+    )
+    .unwrap();
+    c.debug(DebugCommand::Continue, T).unwrap();
+    let in_state = until_paused(&mut c, Duration::from_secs(30));
+    let top = &in_state.stack[0];
+    assert_eq!(
+        (top.source.as_str(), top.line),
+        ("attacker.lua", Some(line))
+    );
+    assert!(top.locals["net1"]["age"].is_number(), "{top:?}");
+    assert!(
+        in_state.stack.len() >= 2,
+        "called by the engine: {:?}",
+        in_state.stack
+    );
+    // Cleared and let go, the robot and its world run on.
+    set_breakpoints(&mut c, Vec::new()).unwrap();
+    c.debug(DebugCommand::Continue, T).unwrap();
+    let before = rig.latest().world_ms;
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(rig.latest().world_ms > before);
+}

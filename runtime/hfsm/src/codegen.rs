@@ -58,6 +58,23 @@ pub struct Fragment {
     pub json_path: String,
 }
 
+impl Fragment {
+    /// The generated file's line of `line` (counted from 1) of this code.
+    pub fn generated_line(&self, line: u32) -> Option<u32> {
+        let at = self.first.checked_add(line.checked_sub(1)?)?;
+        (at <= self.last).then_some(at)
+    }
+}
+
+/// Which code a line of the generated file is in: the fragment, and the
+/// line within its code (from 1).
+pub fn code_line(fragments: &[Fragment], generated: u32) -> Option<(&Fragment, u32)> {
+    fragments
+        .iter()
+        .find(|f| (f.first..=f.last).contains(&generated))
+        .map(|f| (f, generated - f.first + 1))
+}
+
 struct Writer {
     text: String,
     line: u32,

@@ -16,6 +16,7 @@ use crate::gm::{BallSource, GlobalMap, GmConfig, GsView};
 use crate::hbm::{HbmConfig, HbmNode};
 use crate::hfsm::explain::TransitionTest;
 use crate::lua::chaos::{BallView, ChaosInputs, MateView};
+use crate::lua::line_debug::{LinePause, Resume};
 use crate::lua::{HostError, LuaHost, LuaLimits, ScriptError, ScriptEvent, ScriptStore};
 use crate::objects::ObjectId;
 use crate::pam::lps::CameraView;
@@ -25,7 +26,7 @@ use crate::pam::{
 use crate::role::Role;
 use crate::tcm::{BookingState, OwnState, TcmConfig, TeamMessage, TeamState};
 use crate::think::ThinkJob;
-use crate::watchdog::Watchdog;
+use crate::watchdog::{Thinking, Watchdog};
 
 /// Everything that configures one robot's control software.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -180,6 +181,18 @@ pub struct Controller {
     stopped: bool,
     /// Read-only expressions evaluated after every cycle's scripts.
     exprs: std::sync::Arc<[String]>,
+    /// A cycle whose scripts are paused at a line (the debugger's): it
+    /// ends once they are let go.
+    suspended: Option<Suspended>,
+}
+
+/// What a cycle paused in its scripts still needs once they are done.
+#[derive(Debug, Clone, Copy)]
+struct Suspended {
+    started: Instant,
+    now: u64,
+    head_pan: f64,
+    kicking: bool,
 }
 
 impl Controller {
@@ -204,6 +217,7 @@ impl Controller {
             ball_seen_cycles: 0,
             stopped: false,
             exprs: std::sync::Arc::from(Vec::new()),
+            suspended: None,
             config,
         })
     }
@@ -455,8 +469,52 @@ impl Controller {
         }
     }
 
-    /// One control cycle against `body`.
+    /// One control cycle against `body` (a pause of the scripts at a line
+    /// is let go at once: only a [`crate::robot::Robot`] holds one).
     pub fn cycle(&mut self, body: &mut dyn Body) -> CycleRecord {
+        let mut record = self.cycle_or_pause(body);
+        loop {
+            match record {
+                Some(r) => return r,
+                None => record = self.resume_cycle(body, Resume::Continue),
+            }
+        }
+    }
+
+    /// Whether a cycle is paused in its scripts.
+    pub fn is_suspended(&self) -> bool {
+        self.suspended.is_some()
+    }
+
+    /// Where the scripts of the suspended cycle are paused.
+    pub fn line_pause(&self) -> Option<LinePause> {
+        self.lua.line_pause()
+    }
+
+    /// Pause the scripts at these lines (script name, line).
+    pub fn set_line_breakpoints(&mut self, lines: Vec<(String, u32)>) {
+        self.lua.set_line_breakpoints(lines);
+    }
+
+    /// Go on with the cycle paused in its scripts: its record once it
+    /// ends, None when the scripts pause again. Without a suspended
+    /// cycle, a new one runs.
+    pub fn resume_cycle(&mut self, body: &mut dyn Body, how: Resume) -> Option<CycleRecord> {
+        let Some(suspended) = self.suspended.take() else {
+            return self.cycle_or_pause(body);
+        };
+        match self.lua.resume(how, suspended.now) {
+            Thinking::Done(thought) => Some(self.finish(body, suspended, thought)),
+            Thinking::Paused => {
+                self.suspended = Some(suspended);
+                None
+            }
+        }
+    }
+
+    /// One control cycle against `body`; None when its scripts paused at
+    /// a line breakpoint ([`Controller::resume_cycle`] goes on with it).
+    pub fn cycle_or_pause(&mut self, body: &mut dyn Body) -> Option<CycleRecord> {
         let started = Instant::now();
         self.lua.prepare();
         // 1. Sense.
@@ -503,7 +561,34 @@ impl Controller {
             exprs: std::sync::Arc::clone(&self.exprs),
             eval_only: false,
         };
-        let thought = self.lua.think(job, now);
+        let suspended = Suspended {
+            started,
+            now,
+            head_pan: sense.head_pan,
+            kicking: sense.kicking.is_some(),
+        };
+        match self.lua.think_or_pause(job, now) {
+            Thinking::Done(thought) => Some(self.finish(body, suspended, thought)),
+            Thinking::Paused => {
+                self.suspended = Some(suspended);
+                None
+            }
+        }
+    }
+
+    /// Steps 6–8 of a cycle, once its scripts are done.
+    fn finish(
+        &mut self,
+        body: &mut dyn Body,
+        suspended: Suspended,
+        thought: crate::think::Thought,
+    ) -> CycleRecord {
+        let Suspended {
+            started,
+            now,
+            head_pan,
+            kicking,
+        } = suspended;
         let pass = &thought.pass;
         let rejections = thought
             .events
@@ -529,14 +614,14 @@ impl Controller {
             }
         }
         // 6. Camera control.
-        let head = self.camera.decide(&pass.needs, &self.lps, sense.head_pan);
+        let head = self.camera.decide(&pass.needs, &self.lps, head_pan);
         // 7. CM: a failed cycle stops the robot walking for that cycle.
         let period_s = self.config.period_ms as f64 / 1000.0;
         let actuation = if pass.ok && !self.stopped {
             self.cm.command(
                 &pass.setpoints,
                 &self.referee,
-                sense.kicking.is_some(),
+                kicking,
                 period_s,
                 head.pan_target,
             )
@@ -545,7 +630,7 @@ impl Controller {
         };
         body.actuate(&actuation);
         self.cycles += 1;
-        self.record(now, sense.head_pan, head, thought, started)
+        self.record(now, head_pan, head, thought, started)
     }
 
     fn record(

@@ -18,6 +18,7 @@ use protocol::telemetry::{SetPointsView, TelemetryFrame, TelemetryView};
 use serde_json::Value as Json;
 
 use crate::cycle::CycleRecord;
+use crate::lua::line_debug::{LinePause, Resume};
 
 /// Where the debugger is.
 #[derive(Debug, Clone, PartialEq)]
@@ -27,6 +28,9 @@ enum Run {
     Stepping {
         left: u32,
     },
+    /// A step inside a script: until the next pause in it, or the end of
+    /// the cycle's scripts.
+    SteppingLine,
     Paused(PauseReason),
 }
 
@@ -46,6 +50,10 @@ pub struct Debugger {
     watch: Vec<String>,
     /// The watch expressions' values after the last cycle.
     watch_values: Vec<Json>,
+    /// Paused inside a script: where, with its stack.
+    in_script: Option<LinePause>,
+    /// How the paused script is to go on (taken by the robot's next tick).
+    resume: Option<Resume>,
 }
 
 impl Default for Debugger {
@@ -56,6 +64,8 @@ impl Default for Debugger {
             previous_path: None,
             watch: Vec::new(),
             watch_values: Vec::new(),
+            in_script: None,
+            resume: None,
         }
     }
 }
@@ -84,7 +94,72 @@ impl Debugger {
 
     /// Whether a step is under way (its answer is still owed).
     pub fn is_stepping(&self) -> bool {
-        matches!(self.run, Run::Stepping { .. })
+        matches!(self.run, Run::Stepping { .. } | Run::SteppingLine)
+    }
+
+    /// Where the scripts are paused, if they are.
+    pub fn in_script(&self) -> Option<&LinePause> {
+        self.in_script.as_ref()
+    }
+
+    /// How the script paused at a line goes on, once a command said so.
+    pub fn take_resume(&mut self) -> Option<Resume> {
+        self.resume.take()
+    }
+
+    /// The enabled line breakpoints (script, line), for the Lua state.
+    pub fn line_breaks(&self) -> Vec<(String, u32)> {
+        self.breakpoints
+            .iter()
+            .filter(|b| b.breakpoint.enabled)
+            .filter_map(|b| match &b.breakpoint.kind {
+                BreakpointKind::Line { script, line } => Some((script.clone(), *line)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The scripts paused at a line (a breakpoint, or the end of a step
+    /// inside them): the robot is paused, mid-cycle.
+    pub fn paused_in_script(&mut self, pause: LinePause) {
+        let breakpoint = if pause.at_breakpoint {
+            self.breakpoints.iter().position(|b| {
+                b.breakpoint.enabled
+                    && matches!(&b.breakpoint.kind,
+                        BreakpointKind::Line { script, line } if *script == pause.script && *line == pause.line)
+            })
+        } else {
+            None
+        };
+        if let Some(i) = breakpoint {
+            let b = &mut self.breakpoints[i];
+            b.hits += 1;
+            if b.breakpoint.once {
+                b.breakpoint.enabled = false;
+            }
+        }
+        let at = format!("{}.lua:{}", pause.script, pause.line);
+        self.run = Run::Paused(match breakpoint {
+            Some(i) => PauseReason {
+                kind: "line".into(),
+                breakpoint: Some(i),
+                detail: format!("line breakpoint at {at}"),
+            },
+            None => PauseReason {
+                kind: "step_line".into(),
+                breakpoint: None,
+                detail: format!("stepped to {at}"),
+            },
+        });
+        self.resume = None;
+        self.in_script = Some(pause);
+    }
+
+    /// A command that lets the paused script go on.
+    fn let_go(&mut self, how: Resume) {
+        if self.in_script.take().is_some() {
+            self.resume = Some(how);
+        }
     }
 
     /// Carry out a command; whether to answer it now or after the step.
@@ -100,6 +175,9 @@ impl Debugger {
                 for (i, b) in breakpoints.iter().enumerate() {
                     b.check()
                         .and_then(|()| match &b.kind {
+                            BreakpointKind::Line { script, .. } => {
+                                crate::lua::scripts::check_name(script).map_err(|e| e.message)
+                            }
                             BreakpointKind::When { expr, .. } => crate::lua::eval::check(expr),
                             _ => Ok(()),
                         })
@@ -128,10 +206,23 @@ impl Debugger {
                 if cycles == 0 || cycles > MAX_STEP {
                     return Err(format!("step {cycles} cycles: give 1 to {MAX_STEP}"));
                 }
+                self.let_go(Resume::Continue);
                 self.run = Run::Stepping { left: cycles };
                 Ok(Answer::AfterStep)
             }
+            DebugCommand::StepLine { step } => {
+                if self.in_script.is_none() {
+                    return Err(
+                        "not paused inside a script: set a line breakpoint, or step whole cycles"
+                            .into(),
+                    );
+                }
+                self.let_go(Resume::Step(step));
+                self.run = Run::SteppingLine;
+                Ok(Answer::AfterStep)
+            }
             DebugCommand::Continue => {
+                self.let_go(Resume::Continue);
                 self.run = Run::Running;
                 Ok(Answer::Now)
             }
@@ -200,6 +291,17 @@ impl Debugger {
             self.run = Run::Paused(reason);
             return true;
         }
+        if self.run == Run::SteppingLine {
+            self.run = Run::Paused(PauseReason {
+                kind: "step".into(),
+                breakpoint: None,
+                detail: format!(
+                    "the scripts of cycle {} ended while stepping in them",
+                    record.cycle
+                ),
+            });
+            return true;
+        }
         if let Run::Stepping { left } = &mut self.run {
             *left -= 1;
             if *left == 0 {
@@ -255,6 +357,8 @@ impl Debugger {
                         format!("{transition} {what} ({} → {})", t.from, t.to),
                     )
                 }
+                // Checked inside the scripts, by their hook.
+                BreakpointKind::Line { .. } => continue,
                 BreakpointKind::Error => match record.errors.first() {
                     Some(e) => ("error", format!("script error: {e}")),
                     None => continue,
@@ -348,6 +452,11 @@ impl Debugger {
             breakpoints: self.breakpoints.clone(),
             watch: self.watch_values().into_iter().collect(),
             eval: None,
+            stack: self
+                .in_script
+                .as_ref()
+                .map(|p| p.stack.clone())
+                .unwrap_or_default(),
         }
     }
 

@@ -30,6 +30,7 @@ use crate::cycle::{Controller, CycleRecord};
 use crate::debug::{Answer, Debugger};
 use crate::gamecontroller::{GcReceiver, ReturnData};
 use crate::link::{CommandKind, RobotLink, Ticket};
+use crate::lua::line_debug::Resume;
 use crate::objects::ObjectId;
 use crate::rng::Rng;
 use crate::tcm::TcmConfig;
@@ -62,6 +63,8 @@ pub struct Robot {
     last_frame: Option<TelemetryFrame>,
     /// What a paused robot commands: no walk, no kick, the head where it was.
     hold: Actuation,
+    /// Where the head was after the last cycle, rad.
+    hold_head_pan: f64,
 }
 
 impl Robot {
@@ -77,6 +80,7 @@ impl Robot {
             owed_step: None,
             last_frame: None,
             hold: Actuation::default(),
+            hold_head_pan: 0.0,
         }
     }
 
@@ -103,8 +107,16 @@ impl Robot {
             return Ok(state);
         }
         self.debugger.command(command)?;
-        self.controller.set_expressions(self.debugger.expressions());
+        self.sync_debugger();
         Ok(self.debugger.state(self.last_frame.as_ref()))
+    }
+
+    /// Give the controller what the debugger needs evaluated and where
+    /// the scripts are to pause.
+    fn sync_debugger(&mut self) {
+        self.controller.set_expressions(self.debugger.expressions());
+        self.controller
+            .set_line_breakpoints(self.debugger.line_breaks());
     }
 
     /// While paused: carry out the studios' commands and keep the body
@@ -192,6 +204,8 @@ impl Robot {
             let was_stepping = self.debugger.is_stepping();
             let outcome = self.debugger.command(command);
             self.controller.set_expressions(self.debugger.expressions());
+            self.controller
+                .set_line_breakpoints(self.debugger.line_breaks());
             match outcome {
                 Ok(Answer::AfterStep) => {
                     // A step that replaces a step answers the first one now.
@@ -230,6 +244,49 @@ impl Robot {
         if self.hold(body) {
             return None;
         }
+        let record = if self.controller.is_suspended() {
+            // The cycle paused in its scripts goes on as the studio said.
+            let how = self.debugger.take_resume().unwrap_or(Resume::Continue);
+            self.controller.resume_cycle(body, how)
+        } else {
+            self.begin_tick();
+            self.controller.cycle_or_pause(body)
+        };
+        let Some(record) = record else {
+            self.pause_in_script(body);
+            return None;
+        };
+        Some(self.end_tick(body, record, truth))
+    }
+
+    /// The scripts paused at a line: the robot stops now (zero walk, no
+    /// kick) and says where.
+    fn pause_in_script(&mut self, body: &mut dyn Body) {
+        let Some(pause) = self.controller.line_pause() else {
+            return;
+        };
+        self.debugger.paused_in_script(pause);
+        // A breakpoint hit only once is off now.
+        self.sync_debugger();
+        self.hold = Actuation {
+            head_pan: self.hold_head_pan,
+            ..Actuation::default()
+        };
+        body.actuate(&self.hold);
+        if let Some(link) = &self.link {
+            if let Some(t) = self.owed_step.take() {
+                link.reply_debug(t, Ok(self.debugger.state(self.last_frame.as_ref())));
+            }
+            if let Some(frame) = &self.last_frame {
+                let mut f = frame.clone();
+                f.paused = self.debugger.pause_detail().map(str::to_owned);
+                link.publish(f);
+            }
+        }
+    }
+
+    /// Steps 2–3 of a tick: the referee and the team messages in.
+    fn begin_tick(&mut self) {
         let now = Instant::now();
         if let Some(gc) = &mut self.gc {
             gc.poll(now);
@@ -250,7 +307,16 @@ impl Robot {
                 self.controller.team_receive(m, t);
             }
         }
-        let record = self.controller.cycle(body);
+    }
+
+    /// Steps 5–8 of a tick, once the cycle is done.
+    fn end_tick(
+        &mut self,
+        body: &mut dyn Body,
+        record: CycleRecord,
+        truth: Option<GroundTruth>,
+    ) -> CycleRecord {
+        self.hold_head_pan = record.head_pan.to_radians();
         self.report_to_gamecontroller(&record);
         if let Some(socket) = &mut self.team
             && let Some(m) = self.controller.team_outgoing(record.t_ms)
@@ -272,7 +338,7 @@ impl Robot {
             self.owed_step = None;
             link.reply_debug(t, Ok(self.debugger.state(self.last_frame.as_ref())));
         }
-        Some(record)
+        record
     }
 
     /// The robot's `RGrt` status (the receiver sends it once a second).
@@ -490,5 +556,133 @@ mod tests {
         assert!(stats(&a).sent > 0 && stats(&b).sent > 0);
         assert!(stats(&a).received > 0, "{:?}", stats(&a));
         assert_eq!(stats(&b).received, 0, "every message to b is lost");
+    }
+
+    /// A behavior with a function to step into (line numbers matter).
+    const PROBE: &str = "\
+local function double(x)
+  local y = x * 2
+  return y
+end
+local ball = chaos.lps_getLpo(BALL)
+local twice = double(ball.rho)
+setVlin(200)
+setVlat(0)
+setVrot(0)
+";
+
+    fn line_breakpoint(line: u32) -> protocol::debug::DebugCommand {
+        protocol::debug::DebugCommand::SetBreakpoints {
+            breakpoints: vec![protocol::debug::Breakpoint::new(
+                protocol::debug::BreakpointKind::Line {
+                    script: "probe".into(),
+                    line,
+                },
+            )],
+        }
+    }
+
+    fn step(how: protocol::debug::LineStep) -> protocol::debug::DebugCommand {
+        protocol::debug::DebugCommand::StepLine { step: how }
+    }
+
+    /// The innermost frame of a paused robot: function, line, locals.
+    fn top(robot: &mut Robot) -> protocol::debug::StackFrame {
+        let state = robot
+            .debug(protocol::debug::DebugCommand::Status)
+            .expect("status");
+        assert!(state.paused, "{state:?}");
+        state.stack.first().cloned().expect("a stack")
+    }
+
+    #[test]
+    fn a_line_breakpoint_pauses_inside_the_script_and_steps_into_over_and_out() {
+        use protocol::debug::{DebugCommand, LineStep};
+        let crate::testutil::Rig {
+            dir: _dir,
+            mut world,
+            ctl,
+        } = crate::testutil::Rig::new(crate::testutil::RigOptions {
+            files: &[("probe.lua", PROBE)],
+            behavior: "probe",
+            ..crate::testutil::RigOptions::default()
+        });
+        let mut robot = Robot::new(ctl);
+        let mut tick = |robot: &mut Robot| {
+            let record = robot.tick(&mut world.body(0), None);
+            if record.is_some() {
+                world.advance(0.1);
+            }
+            (record, world.robots[0].command)
+        };
+        for _ in 0..3 {
+            let (record, command) = tick(&mut robot);
+            assert!(record.is_some_and(|r| r.errors.is_empty()));
+            assert!(command.vlin > 0.0, "it walks: {command:?}");
+        }
+        robot.debug(line_breakpoint(6)).expect("set");
+        let (record, command) = tick(&mut robot);
+        assert!(record.is_none(), "paused inside the cycle");
+        assert_eq!((command.vlin, command.vlat, command.vrot), (0.0, 0.0, 0.0));
+        let state = robot.debug(DebugCommand::Status).expect("status");
+        let reason = state.reason.clone().expect("a reason");
+        assert_eq!((reason.kind.as_str(), reason.breakpoint), ("line", Some(0)));
+        assert_eq!(reason.detail, "line breakpoint at probe.lua:6");
+        assert_eq!(state.breakpoints[0].hits, 1);
+        let f = &state.stack[0];
+        assert_eq!(
+            (f.function.as_str(), f.source.as_str(), f.line),
+            ("main chunk", "probe.lua", Some(6))
+        );
+        let rho = f.locals["ball"]["rho"].as_f64().expect("the ball's rho");
+        assert!(rho > 500.0, "the ball is 1 m away: {rho}");
+        assert_eq!(f.locals["double"], "function");
+        assert!(!f.locals.contains_key("twice"), "not yet declared");
+        // Held: more ticks run nothing.
+        assert!(tick(&mut robot).0.is_none());
+        // Into the function: its parameter is the ball's distance.
+        robot.debug(step(LineStep::Into)).expect("into");
+        assert!(tick(&mut robot).0.is_none());
+        let f = top(&mut robot);
+        assert_eq!((f.function.as_str(), f.line), ("double", Some(2)));
+        assert_eq!(f.locals["x"].as_f64(), Some(rho));
+        // Over the line: y is computed.
+        robot.debug(step(LineStep::Over)).expect("over");
+        assert!(tick(&mut robot).0.is_none());
+        let f = top(&mut robot);
+        assert_eq!(f.line, Some(3));
+        assert_eq!(f.locals["y"].as_f64(), Some(rho * 2.0));
+        // Out: back in the main chunk, after the call.
+        robot.debug(step(LineStep::Out)).expect("out");
+        assert!(tick(&mut robot).0.is_none());
+        let state = robot.debug(DebugCommand::Status).expect("status");
+        assert_eq!(state.reason.expect("why").kind, "step_line");
+        let f = &state.stack[0];
+        assert_eq!((f.function.as_str(), f.line), ("main chunk", Some(7)));
+        assert_eq!(f.locals["twice"].as_f64(), Some(rho * 2.0));
+        assert_eq!(state.stack.len(), 1, "{:?}", state.stack);
+        // Longer than Lua's share of a cycle: the pause is not charged.
+        std::thread::sleep(std::time::Duration::from_millis(80));
+        robot.debug(DebugCommand::Continue).expect("continue");
+        let (record, command) = tick(&mut robot);
+        let record = record.expect("the cycle ends");
+        assert!(record.errors.is_empty(), "{:?}", record.errors);
+        assert!(command.vlin > 0.0);
+        // The breakpoint is still set: the next cycle stops there again.
+        assert!(tick(&mut robot).0.is_none());
+        assert_eq!(top(&mut robot).line, Some(6));
+        robot
+            .debug(DebugCommand::SetBreakpoints {
+                breakpoints: Vec::new(),
+            })
+            .expect("clear");
+        robot.debug(DebugCommand::Continue).expect("continue");
+        for _ in 0..3 {
+            assert!(tick(&mut robot).0.is_some());
+        }
+        assert!(
+            robot.debug(step(LineStep::Over)).is_err(),
+            "not paused in a script"
+        );
     }
 }

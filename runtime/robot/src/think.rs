@@ -88,6 +88,7 @@ pub fn think(host: &mut LuaHost, job: ThinkJob) -> Thought {
             ..Thought::default()
         };
     }
+    host.sync_line_hook();
     let mut events = host.apply_changes();
     host.begin_cycle_until(job.inputs, job.deadline);
     let mut pass = run_behaviors(

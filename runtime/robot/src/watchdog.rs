@@ -31,6 +31,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::lua::globals::SharedGlobals;
 use crate::lua::limits::{LuaLimits, ScriptProgress};
+use crate::lua::line_debug::{LineDebug, LineHook, LinePause, Resume};
 use crate::lua::{HostError, LuaHost, ScriptError, ScriptErrorKind, ScriptEvent, ScriptStore};
 use crate::think::{ThinkJob, Thought, think};
 
@@ -44,6 +45,9 @@ enum Request {
 
 enum Reply {
     Thought(u64, Box<LuaHost>, Box<Thought>),
+    /// The job's script paused at a line (the debugger's); the host stays
+    /// on the script thread until the pause is answered.
+    Paused(u64),
     /// A fresh state, with what went wrong reading the terms file.
     Built(Result<(Box<LuaHost>, Option<ScriptError>), String>),
 }
@@ -54,15 +58,21 @@ struct Recipe {
     limits: LuaLimits,
     globals: SharedGlobals,
     disabled: BTreeMap<String, String>,
+    lines: Arc<LineDebug>,
 }
 
 fn build(
     recipe: Recipe,
     progress: &Arc<ScriptProgress>,
+    notify: &Arc<dyn Fn() + Send + Sync>,
 ) -> Result<(Box<LuaHost>, Option<ScriptError>), String> {
     let mut host = LuaHost::with_globals(recipe.store, recipe.limits, recipe.globals)
         .map_err(|e| e.to_string())?;
     host.set_progress(Arc::clone(progress));
+    host.set_line_debug(LineHook {
+        debug: recipe.lines,
+        notify: Arc::clone(notify),
+    });
     host.set_disabled(recipe.disabled);
     // A broken terms file: the built-in terms stay, and it is said.
     let terms = host.load_terms_file().err();
@@ -203,8 +213,21 @@ impl Worker {
     fn start(robot: u32) -> std::io::Result<Worker> {
         let (requests, rx) = mailbox::<Request>();
         let (tx, replies) = mailbox::<Reply>();
+        let tx = Arc::new(tx);
         let progress = Arc::new(ScriptProgress::default());
         let p = Arc::clone(&progress);
+        // How a script paused at a line tells the control thread (which
+        // waits for this job's reply): the host keeps this, the thread
+        // owns the sender.
+        let notify: Arc<dyn Fn() + Send + Sync> = {
+            let tx = Arc::downgrade(&tx);
+            let p = Arc::clone(&progress);
+            Arc::new(move || {
+                if let Some(tx) = tx.upgrade() {
+                    let _ = tx.send(Reply::Paused(p.job.load(Ordering::Acquire)));
+                }
+            })
+        };
         let thread = std::thread::Builder::new()
             .name(format!("robot-{robot}-lua"))
             .stack_size(STACK_BYTES)
@@ -226,7 +249,7 @@ impl Worker {
                         }
                         Request::Build(old, recipe) => {
                             drop(old);
-                            Reply::Built(build(*recipe, &p))
+                            Reply::Built(build(*recipe, &p, &notify))
                         }
                     };
                     if p.abandoned.load(Ordering::Acquire) {
@@ -302,7 +325,22 @@ pub struct Watchdog {
     disabled: BTreeMap<String, Disabled>,
     /// Errors the late scripts reported when they came back.
     late_errors: Vec<ScriptError>,
+    /// The debugger's line breakpoints, shared with every Lua state.
+    lines: Arc<LineDebug>,
+    /// The job whose script is paused at a line (its host is away).
+    paused: Option<u64>,
     pub stats: WatchdogStats,
+}
+
+/// What the scripts of a cycle came to (the common case, `Done`, is not
+/// boxed: it is moved once per cycle).
+#[derive(Debug)]
+#[allow(clippy::large_enum_variant)]
+pub enum Thinking {
+    Done(Thought),
+    /// Paused at a line ([`Watchdog::line_pause`] says where): the cycle
+    /// goes on with [`Watchdog::resume`].
+    Paused,
 }
 
 impl Watchdog {
@@ -315,11 +353,13 @@ impl Watchdog {
             )))
         })?;
         let globals = LuaHost::new_globals(&limits);
+        let lines = Arc::new(LineDebug::default());
         let recipe = Recipe {
             store,
             limits,
             globals: Arc::clone(&globals),
             disabled: BTreeMap::new(),
+            lines: Arc::clone(&lines),
         };
         worker
             .requests
@@ -349,6 +389,8 @@ impl Watchdog {
             offences: BTreeMap::new(),
             disabled: BTreeMap::new(),
             late_errors: terms_error.into_iter().collect(),
+            lines,
+            paused: None,
             stats: WatchdogStats::default(),
         })
     }
@@ -465,6 +507,11 @@ impl Watchdog {
                 }
                 self.late_errors.extend(errors);
             }
+            Reply::Paused(_) => {
+                // A script paused after its cycle was given up on: its
+                // outputs are stale, let it run out.
+                self.lines.resume(Resume::Continue);
+            }
             Reply::Built(Ok((host, terms_error))) => {
                 self.host = Some(host);
                 self.building = false;
@@ -503,6 +550,7 @@ impl Watchdog {
             limits: self.limits,
             globals: Arc::clone(&self.globals),
             disabled: self.disabled_list(),
+            lines: Arc::clone(&self.lines),
         };
         if self
             .worker
@@ -561,9 +609,33 @@ impl Watchdog {
         }
     }
 
+    /// Pause the scripts at these lines (script name, line).
+    pub fn set_line_breakpoints(&self, lines: Vec<(String, u32)>) {
+        self.lines.set_breakpoints(lines);
+    }
+
+    /// Where the scripts are paused, if they are.
+    pub fn line_pause(&self) -> Option<LinePause> {
+        self.paused.and_then(|_| self.lines.paused())
+    }
+
     /// Run the scripts of one cycle, waiting for them at most Lua's share
-    /// of the cycle. Always returns within that time (plus the grace).
-    pub fn think(&mut self, mut job: ThinkJob, now_ms: u64) -> Thought {
+    /// of the cycle; a pause at a line is let go at once (for callers that
+    /// cannot hold a cycle: see [`Watchdog::think_or_pause`]).
+    pub fn think(&mut self, job: ThinkJob, now_ms: u64) -> Thought {
+        let mut outcome = self.think_or_pause(job, now_ms);
+        loop {
+            match outcome {
+                Thinking::Done(t) => return t,
+                Thinking::Paused => outcome = self.resume(Resume::Continue, now_ms),
+            }
+        }
+    }
+
+    /// Run the scripts of one cycle, waiting for them at most Lua's share
+    /// of the cycle (plus the grace): their thought, or the news that
+    /// they paused at a line breakpoint. Always returns within that time.
+    pub fn think_or_pause(&mut self, mut job: ThinkJob, now_ms: u64) -> Thinking {
         let start = Instant::now();
         let wait_until =
             start + Duration::from_millis(self.limits.wall_ms_per_cycle + self.limits.grace_ms);
@@ -580,7 +652,7 @@ impl Watchdog {
             }
         }
         let Some(host) = self.host.take() else {
-            return self.without_lua(now_ms);
+            return Thinking::Done(self.without_lua(now_ms));
         };
         job.deadline = start + Duration::from_millis(self.limits.wall_ms_per_cycle);
         let id = self.next_job;
@@ -591,8 +663,26 @@ impl Watchdog {
                 .send(Request::Think(id, host, Box::new(job)))
         {
             self.host = Some(host);
-            return self.without_lua(now_ms);
+            return Thinking::Done(self.without_lua(now_ms));
         }
+        self.await_thought(id, start, now_ms)
+    }
+
+    /// Let the paused script go on (`how`) and wait for the rest of its
+    /// cycle as [`Watchdog::think_or_pause`] does.
+    pub fn resume(&mut self, how: Resume, now_ms: u64) -> Thinking {
+        let Some(id) = self.paused.take() else {
+            return Thinking::Done(self.without_lua(now_ms));
+        };
+        self.lines.resume(how);
+        self.await_thought(id, Instant::now(), now_ms)
+    }
+
+    /// Wait for job `id`'s answer, from `start` at most Lua's share of
+    /// the cycle and the grace.
+    fn await_thought(&mut self, id: u64, start: Instant, now_ms: u64) -> Thinking {
+        let wait_until =
+            start + Duration::from_millis(self.limits.wall_ms_per_cycle + self.limits.grace_ms);
         loop {
             match self
                 .worker
@@ -610,13 +700,21 @@ impl Watchdog {
                         self.rebuild(old);
                     }
                     thought.pass.errors.append(&mut self.late_errors);
-                    return thought;
+                    return Thinking::Done(thought);
                 }
-                Ok(reply @ Reply::Built(_)) => self.take_reply(reply, now_ms),
+                Ok(Reply::Paused(got)) if got == id => {
+                    self.paused = Some(id);
+                    return Thinking::Paused;
+                }
+                Ok(reply) => self.take_reply(reply, now_ms),
                 Err(_) => break,
             }
         }
-        // The scripts are late: the loop goes on without them.
+        Thinking::Done(self.overrun(id, start, now_ms))
+    }
+
+    /// The scripts are late: the loop goes on without them.
+    fn overrun(&mut self, id: u64, start: Instant, now_ms: u64) -> Thought {
         self.stats.overruns += 1;
         let started = self.worker.progress.job.load(Ordering::Acquire) == id;
         let (script, line) = self.worker.progress.location();
@@ -660,7 +758,15 @@ impl Watchdog {
     fn without_lua(&mut self, _now_ms: u64) -> Thought {
         self.stats.overruns += 1;
         let mut errors = std::mem::take(&mut self.late_errors);
+        let paused = self.paused.and_then(|_| self.lines.paused());
         let message = match &self.away {
+            _ if paused.is_some() => {
+                let p = paused.unwrap_or_else(|| unreachable!());
+                format!(
+                    "the scripts are paused at {}.lua:{} by the debugger",
+                    p.script, p.line
+                )
+            }
             Some(a) => format!(
                 "still running {} since {} ms; the robot stands",
                 describe(&a.script, a.line),
@@ -678,6 +784,14 @@ impl Watchdog {
             message,
         ));
         Thought::failed(errors)
+    }
+}
+
+impl Drop for Watchdog {
+    fn drop(&mut self) {
+        // A script paused at a line is let go (with an error), so that its
+        // thread ends.
+        self.lines.close();
     }
 }
 

@@ -36,6 +36,10 @@ pub struct LuaHost {
     disabled: BTreeMap<String, String>,
     /// The read-only environment of debugger expressions (built on first use).
     readonly: Option<crate::lua::eval::ReadOnly>,
+    /// The debugger's line breakpoints, and whether the hook takes line
+    /// events now (only while breakpoints are set or a step runs).
+    lines: Option<crate::lua::line_debug::LineHook>,
+    lines_on: bool,
 }
 
 /// Instruction equivalents charged for each run of a script (the host's
@@ -84,6 +88,8 @@ impl LuaHost {
             activations: HashMap::new(),
             disabled: BTreeMap::new(),
             readonly: None,
+            lines: None,
+            lines_on: false,
         };
         host.share_terms();
         Ok(host)
@@ -111,6 +117,27 @@ impl LuaHost {
     pub fn set_progress(&mut self, progress: std::sync::Arc<crate::lua::limits::ScriptProgress>) {
         if let Some(mut b) = self.lua.app_data_mut::<CycleBudget>() {
             b.progress = Some(progress);
+        }
+    }
+
+    /// Take line breakpoints from `lines` (a watchdog's debugger).
+    pub fn set_line_debug(&mut self, lines: crate::lua::line_debug::LineHook) {
+        self.lines = Some(lines);
+    }
+
+    /// Before a cycle's scripts: install the line hook if breakpoints
+    /// were set, take it off once none are (so that without line
+    /// breakpoints the scripts run under the count hook alone).
+    pub fn sync_line_hook(&mut self) {
+        let Some(lines) = &self.lines else { return };
+        lines.debug.begin_cycle();
+        let want = lines.debug.wants_lines();
+        if want == self.lines_on {
+            return;
+        }
+        let hook = want.then(|| lines.clone());
+        if crate::lua::limits::install_hook(&self.lua, self.limits.hook_interval, hook).is_ok() {
+            self.lines_on = want;
         }
     }
 

@@ -284,36 +284,48 @@ impl CycleBudget {
     }
 }
 
-/// Install the count hook on `lua`. The budget lives in the app data.
-pub fn install_hook(lua: &mlua::Lua, interval: u32) -> mlua::Result<()> {
+/// Install the count hook on `lua` (and, with `lines`, the line events
+/// of the debugger's line breakpoints). The budget lives in the app data.
+pub fn install_hook(
+    lua: &mlua::Lua,
+    interval: u32,
+    lines: Option<crate::lua::line_debug::LineHook>,
+) -> mlua::Result<()> {
     let n = u64::from(interval);
-    lua.set_hook(
-        mlua::HookTriggers::new().every_nth_instruction(interval),
-        move |lua, debug| {
-            let verdict = lua.app_data_mut::<CycleBudget>().and_then(|mut b| {
-                let now = b.deadline.map(|_| Instant::now());
-                if let Some(p) = &b.progress
-                    && b.tracks_line(now)
-                {
-                    let line = debug.current_line().unwrap_or(0);
-                    p.line
-                        .store(u32::try_from(line).unwrap_or(0), Ordering::Relaxed);
-                }
-                b.charge_at_time(n, now).map(|k| b.message(k))
-            });
-            match verdict {
-                Some(msg) => {
-                    // Say where the script was when it was stopped.
-                    let src = debug.source().short_src.map(std::borrow::Cow::into_owned);
-                    Err(mlua::Error::runtime(match (src, debug.current_line()) {
-                        (Some(src), Some(line)) => format!("{src}:{line}: {msg}"),
-                        _ => msg,
-                    }))
-                }
-                None => Ok(mlua::VmState::Continue),
+    let mut triggers = mlua::HookTriggers::new().every_nth_instruction(interval);
+    if lines.is_some() {
+        triggers = triggers.every_line();
+    }
+    lua.set_hook(triggers, move |lua, debug| {
+        if debug.event() == mlua::debug::DebugEvent::Line {
+            if let Some(lines) = &lines {
+                lines.on_line(lua, debug)?;
             }
-        },
-    )
+            return Ok(mlua::VmState::Continue);
+        }
+        let verdict = lua.app_data_mut::<CycleBudget>().and_then(|mut b| {
+            let now = b.deadline.map(|_| Instant::now());
+            if let Some(p) = &b.progress
+                && b.tracks_line(now)
+            {
+                let line = debug.current_line().unwrap_or(0);
+                p.line
+                    .store(u32::try_from(line).unwrap_or(0), Ordering::Relaxed);
+            }
+            b.charge_at_time(n, now).map(|k| b.message(k))
+        });
+        match verdict {
+            Some(msg) => {
+                // Say where the script was when it was stopped.
+                let src = debug.source().short_src.map(std::borrow::Cow::into_owned);
+                Err(mlua::Error::runtime(match (src, debug.current_line()) {
+                    (Some(src), Some(line)) => format!("{src}:{line}: {msg}"),
+                    _ => msg,
+                }))
+            }
+            None => Ok(mlua::VmState::Continue),
+        }
+    })
 }
 
 /// Charge `n` instruction equivalents from inside a library function: an

@@ -6,10 +6,12 @@
 pub mod chaos;
 pub mod error;
 pub mod eval;
+pub mod frames;
 pub mod fuzzy_api;
 pub mod globals;
 pub mod host;
 pub mod limits;
+pub mod line_debug;
 pub mod pattern;
 pub mod sandbox;
 pub mod scripts;

@@ -236,7 +236,7 @@ pub fn new_state(limits: LuaLimits) -> mlua::Result<Lua> {
     lua.set_memory_limit(limits.lua_state_bytes())?;
     lua.set_app_data(CycleBudget::new(limits));
     lua.set_app_data(RawSetmetatable(raw_setmetatable));
-    install_hook(&lua, limits.hook_interval)?;
+    install_hook(&lua, limits.hook_interval, None)?;
     Ok(lua)
 }
 

@@ -216,7 +216,7 @@ pub fn valid_name(name: &str) -> bool {
 }
 
 /// `name` as a behavior name, or the error saying what one is.
-fn check_name(name: &str) -> Result<(), ScriptError> {
+pub(crate) fn check_name(name: &str) -> Result<(), ScriptError> {
     if valid_name(name) {
         return Ok(());
     }
