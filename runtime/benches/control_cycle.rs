@@ -73,6 +73,14 @@ fn bench(c: &mut Criterion) {
                 state: None,
             })],
         ),
+        (
+            // Set, never hit: every line go2ball runs is checked.
+            "control_cycle/go2ball_tick_line_breakpoint",
+            vec![Breakpoint::new(BreakpointKind::Line {
+                script: "searchball".into(),
+                line: 5,
+            })],
+        ),
     ] {
         let mut w = world();
         let mut robot = Robot::new(controller());

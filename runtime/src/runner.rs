@@ -200,6 +200,14 @@ struct TraceLine<'a> {
     truth: Truth,
 }
 
+/// A step whose robots have not all finished their cycle yet.
+struct InStep {
+    truth: Truth,
+    main: Option<CycleRecord>,
+    /// Per robot of `others`.
+    others_done: Vec<bool>,
+}
+
 pub struct SimRunner {
     pub config: SimRunConfig,
     world: World,
@@ -216,6 +224,8 @@ pub struct SimRunner {
     /// More robots in the world (a scenario's opponent, a test's
     /// teammate), each a robot of its own, ticked the same way.
     others: Vec<(usize, Robot)>,
+    /// A step under way: a robot's cycle paused inside its scripts.
+    in_step: Option<InStep>,
 }
 
 impl SimRunner {
@@ -297,6 +307,7 @@ impl SimRunner {
             last_echoed_error: None,
             last_hfsm_path: None,
             others: Vec::new(),
+            in_step: None,
         })
     }
 
@@ -473,17 +484,33 @@ impl SimRunner {
             }
             return Ok(None);
         }
-        let truth = self.truth();
-        let Some(record) = ({
+        // A step may take several calls when a robot's cycle pauses inside
+        // its scripts: the robots that finished wait, the world with them.
+        let mut step = self.in_step.take().unwrap_or_else(|| InStep {
+            truth: self.truth(),
+            main: None,
+            others_done: vec![false; self.others.len()],
+        });
+        if step.main.is_none() {
             let mut body = self.world.body(self.robot_index);
-            self.robot.tick(&mut body, Some(truth.frame()))
-        }) else {
+            step.main = self.robot.tick(&mut body, Some(step.truth.frame()));
+        }
+        if step.main.is_some() {
+            for ((index, robot), done) in self.others.iter_mut().zip(&mut step.others_done) {
+                if !*done {
+                    let mut body = self.world.body(*index);
+                    *done = robot.tick(&mut body, None).is_some();
+                }
+            }
+        }
+        if step.main.is_none() || step.others_done.contains(&false) {
+            self.in_step = Some(step);
+            return Ok(None);
+        }
+        let truth = step.truth;
+        let Some(record) = step.main else {
             return Ok(None);
         };
-        for (index, robot) in &mut self.others {
-            let mut body = self.world.body(*index);
-            robot.tick(&mut body, None);
-        }
         // Bounded for endless runs (the embedded robot): the summary's
         // figures are over the last hour of cycles at most.
         if self.cycle_us.len() >= MAX_CYCLE_TIMES {

@@ -559,3 +559,91 @@ fn line_breakpoints_pause_inside_a_behavior_and_inside_state_code_with_the_call_
     std::thread::sleep(Duration::from_millis(300));
     assert!(rig.latest().world_ms > before);
 }
+
+#[test]
+fn a_match_holds_every_robot_and_the_world_while_one_is_paused_inside_its_script() {
+    use protocol::debug::LineStep;
+    let mut config = MatchConfig::new(
+        workspace().join("projects/fieldplayer.hfsm.json"),
+        workspace().join("projects/fieldplayer.hfsm.json"),
+        workspace().join("projects/goalie.hfsm.json"),
+        behaviors("match-line"),
+    );
+    config.players = 2;
+    config.listen_base = Some(0);
+    let mut m = Match::new(config).unwrap();
+    let addrs = m.link_addrs();
+    let clock = Arc::new(Mutex::new(0u64));
+    let stop = Arc::new(AtomicBool::new(false));
+    let (c2, s2) = (Arc::clone(&clock), Arc::clone(&stop));
+    let thread = std::thread::spawn(move || {
+        while !s2.load(Ordering::Relaxed) {
+            m.step();
+            *c2.lock().unwrap() = m.world.time_ms();
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    });
+    let connect = |a: SocketAddr| {
+        let mut c = Client::new(a, None).unwrap();
+        c.hello(T).unwrap();
+        c
+    };
+    let (mut first, mut other) = (connect(addrs[0]), connect(addrs[3]));
+    std::thread::sleep(Duration::from_millis(300));
+    // The first line the goalkeeper's generated HFSM runs every cycle.
+    let text = std::fs::read_to_string(workspace().join("projects/goalie.hfsm.json")).unwrap();
+    let project = runtime::hfsm::Project::from_json(&text, "goalie.hfsm.json").unwrap();
+    let lua = runtime::hfsm::codegen::generate(&project, "goalie.hfsm.json").unwrap();
+    let line = 1 + lua
+        .lines()
+        .position(|l| l.starts_with("local PROJECT"))
+        .unwrap() as u32;
+    set_breakpoints(
+        &mut first,
+        vec![BreakpointKind::Line {
+            script: "goalie".into(),
+            line,
+        }],
+    )
+    .unwrap();
+    let paused = until_paused(&mut first, T);
+    assert_eq!(paused.stack[0].line, Some(line));
+    std::thread::sleep(Duration::from_millis(100));
+    let held = *clock.lock().unwrap();
+    let other_held = other.debug(DebugCommand::Status, T).unwrap();
+    let over = first
+        .debug(
+            DebugCommand::StepLine {
+                step: LineStep::Over,
+            },
+            T,
+        )
+        .unwrap();
+    assert_eq!(over.stack[0].line, Some(line + 1));
+    std::thread::sleep(Duration::from_millis(300));
+    assert_eq!(*clock.lock().unwrap(), held, "the world moved mid-cycle");
+    let still = other.debug(DebugCommand::Status, T).unwrap();
+    assert_eq!(still.cycle, other_held.cycle, "another robot ran a cycle");
+    // The paused cycle ends: the step it belongs to completes, the world
+    // moves exactly one period, and the robot pauses at the boundary.
+    set_breakpoints(&mut first, Vec::new()).unwrap();
+    let stepped = first.debug(DebugCommand::Step { cycles: 1 }, T).unwrap();
+    assert_eq!(stepped.reason.unwrap().kind, "step");
+    let end = Instant::now() + T;
+    while *clock.lock().unwrap() != held + 100 {
+        assert!(Instant::now() < end, "the match did not complete its step");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    std::thread::sleep(Duration::from_millis(200));
+    assert_eq!(*clock.lock().unwrap(), held + 100, "the match ran on");
+    assert_eq!(
+        other.debug(DebugCommand::Status, T).unwrap().cycle,
+        other_held.cycle,
+        "the other robots had run this step's cycle already"
+    );
+    first.debug(DebugCommand::Continue, T).unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(*clock.lock().unwrap() > held + 100);
+    stop.store(true, Ordering::Relaxed);
+    thread.join().unwrap();
+}

@@ -243,6 +243,17 @@ impl Controller {
     /// The Lua state for a change of `name`: refused while the state is out
     /// on a late cycle or being rebuilt.
     fn home_host(&mut self, name: &str) -> Result<&mut LuaHost, ScriptError> {
+        if let Some(p) = self.lua.line_pause() {
+            return Err(ScriptError::new(
+                crate::lua::ScriptErrorKind::Runtime,
+                name,
+                None,
+                format!(
+                    "the scripts are paused at {}.lua:{} by the debugger; continue (or step out of the cycle) and push again",
+                    p.script, p.line
+                ),
+            ));
+        }
         self.lua.host_mut().ok_or_else(|| {
             ScriptError::new(
                 crate::lua::ScriptErrorKind::Overrun,

@@ -685,4 +685,46 @@ setVrot(0)
             "not paused in a script"
         );
     }
+
+    #[test]
+    fn stepping_past_the_last_line_ends_the_cycle_and_pauses_after_it() {
+        use protocol::debug::{DebugCommand, LineStep};
+        let crate::testutil::Rig {
+            dir: _dir,
+            mut world,
+            ctl,
+        } = crate::testutil::Rig::new(crate::testutil::RigOptions {
+            files: &[("probe.lua", PROBE)],
+            behavior: "probe",
+            ..crate::testutil::RigOptions::default()
+        });
+        let mut robot = Robot::new(ctl);
+        let mut tick = |robot: &mut Robot| robot.tick(&mut world.body(0), None);
+        robot.debug(line_breakpoint(9)).expect("set");
+        assert!(tick(&mut robot).is_none());
+        robot.debug(step(LineStep::Over)).expect("over");
+        // Nothing runs after line 9: the cycle ends, and the robot pauses
+        // at its end instead of on some line of the next cycle.
+        let record = tick(&mut robot).expect("the cycle ends");
+        assert!(record.errors.is_empty());
+        let state = robot.debug(DebugCommand::Status).expect("status");
+        assert!(state.paused && state.stack.is_empty(), "{state:?}");
+        let reason = state.reason.expect("why");
+        assert_eq!(reason.kind, "step");
+        assert!(
+            reason.detail.contains(&format!("cycle {}", record.cycle)),
+            "{}",
+            reason.detail
+        );
+        assert!(tick(&mut robot).is_none(), "held at the cycle boundary");
+        robot
+            .debug(DebugCommand::SetBreakpoints {
+                breakpoints: Vec::new(),
+            })
+            .expect("clear");
+        robot.debug(DebugCommand::Step { cycles: 2 }).expect("step");
+        assert!(tick(&mut robot).is_some());
+        assert!(tick(&mut robot).is_some());
+        assert!(tick(&mut robot).is_none(), "paused after two cycles");
+    }
 }

@@ -278,6 +278,9 @@ pub struct Match {
     pub world: World,
     players: Vec<Player>,
     thinkers: Vec<Thinker>,
+    /// The robots' actions of a step in which one robot paused inside its
+    /// scripts (in `players` order): they wait for its cycle to end.
+    held: Option<Vec<Actuation>>,
     gc: GcSender,
     cycles: u64,
     playing_cycles: u64,
@@ -386,6 +389,7 @@ impl Match {
             world,
             players,
             thinkers,
+            held: None,
             gc,
             cycles: 0,
             playing_cycles: 0,
@@ -424,6 +428,9 @@ impl Match {
             }
             return false;
         }
+        if let Some(held) = self.held.take() {
+            return self.finish_held(held);
+        }
         if self.cycles.is_multiple_of(GC_EVERY) {
             // The GameController counts the team messages it hears.
             let sent = |team: Team| -> u64 {
@@ -458,6 +465,32 @@ impl Match {
             })
             .collect();
         let actions = self.think_all(sensed, truth);
+        self.act(actions)
+    }
+
+    /// The robots paused inside their scripts finish their cycle (the
+    /// others' actions wait in `held`, the world with them).
+    fn finish_held(&mut self, mut held: Vec<Actuation>) -> bool {
+        for (k, p) in self.players.iter_mut().enumerate() {
+            if p.controller().is_suspended() {
+                // The world has not moved: the truth is the one it sensed.
+                let pose = self.world.pose_in_team_frame(p.world_index);
+                let ball = self.world.ball_in_team_frame(p.team);
+                let truth = [pose.x, pose.y, pose.theta.to_degrees(), ball.x, ball.y];
+                held[k] = p.think(Sensation::default(), truth);
+            }
+        }
+        self.act(held)
+    }
+
+    /// Act on every robot's cycle and run the world one period — unless a
+    /// robot's cycle paused inside its scripts: then every robot's action
+    /// waits with the world until it ends, so stepping stays exact.
+    fn act(&mut self, actions: Vec<Actuation>) -> bool {
+        if self.players.iter().any(|p| p.controller().is_suspended()) {
+            self.held = Some(actions);
+            return false;
+        }
         for (p, a) in self.players.iter().zip(&actions) {
             self.world.body(p.world_index).actuate(a);
         }

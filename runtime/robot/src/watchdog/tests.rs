@@ -354,3 +354,89 @@ fn a_script_disabled_while_its_state_was_away_is_replaced_when_the_state_returns
         last.errors
     );
 }
+
+/// A robot whose scripts pause at a line: `r.ctl` paused inside its
+/// cycle at `script:line`.
+fn paused_at(files: &[(&str, &str)], behavior: &str, line: u32) -> Rig {
+    let mut r = Rig::new(RigOptions {
+        files,
+        behavior,
+        ..RigOptions::default()
+    });
+    r.ctl
+        .set_line_breakpoints(vec![(behavior.to_owned(), line)]);
+    let mut body = r.world.body(0);
+    assert!(r.ctl.cycle_or_pause(&mut body).is_none(), "paused");
+    assert_eq!(r.ctl.line_pause().map(|p| p.line), Some(line));
+    r
+}
+
+#[test]
+fn a_robot_dropped_while_its_script_is_paused_lets_the_script_thread_end() {
+    let r = paused_at(&[("b.lua", "local a = 1\nlocal b = 2\n")], "b", 2);
+    let progress = std::sync::Arc::clone(&r.ctl.watchdog().worker.progress);
+    drop(r);
+    let end = Instant::now() + Duration::from_secs(5);
+    // The thread (and the Lua state that holds the other copies) is gone.
+    while std::sync::Arc::strong_count(&progress) > 1 {
+        assert!(Instant::now() < end, "the paused script thread never ended");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+#[test]
+fn a_paused_runaway_loop_pauses_at_each_pass_and_still_trips_a_limit_when_let_go() {
+    use crate::lua::line_debug::Resume;
+    let looping = "local n = 0\nwhile true do\n  n = n + 1\nend\n";
+    let mut r = paused_at(&[("b.lua", looping)], "b", 3);
+    // Each pass of the loop stops at the line again, the counter on.
+    for pass in 1..=3 {
+        let top = r.ctl.line_pause().expect("paused").stack[0].clone();
+        assert_eq!(top.locals["n"].as_i64(), Some(pass - 1));
+        std::thread::sleep(Duration::from_millis(30));
+        let mut body = r.world.body(0);
+        assert!(r.ctl.resume_cycle(&mut body, Resume::Continue).is_none());
+    }
+    // Paused well past Lua's share of a cycle, and yet the loop is stopped
+    // by its instruction budget once the breakpoint is gone, as always.
+    r.ctl.set_line_breakpoints(Vec::new());
+    let mut body = r.world.body(0);
+    let record = r
+        .ctl
+        .resume_cycle(&mut body, Resume::Continue)
+        .expect("the cycle ends");
+    // (Its instructions or its wall time, whichever runs out first: the
+    // line hook stays on until the cycle ends and slows it down.)
+    let kinds: Vec<ScriptErrorKind> = record.errors.iter().map(|e| e.kind).collect();
+    assert!(
+        kinds == [ScriptErrorKind::Budget] || kinds == [ScriptErrorKind::WallTime],
+        "{:?}",
+        record.errors
+    );
+    // Had the pauses been charged, the deadline would have passed at the
+    // first count hook after them (every 1000 instructions).
+    assert!(
+        record.lua_instructions > 100_000,
+        "stopped right after the pause: {}",
+        record.lua_instructions
+    );
+    assert_eq!(r.ctl.watchdog().stats.overruns, 0, "a pause is no overrun");
+}
+
+#[test]
+fn pushes_wait_for_a_paused_script_and_say_so() {
+    let mut r = paused_at(&[("b.lua", "local a = 1\nlocal b = 2\n")], "b", 1);
+    let e = r
+        .ctl
+        .replace_script("b", "chaos.setVlin(1)")
+        .expect_err("refused while paused");
+    assert!(e.message.contains("paused at b.lua:1"), "{}", e.message);
+    let mut body = r.world.body(0);
+    r.ctl.set_line_breakpoints(Vec::new());
+    assert!(
+        r.ctl
+            .resume_cycle(&mut body, crate::lua::line_debug::Resume::Continue)
+            .is_some()
+    );
+    assert!(r.ctl.replace_script("b", "chaos.setVlin(1)").is_ok());
+}
