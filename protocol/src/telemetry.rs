@@ -82,6 +82,13 @@ pub struct TelemetryFrame {
     /// The debugger's watch expressions and their values.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub watch: Vec<(String, serde_json::Value)>,
+    /// Some of the persistent globals (`chaos.setGlobal`), name and value:
+    /// a window that moves on every frame, so that all of them come by
+    /// (`globals_n` says how many there are).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub globals: Vec<(String, serde_json::Value)>,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub globals_n: u32,
     pub cyc_us: u64,
     /// Script errors since start.
     pub errs: u64,
@@ -98,6 +105,11 @@ pub struct TelemetryFrame {
     /// Ground truth, simulator only: robot x, y, theta and ball x, y.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub truth: Option<[f64; 5]>,
+}
+
+#[allow(clippy::trivially_copy_pass_by_ref)] // serde's skip_serializing_if passes a reference
+fn is_zero(n: &u32) -> bool {
+    *n == 0
 }
 
 /// Round to one decimal (the wire's resolution).
@@ -124,12 +136,17 @@ impl TelemetryFrame {
     }
 
     /// Drop detail until the JSON is at most `limit` bytes: the rules
-    /// first (those of the deepest behaviors first), then the tree's deeper
-    /// levels, the tested transitions, the tree, the teammates, the watches.
+    /// first (those of the deepest behaviors first), the globals (they
+    /// come again with later frames), then the tree's deeper levels, the
+    /// tested transitions, the tree, the teammates, the watches.
     pub fn fit(&mut self, limit: usize) -> bool {
         while self.encoded_len() > limit && !self.rules.is_empty() {
             let keep = self.rules.len() / 2;
             self.rules.truncate(keep);
+        }
+        while self.encoded_len() > limit && !self.globals.is_empty() {
+            let keep = self.globals.len() / 2;
+            self.globals.truncate(keep);
         }
         for depth in [3, 2, 1, 0] {
             if self.encoded_len() <= limit {
@@ -281,6 +298,12 @@ pub struct TelemetryView {
     /// The debugger's watch expressions and their values.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub watch: Vec<WatchView>,
+    /// Persistent globals this frame carries (a moving window of them).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub globals: Vec<WatchView>,
+    /// How many persistent globals the robot has.
+    #[serde(default)]
+    pub globals_count: u32,
     pub cycle_us: u64,
     pub script_errors: u64,
     pub lua_instructions: u64,
@@ -387,6 +410,8 @@ impl From<&TelemetryFrame> for TelemetryView {
             activation_tree: f.tree.as_ref().map(tree_view),
             rules: f.rules.iter().map(RuleView::from).collect(),
             watch: f.watch.iter().map(WatchView::from).collect(),
+            globals: f.globals.iter().map(WatchView::from).collect(),
+            globals_count: f.globals_n,
             cycle_us: f.cyc_us,
             script_errors: f.errs,
             lua_instructions: f.lua,

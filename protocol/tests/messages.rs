@@ -46,6 +46,8 @@ fn frame() -> TelemetryFrame {
         paused: None,
         rules: Vec::new(),
         watch: Vec::new(),
+        globals: vec![("kicks".into(), serde_json::json!(3))],
+        globals_n: 1,
         drops: 0,
         truth: None,
     }
@@ -186,7 +188,7 @@ fn telemetry_frame_snapshot_and_size() {
     let json = serde_json::to_string(&frame()).unwrap();
     assert_eq!(
         json,
-        r#"{"seq":7,"sent":1700000000000,"robot":0,"cycle":70,"t":7000,"beh":"go2ball","path":"Attacker/GoToBall","tested":[[1,"BallClose",false]],"state":"PLAYING","role":"attacker","book":[false,null],"lps":[[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6]],"fix":"BALL","scan":false,"pan":-3.0,"pose":[-1200.0,300.0,12.5,0.9,40.0,35.0,2.1],"ball":[-400.0,150.0,0.8],"bsrc":"own","bvel":[0.0,0.0],"sp":[250.0,0.0,-6.4],"app":[250.0,0.0,-6.4],"tree":["go2ball",1.0,[]],"cyc_us":130,"errs":0,"lua":2100,"stopped":false,"drops":0}"#
+        r#"{"seq":7,"sent":1700000000000,"robot":0,"cycle":70,"t":7000,"beh":"go2ball","path":"Attacker/GoToBall","tested":[[1,"BallClose",false]],"state":"PLAYING","role":"attacker","book":[false,null],"lps":[[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6]],"fix":"BALL","scan":false,"pan":-3.0,"pose":[-1200.0,300.0,12.5,0.9,40.0,35.0,2.1],"ball":[-400.0,150.0,0.8],"bsrc":"own","bvel":[0.0,0.0],"sp":[250.0,0.0,-6.4],"app":[250.0,0.0,-6.4],"tree":["go2ball",1.0,[]],"globals":[["kicks",3]],"globals_n":1,"cyc_us":130,"errs":0,"lua":2100,"stopped":false,"drops":0}"#
     );
     let view = TelemetryView::from(&frame());
     let v = serde_json::to_value(&view).unwrap();
@@ -194,6 +196,9 @@ fn telemetry_frame_snapshot_and_size() {
     assert_eq!(v["game_state"], "PLAYING");
     assert_eq!(v["lps"][0]["object"], "BALL");
     assert_eq!(v["setpoints"]["vlin"], 250.0);
+    assert_eq!(v["globals"][0]["expr"], "kicks");
+    assert_eq!(v["globals"][0]["value"], 3);
+    assert_eq!(v["globals_count"], 1);
 }
 
 #[test]

@@ -408,3 +408,110 @@ fn a_state_breakpoint_set_in_the_inspector_pauses_the_robot_and_the_keys_step_an
     assert!(h.query_by_label_contains("paused at cycle").is_none());
     let _ = std::fs::remove_dir_all(ws);
 }
+
+/// Press and release the primary button at `pos`.
+fn click_at(h: &mut Harness<'_, StudioApp>, pos: egui::Pos2) {
+    h.hover_at(pos);
+    h.drag_at(pos);
+    h.drop_at(pos);
+    h.run();
+}
+
+/// Click line `line` of the code editor's gutter (its line numbers).
+fn click_gutter(h: &mut Harness<'_, StudioApp>, line: u32) {
+    let rect = h.get_by_label_contains("  1\n").rect();
+    let lines = h
+        .state()
+        .behaviors
+        .current()
+        .unwrap()
+        .text
+        .split('\n')
+        .count() as f32;
+    let row = rect.height() / lines;
+    click_at(
+        h,
+        egui::pos2(rect.center().x, rect.top() + row * (line as f32 - 0.5)),
+    );
+}
+
+/// The selected robot's last debugger answer.
+fn debug_state(h: &Harness<'_, StudioApp>) -> Option<protocol::debug::DebugState> {
+    h.state()
+        .robots
+        .selected()
+        .and_then(|c| c.status().debug.clone())
+}
+
+#[test]
+fn a_line_breakpoint_from_the_gutter_pauses_in_the_behavior_shows_the_stack_and_steps_over() {
+    use studio::app::behaviors::BehaviorAction;
+    use studio::app::{Action, View};
+    let ws = workspace("line-debugger");
+    let mut h = harness(&ws);
+    wait_for(&mut h, 30, "the robot's telemetry", |h| latest(h).is_some());
+    h.state_mut().queue(Action::View(View::Behaviors));
+    h.state_mut()
+        .queue(Action::Behavior(BehaviorAction::Open("go2ball".into())));
+    h.run();
+    // Line 6 of go2ball runs once the ball's bearing and distance are read.
+    click_gutter(&mut h, 6);
+    let set: Vec<_> = h
+        .state()
+        .breakpoints
+        .iter()
+        .map(|b| b.kind.clone())
+        .collect();
+    assert_eq!(
+        set,
+        vec![protocol::debug::BreakpointKind::Line {
+            script: "go2ball".into(),
+            line: 6
+        }]
+    );
+    wait_for(&mut h, 60, "the robot pauses at go2ball.lua:6", |h| {
+        debug_state(h)
+            .is_some_and(|d| d.paused && d.stack.first().is_some_and(|f| f.line == Some(6)))
+    });
+    assert!(
+        h.query_by_label_contains("paused at cycle").is_some(),
+        "the paused bar"
+    );
+    assert!(
+        h.query_by_label_contains("is paused before line 6")
+            .is_some()
+    );
+    // The monitor shows the call stack with the frame's locals.
+    h.state_mut().queue(Action::View(View::Monitor));
+    h.run();
+    assert!(h.query_by_label("Call stack").is_some());
+    assert!(
+        h.query_by_label_contains("#0 main chunk (go2ball.lua:6)")
+            .is_some()
+    );
+    assert!(h.query_by_label_contains("rho = ").is_some());
+    // F10 steps over the line: the robot is now before line 7.
+    h.key_press(Key::F10);
+    wait_for(&mut h, 20, "a step over line 6", |h| {
+        debug_state(h).is_some_and(|d| d.stack.first().is_some_and(|f| f.line == Some(7)))
+    });
+    wait_for(&mut h, 5, "the local declared on line 6", |h| {
+        h.query_by_label_contains("known = ").is_some()
+    });
+    // "show" opens the frame's code at the line, marked in the editor.
+    h.get_by_label("show").click();
+    h.run();
+    assert_eq!(h.state().persisted.view, View::Behaviors);
+    assert!(
+        h.query_by_label_contains("is paused before line 7")
+            .is_some()
+    );
+    // The gutter clears the breakpoint; F5 lets the robot run on.
+    click_gutter(&mut h, 6);
+    assert!(h.state().breakpoints.is_empty());
+    h.key_press(Key::F5);
+    wait_for(&mut h, 20, "the robot running again", |h| {
+        latest(h).is_some_and(|t| t.paused.is_none())
+    });
+    let _ = std::fs::remove_dir_all(ws);
+}

@@ -65,7 +65,13 @@ pub struct Robot {
     hold: Actuation,
     /// Where the head was after the last cycle, rad.
     hold_head_pan: f64,
+    /// The first persistent global the next frame carries.
+    globals_cursor: usize,
 }
+
+/// Persistent globals per telemetry frame (all of them come by within
+/// `count / GLOBALS_PER_FRAME` frames).
+const GLOBALS_PER_FRAME: usize = 8;
 
 impl Robot {
     pub fn new(controller: Controller) -> Self {
@@ -81,6 +87,7 @@ impl Robot {
             last_frame: None,
             hold: Actuation::default(),
             hold_head_pan: 0.0,
+            globals_cursor: 0,
         }
     }
 
@@ -380,6 +387,12 @@ impl Robot {
         frame.truth = truth.map(|t| t.map(protocol::telemetry::round1));
         frame.paused = self.debugger.pause_detail().map(str::to_owned);
         frame.watch = self.debugger.watch_values();
+        if let Ok(globals) = self.controller.watchdog().globals().lock() {
+            frame.globals = globals.window(self.globals_cursor, GLOBALS_PER_FRAME);
+            frame.globals_n = u32::try_from(globals.len()).unwrap_or(u32::MAX);
+            self.globals_cursor =
+                (self.globals_cursor + frame.globals.len()) % globals.len().max(1);
+        }
         self.last_frame = Some(frame.clone());
         link.publish(frame);
         let mut lines = crate::link::frame::log_lines(record);

@@ -97,6 +97,8 @@ pub enum BehaviorAction {
     Push,
     RunAlone,
     RunHfsm,
+    /// Set or clear a line breakpoint (the gutter was clicked).
+    Breakpoint(protocol::debug::BreakpointKind),
 }
 
 impl BehaviorEditor {
@@ -123,6 +125,11 @@ impl BehaviorEditor {
         self.tabs.push(tab);
         self.active = self.tabs.len() - 1;
         Ok(())
+    }
+
+    /// Put the cursor of the current tab at `line`.
+    pub fn go_to(&mut self, line: u32) {
+        self.goto_line = Some(line);
     }
 
     pub fn current(&self) -> Option<&Tab> {
@@ -190,6 +197,8 @@ pub struct RobotSide<'a> {
     pub hfsm: Option<&'a str>,
     /// Script errors of the selected robot (newest last).
     pub errors: Vec<&'a LogEntry>,
+    /// Line breakpoints, and where the robot's script is paused.
+    pub debug: &'a super::code_debug::CodeDebug,
 }
 
 fn state_line(ui: &mut egui::Ui, what: &str, s: &PushState) {
@@ -226,7 +235,7 @@ pub fn show(
         }
         tabs(ui, ed, out);
         toolbar(ui, ed, robot, out);
-        code(ui, ed, robot);
+        code(ui, ed, robot, out);
     });
 }
 
@@ -398,7 +407,12 @@ fn toolbar(
 
 /// The code of the current tab, its syntax check, the robot's answers and
 /// the file's runtime errors on the robot.
-fn code(ui: &mut egui::Ui, ed: &mut BehaviorEditor, robot: &RobotSide<'_>) {
+fn code(
+    ui: &mut egui::Ui,
+    ed: &mut BehaviorEditor,
+    robot: &RobotSide<'_>,
+    out: &mut Vec<BehaviorAction>,
+) {
     let request = CodeRequest {
         insert: ed.insert.take(),
         goto_line: ed.goto_line.take(),
@@ -410,8 +424,33 @@ fn code(ui: &mut egui::Ui, ed: &mut BehaviorEditor, robot: &RobotSide<'_>) {
     let label = ui.label(RichText::new(tab.path.display().to_string()).weak());
     let id = ui.make_persistent_id(("behavior-code", &tab.name));
     let max_height = (ui.available_height() - 150.0).max(200.0);
-    if lua_text::code_area(ui, id, &mut tab.text, &bad, label.id, max_height, request) {
+    let marks = robot.debug.behavior_marks(&tab.name);
+    let area = lua_text::code_area(
+        ui,
+        id,
+        &mut tab.text,
+        &bad,
+        label.id,
+        max_height,
+        request,
+        &marks,
+    );
+    if area.changed {
         tab.recheck();
+    }
+    if let Some(line) = area.toggle {
+        out.push(BehaviorAction::Breakpoint(
+            protocol::debug::BreakpointKind::Line {
+                script: tab.name.clone(),
+                line,
+            },
+        ));
+    }
+    if let (Some(line), Some(label)) = (marks.paused, robot.label) {
+        ui.colored_label(
+            super::robots::AMBER,
+            format!("▶ {label} is paused before line {line}"),
+        );
     }
     match &tab.issue {
         Some(i) => {

@@ -104,13 +104,45 @@ impl StudioApp {
                 self.say(Level::Info, "back to live telemetry");
             }
             Action::Replay(r) => self.replay_action(r),
+            Action::ShowScriptLine(script, line) => self.show_script_line(&script, line),
             a @ (Action::Debug(_)
-            | Action::ToggleStateBreakpoint(_)
+            | Action::ToggleBreakpoint(_)
+            | Action::SetTransitionBreakpoint(..)
+            | Action::AdoptRobotBreakpoints
             | Action::AddConditionalBreakpoint(_)
             | Action::RemoveBreakpoint(_)
             | Action::EnableBreakpoint(..)
             | Action::AddWatch(_)
             | Action::RemoveWatch(_)) => self.debug_action(a),
+        }
+    }
+
+    /// Open `script` at `line`: the open project's generated file goes to
+    /// the state or transition whose code the line is in; anything else
+    /// is a behavior file.
+    fn show_script_line(&mut self, script: &str, line: u32) {
+        if script == self.editor.code_debug.hfsm_script {
+            let Some((path, code_line)) = self.editor.code_debug.locate(line) else {
+                self.say(
+                    Level::Info,
+                    format!("{script}.lua:{line} is the HFSM engine's code, not a state's or transition's"),
+                );
+                return;
+            };
+            if let Some(sel) = super::code_debug::selection_of(self.doc.project(), &path) {
+                self.persisted.view = super::View::Hfsm;
+                self.select(sel);
+                self.editor.goto_line = Some(code_line);
+            }
+            return;
+        }
+        let dir = self.behaviors_dir();
+        match self.behaviors.open(&dir, script) {
+            Ok(()) => {
+                self.persisted.view = super::View::Behaviors;
+                self.behaviors.go_to(line);
+            }
+            Err(e) => self.say(Level::Error, e.to_string()),
         }
     }
 
@@ -126,16 +158,38 @@ impl StudioApp {
         }
         let send = match action {
             Action::Debug(c) => Send::Command(c),
-            Action::ToggleStateBreakpoint(path) => {
+            Action::ToggleBreakpoint(kind) => {
                 let before = self.breakpoints.len();
-                self.breakpoints.retain(
-                    |b| !matches!(&b.kind, BreakpointKind::State { path: p } if *p == path),
-                );
+                self.breakpoints.retain(|b| b.kind != kind);
                 if self.breakpoints.len() == before {
-                    self.breakpoints
-                        .push(Breakpoint::new(BreakpointKind::State { path }));
+                    self.breakpoints.push(Breakpoint::new(kind));
                 }
                 Send::Breakpoints
+            }
+            Action::SetTransitionBreakpoint(transition, when) => {
+                self.breakpoints.retain(|b| {
+                    !matches!(&b.kind, BreakpointKind::Transition { transition: t, .. } if *t == transition)
+                });
+                if let Some(when) = when {
+                    self.breakpoints
+                        .push(Breakpoint::new(BreakpointKind::Transition {
+                            transition,
+                            when,
+                        }));
+                }
+                Send::Breakpoints
+            }
+            Action::AdoptRobotBreakpoints => {
+                let Some(theirs) = self
+                    .robots
+                    .selected()
+                    .and_then(|c| c.status().debug.as_ref())
+                    .map(|d| d.breakpoints.iter().map(|b| b.breakpoint.clone()).collect())
+                else {
+                    return;
+                };
+                self.breakpoints = theirs;
+                return;
             }
             Action::AddConditionalBreakpoint(expr) => {
                 if let Err(e) = runtime::lua::eval::check(&expr) {
@@ -277,6 +331,7 @@ impl StudioApp {
                 }
             }
             BehaviorAction::Close(i) => self.behaviors.close(i),
+            BehaviorAction::Breakpoint(kind) => self.debug_action(Action::ToggleBreakpoint(kind)),
             BehaviorAction::Save => match self.behaviors.save() {
                 Ok(path) => {
                     self.catalog.invalidate();
@@ -438,7 +493,7 @@ impl StudioApp {
     /// In the HBM editor Save and Push act on the behavior file, and the
     /// text editor keeps its own undo.
     pub(super) fn shortcuts(&mut self, ctx: &egui::Context) {
-        if let Some(c) = super::debug_ui::shortcuts(ctx) {
+        if let Some(c) = super::debug_ui::shortcuts(ctx, self.in_script()) {
             self.queue(Action::Debug(c));
         }
         let view = self.persisted.view;

@@ -35,6 +35,10 @@ pub struct GraphView {
     fitted: std::collections::BTreeSet<String>,
     /// The selected robot's active HFSM path (its state is highlighted).
     pub active_path: Option<String>,
+    /// The HFSM paths with a state breakpoint, and the transitions
+    /// (MACHINE/NAME) with one: their red dots.
+    pub state_breakpoints: Vec<String>,
+    pub transition_breakpoints: Vec<String>,
 }
 
 /// Rough size of a node in graph units, for fitting the view.
@@ -147,9 +151,28 @@ impl GraphView {
             .active_path
             .as_deref()
             .and_then(|p| active_state(doc.project(), p, &m.name));
+        let p = doc.project();
+        let breaks: std::collections::BTreeSet<String> = m
+            .states
+            .iter()
+            .filter(|s| {
+                super::state_path(p, &m.name, &s.name)
+                    .is_some_and(|path| self.state_breakpoints.contains(&path))
+            })
+            .map(|s| s.name.clone())
+            .collect();
+        let transition_breaks = self
+            .transition_breakpoints
+            .iter()
+            .filter_map(|t| t.strip_prefix(&format!("{}/", m.name)))
+            .map(str::to_owned)
+            .collect();
         let mut viewer = Viewer {
             fit,
             active,
+            breaks,
+            transition_breaks,
+            project: p,
             machine: m,
             findings,
             selection,
@@ -257,6 +280,11 @@ pub fn active_state(p: &Project, path: &str, machine: &str) -> Option<String> {
 struct Viewer<'a> {
     /// A view to set this frame (fitting the machine).
     fit: Option<egui::emath::TSTransform>,
+    /// The states of this machine with a breakpoint on entering, and its
+    /// transitions with one.
+    breaks: std::collections::BTreeSet<String>,
+    transition_breaks: std::collections::BTreeSet<String>,
+    project: &'a Project,
     /// The state the selected robot is in, in this machine.
     active: Option<String>,
     machine: &'a Machine,
@@ -299,6 +327,7 @@ const META_FILL_LIGHT: Color32 = Color32::from_rgb(214, 226, 246);
 const INITIAL: Color32 = Color32::from_rgb(80, 190, 110);
 const SELECTED: Color32 = Color32::from_rgb(250, 200, 60);
 const ACTIVE: Color32 = Color32::from_rgb(255, 110, 70);
+const BREAKPOINT: Color32 = Color32::from_rgb(225, 50, 50);
 
 impl SnarlViewer<StateNode> for Viewer<'_> {
     fn current_transform(
@@ -362,6 +391,22 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             return;
         };
         let sel = self.state_sel(&n.state);
+        if self.breaks.contains(&n.state) {
+            let dot = ui
+                .add(
+                    egui::Label::new(RichText::new("🔴").color(BREAKPOINT))
+                        .sense(egui::Sense::click())
+                        .selectable(false),
+                )
+                .on_hover_text("a breakpoint on entering this state: click to clear it");
+            if dot.clicked()
+                && let Some(path) = super::state_path(self.project, &self.machine.name, &n.state)
+            {
+                self.actions.push(Action::ToggleBreakpoint(
+                    protocol::debug::BreakpointKind::State { path },
+                ));
+            }
+        }
         if self.machine.initial == n.state {
             ui.label(RichText::new("▶").color(INITIAL))
                 .on_hover_text("the initial state");
@@ -432,7 +477,12 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
                     name: t.name.clone(),
                 };
                 let bad = worst(self.findings, &sel);
-                let mut text = RichText::new(format!("{} [{}]", t.name, t.priority));
+                let dot = if self.transition_breaks.contains(&t.name) {
+                    "🔴 "
+                } else {
+                    ""
+                };
+                let mut text = RichText::new(format!("{dot}{} [{}]", t.name, t.priority));
                 if let Some(s) = bad {
                     text = text.color(severity_color(ui, s));
                 }
@@ -602,6 +652,20 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             return;
         };
         let m = self.machine;
+        if let Some(path) = super::state_path(self.project, &m.name, &n.state) {
+            let on = self.breaks.contains(&n.state);
+            let text = if on {
+                "Clear the breakpoint on entering"
+            } else {
+                "🔴 Break on entering"
+            };
+            if ui.button(text).clicked() {
+                self.actions.push(Action::ToggleBreakpoint(
+                    protocol::debug::BreakpointKind::State { path },
+                ));
+                ui.close();
+            }
+        }
         if m.initial != n.state && ui.button("Make initial").clicked() {
             self.actions.push(Action::Edit(StudioCommand::SetInitial {
                 machine: m.name.clone(),

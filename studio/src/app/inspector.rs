@@ -24,6 +24,10 @@ pub struct EditorState {
     meta_machine: String,
     /// The HFSM paths that have a state breakpoint (set by the app).
     pub state_breakpoints: Vec<String>,
+    /// The transitions (MACHINE/NAME) with a breakpoint, and when.
+    pub transition_breakpoints: Vec<(String, protocol::debug::TransitionWhen)>,
+    /// Line breakpoints and the paused line (set by the app).
+    pub code_debug: super::code_debug::CodeDebug,
 }
 
 pub fn show(
@@ -60,7 +64,7 @@ pub fn show(
             }
             Selection::Transition { machine, name } => {
                 if let Some(m) = p.machine(machine) {
-                    transition_props(ui, m, name, selection, editor, findings, actions);
+                    transition_props(ui, p, m, name, selection, editor, findings, actions);
                 }
             }
         });
@@ -216,7 +220,9 @@ fn state_props(
             ))
             .changed()
         {
-            actions.push(Action::ToggleStateBreakpoint(path));
+            actions.push(Action::ToggleBreakpoint(
+                protocol::debug::BreakpointKind::State { path },
+            ));
         }
     }
     if let Some(to) = name_field(ui, editor, sel, &s.name) {
@@ -249,7 +255,7 @@ fn state_props(
         None => {
             ui.label("Runs every cycle while the state is active:");
             let code = s.code.clone().unwrap_or_default();
-            if let Some(new) = code_editor(ui, editor, sel, &code, findings) {
+            if let Some(new) = code_editor(ui, p, editor, sel, &code, findings, actions) {
                 actions.push(Action::Edit(StudioCommand::SetStateCode {
                     machine: m.name.clone(),
                     state: s.name.clone(),
@@ -350,8 +356,10 @@ fn meta_state(
     }
 }
 
+#[allow(clippy::too_many_arguments)] // the inspector's whole context
 fn transition_props(
     ui: &mut egui::Ui,
+    p: &Project,
     m: &Machine,
     name: &str,
     sel: &Selection,
@@ -363,6 +371,7 @@ fn transition_props(
         return;
     };
     ui.heading(format!("Transition {}/{}", m.name, t.name));
+    transition_breakpoint(ui, &format!("{}/{}", m.name, t.name), editor, actions);
     if let Some(to) = name_field(ui, editor, sel, &t.name) {
         actions.push(Action::Edit(StudioCommand::RenameTransition {
             machine: m.name.clone(),
@@ -411,7 +420,7 @@ fn transition_props(
     });
     ui.separator();
     ui.label("Fires when this returns true (checked every cycle):");
-    if let Some(new) = code_editor(ui, editor, sel, &t.code, findings) {
+    if let Some(new) = code_editor(ui, p, editor, sel, &t.code, findings, actions) {
         actions.push(Action::Edit(StudioCommand::SetTransitionCode {
             machine: m.name.clone(),
             name: t.name.clone(),
@@ -431,13 +440,62 @@ fn other_findings(ui: &mut egui::Ui, findings: &[Finding], sel: &Selection) {
     }
 }
 
-/// The code editor; the new code when it changed.
+/// "Break when…" of a transition: never, when it fires, whenever it is
+/// tested, when it is tested true or false.
+fn transition_breakpoint(
+    ui: &mut egui::Ui,
+    transition: &str,
+    editor: &EditorState,
+    actions: &mut Vec<Action>,
+) {
+    use protocol::debug::TransitionWhen;
+    let now = editor
+        .transition_breakpoints
+        .iter()
+        .find(|(t, _)| t == transition)
+        .map(|(_, w)| *w);
+    let name = |w: Option<TransitionWhen>| match w {
+        None => "never",
+        Some(TransitionWhen::Fired) => "when it fires",
+        Some(TransitionWhen::Tested) => "whenever it is tested",
+        Some(TransitionWhen::True) => "when tested true",
+        Some(TransitionWhen::False) => "when tested false",
+    };
+    ui.horizontal(|ui| {
+        let l = ui.label(if now.is_some() { "🔴 Break" } else { "Break" });
+        let mut pick = now;
+        egui::ComboBox::from_id_salt(("transition-break", transition))
+            .selected_text(name(now))
+            .show_ui(ui, |ui| {
+                for w in [
+                    None,
+                    Some(TransitionWhen::Fired),
+                    Some(TransitionWhen::Tested),
+                    Some(TransitionWhen::True),
+                    Some(TransitionWhen::False),
+                ] {
+                    ui.selectable_value(&mut pick, w, name(w));
+                }
+            })
+            .response
+            .labelled_by(l.id)
+            .on_hover_text("pause the selected robot at this transition");
+        if pick != now {
+            actions.push(Action::SetTransitionBreakpoint(transition.to_owned(), pick));
+        }
+    });
+}
+
+/// The code editor; the new code when it changed. Its gutter sets line
+/// breakpoints, at the code's lines in the generated file.
 fn code_editor(
     ui: &mut egui::Ui,
+    p: &Project,
     editor: &mut EditorState,
     sel: &Selection,
     code: &str,
     findings: &[Finding],
+    actions: &mut Vec<Action>,
 ) -> Option<String> {
     let id = ui.make_persistent_id(("code", sel));
     let mut text = code.to_owned();
@@ -451,7 +509,24 @@ fn code_editor(
         goto_line: editor.goto_line.take(),
     };
     let max_height = ui.available_height().max(160.0) * 0.6;
-    let changed = lua_text::code_area(ui, id, &mut text, &bad, label.id, max_height, request);
+    let json_path = super::code_debug::json_path(p, sel);
+    let marks = json_path
+        .as_deref()
+        .map(|j| editor.code_debug.code_marks(j))
+        .unwrap_or_default();
+    let marks = lua_text::LineMarks {
+        clickable: editor.code_debug.fragments.is_some(),
+        ..marks
+    };
+    let out = lua_text::code_area(
+        ui, id, &mut text, &bad, label.id, max_height, request, &marks,
+    );
+    if let (Some(line), Some(j)) = (out.toggle, json_path.as_deref())
+        && let Some(kind) = editor.code_debug.code_breakpoint(j, line)
+    {
+        actions.push(Action::ToggleBreakpoint(kind));
+    }
+    let changed = out.changed;
     for f in &errors {
         ui.colored_label(
             severity_color(ui, f.severity),

@@ -115,8 +115,20 @@ fn color(t: Token, dark: bool) -> Color32 {
     }
 }
 
-/// A coloured layout of `src`; `error_line` (1-based) is underlined.
-pub fn layout(src: &str, dark: bool, error_line: Option<u32>, wrap_width: f32) -> LayoutJob {
+/// The background of the line a paused script is about to run.
+pub const PAUSED_LINE: Color32 = Color32::from_rgba_premultiplied(120, 90, 0, 90);
+/// A line breakpoint's dot in the gutter.
+pub const BREAKPOINT: Color32 = Color32::from_rgb(225, 50, 50);
+
+/// A coloured layout of `src`; `error_line` (1-based) is underlined,
+/// `paused_line` has the paused background.
+pub fn layout(
+    src: &str,
+    dark: bool,
+    error_line: Option<u32>,
+    paused_line: Option<u32>,
+    wrap_width: f32,
+) -> LayoutJob {
     let mut job = LayoutJob::default();
     job.wrap.max_width = wrap_width;
     let font = FontId::monospace(13.0);
@@ -129,6 +141,9 @@ pub fn layout(src: &str, dark: bool, error_line: Option<u32>, wrap_width: f32) -
         };
         if error_line.is_some_and(|l| l == line_of(s)) && !src[s..e].trim().is_empty() {
             fmt.underline = Stroke::new(1.5, Color32::from_rgb(230, 60, 60));
+        }
+        if paused_line.is_some_and(|l| l == line_of(s)) {
+            fmt.background = PAUSED_LINE;
         }
         job.append(&src[s..e], 0.0, fmt);
     }
@@ -156,9 +171,31 @@ pub struct CodeRequest {
     pub goto_line: Option<u32>,
 }
 
+/// The debugger's marks in a code area (1-based lines of its text).
+#[derive(Debug, Default, Clone, PartialEq, Eq)]
+pub struct LineMarks {
+    /// Lines with a breakpoint (a red dot in the gutter).
+    pub breakpoints: Vec<u32>,
+    /// The line the paused script is about to run.
+    pub paused: Option<u32>,
+    /// Whether clicking the gutter sets a breakpoint (false: it cannot be
+    /// mapped to a line the robot runs, said in the hover text).
+    pub clickable: bool,
+}
+
+/// What happened in a code area this frame.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct CodeOutcome {
+    pub changed: bool,
+    /// The gutter was clicked at this line: toggle its breakpoint.
+    pub toggle: Option<u32>,
+}
+
 /// A Lua code area: line numbers (the lines in `bad_lines` in the error
-/// colour), syntax colouring, `error_line` underlined, labelled by
-/// `label`. True when the text changed.
+/// colour; a red dot at a breakpoint, ▶ at the paused line, which is
+/// also shaded), syntax colouring, `error_line` underlined, labelled by
+/// `label`. Clicking a line number toggles its breakpoint.
+#[allow(clippy::too_many_arguments)] // a code area's whole context
 pub fn code_area(
     ui: &mut egui::Ui,
     id: egui::Id,
@@ -167,7 +204,8 @@ pub fn code_area(
     label: egui::Id,
     max_height: f32,
     request: CodeRequest,
-) -> bool {
+    marks: &LineMarks,
+) -> CodeOutcome {
     use egui::text::{CCursor, CCursorRange};
     let mut changed = false;
     let place = |ui: &egui::Ui, at: usize| {
@@ -198,25 +236,58 @@ pub fn code_area(
     let lines = text.split('\n').count().max(1);
     let mut gutter = LayoutJob::default();
     for n in 1..=lines {
-        let color = if bad_lines.contains(&(n as u32)) {
+        let line = n as u32;
+        let color = if bad_lines.contains(&line) {
             ui.visuals().error_fg_color
         } else {
             ui.visuals().weak_text_color()
         };
+        let (mark, mark_color) = if marks.paused == Some(line) {
+            ("▶", super::robots::AMBER)
+        } else if marks.breakpoints.contains(&line) {
+            ("●", BREAKPOINT)
+        } else {
+            (" ", color)
+        };
+        gutter.append(
+            mark,
+            0.0,
+            TextFormat::simple(FontId::monospace(13.0), mark_color),
+        );
         gutter.append(
             &format!("{n:>3}{}", if n < lines { "\n" } else { "" }),
             0.0,
             TextFormat::simple(FontId::monospace(13.0), color),
         );
     }
+    let mut toggle = None;
+    let paused_line = marks.paused;
     egui::ScrollArea::vertical()
         .id_salt((id, "scroll"))
         .max_height(max_height)
         .show(ui, |ui| {
             ui.horizontal_top(|ui| {
-                ui.add(egui::Label::new(gutter).selectable(false));
+                let g = ui
+                    .add(
+                        egui::Label::new(gutter)
+                            .selectable(false)
+                            .sense(egui::Sense::click()),
+                    )
+                    .on_hover_text(if marks.clickable {
+                        "click a line number to set or clear a breakpoint there"
+                    } else {
+                        "breakpoints: fix the project's errors first (its lines on the robot are not known)"
+                    });
+                if g.clicked()
+                    && marks.clickable
+                    && let Some(pos) = g.interact_pointer_pos()
+                {
+                    let row = g.rect.height() / lines as f32;
+                    let at = ((pos.y - g.rect.top()) / row).floor() as u32 + 1;
+                    toggle = Some(at.clamp(1, lines as u32));
+                }
                 let mut layouter = |ui: &egui::Ui, buf: &dyn egui::TextBuffer, wrap: f32| {
-                    let job = layout(buf.as_str(), dark, error_line, wrap);
+                    let job = layout(buf.as_str(), dark, error_line, paused_line, wrap);
                     ui.fonts_mut(|f| f.layout_job(job))
                 };
                 let r = ui
@@ -233,7 +304,7 @@ pub fn code_area(
                 changed |= r.changed();
             });
         });
-    changed
+    CodeOutcome { changed, toggle }
 }
 
 #[cfg(test)]

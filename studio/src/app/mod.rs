@@ -14,6 +14,7 @@
 
 pub mod behaviors;
 pub mod catalog;
+mod code_debug;
 pub mod commands;
 mod debug_ui;
 pub mod dialogs;
@@ -200,8 +201,16 @@ pub enum Action {
     Replay(ReplayAction),
     /// A debugger command for the selected robot.
     Debug(protocol::debug::DebugCommand),
-    /// Set or clear the breakpoint on entering this HFSM path.
-    ToggleStateBreakpoint(String),
+    /// Set or clear this breakpoint (a state's, a line's).
+    ToggleBreakpoint(protocol::debug::BreakpointKind),
+    /// Stop on this transition (MACHINE/NAME) when it…, or never (None).
+    SetTransitionBreakpoint(String, Option<protocol::debug::TransitionWhen>),
+    /// Take the selected robot's own breakpoints (set from elsewhere, a
+    /// terminal) as the window's.
+    AdoptRobotBreakpoints,
+    /// Open a script's code at a line: a behavior file, or the state or
+    /// transition of the open project a generated line belongs to.
+    ShowScriptLine(String, u32),
     /// A conditional breakpoint ("pause when …").
     AddConditionalBreakpoint(String),
     /// Remove the breakpoint at this index of the list.
@@ -257,8 +266,11 @@ pub struct StudioApp {
     pub watches: Vec<String>,
     /// The text fields of the debug panel, and Step N's N.
     pub debug_ui: DebugUi,
-    /// The robots whose last frame said paused (to notice a new pause).
-    paused_robots: std::collections::BTreeSet<String>,
+    /// The robots whose last frame said paused, and why (to notice a new
+    /// pause, or a step to another line).
+    paused_robots: std::collections::BTreeMap<String, String>,
+    /// Where generation puts the open project's code, for its version.
+    fragments: Option<(u64, Option<Vec<runtime::hfsm::codegen::Fragment>>)>,
 }
 
 /// The debug panel's own fields.
@@ -341,7 +353,8 @@ impl StudioApp {
             breakpoints: Vec::new(),
             watches: Vec::new(),
             debug_ui: DebugUi::default(),
-            paused_robots: std::collections::BTreeSet::new(),
+            paused_robots: std::collections::BTreeMap::new(),
+            fragments: None,
             options,
             doc,
         };
@@ -367,6 +380,59 @@ impl StudioApp {
 
     /// A robot that has just paused is said, and selected (its snapshot
     /// is what the user wants to see).
+    /// Whether the selected robot is paused inside a script (at a line).
+    pub(super) fn in_script(&self) -> bool {
+        self.robots
+            .selected()
+            .and_then(|c| c.status().debug.as_ref())
+            .is_some_and(|d| d.paused && !d.stack.is_empty())
+    }
+
+    /// Give the editors the breakpoints and where the selected robot is
+    /// paused (in their own lines).
+    fn share_breakpoints(&mut self) {
+        use protocol::debug::BreakpointKind;
+        self.editor.state_breakpoints = self
+            .breakpoints
+            .iter()
+            .filter(|b| b.enabled)
+            .filter_map(|b| match &b.kind {
+                BreakpointKind::State { path } => Some(path.clone()),
+                _ => None,
+            })
+            .collect();
+        self.editor.transition_breakpoints = self
+            .breakpoints
+            .iter()
+            .filter(|b| b.enabled)
+            .filter_map(|b| match &b.kind {
+                BreakpointKind::Transition { transition, when } => {
+                    Some((transition.clone(), *when))
+                }
+                _ => None,
+            })
+            .collect();
+        let version = self.doc.version();
+        if self.fragments.as_ref().is_none_or(|(v, _)| *v != version) {
+            self.fragments = Some((version, code_debug::fragments(self.doc.project())));
+        }
+        let script = self
+            .doc
+            .path()
+            .map(runtime::runner::hfsm_script_name)
+            .unwrap_or_default();
+        let robot = self
+            .robots
+            .selected()
+            .and_then(|c| c.status().debug.as_ref());
+        self.editor.code_debug = code_debug::CodeDebug::new(
+            &self.breakpoints,
+            robot,
+            script,
+            self.fragments.as_ref().and_then(|(_, f)| f.clone()),
+        );
+    }
+
     fn notice_pauses(&mut self) {
         let now: Vec<(String, String)> = self
             .robots
@@ -378,15 +444,24 @@ impl StudioApp {
             })
             .collect();
         for (label, reason) in &now {
-            if !self.paused_robots.contains(label) {
+            let before = self.paused_robots.get(label).cloned();
+            if before.is_none() {
                 self.say(Level::Info, format!("{label} paused: {reason}"));
                 if self.robots.selected.as_deref() != Some(label) {
                     self.robots.select(label);
                     self.persisted.selected_robot = Some(label.clone());
                 }
             }
+            // A new pause, or a step to another place: the snapshot (with
+            // the call stack) is asked for.
+            if before.as_ref() != Some(reason)
+                && self.robots.selected.as_deref() == Some(label)
+                && let Err(e) = self.robots.debug(protocol::debug::DebugCommand::Status)
+            {
+                self.say(Level::Error, e.to_string());
+            }
         }
-        self.paused_robots = now.into_iter().map(|(l, _)| l).collect();
+        self.paused_robots = now.into_iter().collect();
     }
 
     pub fn say(&mut self, level: Level, text: impl Into<String>) {
@@ -456,19 +531,21 @@ impl StudioApp {
             let t = c.status().telemetry()?;
             Some((c.label.clone(), t.paused.clone()?, t.cycle))
         });
+        let in_script = self.in_script();
         if let Some((label, reason, cycle)) = paused {
             egui::Panel::top("paused").show(ui, |ui| {
-                debug_ui::paused_bar(ui, &label, &reason, cycle, &mut self.debug_ui, &mut actions);
+                debug_ui::paused_bar(
+                    ui,
+                    &label,
+                    &reason,
+                    cycle,
+                    in_script,
+                    &mut self.debug_ui,
+                    &mut actions,
+                );
             });
         }
-        self.editor.state_breakpoints = self
-            .breakpoints
-            .iter()
-            .filter_map(|b| match &b.kind {
-                protocol::debug::BreakpointKind::State { path } => Some(path.clone()),
-                _ => None,
-            })
-            .collect();
+        self.share_breakpoints();
         match self.persisted.view {
             View::Hfsm => self.hfsm_view(ui, &findings, &mut actions),
             View::Behaviors => self.behaviors_view(ui, &mut actions),

@@ -49,6 +49,14 @@ impl StudioApp {
                 inspector::show(ui, doc, selection, editor, catalog, findings, actions);
             });
         graph.active_path = active;
+        graph
+            .state_breakpoints
+            .clone_from(&editor.state_breakpoints);
+        graph.transition_breakpoints = editor
+            .transition_breakpoints
+            .iter()
+            .map(|(t, _)| t.clone())
+            .collect();
         egui::CentralPanel::default_margins().show(ui, |ui| {
             graph.show(ui, doc, path, selection, findings, actions);
         });
@@ -77,6 +85,7 @@ impl StudioApp {
             errors: status
                 .map(|s| s.history.logs.iter().collect())
                 .unwrap_or_default(),
+            debug: &self.editor.code_debug,
         };
         let mut out = Vec::new();
         behaviors::show(
@@ -202,16 +211,24 @@ impl StudioApp {
         }
         robots_list(ui, &self.robots, now, actions);
         ui.separator();
-        let values = self
+        let empty = std::collections::BTreeMap::new();
+        let status = self
             .robots
             .selected()
-            .and_then(|c| c.status().telemetry())
-            .map_or(&[][..], |t| t.watch.as_slice());
+            .map(crate::services::connection::Connection::status);
+        let robot = super::debug_ui::RobotDebug {
+            state: status.and_then(|s| s.debug.as_ref()),
+            values: status
+                .and_then(|s| s.telemetry())
+                .map_or(&[][..], |t| t.watch.as_slice()),
+            history: status.map(|s| &s.history),
+            globals: status.map_or(&empty, |s| &s.globals),
+        };
         super::debug_ui::panel(
             ui,
             &self.breakpoints,
             &self.watches,
-            values,
+            &robot,
             &mut self.debug_ui,
             actions,
         );

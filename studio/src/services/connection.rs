@@ -64,6 +64,9 @@ pub struct Status {
     pub dropped: u64,
     /// The robot debugger's last answer.
     pub debug: Option<protocol::debug::DebugState>,
+    /// The robot's persistent globals as the telemetry's moving window
+    /// showed them last (bounded by the robot's own count).
+    pub globals: BTreeMap<String, serde_json::Value>,
 }
 
 impl Status {
@@ -263,6 +266,18 @@ impl Connection {
         for d in self.data.try_iter() {
             match d {
                 Datum::Frame(f) => {
+                    // A robot restarted with fewer globals: start over.
+                    let fresh = f
+                        .frame
+                        .globals
+                        .iter()
+                        .filter(|g| !s.globals.contains_key(&g.expr));
+                    if s.globals.len() + fresh.count() > f.frame.globals_count as usize {
+                        s.globals.clear();
+                    }
+                    for g in &f.frame.globals {
+                        s.globals.insert(g.expr.clone(), g.value.clone());
+                    }
                     s.history.push_frame(f);
                     s.last_seen = Some(Instant::now());
                     s.error = None;

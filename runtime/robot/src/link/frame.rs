@@ -122,6 +122,8 @@ pub fn frame(
         tree: record.hbm.as_ref().map(tree),
         rules: record.hbm.as_ref().map(rules).unwrap_or_default(),
         watch: Vec::new(),
+        globals: Vec::new(),
+        globals_n: 0,
         cyc_us: record.cycle_us,
         errs: script_errors,
         lua: record.lua_instructions,

@@ -52,6 +52,9 @@ impl GlobalValue {
     }
 }
 
+/// The longest string value shown in telemetry, bytes.
+pub const SHOWN_STRING: usize = 48;
+
 /// Bytes counted per global besides its key and value.
 const ENTRY_OVERHEAD: usize = 32;
 
@@ -178,6 +181,37 @@ impl Globals {
 
     pub fn len(&self) -> usize {
         self.values.len()
+    }
+
+    /// Up to `max` globals from the `from`-th on (by name, wrapping
+    /// round), as JSON; strings cut to [`SHOWN_STRING`] bytes. For the
+    /// telemetry's moving window.
+    pub fn window(&self, from: usize, max: usize) -> Vec<(String, serde_json::Value)> {
+        let n = self.values.len();
+        if n == 0 {
+            return Vec::new();
+        }
+        self.values
+            .iter()
+            .cycle()
+            .skip(from % n)
+            .take(max.min(n))
+            .map(|(k, v)| {
+                let value = match v {
+                    GlobalValue::Integer(i) => serde_json::Value::from(*i),
+                    GlobalValue::Float(f) => serde_json::Value::from(*f),
+                    GlobalValue::String(s) if s.len() > SHOWN_STRING => {
+                        let mut cut = SHOWN_STRING;
+                        while !s.is_char_boundary(cut) {
+                            cut -= 1;
+                        }
+                        serde_json::Value::from(format!("{}… ({} bytes)", &s[..cut], s.len()))
+                    }
+                    GlobalValue::String(s) => serde_json::Value::from(s.as_str()),
+                };
+                (k.clone(), value)
+            })
+            .collect()
     }
 
     pub fn is_empty(&self) -> bool {
