@@ -89,6 +89,9 @@ pub struct TelemetryFrame {
     pub globals: Vec<(String, serde_json::Value)>,
     #[serde(default, skip_serializing_if = "is_zero")]
     pub globals_n: u32,
+    /// The robot's team side (`home`, `away`) and player number.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub who: Option<(String, u8)>,
     pub cyc_us: u64,
     /// Script errors since start.
     pub errs: u64,
@@ -304,6 +307,11 @@ pub struct TelemetryView {
     /// How many persistent globals the robot has.
     #[serde(default)]
     pub globals_count: u32,
+    /// The robot's team side (`home`, `away`) and player number.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub side: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub player: Option<u8>,
     pub cycle_us: u64,
     pub script_errors: u64,
     pub lua_instructions: u64,
@@ -412,6 +420,8 @@ impl From<&TelemetryFrame> for TelemetryView {
             watch: f.watch.iter().map(WatchView::from).collect(),
             globals: f.globals.iter().map(WatchView::from).collect(),
             globals_count: f.globals_n,
+            side: f.who.as_ref().map(|w| w.0.clone()),
+            player: f.who.as_ref().map(|w| w.1),
             cycle_us: f.cyc_us,
             script_errors: f.errs,
             lua_instructions: f.lua,

@@ -48,6 +48,7 @@ fn frame() -> TelemetryFrame {
         watch: Vec::new(),
         globals: vec![("kicks".into(), serde_json::json!(3))],
         globals_n: 1,
+        who: Some(("home".into(), 2)),
         drops: 0,
         truth: None,
     }
@@ -188,7 +189,7 @@ fn telemetry_frame_snapshot_and_size() {
     let json = serde_json::to_string(&frame()).unwrap();
     assert_eq!(
         json,
-        r#"{"seq":7,"sent":1700000000000,"robot":0,"cycle":70,"t":7000,"beh":"go2ball","path":"Attacker/GoToBall","tested":[[1,"BallClose",false]],"state":"PLAYING","role":"attacker","book":[false,null],"lps":[[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6]],"fix":"BALL","scan":false,"pan":-3.0,"pose":[-1200.0,300.0,12.5,0.9,40.0,35.0,2.1],"ball":[-400.0,150.0,0.8],"bsrc":"own","bvel":[0.0,0.0],"sp":[250.0,0.0,-6.4],"app":[250.0,0.0,-6.4],"tree":["go2ball",1.0,[]],"globals":[["kicks",3]],"globals_n":1,"cyc_us":130,"errs":0,"lua":2100,"stopped":false,"drops":0}"#
+        r#"{"seq":7,"sent":1700000000000,"robot":0,"cycle":70,"t":7000,"beh":"go2ball","path":"Attacker/GoToBall","tested":[[1,"BallClose",false]],"state":"PLAYING","role":"attacker","book":[false,null],"lps":[[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6],[812.5,-3.2,1.0,1.0,0.0,0.6]],"fix":"BALL","scan":false,"pan":-3.0,"pose":[-1200.0,300.0,12.5,0.9,40.0,35.0,2.1],"ball":[-400.0,150.0,0.8],"bsrc":"own","bvel":[0.0,0.0],"sp":[250.0,0.0,-6.4],"app":[250.0,0.0,-6.4],"tree":["go2ball",1.0,[]],"globals":[["kicks",3]],"globals_n":1,"who":["home",2],"cyc_us":130,"errs":0,"lua":2100,"stopped":false,"drops":0}"#
     );
     let view = TelemetryView::from(&frame());
     let v = serde_json::to_value(&view).unwrap();
@@ -199,6 +200,10 @@ fn telemetry_frame_snapshot_and_size() {
     assert_eq!(v["globals"][0]["expr"], "kicks");
     assert_eq!(v["globals"][0]["value"], 3);
     assert_eq!(v["globals_count"], 1);
+    assert_eq!(
+        (v["side"].as_str(), v["player"].as_u64()),
+        (Some("home"), Some(2))
+    );
 }
 
 #[test]

@@ -5,11 +5,14 @@
 //! the other way round).
 
 pub mod app;
+pub mod bookmarks;
 pub mod check;
 pub mod gen_cmd;
 pub mod history;
 pub mod link;
+pub mod marks;
 pub mod record;
 pub mod replay;
 pub mod services;
 pub mod terminal;
+pub mod timeline;

@@ -11,17 +11,13 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use protocol::robot_to_studio::{LogLevel, LogLine};
+use protocol::robot_to_studio::LogLine;
 use protocol::telemetry::TelemetryView;
 
 use crate::history::{Bounds, FRAME_BOUNDS, LOG_BOUNDS, LogEntry, Sample};
 
-/// What the timeline can jump to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mark {
-    ScriptError,
-    Transition,
-}
+use crate::bookmarks::Bookmark;
+pub use crate::marks::Mark;
 
 #[derive(Debug, Clone)]
 pub struct Recording {
@@ -39,8 +35,10 @@ pub struct Recording {
     pub logs: Vec<LogEntry>,
     pub start_ms: u64,
     pub end_ms: u64,
-    /// (time, robot, what) of every script error and HFSM transition.
+    /// (time, robot, what) of every automatic mark (see [`crate::marks`]).
     pub marks: Vec<(u64, u32, Mark)>,
+    /// The user's bookmarks, as saved in the file (and added since).
+    pub bookmarks: Vec<Bookmark>,
 }
 
 /// The robot of a topic `/robot/<id>[@<address>]/telemetry` or `…/log`:
@@ -97,26 +95,6 @@ pub enum OpenError {
     Damaged { path: PathBuf, why: String },
     #[error("{} holds no telemetry ({skipped} other message(s)): record one with Record or `studio record`", path.display())]
     NoTelemetry { path: PathBuf, skipped: usize },
-}
-
-/// The moments the timeline jumps to, in time order: script errors (from
-/// the log) and HFSM transitions (a frame whose path differs from the
-/// one before).
-fn marks(robots: &BTreeMap<u32, Vec<Sample>>, logs: &[LogEntry]) -> Vec<(u64, u32, Mark)> {
-    let mut marks: Vec<(u64, u32, Mark)> = logs
-        .iter()
-        .filter(|l| l.line.level == LogLevel::Error)
-        .map(|l| (l.received_ms, l.robot, Mark::ScriptError))
-        .collect();
-    for (id, frames) in robots {
-        for w in frames.windows(2) {
-            if w[0].frame.hfsm_path != w[1].frame.hfsm_path {
-                marks.push((w[1].received_ms, *id, Mark::Transition));
-            }
-        }
-    }
-    marks.sort_unstable_by_key(|m| m.0);
-    marks
 }
 
 impl Recording {
@@ -205,7 +183,8 @@ impl Recording {
             .map(|s| s.received_ms)
             .max()
             .unwrap_or(0);
-        let marks = marks(&robots, &logs);
+        let marks = crate::marks::detect(&robots, &logs);
+        let bookmarks = crate::bookmarks::read(&bytes);
         Ok(Recording {
             path: path.to_path_buf(),
             robots,
@@ -215,6 +194,7 @@ impl Recording {
             start_ms,
             end_ms,
             marks,
+            bookmarks,
         })
     }
 
@@ -242,12 +222,43 @@ impl Recording {
         self.frames_at(robot, t_ms, FRAME_BOUNDS).last()
     }
 
-    /// The first mark of `kind` after `t_ms` (any robot).
-    pub fn next_mark(&self, t_ms: u64, kind: Mark) -> Option<u64> {
-        self.marks
+    /// Every mark's time and kind, bookmarks among them, in time order.
+    fn all_marks(&self) -> impl Iterator<Item = (u64, Mark)> + '_ {
+        let mut all: Vec<(u64, Mark)> = self
+            .marks
             .iter()
-            .find(|(at, _, k)| *at > t_ms && *k == kind)
+            .map(|(t, _, k)| (*t, *k))
+            .chain(self.bookmarks.iter().map(|b| (b.t_ms, Mark::Bookmark)))
+            .collect();
+        all.sort_unstable();
+        all.into_iter()
+    }
+
+    /// The first mark after `t_ms` (of `kind`, or of any kind).
+    pub fn next_mark(&self, t_ms: u64, kind: Option<Mark>) -> Option<u64> {
+        self.all_marks()
+            .find(|(at, k)| *at > t_ms && kind.is_none_or(|want| want == *k))
             .map(|m| m.0)
+    }
+
+    /// The last mark before `t_ms` (of `kind`, or of any kind).
+    pub fn previous_mark(&self, t_ms: u64, kind: Option<Mark>) -> Option<u64> {
+        self.all_marks()
+            .filter(|(at, k)| *at < t_ms && kind.is_none_or(|want| want == *k))
+            .last()
+            .map(|m| m.0)
+    }
+
+    /// Add a bookmark at `t_ms` (kept in order); saved by
+    /// [`Recording::save_bookmarks`].
+    pub fn bookmark(&mut self, t_ms: u64, name: &str) {
+        self.bookmarks.push(Bookmark::new(t_ms, name));
+        self.bookmarks.sort();
+    }
+
+    /// Write the bookmarks into the recording's file.
+    pub fn save_bookmarks(&self) -> Result<usize, crate::bookmarks::BookmarkError> {
+        crate::bookmarks::save(&self.path, &self.bookmarks)
     }
 
     pub fn frames(&self) -> usize {
@@ -264,16 +275,33 @@ pub struct Replay {
     /// 0.25× … 8×.
     pub speed: f64,
     last_tick: Option<Instant>,
+    /// The kind of mark the timeline's arrows go to (None: any).
+    pub filter: Option<Mark>,
+    /// The name the next bookmark gets.
+    pub bookmark_name: String,
+    /// Bookmarks added or removed since the file was saved.
+    pub bookmarks_changed: bool,
+    /// Every robot's timeline lanes over the whole recording.
+    pub timelines: Vec<(u32, Vec<crate::timeline::Lane>)>,
 }
 
 impl Replay {
     pub fn new(rec: Recording) -> Self {
+        let timelines = rec
+            .robots
+            .iter()
+            .map(|(id, frames)| (*id, crate::timeline::lanes(frames.iter())))
+            .collect();
         Self {
+            timelines,
             cursor_ms: rec.start_ms,
             rec,
             playing: false,
             speed: 1.0,
             last_tick: None,
+            filter: None,
+            bookmark_name: String::new(),
+            bookmarks_changed: false,
         }
     }
 
@@ -320,6 +348,7 @@ impl Replay {
 mod tests {
     use super::*;
     use crate::record::Recorder;
+    use protocol::robot_to_studio::LogLevel;
     use protocol::telemetry::TelemetryFrame;
 
     fn view(robot: u32, cycle: u64, path: &str) -> TelemetryView {
@@ -378,14 +407,18 @@ mod tests {
         assert_eq!(w.len(), 10);
         assert_eq!(w[0].frame.cycle, 33);
         assert_eq!(
-            r.next_mark(r.start_ms, Mark::Transition),
+            r.next_mark(r.start_ms, Some(Mark::Transition)),
             Some(1_000_005 + 5000)
         );
         assert_eq!(
-            r.next_mark(r.start_ms, Mark::ScriptError),
+            r.next_mark(r.start_ms, Some(Mark::ScriptError)),
             Some(1_000_005 + 7000)
         );
-        assert_eq!(r.next_mark(1_000_005 + 7000, Mark::ScriptError), None);
+        assert_eq!(r.next_mark(1_000_005 + 7000, Some(Mark::ScriptError)), None);
+        assert_eq!(
+            r.previous_mark(1_000_005 + 7000, None),
+            Some(1_000_005 + 5000)
+        );
         assert_eq!(r.logs_at(1_000_005 + 6999).len(), 0);
         assert_eq!(r.logs_at(1_000_005 + 7000).len(), 1);
         let _ = std::fs::remove_dir_all(dir);
@@ -417,6 +450,7 @@ mod tests {
             start_ms: 1000,
             end_ms: 5000,
             marks: Vec::new(),
+            bookmarks: Vec::new(),
         };
         let mut r = Replay::new(rec);
         let t0 = Instant::now();
@@ -430,5 +464,87 @@ mod tests {
         assert!(!r.playing);
         r.seek(0);
         assert_eq!(r.cursor_ms, 1000);
+    }
+
+    #[test]
+    fn bookmarks_survive_a_save_and_an_open_and_the_file_keeps_everything_else() {
+        let dir = std::env::temp_dir().join(format!("replay-marks-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("b.mcap");
+        let mut rec = Recorder::create(&path).unwrap();
+        for c in 0..50u64 {
+            rec.telemetry(
+                "127.0.0.1:7700",
+                &view(3, c, "A/FaceBall"),
+                2_000_000 + c * 100,
+            )
+            .unwrap();
+        }
+        rec.finish().unwrap();
+        let mut r = Recording::open(&path).unwrap();
+        assert!(r.bookmarks.is_empty());
+        r.bookmark(2_000_000 + 1200, "missed kick");
+        r.bookmark(2_000_000 + 300, "  ");
+        assert_eq!(r.save_bookmarks().unwrap(), 2);
+        let again = Recording::open(&path).unwrap();
+        assert_eq!(again.frames(), 50, "every frame is still there");
+        let names: Vec<(u64, &str)> = again
+            .bookmarks
+            .iter()
+            .map(|b| (b.t_ms - 2_000_000, b.name.as_str()))
+            .collect();
+        assert_eq!(names, [(300, "bookmark"), (1200, "missed kick")]);
+        assert_eq!(
+            again.next_mark(again.start_ms + 400, Some(Mark::Bookmark)),
+            Some(2_001_200)
+        );
+        // Any MCAP reader sees the record in the file's summary.
+        let bytes = std::fs::read(&path).unwrap();
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        assert!(
+            summary
+                .metadata_indexes
+                .iter()
+                .any(|m| m.name == crate::bookmarks::METADATA_NAME)
+        );
+        assert_eq!(summary.channels.len(), 1);
+        // A second save replaces the bookmarks; it does not add a record.
+        let mut again = again;
+        again.bookmarks.clear();
+        again.bookmark(2_000_000 + 4000, "only this");
+        again.save_bookmarks().unwrap();
+        let last = Recording::open(&path).unwrap();
+        assert_eq!(last.bookmarks.len(), 1);
+        let bytes = std::fs::read(&path).unwrap();
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        assert_eq!(summary.metadata_indexes.len(), 1);
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn a_damaged_recording_keeps_its_frames_when_bookmarks_are_saved() {
+        let dir = std::env::temp_dir().join(format!("replay-cut-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("cut.mcap");
+        let mut rec = Recorder::create(&path).unwrap();
+        for c in 0..30u64 {
+            rec.telemetry(
+                "127.0.0.1:7700",
+                &view(1, c, "A/FaceBall"),
+                3_000_000 + c * 100,
+            )
+            .unwrap();
+        }
+        rec.flush().unwrap();
+        drop(rec); // killed: no summary, no end magic
+        let r = Recording::open(&path).unwrap();
+        let mut r = r;
+        r.bookmark(3_000_000 + 500, "before the crash");
+        r.save_bookmarks().unwrap();
+        let back = Recording::open(&path).unwrap();
+        assert_eq!(back.frames(), r.frames());
+        assert_eq!(back.bookmarks.len(), 1);
+        assert!(back.damaged.is_none(), "the rewritten file is whole");
+        let _ = std::fs::remove_dir_all(dir);
     }
 }

@@ -515,3 +515,89 @@ fn a_line_breakpoint_from_the_gutter_pauses_in_the_behavior_shows_the_stack_and_
     });
     let _ = std::fs::remove_dir_all(ws);
 }
+
+#[test]
+fn the_replay_timeline_jumps_on_a_click_and_to_marks_and_keeps_bookmarks_in_the_file() {
+    use studio::app::{Action, ReplayAction, View};
+    let ws = workspace("timeline");
+    // A recording of 20 s: FaceBall, then from 12 s GoToBall.
+    let file = ws.join("t.mcap");
+    let mut rec = studio::record::Recorder::create(&file).unwrap();
+    let start = 1_700_000_000_000u64;
+    for c in 0..200u64 {
+        let path = if c < 120 {
+            "Attacker/FaceBall"
+        } else {
+            "Attacker/GoToBall"
+        };
+        let f = protocol::telemetry::TelemetryFrame {
+            robot: 1,
+            seq: c,
+            cycle: c,
+            t: c * 100,
+            sent: start + c * 100,
+            path: Some(path.into()),
+            beh: "faceball".into(),
+            role: "attacker".into(),
+            state: "PLAYING".into(),
+            ..protocol::telemetry::TelemetryFrame::default()
+        };
+        rec.telemetry("127.0.0.1:9", &TelemetryView::from(&f), start + c * 100)
+            .unwrap();
+    }
+    rec.finish().unwrap();
+    let mut h = harness(&ws);
+    h.run();
+    h.state_mut().open_recording(&file);
+    h.state_mut().queue(Action::View(View::Monitor));
+    h.run();
+    // A click three quarters along the timeline moves the replay there.
+    let rect = h.get_by_label("Timelines").rect();
+    let left = rect.left() + 150.0;
+    let x = left + (rect.right() - left) * 0.75;
+    h.hover_at(egui::pos2(x, rect.center().y));
+    h.drag_at(egui::pos2(x, rect.center().y));
+    h.drop_at(egui::pos2(x, rect.center().y));
+    h.run();
+    let cursor = h.state().replay.as_ref().unwrap().cursor_ms - start;
+    assert!((14_600..=15_200).contains(&cursor), "at {cursor} ms");
+    // M goes to the next mark, Shift+M back: the transition at 12 s.
+    h.key_press_modifiers(Modifiers::SHIFT, Key::M);
+    h.run();
+    assert_eq!(h.state().replay.as_ref().unwrap().cursor_ms - start, 12_000);
+    // Name and bookmark the moment, save, and open the file again.
+    h.get_by_label("Name").click();
+    h.run();
+    h.get_by_label("Name").type_text("turns to the ball");
+    h.run();
+    click(&mut h, "🔖 Bookmark (B)");
+    click(&mut h, "Save bookmarks");
+    assert!(
+        h.state()
+            .messages
+            .iter()
+            .any(|m| m.text.starts_with("1 bookmark(s) saved in")),
+        "{:?}",
+        h.state().messages
+    );
+    h.state_mut().queue(Action::CloseReplay);
+    h.run();
+    h.state_mut().open_recording(&file);
+    h.run();
+    let r = h.state().replay.as_ref().unwrap();
+    assert_eq!(r.rec.bookmarks.len(), 1);
+    assert_eq!(r.rec.bookmarks[0].name, "turns to the ball");
+    assert_eq!(r.rec.bookmarks[0].t_ms - start, 12_000);
+    assert_eq!(r.rec.frames(), 200);
+    // The arrows stop at it when bookmarks are asked for.
+    h.state_mut()
+        .queue(Action::Replay(ReplayAction::Filter(Some(
+            studio::marks::Mark::Bookmark,
+        ))));
+    h.state_mut().queue(Action::Replay(ReplayAction::Next(Some(
+        studio::marks::Mark::Bookmark,
+    ))));
+    h.run();
+    assert_eq!(h.state().replay.as_ref().unwrap().cursor_ms - start, 12_000);
+    let _ = std::fs::remove_dir_all(&ws);
+}

@@ -121,7 +121,7 @@ impl Debugger {
 
     /// The scripts paused at a line (a breakpoint, or the end of a step
     /// inside them): the robot is paused, mid-cycle.
-    pub fn paused_in_script(&mut self, pause: LinePause) {
+    pub fn paused_in_script(&mut self, pause: LinePause, cycle: u64) {
         let breakpoint = if pause.at_breakpoint {
             self.breakpoints.iter().position(|b| {
                 b.breakpoint.enabled
@@ -138,7 +138,12 @@ impl Debugger {
                 b.breakpoint.enabled = false;
             }
         }
-        let at = format!("{}.lua:{}", pause.script, pause.line);
+        let at = format!(
+            "{}.lua:{} (inside cycle {cycle}; the snapshot is cycle {}'s)",
+            pause.script,
+            pause.line,
+            cycle.saturating_sub(1)
+        );
         self.run = Run::Paused(match breakpoint {
             Some(i) => PauseReason {
                 kind: "line".into(),

@@ -272,7 +272,8 @@ impl Robot {
         let Some(pause) = self.controller.line_pause() else {
             return;
         };
-        self.debugger.paused_in_script(pause);
+        self.debugger
+            .paused_in_script(pause, self.controller.cycles() + 1);
         // A breakpoint hit only once is off now.
         self.sync_debugger();
         self.hold = Actuation {
@@ -387,6 +388,12 @@ impl Robot {
         frame.truth = truth.map(|t| t.map(protocol::telemetry::round1));
         frame.paused = self.debugger.pause_detail().map(str::to_owned);
         frame.watch = self.debugger.watch_values();
+        let config = &self.controller.config;
+        let side = match config.team {
+            crate::game::Team::Home => "home",
+            crate::game::Team::Away => "away",
+        };
+        frame.who = Some((side.to_owned(), config.player));
         if let Ok(globals) = self.controller.watchdog().globals().lock() {
             frame.globals = globals.window(self.globals_cursor, GLOBALS_PER_FRAME);
             frame.globals_n = u32::try_from(globals.len()).unwrap_or(u32::MAX);
@@ -640,7 +647,13 @@ setVrot(0)
         let state = robot.debug(DebugCommand::Status).expect("status");
         let reason = state.reason.clone().expect("a reason");
         assert_eq!((reason.kind.as_str(), reason.breakpoint), ("line", Some(0)));
-        assert_eq!(reason.detail, "line breakpoint at probe.lua:6");
+        assert!(
+            reason
+                .detail
+                .starts_with("line breakpoint at probe.lua:6 (inside cycle 4;"),
+            "{}",
+            reason.detail
+        );
         assert_eq!(state.breakpoints[0].hits, 1);
         let f = &state.stack[0];
         assert_eq!(

@@ -496,6 +496,12 @@ impl StudioApp {
         if let Some(c) = super::debug_ui::shortcuts(ctx, self.in_script()) {
             self.queue(Action::Debug(c));
         }
+        if self.persisted.view == View::Monitor
+            && let Some(r) = &self.replay
+            && let Some(a) = super::replay_ui::replay_keys(ctx, r)
+        {
+            self.queue(Action::Replay(a));
+        }
         let view = self.persisted.view;
         for c in UiCommand::ALL {
             let action = match (view, c) {

@@ -28,6 +28,7 @@ pub mod lua_text;
 pub mod monitor;
 mod replay_ui;
 pub mod robots;
+mod timeline_ui;
 pub mod tree;
 mod views;
 
@@ -118,13 +119,21 @@ impl View {
 }
 
 /// What the replay timeline asks for.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum ReplayAction {
     Play(bool),
     Seek(u64),
     Speed(f64),
-    Next(Mark),
+    /// To the next (previous) mark of this kind, or of any kind.
+    Next(Option<Mark>),
+    Previous(Option<Mark>),
+    /// Which kind of mark the arrows and keys go to (None: any).
+    Filter(Option<Mark>),
     Robot(u32),
+    /// Bookmark the cursor's moment with this name.
+    Bookmark(String),
+    /// Write the bookmarks into the recording's file.
+    SaveBookmarks,
 }
 
 /// What is selected, in the tree and in the graph alike.

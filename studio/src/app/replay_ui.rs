@@ -51,15 +51,40 @@ impl StudioApp {
             ReplayAction::Seek(t) => r.seek(t),
             ReplayAction::Speed(x) => r.speed = x,
             ReplayAction::Robot(id) => self.replay_robot = Some(id),
-            ReplayAction::Next(mark) => match r.rec.next_mark(r.cursor_ms, mark) {
-                Some(t) => r.seek(t),
-                None => {
-                    let what = match mark {
-                        Mark::ScriptError => "script error",
-                        Mark::Transition => "HFSM transition",
-                    };
-                    self.say(Level::Info, format!("no {what} after this moment"));
+            ReplayAction::Next(mark) | ReplayAction::Previous(mark) => {
+                let next = matches!(a, ReplayAction::Next(_));
+                let found = if next {
+                    r.rec.next_mark(r.cursor_ms, mark)
+                } else {
+                    r.rec.previous_mark(r.cursor_ms, mark)
+                };
+                match found {
+                    Some(t) => r.seek(t),
+                    None => {
+                        let what = mark.map_or("mark", Mark::name);
+                        let when = if next { "after" } else { "before" };
+                        self.say(Level::Info, format!("no {what} {when} this moment"));
+                    }
                 }
+            }
+            ReplayAction::Filter(kind) => r.filter = kind,
+            ReplayAction::Bookmark(name) => {
+                let at = r.cursor_ms;
+                r.rec.bookmark(at, &name);
+                r.bookmarks_changed = true;
+                let t = (at - r.rec.start_ms) as f64 / 1000.0;
+                self.say(
+                    Level::Info,
+                    format!("bookmarked {t:.1} s; Save bookmarks keeps it in the file"),
+                );
+            }
+            ReplayAction::SaveBookmarks => match r.rec.save_bookmarks() {
+                Ok(n) => {
+                    r.bookmarks_changed = false;
+                    let file = r.rec.path.display().to_string();
+                    self.say(Level::Info, format!("{n} bookmark(s) saved in {file}"));
+                }
+                Err(e) => self.say(Level::Error, e.to_string()),
             },
         }
     }
@@ -97,10 +122,84 @@ pub(super) fn replay_robots(
     }
 }
 
+/// The keys of a replay: M (Shift+M) to the next (previous) mark of the
+/// chosen kind, B to bookmark the moment; not while typing.
+pub(super) fn replay_keys(ctx: &egui::Context, r: &Replay) -> Option<ReplayAction> {
+    if ctx.egui_wants_keyboard_input() {
+        return None;
+    }
+    ctx.input_mut(|i| {
+        if i.consume_key(egui::Modifiers::SHIFT, egui::Key::M) {
+            Some(ReplayAction::Previous(r.filter))
+        } else if i.consume_key(egui::Modifiers::NONE, egui::Key::M) {
+            Some(ReplayAction::Next(r.filter))
+        } else if i.consume_key(egui::Modifiers::NONE, egui::Key::B) {
+            Some(ReplayAction::Bookmark(r.bookmark_name.clone()))
+        } else {
+            None
+        }
+    })
+}
+
+/// The marks: which kind, previous / next, bookmark here, save.
+fn marks_bar(ui: &mut egui::Ui, r: &mut Replay, actions: &mut Vec<Action>) {
+    let name = |m: Option<Mark>| m.map_or("any mark", Mark::name);
+    let mut filter = r.filter;
+    egui::ComboBox::from_id_salt("replay-mark-kind")
+        .selected_text(name(filter))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut filter, None, name(None));
+            for m in Mark::ALL {
+                ui.selectable_value(&mut filter, Some(m), name(Some(m)));
+            }
+        });
+    if filter != r.filter {
+        actions.push(Action::Replay(ReplayAction::Filter(filter)));
+    }
+    if ui
+        .button("◀")
+        .on_hover_text(format!("to the previous {} (Shift+M)", name(r.filter)))
+        .clicked()
+    {
+        actions.push(Action::Replay(ReplayAction::Previous(r.filter)));
+    }
+    if ui
+        .button("▶")
+        .on_hover_text(format!("to the next {} (M)", name(r.filter)))
+        .clicked()
+    {
+        actions.push(Action::Replay(ReplayAction::Next(r.filter)));
+    }
+    let l = ui.label("Name");
+    ui.add(
+        egui::TextEdit::singleline(&mut r.bookmark_name)
+            .hint_text("kick missed")
+            .desired_width(110.0),
+    )
+    .labelled_by(l.id);
+    if ui
+        .button("🔖 Bookmark (B)")
+        .on_hover_text("name this moment (the name is the text beside, if any)")
+        .clicked()
+    {
+        actions.push(Action::Replay(ReplayAction::Bookmark(
+            r.bookmark_name.clone(),
+        )));
+    }
+    if r.bookmarks_changed
+        && ui
+            .button("Save bookmarks")
+            .on_hover_text("write them into the recording's file")
+            .clicked()
+    {
+        actions.push(Action::Replay(ReplayAction::SaveBookmarks));
+    }
+}
+
 /// The replay timeline: play/pause, speed, scrub, jumps.
 pub(super) fn timeline(
     ui: &mut egui::Ui,
-    r: &Replay,
+    r: &mut Replay,
     robot: Option<u32>,
     actions: &mut Vec<Action>,
 ) {
@@ -144,12 +243,7 @@ pub(super) fn timeline(
                 r.rec.start_ms + (pos * 1000.0).round() as u64,
             )));
         }
-        if ui.button("Next script error").clicked() {
-            actions.push(Action::Replay(ReplayAction::Next(Mark::ScriptError)));
-        }
-        if ui.button("Next HFSM transition").clicked() {
-            actions.push(Action::Replay(ReplayAction::Next(Mark::Transition)));
-        }
+        marks_bar(ui, r, actions);
         if let Some(s) = robot.and_then(|id| r.rec.frame_at(id, r.cursor_ms)) {
             ui.weak(format!("cycle {}", s.frame.cycle));
         }

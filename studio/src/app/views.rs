@@ -101,52 +101,10 @@ impl StudioApp {
 
     pub(super) fn monitor_view(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         let now = now_ms();
-        // The log lines of every robot (live) or of the recording, by
-        // reference: nothing is copied per frame.
-        let robot_labels: Vec<String> = match &self.replay {
-            Some(r) => r
-                .rec
-                .robots
-                .keys()
-                .map(|id| format!("robot {id}"))
-                .collect(),
-            None => self
-                .robots
-                .connections
-                .iter()
-                .map(|c| c.label.clone())
-                .collect(),
-        };
-        let mut logs: Vec<(&str, &LogEntry)> = Vec::new();
-        if let Some(r) = &self.replay {
-            let ids: Vec<u32> = r.rec.robots.keys().copied().collect();
-            logs.extend(r.rec.logs_at(r.cursor_ms).iter().map(|e| {
-                let label = ids
-                    .iter()
-                    .position(|id| *id == e.robot)
-                    .map_or("robot ?", |i| robot_labels[i].as_str());
-                (label, e)
-            }));
-        } else {
-            for c in &self.robots.connections {
-                logs.extend(
-                    c.status()
-                        .history
-                        .logs
-                        .iter()
-                        .map(|e| (c.label.as_str(), e)),
-                );
-            }
-            logs.sort_by_key(|(_, e)| e.received_ms);
-        }
-        egui::Panel::bottom("log-console")
-            .resizable(true)
-            .default_size(170.0)
-            .show(ui, |ui| {
-                monitor::log_console(ui, &logs, &mut self.monitor, &robot_labels);
-            });
-        if let Some(r) = &self.replay {
-            egui::Panel::top("timeline").show(ui, |ui| timeline(ui, r, self.replay_robot, actions));
+        self.monitor_bottom(ui, now, actions);
+        if let Some(r) = &mut self.replay {
+            let robot = self.replay_robot;
+            egui::Panel::top("timeline").show(ui, |ui| timeline(ui, r, robot, actions));
         }
         egui::Panel::left("robots-list")
             .resizable(true)
@@ -202,6 +160,143 @@ impl StudioApp {
 }
 
 impl StudioApp {
+    /// The monitor's bottom panels: the log console and the timelines.
+    fn monitor_bottom(&mut self, ui: &mut egui::Ui, now: u64, actions: &mut Vec<Action>) {
+        // The log lines of every robot (live) or of the recording, by
+        // reference: nothing is copied per frame.
+        let robot_labels: Vec<String> = match &self.replay {
+            Some(r) => r
+                .rec
+                .robots
+                .keys()
+                .map(|id| format!("robot {id}"))
+                .collect(),
+            None => self
+                .robots
+                .connections
+                .iter()
+                .map(|c| c.label.clone())
+                .collect(),
+        };
+        let mut logs: Vec<(&str, &LogEntry)> = Vec::new();
+        if let Some(r) = &self.replay {
+            let ids: Vec<u32> = r.rec.robots.keys().copied().collect();
+            logs.extend(r.rec.logs_at(r.cursor_ms).iter().map(|e| {
+                let label = ids
+                    .iter()
+                    .position(|id| *id == e.robot)
+                    .map_or("robot ?", |i| robot_labels[i].as_str());
+                (label, e)
+            }));
+        } else {
+            for c in &self.robots.connections {
+                logs.extend(
+                    c.status()
+                        .history
+                        .logs
+                        .iter()
+                        .map(|e| (c.label.as_str(), e)),
+                );
+            }
+            logs.sort_by_key(|(_, e)| e.received_ms);
+        }
+        egui::Panel::bottom("log-console")
+            .resizable(true)
+            .default_size(170.0)
+            .show(ui, |ui| {
+                monitor::log_console(ui, &logs, &mut self.monitor, &robot_labels);
+            });
+        egui::Panel::bottom("timelines")
+            .resizable(true)
+            .default_size(150.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .id_salt("timelines-scroll")
+                    .show(ui, |ui| self.timelines(ui, now, actions));
+            });
+    }
+
+    /// The timelines of every robot: the recording's whole length in a
+    /// replay (a click moves the replay there), the last minute live.
+    fn timelines(&self, ui: &mut egui::Ui, now: u64, actions: &mut Vec<Action>) {
+        use super::timeline_ui::{RobotRows, TimelineView};
+        if let Some(r) = &self.replay {
+            let labels: Vec<String> = r
+                .timelines
+                .iter()
+                .map(|(id, _)| {
+                    r.rec
+                        .labels
+                        .get(id)
+                        .map_or_else(|| format!("robot {id}"), |l| format!("robot {l}"))
+                })
+                .collect();
+            let mut marks = r.rec.marks.clone();
+            marks.extend(
+                r.rec
+                    .bookmarks
+                    .iter()
+                    .map(|b| (b.t_ms, u32::MAX, crate::marks::Mark::Bookmark)),
+            );
+            let view = TimelineView {
+                robots: r
+                    .timelines
+                    .iter()
+                    .zip(&labels)
+                    .map(|((id, lanes), label)| RobotRows {
+                        label,
+                        robot: *id,
+                        lanes,
+                    })
+                    .collect(),
+                marks: &marks,
+                from_ms: r.rec.start_ms,
+                to_ms: r.rec.end_ms,
+                cursor_ms: Some(r.cursor_ms),
+            };
+            if let Some(t) = super::timeline_ui::show(ui, &view) {
+                actions.push(Action::Replay(super::ReplayAction::Seek(t)));
+            }
+            return;
+        }
+        // Live: each connection is a robot (keyed by its place in the bar).
+        let mut frames = std::collections::BTreeMap::new();
+        let mut logs = Vec::new();
+        for (k, c) in self.robots.connections.iter().enumerate() {
+            let h = &c.status().history;
+            frames.insert(k as u32, h.frames.iter().cloned().collect::<Vec<_>>());
+            logs.extend(h.logs.iter().map(|l| crate::history::LogEntry {
+                robot: k as u32,
+                ..l.clone()
+            }));
+        }
+        let lanes: Vec<Vec<crate::timeline::Lane>> = frames
+            .values()
+            .map(|f| crate::timeline::lanes(f.iter()))
+            .collect();
+        let marks = crate::marks::detect(&frames, &logs);
+        let from = now.saturating_sub(crate::history::FRAME_BOUNDS.window_ms);
+        let view = TimelineView {
+            robots: self
+                .robots
+                .connections
+                .iter()
+                .zip(&lanes)
+                .enumerate()
+                .map(|(k, (c, lanes))| RobotRows {
+                    label: &c.label,
+                    robot: k as u32,
+                    lanes,
+                })
+                .collect(),
+            marks: &marks,
+            from_ms: from,
+            to_ms: now,
+            cursor_ms: None,
+        };
+        super::timeline_ui::show(ui, &view);
+    }
+
     /// The monitor's left side: the robots (live, with the debugger
     /// panel) or the recording's robots.
     fn monitor_side(&mut self, ui: &mut egui::Ui, now: u64, actions: &mut Vec<Action>) {

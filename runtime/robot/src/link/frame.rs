@@ -124,6 +124,7 @@ pub fn frame(
         watch: Vec::new(),
         globals: Vec::new(),
         globals_n: 0,
+        who: None,
         cyc_us: record.cycle_us,
         errs: script_errors,
         lua: record.lua_instructions,
