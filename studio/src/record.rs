@@ -34,6 +34,8 @@ pub struct Recorder {
     sequence: u32,
     flushed: Instant,
     pub messages: u64,
+    /// Moments bookmarked while recording.
+    bookmarks: Vec<crate::bookmarks::Bookmark>,
 }
 
 /// Why a recording cannot be written.
@@ -81,6 +83,7 @@ impl Recorder {
             sequence: 0,
             flushed: Instant::now(),
             messages: 0,
+            bookmarks: Vec::new(),
         })
     }
 
@@ -164,7 +167,21 @@ impl Recorder {
         self.write(c, received_ms * 1_000_000, received_ms * 1_000_000, &data)
     }
 
+    /// Bookmark a moment (`t_ms` since the Unix epoch); the bookmarks go
+    /// into the file's metadata when it is finished.
+    pub fn bookmark(&mut self, t_ms: u64, name: &str) {
+        if self.bookmarks.len() < crate::bookmarks::MAX_BOOKMARKS {
+            self.bookmarks
+                .push(crate::bookmarks::Bookmark::new(t_ms, name));
+        }
+    }
+
     pub fn finish(mut self) -> Result<(), RecordError> {
+        if !self.bookmarks.is_empty() {
+            self.bookmarks.sort();
+            self.writer
+                .write_metadata(&crate::bookmarks::to_metadata(&self.bookmarks))?;
+        }
         self.writer.finish()?;
         Ok(())
     }

@@ -623,3 +623,70 @@ fn studio_eval_prints_a_value_and_refuses_writes_and_statements() {
     assert!(err.contains("not an expression: 1:"), "{err}");
     let _ = std::fs::remove_dir_all(root);
 }
+
+#[test]
+fn studio_debug_break_line_prints_the_stack_and_step_over_moves_one_line() {
+    let (root, _project, robot, _process) = robot_with_project("break-line");
+    let out = studio_out(
+        &[
+            "debug",
+            "--robot",
+            &robot,
+            "--break-line",
+            "behaviors/go2ball.lua:6",
+            "--timeout",
+            "30",
+            "--json",
+        ],
+        &[],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let paused: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(paused["reason"]["kind"], "line");
+    assert_eq!(paused["stack"][0]["source"], "go2ball.lua");
+    assert_eq!(paused["stack"][0]["line"], 6);
+    assert!(paused["stack"][0]["locals"]["rho"].is_number(), "{paused}");
+    assert_eq!(paused["commanded"]["vlin"], 0.0);
+    let over = studio_out(&["step", "--robot", &robot, "--over", "--json"], &[]);
+    assert!(
+        over.status.success(),
+        "{}",
+        String::from_utf8_lossy(&over.stderr)
+    );
+    let stepped: serde_json::Value = serde_json::from_slice(&over.stdout).unwrap();
+    assert_eq!(stepped["reason"]["kind"], "step_line");
+    assert_eq!(stepped["stack"][0]["line"], 7);
+    assert!(stepped["stack"][0]["locals"]["known"].is_number());
+    // For people: the frames with their locals.
+    let text = studio_out(&["breakpoints", "--robot", &robot], &[]);
+    let text = String::from_utf8_lossy(&text.stdout).into_owned();
+    assert!(text.contains("#0 main chunk (go2ball.lua:7)"), "{text}");
+    assert!(text.contains("local known = "), "{text}");
+    // Bad specifications are refused before anything is sent.
+    for (bad, why) in [
+        ("go2ball.lua", "give FILE:LINE"),
+        ("go2ball.lua:0", "not a line number"),
+        ("go2ball.lua:x", "not a line number"),
+    ] {
+        let e = studio_out(&["debug", "--robot", &robot, "--break-line", bad], &[]);
+        assert_eq!(e.status.code(), Some(1), "{bad}");
+        let err = String::from_utf8_lossy(&e.stderr).into_owned();
+        assert!(err.contains(why), "{bad}: {err}");
+    }
+    // Not paused inside a script any more: --over is refused, with why.
+    let clear = studio_out(&["breakpoints", "--robot", &robot, "--clear"], &[]);
+    assert!(clear.status.success());
+    assert!(
+        studio_out(&["continue", "--robot", &robot], &[])
+            .status
+            .success()
+    );
+    let refused = studio_out(&["step", "--robot", &robot, "--over"], &[]);
+    assert_eq!(refused.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("not paused inside a script"));
+    let _ = std::fs::remove_dir_all(root);
+}

@@ -5,7 +5,12 @@
 //! * telemetry: encoding a frame on the robot (frame from the cycle
 //!   record, fit, JSON, seal) and decoding it in the studio (open, JSON,
 //!   readable view) — frames per second are 1 / time; the typical frame's
-//!   size is printed.
+//!   size is printed;
+//! * the debugger's round trip: a step of one cycle of a paused robot,
+//!   from the studio's command to its answer with the new snapshot — on a
+//!   simulated robot stepped as fast as it goes, and on a robot running in
+//!   real time (100 ms cycles: the step waits for the next cycle); p50 and
+//!   p99 are printed.
 
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
@@ -154,5 +159,70 @@ fn telemetry(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, push_latency, telemetry);
+fn debug_step(c: &mut Criterion) {
+    use protocol::debug::DebugCommand;
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let mut group = c.benchmark_group("debug");
+    group.sample_size(30);
+    // A simulated robot stepped as fast as it goes, held while paused.
+    let mut runner = SimRunner::new(SimRunConfig {
+        seconds: f64::INFINITY,
+        behaviors_dir: runtime::scenario::default_behaviors_dir(),
+        watch: false,
+        controller: ControllerConfig {
+            behavior: "go2ball".into(),
+            ..ControllerConfig::default()
+        },
+        listen: Some(std::net::SocketAddr::from(([127, 0, 0, 1], 0))),
+        ..SimRunConfig::default()
+    })
+    .expect("runner");
+    let addr = runner.link_addr().expect("listening");
+    let stop = Arc::new(AtomicBool::new(false));
+    let s = Arc::clone(&stop);
+    let sim = std::thread::spawn(move || {
+        while !s.load(Ordering::Relaxed) {
+            runner.try_step().expect("a step");
+            std::thread::sleep(Duration::from_micros(200));
+        }
+    });
+    let realtime = RobotThread::start("bench-debug", "go2ball", None);
+    let t = Duration::from_secs(10);
+    for (label, addr) in [("step_sim", addr), ("step_realtime", realtime.addr)] {
+        let mut client = Client::new(addr, None).expect("client");
+        client.hello(Duration::from_secs(5)).expect("hello");
+        client.debug(DebugCommand::Pause, t).expect("paused");
+        let mut samples = Vec::new();
+        group.bench_function(label, |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let start = Instant::now();
+                    let state = client
+                        .debug(DebugCommand::Step { cycles: 1 }, t)
+                        .expect("stepped");
+                    let d = start.elapsed();
+                    assert!(state.paused);
+                    samples.push(d);
+                    total += d;
+                }
+                total
+            });
+        });
+        client.debug(DebugCommand::Continue, t).expect("continue");
+        samples.sort();
+        eprintln!(
+            "{label}: {} steps, p50 {:.2} ms, p99 {:.2} ms",
+            samples.len(),
+            percentile(&samples, 0.5).as_secs_f64() * 1000.0,
+            percentile(&samples, 0.99).as_secs_f64() * 1000.0
+        );
+    }
+    group.finish();
+    stop.store(true, Ordering::Relaxed);
+    sim.join().expect("the simulation thread");
+}
+
+criterion_group!(benches, push_latency, telemetry, debug_step);
 criterion_main!(benches);

@@ -104,6 +104,13 @@ impl StudioApp {
                 self.say(Level::Info, "back to live telemetry");
             }
             Action::Replay(r) => self.replay_action(r),
+            Action::BookmarkLive => match self.robots.recording.bookmark("") {
+                Ok(_) => self.say(
+                    Level::Info,
+                    "bookmarked this moment; the recording keeps it when it ends",
+                ),
+                Err(e) => self.say(Level::Error, e.to_string()),
+            },
             Action::ShowScriptLine(script, line) => self.show_script_line(&script, line),
             a @ (Action::Debug(_)
             | Action::ToggleBreakpoint(_)
@@ -501,6 +508,13 @@ impl StudioApp {
             && let Some(a) = super::replay_ui::replay_keys(ctx, r)
         {
             self.queue(Action::Replay(a));
+        }
+        if self.replay.is_none()
+            && self.robots.recording.is_recording()
+            && !ctx.egui_wants_keyboard_input()
+            && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::B))
+        {
+            self.queue(Action::BookmarkLive);
         }
         let view = self.persisted.view;
         for c in UiCommand::ALL {

@@ -208,6 +208,8 @@ pub enum Action {
     OpenRecording(PathBuf),
     CloseReplay,
     Replay(ReplayAction),
+    /// Bookmark this moment of the live recording.
+    BookmarkLive,
     /// A debugger command for the selected robot.
     Debug(protocol::debug::DebugCommand),
     /// Set or clear this breakpoint (a state's, a line's).

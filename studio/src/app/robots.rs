@@ -96,6 +96,13 @@ pub fn bar(ui: &mut egui::Ui, fleet: &Fleet, add_text: &mut String, actions: &mu
                     ),
                 ),
             };
+            if ui
+                .small_button("🔖")
+                .on_hover_text("bookmark this moment of the recording (B)")
+                .clicked()
+            {
+                actions.push(Action::BookmarkLive);
+            }
         }
         if let Some(c) = fleet.selected() {
             selected_robot(ui, &c.label, c.status());

@@ -140,6 +140,18 @@ impl Recording {
         })
     }
 
+    /// Bookmark this moment of the recording (saved in the file when it
+    /// ends); the moment, ms since the Unix epoch.
+    pub fn bookmark(&self, name: &str) -> Result<u64, RecordingError> {
+        let mut guard = self.lock();
+        let sink = guard.as_mut().ok_or(RecordingError::NotRecording)?;
+        let now = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_millis() as u64);
+        sink.recorder.bookmark(now, name);
+        Ok(now)
+    }
+
     pub fn is_recording(&self) -> bool {
         self.lock().is_some()
     }
@@ -202,6 +214,7 @@ mod tests {
         rec.log("127.0.0.1:1", 1, &line("a"), 10);
         rec.log("127.0.0.1:1", 1, &line("b"), 11);
         assert_eq!(rec.status().map(|s| s.messages), Some(3));
+        let at = rec.bookmark("the keeper dives").unwrap();
         let done = rec.stop().unwrap();
         assert_eq!(done.messages, 3);
         assert!(done.to_string().starts_with("recorded 3 message(s)"));
@@ -209,6 +222,16 @@ mod tests {
         let r = crate::replay::Recording::open(&path).unwrap();
         assert_eq!(r.frames(), 1);
         assert_eq!(r.logs_at(11).len(), 2);
+        // A bookmark made while recording is in the file.
+        assert_eq!(r.bookmarks.len(), 1);
+        assert_eq!(
+            (r.bookmarks[0].t_ms, r.bookmarks[0].name.as_str()),
+            (at, "the keeper dives")
+        );
+        assert!(matches!(
+            rec.bookmark("x"),
+            Err(RecordingError::NotRecording)
+        ));
         let _ = std::fs::remove_dir_all(dir);
     }
 
