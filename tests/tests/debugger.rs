@@ -142,6 +142,62 @@ fn set_breakpoints(
     c.debug(DebugCommand::SetBreakpoints { breakpoints }, T)
 }
 
+/// A 2v2 match stepped on a thread (the world's clock shared), its
+/// robots listening for studios.
+struct MatchRig {
+    addrs: Vec<SocketAddr>,
+    clock: Arc<Mutex<u64>>,
+    stop: Arc<AtomicBool>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl MatchRig {
+    fn start(tag: &str) -> MatchRig {
+        let mut config = MatchConfig::new(
+            workspace().join("projects/fieldplayer.hfsm.json"),
+            workspace().join("projects/fieldplayer.hfsm.json"),
+            workspace().join("projects/goalie.hfsm.json"),
+            behaviors(tag),
+        );
+        config.players = 2;
+        config.listen_base = Some(0);
+        let mut m = Match::new(config).unwrap();
+        let addrs = m.link_addrs();
+        let clock = Arc::new(Mutex::new(0u64));
+        let stop = Arc::new(AtomicBool::new(false));
+        let (c2, s2) = (Arc::clone(&clock), Arc::clone(&stop));
+        let thread = std::thread::spawn(move || {
+            while !s2.load(Ordering::Relaxed) {
+                m.step();
+                *c2.lock().unwrap() = m.world.time_ms();
+                std::thread::sleep(Duration::from_millis(10));
+            }
+        });
+        MatchRig {
+            addrs,
+            clock,
+            stop,
+            thread: Some(thread),
+        }
+    }
+
+    /// A studio connected to the match's `i`-th robot.
+    fn client(&self, i: usize) -> Client {
+        let mut c = Client::new(self.addrs[i], None).unwrap();
+        c.hello(T).unwrap();
+        c
+    }
+}
+
+impl Drop for MatchRig {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            t.join().unwrap();
+        }
+    }
+}
+
 #[test]
 fn a_state_breakpoint_holds_robot_and_world_until_a_step_of_exactly_n_cycles() {
     let rig = Rig::start("state");
@@ -257,32 +313,9 @@ fn bad_debug_commands_are_refused_with_a_reason() {
 
 #[test]
 fn a_match_waits_as_a_whole_while_one_robot_is_paused() {
-    let mut config = MatchConfig::new(
-        workspace().join("projects/fieldplayer.hfsm.json"),
-        workspace().join("projects/fieldplayer.hfsm.json"),
-        workspace().join("projects/goalie.hfsm.json"),
-        behaviors("match"),
-    );
-    config.players = 2;
-    config.listen_base = Some(0);
-    let mut m = Match::new(config).unwrap();
-    let addrs = m.link_addrs();
-    let clock = Arc::new(Mutex::new(0u64));
-    let stop = Arc::new(AtomicBool::new(false));
-    let (c2, s2) = (Arc::clone(&clock), Arc::clone(&stop));
-    let thread = std::thread::spawn(move || {
-        while !s2.load(Ordering::Relaxed) {
-            m.step();
-            *c2.lock().unwrap() = m.world.time_ms();
-            std::thread::sleep(Duration::from_millis(10));
-        }
-    });
-    let connect = |a: SocketAddr| {
-        let mut c = Client::new(a, None).unwrap();
-        c.hello(T).unwrap();
-        c
-    };
-    let (mut first, mut other) = (connect(addrs[0]), connect(addrs[3]));
+    let m = MatchRig::start("match");
+    let clock = &m.clock;
+    let (mut first, mut other) = (m.client(0), m.client(3));
     std::thread::sleep(Duration::from_millis(300));
     let paused = first.debug(DebugCommand::Pause, T).unwrap();
     assert!(paused.paused);
@@ -310,8 +343,7 @@ fn a_match_waits_as_a_whole_while_one_robot_is_paused() {
     std::thread::sleep(Duration::from_millis(200));
     assert_eq!(*clock.lock().unwrap(), held + 200, "the match ran on");
     first.debug(DebugCommand::Continue, T).unwrap();
-    stop.store(true, Ordering::Relaxed);
-    thread.join().unwrap();
+    drop(m);
 }
 
 #[test]
@@ -563,32 +595,9 @@ fn line_breakpoints_pause_inside_a_behavior_and_inside_state_code_with_the_call_
 #[test]
 fn a_match_holds_every_robot_and_the_world_while_one_is_paused_inside_its_script() {
     use protocol::debug::LineStep;
-    let mut config = MatchConfig::new(
-        workspace().join("projects/fieldplayer.hfsm.json"),
-        workspace().join("projects/fieldplayer.hfsm.json"),
-        workspace().join("projects/goalie.hfsm.json"),
-        behaviors("match-line"),
-    );
-    config.players = 2;
-    config.listen_base = Some(0);
-    let mut m = Match::new(config).unwrap();
-    let addrs = m.link_addrs();
-    let clock = Arc::new(Mutex::new(0u64));
-    let stop = Arc::new(AtomicBool::new(false));
-    let (c2, s2) = (Arc::clone(&clock), Arc::clone(&stop));
-    let thread = std::thread::spawn(move || {
-        while !s2.load(Ordering::Relaxed) {
-            m.step();
-            *c2.lock().unwrap() = m.world.time_ms();
-            std::thread::sleep(Duration::from_millis(10));
-        }
-    });
-    let connect = |a: SocketAddr| {
-        let mut c = Client::new(a, None).unwrap();
-        c.hello(T).unwrap();
-        c
-    };
-    let (mut first, mut other) = (connect(addrs[0]), connect(addrs[3]));
+    let m = MatchRig::start("match-line");
+    let clock = &m.clock;
+    let (mut first, mut other) = (m.client(0), m.client(3));
     std::thread::sleep(Duration::from_millis(300));
     // The first line the goalkeeper's generated HFSM runs every cycle.
     let text = std::fs::read_to_string(workspace().join("projects/goalie.hfsm.json")).unwrap();
@@ -644,6 +653,5 @@ fn a_match_holds_every_robot_and_the_world_while_one_is_paused_inside_its_script
     first.debug(DebugCommand::Continue, T).unwrap();
     std::thread::sleep(Duration::from_millis(300));
     assert!(*clock.lock().unwrap() > held + 100);
-    stop.store(true, Ordering::Relaxed);
-    thread.join().unwrap();
+    drop(m);
 }

@@ -591,6 +591,17 @@ setVlat(0)
 setVrot(0)
 ";
 
+    /// A robot running [`PROBE`] alone, in its world.
+    fn probe_robot() -> (crate::testutil::TempDir, crate::sim::World, Robot) {
+        let crate::testutil::Rig { dir, world, ctl } =
+            crate::testutil::Rig::new(crate::testutil::RigOptions {
+                files: &[("probe.lua", PROBE)],
+                behavior: "probe",
+                ..crate::testutil::RigOptions::default()
+            });
+        (dir, world, Robot::new(ctl))
+    }
+
     fn line_breakpoint(line: u32) -> protocol::debug::DebugCommand {
         protocol::debug::DebugCommand::SetBreakpoints {
             breakpoints: vec![protocol::debug::Breakpoint::new(
@@ -618,16 +629,7 @@ setVrot(0)
     #[test]
     fn a_line_breakpoint_pauses_inside_the_script_and_steps_into_over_and_out() {
         use protocol::debug::{DebugCommand, LineStep};
-        let crate::testutil::Rig {
-            dir: _dir,
-            mut world,
-            ctl,
-        } = crate::testutil::Rig::new(crate::testutil::RigOptions {
-            files: &[("probe.lua", PROBE)],
-            behavior: "probe",
-            ..crate::testutil::RigOptions::default()
-        });
-        let mut robot = Robot::new(ctl);
+        let (_dir, mut world, mut robot) = probe_robot();
         let mut tick = |robot: &mut Robot| {
             let record = robot.tick(&mut world.body(0), None);
             if record.is_some() {
@@ -715,16 +717,7 @@ setVrot(0)
     #[test]
     fn stepping_past_the_last_line_ends_the_cycle_and_pauses_after_it() {
         use protocol::debug::{DebugCommand, LineStep};
-        let crate::testutil::Rig {
-            dir: _dir,
-            mut world,
-            ctl,
-        } = crate::testutil::Rig::new(crate::testutil::RigOptions {
-            files: &[("probe.lua", PROBE)],
-            behavior: "probe",
-            ..crate::testutil::RigOptions::default()
-        });
-        let mut robot = Robot::new(ctl);
+        let (_dir, mut world, mut robot) = probe_robot();
         let mut tick = |robot: &mut Robot| robot.tick(&mut world.body(0), None);
         robot.debug(line_breakpoint(9)).expect("set");
         assert!(tick(&mut robot).is_none());
