@@ -30,6 +30,24 @@ fn percentile(sorted: &[Duration], p: f64) -> Duration {
     sorted[((sorted.len() - 1) as f64 * p).round() as usize]
 }
 
+/// "label: N what, p50 …, p99 …" of the samples (nothing when a filter
+/// skipped the bench).
+fn report(label: &str, what: &str, samples: &mut [Duration], unit_ms_decimals: usize) {
+    if samples.is_empty() {
+        return;
+    }
+    samples.sort();
+    let ms = |d: Duration| d.as_secs_f64() * 1000.0;
+    eprintln!(
+        "{label}: {} {what}, p50 {:.*} ms, p99 {:.*} ms",
+        samples.len(),
+        unit_ms_decimals,
+        ms(percentile(samples, 0.5)),
+        unit_ms_decimals,
+        ms(percentile(samples, 0.99))
+    );
+}
+
 fn push_latency(c: &mut Criterion) {
     let robot = RobotThread::start("bench", "lookball", None);
     let mut source = String::new();
@@ -72,13 +90,7 @@ fn push_latency(c: &mut Criterion) {
                 total
             });
         });
-        samples.sort();
-        eprintln!(
-            "{label}: {} pushes, p50 {:.1} ms, p99 {:.1} ms",
-            samples.len(),
-            percentile(&samples, 0.5).as_secs_f64() * 1000.0,
-            percentile(&samples, 0.99).as_secs_f64() * 1000.0
-        );
+        report(label, "pushes", &mut samples, 1);
     }
     group.finish();
 }
@@ -211,13 +223,7 @@ fn debug_step(c: &mut Criterion) {
             });
         });
         client.debug(DebugCommand::Continue, t).expect("continue");
-        samples.sort();
-        eprintln!(
-            "{label}: {} steps, p50 {:.2} ms, p99 {:.2} ms",
-            samples.len(),
-            percentile(&samples, 0.5).as_secs_f64() * 1000.0,
-            percentile(&samples, 0.99).as_secs_f64() * 1000.0
-        );
+        report(label, "steps", &mut samples, 2);
     }
     group.finish();
     stop.store(true, Ordering::Relaxed);

@@ -39,7 +39,7 @@ fn color_of(value: &str, dark: bool) -> Color32 {
         h = (h ^ u32::from(b)).wrapping_mul(16_777_619);
     }
     let hue = (h % 360) as f32 / 360.0;
-    let (s, v) = if dark { (0.45, 0.55) } else { (0.35, 0.9) };
+    let (s, v) = if dark { (0.4, 0.8) } else { (0.3, 0.95) };
     egui::ecolor::Hsva::new(hue, s, v, 1.0).into()
 }
 
@@ -180,7 +180,8 @@ fn draw_lane(
     pointer: Option<Pos2>,
 ) -> Option<String> {
     let dark = ui.visuals().dark_mode;
-    let text = ui.visuals().text_color();
+    // Dark text on the light fills, in both themes.
+    let text = Color32::from_gray(25);
     let font = FontId::proportional(11.0);
     painter.text(
         pos2(scale.plot.left() - LABELS + 12.0, y + 1.0),
