@@ -393,7 +393,17 @@ impl Controller {
             exprs: std::sync::Arc::from(exprs),
             eval_only: true,
         };
-        self.lua.think(job, self.last_now_ms).values
+        let n = job.exprs.len();
+        let thought = self.lua.think(job, self.last_now_ms);
+        if thought.values.len() == n {
+            return thought.values;
+        }
+        // Lua could not run them (paused at a line, being rebuilt): say why.
+        let why = thought.pass.errors.first().map_or_else(
+            || "Lua is not available on the robot right now".to_owned(),
+            |e| e.message.clone(),
+        );
+        vec![Err(why); n]
     }
 
     /// Stopped: the cycle runs, but set-points are zero and no kick starts.

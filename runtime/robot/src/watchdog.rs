@@ -756,26 +756,26 @@ impl Watchdog {
 
     /// A cycle while the state is away or being built.
     fn without_lua(&mut self, _now_ms: u64) -> Thought {
-        self.stats.overruns += 1;
-        let mut errors = std::mem::take(&mut self.late_errors);
         let paused = self.paused.and_then(|_| self.lines.paused());
-        let message = match &self.away {
-            _ if paused.is_some() => {
-                let p = paused.unwrap_or_else(|| unreachable!());
-                format!(
-                    "the scripts are paused at {}.lua:{} by the debugger",
-                    p.script, p.line
-                )
-            }
-            Some(a) => format!(
+        // A pause at a line is the debugger's, not an overrun.
+        if paused.is_none() {
+            self.stats.overruns += 1;
+        }
+        let mut errors = std::mem::take(&mut self.late_errors);
+        let message = match (&self.away, paused) {
+            (_, Some(p)) => format!(
+                "the scripts are paused at {}.lua:{} by the debugger",
+                p.script, p.line
+            ),
+            (Some(a), None) => format!(
                 "still running {} since {} ms; the robot stands",
                 describe(&a.script, a.line),
                 a.since.elapsed().as_millis()
             ),
-            None if self.lost.is_some() && !self.building => {
+            (None, None) if self.lost.is_some() && !self.building => {
                 "Lua is off until an abandoned script thread ends; the robot stands".into()
             }
-            None => "a fresh Lua state is being built; the robot stands".into(),
+            (None, None) => "a fresh Lua state is being built; the robot stands".into(),
         };
         errors.push(ScriptError::new(
             ScriptErrorKind::Overrun,

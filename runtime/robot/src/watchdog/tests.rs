@@ -431,6 +431,13 @@ fn pushes_wait_for_a_paused_script_and_say_so() {
         .replace_script("b", "chaos.setVlin(1)")
         .expect_err("refused while paused");
     assert!(e.message.contains("paused at b.lua:1"), "{}", e.message);
+    // So is an eval, with where, and neither is an overrun.
+    let v = r.ctl.eval(vec!["1 + 1".into()]);
+    assert!(
+        matches!(v.first(), Some(Err(e)) if e.contains("paused at b.lua:1")),
+        "{v:?}"
+    );
+    assert_eq!(r.ctl.watchdog().stats.overruns, 0);
     let mut body = r.world.body(0);
     r.ctl.set_line_breakpoints(Vec::new());
     assert!(
