@@ -601,3 +601,57 @@ fn the_replay_timeline_jumps_on_a_click_and_to_marks_and_keeps_bookmarks_in_the_
     assert_eq!(h.state().replay.as_ref().unwrap().cursor_ms - start, 12_000);
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn the_graph_sets_state_and_transition_breakpoints_with_a_click_on_their_dots() {
+    use protocol::debug::BreakpointKind;
+    let ws = workspace("graph-dots");
+    let mut h = harness(&ws);
+    h.run();
+    // The root machine: three states and five transitions, each with a ring.
+    assert_eq!(h.query_all_by_label("○").count(), 8);
+    // (The graph is drawn in a zoomed layer whose widgets' rects kittest
+    // does not transform: the dots are clicked through accessibility.)
+    // Every ring clicked: a breakpoint on each state and transition.
+    for _ in 0..8 {
+        h.query_all_by_label("○").next().unwrap().click_accesskit();
+        h.run();
+    }
+    assert!(h.query_by_label("○").is_none());
+    let mut states = Vec::new();
+    let mut transitions = Vec::new();
+    for b in &h.state().breakpoints {
+        match &b.kind {
+            BreakpointKind::State { path } => states.push(path.clone()),
+            BreakpointKind::Transition { transition, when } => {
+                assert_eq!(*when, protocol::debug::TransitionWhen::Fired);
+                transitions.push(transition.clone());
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    states.sort();
+    transitions.sort();
+    assert_eq!(
+        states,
+        ["Attacker/FaceBall", "Attacker/GoToBall", "Attacker/Score"]
+    );
+    assert_eq!(
+        transitions,
+        [
+            "Attacker/BallAhead",
+            "Attacker/BallClose",
+            "Attacker/BallFar",
+            "Attacker/BallLost",
+            "Attacker/BallLostWhileScoring"
+        ]
+    );
+    assert_eq!(h.query_all_by_label("🔴").count(), 8);
+    // A red dot clears its breakpoint.
+    for _ in 0..8 {
+        h.query_all_by_label("🔴").next().unwrap().click_accesskit();
+        h.run();
+    }
+    assert!(h.state().breakpoints.is_empty());
+    let _ = std::fs::remove_dir_all(&ws);
+}

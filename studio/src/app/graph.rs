@@ -391,21 +391,32 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             return;
         };
         let sel = self.state_sel(&n.state);
-        if self.breaks.contains(&n.state) {
-            let dot = ui
-                .add(
-                    egui::Label::new(RichText::new("🔴").color(BREAKPOINT))
-                        .sense(egui::Sense::click())
-                        .selectable(false),
-                )
-                .on_hover_text("a breakpoint on entering this state: click to clear it");
-            if dot.clicked()
-                && let Some(path) = super::state_path(self.project, &self.machine.name, &n.state)
-            {
-                self.actions.push(Action::ToggleBreakpoint(
-                    protocol::debug::BreakpointKind::State { path },
-                ));
-            }
+        // The breakpoint dot: red when set, a faint ring to set one.
+        let on = self.breaks.contains(&n.state);
+        let (mark, hover) = if on {
+            (
+                RichText::new("🔴").color(BREAKPOINT),
+                "a breakpoint on entering this state: click to clear it",
+            )
+        } else {
+            (
+                RichText::new("○").weak(),
+                "click to pause the selected robot on entering this state",
+            )
+        };
+        let dot = ui
+            .add(
+                egui::Label::new(mark)
+                    .sense(egui::Sense::click())
+                    .selectable(false),
+            )
+            .on_hover_text(hover);
+        if clicked_on(ui, &dot)
+            && let Some(path) = super::state_path(self.project, &self.machine.name, &n.state)
+        {
+            self.actions.push(Action::ToggleBreakpoint(
+                protocol::debug::BreakpointKind::State { path },
+            ));
         }
         if self.machine.initial == n.state {
             ui.label(RichText::new("▶").color(INITIAL))
@@ -477,12 +488,29 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
                     name: t.name.clone(),
                 };
                 let bad = worst(self.findings, &sel);
-                let dot = if self.transition_breaks.contains(&t.name) {
-                    "🔴 "
-                } else {
-                    ""
-                };
-                let mut text = RichText::new(format!("{dot}{} [{}]", t.name, t.priority));
+                let on = self.transition_breaks.contains(&t.name);
+                let dot = ui
+                    .add(
+                        egui::Label::new(if on {
+                            RichText::new("🔴").color(BREAKPOINT)
+                        } else {
+                            RichText::new("○").weak()
+                        })
+                        .sense(egui::Sense::click())
+                        .selectable(false),
+                    )
+                    .on_hover_text(if on {
+                        "a breakpoint on this transition: click to clear it (when: in the inspector)"
+                    } else {
+                        "click to pause the selected robot when this transition fires"
+                    });
+                if clicked_on(ui, &dot) {
+                    let transition = format!("{}/{}", self.machine.name, t.name);
+                    let when = (!on).then_some(protocol::debug::TransitionWhen::Fired);
+                    self.actions
+                        .push(Action::SetTransitionBreakpoint(transition, when));
+                }
+                let mut text = RichText::new(format!("{} [{}]", t.name, t.priority));
                 if let Some(s) = bad {
                     text = text.color(severity_color(ui, s));
                 }
@@ -719,6 +747,13 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             ui.close();
         }
     }
+}
+
+/// A click on `r` even where the node's drag area lies over it.
+fn clicked_on(ui: &egui::Ui, r: &egui::Response) -> bool {
+    r.clicked()
+        || (r.contains_pointer()
+            && ui.input(|i| i.pointer.button_clicked(egui::PointerButton::Primary)))
 }
 
 fn double_clicked_on(ui: &egui::Ui, r: &egui::Response) -> bool {
