@@ -287,6 +287,17 @@ fn studio_out(args: &[&str], files: &[&Path]) -> std::process::Output {
         .unwrap()
 }
 
+/// Run `studio args…`, which must succeed, and read its JSON line.
+fn studio_json(args: &[&str]) -> serde_json::Value {
+    let out = studio_out(args, &[]);
+    assert!(
+        out.status.success(),
+        "studio {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 #[test]
 fn pushing_a_project_keeps_it_a_project_on_the_robot() {
     let (root, project, robot, _process) = robot_with_project("project");
@@ -540,25 +551,16 @@ fn a_killed_recorder_loses_at_most_its_last_seconds() {
 #[test]
 fn studio_debug_stops_at_a_state_and_step_moves_exactly_n_cycles() {
     let (root, _project, robot, _process) = robot_with_project("debug");
-    let out = studio_out(
-        &[
-            "debug",
-            "--robot",
-            &robot,
-            "--break-state",
-            "Attacker/GoToBall",
-            "--timeout",
-            "30",
-            "--json",
-        ],
-        &[],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let paused: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let paused = studio_json(&[
+        "debug",
+        "--robot",
+        &robot,
+        "--break-state",
+        "Attacker/GoToBall",
+        "--timeout",
+        "30",
+        "--json",
+    ]);
     assert_eq!(paused["paused"], true);
     assert_eq!(paused["reason"]["kind"], "state");
     assert_eq!(paused["hfsm_path"], "Attacker/GoToBall");
@@ -570,13 +572,7 @@ fn studio_debug_stops_at_a_state_and_step_moves_exactly_n_cycles() {
         &[],
     );
     assert!(clear.status.success());
-    let step = studio_out(&["step", "--robot", &robot, "--cycles", "4", "--json"], &[]);
-    assert!(
-        step.status.success(),
-        "{}",
-        String::from_utf8_lossy(&step.stderr)
-    );
-    let stepped: serde_json::Value = serde_json::from_slice(&step.stdout).unwrap();
+    let stepped = studio_json(&["step", "--robot", &robot, "--cycles", "4", "--json"]);
     assert_eq!(stepped["cycle"].as_u64(), Some(cycle + 4));
     assert_eq!(stepped["reason"]["kind"], "step");
     // A state the robot never enters: exit status 1 after the timeout,
@@ -627,37 +623,22 @@ fn studio_eval_prints_a_value_and_refuses_writes_and_statements() {
 #[test]
 fn studio_debug_break_line_prints_the_stack_and_step_over_moves_one_line() {
     let (root, _project, robot, _process) = robot_with_project("break-line");
-    let out = studio_out(
-        &[
-            "debug",
-            "--robot",
-            &robot,
-            "--break-line",
-            "behaviors/go2ball.lua:6",
-            "--timeout",
-            "30",
-            "--json",
-        ],
-        &[],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let paused: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let paused = studio_json(&[
+        "debug",
+        "--robot",
+        &robot,
+        "--break-line",
+        "behaviors/go2ball.lua:6",
+        "--timeout",
+        "30",
+        "--json",
+    ]);
     assert_eq!(paused["reason"]["kind"], "line");
     assert_eq!(paused["stack"][0]["source"], "go2ball.lua");
     assert_eq!(paused["stack"][0]["line"], 6);
     assert!(paused["stack"][0]["locals"]["rho"].is_number(), "{paused}");
     assert_eq!(paused["commanded"]["vlin"], 0.0);
-    let over = studio_out(&["step", "--robot", &robot, "--over", "--json"], &[]);
-    assert!(
-        over.status.success(),
-        "{}",
-        String::from_utf8_lossy(&over.stderr)
-    );
-    let stepped: serde_json::Value = serde_json::from_slice(&over.stdout).unwrap();
+    let stepped = studio_json(&["step", "--robot", &robot, "--over", "--json"]);
     assert_eq!(stepped["reason"]["kind"], "step_line");
     assert_eq!(stepped["stack"][0]["line"], 7);
     assert!(stepped["stack"][0]["locals"]["known"].is_number());

@@ -26,6 +26,13 @@ use runtime::cycle::ControllerConfig;
 use runtime::runner::{SimRunConfig, SimRunner};
 use studio::link::Client;
 
+/// A studio client that has said hello to the robot at `addr`.
+fn connected(addr: std::net::SocketAddr) -> Client {
+    let mut client = Client::new(addr, None).expect("client");
+    client.hello(Duration::from_secs(5)).expect("hello");
+    client
+}
+
 fn percentile(sorted: &[Duration], p: f64) -> Duration {
     sorted[((sorted.len() - 1) as f64 * p).round() as usize]
 }
@@ -67,8 +74,7 @@ fn push_latency(c: &mut Criterion) {
             },
         )
         .expect("proxy");
-        let mut client = Client::new(proxy.addr(), None).expect("client");
-        client.hello(Duration::from_secs(5)).expect("hello");
+        let mut client = connected(proxy.addr());
         let mut samples = Vec::new();
         group.bench_function(label, |b| {
             b.iter_custom(|iters| {
@@ -202,8 +208,7 @@ fn debug_step(c: &mut Criterion) {
     let realtime = RobotThread::start("bench-debug", "go2ball", None);
     let t = Duration::from_secs(10);
     for (label, addr) in [("step_sim", addr), ("step_realtime", realtime.addr)] {
-        let mut client = Client::new(addr, None).expect("client");
-        client.hello(Duration::from_secs(5)).expect("hello");
+        let mut client = connected(addr);
         client.debug(DebugCommand::Pause, t).expect("paused");
         let mut samples = Vec::new();
         group.bench_function(label, |b| {
