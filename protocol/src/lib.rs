@@ -19,6 +19,7 @@ pub mod envelope;
 pub mod robot_to_studio;
 pub mod session;
 pub mod studio_to_robot;
+pub mod tape;
 pub mod telemetry;
 pub mod transfer;
 
@@ -28,8 +29,8 @@ pub use envelope::{Kind, Opened, Opener, ProtocolError, Sealer};
 /// The version of the message set, carried by the handshake: a robot
 /// refuses the hello of a studio that speaks another one, in words the
 /// older studio can read. 3 added the debugger, 4 its line breakpoints
-/// and call stacks.
-pub const VERSION: u8 = 4;
+/// and call stacks, 5 the tapes of cycles for re-runnable recordings.
+pub const VERSION: u8 = 5;
 
 /// The version of the datagram layout (the envelope), carried by every
 /// datagram. It changes only when the layout does, so studios and robots

@@ -113,6 +113,8 @@ pub enum Message {
         state: Box<crate::debug::DebugState>,
     },
     Telemetry(Box<TelemetryFrame>),
+    /// A cycle's tape, to studios subscribed with `Include::tape`.
+    Tape(Box<crate::tape::CycleTape>),
     Log {
         lines: Vec<LogLine>,
     },

@@ -54,6 +54,10 @@ pub struct Include {
     pub transitions: bool,
     /// Log lines (Lua prints, script errors).
     pub log: bool,
+    /// Every cycle's tape ([`crate::tape::CycleTape`]: the scripts'
+    /// inputs, state and decisions), for a recording that can be re-run.
+    #[serde(default)]
+    pub tape: bool,
 }
 
 impl Default for Include {
@@ -62,6 +66,7 @@ impl Default for Include {
             tree: true,
             transitions: true,
             log: true,
+            tape: false,
         }
     }
 }

@@ -90,6 +90,11 @@ struct SimArgs {
     /// Write one JSON object per cycle to this file.
     #[arg(long)]
     trace: Option<PathBuf>,
+    /// Record the run to this MCAP file: telemetry, the cycles' tapes
+    /// (for studio replay-diff), the simulator's truth (for robot fork),
+    /// the Foxglove scene, and the scripts.
+    #[arg(long, value_name = "FILE.mcap")]
+    record: Option<PathBuf>,
     /// Do not echo Lua prints and script errors to stderr.
     #[arg(long)]
     quiet: bool,
@@ -151,6 +156,10 @@ enum Command {
         /// Lose this share of the team messages (0..1, seeded).
         #[arg(long, default_value_t = 0.0)]
         loss: f64,
+        /// Record the match to this MCAP file (every robot's telemetry and
+        /// tapes, the simulator's truth, the Foxglove scene, the scripts).
+        #[arg(long, value_name = "FILE.mcap")]
+        record: Option<PathBuf>,
     },
     /// Fuzzy-logic tools.
     Fuzzy {
@@ -277,6 +286,7 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
         realtime,
         script_cache,
         trace,
+        record,
         quiet,
         lua_limits,
         fallback,
@@ -352,6 +362,9 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
     if let Some(t) = &trace {
         runner.trace_to(t)?;
     }
+    if let Some(r) = &record {
+        runner.record_to(r)?;
+    }
     let summary = runner.run(|_, _| {})?;
     println!("{}", serde_json::to_string(&summary)?);
     Ok(exit_code())
@@ -371,6 +384,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             listen_base,
             behaviors,
             loss,
+            record,
         } => {
             anyhow::ensure!(
                 minutes > 0.0 && minutes.is_finite(),
@@ -391,10 +405,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             config.listen_base = listen_base;
             config.loss = loss;
             let mut m = runtime::matchplay::Match::new(config).context("cannot start the match")?;
+            if let Some(r) = &record {
+                m.record_to(r)?;
+            }
             for (k, a) in m.link_addrs().iter().enumerate() {
                 eprintln!("robot {k} serves studios on {a}");
             }
             let summary = m.run();
+            m.finish_recording()?;
             println!("{}", serde_json::to_string(&summary)?);
             Ok(exit_code())
         }

@@ -9,12 +9,13 @@
 
 pub use tc_base::{body, field, fsutil, game, geometry, objects, rng, role};
 pub use tc_robot::{
-    cm, cycle, gamecontroller, gm, hbm, hfsm, link, lua, pam, robot, tcm, think, watchdog,
+    cm, cycle, gamecontroller, gm, hbm, hfsm, link, lua, pam, robot, tape, tcm, think, watchdog,
 };
 pub use tc_sim as sim;
 
 pub mod embedded;
 pub mod interrupt;
 pub mod matchplay;
+pub mod recording;
 pub mod runner;
 pub mod scenario;

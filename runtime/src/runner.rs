@@ -89,6 +89,8 @@ pub enum RunError {
         path: String,
         source: std::io::Error,
     },
+    #[error(transparent)]
+    Record(#[from] crate::recording::harness::HarnessRecordError),
 }
 
 pub use crate::lua::scripts::hfsm_script_name;
@@ -204,8 +206,8 @@ struct TraceLine<'a> {
 struct InStep {
     truth: Truth,
     main: Option<CycleRecord>,
-    /// Per robot of `others`.
-    others_done: Vec<bool>,
+    /// Per robot of `others`: its record once its cycle is done.
+    others_done: Vec<Option<CycleRecord>>,
 }
 
 pub struct SimRunner {
@@ -226,6 +228,8 @@ pub struct SimRunner {
     others: Vec<(usize, Robot)>,
     /// A step under way: a robot's cycle paused inside its scripts.
     in_step: Option<InStep>,
+    /// `--record`: every robot's cycles and the world, to MCAP.
+    recorder: Option<crate::recording::harness::HarnessRecorder>,
 }
 
 impl SimRunner {
@@ -308,7 +312,36 @@ impl SimRunner {
             last_hfsm_path: None,
             others: Vec::new(),
             in_step: None,
+            recorder: None,
         })
+    }
+
+    /// Record every robot's cycles (telemetry, tapes, log lines) and the
+    /// world's true state to `path` (MCAP), from the next step on; the
+    /// behaviors and the HFSM are attached. Robots added later are
+    /// recorded too.
+    pub fn record_to(&mut self, path: &std::path::Path) -> Result<(), RunError> {
+        let mut rec = crate::recording::harness::HarnessRecorder::create(
+            path,
+            &self.world,
+            &self.config.behaviors_dir,
+        )?;
+        self.robot.set_recording(true);
+        rec.robot(&self.robot, self.config.hfsm.as_deref())?;
+        for (_, r) in &mut self.others {
+            r.set_recording(true);
+            rec.robot(r, None)?;
+        }
+        self.recorder = Some(rec);
+        Ok(())
+    }
+
+    /// End the recording, if one runs (the file gets its summary).
+    pub fn finish_recording(&mut self) -> Result<(), RunError> {
+        if let Some(rec) = self.recorder.take() {
+            rec.finish()?;
+        }
+        Ok(())
     }
 
     /// Team communication for the main robot (`None`) or another robot
@@ -357,7 +390,11 @@ impl SimRunner {
             store.register_external(&name, path);
             config.high_level = Some(name);
         }
-        let robot = Robot::new(Controller::new(config, store)?);
+        let mut robot = Robot::new(Controller::new(config, store)?);
+        if let Some(rec) = &mut self.recorder {
+            robot.set_recording(true);
+            rec.robot(&robot, None)?;
+        }
         self.others.push((index, robot));
         Ok(index)
     }
@@ -489,7 +526,7 @@ impl SimRunner {
         let mut step = self.in_step.take().unwrap_or_else(|| InStep {
             truth: self.truth(),
             main: None,
-            others_done: vec![false; self.others.len()],
+            others_done: vec![None; self.others.len()],
         });
         if step.main.is_none() {
             let mut body = self.world.body(self.robot_index);
@@ -497,13 +534,13 @@ impl SimRunner {
         }
         if step.main.is_some() {
             for ((index, robot), done) in self.others.iter_mut().zip(&mut step.others_done) {
-                if !*done {
+                if done.is_none() {
                     let mut body = self.world.body(*index);
-                    *done = robot.tick(&mut body, None).is_some();
+                    *done = robot.tick(&mut body, None);
                 }
             }
         }
-        if step.main.is_none() || step.others_done.contains(&false) {
+        if step.main.is_none() || step.others_done.iter().any(Option::is_none) {
             self.in_step = Some(step);
             return Ok(None);
         }
@@ -511,6 +548,15 @@ impl SimRunner {
         let Some(record) = step.main else {
             return Ok(None);
         };
+        if let Some(rec) = &mut self.recorder {
+            rec.cycle(&self.robot, &record)?;
+            for ((_, robot), done) in self.others.iter().zip(&step.others_done) {
+                if let Some(r) = done {
+                    rec.cycle(robot, r)?;
+                }
+            }
+            rec.world(&self.world)?;
+        }
         // Bounded for endless runs (the embedded robot): the summary's
         // figures are over the last hour of cycles at most.
         if self.cycle_us.len() >= MAX_CYCLE_TIMES {
@@ -611,6 +657,7 @@ impl SimRunner {
                 source,
             })?;
         }
+        self.finish_recording()?;
         Ok(self.summary())
     }
 

@@ -145,12 +145,7 @@ pub fn save(path: &Path, bookmarks: &[Bookmark]) -> Result<usize, BookmarkError>
 
 /// The file's content again, with `bookmarks` as its bookmark record.
 fn rewrite(bytes: &[u8], bookmarks: &[Bookmark]) -> Result<Vec<u8>, mcap::McapError> {
-    let mut writer = mcap::WriteOptions::new()
-        .compression(None)
-        .profile("")
-        .use_chunks(true)
-        .chunk_size(Some(256 << 10))
-        .create(Cursor::new(Vec::new()))?;
+    let mut writer = runtime::recording::write_options().create(Cursor::new(Vec::new()))?;
     let mut schemas: BTreeMap<u16, u16> = BTreeMap::new();
     let mut channels: BTreeMap<u16, u16> = BTreeMap::new();
     let stream = mcap::MessageStream::new_with_options(bytes, Options::IgnoreEndMagic.into())?;

@@ -99,6 +99,12 @@ pub enum Event {
         received_ms: u64,
     },
     Log(Vec<LogLine>),
+    /// A cycle's tape (subscribed with `Include::tape`) and when it
+    /// arrived.
+    Tape {
+        tape: Box<protocol::tape::CycleTape>,
+        received_ms: u64,
+    },
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -267,6 +273,15 @@ impl Client {
                     }
                     Ok(r2s::Message::Log { lines }) => {
                         self.queue(Event::Log(lines));
+                        if for_event {
+                            return Ok(None);
+                        }
+                    }
+                    Ok(r2s::Message::Tape(tape)) => {
+                        self.queue(Event::Tape {
+                            tape,
+                            received_ms: now_ms(),
+                        });
                         if for_event {
                             return Ok(None);
                         }

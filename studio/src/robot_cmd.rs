@@ -215,7 +215,8 @@ pub fn watch(
                     );
                 }
             }
-            None => {}
+            // `watch` does not ask for tapes.
+            Some(Event::Tape { .. }) | None => {}
         }
     }
     let _ = c.unsubscribe();
@@ -243,8 +244,13 @@ pub fn record(
     let mut rec = studio::record::Recorder::create(path)?;
     let end = seconds.map(|s| Instant::now() + Duration::from_secs_f64(s));
     let mut renew = Instant::now();
+    // The tapes make the recording re-runnable (`studio replay-diff`).
+    let include = Include {
+        tape: true,
+        ..Include::default()
+    };
     for (c, _) in &mut clients {
-        c.subscribe(rate, Include::default())?;
+        c.subscribe(rate, include)?;
     }
     let wait = Duration::from_millis((100 / clients.len().max(1)) as u64);
     // Ctrl+C (when the binary installed the handler) ends the recording
@@ -256,7 +262,7 @@ pub fn record(
         }
         for (c, robot_id) in &mut clients {
             if again {
-                c.subscribe(rate, Include::default())?;
+                c.subscribe(rate, include)?;
             }
             match c.next_event(wait)? {
                 Some(Event::Telemetry { frame, received_ms }) => {
@@ -268,6 +274,9 @@ pub fn record(
                     for l in &lines {
                         rec.log(&c.robot().to_string(), robot_id.unwrap_or(0), l, now_ms())?;
                     }
+                }
+                Some(Event::Tape { tape, received_ms }) => {
+                    rec.tape(&c.robot().to_string(), &tape, received_ms)?;
                 }
                 None => {}
             }

@@ -144,6 +144,10 @@ pub struct CycleRecord {
     /// The team view, when team communication runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub team: Option<TeamEntry>,
+    /// The cycle's tape, while the controller tapes
+    /// ([`Controller::set_taping`]).
+    #[serde(skip)]
+    pub tape: Option<Box<protocol::tape::CycleTape>>,
 }
 
 /// The team as this robot sees it at the end of a cycle.
@@ -184,15 +188,19 @@ pub struct Controller {
     /// A cycle whose scripts are paused at a line (the debugger's): it
     /// ends once they are let go.
     suspended: Option<Suspended>,
+    /// Tape every cycle (someone records them).
+    taping: bool,
 }
 
 /// What a cycle paused in its scripts still needs once they are done.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Suspended {
     started: Instant,
     now: u64,
     head_pan: f64,
     kicking: bool,
+    /// The job and inputs, for the tape.
+    tape: Option<Box<(protocol::tape::TapeJob, protocol::tape::TapeInputs)>>,
 }
 
 impl Controller {
@@ -218,6 +226,7 @@ impl Controller {
             stopped: false,
             exprs: std::sync::Arc::from(Vec::new()),
             suspended: None,
+            taping: false,
             config,
         })
     }
@@ -392,6 +401,7 @@ impl Controller {
             deadline: Instant::now(),
             exprs: std::sync::Arc::from(exprs),
             eval_only: true,
+            tape: false,
         };
         let n = job.exprs.len();
         let thought = self.lua.think(job, self.last_now_ms);
@@ -404,6 +414,15 @@ impl Controller {
             |e| e.message.clone(),
         );
         vec![Err(why); n]
+    }
+
+    /// Tape every cycle from now on (the record's `tape`), or stop.
+    pub fn set_taping(&mut self, on: bool) {
+        self.taping = on;
+    }
+
+    pub fn taping(&self) -> bool {
+        self.taping
     }
 
     /// Stopped: the cycle runs, but set-points are zero and no kick starts.
@@ -581,12 +600,19 @@ impl Controller {
             deadline: started,
             exprs: std::sync::Arc::clone(&self.exprs),
             eval_only: false,
+            tape: self.taping,
         };
         let suspended = Suspended {
             started,
             now,
             head_pan: sense.head_pan,
             kicking: sense.kicking.is_some(),
+            tape: self.taping.then(|| {
+                Box::new((
+                    crate::tape::job_to_tape(&job),
+                    crate::tape::inputs_to_tape(&job.inputs),
+                ))
+            }),
         };
         match self.lua.think_or_pause(job, now) {
             Thinking::Done(thought) => Some(self.finish(body, suspended, thought)),
@@ -609,6 +635,7 @@ impl Controller {
             now,
             head_pan,
             kicking,
+            tape,
         } = suspended;
         let pass = &thought.pass;
         let rejections = thought
@@ -651,7 +678,21 @@ impl Controller {
         };
         body.actuate(&actuation);
         self.cycles += 1;
-        self.record(now, head_pan, head, thought, started)
+        let tape = tape.map(|t| {
+            let (job, inputs) = *t;
+            Box::new(protocol::tape::CycleTape {
+                cycle: self.cycles,
+                t_ms: now,
+                robot: self.config.id,
+                job,
+                inputs,
+                seed: thought.seed.clone().unwrap_or_default(),
+                out: crate::tape::decision(&thought.pass, &thought.events),
+            })
+        });
+        let mut record = self.record(now, head_pan, head, thought, started);
+        record.tape = tape;
+        record
     }
 
     fn record(
@@ -730,6 +771,7 @@ impl Controller {
                     })
                     .collect(),
             }),
+            tape: None,
         }
     }
 }
@@ -770,6 +812,7 @@ pub(crate) mod tests_support {
             values: Vec::new(),
             cycle_us: 0,
             team: None,
+            tape: None,
         }
     }
 }

@@ -24,6 +24,7 @@ pub mod link;
 pub mod lua;
 pub mod pam;
 pub mod robot;
+pub mod tape;
 pub mod tcm;
 pub mod think;
 pub mod watchdog;

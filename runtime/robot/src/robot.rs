@@ -67,6 +67,9 @@ pub struct Robot {
     hold_head_pan: f64,
     /// The first persistent global the next frame carries.
     globals_cursor: usize,
+    /// The harness records this robot's cycles (their tapes come with
+    /// the records `tick` returns).
+    recording: bool,
 }
 
 /// Persistent globals per telemetry frame (all of them come by within
@@ -88,7 +91,14 @@ impl Robot {
             hold: Actuation::default(),
             hold_head_pan: 0.0,
             globals_cursor: 0,
+            recording: false,
         }
+    }
+
+    /// The harness records this robot: every record `tick` returns
+    /// carries its cycle's tape.
+    pub fn set_recording(&mut self, on: bool) {
+        self.recording = on;
     }
 
     /// Whether the debugger holds the robot (it runs no cycle).
@@ -296,6 +306,9 @@ impl Robot {
     /// Steps 2–3 of a tick: the referee and the team messages in.
     fn begin_tick(&mut self) {
         let now = Instant::now();
+        // Tape the cycle when someone records it: the harness or a studio.
+        let tape = self.recording || self.link.as_ref().is_some_and(RobotLink::wants_tape);
+        self.controller.set_taping(tape);
         if let Some(gc) = &mut self.gc {
             gc.poll(now);
             self.controller
@@ -376,9 +389,14 @@ impl Robot {
     }
 
     /// Telemetry and log lines of a cycle to the studios.
-    fn publish(&mut self, record: &CycleRecord, truth: Option<GroundTruth>) {
-        let Some(link) = &self.link else { return };
-        link.set_state(record.t_ms, self.controller.config.high_level.clone());
+    /// The telemetry frame of a cycle's record (with the simulator's
+    /// `truth`, if any): what the studios get, and what a harness that
+    /// records the robot writes. Moves the window of globals on.
+    pub fn telemetry_frame(
+        &mut self,
+        record: &CycleRecord,
+        truth: Option<GroundTruth>,
+    ) -> TelemetryFrame {
         let mut frame = crate::link::frame::frame(
             record,
             self.controller.config.id,
@@ -400,8 +418,29 @@ impl Robot {
             self.globals_cursor =
                 (self.globals_cursor + frame.globals.len()) % globals.len().max(1);
         }
+        frame
+    }
+
+    /// The last cycle's telemetry frame (kept while a studio is linked or
+    /// the harness records).
+    pub fn last_frame(&self) -> Option<&TelemetryFrame> {
+        self.last_frame.as_ref()
+    }
+
+    fn publish(&mut self, record: &CycleRecord, truth: Option<GroundTruth>) {
+        if self.link.is_none() && !self.recording {
+            return;
+        }
+        let frame = self.telemetry_frame(record, truth);
         self.last_frame = Some(frame.clone());
+        let Some(link) = &self.link else { return };
+        link.set_state(record.t_ms, self.controller.config.high_level.clone());
         link.publish(frame);
+        if let Some(tape) = &record.tape
+            && link.wants_tape()
+        {
+            link.publish_tape(tape.clone());
+        }
         let mut lines = crate::link::frame::log_lines(record);
         // The same error every cycle is sent once a second.
         lines.retain(|l| {

@@ -33,6 +33,8 @@ pub struct ThinkJob {
     /// Only evaluate `exprs`, against the last cycle's inputs: no script
     /// runs (the debugger's one-shot `eval`, also while paused).
     pub eval_only: bool,
+    /// Take the scripts' state before they run, for the cycle's tape.
+    pub tape: bool,
 }
 
 /// The outcome of the behavior steps of one cycle.
@@ -64,6 +66,8 @@ pub struct Thought {
     pub memory: usize,
     /// The job's expressions' values, in its order.
     pub values: Vec<Result<serde_json::Value, String>>,
+    /// The scripts' state before the cycle (with [`ThinkJob::tape`]).
+    pub seed: Option<protocol::tape::TapeSeed>,
 }
 
 impl Thought {
@@ -89,6 +93,7 @@ pub fn think(host: &mut LuaHost, job: ThinkJob) -> Thought {
         };
     }
     host.sync_line_hook();
+    let seed = job.tape.then(|| host.tape_seed(job.inputs.now_ms));
     let mut events = host.apply_changes();
     host.begin_cycle_until(job.inputs, job.deadline);
     let mut pass = run_behaviors(
@@ -133,6 +138,7 @@ pub fn think(host: &mut LuaHost, job: ThinkJob) -> Thought {
         instructions,
         memory: host.used_memory(),
         values,
+        seed,
     }
 }
 

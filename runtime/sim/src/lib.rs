@@ -12,6 +12,7 @@ pub mod camera;
 pub mod gc_sender;
 pub mod kick;
 pub mod referee;
+pub mod snapshot;
 pub mod walker;
 pub mod world;
 

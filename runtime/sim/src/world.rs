@@ -142,6 +142,12 @@ impl World {
         (self.steps as f64 * self.config.physics_dt * 1000.0).round() as u64
     }
 
+    /// Set the clock to `ms` (rounded to whole physics steps): a world
+    /// restored to a recorded moment goes on from its time.
+    pub fn set_time_ms(&mut self, ms: u64) {
+        self.steps = (ms as f64 / 1000.0 / self.config.physics_dt).round() as u64;
+    }
+
     /// Simulated time, s.
     pub fn time_s(&self) -> f64 {
         self.steps as f64 * self.config.physics_dt

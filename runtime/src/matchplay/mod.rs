@@ -81,6 +81,8 @@ struct Player {
     ball_error_mm: Vec<f32>,
     /// Playing cycles whose global ball came from teammates only.
     team_ball_cycles: u64,
+    /// The last cycle's record, kept while the match records.
+    last: Option<crate::cycle::CycleRecord>,
 }
 
 /// A body that is a cycle's sensation in and its actuation out: robots
@@ -109,6 +111,9 @@ impl Player {
         };
         if let Some(record) = self.robot.tick(&mut body, Some(truth)) {
             self.cycle_us.push(record.cycle_us);
+            if record.tape.is_some() {
+                self.last = Some(record);
+            }
         }
         body.actuation
     }
@@ -235,6 +240,7 @@ fn start_player(
         pose_quality: Vec::new(),
         ball_error_mm: Vec::new(),
         team_ball_cycles: 0,
+        last: None,
     })
 }
 
@@ -294,6 +300,10 @@ pub struct Match {
     ball_outs: u64,
     placements: u64,
     started: Instant,
+    /// `--record`: every robot's cycles and the world, to MCAP; the first
+    /// write error ends it.
+    recorder: Option<crate::recording::harness::HarnessRecorder>,
+    record_error: Option<crate::recording::harness::HarnessRecordError>,
 }
 
 const PERIOD_MS: u64 = 100;
@@ -402,7 +412,64 @@ impl Match {
             ball_outs: 0,
             placements: 0,
             started: Instant::now(),
+            recorder: None,
+            record_error: None,
         })
+    }
+
+    /// Record every robot's cycles (telemetry, tapes, log lines) and the
+    /// world's true state to `path` (MCAP), with the behaviors and the
+    /// projects attached.
+    pub fn record_to(&mut self, path: &std::path::Path) -> Result<(), RunError> {
+        let mut rec = crate::recording::harness::HarnessRecorder::create(
+            path,
+            &self.world,
+            &self.config.behaviors_dir,
+        )?;
+        for p in &mut self.players {
+            p.robot.set_recording(true);
+            let project = if p.controller().config.player == 1 {
+                &self.config.goalie
+            } else if p.team == Team::Home {
+                &self.config.home
+            } else {
+                &self.config.away
+            };
+            rec.robot(&p.robot, Some(project))?;
+        }
+        self.recorder = Some(rec);
+        Ok(())
+    }
+
+    /// End the recording, if one runs (the file gets its summary); the
+    /// write error that ended it early, if one did.
+    pub fn finish_recording(&mut self) -> Result<(), RunError> {
+        if let Some(e) = self.record_error.take() {
+            self.recorder = None;
+            return Err(e.into());
+        }
+        if let Some(rec) = self.recorder.take() {
+            rec.finish()?;
+        }
+        Ok(())
+    }
+
+    /// This cycle's records and the world, while recording.
+    fn record_cycle(&mut self) {
+        let Some(rec) = &mut self.recorder else {
+            return;
+        };
+        let mut result = Ok(());
+        for p in &mut self.players {
+            if let Some(r) = p.last.take() {
+                result = result.and_then(|()| rec.cycle(&p.robot, &r));
+            }
+        }
+        let result = result.and_then(|()| rec.world(&self.world));
+        if let Err(e) = result {
+            self.record_error = Some(e);
+            self.recorder = None;
+        }
     }
 
     /// Studio link addresses, robot by robot.
@@ -494,6 +561,7 @@ impl Match {
         for (p, a) in self.players.iter().zip(&actions) {
             self.world.body(p.world_index).actuate(a);
         }
+        self.record_cycle();
         self.account();
         self.world.advance(PERIOD_MS as f64 / 1000.0);
         for e in self.world.take_events() {

@@ -370,6 +370,7 @@ impl Worker {
         let mut connected = false;
         let mut hello_at: Option<Instant> = None;
         let mut renewed = Instant::now();
+        let mut subscribed = self.include();
         loop {
             let wait = if connected {
                 Duration::ZERO
@@ -389,9 +390,13 @@ impl Worker {
                 }
                 continue;
             }
-            if renewed.elapsed() >= RENEW {
+            // Renew the subscription in time, and at once when a recording
+            // starts or stops (it asks for the cycles' tapes).
+            let include = self.include();
+            if renewed.elapsed() >= RENEW || include != subscribed {
                 renewed = Instant::now();
-                if let Err(e) = client.subscribe(TELEMETRY_HZ, Include::default()) {
+                subscribed = include;
+                if let Err(e) = client.subscribe(TELEMETRY_HZ, include) {
                     self.error(Some(e.to_string()));
                 }
             }
@@ -410,7 +415,7 @@ impl Worker {
                 self.robot_id = Some(h.robot_id);
                 self.update(Update::Hello(h));
                 self.error(None);
-                match client.subscribe(TELEMETRY_HZ, Include::default()) {
+                match client.subscribe(TELEMETRY_HZ, self.include()) {
                     Ok(()) => true,
                     Err(e) => {
                         self.error(Some(e.to_string()));
@@ -425,9 +430,20 @@ impl Worker {
         }
     }
 
+    /// What the subscription asks for: the tapes too while recording.
+    fn include(&self) -> Include {
+        Include {
+            tape: self.recording.is_recording(),
+            ..Include::default()
+        }
+    }
+
     fn event(&mut self, event: Event) {
         let from = self.addr.to_string();
         match event {
+            Event::Tape { tape, received_ms } => {
+                self.recording.tape(&from, &tape, received_ms);
+            }
             Event::Telemetry { frame, received_ms } => {
                 let view = Arc::new(TelemetryView::from(frame.as_ref()));
                 self.recording.telemetry(&from, &view, received_ms);

@@ -161,6 +161,11 @@ impl Recording {
         self.write(|r| r.telemetry(from, view, received_ms));
     }
 
+    /// A cycle's tape from the robot at `from`, if a recording runs.
+    pub fn tape(&self, from: &str, tape: &protocol::tape::CycleTape, received_ms: u64) {
+        self.write(|r| r.tape(from, tape, received_ms));
+    }
+
     /// A log line of robot `robot` at `from`, if a recording runs.
     pub fn log(&self, from: &str, robot: u32, line: &LogLine, received_ms: u64) {
         self.write(|r| r.log(from, robot, line, received_ms));

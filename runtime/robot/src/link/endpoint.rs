@@ -518,6 +518,10 @@ impl Endpoint {
                 until: Instant::now() + SUBSCRIPTION,
             },
         );
+        let tapes = self.subscribers.values().filter(|s| s.include.tape).count();
+        self.stats
+            .tape_subscribers
+            .store(tapes as u64, Ordering::Relaxed);
         None
     }
 
@@ -594,12 +598,41 @@ impl Endpoint {
                 self.answer(ticket.peer, key, m).await;
             }
             Outbound::Telemetry(frame) => self.telemetry(&frame),
+            Outbound::Tape(tape) => self.tape(tape).await,
             Outbound::Log(lines) => self.log(lines).await,
+        }
+    }
+
+    /// A cycle's tape to every studio subscribed to tapes (chunked: a
+    /// tape is larger than a datagram; a lost chunk loses that tape).
+    async fn tape(&mut self, tape: Box<protocol::tape::CycleTape>) {
+        let now = Instant::now();
+        let to: Vec<(SocketAddr, u64)> = self
+            .subscribers
+            .iter()
+            .filter(|(_, s)| s.until > now && s.include.tape)
+            .map(|(a, s)| (*a, s.nonce))
+            .collect();
+        self.stats
+            .tape_subscribers
+            .store(to.len() as u64, Ordering::Relaxed);
+        let m = r2s::Message::Tape(tape);
+        for (addr, nonce) in to {
+            self.send(addr, nonce, &m).await;
+            self.stats.tapes_sent.fetch_add(1, Ordering::Relaxed);
         }
     }
 
     fn telemetry(&mut self, frame: &protocol::telemetry::TelemetryFrame) {
         let now = Instant::now();
+        let tapes = self
+            .subscribers
+            .values()
+            .filter(|s| s.until > now && s.include.tape)
+            .count();
+        self.stats
+            .tape_subscribers
+            .store(tapes as u64, Ordering::Relaxed);
         let sent = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_millis() as u64);

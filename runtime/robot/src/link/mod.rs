@@ -89,6 +89,10 @@ pub struct LinkStats {
     pub unencodable: AtomicU64,
     /// Datagrams the socket would not send (a studio's network gone).
     pub send_failed: AtomicU64,
+    /// Studios subscribed to the cycles' tapes now (the robot tapes its
+    /// cycles while there is one).
+    pub tape_subscribers: AtomicU64,
+    pub tapes_sent: AtomicU64,
 }
 
 impl LinkStats {
@@ -114,6 +118,7 @@ pub(crate) struct Shared {
 pub(crate) enum Outbound {
     Reply(Ticket, Result<ReplyBody, Rejection>),
     Telemetry(Box<TelemetryFrame>),
+    Tape(Box<protocol::tape::CycleTape>),
     Log(Vec<LogLine>),
 }
 
@@ -226,6 +231,19 @@ impl RobotLink {
             .try_send(Outbound::Telemetry(Box::new(frame)))
             .is_err()
         {
+            self.stats.telemetry_dropped.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+
+    /// Whether a studio wants the cycles' tapes.
+    pub fn wants_tape(&self) -> bool {
+        self.stats.tape_subscribers.load(Ordering::Relaxed) > 0
+    }
+
+    /// Offer a cycle's tape to the studios that subscribed to tapes;
+    /// dropped (and counted) when the link is busy.
+    pub fn publish_tape(&self, tape: Box<protocol::tape::CycleTape>) {
+        if self.outbound.try_send(Outbound::Tape(tape)).is_err() {
             self.stats.telemetry_dropped.fetch_add(1, Ordering::Relaxed);
         }
     }

@@ -102,6 +102,9 @@ pub struct Globals {
     bounds: GlobalBounds,
     #[serde(skip)]
     bytes: usize,
+    /// Grows with every change (for tapes: were they changed since?).
+    #[serde(skip)]
+    rev: u64,
 }
 
 /// The globals of a robot, shared by its Lua states (a fresh state after
@@ -172,7 +175,52 @@ impl Globals {
         }
         self.bytes = new_bytes;
         self.values.insert(key.to_owned(), stored);
+        self.rev += 1;
         Ok(())
+    }
+
+    /// The revision: it grows with every change.
+    pub fn rev(&self) -> u64 {
+        self.rev
+    }
+
+    /// Every global, by name.
+    pub fn values(&self) -> impl Iterator<Item = (&str, &GlobalValue)> {
+        self.values.iter().map(|(k, v)| (k.as_str(), v))
+    }
+
+    /// Replace every global with `values` (a replay seeding a fresh Lua
+    /// state), within the bounds: what does not fit is left out and
+    /// named in the error.
+    pub fn restore(
+        &mut self,
+        values: impl IntoIterator<Item = (String, GlobalValue)>,
+    ) -> Result<(), GlobalError> {
+        self.values.clear();
+        self.bytes = 0;
+        self.rev += 1;
+        let mut first_error = None;
+        for (key, value) in values {
+            let bytes = self.bytes + value.bytes(&key);
+            if self.values.len() >= self.bounds.count {
+                first_error.get_or_insert(GlobalError::TooMany {
+                    key,
+                    count: self.bounds.count,
+                });
+                continue;
+            }
+            if bytes > self.bounds.bytes {
+                first_error.get_or_insert(GlobalError::TooBig {
+                    key,
+                    bytes,
+                    max: self.bounds.bytes,
+                });
+                continue;
+            }
+            self.bytes = bytes;
+            self.values.insert(key, value);
+        }
+        first_error.map_or(Ok(()), Err)
     }
 
     pub fn get(&self, key: &str) -> Option<&GlobalValue> {

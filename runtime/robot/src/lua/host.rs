@@ -4,6 +4,7 @@
 //! `getBehaviorInfo()`.
 
 use std::collections::{BTreeMap, HashMap};
+use std::sync::Arc;
 use std::time::Instant;
 
 use mlua::Lua;
@@ -40,7 +41,19 @@ pub struct LuaHost {
     /// events now (only while breakpoints are set or a step runs).
     lines: Option<crate::lua::line_debug::LineHook>,
     lines_on: bool,
+    /// The globals' revision and robot time when a tape last carried them.
+    taped_globals: Option<(u64, u64)>,
 }
+
+/// A tape carries every global at least this often (ms), so a recording
+/// that lost the tape of a change is right again soon after.
+const GLOBALS_KEYFRAME_MS: u64 = 5000;
+
+/// Bounds of what [`LuaHost::tape_seed`] reads of the HFSM table (a
+/// script may have filled it with anything).
+const SEED_PROJECTS: usize = 16;
+const SEED_LEVELS: usize = 32;
+const SEED_NAME_BYTES: usize = 128;
 
 /// Instruction equivalents charged for each run of a script (the host's
 /// own work around it: the frame, the activation, the call).
@@ -90,6 +103,7 @@ impl LuaHost {
             readonly: None,
             lines: None,
             lines_on: false,
+            taped_globals: None,
         };
         host.share_terms();
         Ok(host)
@@ -440,6 +454,143 @@ impl LuaHost {
     /// Bytes used by the Lua state.
     pub fn used_memory(&self) -> usize {
         self.lua.used_memory()
+    }
+
+    /// The scripts' state now, before a cycle at robot time `now_ms`: what
+    /// a fresh host needs to go on from here ([`LuaHost::apply_seed`]).
+    /// The globals come along when they changed since the last seed taken
+    /// (or every few seconds).
+    pub fn tape_seed(&mut self, now_ms: u64) -> protocol::tape::TapeSeed {
+        let (hfsm_since_ms, ball_booked, globals) = match self.lua.app_data_ref::<ChaosState>() {
+            Some(s) => (s.hfsm_state_since, s.ball_booked, Some(Arc::clone(&s.globals))),
+            None => (None, false, None),
+        };
+        let (rev, values) = globals
+            .as_ref()
+            .and_then(|g| g.lock().ok().map(|g| (g.rev(), g)))
+            .map_or((0, None), |(rev, g)| {
+                let due = match self.taped_globals {
+                    Some((r, at)) => r != rev || now_ms >= at + GLOBALS_KEYFRAME_MS,
+                    None => true,
+                };
+                let values = due.then(|| {
+                    g.values()
+                        .map(|(k, v)| (k.to_owned(), crate::tape::global_to_tape(v)))
+                        .collect()
+                });
+                (rev, values)
+            });
+        if values.is_some() {
+            self.taped_globals = Some((rev, now_ms));
+        }
+        let mut activations: Vec<_> = self
+            .activations
+            .iter()
+            .map(|(name, a)| protocol::tape::TapeActivation {
+                name: name.clone(),
+                since_ms: a.since_ms,
+                started: a.started_cycle,
+                last: a.last_cycle,
+            })
+            .collect();
+        activations.sort_by(|a, b| a.name.cmp(&b.name));
+        protocol::tape::TapeSeed {
+            hfsm: self.hfsm_paths(),
+            hfsm_since_ms,
+            host_cycle: self.cycle,
+            activations,
+            ball_booked,
+            globals_rev: rev,
+            globals: values,
+        }
+    }
+
+    /// Every HFSM project's active path (`HFSM[project].path`), bounded.
+    fn hfsm_paths(&self) -> Vec<(String, Vec<String>)> {
+        let Ok(mlua::Value::Table(all)) = self.lua.globals().raw_get::<mlua::Value>("HFSM") else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for pair in all.pairs::<mlua::Value, mlua::Value>() {
+            let Ok((mlua::Value::String(project), mlua::Value::Table(state))) = pair else {
+                continue;
+            };
+            let Ok(mlua::Value::Table(path)) = state.raw_get::<mlua::Value>("path") else {
+                continue;
+            };
+            let levels: Vec<String> = (1..=SEED_LEVELS)
+                .map_while(|k| match path.raw_get::<mlua::Value>(k) {
+                    Ok(mlua::Value::String(s)) if s.as_bytes().len() <= SEED_NAME_BYTES => {
+                        Some(s.to_string_lossy())
+                    }
+                    _ => None,
+                })
+                .collect();
+            let project = project.to_string_lossy();
+            if project.len() <= SEED_NAME_BYTES {
+                out.push((project, levels));
+            }
+            if out.len() >= SEED_PROJECTS {
+                break;
+            }
+        }
+        out.sort();
+        out
+    }
+
+    /// Put the scripts' state to `seed` (a replay starting at a recorded
+    /// cycle): the HFSM paths, `getBehaviorInfo`'s activations, the
+    /// booking and, when given, the persistent globals. The scripts' own
+    /// Lua globals other than the HFSM's are not in a seed.
+    pub fn apply_seed(
+        &mut self,
+        seed: &protocol::tape::TapeSeed,
+        globals: Option<&[(String, protocol::tape::TapeGlobal)]>,
+    ) -> Result<(), String> {
+        self.cycle = seed.host_cycle;
+        self.activations = seed
+            .activations
+            .iter()
+            .map(|a| {
+                (
+                    a.name.clone(),
+                    Activation {
+                        since_ms: a.since_ms,
+                        started_cycle: a.started,
+                        last_cycle: a.last,
+                    },
+                )
+            })
+            .collect();
+        let shared = self.lua.app_data_mut::<ChaosState>().map(|mut s| {
+            s.hfsm_state_since = seed.hfsm_since_ms;
+            s.ball_booked = seed.ball_booked;
+            Arc::clone(&s.globals)
+        });
+        if let (Some(values), Some(shared)) = (globals, shared) {
+            let mut g = shared.lock().map_err(|_| "the globals are poisoned")?;
+            g.restore(
+                values
+                    .iter()
+                    .map(|(k, v)| (k.clone(), crate::tape::global_from_tape(v))),
+            )
+            .map_err(|e| format!("the recorded globals do not fit this robot's limits: {e}"))?;
+        }
+        let hfsm = self.lua.create_table().map_err(|e| e.to_string())?;
+        for (project, path) in &seed.hfsm {
+            let state = self.lua.create_table().map_err(|e| e.to_string())?;
+            let levels = self
+                .lua
+                .create_sequence_from(path.iter().map(String::as_str))
+                .map_err(|e| e.to_string())?;
+            state.raw_set("path", levels).map_err(|e| e.to_string())?;
+            hfsm.raw_set(project.as_str(), state)
+                .map_err(|e| e.to_string())?;
+        }
+        self.lua
+            .globals()
+            .raw_set("HFSM", hfsm)
+            .map_err(|e| e.to_string())
     }
 }
 
