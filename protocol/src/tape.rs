@@ -182,9 +182,11 @@ pub struct TapeDecision {
 }
 
 /// The fields of a decision that a comparison counts separately.
-pub const DECISION_FIELDS: [&str; 7] = [
+pub const DECISION_FIELDS: [&str; 9] = [
     "hfsm_path",
+    "transitions",
     "behavior",
+    "tree",
     "setpoints",
     "kick",
     "needs",
@@ -194,15 +196,19 @@ pub const DECISION_FIELDS: [&str; 7] = [
 
 impl TapeDecision {
     /// The fields (of [`DECISION_FIELDS`]) in which `other` differs.
+    /// Errors count by number (their text names files, which differ
+    /// between a robot and a replay).
     pub fn differences(&self, other: &TapeDecision) -> Vec<&'static str> {
         let same = [
             self.hfsm_path == other.hfsm_path,
+            self.tested == other.tested,
             self.behavior == other.behavior,
+            self.tree == other.tree,
             self.setpoints == other.setpoints,
             self.kick == other.kick,
             self.needs == other.needs,
             self.booking == other.booking,
-            self.errors == other.errors,
+            self.errors.len() == other.errors.len(),
         ];
         DECISION_FIELDS
             .iter()
@@ -245,10 +251,7 @@ mod tests {
                 head_reach_deg: 118.5,
             },
             seed: TapeSeed {
-                hfsm: vec![(
-                    "attacker".into(),
-                    vec!["Score".into(), "Approach".into()],
-                )],
+                hfsm: vec![("attacker".into(), vec!["Score".into(), "Approach".into()])],
                 globals: Some(vec![
                     ("n".into(), TapeGlobal::Integer(3)),
                     ("x".into(), TapeGlobal::Float(1.0)),

@@ -19,3 +19,4 @@ pub mod matchplay;
 pub mod recording;
 pub mod runner;
 pub mod scenario;
+pub mod whatif;

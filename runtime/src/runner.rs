@@ -533,10 +533,12 @@ impl SimRunner {
             step.main = self.robot.tick(&mut body, Some(step.truth.frame()));
         }
         if step.main.is_some() {
-            for ((index, robot), done) in self.others.iter_mut().zip(&mut step.others_done) {
-                if done.is_none() {
-                    let mut body = self.world.body(*index);
-                    *done = robot.tick(&mut body, None);
+            for k in 0..self.others.len() {
+                if step.others_done[k].is_none() {
+                    let index = self.others[k].0;
+                    let truth = self.truth_of(index).frame();
+                    let mut body = self.world.body(index);
+                    step.others_done[k] = self.others[k].1.tick(&mut body, Some(truth));
                 }
             }
         }

@@ -671,3 +671,75 @@ fn studio_debug_break_line_prints_the_stack_and_step_over_moves_one_line() {
     assert!(String::from_utf8_lossy(&refused.stderr).contains("not paused inside a script"));
     let _ = std::fs::remove_dir_all(root);
 }
+
+#[test]
+fn a_live_recording_carries_tapes_that_replay_diff_reruns_exactly() {
+    let (root, project, robot, _process) = robot_with_project("replay-live");
+    let path = root.join("live.mcap");
+    let out = Command::new(env!("CARGO_BIN_EXE_studio"))
+        .args(["record", "--robot", &robot, "--seconds", "3", "-o"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let behaviors = root.join("behaviors");
+    let report = studio_json(&[
+        "replay-diff",
+        &path.display().to_string(),
+        "--hfsm",
+        &project.display().to_string(),
+        "--behaviors",
+        &behaviors.display().to_string(),
+        "--json",
+    ]);
+    let cycles = report["cycles"].as_u64().unwrap();
+    assert!(cycles >= 20, "{report}");
+    assert_eq!(report["diverged_cycles"], 0, "{report}");
+    assert!(report["first_divergence"].is_null());
+    assert_eq!(report["mode"], "open loop");
+    // An edit that changes what the attacker does from its first cycle on
+    // (it never faces the ball): found at once, with both sides shown.
+    let text = std::fs::read_to_string(&project).unwrap();
+    let edited = root.join("edited.hfsm.json");
+    std::fs::write(
+        &edited,
+        ["faceball", "searchball", "go2ball"]
+            .iter()
+            .fold(text, |t, b| {
+                // The code is a JSON string: its quotes are escaped.
+                t.replace(
+                    &format!(r#"chaos.setBehavior(\"{b}\")"#),
+                    r#"chaos.setBehavior(\"stand\")"#,
+                )
+            }),
+    )
+    .unwrap();
+    let report = studio_json(&[
+        "replay-diff",
+        &path.display().to_string(),
+        "--hfsm",
+        &edited.display().to_string(),
+        "--behaviors",
+        &behaviors.display().to_string(),
+        "--json",
+    ]);
+    let first = &report["first_divergence"];
+    assert!(first["cycle"].as_u64().is_some(), "{report}");
+    assert_eq!(first["replayed"]["behavior"], "stand", "{report}");
+    assert_ne!(first["recorded"]["behavior"], "stand", "{report}");
+    assert!(first["t_ms"].as_u64().is_some());
+    assert!(report["fields"]["behavior"].as_u64().unwrap() >= 1);
+    // Words without --json, and a clear error for a file that is not one.
+    let out = studio_out(
+        &["replay-diff", "--hfsm", &project.display().to_string()],
+        &[&project],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("not an MCAP recording"), "{err}");
+    let _ = std::fs::remove_dir_all(root);
+}

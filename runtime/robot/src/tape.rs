@@ -316,7 +316,12 @@ mod tests {
         assert!(inputs_from_tape(&t, 0).is_err());
         let mut t = inputs_to_tape(&ChaosInputs::default());
         t.lps[2][4] = -1.0;
-        assert!(inputs_from_tape(&t, 0).unwrap_err().to_string().contains("age"));
+        assert!(
+            inputs_from_tape(&t, 0)
+                .unwrap_err()
+                .to_string()
+                .contains("age")
+        );
         let mut t = inputs_to_tape(&ChaosInputs::default());
         t.role = Some(77);
         assert!(inputs_from_tape(&t, 0).is_err());

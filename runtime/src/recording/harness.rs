@@ -47,7 +47,8 @@ impl HarnessRecorder {
         let start_unix_ms = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_millis() as u64);
-        rec.attach_behaviors(behaviors, start_unix_ms).map_err(err)?;
+        rec.attach_behaviors(behaviors, start_unix_ms)
+            .map_err(err)?;
         Ok(HarnessRecorder {
             rec,
             path: path.to_path_buf(),

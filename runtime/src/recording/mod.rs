@@ -438,9 +438,10 @@ impl<W: Write + Seek> Recorder<W> {
             path: path.to_path_buf(),
             source,
         })?;
-        let file = path
-            .file_name()
-            .map_or_else(|| "project.hfsm.json".into(), |n| n.to_string_lossy().into_owned());
+        let file = path.file_name().map_or_else(
+            || "project.hfsm.json".into(),
+            |n| n.to_string_lossy().into_owned(),
+        );
         self.attach(&format!("projects/{file}"), &data, at_ms)?;
         Ok(file)
     }

@@ -89,9 +89,9 @@ impl TapeFile {
         };
         let stream = mcap::MessageStream::new_with_options(bytes, Options::IgnoreEndMagic.into())
             .map_err(|e| ReadError::NotMcap {
-                path: path.to_path_buf(),
-                why: e.to_string(),
-            })?;
+            path: path.to_path_buf(),
+            why: e.to_string(),
+        })?;
         for m in stream {
             let m = match m {
                 Ok(m) => m,
@@ -153,13 +153,7 @@ impl TapeFile {
     /// The robot named `name` or with id `name`; with None, the only
     /// robot (or the first, with the names to choose from).
     pub fn robot(&self, name: Option<&str>) -> Result<&RobotTapes, String> {
-        let known = || {
-            self.robots
-                .keys()
-                .cloned()
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
+        let known = || self.robots.keys().cloned().collect::<Vec<_>>().join(", ");
         if self.robots.is_empty() {
             return Err(format!(
                 "{} holds no tapes (record with `robot sim --record`, `robot match --record`, `studio record` or the window's Record, version 5 or later)",

@@ -134,11 +134,7 @@ pub fn field_update(field: &FieldConfig, ns: u64) -> Value {
         )
     };
     let lines = vec![
-        line(
-            &[(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)],
-            true,
-            white(),
-        ),
+        line(&[(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)], true, white()),
         line(&[(0.0, -hy), (0.0, hy)], false, white()),
         box_at(1.0),
         box_at(-1.0),
@@ -191,7 +187,8 @@ pub fn robot_update(name: &str, view: &TelemetryView, ns: u64) -> Value {
     };
     let (x, y, t) = to_home(away, view.pose.x, view.pose.y, view.pose.theta);
     let (x, y) = (x / 1000.0, y / 1000.0);
-    let body = json!({ "pose": pose(x, y, 0.1, t), "size": v3(0.3, 0.18, 0.2), "color": side_color(0.9) });
+    let body =
+        json!({ "pose": pose(x, y, 0.1, t), "size": v3(0.3, 0.18, 0.2), "color": side_color(0.9) });
     let heading = json!({
         "pose": pose(x, y, 0.22, t),
         "shaft_length": 0.25, "shaft_diameter": 0.03,
@@ -220,7 +217,11 @@ pub fn robot_update(name: &str, view: &TelemetryView, ns: u64) -> Value {
             "size": v3(0.085, 0.085, 0.085),
             "color": color(1.0, 0.55, 0.0, 0.4 + 0.6 * view.global_ball_quality.clamp(0.0, 1.0))
         });
-        entities.push(entity(&format!("ball/{name}"), ns, &[("spheres", vec![ball])]));
+        entities.push(entity(
+            &format!("ball/{name}"),
+            ns,
+            &[("spheres", vec![ball])],
+        ));
     } else {
         entities.push(entity(&format!("ball/{name}"), ns, &[]));
     }

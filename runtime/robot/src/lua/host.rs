@@ -462,7 +462,11 @@ impl LuaHost {
     /// (or every few seconds).
     pub fn tape_seed(&mut self, now_ms: u64) -> protocol::tape::TapeSeed {
         let (hfsm_since_ms, ball_booked, globals) = match self.lua.app_data_ref::<ChaosState>() {
-            Some(s) => (s.hfsm_state_since, s.ball_booked, Some(Arc::clone(&s.globals))),
+            Some(s) => (
+                s.hfsm_state_since,
+                s.ball_booked,
+                Some(Arc::clone(&s.globals)),
+            ),
             None => (None, false, None),
         };
         let (rev, values) = globals
