@@ -47,6 +47,8 @@ pub fn script_name(file_name: &str) -> Result<(ScriptKind, String), String> {
 
 /// What a telemetry subscription includes beyond the always-present core.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+// The wire's flags, one per optional part of the telemetry.
+#[allow(clippy::struct_excessive_bools)]
 pub struct Include {
     /// The HBM activation tree.
     pub tree: bool,

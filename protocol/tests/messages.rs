@@ -69,7 +69,7 @@ fn s2r_samples() -> Vec<(s2r::Message, &'static str)> {
                 rate_hz: 10.0,
                 include: Include::default(),
             },
-            r#"{"type":"subscribe","rate_hz":10.0,"include":{"tree":true,"transitions":true,"log":true}}"#,
+            r#"{"type":"subscribe","rate_hz":10.0,"include":{"tree":true,"transitions":true,"log":true,"tape":false}}"#,
         ),
         (s2r::Message::Unsubscribe, r#"{"type":"unsubscribe"}"#),
         (
@@ -275,16 +275,24 @@ fn arb_s2r() -> impl Strategy<Value = s2r::Message> {
                 nonce,
             }
         }),
-        (0.0f64..100.0, any::<bool>(), any::<bool>(), any::<bool>()).prop_map(
-            |(rate_hz, tree, transitions, log)| s2r::Message::Subscribe {
-                rate_hz,
-                include: Include {
-                    tree,
-                    transitions,
-                    log
+        (
+            0.0f64..100.0,
+            any::<bool>(),
+            any::<bool>(),
+            any::<bool>(),
+            any::<bool>()
+        )
+            .prop_map(
+                |(rate_hz, tree, transitions, log, tape)| s2r::Message::Subscribe {
+                    rate_hz,
+                    include: Include {
+                        tree,
+                        transitions,
+                        log,
+                        tape,
+                    }
                 }
-            }
-        ),
+            ),
         Just(s2r::Message::Unsubscribe),
         (any::<u64>(), any::<bool>(), name, text).prop_map(|(request, h, name, source)| {
             s2r::Message::PushScript {

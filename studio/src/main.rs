@@ -382,28 +382,7 @@ enum Command {
     /// copy) on a recording's inputs, cycle by cycle, and compare their
     /// decisions with the recorded ones. Open loop: the recorded world
     /// does not react to the new decisions.
-    ReplayDiff {
-        /// The recording (.mcap, from `studio record`, the window's Record
-        /// or `robot sim|match --record`).
-        recording: PathBuf,
-        /// The HFSM project to run (.hfsm.json).
-        #[arg(long)]
-        hfsm: PathBuf,
-        /// The behaviors directory (default: ./behaviors, else the workspace's).
-        #[arg(long)]
-        behaviors: Option<PathBuf>,
-        /// The robot, by its name in the recording (its id; default: the first).
-        #[arg(long)]
-        robot: Option<String>,
-        /// Seconds from the start of the recording.
-        #[arg(long)]
-        from: Option<f64>,
-        #[arg(long)]
-        to: Option<f64>,
-        /// One JSON line instead of words.
-        #[arg(long)]
-        json: bool,
-    },
+    ReplayDiff(whatif_cmd::ReplayDiffArgs),
 }
 
 #[derive(clap::Args)]
@@ -517,7 +496,7 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
         | Command::Pause { .. }
         | Command::Breakpoints { .. }
         | Command::Eval { .. }) => debug_command(c),
-        Command::Gen { .. } | Command::Check { .. } | Command::ReplayDiff { .. } => Ok(()),
+        Command::Gen { .. } | Command::Check { .. } | Command::ReplayDiff(_) => Ok(()),
     }
 }
 
@@ -674,25 +653,7 @@ fn main() -> ExitCode {
                 ExitCode::from(2)
             }
         },
-        Command::ReplayDiff {
-            recording,
-            hfsm,
-            behaviors,
-            robot,
-            from,
-            to,
-            json,
-        } => whatif_cmd::replay_diff(
-            &recording,
-            runtime::whatif::replay::ReplayOptions {
-                hfsm: Some(hfsm),
-                behaviors: behaviors.unwrap_or_else(runtime::scenario::default_behaviors_dir),
-                robot,
-                from_s: from,
-                to_s: to,
-            },
-            json,
-        ),
+        Command::ReplayDiff(args) => whatif_cmd::replay_diff(&args),
         Command::Check {
             paths,
             json,

@@ -507,7 +507,8 @@ mod tests {
                 .iter()
                 .any(|m| m.name == crate::bookmarks::METADATA_NAME)
         );
-        assert_eq!(summary.channels.len(), 1);
+        // Telemetry, set-points and the scene.
+        assert_eq!(summary.channels.len(), 3);
         // A second save replaces the bookmarks; it does not add a record.
         let mut again = again;
         again.bookmarks.clear();

@@ -5,13 +5,12 @@
 //! inputs back to a fresh [`LuaHost`] seeded from the tape
 //! ([`LuaHost::apply_seed`]) and runs the same [`crate::think::think`].
 
-use protocol::tape::{TapeDecision, TapeGlobal, TapeInputs, TapeJob, TapeMate};
+use protocol::tape::{TapeDecision, TapeInputs, TapeJob, TapeMate};
 use protocol::telemetry::TreeNode;
 
 use crate::gm::{BallSource, GsView};
 use crate::hbm::{HbmConfig, HbmNode};
 use crate::lua::chaos::{BallView, ChaosInputs, MateView};
-use crate::lua::globals::GlobalValue;
 use crate::objects::ObjectId;
 use crate::pam::LpoView;
 use crate::role::Role;
@@ -237,22 +236,6 @@ fn event_text(e: &crate::lua::ScriptEvent) -> String {
         }
         crate::lua::ScriptEvent::Rejected { error } => format!("rejected: {error}"),
         crate::lua::ScriptEvent::Removed { name } => format!("{name} removed"),
-    }
-}
-
-pub fn global_to_tape(v: &GlobalValue) -> TapeGlobal {
-    match v {
-        GlobalValue::Integer(i) => TapeGlobal::Integer(*i),
-        GlobalValue::Float(f) => TapeGlobal::Float(*f),
-        GlobalValue::String(s) => TapeGlobal::String(s.clone()),
-    }
-}
-
-pub fn global_from_tape(v: &TapeGlobal) -> GlobalValue {
-    match v {
-        TapeGlobal::Integer(i) => GlobalValue::Integer(*i),
-        TapeGlobal::Float(f) => GlobalValue::Float(*f),
-        TapeGlobal::String(s) => GlobalValue::String(s.clone()),
     }
 }
 

@@ -389,7 +389,10 @@ impl<W: Write + Seek> Recorder<W> {
 
     /// Attach a file (`name`: `behaviors/go2ball.lua`, `projects/…`).
     pub fn attach(&mut self, name: &str, data: &[u8], at_ms: u64) -> Result<(), RecordError> {
-        let media_type = if name.ends_with(".json") {
+        let json = Path::new(name)
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let media_type = if json {
             "application/json"
         } else {
             "text/x-lua"

@@ -103,9 +103,9 @@ fn entity(id: &str, ns: u64, parts: &[(&str, Vec<Value>)]) -> Value {
     e
 }
 
-fn line(points: &[(f64, f64)], closed: bool, rgba: Value) -> Value {
+fn line(points: &[(f64, f64)], closed: bool, rgba: &Value) -> Value {
     json!({
-        "type": if closed { 1 } else { 0 },
+        "type": i32::from(closed),
         "pose": pose(0.0, 0.0, 0.0, 0.0),
         "thickness": 0.03,
         "scale_invariant": false,
@@ -130,12 +130,16 @@ pub fn field_update(field: &FieldConfig, ns: u64) -> Value {
                 (sign * hx, gy),
             ],
             false,
-            white(),
+            &white(),
         )
     };
     let lines = vec![
-        line(&[(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)], true, white()),
-        line(&[(0.0, -hy), (0.0, hy)], false, white()),
+        line(
+            &[(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)],
+            true,
+            &white(),
+        ),
+        line(&[(0.0, -hy), (0.0, hy)], false, &white()),
         box_at(1.0),
         box_at(-1.0),
     ];

@@ -218,11 +218,13 @@ mod tests {
         rec.telemetry("127.0.0.1:1", &TelemetryView::from(&frame), 9);
         rec.log("127.0.0.1:1", 1, &line("a"), 10);
         rec.log("127.0.0.1:1", 1, &line("b"), 11);
-        assert_eq!(rec.status().map(|s| s.messages), Some(3));
+        // A frame is its telemetry, its set-points and the robot in the
+        // scene (the first one draws the field too): 4, and 2 log lines.
+        assert_eq!(rec.status().map(|s| s.messages), Some(6));
         let at = rec.bookmark("the keeper dives").unwrap();
         let done = rec.stop().unwrap();
-        assert_eq!(done.messages, 3);
-        assert!(done.to_string().starts_with("recorded 3 message(s)"));
+        assert_eq!(done.messages, 6);
+        assert!(done.to_string().starts_with("recorded 6 message(s)"));
         assert!(!rec.is_recording());
         let r = crate::replay::Recording::open(&path).unwrap();
         assert_eq!(r.frames(), 1);

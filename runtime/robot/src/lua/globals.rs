@@ -41,6 +41,23 @@ pub enum GlobalValue {
 }
 
 impl GlobalValue {
+    /// As a cycle's tape holds it.
+    pub fn to_tape(&self) -> protocol::tape::TapeGlobal {
+        match self {
+            GlobalValue::Integer(i) => protocol::tape::TapeGlobal::Integer(*i),
+            GlobalValue::Float(f) => protocol::tape::TapeGlobal::Float(*f),
+            GlobalValue::String(s) => protocol::tape::TapeGlobal::String(s.clone()),
+        }
+    }
+
+    pub fn from_tape(v: &protocol::tape::TapeGlobal) -> Self {
+        match v {
+            protocol::tape::TapeGlobal::Integer(i) => GlobalValue::Integer(*i),
+            protocol::tape::TapeGlobal::Float(f) => GlobalValue::Float(*f),
+            protocol::tape::TapeGlobal::String(s) => GlobalValue::String(s.clone()),
+        }
+    }
+
     /// Bytes this value counts for, with its key, against the bound.
     fn bytes(&self, key: &str) -> usize {
         ENTRY_OVERHEAD

@@ -11,7 +11,7 @@ use mlua::Lua;
 
 use crate::lua::chaos::{self, BehaviorInfo, ChaosInputs, ChaosOutputs, ChaosState, Frame};
 use crate::lua::error::{ScriptError, ScriptErrorKind};
-use crate::lua::globals::{GlobalBounds, Globals, SharedGlobals};
+use crate::lua::globals::{GlobalBounds, GlobalValue, Globals, SharedGlobals};
 use crate::lua::limits::{CycleBudget, LuaLimits};
 use crate::lua::scripts::{ScriptEvent, ScriptStore, chunk_name};
 use crate::lua::{fuzzy_api, sandbox};
@@ -479,7 +479,7 @@ impl LuaHost {
                 };
                 let values = due.then(|| {
                     g.values()
-                        .map(|(k, v)| (k.to_owned(), crate::tape::global_to_tape(v)))
+                        .map(|(k, v)| (k.to_owned(), v.to_tape()))
                         .collect()
                 });
                 (rev, values)
@@ -576,7 +576,7 @@ impl LuaHost {
             g.restore(
                 values
                     .iter()
-                    .map(|(k, v)| (k.clone(), crate::tape::global_from_tape(v))),
+                    .map(|(k, v)| (k.clone(), GlobalValue::from_tape(v))),
             )
             .map_err(|e| format!("the recorded globals do not fit this robot's limits: {e}"))?;
         }
