@@ -51,8 +51,30 @@ pub struct TapeJob {
     /// The behavior that stands in for a disabled script.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fallback: Option<String>,
-    /// The HBM's blending (`cdb` or `flat`).
+    /// The HBM's blending (`cdb` or `crisp`).
     pub blend: String,
+    /// The robot's side (`home`, `away`) and player number.
+    #[serde(default)]
+    pub side: String,
+    #[serde(default)]
+    pub player: u8,
+}
+
+/// Where a robot started at a recorded moment goes on from: its pose
+/// estimate, its role and its scripts' state (with every persistent
+/// global known then). What a fork or a scenario file gives a fresh
+/// robot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ResumePoint {
+    /// The pose estimate: x, y (mm), theta (deg), quality, sx, sy,
+    /// stheta (deg), in the robot's own field frame.
+    pub estimate: [f64; 7],
+    /// The role's Lua value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub role: Option<i64>,
+    #[serde(default)]
+    pub role_since_ms: u64,
+    pub seed: TapeSeed,
 }
 
 /// A teammate as `chaos.getMates()` reports it.
@@ -233,6 +255,8 @@ mod tests {
                 high_level: Some("attacker".into()),
                 fallback: Some("stand".into()),
                 blend: "cdb".into(),
+                side: "home".into(),
+                player: 2,
             },
             inputs: TapeInputs {
                 lps: vec![[0.1 + 0.2, 1.0 / 3.0, 0.7, 1.0, 12.0, -5e-324, 1e300]; 7],

@@ -166,10 +166,12 @@ enum Command {
         #[command(subcommand)]
         command: FuzzyCommand,
     },
-    /// Run a named scenario for one or more seeds and print a JSON report.
+    /// Run a named scenario, or a scenario file (NAME.scenario.json, made
+    /// from a recording by `studio scenario-from`), for one or more seeds
+    /// and print a JSON report (exit status 1 when a run failed).
     Scenario {
         /// One of: lookball, faceball, go2ball, alignbnet1, dokick, gm_lookball,
-        /// gm_go2ball, shots, cdb, score.
+        /// gm_go2ball, shots, cdb, score; or a .scenario.json file.
         name: String,
         /// First seed.
         #[arg(long, default_value_t = 1)]
@@ -185,6 +187,10 @@ enum Command {
         /// Defend the net with the opponent's goalkeeper (score).
         #[arg(long)]
         goalie: bool,
+        /// Where a scenario file's projects are found by name (default:
+        /// ./projects, else the workspace's).
+        #[arg(long)]
+        projects: Option<PathBuf>,
     },
 }
 
@@ -234,6 +240,7 @@ fn fuzzy_eval(file: &std::path::Path, inputs: &[String], exact: bool) -> anyhow:
     )?)
 }
 
+
 /// Run the `robot` command line with `args` (the first is the program name).
 pub(crate) fn main_with<I, T>(args: I) -> ExitCode
 where
@@ -250,7 +257,7 @@ where
     match run(cli) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("robot: {e:#}");
+            eprintln!("robot: {}", runtime::error_chain(e.as_ref()));
             ExitCode::from(2)
         }
     }
@@ -434,11 +441,23 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             behaviors,
             hfsm,
             goalie,
+            projects,
         } => {
             anyhow::ensure!(runs >= 1, "--runs must be at least 1");
             let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
-            let options = scenario::ScenarioOptions { hfsm, goalie };
-            let report = scenario::run_many_with(&name, seed..seed + runs, &dir, &options)?;
+            let report = if scenario::file::is_file_name(&name) {
+                let path = PathBuf::from(&name);
+                let file = scenario::file::ScenarioFile::load(&path)?;
+                let scripts = runtime::whatif::moment::Scripts {
+                    behaviors: dir,
+                    projects: projects.unwrap_or_else(scenario::default_projects_dir),
+                    project: hfsm,
+                };
+                file.run_many(&path, seed..seed + runs, &scripts)?
+            } else {
+                let options = scenario::ScenarioOptions { hfsm, goalie };
+                scenario::run_many_with(&name, seed..seed + runs, &dir, &options)?
+            };
             println!("{}", serde_json::to_string(&report)?);
             Ok(if report.successes == report.runs {
                 ExitCode::SUCCESS

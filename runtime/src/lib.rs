@@ -20,3 +20,20 @@ pub mod recording;
 pub mod runner;
 pub mod scenario;
 pub mod whatif;
+
+/// An error with its causes, each said once: a cause whose words the
+/// message already holds is not repeated (typed errors here name their
+/// cause in their own message).
+pub fn error_chain(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        let words = c.to_string();
+        if !text.contains(&words) {
+            text.push_str(": ");
+            text.push_str(&words);
+        }
+        cause = c.source();
+    }
+    text
+}

@@ -230,6 +230,10 @@ pub struct SimRunner {
     in_step: Option<InStep>,
     /// `--record`: every robot's cycles and the world, to MCAP.
     recorder: Option<crate::recording::harness::HarnessRecorder>,
+    /// The world's events of the last step.
+    step_events: Vec<WorldEvent>,
+    /// The records of the other robots in the last step.
+    others_last: Vec<CycleRecord>,
 }
 
 impl SimRunner {
@@ -313,6 +317,8 @@ impl SimRunner {
             others: Vec::new(),
             in_step: None,
             recorder: None,
+            step_events: Vec::new(),
+            others_last: Vec::new(),
         })
     }
 
@@ -374,18 +380,36 @@ impl SimRunner {
     /// `hfsm`, if given) with behaviors from the same directory.
     pub fn add_robot(
         &mut self,
-        mut config: ControllerConfig,
+        config: ControllerConfig,
         pose: Pose<WorldFrame>,
         hfsm: Option<PathBuf>,
     ) -> Result<usize, RunError> {
+        let dir = self.config.behaviors_dir.clone();
+        self.add_robot_from(config, pose, hfsm, &dir)
+    }
+
+    /// Add another robot whose behaviors come from `behaviors_dir`.
+    pub fn add_robot_from(
+        &mut self,
+        mut config: ControllerConfig,
+        pose: Pose<WorldFrame>,
+        hfsm: Option<PathBuf>,
+        behaviors_dir: &std::path::Path,
+    ) -> Result<usize, RunError> {
+        if !behaviors_dir.is_dir() {
+            return Err(RunError::NoBehaviors(behaviors_dir.display().to_string()));
+        }
         let index = self.world.add_robot(config.team, config.player, pose);
         config.id = index as u32;
         config.seed = self.config.seed.wrapping_add(1000 * index as u64);
         config.field = self.config.sim.field.clone();
         config.half_fov_deg = self.config.sim.camera.fov_deg / 2.0;
         config.camera.pan_limit_deg = self.config.sim.camera.pan_limit_deg;
-        let mut store = ScriptStore::new(&self.config.behaviors_dir, self.config.strategy);
+        let mut store = ScriptStore::new(behaviors_dir, self.config.strategy);
         if let Some(path) = hfsm {
+            if !path.is_file() {
+                return Err(RunError::NoHfsm(path.display().to_string()));
+            }
             let name = hfsm_script_name(&path);
             store.register_external(&name, path);
             config.high_level = Some(name);
@@ -405,6 +429,41 @@ impl SimRunner {
             .iter()
             .find(|(i, _)| *i == index)
             .map(|(_, r)| r.controller())
+    }
+
+    pub fn other_mut(&mut self, index: usize) -> Option<&mut Controller> {
+        self.others
+            .iter_mut()
+            .find(|(i, _)| *i == index)
+            .map(|(_, r)| r.controller_mut())
+    }
+
+    /// Every robot: (None for the run's own robot, else its world index),
+    /// its side and player number.
+    pub fn robots(&self) -> Vec<(Option<usize>, crate::game::Team, u8)> {
+        let c = &self.robot.controller().config;
+        std::iter::once((None, c.team, c.player))
+            .chain(self.others.iter().map(|(i, r)| {
+                let c = &r.controller().config;
+                (Some(*i), c.team, c.player)
+            }))
+            .collect()
+    }
+
+    /// The world's events of the last step (kicks, goals, …).
+    pub fn step_events(&self) -> &[WorldEvent] {
+        &self.step_events
+    }
+
+    /// The other robots' records of the last step, in the order they were
+    /// added.
+    pub fn others_records(&self) -> &[CycleRecord] {
+        &self.others_last
+    }
+
+    /// The world index of the run's own robot.
+    pub fn robot_index(&self) -> usize {
+        self.robot_index
     }
 
     /// Write one JSON line per cycle to `path`.
@@ -588,12 +647,14 @@ impl SimRunner {
         }
         self.world
             .advance(self.config.controller.period_ms as f64 / 1000.0);
-        for e in self.world.take_events() {
+        self.step_events = self.world.take_events();
+        for e in &self.step_events {
             if let WorldEvent::Kick { hit, .. } = e {
                 self.kicks += 1;
-                self.kicks_hit += u64::from(hit);
+                self.kicks_hit += u64::from(*hit);
             }
         }
+        self.others_last = step.others_done.into_iter().flatten().collect();
         Ok(Some((record, truth)))
     }
 

@@ -71,7 +71,7 @@ fn run_gui(args: GuiArgs, process_start: std::time::Instant) -> ExitCode {
     let key = match team_key(args.key_file.as_deref()) {
         Ok(k) => k,
         Err(e) => {
-            eprintln!("studio: {e:#}");
+            eprintln!("studio: {}", runtime::error_chain(e.as_ref()));
             return ExitCode::from(2);
         }
     };
@@ -383,6 +383,10 @@ enum Command {
     /// decisions with the recorded ones. Open loop: the recorded world
     /// does not react to the new decisions.
     ReplayDiff(whatif_cmd::ReplayDiffArgs),
+    /// Turn a recorded moment into a scenario file (the world, game state,
+    /// robots with their scripts' state, a duration and a success
+    /// condition) that `robot scenario FILE --runs K --seed N` runs.
+    ScenarioFrom(whatif_cmd::ScenarioFromArgs),
 }
 
 #[derive(clap::Args)]
@@ -496,7 +500,7 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
         | Command::Pause { .. }
         | Command::Breakpoints { .. }
         | Command::Eval { .. }) => debug_command(c),
-        Command::Gen { .. } | Command::Check { .. } | Command::ReplayDiff(_) => Ok(()),
+        Command::Gen { .. } | Command::Check { .. } | Command::ReplayDiff(_) | Command::ScenarioFrom(_) => Ok(()),
     }
 }
 
@@ -622,7 +626,7 @@ fn main() -> ExitCode {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 // Errors may carry a robot's words.
-                eprintln!("studio: {}", terminal::text(&format!("{e:#}")));
+                eprintln!("studio: {}", terminal::text(&runtime::error_chain(e.as_ref())));
                 ExitCode::from(1)
             }
         },
@@ -654,6 +658,7 @@ fn main() -> ExitCode {
             }
         },
         Command::ReplayDiff(args) => whatif_cmd::replay_diff(&args),
+        Command::ScenarioFrom(args) => whatif_cmd::scenario_from(&args),
         Command::Check {
             paths,
             json,

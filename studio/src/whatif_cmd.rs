@@ -41,6 +41,133 @@ fn fail(tool: &str, e: &dyn std::fmt::Display) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// What counts as success in a scenario made from a moment.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum SuccessKind {
+    /// The robot's side scores.
+    Goal,
+    /// The robot's side concedes no goal.
+    NoGoalAgainst,
+    /// The ball gets out of the robot's own half.
+    BallLeavesOwnHalf,
+    /// The robot kicks within --kick-seconds (default: the whole run).
+    Kick,
+}
+
+#[derive(clap::Args)]
+pub struct ScenarioFromArgs {
+    /// The recording (.mcap).
+    recording: PathBuf,
+    /// The moment, seconds from the start of the recording.
+    #[arg(long)]
+    at: f64,
+    /// The robot the scenario is about, by its name in the recording
+    /// (its id; default: the first).
+    #[arg(long)]
+    robot: Option<String>,
+    /// Simulated seconds each run lasts.
+    #[arg(long, default_value_t = 15.0)]
+    seconds: f64,
+    /// What counts as success (default: a keeper concedes no goal; with
+    /// the ball in its own half a player gets it out; else it scores).
+    #[arg(long, value_enum)]
+    success: Option<SuccessKind>,
+    #[arg(long)]
+    kick_seconds: Option<f64>,
+    /// The scenario's name (default: the file's).
+    #[arg(long)]
+    name: Option<String>,
+    /// The scenario file to write (NAME.scenario.json).
+    #[arg(short = 'o', long = "output")]
+    output: PathBuf,
+}
+
+pub fn scenario_from(args: &ScenarioFromArgs) -> ExitCode {
+    use runtime::game::Team;
+    use runtime::scenario::file::{ScenarioFile, Success, default_success};
+    if !args.recording.is_file() {
+        return fail(
+            "scenario-from",
+            &format!("{} does not exist", args.recording.display()),
+        );
+    }
+    if !(args.seconds > 0.0 && args.seconds <= 600.0) {
+        return fail("scenario-from", &"--seconds must be above 0 and at most 600");
+    }
+    let file = match runtime::whatif::moment::open(&args.recording) {
+        Ok(f) => f,
+        Err(e) => return fail("scenario-from", &e),
+    };
+    let moment = match runtime::whatif::moment::moment_at(&file, args.at, args.robot.as_deref()) {
+        Ok(m) => m,
+        Err(e) => return fail("scenario-from", &e),
+    };
+    let side = moment
+        .robots
+        .iter()
+        .find(|r| r.name == moment.subject)
+        .map_or(Team::Home, |r| r.side);
+    let success = match args.success {
+        None => default_success(&moment),
+        Some(SuccessKind::Goal) => Success::Goal { side },
+        Some(SuccessKind::NoGoalAgainst) => Success::NoGoalAgainst { side },
+        Some(SuccessKind::BallLeavesOwnHalf) => Success::BallLeavesOwnHalf { side },
+        Some(SuccessKind::Kick) => Success::KickWithin {
+            seconds: args.kick_seconds.unwrap_or(args.seconds),
+        },
+    };
+    let name = args.name.clone().unwrap_or_else(|| {
+        let file = args
+            .output
+            .file_name()
+            .map_or_else(String::new, |f| f.to_string_lossy().into_owned());
+        file.strip_suffix(".scenario.json")
+            .or_else(|| file.strip_suffix(".json"))
+            .unwrap_or(&file)
+            .to_owned()
+    });
+    let description = format!(
+        "From {} at {:.1} s, robot {} ({}): {} within {} s.",
+        args.recording
+            .file_name()
+            .map_or_else(String::new, |f| f.to_string_lossy().into_owned()),
+        moment.at_s,
+        moment.subject,
+        if moment.truth {
+            "the simulator's truth"
+        } else {
+            "the robots' own estimates"
+        },
+        success.describe(),
+        args.seconds
+    );
+    let robots = moment.robots.len();
+    let truth = moment.truth;
+    let scenario = ScenarioFile {
+        name,
+        description,
+        seconds: args.seconds,
+        success,
+        test_seeds: vec![1, 2, 3],
+        moment,
+    };
+    if let Err(e) = scenario.save(&args.output) {
+        return fail("scenario-from", &e);
+    }
+    println!(
+        "{}",
+        serde_json::json!({
+            "written": args.output.display().to_string(),
+            "name": scenario.name,
+            "success": scenario.success.describe(),
+            "robots": robots,
+            "truth": truth,
+            "at_s": scenario.moment.at_s,
+        })
+    );
+    ExitCode::SUCCESS
+}
+
 /// The report in words.
 fn words(r: &ReplayReport) -> String {
     let mut out = format!(

@@ -416,6 +416,31 @@ impl Controller {
         vec![Err(why); n]
     }
 
+    /// Go on from a recorded moment (a fork or a scenario): the pose
+    /// estimate, the role and the scripts' state of `point`. The LPS
+    /// starts empty: the robot sees again what is in view.
+    pub fn resume_from(&mut self, point: &protocol::tape::ResumePoint) -> Result<(), String> {
+        let [x, y, theta, _, sx, sy, stheta] = point.estimate;
+        self.gm.seed_pose(
+            crate::geometry::Pose::new(x, y, theta.to_radians()),
+            sx,
+            sy,
+            stheta.to_radians(),
+        );
+        if let Some(role) = point
+            .role
+            .and_then(|v| Role::ALL.into_iter().find(|r| r.lua_value() == v))
+        {
+            self.role = role;
+            self.role_since_ms = point.role_since_ms;
+        }
+        let host = self
+            .lua
+            .host_mut()
+            .ok_or("the robot's Lua state is not available")?;
+        host.apply_seed(&point.seed, point.seed.globals.as_deref())
+    }
+
     /// Tape every cycle from now on (the record's `tape`), or stop.
     pub fn set_taping(&mut self, on: bool) {
         self.taping = on;
@@ -608,10 +633,13 @@ impl Controller {
             head_pan: sense.head_pan,
             kicking: sense.kicking.is_some(),
             tape: self.taping.then(|| {
-                Box::new((
-                    crate::tape::job_to_tape(&job),
-                    crate::tape::inputs_to_tape(&job.inputs),
-                ))
+                let mut taped = crate::tape::job_to_tape(&job);
+                taped.side = match self.config.team {
+                    Team::Home => "home".into(),
+                    Team::Away => "away".into(),
+                };
+                taped.player = self.config.player;
+                Box::new((taped, crate::tape::inputs_to_tape(&job.inputs)))
             }),
         };
         match self.lua.think_or_pause(job, now) {

@@ -182,6 +182,8 @@ pub fn job_to_tape(job: &ThinkJob) -> TapeJob {
         high_level: job.high_level.clone(),
         fallback: job.fallback.clone(),
         blend: blend_name(job.hbm.blend).to_owned(),
+        side: String::new(),
+        player: 0,
     }
 }
 

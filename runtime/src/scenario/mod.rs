@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 mod basic;
 mod cdb;
+pub mod file;
 mod score;
 mod shots;
 

@@ -3,4 +3,5 @@
 //! closed loop), and turning a recorded moment into a scenario file
 //! ([`moment`]).
 
+pub mod moment;
 pub mod replay;

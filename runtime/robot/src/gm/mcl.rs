@@ -137,6 +137,26 @@ impl Mcl {
         self.refresh_estimate();
     }
 
+    /// Believe the robot is about `pose`, with these spreads (mm, mm,
+    /// rad): particles drawn around it (a robot started at a recorded
+    /// moment keeps what it knew of its pose then).
+    pub fn seed_around(&mut self, pose: Pose, sx: f64, sy: f64, stheta: f64) {
+        let n = self.config.particles.max(1);
+        let clamp = |sd: f64, lo: f64| if sd.is_finite() { sd.max(lo) } else { lo };
+        let (sx, sy, st) = (clamp(sx, 20.0), clamp(sy, 20.0), clamp(stheta, 0.05));
+        self.particles = (0..n)
+            .map(|_| Particle {
+                pose: Pose::new(
+                    self.rng.normal(pose.x, sx),
+                    self.rng.normal(pose.y, sy),
+                    self.rng.normal(pose.theta, st),
+                ),
+                weight: 1.0 / n as f64,
+            })
+            .collect();
+        self.refresh_estimate();
+    }
+
     fn random_pose(&mut self) -> Pose {
         let (hx, hy) = (self.field.half_length(), self.field.half_width());
         Pose::new(

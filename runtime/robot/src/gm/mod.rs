@@ -159,6 +159,14 @@ impl GlobalMap {
         &self.state
     }
 
+    /// Start from a known pose estimate (x, y mm, theta rad, spreads).
+    pub fn seed_pose(&mut self, pose: Pose, sx: f64, sy: f64, stheta: f64) {
+        self.mcl.seed_around(pose, sx, sy, stheta);
+        self.state.pose = self.mcl.estimate();
+        self.smoothed = None;
+        self.far_cycles = 0;
+    }
+
     pub fn mcl(&self) -> &Mcl {
         &self.mcl
     }
