@@ -161,6 +161,36 @@ enum Command {
         #[arg(long, value_name = "FILE.mcap")]
         record: Option<PathBuf>,
     },
+    /// Fork the simulation from a recorded moment: put the world in its
+    /// state (the simulator's truth, else the robots' estimates), then
+    /// run two arms with the same seed — the recorded scripts and the
+    /// given ones for one robot — and compare them. Closed loop: the world
+    /// reacts.
+    Fork {
+        /// The recording (.mcap).
+        recording: PathBuf,
+        /// The moment, seconds from the start of the recording.
+        #[arg(long)]
+        at: f64,
+        /// The robot whose scripts change, by its name in the recording
+        /// (its id; default: the first).
+        #[arg(long)]
+        robot: Option<String>,
+        /// Simulated seconds each arm runs.
+        #[arg(long, default_value_t = 10.0)]
+        seconds: f64,
+        /// The fork arm's HFSM project (default: the recorded one).
+        #[arg(long)]
+        hfsm: Option<PathBuf>,
+        /// The fork arm's behaviors directory (default: the recorded one).
+        #[arg(long)]
+        behaviors: Option<PathBuf>,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// One JSON line instead of words.
+        #[arg(long)]
+        json: bool,
+    },
     /// Fuzzy-logic tools.
     Fuzzy {
         #[command(subcommand)]
@@ -240,6 +270,46 @@ fn fuzzy_eval(file: &std::path::Path, inputs: &[String], exact: bool) -> anyhow:
     )?)
 }
 
+/// A fork's report in words.
+fn fork_words(r: &runtime::whatif::fork::ForkReport) -> String {
+    let arm = |name: &str, a: &runtime::whatif::fork::ArmSummary| {
+        format!(
+            "{name:>5}: goals {}:{}, ball seen {} cycles, first kick {}, {} script error(s), ends in {}",
+            a.goals.home,
+            a.goals.away,
+            a.ball_seen_cycles,
+            a.first_kick_s
+                .map_or_else(|| "none".to_owned(), |s| format!("after {s:.1} s")),
+            a.script_errors,
+            a.hfsm_path.as_deref().unwrap_or("-")
+        )
+    };
+    let diff = r.first_difference.as_ref().map_or_else(
+        || "the arms never differ".to_owned(),
+        |d| {
+            format!(
+                "they first differ {:.1} s in ({})",
+                d.after_s,
+                d.what.join(", ")
+            )
+        },
+    );
+    format!(
+        "forked {} at {:.1} s for {} s (seed {}, started from {}; base scripts: {}):\n{}\n{}\n{diff}",
+        r.robot,
+        r.at_s,
+        r.seconds,
+        r.seed,
+        if r.truth {
+            "the simulator's truth"
+        } else {
+            "the robots' estimates"
+        },
+        r.base_scripts,
+        arm("base", &r.base),
+        arm("fork", &r.fork)
+    )
+}
 
 /// Run the `robot` command line with `args` (the first is the program name).
 pub(crate) fn main_with<I, T>(args: I) -> ExitCode
@@ -422,6 +492,37 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             m.finish_recording()?;
             println!("{}", serde_json::to_string(&summary)?);
             Ok(exit_code())
+        }
+        Command::Fork {
+            recording,
+            at,
+            robot,
+            seconds,
+            hfsm,
+            behaviors,
+            seed,
+            json,
+        } => {
+            anyhow::ensure!(
+                recording.is_file(),
+                "{} does not exist",
+                recording.display()
+            );
+            let options = runtime::whatif::fork::ForkOptions {
+                at_s: at,
+                robot,
+                seconds,
+                hfsm,
+                behaviors,
+                seed,
+            };
+            let report = runtime::whatif::fork::fork(&recording, &options)?;
+            if json {
+                println!("{}", serde_json::to_string(&report)?);
+            } else {
+                println!("{}", fork_words(&report));
+            }
+            Ok(ExitCode::SUCCESS)
         }
         Command::Fuzzy {
             command:

@@ -505,6 +505,11 @@ impl SimRunner {
         self.robot.controller_mut()
     }
 
+    /// The run's own robot (its controller and links).
+    pub fn robot_mut(&mut self) -> &mut Robot {
+        &mut self.robot
+    }
+
     pub fn truth(&self) -> Truth {
         self.truth_of(self.robot_index)
     }

@@ -184,3 +184,184 @@ fn every_robot_of_a_recorded_match_reruns_exactly() {
         );
     }
 }
+
+fn record_match(path: &Path, seed: u64, minutes: f64) {
+    let projects = root().join("projects");
+    let mut config = MatchConfig::new(
+        projects.join("fieldplayer.hfsm.json"),
+        projects.join("fieldplayer.hfsm.json"),
+        projects.join("goalie.hfsm.json"),
+        root().join("behaviors"),
+    );
+    config.players = 2;
+    config.minutes = minutes;
+    config.seed = seed;
+    let mut m = Match::new(config).unwrap();
+    m.record_to(path).unwrap();
+    m.run();
+    m.finish_recording().unwrap();
+}
+
+#[test]
+fn both_arms_of_a_fork_start_where_the_recording_was_and_unchanged_arms_never_differ() {
+    use runtime::whatif::fork::{ForkOptions, arms, fork, recorded_scripts};
+    use runtime::whatif::moment::moment_at;
+    let dir = temp("fork");
+    let rec = dir.join("match.mcap");
+    record_match(&rec, 3, 0.5);
+    let file = TapeFile::open(&rec, |_| true).unwrap();
+    let options = ForkOptions {
+        at_s: 14.0,
+        robot: Some("1".into()),
+        seconds: 5.0,
+        seed: 9,
+        ..ForkOptions::default()
+    };
+    let moment = moment_at(&file, options.at_s, options.robot.as_deref()).unwrap();
+    assert!(moment.truth);
+    assert_eq!(moment.robots.len(), 4);
+    let (recorded, unpacked, words) = recorded_scripts(&file).unwrap();
+    assert!(unpacked.is_some(), "{words}");
+    // Where the recording says everything was at that moment (the
+    // simulator's truth), independently of the moment's own copy.
+    let log_ms = file.start_ms + (moment.at_s * 1000.0).round() as u64;
+    let truth = file.world_at(log_ms).unwrap();
+    let (base, forked) = arms(&moment, &options, &recorded).unwrap();
+    for arm in [&base, &forked] {
+        let w = arm.world();
+        assert_eq!(w.robots.len(), truth.robots.len());
+        for t in &truth.robots {
+            let r = w
+                .robots
+                .iter()
+                .find(|r| r.team == t.team && r.player == t.player)
+                .unwrap();
+            let d = (r.pose.x - t.pose[0]).hypot(r.pose.y - t.pose[1]);
+            assert!(d < 3.0, "{:?} {}: {d} mm away", t.team, t.player);
+            assert!((r.pose.theta - t.pose[2]).abs() < 1e-3);
+        }
+        let b = w.ball.position;
+        assert!((b.x - truth.ball[0]).hypot(b.y - truth.ball[1]) < 3.0);
+        assert!((w.ball.velocity.x - truth.ball[2]).abs() < 1e-6);
+        assert_eq!(w.referee.state, truth.referee.state);
+        assert_eq!(w.time_ms(), truth.t_ms);
+    }
+    // The same scripts and seed in both arms: the same run.
+    let report = fork(&rec, &options).unwrap();
+    assert!(report.first_difference.is_none(), "{report:?}");
+    assert_eq!(report.base, report.fork);
+    // Changed scripts for robot 1 (it only stands): the arms part at once.
+    let stand = dir.join("stand.hfsm.json");
+    std::fs::write(
+        &stand,
+        r#"{"format":"hfsm-project/1","name":"stand","root":"Root","machines":[{"name":"Root","initial":"Stand","states":[{"name":"Stand","code":"chaos.setBehavior(\"stand\")"}],"transitions":[]}]}"#,
+    )
+    .unwrap();
+    let report = fork(
+        &rec,
+        &ForkOptions {
+            hfsm: Some(stand),
+            ..options
+        },
+    )
+    .unwrap();
+    let first = report.first_difference.expect("standing changed nothing");
+    assert_eq!(first.cycle, 1, "{first:?}");
+    assert!(first.what.contains(&"behavior".to_owned()));
+    assert_eq!(report.fork.hfsm_path.as_deref(), Some("Root/Stand"));
+}
+
+#[test]
+fn a_scenario_made_from_a_recording_runs_and_is_the_same_for_the_same_seed() {
+    use runtime::scenario::file::{ScenarioFile, Success, default_success};
+    use runtime::whatif::moment::{Scripts, moment_at};
+    let dir = temp("scenario");
+    let rec = dir.join("attacker.mcap");
+    record_attacker(&rec, 4);
+    let file = TapeFile::open(&rec, |_| true).unwrap();
+    let moment = moment_at(&file, 6.0, None).unwrap();
+    let success = default_success(&moment);
+    let scenario = ScenarioFile {
+        name: "from-attacker".into(),
+        description: String::new(),
+        seconds: 10.0,
+        success,
+        test_seeds: vec![1, 2],
+        moment,
+    };
+    let path = dir.join("from-attacker.scenario.json");
+    scenario.save(&path).unwrap();
+    let loaded = ScenarioFile::load(&path).unwrap();
+    assert_eq!(loaded, scenario);
+    let scripts = Scripts {
+        behaviors: root().join("behaviors"),
+        projects: root().join("projects"),
+        project: None,
+    };
+    let a = loaded.run_many(&path, 1..=3, &scripts).unwrap();
+    let b = loaded.run_many(&path, 1..=3, &scripts).unwrap();
+    assert_eq!(a, b, "the same seeds gave other runs");
+    assert_eq!(a.runs, 3);
+    // Another seed is another run (the world's noise).
+    let details: Vec<String> = a.details.iter().map(|d| d.details.to_string()).collect();
+    assert!(details.windows(2).any(|w| w[0] != w[1]), "{details:?}");
+    // A kick condition reads the world's kick events.
+    let kick = ScenarioFile {
+        success: Success::KickWithin { seconds: 10.0 },
+        ..loaded.clone()
+    };
+    let r = kick.run(&path, 1, &scripts).unwrap();
+    assert_eq!(r.success, r.details["kick_ms"].as_u64().is_some(), "{r:?}");
+}
+
+#[test]
+fn a_broken_scenario_file_is_refused_with_the_file_and_what_is_wrong() {
+    use runtime::scenario::file::ScenarioFile;
+    let dir = temp("broken");
+    let path = dir.join("bad.scenario.json");
+    std::fs::write(&path, "{\n  \"name\": \"x\",\n  \"seconds\": \"ten\"\n}\n").unwrap();
+    let e = ScenarioFile::load(&path).unwrap_err().to_string();
+    assert!(
+        e.contains("bad.scenario.json") && e.contains("seconds"),
+        "{e}"
+    );
+    assert!(e.contains("line 3"), "{e}");
+    std::fs::write(&path, "not json").unwrap();
+    let e = ScenarioFile::load(&path).unwrap_err().to_string();
+    assert!(e.contains("bad.scenario.json"), "{e}");
+}
+
+/// The scenario files of the repository's `scenarios/` folder: each must
+/// succeed for its test seeds with the working copy's behaviors.
+#[test]
+fn every_scenario_file_of_the_repository_succeeds() {
+    use runtime::scenario::file::ScenarioFile;
+    use runtime::whatif::moment::Scripts;
+    let folder = root().join("scenarios");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&folder)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.to_string_lossy().ends_with(".scenario.json"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 2, "{files:?}");
+    let scripts = Scripts {
+        behaviors: root().join("behaviors"),
+        projects: root().join("projects"),
+        project: None,
+    };
+    for path in files {
+        let file = ScenarioFile::load(&path).unwrap();
+        let report = file
+            .run_many(&path, file.test_seeds.clone(), &scripts)
+            .unwrap();
+        assert_eq!(
+            report.successes,
+            report.runs,
+            "{}: seeds {:?} failed: {}",
+            path.display(),
+            report.failed_seeds,
+            serde_json::to_string(&report.details).unwrap()
+        );
+    }
+}

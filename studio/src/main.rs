@@ -500,7 +500,10 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
         | Command::Pause { .. }
         | Command::Breakpoints { .. }
         | Command::Eval { .. }) => debug_command(c),
-        Command::Gen { .. } | Command::Check { .. } | Command::ReplayDiff(_) | Command::ScenarioFrom(_) => Ok(()),
+        Command::Gen { .. }
+        | Command::Check { .. }
+        | Command::ReplayDiff(_)
+        | Command::ScenarioFrom(_) => Ok(()),
     }
 }
 
@@ -626,7 +629,10 @@ fn main() -> ExitCode {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 // Errors may carry a robot's words.
-                eprintln!("studio: {}", terminal::text(&runtime::error_chain(e.as_ref())));
+                eprintln!(
+                    "studio: {}",
+                    terminal::text(&runtime::error_chain(e.as_ref()))
+                );
                 ExitCode::from(1)
             }
         },

@@ -226,7 +226,6 @@ pub fn watch(
     Ok(())
 }
 
-
 /// `studio record`: telemetry and log lines with receive timestamps to MCAP.
 /// Record the telemetry and log lines of every robot in `robots` to one
 /// MCAP file (a channel per robot).

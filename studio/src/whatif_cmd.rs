@@ -92,16 +92,26 @@ pub fn scenario_from(args: &ScenarioFromArgs) -> ExitCode {
         );
     }
     if !(args.seconds > 0.0 && args.seconds <= 600.0) {
-        return fail("scenario-from", &"--seconds must be above 0 and at most 600");
+        return fail(
+            "scenario-from",
+            &"--seconds must be above 0 and at most 600",
+        );
     }
     let file = match runtime::whatif::moment::open(&args.recording) {
         Ok(f) => f,
         Err(e) => return fail("scenario-from", &e),
     };
-    let moment = match runtime::whatif::moment::moment_at(&file, args.at, args.robot.as_deref()) {
+    let mut moment = match runtime::whatif::moment::moment_at(&file, args.at, args.robot.as_deref())
+    {
         Ok(m) => m,
         Err(e) => return fail("scenario-from", &e),
     };
+    // Where it came from, for people: the file's name (the scenario does
+    // not need the recording to run).
+    moment.recording = args
+        .recording
+        .file_name()
+        .map_or_else(String::new, |f| f.to_string_lossy().into_owned());
     let side = moment
         .robots
         .iter()

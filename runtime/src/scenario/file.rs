@@ -113,7 +113,12 @@ impl ScenarioFile {
                 file.seconds
             )));
         }
-        if !file.moment.robots.iter().any(|r| r.name == file.moment.subject) {
+        if !file
+            .moment
+            .robots
+            .iter()
+            .any(|r| r.name == file.moment.subject)
+        {
             return Err(invalid(format!(
                 "moment.subject '{}' is none of moment.robots",
                 file.moment.subject
@@ -124,10 +129,11 @@ impl ScenarioFile {
 
     /// Write the file (pretty JSON, atomically).
     pub fn save(&self, path: &Path) -> Result<(), ScenarioFileError> {
-        let mut text = serde_json::to_string_pretty(self).map_err(|e| ScenarioFileError::Invalid {
-            path: path.to_path_buf(),
-            why: e.to_string(),
-        })?;
+        let mut text =
+            serde_json::to_string_pretty(self).map_err(|e| ScenarioFileError::Invalid {
+                path: path.to_path_buf(),
+                why: e.to_string(),
+            })?;
         text.push('\n');
         crate::fsutil::write_atomic(path, text.as_bytes()).map_err(|source| {
             ScenarioFileError::Write {
@@ -144,12 +150,13 @@ impl ScenarioFile {
         seed: u64,
         scripts: &Scripts,
     ) -> Result<ScenarioRun, ScenarioFileError> {
-        let (mut sim, _) = start(&self.moment, seed, self.seconds, scripts, scripts).map_err(
-            |source| ScenarioFileError::Start {
-                path: path.to_path_buf(),
-                source,
-            },
-        )?;
+        let (mut sim, _) =
+            start(&self.moment, seed, self.seconds, scripts, scripts).map_err(|source| {
+                ScenarioFileError::Start {
+                    path: path.to_path_buf(),
+                    source,
+                }
+            })?;
         let start_ms = sim.world().time_ms();
         let ms = |sim: &crate::runner::SimRunner| sim.world().time_ms() - start_ms;
         let (home0, away0) = {
@@ -204,9 +211,7 @@ impl ScenarioFile {
                 Success::Goal { .. } => goal_ms.is_some(),
                 Success::NoGoalAgainst { .. } => conceded_ms.is_some(),
                 Success::BallLeavesOwnHalf { .. } => left_ms.is_some(),
-                Success::KickWithin { seconds } => {
-                    kick_ms.is_some() || t as f64 > seconds * 1000.0
-                }
+                Success::KickWithin { seconds } => kick_ms.is_some() || t as f64 > seconds * 1000.0,
             };
             if decided {
                 break;
@@ -216,7 +221,9 @@ impl ScenarioFile {
             Success::Goal { .. } => goal_ms.is_some(),
             Success::NoGoalAgainst { .. } => conceded_ms.is_none(),
             Success::BallLeavesOwnHalf { .. } => left_ms.is_some(),
-            Success::KickWithin { seconds } => kick_ms.is_some_and(|k| k as f64 <= seconds * 1000.0),
+            Success::KickWithin { seconds } => {
+                kick_ms.is_some_and(|k| k as f64 <= seconds * 1000.0)
+            }
         };
         let ball = sim.world().ball.position;
         Ok(ScenarioRun {

@@ -3,5 +3,6 @@
 //! closed loop), and turning a recorded moment into a scenario file
 //! ([`moment`]).
 
+pub mod fork;
 pub mod moment;
 pub mod replay;

@@ -15,8 +15,8 @@ use crate::cycle::ControllerConfig;
 use crate::game::{GameState, Team};
 use crate::recording::read::TapeFile;
 use crate::runner::{RunError, SimRunConfig, SimRunner};
-use crate::sim::snapshot::{RefereeSnapshot, RobotSnapshot, WorldSnapshot};
 use crate::sim::SimConfig;
+use crate::sim::snapshot::{RefereeSnapshot, RobotSnapshot, WorldSnapshot};
 use crate::tcm::TcmConfig;
 use crate::tcm::udp::TeamSocket;
 
@@ -67,7 +67,11 @@ pub enum MomentError {
 }
 
 fn team(side: &str) -> Team {
-    if side == "away" { Team::Away } else { Team::Home }
+    if side == "away" {
+        Team::Away
+    } else {
+        Team::Home
+    }
 }
 
 /// The game state of a `getCurrentState()` value (a penalised robot
@@ -107,10 +111,9 @@ pub fn moment_at(file: &TapeFile, at_s: f64, subject: Option<&str>) -> Result<Mo
     let at_ms = file.start_ms + (at_s.max(0.0) * 1000.0).round() as u64;
     let k = subject.tapes.partition_point(|(t, _)| *t < at_ms);
     let Some((log_ms, tape)) = subject.tapes.get(k) else {
-        let end = subject
-            .tapes
-            .last()
-            .map_or(0.0, |(t, _)| t.saturating_sub(file.start_ms) as f64 / 1000.0);
+        let end = subject.tapes.last().map_or(0.0, |(t, _)| {
+            t.saturating_sub(file.start_ms) as f64 / 1000.0
+        });
         return Err(MomentError::After {
             path: file.path.clone(),
             at: at_s,
@@ -129,12 +132,9 @@ pub fn moment_at(file: &TapeFile, at_s: f64, subject: Option<&str>) -> Result<Mo
             name: r.name.clone(),
             side: team(&t.job.side),
             player: t.job.player,
-            project: info.and_then(|i| i.project.clone()).or_else(|| {
-                t.job
-                    .high_level
-                    .as_ref()
-                    .map(|h| format!("{h}.hfsm.json"))
-            }),
+            project: info
+                .and_then(|i| i.project.clone())
+                .or_else(|| t.job.high_level.as_ref().map(|h| format!("{h}.hfsm.json"))),
             behavior: t.job.behavior.clone(),
             resume: resume_point(&r.tapes, i),
         });

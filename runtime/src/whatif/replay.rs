@@ -115,6 +115,8 @@ pub enum ReplayError {
     NoBehaviors(String),
     #[error("HFSM file {0} does not exist")]
     NoHfsm(String),
+    #[error("{0}")]
+    Project(String),
     #[error("cannot start Lua for the replay: {0}")]
     Host(#[from] crate::lua::HostError),
     #[error("{} cycle {cycle}: {why}", path.display())]
