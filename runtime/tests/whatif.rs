@@ -365,3 +365,105 @@ fn every_scenario_file_of_the_repository_succeeds() {
         );
     }
 }
+
+fn robot(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_robot"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_robot_command_line_records_forks_and_runs_scenario_files() {
+    let dir = temp("cli");
+    let rec = dir.join("sim.mcap");
+    let rec_s = rec.display().to_string();
+    let project = root().join("projects/attacker.hfsm.json");
+    let behaviors = root().join("behaviors");
+    let out = robot(&[
+        "sim",
+        "--hfsm",
+        &project.display().to_string(),
+        "--behaviors",
+        &behaviors.display().to_string(),
+        "--seconds",
+        "12",
+        "--quiet",
+        "--no-gamecontroller",
+        "--record",
+        &rec_s,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = robot(&["fork", &rec_s, "--at", "4", "--seconds", "3", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["base", "fork", "first_difference", "truth", "startup_ms"] {
+        assert!(report.get(key).is_some(), "{key}: {report}");
+    }
+    for arm in ["base", "fork"] {
+        for key in [
+            "goals",
+            "ball_seen_cycles",
+            "first_kick_s",
+            "final",
+            "script_errors",
+        ] {
+            assert!(report[arm].get(key).is_some(), "{arm}.{key}: {report}");
+        }
+    }
+    assert!(report["first_difference"].is_null(), "{report}");
+    assert!(
+        report["base_scripts"]
+            .as_str()
+            .unwrap()
+            .starts_with("recorded"),
+        "{report}"
+    );
+    // Words, and errors that say what to do.
+    let out = robot(&["fork", &rec_s, "--at", "4", "--seconds", "1"]);
+    let words = String::from_utf8_lossy(&out.stdout);
+    assert!(words.contains("the arms never differ"), "{words}");
+    let out = robot(&["fork", &rec_s, "--at", "400", "--seconds", "1"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("ends at") && err.contains("no moment at 400"),
+        "{err}"
+    );
+    let out = robot(&["fork", &rec_s, "--at", "4", "--robot", "7"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("no robot 7") && err.contains("it has 0"),
+        "{err}"
+    );
+    // A scenario file runs like a built-in scenario.
+    let scenario = root().join("scenarios/attacker-scores-alone.scenario.json");
+    let out = robot(&[
+        "scenario",
+        &scenario.display().to_string(),
+        "--runs",
+        "2",
+        "--seed",
+        "1",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["scenario"], "attacker-scores-alone");
+    assert_eq!(report["runs"], 2);
+    assert_eq!(report["successes"], 2);
+    let out = robot(&["scenario", "nope.scenario.json"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("nope.scenario.json"), "{err}");
+}

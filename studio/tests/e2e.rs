@@ -743,3 +743,84 @@ fn a_live_recording_carries_tapes_that_replay_diff_reruns_exactly() {
     assert!(err.contains("not an MCAP recording"), "{err}");
     let _ = std::fs::remove_dir_all(root);
 }
+
+#[test]
+fn scenario_from_turns_a_recorded_moment_into_a_scenario_robot_scenario_runs() {
+    let ws = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let dir = std::env::temp_dir().join(format!("studio-scenario-from-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rec = dir.join("sim.mcap");
+    let status = Command::new(robot_binary())
+        .args(["sim", "--hfsm"])
+        .arg(ws.join("projects/attacker.hfsm.json"))
+        .arg("--behaviors")
+        .arg(ws.join("behaviors"))
+        .args([
+            "--seconds",
+            "10",
+            "--quiet",
+            "--no-gamecontroller",
+            "--record",
+        ])
+        .arg(&rec)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out_file = dir.join("kick-soon.scenario.json");
+    let written = studio_json(&[
+        "scenario-from",
+        &rec.display().to_string(),
+        "--at",
+        "3",
+        "--seconds",
+        "8",
+        "--success",
+        "kick",
+        "-o",
+        &out_file.display().to_string(),
+    ]);
+    assert_eq!(written["name"], "kick-soon");
+    assert_eq!(written["truth"], true);
+    assert!(written["success"].as_str().unwrap().contains("kicks"));
+    let text = std::fs::read_to_string(&out_file).unwrap();
+    let file: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(file["success"]["kind"], "kick_within");
+    assert_eq!(file["moment"]["recording"], "sim.mcap");
+    assert_eq!(file["moment"]["robots"][0]["project"], "attacker.hfsm.json");
+    let run = |seed: &str| {
+        let out = Command::new(robot_binary())
+            .arg("scenario")
+            .arg(&out_file)
+            .args(["--runs", "2", "--seed", seed])
+            .arg("--behaviors")
+            .arg(ws.join("behaviors"))
+            .arg("--projects")
+            .arg(ws.join("projects"))
+            .output()
+            .unwrap();
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(
+            out.status.success(),
+            report["successes"] == report["runs"],
+            "{report}"
+        );
+        report
+    };
+    let a = run("4");
+    assert_eq!(a["runs"], 2);
+    assert_eq!(a, run("4"), "the same seeds ran differently");
+    // A moment past the end is refused with the recording's length.
+    let out = studio_out(
+        &[
+            "scenario-from",
+            &rec.display().to_string(),
+            "--at",
+            "99",
+            "-o",
+        ],
+        &[&out_file],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("ends at"));
+    let _ = std::fs::remove_dir_all(dir);
+}
