@@ -187,6 +187,32 @@ impl EmbeddedRobot {
         })
     }
 
+    /// Run `runner` (already serving studios, see [`SimRunner::serve`])
+    /// in real time on its own thread; `dir` is removed when the robot is
+    /// dropped.
+    pub fn from_runner(runner: SimRunner, dir: PathBuf) -> Result<EmbeddedRobot, EmbeddedError> {
+        let addr = runner
+            .link_addr()
+            .ok_or_else(|| EmbeddedError::Failed("the robot is not listening".into()))?;
+        let stop = Arc::new(AtomicBool::new(false));
+        let paused = Arc::new(AtomicBool::new(false));
+        let stats = Arc::new(EmbeddedStats::default());
+        let (s, p, st) = (Arc::clone(&stop), Arc::clone(&paused), Arc::clone(&stats));
+        let mut runner = runner;
+        let thread = std::thread::Builder::new()
+            .name("embedded-robot".into())
+            .spawn(move || run_realtime(&mut runner, &s, &p, &st))
+            .map_err(EmbeddedError::Spawn)?;
+        Ok(EmbeddedRobot {
+            addr,
+            dir,
+            stats,
+            stop,
+            paused,
+            thread: Some(thread),
+        })
+    }
+
     pub fn is_running(&self) -> bool {
         self.thread.as_ref().is_some_and(|t| !t.is_finished())
     }

@@ -270,27 +270,8 @@ impl SimRunner {
                 source,
             })?;
         }
-        let mut robot = Robot::new(Controller::new(config.controller.clone(), store)?);
-        if let Some(listen) = config.listen {
-            robot.set_link(
-                RobotLink::start(LinkConfig {
-                    listen,
-                    key: config.key.clone(),
-                    robot_id: config.controller.id,
-                    team: match config.controller.team {
-                        crate::game::Team::Home => "home".into(),
-                        crate::game::Team::Away => "away".into(),
-                    },
-                    player: config.controller.player,
-                    script_cache: config.strategy.name().into(),
-                    behaviors_dir: config.behaviors_dir.clone(),
-                })
-                .map_err(|source| RunError::Listen {
-                    addr: listen.to_string(),
-                    source,
-                })?,
-            );
-        }
+        let robot = Robot::new(Controller::new(config.controller.clone(), store)?);
+        let mut robot = robot;
         // A robot does not die because the port is taken: it says so and
         // plays on with the simulator's referee.
         if let Some(c) = config.gamecontroller {
@@ -302,7 +283,9 @@ impl SimRunner {
                 ),
             }
         }
-        Ok(Self {
+        let listen = config.listen;
+        let key = config.key.clone();
+        let mut runner = Self {
             config,
             world,
             robot,
@@ -319,7 +302,40 @@ impl SimRunner {
             recorder: None,
             step_events: Vec::new(),
             others_last: Vec::new(),
+        };
+        if let Some(listen) = listen {
+            runner.serve(listen, key)?;
+        }
+        Ok(runner)
+    }
+
+    /// Serve studios on `listen` (with `key`, else loopback only); the
+    /// address it listens on.
+    pub fn serve(
+        &mut self,
+        listen: std::net::SocketAddr,
+        key: Option<protocol::TeamKey>,
+    ) -> Result<std::net::SocketAddr, RunError> {
+        let c = &self.robot.controller().config;
+        let link = RobotLink::start(LinkConfig {
+            listen,
+            key,
+            robot_id: c.id,
+            team: match c.team {
+                crate::game::Team::Home => "home".into(),
+                crate::game::Team::Away => "away".into(),
+            },
+            player: c.player,
+            script_cache: self.config.strategy.name().into(),
+            behaviors_dir: self.config.behaviors_dir.clone(),
         })
+        .map_err(|source| RunError::Listen {
+            addr: listen.to_string(),
+            source,
+        })?;
+        let addr = link.local_addr();
+        self.robot.set_link(link);
+        Ok(addr)
     }
 
     /// Record every robot's cycles (telemetry, tapes, log lines) and the

@@ -16,3 +16,4 @@ pub mod replay;
 pub mod services;
 pub mod terminal;
 pub mod timeline;
+pub mod whatif;

@@ -27,10 +27,13 @@ pub enum Mark {
     BookingOverlap,
     /// A moment a user named.
     Bookmark,
+    /// Where a replay with the user's edits starts to decide otherwise
+    /// than the recording.
+    Divergence,
 }
 
 impl Mark {
-    pub const ALL: [Mark; 8] = [
+    pub const ALL: [Mark; 9] = [
         Mark::ScriptError,
         Mark::Transition,
         Mark::Breakpoint,
@@ -39,6 +42,7 @@ impl Mark {
         Mark::TwoAttackers,
         Mark::BookingOverlap,
         Mark::Bookmark,
+        Mark::Divergence,
     ];
 
     pub fn name(self) -> &'static str {
@@ -51,6 +55,7 @@ impl Mark {
             Mark::TwoAttackers => "two attackers",
             Mark::BookingOverlap => "booking overlap",
             Mark::Bookmark => "bookmark",
+            Mark::Divergence => "divergence of my edits",
         }
     }
 }

@@ -655,3 +655,119 @@ fn the_graph_sets_state_and_transition_breakpoints_with_a_click_on_their_dots() 
     assert!(h.state().breakpoints.is_empty());
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn replay_with_my_edits_adds_a_lane_marks_divergences_and_fork_starts_two_arms() {
+    use studio::app::{Action, View};
+    let ws = workspace("whatif");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    // A recording of the shipped attacker in the simulator.
+    let file = ws.join("attacker.mcap");
+    let mut sim = runtime::runner::SimRunner::new(runtime::runner::SimRunConfig {
+        seconds: 20.0,
+        seed: 5,
+        behaviors_dir: root.join("behaviors"),
+        watch: false,
+        controller: runtime::cycle::ControllerConfig {
+            behavior: String::new(),
+            ..Default::default()
+        },
+        hfsm: Some(root.join("projects/attacker.hfsm.json")),
+        ..runtime::runner::SimRunConfig::default()
+    })
+    .unwrap();
+    sim.record_to(&file).unwrap();
+    sim.run(|_, _| {}).unwrap();
+    // The open project is an edited copy: BallAhead takes a wider angle.
+    let project = ws.join("projects/attacker.hfsm.json");
+    let text = std::fs::read_to_string(&project).unwrap();
+    std::fs::write(
+        &project,
+        text.replace("math.abs(ball.theta) < 20", "math.abs(ball.theta) < 35"),
+    )
+    .unwrap();
+    let mut h = harness(&ws);
+    h.run();
+    h.state_mut().open_recording(&file);
+    h.state_mut().queue(Action::View(View::Monitor));
+    h.run();
+    assert!(
+        h.query_by_label_contains("open loop: the recorded world does not react")
+            .is_some()
+    );
+    click(&mut h, "Replay with my edits");
+    wait_for(&mut h, 30, "the replay with the edits", |h| {
+        h.state().what_if.is_some()
+    });
+    h.run();
+    let w = h.state().what_if.clone().unwrap();
+    assert_eq!(w.report.cycles, 200);
+    assert!(w.report.diverged_cycles > 0, "{:?}", w.report);
+    assert!(!w.divergences.is_empty());
+    let lanes: Vec<&str> = w.lanes.iter().map(|l| l.name.as_str()).collect();
+    assert!(lanes.contains(&"edits: behavior"), "{lanes:?}");
+    assert!(lanes.contains(&"edits: HFSM 1"), "{lanes:?}");
+    // The bar says what it is and how much differs.
+    let said = format!(
+        "open loop (the recorded world does not react): {} of 200 cycles of robot 0 differ",
+        w.report.diverged_cycles
+    );
+    assert!(h.query_by_label(&said).is_some(), "{said}");
+    // To the first divergence: the monitor shows both sides there.
+    click(&mut h, "divergence ▶");
+    let cursor = h.state().replay.as_ref().unwrap().cursor_ms;
+    assert_eq!(cursor, w.divergences[0]);
+    let c = w.at(cursor).unwrap();
+    assert!(!c.differs.is_empty());
+    assert!(
+        h.query_by_label(&format!("Cycle {}: recorded vs with your edits", c.cycle))
+            .is_some()
+    );
+    assert!(h.query_by_label_contains("differs in").is_some());
+    assert!(
+        h.state()
+            .replay
+            .as_ref()
+            .unwrap()
+            .rec
+            .marks
+            .iter()
+            .any(|m| m.2 == studio::marks::Mark::Divergence)
+    );
+    // Fork from here: the recorded arm and the edits' arm run as robots.
+    click(&mut h, "Fork from here");
+    assert!(h.state().replay.is_none(), "{:?}", h.state().messages);
+    let pair = h.state().fork_pairs.first().cloned().unwrap();
+    assert!(pair.0.starts_with("fork 1 recorded"), "{pair:?}");
+    assert!(pair.1.starts_with("fork 1 my edits"), "{pair:?}");
+    wait_for(&mut h, 30, "telemetry from both arms", |h| {
+        [&pair.0, &pair.1].iter().all(|label| {
+            h.state()
+                .robots
+                .connections
+                .iter()
+                .any(|c| c.label == **label && c.status().telemetry().is_some())
+        })
+    });
+    // Both arms start where the recording was at that moment.
+    let at = |label: &str, h: &Harness<'_, StudioApp>| {
+        h.state()
+            .robots
+            .connections
+            .iter()
+            .find(|c| c.label == label)
+            .and_then(|c| c.status().history.frames.iter().next().cloned())
+            .unwrap()
+    };
+    let (a, b) = (at(&pair.0, &h), at(&pair.1, &h));
+    let (ta, tb) = (
+        a.frame.truth.clone().unwrap(),
+        b.frame.truth.clone().unwrap(),
+    );
+    assert!((ta.x - tb.x).hypot(ta.y - tb.y) < 300.0, "{ta:?} {tb:?}");
+    assert_eq!(
+        h.state().robots.selected().map(|c| c.label.clone()),
+        Some(pair.0.clone())
+    );
+    let _ = std::fs::remove_dir_all(ws);
+}

@@ -123,9 +123,18 @@ pub struct Unpacked {
     pub count: usize,
 }
 
+impl Unpacked {
+    /// Keep the folder (someone else removes it): its path.
+    pub fn keep(mut self) -> PathBuf {
+        std::mem::take(&mut self.dir)
+    }
+}
+
 impl Drop for Unpacked {
     fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
+        if !self.dir.as_os_str().is_empty() {
+            let _ = std::fs::remove_dir_all(&self.dir);
+        }
     }
 }
 

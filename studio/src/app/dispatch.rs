@@ -100,6 +100,8 @@ impl StudioApp {
             }
             Action::OpenRecording(p) => self.open_recording(&p),
             Action::CloseReplay => {
+                self.clear_what_if();
+                self.what_if_job = None;
                 self.replay = None;
                 self.say(Level::Info, "back to live telemetry");
             }

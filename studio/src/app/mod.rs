@@ -31,6 +31,7 @@ pub mod robots;
 mod timeline_ui;
 pub mod tree;
 mod views;
+mod whatif_ui;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -134,6 +135,13 @@ pub enum ReplayAction {
     Bookmark(String),
     /// Write the bookmarks into the recording's file.
     SaveBookmarks,
+    /// Re-run the open project and behaviors (saved or not) on the
+    /// replayed robot's recorded inputs.
+    WhatIf,
+    /// Forget the replay with the edits.
+    ClearWhatIf,
+    /// Start the two arms of a fork at the cursor as simulated robots.
+    Fork,
 }
 
 /// What is selected, in the tree and in the graph alike.
@@ -282,6 +290,13 @@ pub struct StudioApp {
     paused_robots: std::collections::BTreeMap<String, String>,
     /// Where generation puts the open project's code, for its version.
     fragments: Option<(u64, Option<Vec<runtime::hfsm::codegen::Fragment>>)>,
+    /// The replay with the user's edits, running or done, and the
+    /// replayed robot's lanes with it.
+    pub what_if: Option<crate::whatif::WhatIf>,
+    pub what_if_job: Option<crate::whatif::WhatIfJob>,
+    what_if_lanes: Vec<crate::timeline::Lane>,
+    /// Forks started from replays: (the recorded arm's label, the edits').
+    pub fork_pairs: Vec<(String, String)>,
 }
 
 /// The debug panel's own fields.
@@ -366,6 +381,10 @@ impl StudioApp {
             debug_ui: DebugUi::default(),
             paused_robots: std::collections::BTreeMap::new(),
             fragments: None,
+            what_if: None,
+            what_if_job: None,
+            what_if_lanes: Vec::new(),
+            fork_pairs: Vec::new(),
             options,
             doc,
         };
@@ -524,6 +543,9 @@ impl StudioApp {
             if r.playing {
                 ctx.request_repaint();
             }
+        }
+        if self.poll_what_if() {
+            ctx.request_repaint();
         }
         let menu = commands::MenuState {
             view: self.persisted.view,

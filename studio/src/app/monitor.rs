@@ -18,6 +18,8 @@ const VIEW_RANGE: f64 = 3500.0;
 const BALL_COLOR: Color32 = Color32::from_rgb(255, 140, 40);
 const POSE_COLOR: Color32 = Color32::from_rgb(90, 160, 255);
 const TRUTH_COLOR: Color32 = Color32::from_rgb(170, 170, 170);
+/// The other arm of a fork, drawn faintly on the field.
+const GHOST_COLOR: Color32 = Color32::from_rgb(230, 80, 200);
 const MATE_COLOR: Color32 = Color32::from_rgb(120, 220, 140);
 
 /// What the monitor shows for one robot.
@@ -29,6 +31,9 @@ pub struct RobotView<'a> {
     pub now_ms: u64,
     pub rate_hz: f64,
     pub latency_ms: Option<i64>,
+    /// Another robot drawn faintly on this one's field: the other arm of
+    /// a fork (name, its latest frame).
+    pub ghost: Option<(&'a str, &'a TelemetryView)>,
 }
 
 impl RobotView<'_> {
@@ -86,7 +91,7 @@ pub fn show(ui: &mut egui::Ui, view: &RobotView<'_>, state: &mut MonitorState) {
         });
         ui.vertical(|ui| {
             ui.set_width(col);
-            field_plot(ui, view.frames, f, state, top - 24.0);
+            field_plot(ui, view.frames, f, view.ghost, state, top - 24.0);
         });
     });
     ui.separator();
@@ -334,6 +339,7 @@ pub fn field_plot(
     ui: &mut egui::Ui,
     frames: &[Sample],
     f: &TelemetryView,
+    ghost: Option<(&str, &TelemetryView)>,
     state: &mut MonitorState,
     height: f32,
 ) {
@@ -420,7 +426,41 @@ pub fn field_plot(
             if state.show_truth {
                 truth_layer(p, f);
             }
+            if let Some((name, g)) = ghost {
+                ghost_layer(p, name, g);
+            }
         });
+}
+
+/// Another robot, faint: where it really is (its estimate when there is
+/// no truth) and its ball.
+fn ghost_layer(p: &mut egui_plot::PlotUi<'_>, name: &str, g: &TelemetryView) {
+    let color = faded(GHOST_COLOR, 0.6);
+    let (x, y, theta, bx, by) = match &g.truth {
+        Some(t) => (t.x, t.y, t.theta, t.ball_x, t.ball_y),
+        None => (
+            g.pose.x,
+            g.pose.y,
+            g.pose.theta,
+            g.global_ball[0],
+            g.global_ball[1],
+        ),
+    };
+    let a = theta.to_radians();
+    p.arrows(
+        Arrows::new(
+            name,
+            vec![[x, y]],
+            vec![[x + 350.0 * a.cos(), y + 350.0 * a.sin()]],
+        )
+        .color(color),
+    );
+    p.points(
+        Points::new(format!("{name}: ball"), vec![[bx, by]])
+            .radius(5.0)
+            .filled(false)
+            .color(color),
+    );
 }
 
 /// The simulator's ground truth: the robot (grey arrow), the ball (ring).

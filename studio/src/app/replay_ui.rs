@@ -43,6 +43,12 @@ impl StudioApp {
     }
 
     pub(super) fn replay_action(&mut self, a: ReplayAction) {
+        match a {
+            ReplayAction::WhatIf => return self.start_what_if(),
+            ReplayAction::ClearWhatIf => return self.clear_what_if(),
+            ReplayAction::Fork => return self.fork_here(),
+            _ => {}
+        }
         let Some(r) = self.replay.as_mut() else {
             return;
         };
@@ -78,6 +84,7 @@ impl StudioApp {
                     format!("bookmarked {t:.1} s; Save bookmarks keeps it in the file"),
                 );
             }
+            ReplayAction::WhatIf | ReplayAction::ClearWhatIf | ReplayAction::Fork => {}
             ReplayAction::SaveBookmarks => match r.rec.save_bookmarks() {
                 Ok(n) => {
                     r.bookmarks_changed = false;

@@ -53,6 +53,7 @@ fn mark_color(m: Mark) -> Color32 {
         Mark::TwoAttackers => Color32::from_rgb(230, 120, 40),
         Mark::BookingOverlap => Color32::from_rgb(200, 90, 200),
         Mark::Bookmark => Color32::from_rgb(250, 220, 60),
+        Mark::Divergence => Color32::from_rgb(255, 0, 140),
     }
 }
 

@@ -105,6 +105,8 @@ impl StudioApp {
         if let Some(r) = &mut self.replay {
             let robot = self.replay_robot;
             egui::Panel::top("timeline").show(ui, |ui| timeline(ui, r, robot, actions));
+            let state = self.what_if_state();
+            egui::Panel::top("what-if").show(ui, |ui| super::whatif_ui::bar(ui, &state, actions));
         }
         egui::Panel::left("robots-list")
             .resizable(true)
@@ -117,6 +119,9 @@ impl StudioApp {
                     ui.label("The recording has no robot.");
                     return;
                 };
+                if let Some(w) = self.what_if.as_ref().filter(|w| w.robot == id) {
+                    super::whatif_ui::compare(ui, w, r.cursor_ms);
+                }
                 let frames = r.rec.frames_at(id, r.cursor_ms, FRAME_BOUNDS);
                 let label = format!("robot {id} (replay)");
                 let view = monitor::RobotView {
@@ -125,10 +130,18 @@ impl StudioApp {
                     now_ms: r.cursor_ms,
                     rate_hz: rate(frames, r.cursor_ms),
                     latency_ms: frames.last().map(Sample::latency_ms),
+                    ghost: None,
                 };
                 monitor::show(ui, &view, monitor);
                 return;
             }
+            // The other arm of a fork shows as a ghost on the recorded arm's field.
+            let ghost = self.robots.selected().and_then(|c| {
+                let (_, edits) = self.fork_pairs.iter().find(|(base, _)| *base == c.label)?;
+                let other = self.robots.connections.iter().find(|o| o.label == *edits)?;
+                let frame = std::sync::Arc::clone(&other.status().history.latest()?.frame);
+                Some(frame)
+            });
             let Some(c) = self.robots.selected_mut() else {
                 ui.heading("No robot");
                 ui.label("Add a robot in the bar above, or start a simulated one from the Simulation menu.");
@@ -153,6 +166,7 @@ impl StudioApp {
                 now_ms: now,
                 rate_hz,
                 latency_ms,
+                ghost: ghost.as_deref().map(|g| ("my edits", g)),
             };
             monitor::show(ui, &view, monitor);
         });
@@ -246,7 +260,7 @@ impl StudioApp {
                     .map(|((id, lanes), label)| RobotRows {
                         label,
                         robot: *id,
-                        lanes,
+                        lanes: self.what_if_lanes_of(*id).unwrap_or(lanes),
                     })
                     .collect(),
                 marks: &marks,

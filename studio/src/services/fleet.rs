@@ -101,6 +101,14 @@ impl Fleet {
         Ok(started)
     }
 
+    /// Start the two arms of a fork as simulated robots and connect to
+    /// both; their labels (recorded first).
+    pub fn start_fork(&mut self, arms: crate::whatif::ForkArms) -> Result<Started, FleetError> {
+        let started = self.simulations.start_fork(arms)?;
+        self.connect_started(&started)?;
+        Ok(started)
+    }
+
     /// Start every simulation again from its initial world; the
     /// connections follow to the new ports.
     pub fn restart_simulation(&mut self) -> Vec<Result<Started, FleetError>> {

@@ -129,10 +129,17 @@ impl fmt::Display for Started {
     }
 }
 
+/// The two arms of a fork, each a simulated robot with its world.
+pub struct SimulatedFork {
+    /// (label, robot): the recorded scripts first, the edits second.
+    pub arms: Vec<(String, EmbeddedRobot)>,
+}
+
 /// The studio's simulations.
 pub struct Simulations {
     pub robots: Vec<Simulated>,
     pub matches: Vec<SimulatedMatch>,
+    pub forks: Vec<SimulatedFork>,
     workspace: PathBuf,
     next_id: u32,
 }
@@ -143,6 +150,7 @@ impl Simulations {
         Simulations {
             robots: Vec::new(),
             matches: Vec::new(),
+            forks: Vec::new(),
             workspace,
             next_id: 1,
         }
@@ -251,11 +259,62 @@ impl Simulations {
         Started::Match { number, robots }
     }
 
+    /// Start the two arms of a fork as simulated robots on loopback:
+    /// (base label, edits label) and their endpoints.
+    pub fn start_fork(
+        &mut self,
+        arms: crate::whatif::ForkArms,
+    ) -> Result<Started, SimulationError> {
+        let number = self.forks.len() + 1;
+        let crate::whatif::ForkArms {
+            base,
+            edits,
+            base_dir,
+            edits_dir,
+            at_s,
+            robot,
+        } = arms;
+        let mut started = Vec::new();
+        for (what, mut runner, dir) in
+            [("recorded", base, base_dir), ("my edits", edits, edits_dir)]
+        {
+            let label = format!("fork {number} {what} (robot {robot} at {at_s:.1} s)");
+            let key = TeamKey::generate();
+            let fail = |source| SimulationError {
+                what: label.clone(),
+                source,
+            };
+            runner
+                .serve(SocketAddr::from(([127, 0, 0, 1], 0)), Some(key.clone()))
+                .map_err(|e| fail(EmbeddedError::Failed(e.to_string())))?;
+            let embedded = EmbeddedRobot::from_runner(runner, dir).map_err(fail)?;
+            started.push((
+                Endpoint {
+                    label: label.clone(),
+                    addr: embedded.addr,
+                    key: Some(key),
+                },
+                embedded,
+            ));
+        }
+        let robots = started.iter().map(|(e, _)| e.clone()).collect();
+        self.forks.push(SimulatedFork {
+            arms: started.into_iter().map(|(e, r)| (e.label, r)).collect(),
+        });
+        Ok(Started::Match { number, robots })
+    }
+
     /// Stop the simulated robot with this label; whether there was one.
     pub fn stop_robot(&mut self, label: &str) -> bool {
         let before = self.robots.len();
         self.robots.retain(|s| s.label != label);
-        self.robots.len() != before
+        let arms_before: usize = self.forks.iter().map(|f| f.arms.len()).sum();
+        for f in &mut self.forks {
+            f.arms.retain(|(l, _)| l != label);
+        }
+        self.forks.retain(|f| !f.arms.is_empty());
+        let arms_after: usize = self.forks.iter().map(|f| f.arms.len()).sum();
+        self.robots.len() != before || arms_after != arms_before
     }
 
     /// Every label a simulation gave its robots.
@@ -264,6 +323,11 @@ impl Simulations {
             .iter()
             .map(|s| s.label.clone())
             .chain(self.matches.iter().flat_map(|m| m.labels.iter().cloned()))
+            .chain(
+                self.forks
+                    .iter()
+                    .flat_map(|f| f.arms.iter().map(|(l, _)| l.clone())),
+            )
             .collect()
     }
 
@@ -271,6 +335,9 @@ impl Simulations {
     /// new ports): one outcome each.
     pub fn restart(&mut self) -> Vec<Result<Started, SimulationError>> {
         let mut out = Vec::new();
+        // A fork starts at a recorded moment, not at an initial world: it
+        // stops (fork again from the replay).
+        self.forks.clear();
         for s in std::mem::take(&mut self.robots) {
             let Simulated {
                 label,
@@ -310,6 +377,9 @@ impl Simulations {
         for m in &self.matches {
             m.game.set_paused(paused);
         }
+        for (_, r) in self.forks.iter().flat_map(|f| &f.arms) {
+            r.set_paused(paused);
+        }
     }
 
     pub fn paused(&self) -> bool {
@@ -320,8 +390,8 @@ impl Simulations {
             .unwrap_or(false)
     }
 
-    /// Simulated robots and matches running.
+    /// Simulated robots, matches and forks running.
     pub fn count(&self) -> usize {
-        self.robots.len() + self.matches.len()
+        self.robots.len() + self.matches.len() + self.forks.len()
     }
 }
