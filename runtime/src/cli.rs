@@ -123,6 +123,33 @@ fn read_limits(path: &std::path::Path) -> anyhow::Result<runtime::lua::LuaLimits
     Ok(limits)
 }
 
+#[derive(clap::Args)]
+struct ForkArgs {
+    /// The recording (.mcap).
+    recording: PathBuf,
+    /// The moment, seconds from the start of the recording.
+    #[arg(long)]
+    at: f64,
+    /// The robot whose scripts change, by its name in the recording
+    /// (its id; default: the first).
+    #[arg(long)]
+    robot: Option<String>,
+    /// Simulated seconds each arm runs.
+    #[arg(long, default_value_t = 10.0)]
+    seconds: f64,
+    /// The fork arm's HFSM project (default: the recorded one).
+    #[arg(long)]
+    hfsm: Option<PathBuf>,
+    /// The fork arm's behaviors directory (default: the recorded one).
+    #[arg(long)]
+    behaviors: Option<PathBuf>,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// One JSON line instead of words.
+    #[arg(long)]
+    json: bool,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Run one simulated robot headless and print a JSON summary line.
@@ -166,31 +193,7 @@ enum Command {
     /// run two arms with the same seed — the recorded scripts and the
     /// given ones for one robot — and compare them. Closed loop: the world
     /// reacts.
-    Fork {
-        /// The recording (.mcap).
-        recording: PathBuf,
-        /// The moment, seconds from the start of the recording.
-        #[arg(long)]
-        at: f64,
-        /// The robot whose scripts change, by its name in the recording
-        /// (its id; default: the first).
-        #[arg(long)]
-        robot: Option<String>,
-        /// Simulated seconds each arm runs.
-        #[arg(long, default_value_t = 10.0)]
-        seconds: f64,
-        /// The fork arm's HFSM project (default: the recorded one).
-        #[arg(long)]
-        hfsm: Option<PathBuf>,
-        /// The fork arm's behaviors directory (default: the recorded one).
-        #[arg(long)]
-        behaviors: Option<PathBuf>,
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// One JSON line instead of words.
-        #[arg(long)]
-        json: bool,
-    },
+    Fork(ForkArgs),
     /// Fuzzy-logic tools.
     Fuzzy {
         #[command(subcommand)]
@@ -268,6 +271,40 @@ fn fuzzy_eval(file: &std::path::Path, inputs: &[String], exact: bool) -> anyhow:
     Ok(serde_json::to_string(
         &serde_json::json!({ "outputs": outputs }),
     )?)
+}
+
+/// `robot fork`.
+fn fork_cmd(args: &ForkArgs) -> anyhow::Result<ExitCode> {
+    let ForkArgs {
+        recording,
+        at,
+        robot,
+        seconds,
+        hfsm,
+        behaviors,
+        seed,
+        json,
+    } = args;
+    anyhow::ensure!(
+        recording.is_file(),
+        "{} does not exist",
+        recording.display()
+    );
+    let options = runtime::whatif::fork::ForkOptions {
+        at_s: *at,
+        robot: robot.clone(),
+        seconds: *seconds,
+        hfsm: hfsm.clone(),
+        behaviors: behaviors.clone(),
+        seed: *seed,
+    };
+    let report = runtime::whatif::fork::fork(recording, &options)?;
+    if *json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        println!("{}", fork_words(&report));
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// A fork's report in words.
@@ -493,37 +530,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             println!("{}", serde_json::to_string(&summary)?);
             Ok(exit_code())
         }
-        Command::Fork {
-            recording,
-            at,
-            robot,
-            seconds,
-            hfsm,
-            behaviors,
-            seed,
-            json,
-        } => {
-            anyhow::ensure!(
-                recording.is_file(),
-                "{} does not exist",
-                recording.display()
-            );
-            let options = runtime::whatif::fork::ForkOptions {
-                at_s: at,
-                robot,
-                seconds,
-                hfsm,
-                behaviors,
-                seed,
-            };
-            let report = runtime::whatif::fork::fork(&recording, &options)?;
-            if json {
-                println!("{}", serde_json::to_string(&report)?);
-            } else {
-                println!("{}", fork_words(&report));
-            }
-            Ok(ExitCode::SUCCESS)
-        }
+        Command::Fork(args) => fork_cmd(&args),
         Command::Fuzzy {
             command:
                 FuzzyCommand::Eval {

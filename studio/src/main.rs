@@ -500,10 +500,8 @@ fn robot_command(command: Command) -> anyhow::Result<()> {
         | Command::Pause { .. }
         | Command::Breakpoints { .. }
         | Command::Eval { .. }) => debug_command(c),
-        Command::Gen { .. }
-        | Command::Check { .. }
-        | Command::ReplayDiff(_)
-        | Command::ScenarioFrom(_) => Ok(()),
+        // Not robot commands: `main` runs them.
+        _ => Ok(()),
     }
 }
 

@@ -279,8 +279,8 @@ impl WhatIf {
 /// The two arms of a fork, ready to run: the recorded scripts and the
 /// working copy's, each a simulator put in the recorded moment's state.
 pub struct ForkArms {
-    pub base: runtime::runner::SimRunner,
-    pub edits: runtime::runner::SimRunner,
+    pub base: Box<runtime::runner::SimRunner>,
+    pub edits: Box<runtime::runner::SimRunner>,
     /// The folders the arms' scripts are in (removed with the arms).
     pub base_dir: PathBuf,
     pub edits_dir: PathBuf,
@@ -314,8 +314,8 @@ pub fn fork_arms(
     };
     let (base, edits) = arms(&moment, &options, &recorded).map_err(|e| e.to_string())?;
     Ok(ForkArms {
-        base,
-        edits,
+        base: Box::new(base),
+        edits: Box::new(edits),
         base_dir: unpacked
             .map(runtime::whatif::fork::Unpacked::keep)
             .unwrap_or_default(),

@@ -656,16 +656,12 @@ fn the_graph_sets_state_and_transition_breakpoints_with_a_click_on_their_dots() 
     let _ = std::fs::remove_dir_all(&ws);
 }
 
-#[test]
-fn replay_with_my_edits_adds_a_lane_marks_divergences_and_fork_starts_two_arms() {
-    use studio::app::{Action, View};
-    let ws = workspace("whatif");
+/// A recording of the shipped attacker in the simulator.
+fn record_attacker(file: &Path, seconds: f64, seed: u64) -> std::path::PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    // A recording of the shipped attacker in the simulator.
-    let file = ws.join("attacker.mcap");
     let mut sim = runtime::runner::SimRunner::new(runtime::runner::SimRunConfig {
-        seconds: 20.0,
-        seed: 5,
+        seconds,
+        seed,
         behaviors_dir: root.join("behaviors"),
         watch: false,
         controller: runtime::cycle::ControllerConfig {
@@ -676,8 +672,16 @@ fn replay_with_my_edits_adds_a_lane_marks_divergences_and_fork_starts_two_arms()
         ..runtime::runner::SimRunConfig::default()
     })
     .unwrap();
-    sim.record_to(&file).unwrap();
+    sim.record_to(file).unwrap();
     sim.run(|_, _| {}).unwrap();
+    file.to_path_buf()
+}
+
+#[test]
+fn replay_with_my_edits_adds_a_lane_marks_divergences_and_fork_starts_two_arms() {
+    use studio::app::{Action, View};
+    let ws = workspace("whatif");
+    let file = record_attacker(&ws.join("attacker.mcap"), 20.0, 5);
     // The open project is an edited copy: BallAhead takes a wider angle.
     let project = ws.join("projects/attacker.hfsm.json");
     let text = std::fs::read_to_string(&project).unwrap();

@@ -86,7 +86,10 @@ pub enum ScenarioFileError {
     #[error("{}: {why}", path.display())]
     Invalid { path: PathBuf, why: String },
     #[error("{}: {source}", path.display())]
-    Start { path: PathBuf, source: MomentError },
+    Start {
+        path: PathBuf,
+        source: Box<MomentError>,
+    },
     #[error("cannot write {}: {source}", path.display())]
     Write {
         path: PathBuf,
@@ -154,7 +157,7 @@ impl ScenarioFile {
             start(&self.moment, seed, self.seconds, scripts, scripts).map_err(|source| {
                 ScenarioFileError::Start {
                     path: path.to_path_buf(),
-                    source,
+                    source: Box::new(source),
                 }
             })?;
         let start_ms = sim.world().time_ms();
@@ -170,7 +173,7 @@ impl ScenarioFile {
         for _ in 0..cycles {
             let (record, _) = sim.step().map_err(|e| ScenarioFileError::Start {
                 path: path.to_path_buf(),
-                source: e.into(),
+                source: Box::new(e.into()),
             })?;
             errors += record.errors.len() as u64;
             let t = ms(&sim);
@@ -269,7 +272,10 @@ impl ScenarioFile {
 
 /// Is `name` a scenario file rather than a built-in scenario?
 pub fn is_file_name(name: &str) -> bool {
-    name.ends_with(".json") || Path::new(name).is_file()
+    let path = Path::new(name);
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        || path.is_file()
 }
 
 /// A sensible success for a moment about `robot`: a keeper concedes no

@@ -148,6 +148,12 @@ fn plain_name(name: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
 }
 
+fn has_extension(name: &str, ext: &str) -> bool {
+    Path::new(name)
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case(ext))
+}
+
 /// Unpack `file`'s attached scripts (`behaviors/*.lua`, `projects/*.json`)
 /// into a fresh folder; names that are not plain file names are skipped
 /// (an attachment never writes outside the folder).
@@ -172,10 +178,10 @@ pub fn unpack_scripts(file: &TapeFile) -> Result<Unpacked, ForkError> {
     let mut count = 0;
     for (name, data) in &file.attachments {
         let (folder, file_name) = match name.split_once('/') {
-            Some(("behaviors", f)) if plain_name(f) && f.ends_with(".lua") => {
+            Some(("behaviors", f)) if plain_name(f) && has_extension(f, "lua") => {
                 (&unpacked.behaviors, f)
             }
-            Some(("projects", f)) if plain_name(f) && f.ends_with(".json") => {
+            Some(("projects", f)) if plain_name(f) && has_extension(f, "json") => {
                 (&unpacked.projects, f)
             }
             _ => continue,

@@ -287,7 +287,7 @@ impl Simulations {
             runner
                 .serve(SocketAddr::from(([127, 0, 0, 1], 0)), Some(key.clone()))
                 .map_err(|e| fail(EmbeddedError::Failed(e.to_string())))?;
-            let embedded = EmbeddedRobot::from_runner(runner, dir).map_err(fail)?;
+            let embedded = EmbeddedRobot::from_runner(*runner, dir).map_err(fail)?;
             started.push((
                 Endpoint {
                     label: label.clone(),
