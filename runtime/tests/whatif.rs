@@ -218,6 +218,13 @@ fn both_arms_of_a_fork_start_where_the_recording_was_and_unchanged_arms_never_di
         ..ForkOptions::default()
     };
     let moment = moment_at(&file, options.at_s, options.robot.as_deref()).unwrap();
+    // The few seconds around the moment are enough to take it.
+    let window = runtime::whatif::moment::open_at(&rec, options.at_s).unwrap();
+    assert!(window.robots["1"].tapes.len() < 100);
+    assert_eq!(
+        moment_at(&window, options.at_s, options.robot.as_deref()).unwrap(),
+        moment
+    );
     assert!(moment.truth);
     assert_eq!(moment.robots.len(), 4);
     let (recorded, unpacked, words) = recorded_scripts(&file).unwrap();
@@ -466,4 +473,39 @@ fn the_robot_command_line_records_forks_and_runs_scenario_files() {
     let out = robot(&["scenario", "nope.scenario.json"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("nope.scenario.json"), "{err}");
+}
+
+/// A 10-minute 4v4 match recording must stay under 100 MB: 80 robot-
+/// minutes of play and about 10 % more of kick-offs and the break, so
+/// under 1.1 MB per robot-minute.
+#[test]
+fn a_recording_stays_under_its_size_per_robot_minute() {
+    let dir = temp("size");
+    let rec = dir.join("match.mcap");
+    let projects = root().join("projects");
+    let mut config = MatchConfig::new(
+        projects.join("fieldplayer.hfsm.json"),
+        projects.join("fieldplayer.hfsm.json"),
+        projects.join("goalie.hfsm.json"),
+        root().join("behaviors"),
+    );
+    config.minutes = 1.0;
+    let mut m = Match::new(config).unwrap();
+    m.record_to(&rec).unwrap();
+    m.run();
+    m.finish_recording().unwrap();
+    let robot_minutes = 8.0 * m.world.time_s() / 60.0;
+    let bytes = std::fs::metadata(&rec).unwrap().len() as f64;
+    let per = bytes / robot_minutes;
+    assert!(per < 1.1e6, "{per:.0} bytes per robot-minute");
+    // And it holds what a re-run needs: every robot's every cycle.
+    let file = TapeFile::open(&rec, |_| true).unwrap();
+    let cycles = (m.world.time_s() * 10.0).round() as usize;
+    for (name, r) in &file.robots {
+        assert!(
+            r.tapes.len() + 1 >= cycles,
+            "robot {name}: {} of {cycles}",
+            r.tapes.len()
+        );
+    }
 }

@@ -289,18 +289,17 @@ pub struct ForkArms {
     pub robot: String,
 }
 
-/// Prepare a fork of robot `name` of `recording` at `t_ms` (log time)
+/// Prepare a fork of robot `name` of `recording` at `at_s` seconds into it
 /// with the working copy for that robot.
 pub fn fork_arms(
     recording: &Path,
-    t_ms: u64,
+    at_s: f64,
     name: &str,
     copy: WorkingCopy,
     seed: u64,
 ) -> Result<ForkArms, String> {
     use runtime::whatif::fork::{ForkOptions, arms, recorded_scripts};
-    let file = runtime::whatif::moment::open(recording).map_err(|e| e.to_string())?;
-    let at_s = t_ms.saturating_sub(file.start_ms) as f64 / 1000.0;
+    let file = runtime::whatif::moment::open_at(recording, at_s).map_err(|e| e.to_string())?;
     let moment =
         runtime::whatif::moment::moment_at(&file, at_s, Some(name)).map_err(|e| e.to_string())?;
     let (recorded, unpacked, _) = recorded_scripts(&file).map_err(|e| e.to_string())?;

@@ -97,7 +97,7 @@ pub fn scenario_from(args: &ScenarioFromArgs) -> ExitCode {
             &"--seconds must be above 0 and at most 600",
         );
     }
-    let file = match runtime::whatif::moment::open(&args.recording) {
+    let file = match runtime::whatif::moment::open_at(&args.recording, args.at) {
         Ok(f) => f,
         Err(e) => return fail("scenario-from", &e),
     };

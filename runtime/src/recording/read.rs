@@ -39,8 +39,10 @@ pub struct TapeFile {
     pub damaged: Option<String>,
     /// Tapes that could not be read (skipped).
     pub bad_tapes: usize,
-    /// The first log time in the file, ms.
+    /// The first and the last log time in the file, ms (of the whole
+    /// file, also when only a window of it was read).
     pub start_ms: u64,
+    pub end_ms: u64,
 }
 
 /// Why a recording cannot be re-run; each names the file.
@@ -71,10 +73,34 @@ impl TapeFile {
         Self::from_bytes(path, &bytes, want)
     }
 
+    /// Read only what lies between `from_s` and `to_s` seconds from the
+    /// start of the recording (a moment needs a few seconds of it, not
+    /// the whole of a long match).
+    pub fn open_window(path: &Path, from_s: f64, to_s: f64) -> Result<TapeFile, ReadError> {
+        let bytes = std::fs::read(path).map_err(|source| ReadError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let window = Some((
+            (from_s.max(0.0) * 1000.0) as u64,
+            (to_s.max(0.0) * 1000.0) as u64,
+        ));
+        Self::read(path, &bytes, &|_: &str| true, window)
+    }
+
     pub fn from_bytes(
         path: &Path,
         bytes: &[u8],
         want: impl Fn(&str) -> bool,
+    ) -> Result<TapeFile, ReadError> {
+        Self::read(path, bytes, &want, None)
+    }
+
+    fn read(
+        path: &Path,
+        bytes: &[u8],
+        want: &dyn Fn(&str) -> bool,
+        window: Option<(u64, u64)>,
     ) -> Result<TapeFile, ReadError> {
         if !bytes.starts_with(mcap::MAGIC) {
             return Err(ReadError::NotMcap {
@@ -102,6 +128,13 @@ impl TapeFile {
             };
             let t_ms = m.log_time / 1_000_000;
             file.start_ms = file.start_ms.min(t_ms);
+            file.end_ms = file.end_ms.max(t_ms);
+            if let Some((from, to)) = window {
+                let since = t_ms.saturating_sub(file.start_ms);
+                if since < from || since > to {
+                    continue;
+                }
+            }
             if m.channel.topic == WORLD_TOPIC {
                 match serde_json::from_slice(&m.data) {
                     Ok(s) => file.world.push((t_ms, s)),

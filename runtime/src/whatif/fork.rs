@@ -342,7 +342,7 @@ pub fn fork(path: &Path, options: &ForkOptions) -> Result<ForkReport, ForkError>
         })?;
     }
     let started = Instant::now();
-    let file = crate::whatif::moment::open(path)?;
+    let file = crate::whatif::moment::open_at(path, options.at_s)?;
     let moment = moment_at(&file, options.at_s, options.robot.as_deref())?;
     let (recorded, _unpacked, base_scripts) = recorded_scripts(&file)?;
     let (base, fork) = arms(&moment, options, &recorded)?;

@@ -107,8 +107,15 @@ fn resume_point(tapes: &[(u64, CycleTape)], k: usize) -> ResumePoint {
 /// The moment `at_s` seconds into `file`, about robot `subject` (None:
 /// the first).
 pub fn moment_at(file: &TapeFile, at_s: f64, subject: Option<&str>) -> Result<Moment, MomentError> {
-    let subject = file.robot(subject).map_err(MomentError::Recording)?;
     let at_ms = file.start_ms + (at_s.max(0.0) * 1000.0).round() as u64;
+    if at_ms > file.end_ms {
+        return Err(MomentError::After {
+            path: file.path.clone(),
+            at: at_s,
+            end: file.end_ms.saturating_sub(file.start_ms) as f64 / 1000.0,
+        });
+    }
+    let subject = file.robot(subject).map_err(MomentError::Recording)?;
     let k = subject.tapes.partition_point(|(t, _)| *t < at_ms);
     let Some((log_ms, tape)) = subject.tapes.get(k) else {
         let end = subject.tapes.last().map_or(0.0, |(t, _)| {
@@ -345,4 +352,12 @@ fn connect_teams(runner: &mut SimRunner) -> Result<(), MomentError> {
 /// Read a recording for moments (every robot, the world, the scripts).
 pub fn open(path: &Path) -> Result<TapeFile, MomentError> {
     TapeFile::open(path, |_| true).map_err(|e| MomentError::Recording(e.to_string()))
+}
+
+/// Read what a moment `at_s` seconds into a recording needs: the few
+/// seconds before it (the persistent globals come with a tape at least
+/// every 5 s) and a second after, with the metadata and the scripts.
+pub fn open_at(path: &Path, at_s: f64) -> Result<TapeFile, MomentError> {
+    TapeFile::open_window(path, at_s - 6.0, at_s + 1.0)
+        .map_err(|e| MomentError::Recording(e.to_string()))
 }

@@ -332,8 +332,9 @@ impl StudioApp {
             return;
         };
         let Some(r) = &self.replay else { return };
-        let (path, cursor) = (r.rec.path.clone(), r.cursor_ms);
-        let arms = match crate::whatif::fork_arms(&path, cursor, &name, copy, 1) {
+        let path = r.rec.path.clone();
+        let at_s = r.cursor_ms.saturating_sub(r.rec.start_ms) as f64 / 1000.0;
+        let arms = match crate::whatif::fork_arms(&path, at_s, &name, copy, 1) {
             Ok(a) => a,
             Err(e) => {
                 self.say(Level::Error, format!("not forked: {e}"));
