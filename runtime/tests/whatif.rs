@@ -143,19 +143,7 @@ fn every_robot_of_a_recorded_match_reruns_exactly() {
     let dir = temp("match");
     let rec = dir.join("match.mcap");
     let projects = root().join("projects");
-    let mut config = MatchConfig::new(
-        projects.join("fieldplayer.hfsm.json"),
-        projects.join("fieldplayer.hfsm.json"),
-        projects.join("goalie.hfsm.json"),
-        root().join("behaviors"),
-    );
-    config.players = 2;
-    config.minutes = 0.5;
-    config.seed = 2;
-    let mut m = Match::new(config).unwrap();
-    m.record_to(&rec).unwrap();
-    m.run();
-    m.finish_recording().unwrap();
+    record_match(&rec, 2, 2, 0.5);
     let file = TapeFile::open(&rec, |_| true).unwrap();
     assert_eq!(file.robots.len(), 4, "{:?}", file.robots.keys());
     assert_eq!(file.infos.len(), 4);
@@ -185,7 +173,8 @@ fn every_robot_of_a_recorded_match_reruns_exactly() {
     }
 }
 
-fn record_match(path: &Path, seed: u64, minutes: f64) {
+/// A recorded match of `players` a side; the seconds it simulated.
+fn record_match(path: &Path, seed: u64, players: u8, minutes: f64) -> f64 {
     let projects = root().join("projects");
     let mut config = MatchConfig::new(
         projects.join("fieldplayer.hfsm.json"),
@@ -193,13 +182,14 @@ fn record_match(path: &Path, seed: u64, minutes: f64) {
         projects.join("goalie.hfsm.json"),
         root().join("behaviors"),
     );
-    config.players = 2;
+    config.players = players;
     config.minutes = minutes;
     config.seed = seed;
     let mut m = Match::new(config).unwrap();
     m.record_to(path).unwrap();
     m.run();
     m.finish_recording().unwrap();
+    m.world.time_s()
 }
 
 #[test]
@@ -208,7 +198,7 @@ fn both_arms_of_a_fork_start_where_the_recording_was_and_unchanged_arms_never_di
     use runtime::whatif::moment::moment_at;
     let dir = temp("fork");
     let rec = dir.join("match.mcap");
-    record_match(&rec, 3, 0.5);
+    record_match(&rec, 3, 2, 0.5);
     let file = TapeFile::open(&rec, |_| true).unwrap();
     let options = ForkOptions {
         at_s: 14.0,
@@ -482,25 +472,14 @@ fn the_robot_command_line_records_forks_and_runs_scenario_files() {
 fn a_recording_stays_under_its_size_per_robot_minute() {
     let dir = temp("size");
     let rec = dir.join("match.mcap");
-    let projects = root().join("projects");
-    let mut config = MatchConfig::new(
-        projects.join("fieldplayer.hfsm.json"),
-        projects.join("fieldplayer.hfsm.json"),
-        projects.join("goalie.hfsm.json"),
-        root().join("behaviors"),
-    );
-    config.minutes = 1.0;
-    let mut m = Match::new(config).unwrap();
-    m.record_to(&rec).unwrap();
-    m.run();
-    m.finish_recording().unwrap();
-    let robot_minutes = 8.0 * m.world.time_s() / 60.0;
+    let sim_s = record_match(&rec, 1, 4, 1.0);
+    let robot_minutes = 8.0 * sim_s / 60.0;
     let bytes = std::fs::metadata(&rec).unwrap().len() as f64;
     let per = bytes / robot_minutes;
     assert!(per < 1.1e6, "{per:.0} bytes per robot-minute");
     // And it holds what a re-run needs: every robot's every cycle.
     let file = TapeFile::open(&rec, |_| true).unwrap();
-    let cycles = (m.world.time_s() * 10.0).round() as usize;
+    let cycles = (sim_s * 10.0).round() as usize;
     for (name, r) in &file.robots {
         assert!(
             r.tapes.len() + 1 >= cycles,

@@ -73,32 +73,42 @@ pub fn lanes<'a>(frames: impl Iterator<Item = &'a Sample> + Clone) -> Vec<Lane> 
         let at = s.received_ms;
         let gap = last_at.is_some_and(|l| at > l + GAP_MS);
         for (lane, value) in lanes.iter_mut().zip(values(&s.frame, levels)) {
-            match lane.segments.last_mut() {
-                Some(seg) if !gap && seg.value == value => seg.to_ms = at + LAST_MS,
-                Some(seg) => {
-                    if !gap {
-                        seg.to_ms = at;
-                    }
-                    lane.segments.push(Segment {
-                        from_ms: at,
-                        to_ms: at + LAST_MS,
-                        value,
-                    });
-                }
-                None => lane.segments.push(Segment {
-                    from_ms: at,
-                    to_ms: at + LAST_MS,
-                    value,
-                }),
-            }
+            extend(lane, at, gap, value);
         }
         last_at = Some(at);
     }
-    // Empty values (no state at that level, no booking) are not drawn.
-    for lane in &mut lanes {
+    drop_empty(&mut lanes);
+    lanes
+}
+
+/// The lane goes on with `value` at `at` (after a gap in the data, a
+/// segment ends where the data did).
+pub fn extend(lane: &mut Lane, at: u64, gap: bool, value: String) {
+    match lane.segments.last_mut() {
+        Some(seg) if !gap && seg.value == value => seg.to_ms = at + LAST_MS,
+        Some(seg) => {
+            if !gap {
+                seg.to_ms = at;
+            }
+            lane.segments.push(Segment {
+                from_ms: at,
+                to_ms: at + LAST_MS,
+                value,
+            });
+        }
+        None => lane.segments.push(Segment {
+            from_ms: at,
+            to_ms: at + LAST_MS,
+            value,
+        }),
+    }
+}
+
+/// Empty values (no state at that level, no booking) are not drawn.
+pub fn drop_empty(lanes: &mut [Lane]) {
+    for lane in lanes {
         lane.segments.retain(|s| !s.value.is_empty());
     }
-    lanes
 }
 
 /// The segment of `lane` at `t_ms`, if any.

@@ -14,7 +14,7 @@ use std::sync::mpsc;
 use protocol::tape::TapeDecision;
 use runtime::whatif::replay::{ReplayOptions, ReplayReport, replay_diff};
 
-use crate::timeline::{Lane, Segment};
+use crate::timeline::{GAP_MS, Lane, drop_empty, extend};
 
 /// The working copy, written for a replay (removed when dropped).
 pub struct WorkingCopy {
@@ -183,32 +183,6 @@ impl WhatIfJob {
     }
 }
 
-/// How long the last cycle's value is drawn, ms.
-const LAST_MS: u64 = 100;
-
-fn push(lane: &mut Lane, at: u64, value: String) {
-    match lane.segments.last_mut() {
-        Some(s) if s.value == value && at <= s.to_ms + crate::timeline::GAP_MS => {
-            s.to_ms = at + LAST_MS;
-        }
-        Some(s) => {
-            if at <= s.to_ms + crate::timeline::GAP_MS {
-                s.to_ms = at;
-            }
-            lane.segments.push(Segment {
-                from_ms: at,
-                to_ms: at + LAST_MS,
-                value,
-            });
-        }
-        None => lane.segments.push(Segment {
-            from_ms: at,
-            to_ms: at + LAST_MS,
-            value,
-        }),
-    }
-}
-
 fn finish(robot: u32, report: ReplayReport, cycles: Vec<Compared>) -> WhatIf {
     let levels = cycles
         .iter()
@@ -233,7 +207,10 @@ fn finish(robot: u32, report: ReplayReport, cycles: Vec<Compared>) -> WhatIf {
     });
     let mut divergences = Vec::new();
     let mut was_diverging = false;
+    let mut last_at: Option<u64> = None;
     for c in &cycles {
+        let gap = last_at.is_some_and(|l| c.at_ms > l + GAP_MS);
+        last_at = Some(c.at_ms);
         let path: Vec<&str> = c
             .replayed
             .hfsm_path
@@ -241,14 +218,16 @@ fn finish(robot: u32, report: ReplayReport, cycles: Vec<Compared>) -> WhatIf {
             .map(|p| p.split('/').skip(1).collect())
             .unwrap_or_default();
         for (l, lane) in lanes.iter_mut().take(levels).enumerate() {
-            push(
-                lane,
-                c.at_ms,
-                path.get(l).copied().unwrap_or_default().to_owned(),
-            );
+            let value = path.get(l).copied().unwrap_or_default().to_owned();
+            extend(lane, c.at_ms, gap, value);
         }
-        push(&mut lanes[levels], c.at_ms, c.replayed.behavior.clone());
-        push(&mut lanes[levels + 1], c.at_ms, c.differs.join(", "));
+        extend(
+            &mut lanes[levels],
+            c.at_ms,
+            gap,
+            c.replayed.behavior.clone(),
+        );
+        extend(&mut lanes[levels + 1], c.at_ms, gap, c.differs.join(", "));
         let diverging = !c.differs.is_empty();
         if diverging && !was_diverging {
             divergences.push(c.at_ms);
@@ -256,9 +235,7 @@ fn finish(robot: u32, report: ReplayReport, cycles: Vec<Compared>) -> WhatIf {
         was_diverging = diverging;
     }
     // Agreement is no segment in the last lane.
-    if let Some(lane) = lanes.last_mut() {
-        lane.segments.retain(|s| !s.value.is_empty());
-    }
+    drop_empty(&mut lanes);
     WhatIf {
         robot,
         report,
