@@ -326,6 +326,28 @@ fn a_broken_scenario_file_is_refused_with_the_file_and_what_is_wrong() {
     std::fs::write(&path, "not json").unwrap();
     let e = ScenarioFile::load(&path).unwrap_err().to_string();
     assert!(e.contains("bad.scenario.json"), "{e}");
+    // A shipped file, made hostile: too many robots, a subject that is
+    // not there, a pose that is not a number.
+    let good = root().join("scenarios/keeper-holds-under-pressure.scenario.json");
+    let text = std::fs::read_to_string(&good).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let robot = v["moment"]["robots"][0].clone();
+    v["moment"]["robots"] = serde_json::Value::Array(vec![robot; 500]);
+    std::fs::write(&path, v.to_string()).unwrap();
+    let e = ScenarioFile::load(&path).unwrap_err().to_string();
+    assert!(e.contains("500 robots"), "{e}");
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["moment"]["subject"] = "99".into();
+    std::fs::write(&path, v.to_string()).unwrap();
+    let e = ScenarioFile::load(&path).unwrap_err().to_string();
+    assert!(e.contains("'99'"), "{e}");
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["moment"]["world"]["robots"][0]["pose"][0] = serde_json::Value::Null;
+    std::fs::write(&path, v.to_string()).unwrap();
+    assert!(
+        ScenarioFile::load(&path).is_err(),
+        "a null pose read as a number"
+    );
 }
 
 /// The scenario files of the repository's `scenarios/` folder: each must

@@ -71,6 +71,9 @@ pub struct ScenarioFile {
     pub moment: Moment,
 }
 
+/// Robots a scenario may start.
+const MAX_ROBOTS: usize = 20;
+
 fn default_test_seeds() -> Vec<u64> {
     vec![1, 2, 3]
 }
@@ -114,6 +117,18 @@ impl ScenarioFile {
             return Err(invalid(format!(
                 "seconds is {}: give 0 < seconds <= 600",
                 file.seconds
+            )));
+        }
+        if file.moment.robots.len() > MAX_ROBOTS {
+            return Err(invalid(format!(
+                "moment.robots has {} robots, at most {MAX_ROBOTS} (two teams of the largest SPL size)",
+                file.moment.robots.len()
+            )));
+        }
+        if file.test_seeds.len() > 100 {
+            return Err(invalid(format!(
+                "test_seeds has {} seeds, at most 100",
+                file.test_seeds.len()
             )));
         }
         if !file

@@ -370,3 +370,50 @@ pub fn fork(path: &Path, options: &ForkOptions) -> Result<ForkReport, ForkError>
         startup_ms,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn attachments_never_unpack_outside_their_folder() {
+        let mut file = TapeFile::default();
+        for (name, data) in [
+            ("behaviors/go2ball.lua", "-- fine"),
+            ("projects/attacker.hfsm.json", "{}"),
+            ("behaviors/../../escaped.lua", "-- no"),
+            ("behaviors/sub/dir.lua", "-- no"),
+            ("projects/../x.json", "{}"),
+            ("behaviors/.hidden.lua", "-- no"),
+            ("/etc/passwd", "no"),
+            ("behaviors/notlua.sh", "no"),
+            ("other/thing.lua", "no"),
+        ] {
+            file.attachments
+                .insert(name.to_owned(), data.as_bytes().to_vec());
+        }
+        let unpacked = unpack_scripts(&file).unwrap();
+        assert_eq!(unpacked.count, 2);
+        let mut found: Vec<String> = Vec::new();
+        for sub in ["behaviors", "projects"] {
+            for e in std::fs::read_dir(unpacked.dir.join(sub)).unwrap() {
+                found.push(format!(
+                    "{sub}/{}",
+                    e.unwrap().file_name().to_string_lossy()
+                ));
+            }
+        }
+        found.sort();
+        assert_eq!(
+            found,
+            ["behaviors/go2ball.lua", "projects/attacker.hfsm.json"]
+        );
+        let top: Vec<_> = std::fs::read_dir(&unpacked.dir).unwrap().collect();
+        assert_eq!(top.len(), 2, "only the two folders");
+        let parent = unpacked.dir.parent().unwrap().to_path_buf();
+        assert!(!parent.join("escaped.lua").exists());
+        let dir = unpacked.dir.clone();
+        drop(unpacked);
+        assert!(!dir.exists(), "the folder goes with the arms");
+    }
+}
