@@ -76,6 +76,7 @@ fn synthetic() -> Project {
         root: "M0".into(),
         machines,
         extra: Map::new(),
+        layout: runtime::hfsm::canonical::Layout::default(),
     }
 }
 

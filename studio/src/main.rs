@@ -14,6 +14,8 @@ use studio::check::check_paths;
 use studio::gen_cmd::{GenOutcome, gen_project};
 use studio::terminal;
 
+mod diff_cmd;
+mod fmt_cmd;
 mod robot_cmd;
 mod whatif_cmd;
 
@@ -387,6 +389,14 @@ enum Command {
     /// robots with their scripts' state, a duration and a success
     /// condition) that `robot scenario FILE --runs K --seed N` runs.
     ScenarioFrom(whatif_cmd::ScenarioFromArgs),
+    /// Rewrite project files in canonical form (the form the studio saves:
+    /// loading and saving changes nothing); --check names the files that
+    /// are not and exits with 1.
+    Fmt(fmt_cmd::FmtArgs),
+    /// Compare two projects: machines, states and transitions added,
+    /// removed, renamed or changed (code as a line diff); exit 0 when
+    /// equal, 1 when different, 2 on error.
+    Diff(diff_cmd::DiffArgs),
 }
 
 #[derive(clap::Args)]
@@ -663,6 +673,8 @@ fn main() -> ExitCode {
         },
         Command::ReplayDiff(args) => whatif_cmd::replay_diff(&args),
         Command::ScenarioFrom(args) => whatif_cmd::scenario_from(&args),
+        Command::Fmt(args) => fmt_cmd::fmt(&args),
+        Command::Diff(args) => diff_cmd::run(&args),
         Command::Check {
             paths,
             json,

@@ -238,3 +238,143 @@ fn studio_check_and_luac_agree_on_lua_syntax() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn fmt_rewrites_projects_in_canonical_form_and_check_names_the_others() {
+    // The shipped projects are canonical.
+    let shipped: Vec<String> = ["attacker", "goalie", "fieldplayer"]
+        .iter()
+        .map(|p| {
+            root()
+                .join(format!("projects/{p}.hfsm.json"))
+                .display()
+                .to_string()
+        })
+        .collect();
+    let mut args = vec!["fmt", "--check"];
+    args.extend(shipped.iter().map(String::as_str));
+    let out = studio(&args);
+    assert!(
+        out.status.success(),
+        "{}{}",
+        text(&out.stdout),
+        text(&out.stderr)
+    );
+    assert!(out.stdout.is_empty());
+    // A copy written compactly, with a fraction in a position and an
+    // unknown field, is not.
+    let dir = temp("fmt");
+    let original = std::fs::read_to_string(root().join("projects/attacker.hfsm.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&original).unwrap();
+    v["x-reviewed-by"] = "keeper team".into();
+    let compact = serde_json::to_string(&v).unwrap().replace("340,", "340.0,");
+    let path = dir.join("attacker.hfsm.json");
+    std::fs::write(&path, &compact).unwrap();
+    let p = path.display().to_string();
+    let out = studio(&["fmt", "--check", &p]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(text(&out.stdout).trim(), p);
+    assert!(text(&out.stderr).contains("not in canonical form"));
+    assert_eq!(
+        std::fs::read_to_string(&path).unwrap(),
+        compact,
+        "--check wrote"
+    );
+    let out = studio(&["fmt", &p]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let formatted = std::fs::read_to_string(&path).unwrap();
+    assert!(formatted.contains("\"x-reviewed-by\": \"keeper team\""));
+    assert!(!formatted.contains("340.0"));
+    assert!(studio(&["fmt", "--check", &p]).status.success());
+    // Formatting changes the form only: the project is the same.
+    let a = runtime::hfsm::Project::from_json(&formatted, "a").unwrap();
+    let b = runtime::hfsm::Project::from_json(&compact, "b").unwrap();
+    assert_eq!(a, b);
+    // Not a project: 2, with the file and line.
+    let bad = dir.join("bad.hfsm.json");
+    std::fs::write(&bad, "{\n  \"format\": 3\n}\n").unwrap();
+    let out = studio(&["fmt", &bad.display().to_string()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("bad.hfsm.json:"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
+fn diff_reports_what_changed_between_two_projects_as_diff_does() {
+    let dir = temp("diff");
+    let a = root().join("projects/attacker.hfsm.json");
+    let a_s = a.display().to_string();
+    let original = std::fs::read_to_string(&a).unwrap();
+    // B renames a state (its transitions follow), changes a guard's code
+    // and moves a node.
+    let b = dir.join("attacker.hfsm.json");
+    let changed = original
+        .replace("\"GoToBall\"", "\"ChaseBall\"")
+        .replace("rho < 500", "rho < 450")
+        .replace("340,", "350,");
+    std::fs::write(&b, &changed).unwrap();
+    let b_s = b.display().to_string();
+    let out = studio(&["diff", &a_s, &a_s]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(out.stdout.is_empty());
+    let out = studio(&["diff", &a_s, &b_s]);
+    assert_eq!(out.status.code(), Some(1), "{}", text_of(&out));
+    let words = text_of(&out);
+    assert!(
+        words.contains("state Attacker/GoToBall renamed to ChaseBall"),
+        "{words}"
+    );
+    assert!(
+        words.contains("transition Attacker/BallClose changed"),
+        "{words}"
+    );
+    assert!(
+        words.contains("-return chaos.lps_getLpo(BALL).rho < 500"),
+        "{words}"
+    );
+    assert!(
+        words.contains("+return chaos.lps_getLpo(BALL).rho < 450"),
+        "{words}"
+    );
+    assert!(!words.contains("pos"), "positions are ignored: {words}");
+    let out = studio(&["diff", &a_s, &b_s, "--positions", "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["equal"], false);
+    let changes = v["changes"].as_array().unwrap();
+    assert!(
+        changes
+            .iter()
+            .any(|c| c["kind"] == "renamed" && c["was"] == "GoToBall")
+    );
+    assert!(
+        changes
+            .iter()
+            .flat_map(|c| c["fields"].as_array().cloned().unwrap_or_default())
+            .any(|f| f["field"] == "pos")
+    );
+    // As git's external diff driver: seven arguments, exit 0.
+    let out = studio(&[
+        "diff",
+        "attacker.hfsm.json",
+        &a_s,
+        "abc",
+        "100644",
+        &b_s,
+        "def",
+        "100644",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(text_of(&out).starts_with("studio diff attacker.hfsm.json\n"));
+    // An unreadable side: 2, naming it.
+    let out = studio(&["diff", &a_s, "/nonexistent/x.hfsm.json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("/nonexistent/x.hfsm.json"));
+}
+
+fn text_of(o: &Output) -> String {
+    text(&o.stdout)
+}

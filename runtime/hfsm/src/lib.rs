@@ -9,7 +9,9 @@
 //! Needs `mlua` to compile Lua (never to run it); no Lua host, no
 //! simulator: this is what the studio's editor stands on.
 
+pub mod canonical;
 pub mod codegen;
+pub mod diff;
 pub mod explain;
 pub mod locate;
 pub mod model;

@@ -20,6 +20,10 @@ pub struct Project {
     pub machines: Vec<Machine>,
     #[serde(flatten)]
     pub extra: Map<String, Value>,
+    /// The key order of the file it was read from (see
+    /// [`crate::canonical`]).
+    #[serde(skip)]
+    pub layout: crate::canonical::Layout,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,7 +48,11 @@ pub struct State {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub machine: Option<String>,
     /// Editor layout.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "canonical_pos"
+    )]
     pub pos: Option<[f64; 2]>,
     #[serde(flatten)]
     pub extra: Map<String, Value>,
@@ -62,6 +70,26 @@ pub struct Transition {
     pub code: String,
     #[serde(flatten)]
     pub extra: Map<String, Value>,
+}
+
+/// Positions as the canonical form writes them: whole numbers without a
+/// fraction (`340`, not `340.0`), others as they are.
+// serde's `serialize_with` passes the field by reference.
+#[allow(clippy::ref_option, clippy::trivially_copy_pass_by_ref)]
+fn canonical_pos<S: serde::Serializer>(pos: &Option<[f64; 2]>, s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let Some(p) = pos else {
+        return s.serialize_none();
+    };
+    let mut seq = s.serialize_seq(Some(2))?;
+    for v in p {
+        if v.fract() == 0.0 && v.abs() < 9.0e15 {
+            seq.serialize_element(&(*v as i64))?;
+        } else {
+            seq.serialize_element(v)?;
+        }
+    }
+    seq.end()
 }
 
 /// A malformed or unreadable project file.
@@ -97,13 +125,14 @@ impl Project {
                 extra: Map::new(),
             }],
             extra: Map::new(),
+            layout: crate::canonical::Layout::default(),
         }
     }
 
     /// Parse project JSON; `file` names the source in errors.
     pub fn from_json(text: &str, file: &str) -> Result<Project, ProjectError> {
         let mut de = serde_json::Deserializer::from_str(text);
-        let project: Project = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let mut project: Project = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.inner();
             ProjectError {
@@ -128,6 +157,7 @@ impl Project {
             path: None,
             message: "text after the end of the project; remove it (a bad merge?)".to_owned(),
         })?;
+        project.layout = crate::canonical::Layout::of(text);
         if project.format != FORMAT {
             return Err(ProjectError {
                 file: file.to_owned(),
@@ -155,11 +185,20 @@ impl Project {
         Self::from_json(&text, &file)
     }
 
-    /// The file content: stable order, 2-space indent, trailing newline.
+    /// Whether `text` is this project's canonical form (what
+    /// [`Project::to_json`] writes): loading and saving it changes
+    /// nothing.
+    pub fn is_canonical(text: &str, file: &str) -> Result<bool, ProjectError> {
+        Ok(Self::from_json(text, file)?.to_json() == text)
+    }
+
+    /// The file content in canonical form ([`crate::canonical`]): the
+    /// file's key order, 2-space indent, trailing newline.
     pub fn to_json(&self) -> String {
-        let mut s = serde_json::to_string_pretty(self).unwrap_or_default();
-        s.push('\n');
-        s
+        match serde_json::to_value(self) {
+            Ok(v) => crate::canonical::write(&v, &self.layout),
+            Err(_) => String::new(),
+        }
     }
 
     /// Save atomically (temp file + rename).
@@ -283,5 +322,115 @@ mod tests {
             .map(|t| t.name.as_str())
             .collect();
         assert_eq!(order, ["b", "d", "a", "c"]);
+    }
+}
+
+#[cfg(test)]
+mod canonical_tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_projects_are_in_canonical_form() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../projects");
+        let mut n = 0;
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let path = e.unwrap().path();
+            if !path.to_string_lossy().ends_with(".hfsm.json") {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            let file = path.display().to_string();
+            let again = Project::from_json(&text, &file).unwrap().to_json();
+            assert!(
+                again == text,
+                "{file} is not canonical: run `studio fmt {file}`"
+            );
+            n += 1;
+        }
+        assert!(n >= 3);
+    }
+
+    #[test]
+    fn positions_are_written_as_whole_numbers_when_they_are() {
+        let mut p = Project::new("x");
+        p.machines[0].states[0].pos = Some([340.0, -0.5]);
+        let text = p.to_json();
+        assert!(text.contains("340,") && text.contains("-0.5"), "{text}");
+        assert!(Project::is_canonical(&text, "x").unwrap());
+        let loaded = Project::from_json(&text, "x").unwrap();
+        assert_eq!(loaded.machines[0].states[0].pos, Some([340.0, -0.5]));
+        // The same content with a fraction written out is not canonical.
+        let other = text.replace("340,", "340.0,");
+        assert!(!Project::is_canonical(&other, "x").unwrap());
+    }
+}
+
+#[cfg(test)]
+mod layout_tests {
+    use super::*;
+
+    const ODD: &str = r#"{
+  "name": "odd",
+  "format": "hfsm-project/1",
+  "x-team": {
+    "owner": "b-team",
+    "tags": [
+      "kick",
+      "2026"
+    ]
+  },
+  "root": "Main",
+  "machines": [
+    {
+      "initial": "B",
+      "name": "Main",
+      "transitions": [],
+      "states": [
+        {
+          "pos": [
+            1.5,
+            2
+          ],
+          "name": "A",
+          "note": "keep me here",
+          "code": "chaos.setBehavior(\"stand\")"
+        },
+        {
+          "name": "B",
+          "code": "chaos.setBehavior(\"lookball\")"
+        }
+      ]
+    }
+  ]
+}
+"#;
+
+    #[test]
+    fn unknown_fields_and_the_file_s_order_survive_a_load_and_a_save() {
+        let p = Project::from_json(ODD, "odd.json").unwrap();
+        assert_eq!(p.to_json(), ODD);
+        assert!(Project::is_canonical(ODD, "odd.json").unwrap());
+        // An edit keeps everything else where it was; a new state takes
+        // the format's order; a moved state keeps its own order.
+        let mut q = p.clone();
+        q.machines[0].states.swap(0, 1);
+        q.machines[0].states[1].code = Some("chaos.setBehavior(\"go2ball\")".into());
+        q.machines[0].states.push(State {
+            name: "C".into(),
+            code: Some("chaos.setBehavior(\"stand\")".into()),
+            machine: None,
+            pos: Some([3.0, 4.0]),
+            extra: Map::new(),
+        });
+        let text = q.to_json();
+        let a = text.find("\"pos\": [\n            1.5").unwrap();
+        let note = text.find("\"note\": \"keep me here\"").unwrap();
+        assert!(a < note, "{text}");
+        let c = text.find("\"name\": \"C\"").unwrap();
+        let c_code = text[c..].find("\"code\"").unwrap();
+        let c_pos = text[c..].find("\"pos\"").unwrap();
+        assert!(c_code < c_pos, "{text}");
+        assert!(text.find("\"x-team\"").unwrap() < text.find("\"root\"").unwrap());
+        assert_eq!(Project::from_json(&text, "odd.json").unwrap(), q);
     }
 }

@@ -165,6 +165,108 @@ pub fn behavior_calls(code: &str) -> Vec<(String, u32, u32)> {
     out
 }
 
+/// The words of Lua code outside comments and strings: (word, line,
+/// column), lines and columns from 1.
+pub fn code_words(code: &str) -> Vec<(String, u32, u32)> {
+    let bytes = code.as_bytes();
+    let (mut i, mut line, mut line_start) = (0usize, 1u32, 0usize);
+    let mut out = Vec::new();
+    // The end of a long bracket `[==[` opened at `i`, if one is.
+    let long_end = |i: usize| -> Option<(usize, String)> {
+        let rest = &code[i..];
+        let eqs = rest
+            .strip_prefix('[')?
+            .chars()
+            .take_while(|c| *c == '=')
+            .count();
+        rest[1 + eqs..]
+            .starts_with('[')
+            .then(|| (i + eqs + 2, format!("]{}]", "=".repeat(eqs))))
+    };
+    while i < bytes.len() {
+        let c = bytes[i];
+        match c {
+            b'\n' => {
+                line += 1;
+                i += 1;
+                line_start = i;
+            }
+            b'-' if code[i..].starts_with("--") => {
+                let after = i + 2;
+                if let Some((body, close)) = long_end(after) {
+                    let end = code[body..]
+                        .find(&close)
+                        .map_or(bytes.len(), |k| body + k + close.len());
+                    for (k, b) in bytes[i..end].iter().enumerate() {
+                        if *b == b'\n' {
+                            line += 1;
+                            line_start = i + k + 1;
+                        }
+                    }
+                    i = end;
+                } else {
+                    i = code[i..].find('\n').map_or(bytes.len(), |k| i + k);
+                }
+            }
+            b'[' if long_end(i).is_some() => {
+                let (body, close) = long_end(i).unwrap_or((i + 1, "]]".into()));
+                let end = code[body..]
+                    .find(&close)
+                    .map_or(bytes.len(), |k| body + k + close.len());
+                for (k, b) in bytes[i..end].iter().enumerate() {
+                    if *b == b'\n' {
+                        line += 1;
+                        line_start = i + k + 1;
+                    }
+                }
+                i = end;
+            }
+            b'"' | b'\'' => {
+                i += 1;
+                while i < bytes.len() && bytes[i] != c && bytes[i] != b'\n' {
+                    i += if bytes[i] == b'\\' { 2 } else { 1 };
+                }
+                i += 1;
+            }
+            c if c.is_ascii_alphabetic() || c == b'_' => {
+                let start = i;
+                while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_') {
+                    i += 1;
+                }
+                let col = code[line_start..start].chars().count() as u32 + 1;
+                out.push((code[start..i].to_owned(), line, col));
+            }
+            _ => i += 1,
+        }
+    }
+    out
+}
+
+/// Set-point functions: at the high level the behavior the state selects
+/// sets the set-points, so these are overridden.
+const SETPOINT_FUNCTIONS: [&str; 3] = ["setVlin", "setVlat", "setVrot"];
+
+/// Warnings about what code at the high level does not do.
+fn check_high_level(out: &mut Out, loc: &Location, code: &str, transition: bool) {
+    let words = code_words(code);
+    for (w, line, col) in &words {
+        if SETPOINT_FUNCTIONS.contains(&w.as_str()) {
+            out.warning(
+                loc.clone().at(*line, *col),
+                format!(
+                    "{w} has no effect in HFSM code: the behavior the state selects sets the set-points (the HBM runs after the HFSM); call it in a behavior"
+                ),
+            );
+        }
+    }
+    if transition && !words.iter().any(|(w, _, _)| w == "return") {
+        out.warning(
+            loc.clone(),
+            "this guard never returns a value, so it never fires (a transition fires only when its code returns exactly true); write `return <condition>`".into(),
+        );
+    }
+}
+
 fn check_code(
     out: &mut Out,
     lua: &mlua::Lua,
@@ -324,6 +426,7 @@ fn check_machine(
         }
         if let Some(code) = &s.code {
             check_code(out, lua, &loc, code, "state code", ctx);
+            check_high_level(out, &loc, code, false);
         }
     }
     for t in &m.transitions {
@@ -350,6 +453,7 @@ fn check_machine(
             out.error(loc.clone(), "the transition has no code; write a condition, e.g. return chaos.lps_getLpo(BALL).rho < 600".into());
         } else {
             check_code(out, lua, &loc, &t.code, "transition code", ctx);
+            check_high_level(out, &loc, &t.code, true);
         }
     }
     check_flow(out, m, is_root);

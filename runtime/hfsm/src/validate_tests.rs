@@ -276,3 +276,47 @@ fn a_containment_cycle_5000_long_is_reported_once_with_its_whole_chain() {
         .count();
     assert_eq!(n, 2, "{f:?}");
 }
+
+#[test]
+fn set_points_in_hfsm_code_are_a_warning_at_their_line_but_not_in_comments_or_strings() {
+    let f = findings(|v| {
+        v["machines"][0]["states"][0]["code"] = json!(
+            "-- chaos.setVlin(100) in a comment is fine\nlocal s = 'setVrot(1)'\nchaos.setBehavior(\"go2ball\")\n  chaos.setVlin(200)"
+        );
+    });
+    let w = only(&f, Severity::Warning, "setVlin has no effect");
+    assert_eq!(
+        (w.location.line, w.location.column),
+        (Some(4), Some(9)),
+        "{w:?}"
+    );
+    assert!(!f.iter().any(|x| x.message.contains("setVrot")), "{f:#?}");
+    assert!(w.message.contains("call it in a behavior"));
+    // In a guard too; setKick is honoured at the high level.
+    let f = findings(|v| {
+        v["machines"][0]["transitions"][0]["code"] =
+            json!("chaos.setKick(KICK_FORWARD) chaos.setVlat(5)\nreturn true");
+    });
+    only(&f, Severity::Warning, "setVlat has no effect");
+    assert!(!f.iter().any(|x| x.message.contains("setKick")), "{f:#?}");
+}
+
+#[test]
+fn a_guard_without_return_never_fires_and_says_so() {
+    let f = findings(|v| {
+        v["machines"][0]["transitions"][0]["code"] = json!(
+            "chaos.lps_getLpo(BALL).rho < 600 -- return is only in this comment\n--[[ return ]] local x = [[return]]"
+        );
+    });
+    let w = only(&f, Severity::Warning, "never returns a value");
+    assert!(w.message.contains("exactly true"), "{w:?}");
+    // A return inside a nested block counts.
+    let f = findings(|v| {
+        v["machines"][0]["transitions"][0]["code"] =
+            json!("if chaos.lps_getLpo(BALL).rho < 600 then\n  return true\nend");
+    });
+    assert!(
+        !f.iter().any(|x| x.message.contains("never returns")),
+        "{f:#?}"
+    );
+}
