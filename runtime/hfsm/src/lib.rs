@@ -12,6 +12,7 @@
 pub mod canonical;
 pub mod codegen;
 pub mod diff;
+pub mod edit;
 pub mod explain;
 pub mod locate;
 pub mod model;
