@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 
 use egui::{Key, Modifiers};
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT as _, Queryable};
 use runtime::hfsm::Project;
 use studio::app::{Persisted, StartOptions, StudioApp};
 
@@ -305,4 +305,49 @@ fn pushing_from_the_editor_runs_the_new_hfsm_on_the_embedded_robot() {
         .unwrap_or_default();
     assert!(last.starts_with("not pushed: 1 error(s) remain"), "{last}");
     let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn the_last_project_is_remembered_by_its_absolute_path() {
+    // The tests run in the studio crate's folder: a path relative to it.
+    let relative = std::path::PathBuf::from("../projects/attacker.hfsm.json");
+    assert!(relative.is_file());
+    let ws = std::env::temp_dir().join(format!("studio-ui-abs-{}", std::process::id()));
+    std::fs::create_dir_all(&ws).unwrap();
+    let opts = StartOptions {
+        project: Some(relative.clone()),
+        embedded_robot: false,
+        ..StartOptions::new(&ws)
+    };
+    let mut h = harness(opts);
+    h.run();
+    let remembered = h.state().persisted.last_project.clone().unwrap();
+    assert!(remembered.is_absolute(), "{}", remembered.display());
+    assert!(remembered.ends_with("projects/attacker.hfsm.json"));
+    assert!(remembered.is_file());
+    let _ = std::fs::remove_dir_all(ws);
+}
+
+#[test]
+fn a_problem_names_its_position_once() {
+    let ws = workspace("problem-position");
+    let project = ws.join("projects/attacker.hfsm.json");
+    let text = std::fs::read_to_string(&project).unwrap();
+    // A syntax error on line 2 of FaceBall's code.
+    std::fs::write(
+        &project,
+        text.replace(
+            "-- Face the ball; when it stays lost, go and look for it.\\n",
+            "-- Face the ball; when it stays lost, go and look for it.\\nif then\\n",
+        ),
+    )
+    .unwrap();
+    let mut h = harness(options(&ws, &project, false));
+    h.run();
+    let node = h
+        .query_by_label_contains("error: state Attacker/FaceBall line 2:")
+        .expect("the syntax error in the Problems list");
+    let label = node.accesskit_node().label().unwrap_or_default();
+    assert_eq!(label.matches(" line ").count(), 1, "{label}");
+    let _ = std::fs::remove_dir_all(ws);
 }

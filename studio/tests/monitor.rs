@@ -128,6 +128,11 @@ fn a_behavior_with_a_syntax_error_is_refused_and_run_alone_switches_the_robot() 
     h.state_mut().behaviors.current_mut().unwrap().text = broken;
     h.state_mut().behaviors.current_mut().unwrap().recheck();
     h.run();
+    // The unsaved tab is marked with a character every font has.
+    assert!(
+        h.query_by_label("* lookball.lua").is_some(),
+        "the dirty tab's label"
+    );
     let at = format!("line {broken_line}:");
     assert!(
         h.query_by_label_contains(&at).is_some(),

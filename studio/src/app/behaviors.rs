@@ -317,7 +317,7 @@ fn completion_list(ui: &mut egui::Ui, ed: &mut BehaviorEditor) {
 fn tabs(ui: &mut egui::Ui, ed: &mut BehaviorEditor, out: &mut Vec<BehaviorAction>) {
     ui.horizontal_wrapped(|ui| {
         for (i, t) in ed.tabs.iter().enumerate() {
-            let title = format!("{}{}.lua", if t.dirty() { "● " } else { "" }, t.name);
+            let title = format!("{}{}.lua", if t.dirty() { "* " } else { "" }, t.name);
             let r = ui.selectable_label(i == ed.active, title);
             if r.clicked() {
                 ed.active = i;

@@ -618,6 +618,11 @@ impl Document {
     /// Save to `path` (atomically) and remember it as the file.
     pub fn save_as(&mut self, path: &Path) -> std::io::Result<()> {
         self.project.save(path)?;
+        // Saved under another name, the old file's autosave holds nothing
+        // the new file lacks: it must not be offered back on the old one.
+        if let Some(old) = self.path.as_deref().filter(|o| *o != path) {
+            let _ = std::fs::remove_file(autosave_path(old));
+        }
         self.path = Some(path.to_path_buf());
         self.saved = self.project.clone();
         // The autosave held edits that are now saved. The project is
@@ -651,6 +656,37 @@ mod tests {
 
     fn doc() -> Document {
         Document::new(Project::new("t"), None)
+    }
+
+    #[test]
+    fn save_as_takes_the_old_file_s_autosave_away_with_it() {
+        let dir = std::env::temp_dir().join(format!("tc-doc-saveas-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let old = dir.join("old.hfsm.json");
+        let new = dir.join("new.hfsm.json");
+        let mut d = Document::new(Project::new("t"), None);
+        d.save_as(&old).unwrap();
+        d.apply(StudioCommand::AddState {
+            machine: "Main".into(),
+            name: "B".into(),
+            pos: [1.0, 2.0],
+            meta: None,
+        })
+        .unwrap();
+        d.autosave().unwrap();
+        assert!(autosave_path(&old).is_file());
+        d.save_as(&new).unwrap();
+        assert!(
+            !autosave_path(&old).exists(),
+            "the old autosave would be offered back"
+        );
+        assert!(!autosave_path(&new).exists());
+        assert!(
+            Project::load(&new).unwrap().machines[0]
+                .state("B")
+                .is_some()
+        );
+        let _ = std::fs::remove_dir_all(dir);
     }
 
     #[test]

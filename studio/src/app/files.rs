@@ -279,7 +279,9 @@ impl StudioApp {
     pub(super) fn save_as(&mut self, p: &Path) {
         if self.save_to(p) {
             self.dialog = None;
-            self.persisted.last_project = Some(p.to_path_buf());
+            // Remembered absolute: the next start may be in another folder.
+            self.persisted.last_project =
+                Some(std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()));
             self.catalog = catalog::Catalog::new(behaviors_dir(&self.options, Some(p)));
         }
     }

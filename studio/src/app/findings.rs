@@ -87,12 +87,9 @@ pub fn panel(
                     ui.label("No problems: the project can be generated and pushed.");
                 }
                 for f in findings {
-                    let at = match (f.location.line, f.location.column) {
-                        (Some(l), Some(c)) => format!(" line {l}:{c}"),
-                        _ => String::new(),
-                    };
+                    // `describe` names the line:column inside the code.
                     let text = egui::RichText::new(format!(
-                        "{}: {}{at}: {}",
+                        "{}: {}: {}",
                         f.severity.name(),
                         f.location.describe(),
                         f.message

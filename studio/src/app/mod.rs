@@ -404,7 +404,9 @@ impl StudioApp {
         }
         self.selection = Selection::None;
         if let Some(p) = self.doc.path() {
-            self.persisted.last_project = Some(p.to_path_buf());
+            // Remembered absolute: the next start may be in another folder.
+            self.persisted.last_project =
+                Some(std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()));
         }
     }
 
