@@ -351,3 +351,22 @@ fn a_problem_names_its_position_once() {
     assert_eq!(label.matches(" line ").count(), 1, "{label}");
     let _ = std::fs::remove_dir_all(ws);
 }
+
+#[test]
+fn the_behaviors_view_lists_and_opens_the_terms_file() {
+    let ws = workspace("terms-file");
+    let project = ws.join("projects/attacker.hfsm.json");
+    let mut h = harness(options(&ws, &project, false));
+    h.run();
+    h.get_by_label("Behaviors").click();
+    h.run();
+    h.get_by_label("fuzzy_terms.lua").click();
+    h.run();
+    let tab = h.state().behaviors.current().unwrap();
+    assert_eq!(tab.name, "fuzzy_terms");
+    assert_eq!(
+        tab.text,
+        std::fs::read_to_string(ws.join("behaviors/fuzzy_terms.lua")).unwrap()
+    );
+    let _ = std::fs::remove_dir_all(ws);
+}

@@ -218,10 +218,17 @@ fn state_line(ui: &mut egui::Ui, what: &str, s: &PushState) {
     }
 }
 
+/// The files the Behaviors view lists: the behaviors, and the terms file
+/// when the directory has one.
+pub struct Files<'a> {
+    pub behaviors: &'a [(String, String)],
+    pub terms: bool,
+}
+
 pub fn show(
     ui: &mut egui::Ui,
     ed: &mut BehaviorEditor,
-    files: &[(String, String)],
+    files: &Files<'_>,
     robot: &RobotSide<'_>,
     out: &mut Vec<BehaviorAction>,
 ) {
@@ -243,7 +250,7 @@ pub fn show(
 fn file_list(
     ui: &mut egui::Ui,
     ed: &BehaviorEditor,
-    files: &[(String, String)],
+    files: &Files<'_>,
     out: &mut Vec<BehaviorAction>,
 ) {
     egui::Panel::left("behavior-files")
@@ -254,7 +261,25 @@ fn file_list(
             egui::ScrollArea::vertical()
                 .id_salt("behavior-file-list")
                 .show(ui, |ui| {
-                    for (name, doc) in files {
+                    if files.terms {
+                        // The terms of GO, STRAFE and TURN the rules fire.
+                        let name = runtime::lua::TERMS_FILE_NAME;
+                        let open = ed.current().is_some_and(|t| t.name == name);
+                        if ui
+                            .selectable_label(
+                                open,
+                                RichText::new(format!("{name}.lua")).monospace(),
+                            )
+                            .on_hover_text(
+                                "the output terms of GO, STRAFE and TURN that the fuzzy rules fire",
+                            )
+                            .clicked()
+                        {
+                            out.push(BehaviorAction::Open(name.to_owned()));
+                        }
+                        ui.separator();
+                    }
+                    for (name, doc) in files.behaviors {
                         let open = ed.current().is_some_and(|t| t.name == *name);
                         if ui
                             .selectable_label(

@@ -88,13 +88,15 @@ impl StudioApp {
             debug: &self.editor.code_debug,
         };
         let mut out = Vec::new();
-        behaviors::show(
-            ui,
-            &mut self.behaviors,
-            self.catalog.files(),
-            &side,
-            &mut out,
-        );
+        let files = behaviors::Files {
+            behaviors: self.catalog.files(),
+            terms: self
+                .catalog
+                .dir()
+                .join(format!("{}.lua", runtime::lua::TERMS_FILE_NAME))
+                .is_file(),
+        };
+        behaviors::show(ui, &mut self.behaviors, &files, &side, &mut out);
         drop(side);
         actions.extend(out.into_iter().map(Action::Behavior));
     }

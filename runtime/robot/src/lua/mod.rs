@@ -28,3 +28,5 @@ pub use error::{ScriptError, ScriptErrorKind};
 pub use host::{HostError, LuaHost};
 pub use limits::LuaLimits;
 pub use scripts::{LoadStrategy, ScriptEvent, ScriptStore};
+/// The terms file's script name (`fuzzy_terms.lua` in a behaviors folder).
+pub use tc_fuzzy::terms::TERMS_FILE as TERMS_FILE_NAME;
