@@ -222,11 +222,13 @@ impl Recording {
         self.frames_at(robot, t_ms, FRAME_BOUNDS).last()
     }
 
-    /// Every mark's time and kind, bookmarks among them, in time order.
-    fn all_marks(&self) -> impl Iterator<Item = (u64, Mark)> + '_ {
+    /// Every mark's time and kind of `robot` (all robots: None),
+    /// bookmarks among them, in time order.
+    fn all_marks(&self, robot: Option<u32>) -> impl Iterator<Item = (u64, Mark)> + '_ {
         let mut all: Vec<(u64, Mark)> = self
             .marks
             .iter()
+            .filter(|(_, who, _)| robot.is_none_or(|r| r == *who || *who == u32::MAX))
             .map(|(t, _, k)| (*t, *k))
             .chain(self.bookmarks.iter().map(|b| (b.t_ms, Mark::Bookmark)))
             .collect();
@@ -236,14 +238,29 @@ impl Recording {
 
     /// The first mark after `t_ms` (of `kind`, or of any kind).
     pub fn next_mark(&self, t_ms: u64, kind: Option<Mark>) -> Option<u64> {
-        self.all_marks()
+        self.next_mark_of(t_ms, kind, None)
+    }
+
+    /// The first mark of `robot` (None: any robot) after `t_ms`.
+    pub fn next_mark_of(&self, t_ms: u64, kind: Option<Mark>, robot: Option<u32>) -> Option<u64> {
+        self.all_marks(robot)
             .find(|(at, k)| *at > t_ms && kind.is_none_or(|want| want == *k))
             .map(|m| m.0)
     }
 
     /// The last mark before `t_ms` (of `kind`, or of any kind).
     pub fn previous_mark(&self, t_ms: u64, kind: Option<Mark>) -> Option<u64> {
-        self.all_marks()
+        self.previous_mark_of(t_ms, kind, None)
+    }
+
+    /// The last mark of `robot` (None: any robot) before `t_ms`.
+    pub fn previous_mark_of(
+        &self,
+        t_ms: u64,
+        kind: Option<Mark>,
+        robot: Option<u32>,
+    ) -> Option<u64> {
+        self.all_marks(robot)
             .filter(|(at, k)| *at < t_ms && kind.is_none_or(|want| want == *k))
             .last()
             .map(|m| m.0)
@@ -362,6 +379,32 @@ mod tests {
             ..TelemetryFrame::default()
         };
         TelemetryView::from(&f)
+    }
+
+    #[test]
+    fn the_next_mark_of_a_robot_is_its_own() {
+        let dir = std::env::temp_dir().join(format!("replay-own-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("r.mcap");
+        let mut rec = Recorder::create(&path).unwrap();
+        // Robot 1 changes state once (at cycle 50); robot 2 every cycle.
+        for c in 0..100u64 {
+            let one = if c < 50 { "A/FaceBall" } else { "A/GoToBall" };
+            let two = if c % 2 == 0 { "A/X" } else { "A/Y" };
+            rec.telemetry("127.0.0.1:7700", &view(1, c, one), 1_000_000 + c * 100)
+                .unwrap();
+            rec.telemetry("127.0.0.1:7700", &view(2, c, two), 1_000_000 + c * 100)
+                .unwrap();
+        }
+        rec.finish().unwrap();
+        let r = Recording::open(&path).unwrap();
+        let t = Some(Mark::Transition);
+        assert_eq!(r.next_mark_of(1_000_000, t, Some(1)), Some(1_005_000));
+        assert_eq!(r.next_mark_of(1_005_000, t, Some(1)), None);
+        assert_eq!(r.previous_mark_of(1_009_900, t, Some(1)), Some(1_005_000));
+        // Any robot's: the next cycle.
+        assert_eq!(r.next_mark(1_000_000, t), Some(1_000_100));
+        let _ = std::fs::remove_dir_all(dir);
     }
 
     #[test]

@@ -49,6 +49,7 @@ impl StudioApp {
             ReplayAction::Fork => return self.fork_here(),
             _ => {}
         }
+        let robot = self.replay_robot;
         let Some(r) = self.replay.as_mut() else {
             return;
         };
@@ -59,17 +60,20 @@ impl StudioApp {
             ReplayAction::Robot(id) => self.replay_robot = Some(id),
             ReplayAction::Next(mark) | ReplayAction::Previous(mark) => {
                 let next = matches!(a, ReplayAction::Next(_));
+                // The replayed robot's marks (another robot's transition
+                // is not where this one changed state).
                 let found = if next {
-                    r.rec.next_mark(r.cursor_ms, mark)
+                    r.rec.next_mark_of(r.cursor_ms, mark, robot)
                 } else {
-                    r.rec.previous_mark(r.cursor_ms, mark)
+                    r.rec.previous_mark_of(r.cursor_ms, mark, robot)
                 };
                 match found {
                     Some(t) => r.seek(t),
                     None => {
                         let what = mark.map_or("mark", Mark::name);
                         let when = if next { "after" } else { "before" };
-                        self.say(Level::Info, format!("no {what} {when} this moment"));
+                        let whose = robot.map_or_else(String::new, |r| format!(" of robot {r}"));
+                        self.say(Level::Info, format!("no {what}{whose} {when} this moment"));
                     }
                 }
             }
