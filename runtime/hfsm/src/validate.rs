@@ -500,6 +500,22 @@ fn check_flow(out: &mut Out, m: &Machine, is_root: bool) {
             );
         }
     }
+    // Equal priorities leaving one state: file order decides, silently.
+    let mut sources: Vec<&str> = leaving.keys().copied().collect();
+    sources.sort_unstable();
+    for from in sources {
+        for w in leaving[from].windows(2) {
+            if w[0].priority == w[1].priority {
+                out.warning(
+                    Location::transition(name, &w[1].name),
+                    format!(
+                        "{} and {} leave {from} with the same priority {}: {} is checked first because it comes first in the file; give them distinct priorities",
+                        w[0].name, w[1].name, w[1].priority, w[0].name
+                    ),
+                );
+            }
+        }
+    }
     // Shadowed transitions: same source, identical code, checked earlier.
     let mut by_key: HashMap<(&str, String), &str> = HashMap::new();
     let mut seen_states = BTreeSet::new();

@@ -320,3 +320,16 @@ fn a_guard_without_return_never_fires_and_says_so() {
         "{f:#?}"
     );
 }
+
+#[test]
+fn equal_priorities_leaving_a_state_are_a_warning_that_names_the_order() {
+    let f = findings(|v| {
+        v["machines"][0]["transitions"]
+            .as_array_mut()
+            .unwrap()
+            .push(json!({ "name": "AB2", "from": "A", "to": "B", "priority": 1, "code": "return false" }));
+    });
+    let w = only(&f, Severity::Warning, "same priority");
+    assert!(w.message.contains("AB is checked first"), "{w:?}");
+    assert_eq!(w.location.transition.as_deref(), Some("AB2"));
+}
