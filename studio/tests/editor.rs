@@ -370,3 +370,50 @@ fn the_behaviors_view_lists_and_opens_the_terms_file() {
     );
     let _ = std::fs::remove_dir_all(ws);
 }
+
+#[test]
+fn opening_another_project_shows_its_problems_at_once() {
+    use studio::app::Action;
+    let ws = workspace("open-findings");
+    let clean = ws.join("projects/attacker.hfsm.json");
+    let broken = ws.join("projects/broken.hfsm.json");
+    let text = std::fs::read_to_string(&clean).unwrap();
+    std::fs::write(
+        &broken,
+        text.replace("\"initial\": \"FaceBall\"", "\"initial\": \"Nowhere\""),
+    )
+    .unwrap();
+    let mut h = harness(options(&ws, &clean, false));
+    h.run();
+    assert!(h.query_by_label_contains("Problems: 0 error(s)").is_some());
+    h.state_mut().queue(Action::OpenPath(broken));
+    h.run();
+    assert!(
+        h.query_by_label_contains("Problems: 1 error(s)").is_some(),
+        "the opened project's error is listed before any edit"
+    );
+    assert!(h.query_all_by_label_contains("Nowhere").next().is_some());
+    let _ = std::fs::remove_dir_all(ws);
+}
+
+#[test]
+fn opening_a_project_with_the_same_root_name_leaves_no_ghost_nodes() {
+    use studio::app::Action;
+    let ws = workspace("open-ghosts");
+    let first = ws.join("projects/attacker.hfsm.json");
+    let second = ws.join("projects/other.hfsm.json");
+    let text = std::fs::read_to_string(&first).unwrap();
+    // The same root machine name, another state in it.
+    std::fs::write(&second, text.replace("GoToBall", "ChaseBall")).unwrap();
+    let mut h = harness(options(&ws, &first, false));
+    h.run();
+    assert!(h.query_all_by_label_contains("GoToBall").next().is_some());
+    h.state_mut().queue(Action::OpenPath(second));
+    h.run();
+    assert!(
+        h.query_all_by_label_contains("GoToBall").next().is_none(),
+        "a node of the first project is still drawn"
+    );
+    assert!(h.query_all_by_label_contains("ChaseBall").next().is_some());
+    let _ = std::fs::remove_dir_all(ws);
+}

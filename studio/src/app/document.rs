@@ -514,6 +514,14 @@ pub struct Document {
     version: u64,
 }
 
+/// Versions are unique across documents: a project opened in place of
+/// another never shares a version with it (a cache keyed on the version
+/// would keep the other's findings or graph).
+fn next_version() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
 impl Document {
     pub fn new(project: Project, path: Option<PathBuf>) -> Self {
         Self {
@@ -522,7 +530,7 @@ impl Document {
             path,
             undo: Vec::new(),
             redo: Vec::new(),
-            version: 1,
+            version: next_version(),
         }
     }
 
@@ -550,7 +558,7 @@ impl Document {
         self.project = project;
         self.undo.clear();
         self.redo.clear();
-        self.version += 1;
+        self.version = next_version();
     }
 
     pub fn dirty(&self) -> bool {
@@ -579,7 +587,7 @@ impl Document {
             }
         }
         self.redo.clear();
-        self.version += 1;
+        self.version = next_version();
         Ok(())
     }
 
@@ -603,7 +611,7 @@ impl Document {
         if let Some((before, cmd)) = self.undo.pop() {
             let now = std::mem::replace(&mut self.project, before);
             self.redo.push((now, cmd));
-            self.version += 1;
+            self.version = next_version();
         }
     }
 
@@ -611,7 +619,7 @@ impl Document {
         if let Some((after, cmd)) = self.redo.pop() {
             let now = std::mem::replace(&mut self.project, after);
             self.undo.push((now, cmd));
-            self.version += 1;
+            self.version = next_version();
         }
     }
 
