@@ -417,3 +417,19 @@ fn opening_a_project_with_the_same_root_name_leaves_no_ghost_nodes() {
     assert!(h.query_all_by_label_contains("ChaseBall").next().is_some());
     let _ = std::fs::remove_dir_all(ws);
 }
+
+#[test]
+fn with_nothing_selected_the_inspector_shows_the_project() {
+    let ws = workspace("summary");
+    let project = ws.join("projects/attacker.hfsm.json");
+    let mut h = harness(options(&ws, &project, false));
+    h.run();
+    h.state_mut().selection = studio::app::Selection::None;
+    h.run();
+    assert!(
+        h.query_by_label("2 machine(s), 6 state(s), 9 transition(s); root Attacker")
+            .is_some()
+    );
+    assert!(h.query_by_label("0 error(s), 0 warning(s)").is_some());
+    let _ = std::fs::remove_dir_all(ws);
+}

@@ -30,6 +30,42 @@ pub struct EditorState {
     pub code_debug: super::code_debug::CodeDebug,
 }
 
+/// With nothing selected: what the project holds.
+fn project_summary(ui: &mut egui::Ui, p: &runtime::hfsm::Project, findings: &[Finding]) {
+    ui.heading(format!("Project {}", p.name));
+    let states: usize = p.machines.iter().map(|m| m.states.len()).sum();
+    let transitions: usize = p.machines.iter().map(|m| m.transitions.len()).sum();
+    ui.label(format!(
+        "{} machine(s), {states} state(s), {transitions} transition(s); root {}",
+        p.machines.len(),
+        p.root
+    ));
+    let errors = findings
+        .iter()
+        .filter(|f| f.severity == runtime::hfsm::Severity::Error)
+        .count();
+    ui.label(format!(
+        "{errors} error(s), {} warning(s)",
+        findings.len() - errors
+    ));
+    egui::Grid::new("project-machines")
+        .num_columns(3)
+        .striped(true)
+        .show(ui, |ui| {
+            ui.strong("machine");
+            ui.strong("states");
+            ui.strong("initial");
+            ui.end_row();
+            for m in &p.machines {
+                ui.label(&m.name);
+                ui.label(m.states.len().to_string());
+                ui.label(&m.initial);
+                ui.end_row();
+            }
+        });
+    ui.weak("Select a machine, state or transition in the tree or the graph to edit it.");
+}
+
 pub fn show(
     ui: &mut egui::Ui,
     doc: &Document,
@@ -48,10 +84,7 @@ pub fn show(
         .id_salt("inspector")
         .auto_shrink([false, false])
         .show(ui, |ui| match selection {
-            Selection::None => {
-                ui.heading("Nothing selected");
-                ui.label("Select a machine, state or transition in the tree or the graph.");
-            }
+            Selection::None => project_summary(ui, p, findings),
             Selection::Machine(m) => {
                 if let Some(m) = p.machine(m) {
                     machine_props(ui, p, m, selection, editor, actions);
