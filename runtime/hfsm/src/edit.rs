@@ -83,6 +83,19 @@ pub fn free_name(name: &str, taken: &BTreeSet<String>) -> String {
         .unwrap_or_else(|| name.to_owned())
 }
 
+/// A free name for `name` (`what` it names), now taken; a rename is
+/// reported.
+fn claim(name: &str, taken: &mut BTreeSet<String>, what: &str, report: &mut EditReport) -> String {
+    let given = free_name(name, taken);
+    if given != name {
+        report
+            .renamed
+            .push((name.to_owned(), given.clone(), what.to_owned()));
+    }
+    taken.insert(given.clone());
+    given
+}
+
 /// The machines `names` use, directly or through others, in project order.
 fn used_machines(p: &Project, roots: impl IntoIterator<Item = String>) -> Vec<Machine> {
     let mut want: BTreeSet<String> = BTreeSet::new();
@@ -188,13 +201,7 @@ pub fn paste(
                 machine_names.insert(m.name.clone(), m.name.clone());
             }
             _ => {
-                let name = free_name(&m.name, &taken);
-                if name != m.name {
-                    report
-                        .renamed
-                        .push((m.name.clone(), name.clone(), "machine".into()));
-                }
-                taken.insert(name.clone());
+                let name = claim(&m.name, &mut taken, "machine", &mut report);
                 machine_names.insert(m.name.clone(), name);
             }
         }
@@ -220,13 +227,7 @@ pub fn paste(
     let mut taken: BTreeSet<String> = target.states.iter().map(|s| s.name.clone()).collect();
     let mut pasted = Vec::new();
     for s in &fragment.states {
-        let name = free_name(&s.name, &taken);
-        if name != s.name {
-            report
-                .renamed
-                .push((s.name.clone(), name.clone(), "state".into()));
-        }
-        taken.insert(name.clone());
+        let name = claim(&s.name, &mut taken, "state", &mut report);
         state_names.insert(s.name.clone(), name.clone());
         let mut copy = s.clone();
         copy.name.clone_from(&name);
@@ -245,13 +246,7 @@ pub fn paste(
             report.dropped.push(t.name.clone());
             continue;
         };
-        let name = free_name(&t.name, &taken);
-        if name != t.name {
-            report
-                .renamed
-                .push((t.name.clone(), name.clone(), "transition".into()));
-        }
-        taken.insert(name.clone());
+        let name = claim(&t.name, &mut taken, "transition", &mut report);
         let mut copy = t.clone();
         copy.name = name;
         copy.from.clone_from(from);
@@ -437,13 +432,7 @@ pub fn inline(p: &mut Project, machine_name: &str, meta: &str) -> Result<EditRep
     let mut names: BTreeMap<String, String> = BTreeMap::new();
     let mut inlined = Vec::new();
     for s in &sub.states {
-        let name = free_name(&s.name, &taken);
-        if name != s.name {
-            report
-                .renamed
-                .push((s.name.clone(), name.clone(), "state".into()));
-        }
-        taken.insert(name.clone());
+        let name = claim(&s.name, &mut taken, "state", &mut report);
         names.insert(s.name.clone(), name.clone());
         let mut s = s.clone();
         s.name = name;
@@ -500,13 +489,7 @@ pub fn inline(p: &mut Project, machine_name: &str, meta: &str) -> Result<EditRep
     for t in &sub.transitions {
         let mut c = t.clone();
         c.priority = t.priority.saturating_add(shift);
-        c.name = free_name(&t.name, &taken);
-        if c.name != t.name {
-            report
-                .renamed
-                .push((t.name.clone(), c.name.clone(), "transition".into()));
-        }
-        taken.insert(c.name.clone());
+        c.name = claim(&t.name, &mut taken, "transition", &mut report);
         c.from.clone_from(&names[&t.from]);
         c.to.clone_from(&names[&t.to]);
         out.push(c);

@@ -257,6 +257,32 @@ fn change(item: &str, kind: &str, machine: Option<&str>, name: &str) -> Change {
     }
 }
 
+/// The change of an item found in both projects: renamed (with what
+/// else changed), changed, or none.
+fn paired(
+    item: &str,
+    machine: Option<&str>,
+    was: &str,
+    name: &str,
+    renamed: bool,
+    fields: Vec<FieldChange>,
+) -> Option<Change> {
+    if !renamed && fields.is_empty() {
+        return None;
+    }
+    let mut c = change(
+        item,
+        if renamed { "renamed" } else { "changed" },
+        machine,
+        name,
+    );
+    if renamed {
+        c.was = Some(was.to_owned());
+    }
+    c.fields = fields;
+    Some(c)
+}
+
 fn machine_changes(
     a: &Machine,
     b: &Machine,
@@ -298,19 +324,7 @@ fn machine_changes(
                     .and_then(|o| machine_renames.get(o))
                     .is_some_and(|n| Some(n) == f.new.as_ref()))
         });
-        if *renamed || !fields.is_empty() {
-            let mut c = change(
-                "state",
-                if *renamed { "renamed" } else { "changed" },
-                m,
-                &y.name,
-            );
-            if *renamed {
-                c.was = Some(x.name.clone());
-            }
-            c.fields = fields;
-            out.push(c);
-        }
+        out.extend(paired("state", m, &x.name, &y.name, *renamed, fields));
     }
     let same_transition = |x: &Transition, y: &Transition| {
         follow(&x.from) == y.from
@@ -327,19 +341,7 @@ fn machine_changes(
     }
     for (x, y, renamed) in &ts.both {
         let fields = transition_fields(x, y, &renames);
-        if *renamed || !fields.is_empty() {
-            let mut c = change(
-                "transition",
-                if *renamed { "renamed" } else { "changed" },
-                m,
-                &y.name,
-            );
-            if *renamed {
-                c.was = Some(x.name.clone());
-            }
-            c.fields = fields;
-            out.push(c);
-        }
+        out.extend(paired("transition", m, &x.name, &y.name, *renamed, fields));
     }
 }
 
