@@ -433,3 +433,31 @@ fn with_nothing_selected_the_inspector_shows_the_project() {
     assert!(h.query_by_label("0 error(s), 0 warning(s)").is_some());
     let _ = std::fs::remove_dir_all(ws);
 }
+
+#[test]
+fn the_theme_switches_from_the_view_menu_and_is_remembered() {
+    use studio::app::Theme;
+    let ws = workspace("theme");
+    let project = ws.join("projects/attacker.hfsm.json");
+    let mut h = harness(options(&ws, &project, false));
+    h.run();
+    assert!(h.ctx.global_style().visuals.dark_mode);
+    click(&mut h, "View");
+    click(&mut h, "Light theme");
+    assert_eq!(h.state().persisted.theme, Theme::Light);
+    assert!(!h.ctx.global_style().visuals.dark_mode);
+    // Remembered: a window started with the saved state is light at once.
+    let saved = h.state().persisted.clone();
+    let text = serde_json::to_string(&saved).unwrap();
+    let back: studio::app::Persisted = serde_json::from_str(&text).unwrap();
+    let opts = options(&ws, &project, false);
+    let mut again = Harness::builder()
+        .with_size(egui::vec2(1600.0, 1000.0))
+        .build_eframe(move |cc| StudioApp::with_state(&cc.egui_ctx, opts, back));
+    again.run();
+    assert!(!again.ctx.global_style().visuals.dark_mode);
+    click(&mut h, "View");
+    click(&mut h, "Dark theme");
+    assert!(h.ctx.global_style().visuals.dark_mode);
+    let _ = std::fs::remove_dir_all(ws);
+}

@@ -9,6 +9,7 @@ use crate::services::simulation::SimKind;
 /// What the menus need to know beyond the document.
 #[derive(Debug, Clone, Copy)]
 pub struct MenuState {
+    pub theme: super::Theme,
     pub view: View,
     pub recording: bool,
     pub replaying: bool,
@@ -86,6 +87,42 @@ impl UiCommand {
     }
 }
 
+/// The Simulation menu: add robots, a match, pause, restart.
+fn simulation_menu(ui: &mut egui::Ui, state: MenuState, actions: &mut Vec<Action>) {
+    for k in SimKind::ALL {
+        if ui.button(format!("Add a simulated {}", k.name())).clicked() {
+            actions.push(Action::AddSimulated(k));
+            ui.close();
+        }
+    }
+    if ui
+            .button("Start a two-team match (2 v 2)")
+            .on_hover_text("goalkeepers run projects/goalie, field players projects/fieldplayer, in one world refereed through GameController packets")
+            .clicked()
+        {
+            actions.push(Action::StartMatch(2));
+            ui.close();
+        }
+    ui.separator();
+    let enabled = state.simulated > 0;
+    let pause = if state.paused {
+        "Resume simulation"
+    } else {
+        "Pause simulation"
+    };
+    if ui.add_enabled(enabled, egui::Button::new(pause)).clicked() {
+        actions.push(Action::PauseSimulation(!state.paused));
+        ui.close();
+    }
+    if ui
+        .add_enabled(enabled, egui::Button::new("Restart simulation"))
+        .clicked()
+    {
+        actions.push(Action::RestartSimulation);
+        ui.close();
+    }
+}
+
 pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, state: MenuState, actions: &mut Vec<Action>) {
     egui::MenuBar::new().ui(ui, |ui| {
         ui.menu_button("File", |ui| {
@@ -133,40 +170,18 @@ pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, state: MenuState, actions: &m
                 c.button(ui, true, c.label().to_owned(), actions);
             }
         });
-        ui.menu_button("Simulation", |ui| {
-            for k in SimKind::ALL {
-                if ui.button(format!("Add a simulated {}", k.name())).clicked() {
-                    actions.push(Action::AddSimulated(k));
+        ui.menu_button("View", |ui| {
+            for (t, label) in [
+                (super::Theme::Dark, "Dark theme"),
+                (super::Theme::Light, "Light theme"),
+            ] {
+                if ui.radio(state.theme == t, label).clicked() {
+                    actions.push(Action::Theme(t));
                     ui.close();
                 }
             }
-            if ui
-                .button("Start a two-team match (2 v 2)")
-                .on_hover_text("goalkeepers run projects/goalie, field players projects/fieldplayer, in one world refereed through GameController packets")
-                .clicked()
-            {
-                actions.push(Action::StartMatch(2));
-                ui.close();
-            }
-            ui.separator();
-            let enabled = state.simulated > 0;
-            let pause = if state.paused {
-                "Resume simulation"
-            } else {
-                "Pause simulation"
-            };
-            if ui.add_enabled(enabled, egui::Button::new(pause)).clicked() {
-                actions.push(Action::PauseSimulation(!state.paused));
-                ui.close();
-            }
-            if ui
-                .add_enabled(enabled, egui::Button::new("Restart simulation"))
-                .clicked()
-            {
-                actions.push(Action::RestartSimulation);
-                ui.close();
-            }
         });
+        ui.menu_button("Simulation", |ui| simulation_menu(ui, state, actions));
         ui.separator();
         for v in View::ALL {
             if ui.selectable_label(state.view == v, v.label()).clicked() {

@@ -66,6 +66,7 @@ impl StudioApp {
                 self.persisted.robots.retain(|r| *r != label);
             }
             Action::View(v) => self.persisted.view = v,
+            Action::Theme(t) => self.persisted.theme = t,
             Action::Behavior(b) => self.behavior_action(b),
             Action::AddSimulated(kind) => {
                 let r = self.robots.add_simulated(kind);

@@ -96,6 +96,25 @@ pub struct Persisted {
     pub selected_robot: Option<String>,
     /// The view shown.
     pub view: View,
+    /// Light or dark.
+    pub theme: Theme,
+}
+
+/// The window's colours.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Theme {
+    #[default]
+    Dark,
+    Light,
+}
+
+impl Theme {
+    pub fn egui(self) -> egui::Theme {
+        match self {
+            Theme::Dark => egui::Theme::Dark,
+            Theme::Light => egui::Theme::Light,
+        }
+    }
 }
 
 /// The window's three views.
@@ -202,6 +221,8 @@ pub enum Action {
     SelectRobot(String),
     RemoveRobot(String),
     View(View),
+    /// Switch to this theme (remembered).
+    Theme(Theme),
     Behavior(BehaviorAction),
     AddSimulated(SimKind),
     /// A two-team match with this many robots a team.
@@ -297,6 +318,8 @@ pub struct StudioApp {
     what_if_lanes: Vec<crate::timeline::Lane>,
     /// Forks started from replays: (the recorded arm's label, the edits').
     pub fork_pairs: Vec<(String, String)>,
+    /// The theme the context has now.
+    applied_theme: Option<Theme>,
 }
 
 /// The debug panel's own fields.
@@ -385,6 +408,7 @@ impl StudioApp {
             what_if_job: None,
             what_if_lanes: Vec::new(),
             fork_pairs: Vec::new(),
+            applied_theme: None,
             options,
             doc,
         };
@@ -549,7 +573,12 @@ impl StudioApp {
         if self.poll_what_if() {
             ctx.request_repaint();
         }
+        if self.applied_theme != Some(self.persisted.theme) {
+            ctx.set_theme(self.persisted.theme.egui());
+            self.applied_theme = Some(self.persisted.theme);
+        }
         let menu = commands::MenuState {
+            theme: self.persisted.theme,
             view: self.persisted.view,
             recording: self.robots.recording.is_recording(),
             replaying: self.replay.is_some(),
