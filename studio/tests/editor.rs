@@ -461,3 +461,18 @@ fn the_theme_switches_from_the_view_menu_and_is_remembered() {
     assert!(h.ctx.global_style().visuals.dark_mode);
     let _ = std::fs::remove_dir_all(ws);
 }
+
+#[test]
+fn the_monitor_view_shows_the_studio_s_messages() {
+    use studio::app::{Action, View};
+    let ws = workspace("monitor-messages");
+    let project = ws.join("projects/attacker.hfsm.json");
+    let mut h = harness(options(&ws, &project, false));
+    h.run();
+    h.state_mut().queue(Action::View(View::Monitor));
+    h.state_mut().queue(Action::CloseReplay);
+    h.run();
+    assert!(h.query_by_label("Messages").is_some());
+    assert!(h.query_by_label("back to live telemetry").is_some());
+    let _ = std::fs::remove_dir_all(ws);
+}

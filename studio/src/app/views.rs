@@ -220,6 +220,12 @@ impl StudioApp {
             .resizable(true)
             .default_size(170.0)
             .show(ui, |ui| {
+                // The studio's own messages (pushes, recordings, forks)
+                // beside the robots' log lines.
+                egui::Panel::right("monitor-messages")
+                    .resizable(true)
+                    .default_size(360.0)
+                    .show(ui, |ui| findings::messages_list(ui, &self.messages));
                 monitor::log_console(ui, &logs, &mut self.monitor, &robot_labels);
             });
         egui::Panel::bottom("timelines")
