@@ -165,6 +165,28 @@ pub fn behavior_calls(code: &str) -> Vec<(String, u32, u32)> {
     out
 }
 
+/// Past a long comment or string that starts at `from`, its body at
+/// `body`, ending with `close`: where it ends, its lines counted.
+fn skip_long(
+    code: &str,
+    from: usize,
+    body: usize,
+    close: &str,
+    line: &mut u32,
+    line_start: &mut usize,
+) -> usize {
+    let end = code[body..]
+        .find(close)
+        .map_or(code.len(), |k| body + k + close.len());
+    for (k, b) in code.as_bytes()[from..end].iter().enumerate() {
+        if *b == b'\n' {
+            *line += 1;
+            *line_start = from + k + 1;
+        }
+    }
+    end
+}
+
 /// The words of Lua code outside comments and strings: (word, line,
 /// column), lines and columns from 1.
 pub fn code_words(code: &str) -> Vec<(String, u32, u32)> {
@@ -194,32 +216,14 @@ pub fn code_words(code: &str) -> Vec<(String, u32, u32)> {
             b'-' if code[i..].starts_with("--") => {
                 let after = i + 2;
                 if let Some((body, close)) = long_end(after) {
-                    let end = code[body..]
-                        .find(&close)
-                        .map_or(bytes.len(), |k| body + k + close.len());
-                    for (k, b) in bytes[i..end].iter().enumerate() {
-                        if *b == b'\n' {
-                            line += 1;
-                            line_start = i + k + 1;
-                        }
-                    }
-                    i = end;
+                    i = skip_long(code, i, body, &close, &mut line, &mut line_start);
                 } else {
                     i = code[i..].find('\n').map_or(bytes.len(), |k| i + k);
                 }
             }
             b'[' if long_end(i).is_some() => {
                 let (body, close) = long_end(i).unwrap_or((i + 1, "]]".into()));
-                let end = code[body..]
-                    .find(&close)
-                    .map_or(bytes.len(), |k| body + k + close.len());
-                for (k, b) in bytes[i..end].iter().enumerate() {
-                    if *b == b'\n' {
-                        line += 1;
-                        line_start = i + k + 1;
-                    }
-                }
-                i = end;
+                i = skip_long(code, i, body, &close, &mut line, &mut line_start);
             }
             b'"' | b'\'' => {
                 i += 1;
