@@ -201,9 +201,26 @@ fn a_recorded_moment_replays_exactly_as_recorded() {
     click(&mut h, "Record");
     assert!(h.state().robots.recording.is_recording(), "recording");
     let started = Instant::now();
+    let mut named = false;
+    let mut numbered = false;
     while started.elapsed() < Duration::from_secs(10) {
         h.step();
         std::thread::sleep(Duration::from_millis(30));
+        if !named && started.elapsed() > Duration::from_secs(3) {
+            // A named live bookmark from the robot bar.
+            h.get_by_label("Bookmark").click();
+            h.run();
+            h.get_by_label("Bookmark").type_text("kick missed");
+            h.run();
+            click(&mut h, "🔖");
+            named = true;
+        }
+        if !numbered && started.elapsed() > Duration::from_secs(6) {
+            // B with nothing typed: a numbered one.
+            h.key_press(Key::B);
+            h.run();
+            numbered = true;
+        }
     }
     click(&mut h, "File");
     click(&mut h, "Stop recording");
@@ -225,6 +242,21 @@ fn a_recorded_moment_replays_exactly_as_recorded() {
     // Open it and scrub to 6.25 s.
     h.state_mut().open_recording(&file);
     h.run();
+    let names: Vec<String> = h
+        .state()
+        .replay
+        .as_ref()
+        .unwrap()
+        .rec
+        .bookmarks
+        .iter()
+        .map(|b| b.name.clone())
+        .collect();
+    assert_eq!(
+        names,
+        ["kick missed", "bookmark 2"],
+        "the live bookmarks, named"
+    );
     let start = h.state().replay.as_ref().unwrap().rec.start_ms;
     let t = start + 6250;
     h.state_mut().queue(studio::app::Action::Replay(

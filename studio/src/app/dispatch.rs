@@ -107,13 +107,7 @@ impl StudioApp {
                 self.say(Level::Info, "back to live telemetry");
             }
             Action::Replay(r) => self.replay_action(r),
-            Action::BookmarkLive => match self.robots.recording.bookmark("") {
-                Ok(_) => self.say(
-                    Level::Info,
-                    "bookmarked this moment; the recording keeps it when it ends",
-                ),
-                Err(e) => self.say(Level::Error, e.to_string()),
-            },
+            Action::BookmarkLive => self.bookmark_live(),
             Action::ShowScriptLine(script, line) => self.show_script_line(&script, line),
             a @ (Action::Debug(_)
             | Action::ToggleBreakpoint(_)
@@ -315,6 +309,7 @@ impl StudioApp {
         match self.robots.recording.start(p) {
             Ok(()) => {
                 self.dialog = None;
+                self.live_bookmarks = 0;
                 self.say(Level::Info, format!("recording to {}", p.display()));
             }
             Err(e) => {
@@ -324,6 +319,29 @@ impl StudioApp {
                     e.to_string(),
                 ));
             }
+        }
+    }
+
+    /// Bookmark this moment of the live recording under the name typed
+    /// in the robot bar, or "bookmark N" when none was typed.
+    fn bookmark_live(&mut self) {
+        let typed = std::mem::take(&mut self.live_bookmark_name);
+        let name = if typed.trim().is_empty() {
+            format!("bookmark {}", self.live_bookmarks + 1)
+        } else {
+            typed.trim().to_owned()
+        };
+        match self.robots.recording.bookmark(&name) {
+            Ok(_) => {
+                self.live_bookmarks += 1;
+                self.say(
+                    Level::Info,
+                    format!(
+                        "bookmarked this moment as '{name}'; the recording keeps it when it ends"
+                    ),
+                );
+            }
+            Err(e) => self.say(Level::Error, e.to_string()),
         }
     }
 

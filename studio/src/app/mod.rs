@@ -277,6 +277,10 @@ pub struct StudioApp {
     pub robots: Fleet,
     /// The robot bar's address field.
     add_robot_text: String,
+    /// The name the next live bookmark gets (empty: numbered).
+    live_bookmark_name: String,
+    /// Live bookmarks made so far in this recording (for their default names).
+    live_bookmarks: usize,
     pub dialog: Option<Dialog>,
     pub behaviors: behaviors::BehaviorEditor,
     pub monitor: monitor::MonitorState,
@@ -383,6 +387,8 @@ impl StudioApp {
             catalog,
             robots,
             add_robot_text: String::new(),
+            live_bookmark_name: String::new(),
+            live_bookmarks: 0,
             dialog: None,
             behaviors: behaviors::BehaviorEditor::default(),
             monitor: monitor::MonitorState::default(),
@@ -589,7 +595,12 @@ impl StudioApp {
             commands::menu_bar(ui, &self.doc, menu, &mut actions);
         });
         egui::Panel::top("robots").show(ui, |ui| {
-            robots::bar(ui, &self.robots, &mut self.add_robot_text, &mut actions);
+            robots::bar(
+                ui,
+                &self.robots,
+                (&mut self.add_robot_text, &mut self.live_bookmark_name),
+                &mut actions,
+            );
         });
         let paused = self.robots.selected().and_then(|c| {
             let t = c.status().telemetry()?;

@@ -43,7 +43,13 @@ pub fn start(
 
 /// The robot bar: every robot with its health, the address field, the
 /// simulation and recording state, and the selected robot's last push.
-pub fn bar(ui: &mut egui::Ui, fleet: &Fleet, add_text: &mut String, actions: &mut Vec<Action>) {
+pub fn bar(
+    ui: &mut egui::Ui,
+    fleet: &Fleet,
+    texts: (&mut String, &mut String),
+    actions: &mut Vec<Action>,
+) {
+    let (add_text, bookmark_name) = texts;
     ui.horizontal_wrapped(|ui| {
         ui.strong("Robots");
         for c in &fleet.connections {
@@ -96,10 +102,22 @@ pub fn bar(ui: &mut egui::Ui, fleet: &Fleet, add_text: &mut String, actions: &mu
                     ),
                 ),
             };
+            let label = ui.label("Bookmark");
+            let name = ui
+                .add(
+                    egui::TextEdit::singleline(bookmark_name)
+                        .hint_text("name (optional)")
+                        .desired_width(110.0),
+                )
+                .labelled_by(label.id);
+            let enter = name.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
             if ui
                 .small_button("🔖")
-                .on_hover_text("bookmark this moment of the recording (B)")
+                .on_hover_text(
+                    "bookmark this moment of the recording under the name at its left (B)",
+                )
                 .clicked()
+                || enter
             {
                 actions.push(Action::BookmarkLive);
             }
