@@ -181,6 +181,33 @@ fn a_behavior_with_a_syntax_error_is_refused_and_run_alone_switches_the_robot() 
     let _ = std::fs::remove_dir_all(&ws);
 }
 
+/// Let the recording run 10 s: a named live bookmark from the robot
+/// bar at 3 s, a numbered one (B, nothing typed) at 6 s.
+fn record_for_ten_seconds_with_two_bookmarks(h: &mut Harness<'_, StudioApp>) {
+    let started = Instant::now();
+    let mut named = false;
+    let mut numbered = false;
+    while started.elapsed() < Duration::from_secs(10) {
+        h.step();
+        std::thread::sleep(Duration::from_millis(30));
+        if !named && started.elapsed() > Duration::from_secs(3) {
+            // A named live bookmark from the robot bar.
+            h.get_by_label("Bookmark").click();
+            h.run();
+            h.get_by_label("Bookmark").type_text("kick missed");
+            h.run();
+            click(h, "🔖");
+            named = true;
+        }
+        if !numbered && started.elapsed() > Duration::from_secs(6) {
+            // B with nothing typed: a numbered one.
+            h.key_press(Key::B);
+            h.run();
+            numbered = true;
+        }
+    }
+}
+
 #[test]
 fn a_recorded_moment_replays_exactly_as_recorded() {
     let ws = workspace("replay");
@@ -200,28 +227,7 @@ fn a_recorded_moment_replays_exactly_as_recorded() {
     h.run();
     click(&mut h, "Record");
     assert!(h.state().robots.recording.is_recording(), "recording");
-    let started = Instant::now();
-    let mut named = false;
-    let mut numbered = false;
-    while started.elapsed() < Duration::from_secs(10) {
-        h.step();
-        std::thread::sleep(Duration::from_millis(30));
-        if !named && started.elapsed() > Duration::from_secs(3) {
-            // A named live bookmark from the robot bar.
-            h.get_by_label("Bookmark").click();
-            h.run();
-            h.get_by_label("Bookmark").type_text("kick missed");
-            h.run();
-            click(&mut h, "🔖");
-            named = true;
-        }
-        if !numbered && started.elapsed() > Duration::from_secs(6) {
-            // B with nothing typed: a numbered one.
-            h.key_press(Key::B);
-            h.run();
-            numbered = true;
-        }
-    }
+    record_for_ten_seconds_with_two_bookmarks(&mut h);
     click(&mut h, "File");
     click(&mut h, "Stop recording");
     assert!(!h.state().robots.recording.is_recording());
