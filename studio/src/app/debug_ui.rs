@@ -184,7 +184,16 @@ pub fn panel(
 
 /// A value as short text.
 fn short(v: &serde_json::Value, max: usize) -> String {
-    let s = v.to_string();
+    let s = match v {
+        // A float reads better at three decimals (233.649, not
+        // 233.64882244717023); whole numbers and the rest as JSON.
+        serde_json::Value::Number(n) if n.is_f64() => {
+            let f = n.as_f64().unwrap_or_default();
+            let fixed = format!("{f:.3}");
+            fixed.trim_end_matches('0').trim_end_matches('.').to_owned()
+        }
+        _ => v.to_string(),
+    };
     if s.chars().count() <= max {
         return s;
     }
@@ -319,4 +328,20 @@ fn entry(ui: &mut egui::Ui, label: &str, hint: &str, text: &mut String) -> Optio
         }
     });
     added
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short;
+    use serde_json::json;
+
+    #[test]
+    fn values_are_shown_short() {
+        assert_eq!(short(&json!(233.648_822_447_170_23), 60), "233.649");
+        assert_eq!(short(&json!(0.5), 60), "0.5");
+        assert_eq!(short(&json!(-2.0), 60), "-2");
+        assert_eq!(short(&json!(1400), 60), "1400");
+        assert_eq!(short(&json!("abcdef"), 4), "\"abc…");
+        assert_eq!(short(&json!({"a": 1}), 60), "{\"a\":1}");
+    }
 }
