@@ -123,7 +123,7 @@ fn a_machine_built_through_the_ui_generates_what_studio_gen_generates() {
 
     shortcut(&mut h, Modifiers::COMMAND, Key::S);
     assert!(!h.state().doc.dirty());
-    shortcut(&mut h, Modifiers::COMMAND, Key::G);
+    shortcut(&mut h, Modifiers::COMMAND | Modifiers::SHIFT, Key::G);
     let generated = std::fs::read_to_string(ws.join("projects/drill.lua"))
         .expect("generated next to the project");
 
@@ -188,10 +188,7 @@ fn a_meta_state_opens_its_machine_and_the_breadcrumb_goes_back() {
     // zoomed and panned layer and AccessKit gives untransformed rects, so
     // the pointer goes where the layer puts the title on screen.
     let local = h.get_by_label("⊞ Score").rect().center();
-    let layer = egui::LayerId::new(
-        egui::Order::Background,
-        egui::Id::new(("hfsm-graph", "Attacker")),
-    );
+    let layer = h.state().graph_layer();
     let to_screen = h
         .ctx
         .layer_transform_to_global(layer)
@@ -476,3 +473,4 @@ fn the_monitor_view_shows_the_studio_s_messages() {
     assert!(h.query_by_label("back to live telemetry").is_some());
     let _ = std::fs::remove_dir_all(ws);
 }
+

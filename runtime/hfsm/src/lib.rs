@@ -14,8 +14,10 @@ pub mod codegen;
 pub mod diff;
 pub mod edit;
 pub mod explain;
+pub mod layout;
 pub mod locate;
 pub mod model;
+pub mod search;
 pub mod syntax;
 pub mod validate;
 

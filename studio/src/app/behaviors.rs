@@ -60,7 +60,7 @@ pub struct BehaviorEditor {
     pub active: usize,
     /// Text to insert at the cursor (from the completion list).
     insert: Option<String>,
-    goto_line: Option<u32>,
+    goto_line: Option<(u32, u32)>,
     /// A tab whose close waits for "discard" (it has unsaved changes).
     confirm_close: Option<usize>,
 }
@@ -129,7 +129,7 @@ impl BehaviorEditor {
 
     /// Put the cursor of the current tab at `line`.
     pub fn go_to(&mut self, line: u32) {
-        self.goto_line = Some(line);
+        self.goto_line = Some((line, 1));
     }
 
     pub fn current(&self) -> Option<&Tab> {
@@ -487,7 +487,7 @@ fn code(
                 .sense(egui::Sense::click()),
             );
             if r.on_hover_text("click to go to the line").clicked() {
-                ed.goto_line = Some(i.line);
+                ed.goto_line = Some((i.line, i.column));
             }
         }
         None => {

@@ -28,12 +28,34 @@ pub enum UiCommand {
     Generate,
     Push,
     Quit,
+    /// Every state of the machine shown.
+    SelectAll,
+    /// The selected states to the clipboard, as a fragment of the format.
+    Copy,
+    Cut,
+    /// The clipboard's fragment into the machine shown.
+    Paste,
+    Duplicate,
+    /// The selection (states, or the transition) deleted.
+    Delete,
+    /// The selected states into a new meta-state (asks for the names).
+    Group,
+    /// The selected meta-state replaced by its machine's states.
+    Inline,
+    /// Put the cursor in the selection's name field.
+    Rename,
+    /// Search names and code of every machine.
+    Find,
+    /// Go to a machine or state by name.
+    QuickOpen,
+    /// Lay the machine shown out anew (asks first).
+    Layout,
 }
 
 impl UiCommand {
     /// In the order shortcuts are matched: the more specific first
     /// (Ctrl+Shift+Z before Ctrl+Z, Ctrl+Shift+S before Ctrl+S).
-    pub const ALL: [UiCommand; 9] = [
+    pub const ALL: [UiCommand; 21] = [
         UiCommand::Redo,
         UiCommand::Undo,
         UiCommand::SaveAs,
@@ -43,7 +65,38 @@ impl UiCommand {
         UiCommand::Generate,
         UiCommand::Push,
         UiCommand::Quit,
+        UiCommand::SelectAll,
+        UiCommand::Copy,
+        UiCommand::Cut,
+        UiCommand::Paste,
+        UiCommand::Duplicate,
+        UiCommand::Delete,
+        UiCommand::Group,
+        UiCommand::Inline,
+        UiCommand::Rename,
+        UiCommand::Find,
+        UiCommand::QuickOpen,
+        UiCommand::Layout,
     ];
+
+    /// Commands on the graph's selection: not while a text field has
+    /// the keyboard (Delete, Ctrl+A and the clipboard are the field's
+    /// there).
+    pub fn on_selection(self) -> bool {
+        matches!(
+            self,
+            UiCommand::SelectAll
+                | UiCommand::Copy
+                | UiCommand::Cut
+                | UiCommand::Paste
+                | UiCommand::Duplicate
+                | UiCommand::Delete
+                | UiCommand::Group
+                | UiCommand::Inline
+                | UiCommand::Rename
+                | UiCommand::Layout
+        )
+    }
 
     pub fn label(self) -> &'static str {
         match self {
@@ -56,6 +109,18 @@ impl UiCommand {
             UiCommand::Generate => "Generate Lua",
             UiCommand::Push => "Push to robot",
             UiCommand::Quit => "Quit",
+            UiCommand::SelectAll => "Select all states",
+            UiCommand::Copy => "Copy",
+            UiCommand::Cut => "Cut",
+            UiCommand::Paste => "Paste",
+            UiCommand::Duplicate => "Duplicate",
+            UiCommand::Delete => "Delete",
+            UiCommand::Group => "Group into a meta-state…",
+            UiCommand::Inline => "Inline the meta-state",
+            UiCommand::Rename => "Rename",
+            UiCommand::Find => "Find…",
+            UiCommand::QuickOpen => "Go to machine or state…",
+            UiCommand::Layout => "Auto-layout this machine…",
         }
     }
 
@@ -69,9 +134,21 @@ impl UiCommand {
             UiCommand::SaveAs => KeyboardShortcut::new(cmd_shift, Key::S),
             UiCommand::Undo => KeyboardShortcut::new(cmd, Key::Z),
             UiCommand::Redo => KeyboardShortcut::new(cmd_shift, Key::Z),
-            UiCommand::Generate => KeyboardShortcut::new(cmd, Key::G),
+            UiCommand::Generate => KeyboardShortcut::new(cmd_shift, Key::G),
             UiCommand::Push => KeyboardShortcut::new(cmd, Key::Enter),
             UiCommand::Quit => KeyboardShortcut::new(cmd, Key::Q),
+            UiCommand::SelectAll => KeyboardShortcut::new(cmd, Key::A),
+            UiCommand::Copy => KeyboardShortcut::new(cmd, Key::C),
+            UiCommand::Cut => KeyboardShortcut::new(cmd, Key::X),
+            UiCommand::Paste => KeyboardShortcut::new(cmd, Key::V),
+            UiCommand::Duplicate => KeyboardShortcut::new(cmd, Key::D),
+            UiCommand::Delete => KeyboardShortcut::new(Modifiers::NONE, Key::Delete),
+            UiCommand::Group => KeyboardShortcut::new(cmd, Key::G),
+            UiCommand::Inline => return None,
+            UiCommand::Rename => KeyboardShortcut::new(Modifiers::NONE, Key::F2),
+            UiCommand::Find => KeyboardShortcut::new(cmd, Key::F),
+            UiCommand::QuickOpen => KeyboardShortcut::new(cmd, Key::P),
+            UiCommand::Layout => KeyboardShortcut::new(cmd, Key::L),
         })
     }
 
@@ -164,6 +241,28 @@ pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, state: MenuState, actions: &m
                 .redo_label()
                 .map_or_else(|| "Redo".to_owned(), |l| format!("Redo {l}"));
             UiCommand::Redo.button(ui, doc.can_redo(), redo, actions);
+            if state.view == View::Hfsm {
+                ui.separator();
+                for c in [
+                    UiCommand::SelectAll,
+                    UiCommand::Copy,
+                    UiCommand::Cut,
+                    UiCommand::Paste,
+                    UiCommand::Duplicate,
+                    UiCommand::Delete,
+                    UiCommand::Rename,
+                ] {
+                    c.button(ui, true, c.label().to_owned(), actions);
+                }
+                ui.separator();
+                for c in [UiCommand::Group, UiCommand::Inline, UiCommand::Layout] {
+                    c.button(ui, true, c.label().to_owned(), actions);
+                }
+                ui.separator();
+                for c in [UiCommand::Find, UiCommand::QuickOpen] {
+                    c.button(ui, true, c.label().to_owned(), actions);
+                }
+            }
         });
         ui.menu_button("Project", |ui| {
             for c in [UiCommand::Generate, UiCommand::Push] {

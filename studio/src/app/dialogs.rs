@@ -68,6 +68,16 @@ pub enum Dialog {
         project: PathBuf,
         autosave: PathBuf,
     },
+    /// Group the selected states: the names of the new machine and
+    /// meta-state, and which state the machine starts in.
+    Group(super::edit_dialogs::GroupForm),
+    /// Lay the machine out anew? (how many states would move)
+    Layout {
+        machine: String,
+        moving: usize,
+    },
+    /// Go to a machine or state by name (Ctrl+P).
+    QuickOpen(super::edit_dialogs::QuickOpen),
 }
 
 impl Dialog {
@@ -91,47 +101,7 @@ impl Dialog {
         let modal = egui::Modal::new(egui::Id::new("studio-dialog")).show(ctx, |ui| {
             ui.set_min_width(480.0);
             match self {
-                Dialog::Path { kind, text, error } => {
-                    ui.heading(kind.title());
-                    let (what, hint) = kind.what();
-                    let label = ui.label(what);
-                    let r = ui
-                        .add(
-                            egui::TextEdit::singleline(text)
-                                .desired_width(f32::INFINITY)
-                                .hint_text(hint),
-                        )
-                        .labelled_by(label.id);
-                    if r.changed() {
-                        *error = None;
-                    }
-                    if *kind == PathKind::Open {
-                        project_list(ui, text);
-                    }
-                    if let Some(e) = error {
-                        ui.colored_label(ui.visuals().error_fg_color, e.as_str());
-                    }
-                    let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-                    ui.horizontal(|ui| {
-                        if ui.button(kind.confirm()).clicked() || enter {
-                            let p = PathBuf::from(text.trim());
-                            if text.trim().is_empty() {
-                                *error = Some("give a file name".into());
-                            } else {
-                                actions.push(match kind {
-                                    PathKind::Open => Action::OpenPath(p),
-                                    PathKind::New => Action::NewPath(p),
-                                    PathKind::SaveAs => Action::SaveAsPath(p),
-                                    PathKind::Record => Action::StartRecording(p),
-                                    PathKind::Replay => Action::OpenRecording(p),
-                                });
-                            }
-                        }
-                        if ui.button("Cancel").clicked() {
-                            actions.push(Action::CloseDialog);
-                        }
-                    });
-                }
+                Dialog::Path { kind, text, error } => path_form(ui, *kind, text, error, actions),
                 Dialog::Unsaved { then } => {
                     ui.heading("Unsaved changes");
                     ui.label(match then {
@@ -158,6 +128,11 @@ impl Dialog {
                         }
                     });
                 }
+                Dialog::Group(form) => form.show(ui, actions),
+                Dialog::Layout { machine, moving } => {
+                    super::edit_dialogs::layout(ui, machine, *moving, actions);
+                }
+                Dialog::QuickOpen(q) => q.show(ui, actions),
                 Dialog::Recover { project, autosave } => {
                     ui.heading("Recover unsaved edits?");
                     let when = std::fs::metadata(&*autosave)
@@ -185,6 +160,55 @@ impl Dialog {
             actions.push(Action::CloseDialog);
         }
     }
+}
+
+/// Asking for a file path, with a list of projects beside it to open.
+fn path_form(
+    ui: &mut egui::Ui,
+    kind: PathKind,
+    text: &mut String,
+    error: &mut Option<String>,
+    actions: &mut Vec<Action>,
+) {
+    ui.heading(kind.title());
+    let (what, hint) = kind.what();
+    let label = ui.label(what);
+    let r = ui
+        .add(
+            egui::TextEdit::singleline(text)
+                .desired_width(f32::INFINITY)
+                .hint_text(hint),
+        )
+        .labelled_by(label.id);
+    if r.changed() {
+        *error = None;
+    }
+    if kind == PathKind::Open {
+        project_list(ui, text);
+    }
+    if let Some(e) = error {
+        ui.colored_label(ui.visuals().error_fg_color, e.as_str());
+    }
+    let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+    ui.horizontal(|ui| {
+        if ui.button(kind.confirm()).clicked() || enter {
+            let p = PathBuf::from(text.trim());
+            if text.trim().is_empty() {
+                *error = Some("give a file name".into());
+            } else {
+                actions.push(match kind {
+                    PathKind::Open => Action::OpenPath(p),
+                    PathKind::New => Action::NewPath(p),
+                    PathKind::SaveAs => Action::SaveAsPath(p),
+                    PathKind::Record => Action::StartRecording(p),
+                    PathKind::Replay => Action::OpenRecording(p),
+                });
+            }
+        }
+        if ui.button("Cancel").clicked() {
+            actions.push(Action::CloseDialog);
+        }
+    });
 }
 
 fn human(secs: u64) -> String {

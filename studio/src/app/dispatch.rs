@@ -30,10 +30,17 @@ impl StudioApp {
     fn apply_one(&mut self, ctx: &egui::Context, action: Action) {
         match action {
             Action::Edit(cmd) => self.edit(cmd),
+            Action::PasteText(text) => self.paste_text(&text),
+            Action::Group {
+                new_machine,
+                meta,
+                initial,
+            } => self.group(new_machine, meta, initial),
+            Action::ApplyLayout => self.apply_layout(),
             Action::Select(s) => self.select(s),
-            Action::SelectLine(s, line) => {
+            Action::SelectLine(s, line, column) => {
                 self.select(s);
-                self.editor.goto_line = Some(line);
+                self.editor.goto_line = Some((line, column));
             }
             Action::Descend(m) => {
                 if self.doc.project().machine(&m).is_some() {
@@ -136,7 +143,7 @@ impl StudioApp {
             if let Some(sel) = super::code_debug::selection_of(self.doc.project(), &path) {
                 self.persisted.view = super::View::Hfsm;
                 self.select(sel);
-                self.editor.goto_line = Some(code_line);
+                self.editor.goto_line = Some((code_line, 1));
             }
             return;
         }
@@ -257,12 +264,15 @@ impl StudioApp {
         self.say(m.level, m.text);
     }
 
-    fn edit(&mut self, cmd: StudioCommand) {
+    pub(super) fn edit(&mut self, cmd: StudioCommand) {
         let follow = cmd.clone();
         match self.doc.apply(cmd) {
-            Ok(()) => {
+            Ok(notes) => {
                 self.changed_at = Instant::now();
                 self.follow_edit(&follow);
+                for n in notes {
+                    self.say(Level::Info, n);
+                }
             }
             Err(e) => self.say(Level::Error, e.to_string()),
         }
@@ -446,6 +456,10 @@ impl StudioApp {
                             machine: to.clone(),
                             name,
                         },
+                        Selection::States { states, .. } => Selection::States {
+                            machine: to.clone(),
+                            states,
+                        },
                         Selection::None => Selection::None,
                     };
                 }
@@ -480,6 +494,8 @@ impl StudioApp {
                     machine: machine.clone(),
                     state: name.clone(),
                 };
+                // A new state is named next: the keyboard goes there.
+                self.editor.focus_name = true;
             }
             StudioCommand::AddTransition { machine, name, .. } => {
                 self.selection = Selection::Transition {
@@ -511,6 +527,22 @@ impl StudioApp {
             Selection::Transition { machine, name } => p
                 .machine(machine)
                 .is_some_and(|m| m.transitions.iter().any(|t| t.name == *name)),
+            Selection::States { machine, states } => {
+                // Keep the states that are still there.
+                if let Some(m) = p.machine(machine) {
+                    let left: Vec<String> = states
+                        .iter()
+                        .filter(|s| m.state(s).is_some())
+                        .cloned()
+                        .collect();
+                    if left.len() != states.len() {
+                        self.selection = Selection::of_states(machine, left);
+                    }
+                    true
+                } else {
+                    false
+                }
+            }
         };
         if !valid {
             self.selection = Selection::None;
@@ -538,12 +570,54 @@ impl StudioApp {
             self.queue(Action::BookmarkLive);
         }
         let view = self.persisted.view;
+        let typing = ctx.egui_wants_keyboard_input();
+        if view == View::Hfsm && !typing {
+            // The clipboard comes as events, not keys (the platform
+            // reads the system clipboard for a paste).
+            let events = ctx.input_mut(|i| {
+                let mut out = Vec::new();
+                i.events.retain(|e| match e {
+                    egui::Event::Copy => {
+                        out.push(Action::Command(UiCommand::Copy));
+                        false
+                    }
+                    egui::Event::Cut => {
+                        out.push(Action::Command(UiCommand::Cut));
+                        false
+                    }
+                    egui::Event::Paste(text) => {
+                        out.push(Action::PasteText(text.clone()));
+                        false
+                    }
+                    _ => true,
+                });
+                out
+            });
+            for a in events {
+                self.queue(a);
+            }
+            // Ctrl+Y redoes too, as on most editors.
+            if ctx.input_mut(|i| i.consume_key(egui::Modifiers::COMMAND, egui::Key::Y)) {
+                self.queue(Action::Command(UiCommand::Redo));
+            }
+        }
         for c in UiCommand::ALL {
+            if c.on_selection() && (typing || view != View::Hfsm) {
+                continue;
+            }
             let action = match (view, c) {
                 (View::Hfsm, c) => Action::Command(c),
                 (View::Behaviors, UiCommand::Save) => Action::Behavior(BehaviorAction::Save),
                 (View::Behaviors, UiCommand::Push) => Action::Behavior(BehaviorAction::Push),
-                (_, UiCommand::Undo | UiCommand::Redo | UiCommand::Generate | UiCommand::Push) => {
+                (
+                    _,
+                    UiCommand::Undo
+                    | UiCommand::Redo
+                    | UiCommand::Generate
+                    | UiCommand::Push
+                    | UiCommand::Find
+                    | UiCommand::QuickOpen,
+                ) => {
                     continue;
                 }
                 (_, c) => Action::Command(c),

@@ -92,6 +92,37 @@ pub enum StudioCommand {
         name: String,
         priority: i64,
     },
+    /// Several states deleted together, with their transitions.
+    DeleteStates {
+        machine: String,
+        names: Vec<String>,
+    },
+    /// A fragment of states pasted into a machine (`label`: "paste" or
+    /// "duplicate"), moved by `offset`.
+    Paste {
+        machine: String,
+        fragment: runtime::hfsm::edit::Fragment,
+        offset: [f64; 2],
+        label: String,
+    },
+    /// States grouped into a new machine run by a new meta-state.
+    Group {
+        machine: String,
+        states: Vec<String>,
+        new_machine: String,
+        meta: String,
+        initial: String,
+    },
+    /// A meta-state replaced by its machine's states (a machine used once).
+    Inline {
+        machine: String,
+        meta: String,
+    },
+    /// New positions from the auto-layout.
+    Layout {
+        machine: String,
+        moves: Vec<(String, [f64; 2])>,
+    },
 }
 
 impl StudioCommand {
@@ -124,6 +155,21 @@ impl StudioCommand {
             StudioCommand::SetTransitionPriority { name, priority, .. } => {
                 format!("set the priority of {name} to {priority}")
             }
+            StudioCommand::DeleteStates { names, .. } => match names.as_slice() {
+                [one] => format!("delete state {one}"),
+                many => format!("delete {} states", many.len()),
+            },
+            StudioCommand::Paste {
+                fragment, label, ..
+            } => match fragment.states.as_slice() {
+                [one] => format!("{label} {}", one.name),
+                many => format!("{label} {} states", many.len()),
+            },
+            StudioCommand::Group { meta, states, .. } => {
+                format!("group {} states into {meta}", states.len())
+            }
+            StudioCommand::Inline { meta, .. } => format!("inline {meta}"),
+            StudioCommand::Layout { machine, .. } => format!("auto-layout of {machine}"),
         }
     }
 
@@ -192,6 +238,8 @@ pub enum EditError {
     TransitionExists { machine: String, name: String },
     #[error("a transition links two states of the same machine")]
     ForeignState,
+    #[error("{0}")]
+    Selection(#[from] runtime::hfsm::edit::EditError),
 }
 
 /// The code a new state runs.
@@ -239,6 +287,24 @@ pub fn fresh_name(taken: impl Fn(&str) -> bool, base: &str) -> String {
 /// Apply `cmd` to `p`: machine, state and transition edits each have
 /// their own function.
 pub fn apply(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
+    apply_noted(p, cmd).map(drop)
+}
+
+/// Apply `cmd` to `p`; what the user should know besides (names given in
+/// place of taken ones, transitions dropped).
+pub fn apply_noted(p: &mut Project, cmd: &StudioCommand) -> Result<Vec<String>, EditError> {
+    match cmd {
+        StudioCommand::DeleteStates { .. }
+        | StudioCommand::Paste { .. }
+        | StudioCommand::Group { .. }
+        | StudioCommand::Inline { .. }
+        | StudioCommand::Layout { .. } => return super::edits::apply(p, cmd),
+        _ => {}
+    }
+    apply_one(p, cmd).map(|()| Vec::new())
+}
+
+fn apply_one(p: &mut Project, cmd: &StudioCommand) -> Result<(), EditError> {
     match cmd {
         StudioCommand::AddMachine { .. }
         | StudioCommand::RenameMachine { .. }
@@ -565,12 +631,16 @@ impl Document {
         self.project != self.saved
     }
 
-    /// Apply an edit; on success it can be undone.
-    pub fn apply(&mut self, cmd: StudioCommand) -> Result<(), EditError> {
+    /// Apply an edit; on success it can be undone. What the user should
+    /// know besides comes back (see [`apply_noted`]).
+    pub fn apply(&mut self, cmd: StudioCommand) -> Result<Vec<String>, EditError> {
         let before = self.project.clone();
-        apply(&mut self.project, &cmd)?;
+        let mut work = self.project.clone();
+        // Applied to a copy: an edit refused half-way leaves nothing.
+        let notes = apply_noted(&mut work, &cmd)?;
+        self.project = work;
         if self.project == before {
-            return Ok(());
+            return Ok(notes);
         }
         let merge = self
             .undo
@@ -588,7 +658,7 @@ impl Document {
         }
         self.redo.clear();
         self.version = next_version();
-        Ok(())
+        Ok(notes)
     }
 
     pub fn can_undo(&self) -> bool {

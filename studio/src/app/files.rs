@@ -76,6 +76,7 @@ impl StudioApp {
             }
             UiCommand::Push => self.push(),
             UiCommand::Quit => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
+            c => self.selection_command(ctx, c),
         }
     }
 

@@ -98,7 +98,7 @@ pub fn panel(
                     if ui.link(text).clicked() {
                         let sel = selection_of(&f.location);
                         actions.push(match f.location.line {
-                            Some(l) => Action::SelectLine(sel, l),
+                            Some(l) => Action::SelectLine(sel, l, f.location.column.unwrap_or(1)),
                             None => Action::Select(sel),
                         });
                     }

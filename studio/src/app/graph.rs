@@ -29,10 +29,21 @@ pub struct GraphView {
     snarl: Snarl<StateNode>,
     /// (document version, machine) the snarl was built from.
     key: Option<(u64, String)>,
-    /// The snarl's own selection last frame (to notice clicks in it).
-    last_selected: Vec<NodeId>,
-    /// Machines shown at least once (the first time, the view fits them).
-    fitted: std::collections::BTreeSet<String>,
+    /// Per machine: the view fitted to it and the graph's size then,
+    /// until the user pans or zooms (then `None`: the view is theirs).
+    fitted: std::collections::BTreeMap<String, Option<(egui::emath::TSTransform, egui::Vec2)>>,
+    /// The view's transform last frame (graph to screen).
+    transform: egui::emath::TSTransform,
+    /// A view to put back next frame (after the snarl's state is reset).
+    restore: Option<egui::emath::TSTransform>,
+    /// Where each node was last frame (to move the rest of a selection
+    /// with a dragged node).
+    last_pos: HashMap<NodeId, Pos2>,
+    /// Where a Shift-drag box selection started (screen).
+    box_start: Option<Pos2>,
+    /// Bumped to give the snarl a fresh state: its own selection, which
+    /// moves nodes together, must never hold a node ours does not.
+    epoch: u64,
     /// The selected robot's active HFSM path (its state is highlighted).
     pub active_path: Option<String>,
     /// The HFSM paths with a state breakpoint, and the transitions
@@ -111,6 +122,14 @@ fn style() -> SnarlStyle {
         wire_style: Some(WireStyle::Bezier5),
         wire_width: Some(2.0),
         wire_layer: Some(egui_snarl::ui::WireLayer::BehindNodes),
+        // The window's selection is drawn by `node_frame`; the snarl's own
+        // (which only moves nodes together) stays invisible.
+        select_style: Some(egui_snarl::ui::SelectionStyle {
+            margin: egui::Margin::ZERO,
+            rounding: egui::CornerRadius::ZERO,
+            fill: Color32::TRANSPARENT,
+            stroke: Stroke::NONE,
+        }),
         collapsible: Some(false),
         centering: Some(true),
         min_scale: Some(0.1),
@@ -120,6 +139,45 @@ fn style() -> SnarlStyle {
 }
 
 impl GraphView {
+    /// The snarl's id (and its layer's) for `machine`.
+    pub fn id(&self, machine: &str) -> egui::Id {
+        egui::Id::new(("hfsm-graph", machine, self.epoch))
+    }
+
+    /// Fit `machine` again next time it is shown (after a layout).
+    pub fn refit(&mut self, machine: &str) {
+        self.fitted.remove(machine);
+    }
+
+    /// The transform to apply this frame, if any: a first fit, a refit
+    /// after a resize while the user has not moved the view, or a view
+    /// put back.
+    fn wanted_transform(
+        &mut self,
+        m: &Machine,
+        viewport: egui::Rect,
+    ) -> Option<egui::emath::TSTransform> {
+        if let Some(t) = self.restore.take() {
+            return Some(t);
+        }
+        let size = viewport.size();
+        let entry = self.fitted.get(&m.name).copied();
+        match entry {
+            // The user moved the view: leave it.
+            Some(None) => None,
+            Some(Some((t, _))) if t != self.transform => {
+                self.fitted.insert(m.name.clone(), None);
+                None
+            }
+            Some(Some((_, was))) if (was - size).length() < 1.0 => None,
+            _ => {
+                let t = fit_transform(m, viewport);
+                self.fitted.insert(m.name.clone(), Some((t, size)));
+                Some(t)
+            }
+        }
+    }
+
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
@@ -132,7 +190,7 @@ impl GraphView {
         if breadcrumbs(ui, path, actions)
             && let Some(m) = path.last()
         {
-            self.fitted.remove(m);
+            self.refit(m);
         }
         let Some(m) = path.last().and_then(|m| doc.project().machine(m)) else {
             ui.label("No machine to show: add one with + Machine.");
@@ -140,35 +198,24 @@ impl GraphView {
         };
         let key = (doc.version(), m.name.clone());
         if self.key.as_ref() != Some(&key) {
+            if self.key.as_ref().map(|k| &k.1) != Some(&m.name) {
+                self.transform = egui::emath::TSTransform::IDENTITY;
+            }
             self.snarl = build(m);
             self.key = Some(key);
+            self.last_pos.clear();
         }
-        let fit = self
-            .fitted
-            .insert(m.name.clone())
-            .then(|| fit_transform(m, ui.available_rect_before_wrap()));
+        let fit = self.wanted_transform(m, ui.available_rect_before_wrap());
         let active = self
             .active_path
             .as_deref()
             .and_then(|p| active_state(doc.project(), p, &m.name));
         let p = doc.project();
-        let breaks: std::collections::BTreeSet<String> = m
-            .states
-            .iter()
-            .filter(|s| {
-                super::state_path(p, &m.name, &s.name)
-                    .is_some_and(|path| self.state_breakpoints.contains(&path))
-            })
-            .map(|s| s.name.clone())
-            .collect();
-        let transition_breaks = self
-            .transition_breakpoints
-            .iter()
-            .filter_map(|t| t.strip_prefix(&format!("{}/", m.name)))
-            .map(str::to_owned)
-            .collect();
+        let (breaks, transition_breaks) = self.breakpoints_of(p, m);
         let mut viewer = Viewer {
             fit,
+            seen: None,
+            rects: HashMap::new(),
             active,
             breaks,
             transition_breaks,
@@ -185,22 +232,32 @@ impl GraphView {
                 .map(|x| x.name.clone())
                 .collect(),
         };
-        let widget = SnarlWidget::new()
-            .id(egui::Id::new(("hfsm-graph", &m.name)))
-            .style(style());
+        let widget = SnarlWidget::new().id(self.id(&m.name)).style(style());
+        let pushed = viewer.actions.len();
+        let area = ui.available_rect_before_wrap();
         widget.show(&mut self.snarl, &mut viewer, ui);
-        // A node selected by clicking anywhere on it selects its state.
-        let selected = widget.get_selected_nodes(ui);
-        if selected != self.last_selected {
-            if let [one] = selected.as_slice()
-                && let Some(n) = self.snarl.get_node(*one)
-            {
-                actions.push(Action::Select(Selection::State {
-                    machine: m.name.clone(),
-                    state: n.state.clone(),
-                }));
-            }
-            self.last_selected = selected;
+        let Viewer {
+            seen,
+            rects,
+            actions,
+            ..
+        } = viewer;
+        let acted = actions.len() > pushed;
+        if let Some(t) = seen {
+            self.transform = t;
+        }
+        self.pointer(ui, m, selection, &rects, area, acted, actions);
+        self.move_selection_along(m, selection);
+        // The snarl's own selection (Shift-click) moves its nodes
+        // together: reset it when it holds a node ours does not.
+        let theirs = widget.get_selected_nodes(ui);
+        if theirs.iter().any(|id| {
+            self.snarl
+                .get_node(*id)
+                .is_none_or(|n| !selection.has_state(&m.name, &n.state))
+        }) {
+            self.epoch += 1;
+            self.restore = Some(self.transform);
         }
         // Dragged nodes: their new positions once the pointer is up.
         if !ui.input(|i| i.pointer.any_down()) {
@@ -224,6 +281,154 @@ impl GraphView {
                 }));
             }
         }
+    }
+}
+
+impl GraphView {
+    /// The states of `m` with a breakpoint on entering, and its
+    /// transitions with one.
+    fn breakpoints_of(
+        &self,
+        p: &Project,
+        m: &Machine,
+    ) -> (
+        std::collections::BTreeSet<String>,
+        std::collections::BTreeSet<String>,
+    ) {
+        let breaks = m
+            .states
+            .iter()
+            .filter(|s| {
+                super::state_path(p, &m.name, &s.name)
+                    .is_some_and(|path| self.state_breakpoints.contains(&path))
+            })
+            .map(|s| s.name.clone())
+            .collect();
+        let transitions = self
+            .transition_breakpoints
+            .iter()
+            .filter_map(|t| t.strip_prefix(&format!("{}/", m.name)))
+            .map(str::to_owned)
+            .collect();
+        (breaks, transitions)
+    }
+
+    /// Clicks and the box: a click on a node selects its state (with
+    /// Shift or Ctrl, adds it to the selection or takes it out), a click
+    /// on the background selects the machine, a Shift-drag on the
+    /// background selects the states its box touches (added).
+    #[allow(clippy::too_many_arguments)]
+    fn pointer(
+        &mut self,
+        ui: &egui::Ui,
+        m: &Machine,
+        selection: &Selection,
+        rects: &HashMap<String, egui::Rect>,
+        area: egui::Rect,
+        acted: bool,
+        actions: &mut Vec<Action>,
+    ) {
+        let to_graph = self.transform.inverse();
+        let (pos, pressed, released, clicked, mods) = ui.input(|i| {
+            (
+                i.pointer.interact_pos(),
+                i.pointer.primary_pressed(),
+                i.pointer.primary_released(),
+                i.pointer.primary_clicked(),
+                i.modifiers,
+            )
+        });
+        let Some(pos) = pos else { return };
+        let node_at = |p: Pos2| {
+            let g = to_graph.mul_pos(p);
+            rects
+                .iter()
+                .find(|(_, r)| r.contains(g))
+                .map(|(s, _)| s.clone())
+        };
+        // Not through a window or menu above the graph.
+        let over_graph = area.contains(pos)
+            && ui
+                .ctx()
+                .layer_id_at(pos)
+                .is_none_or(|l| l.order == ui.layer_id().order);
+        if pressed && over_graph && mods.shift && node_at(pos).is_none() {
+            self.box_start = Some(pos);
+        }
+        if let Some(start) = self.box_start {
+            let bx = egui::Rect::from_two_pos(start, pos);
+            if released {
+                self.box_start = None;
+                let g =
+                    egui::Rect::from_two_pos(to_graph.mul_pos(bx.min), to_graph.mul_pos(bx.max));
+                let mut now: Vec<String> = match selection.states() {
+                    Some((mm, s)) if mm == m.name => s.into_iter().map(str::to_owned).collect(),
+                    _ => Vec::new(),
+                };
+                // In state order, so that the selection reads as the graph.
+                for s in &m.states {
+                    if rects.get(&s.name).is_some_and(|r| r.intersects(g)) && !now.contains(&s.name)
+                    {
+                        now.push(s.name.clone());
+                    }
+                }
+                actions.push(Action::Select(Selection::of_states(&m.name, now)));
+            }
+            return;
+        }
+        if !clicked || !over_graph {
+            return;
+        }
+        match node_at(pos) {
+            Some(state) if mods.shift || mods.command => {
+                actions.push(Action::Select(selection.toggled(&m.name, &state)));
+            }
+            // A click on a transition's row or a dot said what it wants.
+            Some(state) if !acted => actions.push(Action::Select(Selection::State {
+                machine: m.name.clone(),
+                state,
+            })),
+            None if !acted && !mods.shift && !mods.command => {
+                actions.push(Action::Select(Selection::Machine(m.name.clone())));
+            }
+            _ => {}
+        }
+    }
+
+    /// A dragged node of the selection drags the rest of it along.
+    fn move_selection_along(&mut self, m: &Machine, selection: &Selection) {
+        let now: HashMap<NodeId, (Pos2, String)> = self
+            .snarl
+            .nodes_pos_ids()
+            .map(|(id, p, n)| (id, (p, n.state.clone())))
+            .collect();
+        let moved: Vec<(NodeId, egui::Vec2)> = now
+            .iter()
+            .filter_map(|(id, (p, _))| {
+                let was = self.last_pos.get(id)?;
+                let d = *p - *was;
+                (d.length() > 0.0).then_some((*id, d))
+            })
+            .collect();
+        let drags_selected = moved
+            .iter()
+            .any(|(id, _)| selection.has_state(&m.name, &now[id].1));
+        if let (true, Some(&(_, delta))) = (drags_selected, moved.first()) {
+            for (id, (_, state)) in &now {
+                let already = moved.iter().any(|(x, _)| x == id);
+                if !already
+                    && selection.has_state(&m.name, state)
+                    && let Some(info) = self.snarl.get_node_info_mut(*id)
+                {
+                    info.pos += delta;
+                }
+            }
+        }
+        self.last_pos = self
+            .snarl
+            .nodes_pos_ids()
+            .map(|(id, p, _)| (id, p))
+            .collect();
     }
 }
 
@@ -280,6 +485,10 @@ pub fn active_state(p: &Project, path: &str, machine: &str) -> Option<String> {
 struct Viewer<'a> {
     /// A view to set this frame (fitting the machine).
     fit: Option<egui::emath::TSTransform>,
+    /// The view this frame, as the snarl has it.
+    seen: Option<egui::emath::TSTransform>,
+    /// Each node's extent in graph units (header, body and rows drawn).
+    rects: HashMap<String, egui::Rect>,
     /// The states of this machine with a breakpoint on entering, and its
     /// transitions with one.
     breaks: std::collections::BTreeSet<String>,
@@ -312,6 +521,15 @@ impl<'a> Viewer<'a> {
     fn is_meta(&self, state: &str) -> Option<&str> {
         self.machine.state(state).and_then(|s| s.machine.as_deref())
     }
+
+    /// Grow `state`'s node extent by what `ui` drew.
+    fn note(&mut self, state: &str, ui: &egui::Ui) {
+        let r = ui.min_rect();
+        self.rects
+            .entry(state.to_owned())
+            .and_modify(|x| *x = x.union(r))
+            .or_insert(r);
+    }
 }
 
 const WIRE_COLORS: [Color32; 6] = [
@@ -338,6 +556,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         if let Some(t) = self.fit.take() {
             *to_global = t;
         }
+        self.seen = Some(*to_global);
     }
 
     fn title(&mut self, node: &StateNode) -> String {
@@ -372,7 +591,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         if self.active.as_deref() == Some(n.state.as_str()) {
             f.stroke = Stroke::new(3.0, ACTIVE);
         }
-        if *self.selection == self.state_sel(&n.state) {
+        if self.selection.has_state(&self.machine.name, &n.state) {
             f.stroke = Stroke::new(3.0, SELECTED);
         }
         f
@@ -445,6 +664,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         {
             self.actions.push(Action::Descend(sub.to_owned()));
         }
+        self.note(&n.state, ui);
     }
 
     fn inputs(&mut self, _node: &StateNode) -> usize {
@@ -526,6 +746,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
                     self.actions.push(Action::Select(sel));
                 }
                 r.on_hover_text(format!("to {}: {}", t.to, first_line(&t.code)));
+                self.note(&n.state, ui);
                 // Wires take the colour of their target (errors stay red),
                 // so that crossing wires can be told apart.
                 let target = self
@@ -543,6 +764,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             None => {
                 ui.weak("+ transition")
                     .on_hover_text("drag from here to a state to add a transition");
+                self.note(&n.state, ui);
                 PinInfo::square().with_fill(Color32::from_gray(120))
             }
         }
@@ -592,6 +814,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
                 }
             }
         });
+        self.note(&n.state, ui);
     }
 
     fn connect(&mut self, from: &OutPin, to: &InPin, snarl: &mut Snarl<StateNode>) {

@@ -13,7 +13,9 @@ use super::{Action, Document, Selection, StudioCommand, document::fresh_name, lu
 #[derive(Default)]
 pub struct EditorState {
     /// Put the cursor at this line of the code (from a finding).
-    pub goto_line: Option<u32>,
+    pub goto_line: Option<(u32, u32)>,
+    /// Put the keyboard in the name field (F2, a new state).
+    pub focus_name: bool,
     /// Text to insert at the cursor (from the library list).
     insert: Option<String>,
     /// The name being typed: for which element, its name then, the text.
@@ -100,7 +102,33 @@ pub fn show(
                     transition_props(ui, p, m, name, selection, editor, findings, actions);
                 }
             }
+            Selection::States { machine, states } => several_states(ui, machine, states, actions),
         });
+}
+
+/// Several states selected: what can be done with them.
+fn several_states(ui: &mut egui::Ui, machine: &str, states: &[String], actions: &mut Vec<Action>) {
+    use super::commands::UiCommand;
+    ui.heading(format!("{} states of {machine}", states.len()));
+    ui.label(states.join(", "));
+    ui.weak("Shift- or Ctrl-click a state to add or remove it; Shift-drag on the background adds a box.");
+    ui.horizontal_wrapped(|ui| {
+        for c in [
+            UiCommand::Copy,
+            UiCommand::Cut,
+            UiCommand::Duplicate,
+            UiCommand::Delete,
+            UiCommand::Group,
+        ] {
+            let mut b = egui::Button::new(c.label());
+            if let Some(s) = c.shortcut() {
+                b = b.shortcut_text(ui.ctx().format_shortcut(&s));
+            }
+            if ui.add(b).clicked() {
+                actions.push(Action::Command(c));
+            }
+        }
+    });
 }
 
 /// A name field; the new name once typing ends (Enter or focus lost).
@@ -119,6 +147,7 @@ fn name_field(
     if stale {
         editor.rename = Some((sel.clone(), current.to_owned(), current.to_owned()));
     }
+    let focus = std::mem::take(&mut editor.focus_name);
     let (_, _, text) = editor.rename.as_mut()?;
     let mut out = None;
     ui.horizontal(|ui| {
@@ -126,6 +155,9 @@ fn name_field(
         let r = ui
             .add(egui::TextEdit::singleline(text).id(id).desired_width(220.0))
             .labelled_by(label.id);
+        if focus {
+            r.request_focus();
+        }
         if r.lost_focus() && text.trim() != current {
             out = Some(text.trim().to_owned());
         }

@@ -162,13 +162,24 @@ pub fn line_start(text: &str, line: u32) -> usize {
     text.chars().count()
 }
 
+/// The character index of `line`:`column` (1-based) in `text`, the column
+/// kept within the line.
+pub fn line_column(text: &str, line: u32, column: u32) -> usize {
+    let start = line_start(text, line);
+    let len = text
+        .split('\n')
+        .nth(line.saturating_sub(1) as usize)
+        .map_or(0, |l| l.chars().count());
+    start + (column.saturating_sub(1) as usize).min(len)
+}
+
 /// What a code area is asked to do this frame besides editing.
 #[derive(Debug, Default)]
 pub struct CodeRequest {
     /// Insert this text at the cursor (from a completion list).
     pub insert: Option<String>,
-    /// Put the cursor at the start of this line.
-    pub goto_line: Option<u32>,
+    /// Put the cursor at this line and column (1-based, characters).
+    pub goto_line: Option<(u32, u32)>,
 }
 
 /// The debugger's marks in a code area (1-based lines of its text).
@@ -228,8 +239,8 @@ pub fn code_area(
         place(ui, at + ins.chars().count());
         changed = true;
     }
-    if let Some(line) = request.goto_line {
-        place(ui, line_start(text, line));
+    if let Some((line, column)) = request.goto_line {
+        place(ui, line_column(text, line, column));
     }
     let error_line = bad_lines.first().copied();
     let dark = ui.visuals().dark_mode;
@@ -319,6 +330,9 @@ mod tests {
         assert_eq!(line_start(t, 3), 6);
         assert_eq!(line_start(t, 4), 7);
         assert_eq!(line_start(t, 9), 8);
+        assert_eq!(line_column(t, 2, 2), 4, "after the ç");
+        assert_eq!(line_column(t, 2, 99), 5, "kept within the line");
+        assert_eq!(line_column(t, 1, 0), 0);
     }
 
     #[test]

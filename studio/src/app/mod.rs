@@ -20,6 +20,8 @@ mod debug_ui;
 pub mod dialogs;
 mod dispatch;
 pub mod document;
+mod edit_dialogs;
+mod edits;
 mod files;
 pub mod findings;
 pub mod graph;
@@ -28,6 +30,8 @@ pub mod lua_text;
 pub mod monitor;
 mod replay_ui;
 pub mod robots;
+mod search_ui;
+mod selection_ui;
 mod timeline_ui;
 pub mod tree;
 mod views;
@@ -177,6 +181,11 @@ pub enum Selection {
         machine: String,
         name: String,
     },
+    /// Two or more states of one machine (Shift/Ctrl-click, box).
+    States {
+        machine: String,
+        states: Vec<String>,
+    },
 }
 
 impl Selection {
@@ -185,8 +194,59 @@ impl Selection {
             Selection::None => None,
             Selection::Machine(m)
             | Selection::State { machine: m, .. }
-            | Selection::Transition { machine: m, .. } => Some(m),
+            | Selection::Transition { machine: m, .. }
+            | Selection::States { machine: m, .. } => Some(m),
         }
+    }
+
+    /// The selected states and their machine (one or several).
+    pub fn states(&self) -> Option<(&str, Vec<&str>)> {
+        match self {
+            Selection::State { machine, state } => Some((machine, vec![state.as_str()])),
+            Selection::States { machine, states } => {
+                Some((machine, states.iter().map(String::as_str).collect()))
+            }
+            _ => None,
+        }
+    }
+
+    /// Whether `state` of `machine` is among the selected.
+    pub fn has_state(&self, machine: &str, state: &str) -> bool {
+        self.states()
+            .is_some_and(|(m, s)| m == machine && s.contains(&state))
+    }
+
+    /// The selection of these states of `machine`: the machine when there
+    /// are none, a state when there is one.
+    pub fn of_states(machine: &str, mut states: Vec<String>) -> Selection {
+        let mut seen = std::collections::BTreeSet::new();
+        states.retain(|s| seen.insert(s.clone()));
+        match states.len() {
+            0 => Selection::Machine(machine.to_owned()),
+            1 => Selection::State {
+                machine: machine.to_owned(),
+                state: states.remove(0),
+            },
+            _ => Selection::States {
+                machine: machine.to_owned(),
+                states,
+            },
+        }
+    }
+
+    /// This selection with `state` added, or taken out when it was in
+    /// (Shift/Ctrl-click); a state of another machine starts afresh.
+    pub fn toggled(&self, machine: &str, state: &str) -> Selection {
+        let mut now: Vec<String> = match self.states() {
+            Some((m, s)) if m == machine => s.into_iter().map(str::to_owned).collect(),
+            _ => Vec::new(),
+        };
+        if let Some(i) = now.iter().position(|s| s == state) {
+            now.remove(i);
+        } else {
+            now.push(state.to_owned());
+        }
+        Selection::of_states(machine, now)
     }
 }
 
@@ -196,7 +256,7 @@ pub enum Action {
     Edit(StudioCommand),
     Select(Selection),
     /// Select and put the code editor's cursor at this line.
-    SelectLine(Selection, u32),
+    SelectLine(Selection, u32, u32),
     /// Open a machine below the current one (a meta-state's machine).
     Descend(String),
     /// Show this machine (from the tree): the breadcrumbs become its path
@@ -259,6 +319,16 @@ pub enum Action {
     EnableBreakpoint(usize, bool),
     AddWatch(String),
     RemoveWatch(usize),
+    /// Paste this text (the system clipboard's, with Ctrl+V).
+    PasteText(String),
+    /// Group the selected states: the dialog's answer.
+    Group {
+        new_machine: String,
+        meta: String,
+        initial: String,
+    },
+    /// Apply the auto-layout to the machine shown (the dialog's answer).
+    ApplyLayout,
 }
 
 const MAX_MESSAGES: usize = 200;
@@ -324,6 +394,11 @@ pub struct StudioApp {
     pub fork_pairs: Vec<(String, String)>,
     /// The theme the context has now.
     applied_theme: Option<Theme>,
+    /// The last fragment copied in this window (the menu's Paste; Ctrl+V
+    /// pastes the system clipboard's).
+    pub clipboard: Option<String>,
+    /// Find (Ctrl+F).
+    pub search: search_ui::SearchPanel,
 }
 
 /// The debug panel's own fields.
@@ -415,6 +490,8 @@ impl StudioApp {
             what_if_lanes: Vec::new(),
             fork_pairs: Vec::new(),
             applied_theme: None,
+            clipboard: None,
+            search: search_ui::SearchPanel::default(),
             options,
             doc,
         };
@@ -537,6 +614,15 @@ impl StudioApp {
     }
 
     /// The machine shown in the graph.
+    /// The graph's layer for the machine shown (tests put the pointer
+    /// where that layer draws a node).
+    pub fn graph_layer(&self) -> egui::LayerId {
+        egui::LayerId::new(
+            egui::Order::Background,
+            self.graph.id(self.current_machine().unwrap_or_default()),
+        )
+    }
+
     pub fn current_machine(&self) -> Option<&str> {
         self.path.last().map(String::as_str)
     }
@@ -625,6 +711,9 @@ impl StudioApp {
             View::Hfsm => self.hfsm_view(ui, &findings, &mut actions),
             View::Behaviors => self.behaviors_view(ui, &mut actions),
             View::Monitor => self.monitor_view(ui, &mut actions),
+        }
+        if self.persisted.view == View::Hfsm {
+            self.search.show(&ctx, &self.doc, &mut actions);
         }
         if let Some(d) = self.dialog.as_mut() {
             d.show(&ctx, &mut actions);
