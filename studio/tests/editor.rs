@@ -473,4 +473,3 @@ fn the_monitor_view_shows_the_studio_s_messages() {
     assert!(h.query_by_label("back to live telemetry").is_some());
     let _ = std::fs::remove_dir_all(ws);
 }
-

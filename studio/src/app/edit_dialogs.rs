@@ -196,7 +196,7 @@ impl QuickOpen {
 
     pub fn show(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         ui.heading("Go to a machine or state");
-        let l = ui.label("Name");
+        let l = ui.label("Go to");
         let r = ui
             .add(
                 egui::TextEdit::singleline(&mut self.text)

@@ -44,6 +44,8 @@ pub struct GraphView {
     /// Bumped to give the snarl a fresh state: its own selection, which
     /// moves nodes together, must never hold a node ours does not.
     epoch: u64,
+    /// Each node's extent last frame (graph units).
+    rects: HashMap<String, egui::Rect>,
     /// The selected robot's active HFSM path (its state is highlighted).
     pub active_path: Option<String>,
     /// The HFSM paths with a state breakpoint, and the transitions
@@ -144,6 +146,11 @@ impl GraphView {
         egui::Id::new(("hfsm-graph", machine, self.epoch))
     }
 
+    /// Where `state`'s node was drawn last frame, on screen.
+    pub fn node_rect(&self, state: &str) -> Option<egui::Rect> {
+        self.rects.get(state).map(|r| self.transform.mul_rect(*r))
+    }
+
     /// Fit `machine` again next time it is shown (after a layout).
     pub fn refit(&mut self, machine: &str) {
         self.fitted.remove(machine);
@@ -235,6 +242,9 @@ impl GraphView {
         let widget = SnarlWidget::new().id(self.id(&m.name)).style(style());
         let pushed = viewer.actions.len();
         let area = ui.available_rect_before_wrap();
+        // Selectable text would take the drag from the node under it: a
+        // node moves wherever it is grabbed.
+        ui.style_mut().interaction.selectable_labels = false;
         widget.show(&mut self.snarl, &mut viewer, ui);
         let Viewer {
             seen,
@@ -247,6 +257,7 @@ impl GraphView {
             self.transform = t;
         }
         self.pointer(ui, m, selection, &rects, area, acted, actions);
+        self.rects = rects;
         self.move_selection_along(m, selection);
         // The snarl's own selection (Shift-click) moves its nodes
         // together: reset it when it holds a node ours does not.

@@ -623,6 +623,11 @@ impl StudioApp {
         )
     }
 
+    /// Where the graph drew `state`'s node last frame, on screen.
+    pub fn node_rect(&self, state: &str) -> Option<egui::Rect> {
+        self.graph.node_rect(state)
+    }
+
     pub fn current_machine(&self) -> Option<&str> {
         self.path.last().map(String::as_str)
     }

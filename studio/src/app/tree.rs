@@ -50,12 +50,23 @@ fn row(
             rich = rich.strong();
         }
     }
-    let r = ui.selectable_label(*selection == this, rich);
+    let shown = match &this {
+        Selection::State { machine, state } => selection.has_state(machine, state),
+        _ => *selection == this,
+    };
+    let r = ui.selectable_label(shown, rich);
     if *selection == this && r.changed() {
         r.scroll_to_me(None);
     }
     if r.clicked() {
-        actions.push(Action::Select(this));
+        let mods = ui.input(|i| i.modifiers);
+        // Shift- or Ctrl-click adds a state to the selection or takes it out.
+        actions.push(Action::Select(match &this {
+            Selection::State { machine, state } if mods.shift || mods.command => {
+                selection.toggled(machine, state)
+            }
+            _ => this,
+        }));
     }
     r
 }

@@ -1,0 +1,458 @@
+//! The editor's selection commands driven through the window with
+//! `egui_kittest`: Shift-click and box selection in the graph, moving a
+//! selection, copy and paste through the clipboard's events into another
+//! machine, group and inline, find, quick open and auto-layout — each
+//! checked on the document and undone as one step.
+
+#![allow(clippy::unwrap_used)] // test set-up: a failure is the test failing
+
+mod common;
+
+use common::workspace;
+use std::path::Path;
+
+use egui::{Event, Key, Modifiers, PointerButton, Pos2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use runtime::hfsm::Project;
+use studio::app::{Action, Persisted, Selection, StartOptions, StudioApp};
+
+fn harness(ws: &Path) -> Harness<'static, StudioApp> {
+    let opts = StartOptions {
+        project: Some(ws.join("projects/attacker.hfsm.json")),
+        embedded_robot: false,
+        ..StartOptions::new(ws)
+    };
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1600.0, 1000.0))
+        .with_step_dt(1.0 / 60.0)
+        .with_max_steps(120)
+        .build_eframe(move |cc| StudioApp::with_state(&cc.egui_ctx, opts, Persisted::default()));
+    h.run();
+    h
+}
+
+fn click(h: &mut Harness<'_, StudioApp>, label: &str) {
+    h.get_by_label(label).click();
+    h.run();
+}
+
+/// The centre of `state`'s node on screen, as the graph drew it.
+fn node(h: &Harness<'_, StudioApp>, state: &str) -> Pos2 {
+    h.state()
+        .node_rect(state)
+        .unwrap_or_else(|| panic!("no node {state} on the graph"))
+        .center()
+}
+
+/// A primary click at `at` with `mods` held (each event is a frame).
+fn click_at(h: &mut Harness<'_, StudioApp>, at: Pos2, mods: Modifiers) {
+    h.event(Event::ModifiersChanged(mods));
+    h.event(Event::PointerMoved(at));
+    for pressed in [true, false] {
+        h.event(Event::PointerButton {
+            pos: at,
+            button: PointerButton::Primary,
+            pressed,
+            modifiers: mods,
+        });
+    }
+    h.event(Event::ModifiersChanged(Modifiers::NONE));
+    h.run();
+}
+
+/// A primary drag from `from` to `to` in steps, with `mods` held.
+fn drag(h: &mut Harness<'_, StudioApp>, from: Pos2, to: Pos2, mods: Modifiers) {
+    h.event(Event::ModifiersChanged(mods));
+    h.event(Event::PointerMoved(from));
+    h.event(Event::PointerButton {
+        pos: from,
+        button: PointerButton::Primary,
+        pressed: true,
+        modifiers: mods,
+    });
+    for k in 1..=8 {
+        h.event(Event::PointerMoved(from + (to - from) * (k as f32 / 8.0)));
+    }
+    h.event(Event::PointerButton {
+        pos: to,
+        button: PointerButton::Primary,
+        pressed: false,
+        modifiers: mods,
+    });
+    h.event(Event::ModifiersChanged(Modifiers::NONE));
+    h.run();
+}
+
+fn selected_states(h: &Harness<'_, StudioApp>) -> Vec<String> {
+    let mut s: Vec<String> = h
+        .state()
+        .selection
+        .states()
+        .map(|(_, s)| s.into_iter().map(str::to_owned).collect())
+        .unwrap_or_default();
+    s.sort();
+    s
+}
+
+fn positions(p: &Project, machine: &str) -> Vec<(String, [f64; 2])> {
+    p.machine(machine)
+        .unwrap()
+        .states
+        .iter()
+        .map(|s| (s.name.clone(), s.pos.unwrap()))
+        .collect()
+}
+
+#[test]
+fn shift_click_and_box_select_states_and_a_drag_moves_the_selection_as_one_step() {
+    let ws = workspace("select");
+    let mut h = harness(&ws);
+    // Shift-click two nodes: both selected, the inspector says so.
+    let at = node(&h, "FaceBall");
+    click_at(&mut h, at, Modifiers::SHIFT);
+    let at = node(&h, "GoToBall");
+    click_at(&mut h, at, Modifiers::SHIFT);
+    assert_eq!(selected_states(&h), ["FaceBall", "GoToBall"]);
+    assert!(h.query_by_label("2 states of Attacker").is_some());
+    // Ctrl-click takes one out again; a plain click selects one alone.
+    let at = node(&h, "FaceBall");
+    click_at(&mut h, at, Modifiers::COMMAND);
+    assert_eq!(selected_states(&h), ["GoToBall"]);
+    let at = node(&h, "Score");
+    click_at(&mut h, at, Modifiers::NONE);
+    assert_eq!(selected_states(&h), ["Score"]);
+    // A click on the background selects the machine (nothing of it).
+    let all = ["FaceBall", "GoToBall", "Score"]
+        .map(|s| h.state().node_rect(s).unwrap())
+        .into_iter()
+        .reduce(egui::Rect::union)
+        .unwrap();
+    let empty = all.left_bottom() + egui::vec2(-20.0, 20.0);
+    click_at(&mut h, empty, Modifiers::NONE);
+    assert_eq!(
+        h.state().selection,
+        Selection::Machine("Attacker".into()),
+        "a background click deselects"
+    );
+    // A Shift-drag box around everything selects every state.
+    drag(
+        &mut h,
+        all.left_top() - egui::vec2(20.0, 20.0),
+        all.right_bottom() + egui::vec2(10.0, 10.0),
+        Modifiers::SHIFT,
+    );
+    assert_eq!(selected_states(&h), ["FaceBall", "GoToBall", "Score"]);
+    // Dragging one node drags them all, in one undo step.
+    let before = positions(h.state().doc.project(), "Attacker");
+    let from = node(&h, "GoToBall");
+    drag(&mut h, from, from + egui::vec2(60.0, 30.0), Modifiers::NONE);
+    let after = positions(h.state().doc.project(), "Attacker");
+    let deltas: Vec<[f64; 2]> = before
+        .iter()
+        .zip(&after)
+        .map(|((_, a), (_, b))| [b[0] - a[0], b[1] - a[1]])
+        .collect();
+    assert!(deltas[0][0] > 10.0, "moved right: {deltas:?}");
+    assert!(
+        deltas
+            .iter()
+            .all(|d| (d[0] - deltas[0][0]).abs() <= 1.0 && (d[1] - deltas[0][1]).abs() <= 1.0),
+        "all by the same: {deltas:?}"
+    );
+    assert_eq!(h.state().doc.undo_label().as_deref(), Some("move 3 states"));
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(positions(h.state().doc.project(), "Attacker"), before);
+    // Ctrl+A selects the machine's every state.
+    click_at(&mut h, empty, Modifiers::NONE);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.run();
+    assert_eq!(selected_states(&h), ["FaceBall", "GoToBall", "Score"]);
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+/// Select `states` of `machine` as the graph would.
+fn select(h: &mut Harness<'_, StudioApp>, machine: &str, states: &[&str]) {
+    let sel = Selection::of_states(machine, states.iter().map(|s| (*s).to_owned()).collect());
+    h.state_mut().queue(Action::Select(sel));
+    h.run();
+}
+
+#[test]
+fn copy_and_paste_go_through_the_clipboard_into_another_machine_as_one_undo_step() {
+    let ws = workspace("clipboard");
+    let mut h = harness(&ws);
+    select(&mut h, "Attacker", &["FaceBall", "GoToBall"]);
+    // Ctrl+C arrives as a copy event: the fragment goes to the system
+    // clipboard as readable JSON.
+    h.event(Event::Copy);
+    h.step();
+    let copied = h
+        .output()
+        .platform_output
+        .commands
+        .iter()
+        .find_map(|c| match c {
+            egui::OutputCommand::CopyText(t) => Some(t.clone()),
+            _ => None,
+        })
+        .expect("the fragment on the clipboard");
+    h.run();
+    let json: serde_json::Value = serde_json::from_str(&copied).unwrap();
+    assert_eq!(json["format"], "hfsm-fragment/1");
+    assert_eq!(json["from_machine"], "Attacker");
+    let names: Vec<&str> = json["transitions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["BallAhead", "BallLost"],
+        "the transitions among them"
+    );
+    // Into the Score machine, from the system clipboard (Ctrl+V).
+    select(&mut h, "Score", &[]);
+    assert_eq!(h.state().current_machine(), Some("Score"));
+    h.event(Event::Paste(copied.clone()));
+    h.run();
+    let score = h.state().doc.project().machine("Score").unwrap().clone();
+    assert!(score.state("FaceBall").is_some() && score.state("GoToBall").is_some());
+    let ahead = score
+        .transitions
+        .iter()
+        .find(|t| t.name == "BallAhead")
+        .unwrap();
+    assert_eq!(
+        (ahead.from.as_str(), ahead.to.as_str()),
+        ("FaceBall", "GoToBall")
+    );
+    assert_eq!(
+        selected_states(&h),
+        ["FaceBall", "GoToBall"],
+        "the pasted states selected"
+    );
+    // Again: the names are taken, so they get a suffix, and the transitions follow.
+    let once = h.state().doc.project().clone();
+    h.event(Event::Paste(copied));
+    h.run();
+    let score = h.state().doc.project().machine("Score").unwrap().clone();
+    let ahead2 = score
+        .transitions
+        .iter()
+        .find(|t| t.name == "BallAhead_2")
+        .unwrap();
+    assert_eq!(
+        (ahead2.from.as_str(), ahead2.to.as_str()),
+        ("FaceBall_2", "GoToBall_2")
+    );
+    assert!(
+        h.state()
+            .messages
+            .iter()
+            .any(|m| m.text.contains("FaceBall as FaceBall_2")),
+        "the renames are said"
+    );
+    // The whole paste is one undo step.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(*h.state().doc.project(), once);
+    // Not a fragment: refused in words, nothing changes.
+    h.event(Event::Paste("just some text".into()));
+    h.run();
+    assert_eq!(*h.state().doc.project(), once);
+    assert!(
+        h.state()
+            .messages
+            .iter()
+            .any(|m| m.text.starts_with("cannot paste"))
+    );
+    // Duplicate and Delete: the selection's copies next to it, then gone
+    // with their transitions, each one step.
+    select(&mut h, "Score", &["Align", "DoKick"]);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::D);
+    h.run();
+    assert_eq!(selected_states(&h), ["Align_2", "DoKick_2"]);
+    h.key_press(Key::Delete);
+    h.run();
+    assert_eq!(*h.state().doc.project(), once);
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn ctrl_g_groups_the_selection_into_a_meta_state_and_inline_takes_it_back() {
+    let ws = workspace("group");
+    let mut h = harness(&ws);
+    let original = h.state().doc.project().clone();
+    select(&mut h, "Attacker", &["FaceBall", "GoToBall"]);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::G);
+    h.run();
+    assert!(
+        h.query_by_label("Group 2 states of Attacker into a meta-state")
+            .is_some()
+    );
+    // The meta-state's field has the keyboard: type its name.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label("Meta-state name").type_text("Hunt");
+    h.run();
+    h.get_by_label("New machine name").click();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label("New machine name").type_text("HuntBall");
+    h.run();
+    click(&mut h, "Group");
+    let p = h.state().doc.project().clone();
+    let hunt = p.machine("HuntBall").expect("the new machine");
+    assert_eq!(hunt.initial, "FaceBall");
+    assert_eq!(hunt.states.len(), 2);
+    let attacker = p.machine("Attacker").unwrap();
+    assert_eq!(attacker.initial, "Hunt", "the group took the initial state");
+    assert_eq!(
+        attacker.state("Hunt").unwrap().machine.as_deref(),
+        Some("HuntBall")
+    );
+    let close = attacker
+        .transitions
+        .iter()
+        .find(|t| t.name == "BallClose")
+        .unwrap();
+    assert_eq!((close.from.as_str(), close.to.as_str()), ("Hunt", "Score"));
+    let lost = attacker
+        .transitions
+        .iter()
+        .find(|t| t.name == "BallLostWhileScoring")
+        .unwrap();
+    assert_eq!(lost.to, "Hunt");
+    assert!(
+        runtime::hfsm::validate(&p, &runtime::hfsm::Context::default())
+            .iter()
+            .all(|f| f.severity != runtime::hfsm::Severity::Error),
+        "the grouped project is valid"
+    );
+    assert_eq!(
+        h.state().selection,
+        Selection::State {
+            machine: "Attacker".into(),
+            state: "Hunt".into()
+        }
+    );
+    // Inline it again from the Edit menu.
+    click(&mut h, "Edit");
+    click(&mut h, "Inline the meta-state");
+    let p = h.state().doc.project().clone();
+    assert!(
+        p.machine("HuntBall").is_none(),
+        "the machine used once is gone"
+    );
+    let attacker = p.machine("Attacker").unwrap();
+    assert!(attacker.state("FaceBall").is_some() && attacker.state("GoToBall").is_some());
+    // Two undo steps back to the start.
+    for _ in 0..2 {
+        h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+        h.run();
+    }
+    assert_eq!(*h.state().doc.project(), original);
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn find_lists_hits_in_names_and_code_and_quick_open_goes_to_a_state() {
+    let ws = workspace("find");
+    let mut h = harness(&ws);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::F);
+    h.run();
+    h.get_by_label("Find in names and code").type_text("dokick");
+    h.run();
+    assert!(h.query_by_label_contains("hit(s)").is_some());
+    // The state's name and its code line (the behavior it selects).
+    assert!(h.query_by_label("Score / DoKick (name)").is_some());
+    let code_hit = h
+        .query_all_by_label_contains("Score / DoKick, line")
+        .next()
+        .expect("a code hit");
+    code_hit.click();
+    h.run();
+    assert_eq!(
+        h.state().selection,
+        Selection::State {
+            machine: "Score".into(),
+            state: "DoKick".into()
+        }
+    );
+    assert_eq!(
+        h.state().path,
+        ["Attacker", "Score"],
+        "its machine is shown"
+    );
+    // Quick open: part of a name, Enter.
+    h.key_press(Key::Escape);
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::P);
+    h.run();
+    assert!(h.query_by_label("Go to a machine or state").is_some());
+    h.get_by_label("Go to").type_text("lign");
+    h.run();
+    h.key_press(Key::Enter);
+    h.run();
+    assert_eq!(
+        h.state().selection,
+        Selection::State {
+            machine: "Score".into(),
+            state: "Align".into()
+        }
+    );
+    assert!(h.state().dialog.is_none());
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn auto_layout_asks_first_then_moves_the_states_in_one_undo_step() {
+    let ws = workspace("layout");
+    let mut h = harness(&ws);
+    let before = h.state().doc.project().clone();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::L);
+    h.run();
+    assert!(h.query_by_label("Auto-layout of Attacker").is_some());
+    assert_eq!(
+        *h.state().doc.project(),
+        before,
+        "nothing moves before the answer"
+    );
+    click(&mut h, "Lay out");
+    let laid = runtime::hfsm::layout::layered(before.machine("Attacker").unwrap());
+    assert_eq!(positions(h.state().doc.project(), "Attacker"), laid);
+    assert_eq!(
+        h.state().doc.undo_label().as_deref(),
+        Some("auto-layout of Attacker")
+    );
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(*h.state().doc.project(), before);
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn the_tree_adds_states_to_the_selection_with_ctrl_click() {
+    let ws = workspace("tree-select");
+    let mut h = harness(&ws);
+    // The tree's rows are ordinary widgets, clicked where they are.
+    let row = |h: &Harness<'_, StudioApp>, name: &str| {
+        h.query_all_by_label(name)
+            .next()
+            .unwrap_or_else(|| panic!("no row {name}"))
+            .rect()
+            .center()
+    };
+    let at = row(&h, "○ GoToBall");
+    click_at(&mut h, at, Modifiers::NONE);
+    assert_eq!(selected_states(&h), ["GoToBall"]);
+    let at = row(&h, "▶ FaceBall");
+    click_at(&mut h, at, Modifiers::COMMAND);
+    assert_eq!(selected_states(&h), ["FaceBall", "GoToBall"]);
+    let at = row(&h, "○ GoToBall");
+    click_at(&mut h, at, Modifiers::SHIFT);
+    assert_eq!(selected_states(&h), ["FaceBall"]);
+    let _ = std::fs::remove_dir_all(&ws);
+}
