@@ -2,6 +2,8 @@
 //! * validation and code generation of a synthetic project of 500 states
 //!   in 10 nested machines (10 levels deep), and of a chain of 5000
 //!   machines each nested in the one before (5000 levels deep);
+//! * the editor's search over the 500-state project and its auto-layout
+//!   of a 100-state machine;
 //! * one HFSM step of `projects/attacker.hfsm.json` on the robot's Lua host
 //!   under the three loading strategies (the paper's Fig. 4 for a
 //!   high-level behavior).
@@ -14,71 +16,6 @@ use runtime::hfsm::{Context, Machine, Project, State, Transition, validate};
 use runtime::lua::chaos::ChaosInputs;
 use runtime::lua::{LoadStrategy, LuaHost, LuaLimits, ScriptStore};
 use serde_json::Map;
-
-/// 10 machines of 50 states; state 0 of machine k is a meta-state of
-/// machine k+1, so the project nests 10 levels deep.
-fn synthetic() -> Project {
-    let mut machines = Vec::new();
-    for k in 0..10 {
-        let name = format!("M{k}");
-        let mut states = Vec::new();
-        let mut transitions = Vec::new();
-        for s in 0..50 {
-            let (code, machine) = if s == 0 && k < 9 {
-                (None, Some(format!("M{}", k + 1)))
-            } else {
-                (
-                    Some(format!(
-                        "local ball = chaos.lps_getLpo(BALL)\nif ball.rho < {} then chaos.setBehavior(\"go2ball\") else chaos.setBehavior(\"faceball\") end",
-                        300 + 10 * s
-                    )),
-                    None,
-                )
-            };
-            states.push(State {
-                name: format!("S{s}"),
-                code,
-                machine,
-                pos: Some([f64::from(s) * 100.0, f64::from(k) * 100.0]),
-                extra: Map::new(),
-            });
-            transitions.push(Transition {
-                name: format!("T{s}"),
-                from: format!("S{s}"),
-                to: format!("S{}", (s + 1) % 50),
-                priority: i64::from(s % 3),
-                code: format!(
-                    "return chaos.lps_getLpo(BALL).anchoring > {:.2}",
-                    f64::from(s) / 50.0
-                ),
-                extra: Map::new(),
-            });
-            transitions.push(Transition {
-                name: format!("Back{s}"),
-                from: format!("S{s}"),
-                to: "S1".into(),
-                priority: 5,
-                code: format!("return chaos.getBehaviorInfo().timer > {}", 1000 + s),
-                extra: Map::new(),
-            });
-        }
-        machines.push(Machine {
-            name,
-            initial: "S1".into(),
-            states,
-            transitions,
-            extra: Map::new(),
-        });
-    }
-    Project {
-        format: runtime::hfsm::model::FORMAT.into(),
-        name: "synthetic".into(),
-        root: "M0".into(),
-        machines,
-        extra: Map::new(),
-        layout: runtime::hfsm::canonical::Layout::default(),
-    }
-}
 
 /// `depth` machines, each with a meta-state of the next and a plain state.
 fn chain(depth: usize) -> Project {
@@ -128,7 +65,8 @@ fn chain(depth: usize) -> Project {
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("hfsm");
-    let project = synthetic();
+    // 10 machines of 50 states, 10 levels deep, 3 transitions a state.
+    let project = runtime::hfsm::synthetic::project(&[50; 10]);
     let states: usize = project.machines.iter().map(|m| m.states.len()).sum();
     assert_eq!(states, 500);
     let findings = validate(&project, &Context::default());
@@ -142,6 +80,19 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("generate_500_states", |b| {
         b.iter(|| generate(&project, "synthetic.hfsm.json").expect("valid"));
+    });
+    // The editor's search over it: a word in every state's code (the
+    // hits are capped), and a name found once.
+    group.bench_function("search_500_states_common_word", |b| {
+        b.iter(|| runtime::hfsm::search::search(&project, "go2ball"));
+    });
+    group.bench_function("search_500_states_one_name", |b| {
+        b.iter(|| runtime::hfsm::search::search(&project, "Jump42"));
+    });
+    // The editor's auto-layout of a 100-state machine (300 transitions).
+    let hundred = runtime::hfsm::synthetic::project(&[100]);
+    group.bench_function("layout_100_states", |b| {
+        b.iter(|| runtime::hfsm::layout::layered(&hundred.machines[0]));
     });
     let deep = chain(5000);
     group.sample_size(10);

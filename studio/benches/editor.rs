@@ -1,45 +1,15 @@
 //! CPU time of one editor frame (layout, painting and tessellation, no GPU)
-//! with a 200-state machine on screen, against the attacker project's
-//! three-state machine: what the graph costs as machines grow.
+//! with a 200-state machine of a 500-state, 10-level project on screen,
+//! against the attacker project's three-state machine: what the graph
+//! costs as machines grow. The median and the 99th percentile are printed.
 
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use runtime::hfsm::Project;
-use studio::app::{Action, Persisted, StartOptions, StudioApp, StudioCommand};
+use studio::app::{Action, Persisted, StartOptions, StudioApp};
 
 const WIDTH: f32 = 1600.0;
 const HEIGHT: f32 = 950.0;
-
-/// A project whose root machine has `n` states in a grid, each with a
-/// transition to the next (and its code), so every node has pins and wires.
-fn big_project(n: usize) -> Project {
-    let mut p = Project::new("big");
-    let name = |i: usize| {
-        if i.is_multiple_of(n) {
-            "Start".to_owned()
-        } else {
-            format!("S{}", i % n)
-        }
-    };
-    let cmds = (1..n)
-        .map(|i| StudioCommand::AddState {
-            machine: "Main".into(),
-            name: format!("S{i}"),
-            pos: [(i % 20) as f64 * 240.0, (i / 20) as f64 * 170.0],
-            meta: None,
-        })
-        .chain((0..n).map(|i| StudioCommand::AddTransition {
-            machine: "Main".into(),
-            name: format!("T{i}"),
-            from: name(i),
-            to: name(i + 1),
-        }));
-    for c in cmds {
-        studio::app::document::apply(&mut p, &c).expect("a valid edit");
-    }
-    p
-}
 
 fn frame_bench(c: &mut Criterion, label: &str, project: &Path, select: Option<&str>) {
     let ws = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
@@ -52,7 +22,7 @@ fn frame_bench(c: &mut Criterion, label: &str, project: &Path, select: Option<&s
     let mut app = StudioApp::with_state(&ctx, options, Persisted::default());
     if let Some(s) = select {
         app.queue(Action::Select(studio::app::Selection::State {
-            machine: "Main".into(),
+            machine: "M0".into(),
             state: s.into(),
         }));
     }
@@ -68,9 +38,25 @@ fn frame_bench(c: &mut Criterion, label: &str, project: &Path, select: Option<&s
         ctx.tessellate(out.shapes, out.pixels_per_point).len()
     };
     // Settle: fonts, the graph's fit and node sizes.
-    for _ in 0..10 {
+    for _ in 0..100 {
         frame();
     }
+    // The tail matters for a frame: 300 of them timed one by one.
+    let mut ms: Vec<f64> = (0..300)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            frame();
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    ms.sort_by(f64::total_cmp);
+    let at = |q: f64| ms[((ms.len() - 1) as f64 * q).round() as usize];
+    println!(
+        "{label}: p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms (300 frames)",
+        at(0.5),
+        at(0.99),
+        at(1.0)
+    );
     c.bench_function(label, |b| b.iter(&mut frame));
 }
 
@@ -84,9 +70,26 @@ fn editor_frames(c: &mut Criterion) {
     );
     let dir = std::env::temp_dir().join(format!("studio-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
+    // A project of 500 states in 10 levels whose root machine has 200,
+    // all on screen (the view fits the machine).
     let big = dir.join("big.hfsm.json");
-    big_project(200).save(&big).expect("saved");
-    frame_bench(c, "editor frame, 200 states on screen", &big, Some("S100"));
+    let sizes = [200, 36, 33, 33, 33, 33, 33, 33, 33, 33];
+    let project = runtime::hfsm::synthetic::project(&sizes);
+    assert_eq!(
+        project
+            .machines
+            .iter()
+            .map(|m| m.states.len())
+            .sum::<usize>(),
+        500
+    );
+    project.save(&big).expect("saved");
+    frame_bench(
+        c,
+        "editor frame, 500-state project, 200 states on screen",
+        &big,
+        Some("S100"),
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -19,6 +19,7 @@ pub mod locate;
 pub mod model;
 pub mod search;
 pub mod syntax;
+pub mod synthetic;
 pub mod validate;
 
 #[cfg(test)]

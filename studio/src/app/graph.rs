@@ -54,6 +54,18 @@ pub struct GraphView {
     pub transition_breakpoints: Vec<String>,
 }
 
+/// The transitions leaving each state of `m`, in checking order.
+fn leaving(m: &Machine) -> HashMap<&str, Vec<&Transition>> {
+    let mut out: HashMap<&str, Vec<&Transition>> = HashMap::new();
+    for t in &m.transitions {
+        out.entry(t.from.as_str()).or_default().push(t);
+    }
+    for ts in out.values_mut() {
+        ts.sort_by_key(|t| t.priority); // stable: ties keep file order
+    }
+    out
+}
+
 /// Rough size of a node in graph units, for fitting the view.
 const NODE_SIZE: egui::Vec2 = egui::vec2(220.0, 150.0);
 
@@ -113,7 +125,10 @@ pub fn build(m: &Machine) -> Snarl<StateNode> {
     snarl
 }
 
-fn style() -> SnarlStyle {
+/// Below this zoom a node shows its name and pins only.
+const DETAIL_SCALE: f32 = 0.45;
+
+fn style(detail: bool) -> SnarlStyle {
     SnarlStyle {
         // Input pin on top, the body, then a row per transition: the
         // transition labels get the node's whole width.
@@ -121,7 +136,12 @@ fn style() -> SnarlStyle {
         // Pins outside the frame: inside, egui-snarl 0.12 lets an output
         // pin cover the end of its label.
         pin_placement: Some(egui_snarl::ui::PinPlacement::Outside { margin: 2.0 }),
-        wire_style: Some(WireStyle::Bezier5),
+        // Curves read better; from afar, straight wires cost less.
+        wire_style: Some(if detail {
+            WireStyle::Bezier5
+        } else {
+            WireStyle::Line
+        }),
         wire_width: Some(2.0),
         wire_layer: Some(egui_snarl::ui::WireLayer::BehindNodes),
         // The window's selection is drawn by `node_frame`; the snarl's own
@@ -219,8 +239,11 @@ impl GraphView {
             .and_then(|p| active_state(doc.project(), p, &m.name));
         let p = doc.project();
         let (breaks, transition_breaks) = self.breakpoints_of(p, m);
+        let scale = fit.map_or(self.transform.scaling, |t| t.scaling);
+        let detail = scale >= DETAIL_SCALE;
         let mut viewer = Viewer {
             fit,
+            detail,
             seen: None,
             rects: HashMap::new(),
             active,
@@ -238,8 +261,15 @@ impl GraphView {
                 .iter()
                 .map(|x| x.name.clone())
                 .collect(),
+            index: m
+                .states
+                .iter()
+                .enumerate()
+                .map(|(i, s)| (s.name.as_str(), i))
+                .collect(),
+            leaving: leaving(m),
         };
-        let widget = SnarlWidget::new().id(self.id(&m.name)).style(style());
+        let widget = SnarlWidget::new().id(self.id(&m.name)).style(style(detail));
         let pushed = viewer.actions.len();
         let area = ui.available_rect_before_wrap();
         // Selectable text would take the drag from the node under it: a
@@ -270,7 +300,13 @@ impl GraphView {
             self.epoch += 1;
             self.restore = Some(self.transform);
         }
-        // Dragged nodes: their new positions once the pointer is up.
+        self.commit_moves(ui, m, actions);
+    }
+}
+
+impl GraphView {
+    /// Dragged nodes: their new positions once the pointer is up.
+    fn commit_moves(&self, ui: &egui::Ui, m: &Machine, actions: &mut Vec<Action>) {
         if !ui.input(|i| i.pointer.any_down()) {
             let moves: Vec<(String, [f64; 2])> = self
                 .snarl
@@ -293,9 +329,7 @@ impl GraphView {
             }
         }
     }
-}
 
-impl GraphView {
     /// The states of `m` with a breakpoint on entering, and its
     /// transitions with one.
     fn breakpoints_of(
@@ -496,6 +530,10 @@ pub fn active_state(p: &Project, path: &str, machine: &str) -> Option<String> {
 struct Viewer<'a> {
     /// A view to set this frame (fitting the machine).
     fit: Option<egui::emath::TSTransform>,
+    /// Zoomed in enough to read: dots, code, transition names. Zoomed
+    /// out, a node shows its name and pins only (a machine of hundreds of
+    /// states stays quick to draw, and its text would be unreadable).
+    detail: bool,
     /// The view this frame, as the snarl has it.
     seen: Option<egui::emath::TSTransform>,
     /// Each node's extent in graph units (header, body and rows drawn).
@@ -514,6 +552,11 @@ struct Viewer<'a> {
     root: bool,
     /// Every machine of the project (for new meta-states).
     machines: Vec<String>,
+    /// Per state: its index, and the transitions leaving it in checking
+    /// order (looked up for every pin every frame: a big machine cannot
+    /// afford a scan each time).
+    index: HashMap<&'a str, usize>,
+    leaving: HashMap<&'a str, Vec<&'a Transition>>,
 }
 
 impl<'a> Viewer<'a> {
@@ -525,12 +568,31 @@ impl<'a> Viewer<'a> {
     }
 
     fn outgoing(&self, state: &str) -> Vec<&'a Transition> {
-        let m: &'a Machine = self.machine;
-        m.transitions_from(state)
+        self.leaving.get(state).cloned().unwrap_or_default()
     }
 
-    fn is_meta(&self, state: &str) -> Option<&str> {
-        self.machine.state(state).and_then(|s| s.machine.as_deref())
+    fn state(&self, state: &str) -> Option<&'a runtime::hfsm::State> {
+        let m: &'a Machine = self.machine;
+        self.index.get(state).and_then(|&i| m.states.get(i))
+    }
+
+    fn is_meta(&self, state: &str) -> Option<&'a str> {
+        self.state(state).and_then(|s| s.machine.as_deref())
+    }
+
+    /// A header seen from afar: the name alone.
+    fn header_far(&mut self, n: &StateNode, sel: &Selection, ui: &mut egui::Ui) {
+        let mut title = RichText::new(self.title(n)).strong();
+        if let Some(s) = worst(self.findings, sel) {
+            title = title.color(severity_color(ui, s));
+        }
+        let r = ui.add(egui::Label::new(title).sense(egui::Sense::click()));
+        if double_clicked_on(ui, &r)
+            && let Some(sub) = self.is_meta(&n.state)
+        {
+            self.actions.push(Action::Descend(sub.to_owned()));
+        }
+        self.note(&n.state, ui);
     }
 
     /// Grow `state`'s node extent by what `ui` drew.
@@ -621,6 +683,10 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             return;
         };
         let sel = self.state_sel(&n.state);
+        if !self.detail {
+            self.header_far(&n, &sel, ui);
+            return;
+        }
         // The breakpoint dot: red when set, a faint ring to set one.
         let on = self.breaks.contains(&n.state);
         let (mark, hover) = if on {
@@ -689,10 +755,12 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         snarl: &mut Snarl<StateNode>,
     ) -> impl egui_snarl::ui::SnarlPin + 'static {
         ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
-        ui.weak("in");
+        if self.detail {
+            ui.weak("in");
+        }
         let me = snarl
             .get_node(pin.id.node)
-            .and_then(|n| self.machine.states.iter().position(|s| s.name == n.state))
+            .and_then(|n| self.index.get(n.state.as_str()).copied())
             .unwrap_or(0);
         PinInfo::circle().with_fill(WIRE_COLORS[me % WIRE_COLORS.len()])
     }
@@ -712,6 +780,14 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             return PinInfo::circle();
         };
         let out = self.outgoing(&n.state);
+        if !self.detail {
+            // From afar a row is its pin: room for it, no text.
+            ui.allocate_space(egui::vec2(60.0, 12.0));
+            let color = out.get(pin.id.output).map_or(Color32::from_gray(120), |t| {
+                WIRE_COLORS[self.index.get(t.to.as_str()).copied().unwrap_or(0) % WIRE_COLORS.len()]
+            });
+            return PinInfo::circle().with_fill(color).with_wire_color(color);
+        }
         match out.get(pin.id.output) {
             Some(t) => {
                 let sel = Selection::Transition {
@@ -760,12 +836,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
                 self.note(&n.state, ui);
                 // Wires take the colour of their target (errors stay red),
                 // so that crossing wires can be told apart.
-                let target = self
-                    .machine
-                    .states
-                    .iter()
-                    .position(|s| s.name == t.to)
-                    .unwrap_or(0);
+                let target = self.index.get(t.to.as_str()).copied().unwrap_or(0);
                 let color = match bad {
                     Some(Severity::Error) => Color32::from_rgb(230, 80, 80),
                     _ => WIRE_COLORS[target % WIRE_COLORS.len()],
@@ -782,7 +853,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
     }
 
     fn has_body(&mut self, _node: &StateNode) -> bool {
-        true
+        self.detail
     }
 
     fn show_body(
@@ -797,7 +868,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         let Some(n) = snarl.get_node(node).cloned() else {
             return;
         };
-        let Some(s) = self.machine.state(&n.state) else {
+        let Some(s) = self.state(&n.state) else {
             return;
         };
         ui.vertical(|ui| match &s.machine {

@@ -42,7 +42,17 @@ fn row(
     selection: &Selection,
     findings: &[Finding],
     actions: &mut Vec<Action>,
-) -> egui::Response {
+) -> Option<egui::Response> {
+    // A row out of sight only takes its room: a project of hundreds of
+    // states would otherwise lay every row out every frame.
+    let height = (ui.text_style_height(&egui::TextStyle::Button)
+        + 2.0 * ui.spacing().button_padding.y)
+        .max(ui.spacing().interact_size.y);
+    let room = egui::Rect::from_min_size(ui.cursor().min, egui::vec2(ui.available_width(), height));
+    if !ui.is_rect_visible(room) && *selection != this {
+        ui.allocate_space(egui::vec2(0.0, height));
+        return None;
+    }
     let mut rich = egui::RichText::new(text);
     if let Some(s) = worst(findings, &this) {
         rich = rich.color(severity_color(ui, s));
@@ -68,7 +78,7 @@ fn row(
             _ => this,
         }));
     }
-    r
+    Some(r)
 }
 
 pub fn show(
@@ -117,7 +127,7 @@ pub fn show(
                             findings,
                             actions,
                         );
-                        if r.double_clicked() {
+                        if r.is_some_and(|r| r.double_clicked()) {
                             actions.push(Action::ShowMachine(m.name.clone()));
                         }
                     })

@@ -2,7 +2,7 @@
 
 pub use tc_hfsm::{
     Context, Finding, Location, Machine, Project, ProjectError, Severity, State, Transition,
-    canonical, codegen, diff, edit, explain, layout, locate, model, search, validate,
+    canonical, codegen, diff, edit, explain, layout, locate, model, search, synthetic, validate,
 };
 
 #[cfg(test)]
