@@ -456,3 +456,37 @@ fn the_tree_adds_states_to_the_selection_with_ctrl_click() {
     assert_eq!(selected_states(&h), ["FaceBall"]);
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn a_big_machine_has_a_mini_map_that_moves_the_view() {
+    let ws = workspace("minimap");
+    let big = ws.join("projects/big.hfsm.json");
+    runtime::hfsm::synthetic::project(&[60, 10])
+        .save(&big)
+        .unwrap();
+    let opts = StartOptions {
+        project: Some(big),
+        embedded_robot: false,
+        ..StartOptions::new(&ws)
+    };
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1600.0, 1000.0))
+        .with_max_steps(120)
+        .build_eframe(move |cc| StudioApp::with_state(&cc.egui_ctx, opts, Persisted::default()));
+    h.run();
+    let map = h.get_by_label("mini map").rect();
+    let before = h.state().graph_viewport();
+    // Its bottom-right corner: the view goes to the machine's last row.
+    let at = map.right_bottom() - egui::vec2(4.0, 4.0);
+    click_at(&mut h, at, Modifiers::NONE);
+    let after = h.state().graph_viewport();
+    assert!(
+        after.center().x > before.center().x + 100.0 && after.center().y > before.center().y + 50.0,
+        "the view moved down and right: {before:?} → {after:?}"
+    );
+    assert!(
+        (after.width() - before.width()).abs() < 1.0,
+        "same zoom: {before:?} → {after:?}"
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+}

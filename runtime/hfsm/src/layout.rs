@@ -1,18 +1,22 @@
-//! Auto-layout of one machine, layered (Sugiyama's method): transitions
-//! flow left to right, states in columns, few crossings.
+//! Auto-layout of one machine, layered (after Sugiyama): states in
+//! columns by their distance from the initial state, transitions leading
+//! away from it flowing left to right, few crossings.
 //!
-//! 1. Cycles are broken by a depth-first search from the initial state:
-//!    a transition back to a state on the search's path counts reversed.
-//! 2. Each state's column is its longest path from a source, so every
-//!    other transition goes at least one column to the right.
-//! 3. A transition spanning several columns gets a waypoint in each
+//! 1. Each state's column is its distance in transitions from the initial
+//!    state (breadth first; what the initial state does not reach starts
+//!    its own search at column 0). So a transition to a state met for the
+//!    first time goes one column right; the others go back toward the
+//!    start, or stay in their column. A machine stays about as wide as
+//!    its longest shortest path, however many cycles it has.
+//! 2. A transition spanning several columns gets a waypoint in each
 //!    column between, so the ordering sees it.
-//! 4. Within the columns, states are ordered by the barycentre of their
+//! 3. Within the columns, states are ordered by the barycentre of their
 //!    neighbours, sweeping right and left; the order with the fewest
 //!    crossings between adjacent columns is kept.
-//! 5. Positions: columns [`COLUMN_GAP`] apart, states stacked in a column
+//! 4. Positions: columns [`COLUMN_GAP`] apart, states stacked in a column
 //!    by their height (a node grows with its transitions), each column
-//!    centred on the same line.
+//!    centred on the same line; a column too tall for the machine's size
+//!    is split in several side by side.
 
 use std::collections::HashMap;
 
@@ -64,8 +68,23 @@ pub fn layered(m: &Machine) -> Vec<(String, [f64; 2])> {
         }
     }
     let start = index.get(m.initial.as_str()).copied().unwrap_or(0);
-    let (dag, discovery) = break_cycles(n, &edges, start);
-    let column = columns(n, &dag);
+    let (column, discovery) = distances(n, &edges, start);
+    // For ordering, every transition between columns runs left to right
+    // (those going back toward the start are turned round); transitions
+    // within a column do not take part.
+    let mut dag: Vec<(usize, usize)> = edges
+        .iter()
+        .filter(|(a, b)| column[*a] != column[*b])
+        .map(|&(a, b)| {
+            if column[a] < column[b] {
+                (a, b)
+            } else {
+                (b, a)
+            }
+        })
+        .collect();
+    dag.sort_unstable();
+    dag.dedup();
     // Nodes: the states, then waypoints; edges between adjacent columns.
     let mut nodes: Vec<Node> = (0..n)
         .map(|i| Node {
@@ -101,89 +120,37 @@ pub fn layered(m: &Machine) -> Vec<(String, [f64; 2])> {
     place(m, &nodes, &layers)
 }
 
-/// Depth-first from `start` (then from every state not reached, in
-/// order): edges back to a state on the path are reversed. The acyclic
-/// edges and each state's discovery rank.
-fn break_cycles(
-    n: usize,
-    edges: &[(usize, usize)],
-    start: usize,
-) -> (Vec<(usize, usize)>, Vec<usize>) {
+/// Each state's column: its distance in transitions from `start` (a
+/// breadth-first search), then from each state not reached, in order, for
+/// what `start` does not reach. And each state's discovery rank.
+fn distances(n: usize, edges: &[(usize, usize)], start: usize) -> (Vec<usize>, Vec<usize>) {
     let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
     for &(a, b) in edges {
         adj[a].push(b);
     }
-    // 0 unseen, 1 on the path, 2 done.
-    let mut mark = vec![0u8; n];
+    let mut column = vec![usize::MAX; n];
     let mut discovery = vec![usize::MAX; n];
     let mut rank = 0;
-    let mut back: std::collections::HashSet<(usize, usize)> = std::collections::HashSet::new();
-    let roots = std::iter::once(start).chain(0..n);
-    for root in roots {
-        if mark[root] != 0 {
+    for root in std::iter::once(start).chain(0..n) {
+        if column[root] != usize::MAX {
             continue;
         }
-        // Iterative: (node, next child index).
-        let mut stack = vec![(root, 0usize)];
-        mark[root] = 1;
+        column[root] = 0;
         discovery[root] = rank;
         rank += 1;
-        while let Some(&mut (v, ref mut k)) = stack.last_mut() {
-            if let Some(&w) = adj[v].get(*k) {
-                *k += 1;
-                match mark[w] {
-                    0 => {
-                        mark[w] = 1;
-                        discovery[w] = rank;
-                        rank += 1;
-                        stack.push((w, 0));
-                    }
-                    1 => {
-                        back.insert((v, w));
-                    }
-                    _ => {}
+        let mut queue = std::collections::VecDeque::from([root]);
+        while let Some(v) = queue.pop_front() {
+            for &w in &adj[v] {
+                if column[w] == usize::MAX {
+                    column[w] = column[v] + 1;
+                    discovery[w] = rank;
+                    rank += 1;
+                    queue.push_back(w);
                 }
-            } else {
-                mark[v] = 2;
-                stack.pop();
             }
         }
     }
-    let mut dag: Vec<(usize, usize)> = edges
-        .iter()
-        .map(|&(a, b)| {
-            if back.contains(&(a, b)) {
-                (b, a)
-            } else {
-                (a, b)
-            }
-        })
-        .collect();
-    dag.sort_unstable();
-    dag.dedup();
-    (dag, discovery)
-}
-
-/// Each state's column: its longest path from a state nothing enters.
-fn columns(n: usize, dag: &[(usize, usize)]) -> Vec<usize> {
-    let mut indeg = vec![0usize; n];
-    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
-    for &(a, b) in dag {
-        adj[a].push(b);
-        indeg[b] += 1;
-    }
-    let mut column = vec![0usize; n];
-    let mut ready: Vec<usize> = (0..n).filter(|&v| indeg[v] == 0).collect();
-    while let Some(v) = ready.pop() {
-        for &w in &adj[v] {
-            column[w] = column[w].max(column[v] + 1);
-            indeg[w] -= 1;
-            if indeg[w] == 0 {
-                ready.push(w);
-            }
-        }
-    }
-    column
+    (column, discovery)
 }
 
 /// Crossings between two adjacent layers' links, given each node's rank
@@ -278,17 +245,28 @@ fn order(layers: &[Vec<usize>], links: &[(usize, usize)], count: usize) -> Vec<V
     best.1
 }
 
-/// Columns left to right, each stacked top-down and centred on y = 0.
+/// Columns left to right, each stacked top-down and centred on y = 0. A
+/// column of more than [`max_rows`] nodes is split into several side by
+/// side (in its order, top to bottom then the next), so that a big machine
+/// is not a few very tall columns.
 fn place(m: &Machine, nodes: &[Node], layers: &[Vec<usize>]) -> Vec<(String, [f64; 2])> {
     let mut pos = vec![[0.0f64; 2]; m.states.len()];
-    for (c, layer) in layers.iter().enumerate() {
-        let total: f64 = layer.iter().map(|&v| nodes[v].height + ROW_GAP).sum();
-        let mut y = -total / 2.0;
-        for &v in layer {
-            if let Some(s) = nodes[v].state {
-                pos[s] = [(c as f64 * COLUMN_GAP).round(), y.round()];
+    let rows = max_rows(m.states.len());
+    let mut x = 0.0;
+    for layer in layers {
+        let states = layer.iter().filter(|&&v| nodes[v].state.is_some()).count();
+        let split = states.div_ceil(rows).max(1);
+        let per = layer.len().div_ceil(split).max(1);
+        for part in layer.chunks(per) {
+            let total: f64 = part.iter().map(|&v| nodes[v].height + ROW_GAP).sum();
+            let mut y = -total / 2.0;
+            for &v in part {
+                if let Some(s) = nodes[v].state {
+                    pos[s] = [x, y.round()];
+                }
+                y += nodes[v].height + ROW_GAP;
             }
-            y += nodes[v].height + ROW_GAP;
+            x += COLUMN_GAP;
         }
     }
     m.states
@@ -296,6 +274,12 @@ fn place(m: &Machine, nodes: &[Node], layers: &[Vec<usize>]) -> Vec<(String, [f6
         .zip(pos)
         .map(|(s, p)| (s.name.clone(), p))
         .collect()
+}
+
+/// The most nodes stacked in one column for a machine of `n` states:
+/// about 1.5 √n (a 200-state machine: 21).
+fn max_rows(n: usize) -> usize {
+    (((n as f64).sqrt() * 1.5).ceil() as usize).max(8)
 }
 
 /// Crossings of the transitions drawn as straight lines between the
@@ -398,36 +382,21 @@ mod tests {
     }
 
     #[test]
-    fn transitions_flow_one_way_except_those_closing_a_cycle() {
+    fn columns_are_distances_from_the_initial_state_and_no_two_states_share_a_spot() {
         let text = include_str!("../../../projects/attacker.hfsm.json");
         let project = Project::from_json(text, "attacker.hfsm.json").unwrap();
         for m in &project.machines {
             let p = positions(m);
             assert_eq!(p[&m.initial][0], 0.0, "{}: initial state first", m.name);
-            // A transition that does not go right closes a cycle: its
-            // target leads back to its source.
-            let reaches = |from: &str, to: &str| {
-                let mut seen = vec![from.to_owned()];
-                let mut todo = vec![from.to_owned()];
-                while let Some(v) = todo.pop() {
-                    for t in m.transitions.iter().filter(|t| t.from == v) {
-                        if !seen.contains(&t.to) {
-                            seen.push(t.to.clone());
-                            todo.push(t.to.clone());
-                        }
-                    }
-                }
-                seen.iter().any(|s| s == to)
-            };
+            // Columns are distances from the initial state: a transition
+            // goes at most one column right.
             for t in &m.transitions {
-                if p[&t.to][0] <= p[&t.from][0] {
-                    assert!(
-                        reaches(&t.to, &t.from),
-                        "{}: {} goes back without a cycle",
-                        m.name,
-                        t.name
-                    );
-                }
+                assert!(
+                    p[&t.to][0] <= p[&t.from][0] + COLUMN_GAP,
+                    "{}: {} skips a column",
+                    m.name,
+                    t.name
+                );
             }
             assert!(
                 m.transitions.iter().any(|t| p[&t.to][0] > p[&t.from][0]),
@@ -490,11 +459,34 @@ mod tests {
     }
 
     #[test]
+    fn a_big_machine_is_about_as_wide_as_tall() {
+        let p = crate::synthetic::project(&[200]);
+        let m = &p.machines[0];
+        let laid = positions(m);
+        let xs = laid.values().map(|q| q[0]);
+        let ys = laid.values().map(|q| q[1]);
+        let width = xs.clone().fold(f64::MIN, f64::max) - xs.fold(f64::MAX, f64::min);
+        let height = ys.clone().fold(f64::MIN, f64::max) - ys.fold(f64::MAX, f64::min);
+        assert!(
+            width / height > 0.5 && width / height < 3.0,
+            "{width} wide, {height} tall"
+        );
+        // Still the initial state first, alone on the left.
+        assert_eq!(laid[&m.initial][0], 0.0);
+        assert_eq!(laid.values().filter(|q| q[0] == 0.0).count(), 1);
+    }
+
+    #[test]
     fn long_transitions_and_self_loops_and_empty_machines_are_laid_out() {
-        // S0 → S1 → S2 → S3 and S0 → S3 (a long one), S2 → S2 (a loop).
-        let m = machine(4, &[(0, 1), (1, 2), (2, 3), (0, 3), (2, 2)]);
+        // S0 → S1 → S2 → S3 and back from S3 to S0 (a long one, with
+        // waypoints), S2 → S2 (a loop).
+        let m = machine(4, &[(0, 1), (1, 2), (2, 3), (3, 0), (2, 2)]);
         let p = positions(&m);
         assert_eq!(p["S3"][0], 3.0 * COLUMN_GAP);
+        assert_eq!(p["S0"][0], 0.0);
+        // A shortcut S0 → S3 puts S3 next to the start.
+        let m = machine(4, &[(0, 1), (1, 2), (2, 3), (0, 3)]);
+        assert_eq!(positions(&m)["S3"][0], COLUMN_GAP);
         let empty = machine(0, &[]);
         assert!(layered(&empty).is_empty());
         // An unreachable cycle of two: both placed, one column apart.

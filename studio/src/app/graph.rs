@@ -46,6 +46,8 @@ pub struct GraphView {
     epoch: u64,
     /// Each node's extent last frame (graph units).
     rects: HashMap<String, egui::Rect>,
+    /// The graph's area on screen last frame.
+    area: Option<egui::Rect>,
     /// The selected robot's active HFSM path (its state is highlighted).
     pub active_path: Option<String>,
     /// The HFSM paths with a state breakpoint, and the transitions
@@ -83,7 +85,7 @@ pub fn fit_transform(m: &Machine, viewport: egui::Rect) -> egui::emath::TSTransf
     let bb = bb.expand(40.0);
     let scale = (viewport.width() / bb.width())
         .min(viewport.height() / bb.height())
-        .clamp(0.15, 1.0);
+        .clamp(MIN_SCALE, 1.0);
     egui::emath::TSTransform::new(
         viewport.center().to_vec2() - bb.center().to_vec2() * scale,
         scale,
@@ -125,6 +127,9 @@ pub fn build(m: &Machine) -> Snarl<StateNode> {
     snarl
 }
 
+/// The farthest the view zooms out (a machine of hundreds of states fits).
+const MIN_SCALE: f32 = 0.05;
+
 /// Below this zoom a node shows its name and pins only.
 const DETAIL_SCALE: f32 = 0.45;
 
@@ -154,7 +159,7 @@ fn style(detail: bool) -> SnarlStyle {
         }),
         collapsible: Some(false),
         centering: Some(true),
-        min_scale: Some(0.1),
+        min_scale: Some(MIN_SCALE),
         max_scale: Some(2.0),
         ..SnarlStyle::new()
     }
@@ -164,6 +169,13 @@ impl GraphView {
     /// The snarl's id (and its layer's) for `machine`.
     pub fn id(&self, machine: &str) -> egui::Id {
         egui::Id::new(("hfsm-graph", machine, self.epoch))
+    }
+
+    /// The part of the graph in view (graph units).
+    pub fn viewport(&self) -> egui::Rect {
+        self.transform
+            .inverse()
+            .mul_rect(self.area.unwrap_or(egui::Rect::NOTHING))
     }
 
     /// Where `state`'s node was drawn last frame, on screen.
@@ -288,6 +300,8 @@ impl GraphView {
         }
         self.pointer(ui, m, selection, &rects, area, acted, actions);
         self.rects = rects;
+        self.area = Some(area);
+        self.mini_map(ui, m, selection);
         self.move_selection_along(m, selection);
         // The snarl's own selection (Shift-click) moves its nodes
         // together: reset it when it holds a node ours does not.
@@ -474,6 +488,102 @@ impl GraphView {
             .nodes_pos_ids()
             .map(|(id, p, _)| (id, p))
             .collect();
+    }
+}
+
+/// The mini map's largest size on screen.
+const MINI_MAP: egui::Vec2 = egui::vec2(220.0, 140.0);
+/// From this many states on a machine has a mini map (smaller ones have
+/// one only when part of them is out of view).
+const MINI_MAP_STATES: usize = 12;
+
+impl GraphView {
+    /// Each state's extent in graph units: as drawn, or estimated.
+    fn extents(&self, m: &Machine) -> Vec<(String, egui::Rect)> {
+        m.states
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let r = self.rects.get(&s.name).copied().unwrap_or_else(|| {
+                    let p = s.pos.unwrap_or_else(|| default_pos(i));
+                    egui::Rect::from_min_size(Pos2::new(p[0] as f32, p[1] as f32), NODE_SIZE)
+                });
+                (s.name.clone(), r)
+            })
+            .collect()
+    }
+
+    /// The machine in small at the graph's bottom right, with the part in
+    /// view outlined; a click or a drag there moves the view.
+    fn mini_map(&mut self, ui: &egui::Ui, m: &Machine, selection: &Selection) {
+        let nodes = self.extents(m);
+        let Some(bb) = nodes.iter().map(|(_, r)| *r).reduce(egui::Rect::union) else {
+            return;
+        };
+        let Some(graph) = self.area else { return };
+        let view = self.viewport();
+        if m.states.len() < MINI_MAP_STATES && view.contains_rect(bb) {
+            return;
+        }
+        let bb = bb.expand(40.0);
+        let k = (MINI_MAP.x / bb.width()).min(MINI_MAP.y / bb.height());
+        let size = bb.size() * k;
+        let at = graph.right_bottom() - size - egui::vec2(12.0, 12.0);
+        let to_map = |p: Pos2| at + (p - bb.min) * k;
+        let area = egui::Area::new(ui.id().with(("mini-map", &m.name)))
+            .order(egui::Order::Foreground)
+            .fixed_pos(at)
+            .show(ui.ctx(), |ui| {
+                let (rect, r) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+                r.widget_info(|| {
+                    egui::WidgetInfo::labeled(egui::WidgetType::Other, true, "mini map")
+                });
+                let painter = ui.painter_at(rect);
+                let visuals = ui.visuals();
+                painter.rect_filled(rect, 4.0, visuals.extreme_bg_color.gamma_multiply(0.92));
+                painter.rect_stroke(rect, 4.0, visuals.window_stroke, egui::StrokeKind::Inside);
+                for (name, n) in &nodes {
+                    let fill = if selection.has_state(&m.name, name) {
+                        SELECTED
+                    } else if self.active_path.is_some()
+                        && self
+                            .active_path
+                            .as_deref()
+                            .is_some_and(|p| p.ends_with(&format!("/{name}")))
+                    {
+                        ACTIVE
+                    } else {
+                        visuals.text_color().gamma_multiply(0.6)
+                    };
+                    let r = egui::Rect::from_two_pos(to_map(n.min), to_map(n.max));
+                    // At least a visible dot, however small the map.
+                    let r = egui::Rect::from_center_size(
+                        r.center(),
+                        r.size().max(egui::vec2(3.0, 2.0)),
+                    );
+                    painter.rect_filled(r, 1.0, fill);
+                }
+                let v = egui::Rect::from_two_pos(to_map(view.min), to_map(view.max));
+                painter.rect_stroke(
+                    v.intersect(rect),
+                    2.0,
+                    Stroke::new(1.5, visuals.strong_text_color()),
+                    egui::StrokeKind::Inside,
+                );
+                r
+            });
+        let r = area.inner;
+        if (r.clicked() || r.dragged())
+            && let Some(p) = r.interact_pointer_pos()
+        {
+            // The view's centre goes to the graph point under the pointer.
+            let g = bb.min + (p - at) / k;
+            let mut t = self.transform;
+            t.translation = graph.center().to_vec2() - g.to_vec2() * t.scaling;
+            self.restore = Some(t);
+            self.fitted.insert(m.name.clone(), None);
+            ui.ctx().request_repaint();
+        }
     }
 }
 

@@ -623,6 +623,11 @@ impl StudioApp {
         )
     }
 
+    /// The part of the machine in the graph's view (graph units).
+    pub fn graph_viewport(&self) -> egui::Rect {
+        self.graph.viewport()
+    }
+
     /// Where the graph drew `state`'s node last frame, on screen.
     pub fn node_rect(&self, state: &str) -> Option<egui::Rect> {
         self.graph.node_rect(state)
