@@ -490,3 +490,103 @@ fn a_big_machine_has_a_mini_map_that_moves_the_view() {
     );
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn compare_with_the_saved_file_lists_and_marks_the_differences() {
+    use studio::app::StudioCommand;
+    use studio::app::compare_ui::Mark;
+    let ws = workspace("compare");
+    let mut h = harness(&ws);
+    for cmd in [
+        StudioCommand::RenameState {
+            machine: "Attacker".into(),
+            from: "FaceBall".into(),
+            to: "LookAtBall".into(),
+        },
+        StudioCommand::SetTransitionCode {
+            machine: "Attacker".into(),
+            name: "BallFar".into(),
+            code: "return chaos.lps_getLpo(BALL).rho > 1200".into(),
+        },
+    ] {
+        h.state_mut().queue(Action::Edit(cmd));
+    }
+    h.run();
+    click(&mut h, "Project");
+    click(&mut h, "Compare with saved file");
+    assert!(h.query_by_label("Differences").is_some(), "the window");
+    assert!(
+        h.query_by_label("state Attacker/FaceBall renamed to LookAtBall")
+            .is_some()
+    );
+    assert_eq!(
+        h.state().diff_mark("Attacker", "LookAtBall"),
+        Some(Mark::Renamed)
+    );
+    assert_eq!(
+        h.state().diff_mark("Attacker", "BallFar"),
+        Some(Mark::Changed)
+    );
+    assert_eq!(h.state().diff_mark("Attacker", "GoToBall"), None);
+    // The code change as a line diff, the link selects the transition.
+    click(&mut h, "transition Attacker/BallFar changed");
+    assert_eq!(
+        h.state().selection,
+        Selection::Transition {
+            machine: "Attacker".into(),
+            name: "BallFar".into()
+        }
+    );
+    click(&mut h, "1 field(s)");
+    assert!(
+        h.query_by_label("+return chaos.lps_getLpo(BALL).rho > 1200")
+            .is_some()
+    );
+    // Undo both edits: nothing left to list, live.
+    for _ in 0..2 {
+        h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+        h.run();
+    }
+    assert!(
+        h.query_by_label("no differences (node positions aside)")
+            .is_some()
+    );
+    // Another file: the goalkeeper's project differs everywhere.
+    click(&mut h, "Project");
+    click(&mut h, "Compare with another file…");
+    let goalie = ws.join("projects/goalie.hfsm.json");
+    h.get_by_label("Project file (.hfsm.json)").click();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label("Project file (.hfsm.json)")
+        .type_text(&goalie.display().to_string());
+    h.run();
+    click(&mut h, "Compare");
+    assert!(h.query_by_label("machine Attacker added").is_some());
+    assert!(
+        h.query_by_label_contains("machine Goalie removed")
+            .is_some()
+    );
+    // A machine added: its states are marked added on the graph.
+    assert_eq!(
+        h.state().diff_mark("Attacker", "GoToBall"),
+        Some(Mark::Added)
+    );
+    // Not a project: refused in the dialog, with the file named.
+    click(&mut h, "Project");
+    click(&mut h, "Compare with another file…");
+    h.get_by_label("Project file (.hfsm.json)").click();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    let bad = ws.join("behaviors/go2ball.lua");
+    h.get_by_label("Project file (.hfsm.json)")
+        .type_text(&bad.display().to_string());
+    h.run();
+    click(&mut h, "Compare");
+    assert!(
+        h.query_all_by_label_contains("cannot compare with")
+            .next()
+            .is_some()
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+}

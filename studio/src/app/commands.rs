@@ -15,6 +15,8 @@ pub struct MenuState {
     pub replaying: bool,
     pub paused: bool,
     pub simulated: usize,
+    /// A comparison with a file is open.
+    pub comparing: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -267,6 +269,20 @@ pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, state: MenuState, actions: &m
         ui.menu_button("Project", |ui| {
             for c in [UiCommand::Generate, UiCommand::Push] {
                 c.button(ui, true, c.label().to_owned(), actions);
+            }
+            ui.separator();
+            for (text, action) in [
+                ("Compare with saved file", Action::CompareSaved),
+                ("Compare with another file…", Action::AskCompare),
+            ] {
+                if ui.button(text).clicked() {
+                    actions.push(action);
+                    ui.close();
+                }
+            }
+            if state.comparing && ui.button("Stop comparing").clicked() {
+                actions.push(Action::StopComparing);
+                ui.close();
             }
         });
         ui.menu_button("View", |ui| {

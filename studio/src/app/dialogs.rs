@@ -14,6 +14,8 @@ pub enum PathKind {
     Record,
     /// A recording to replay.
     Replay,
+    /// A project to compare the one edited with.
+    Compare,
 }
 
 impl PathKind {
@@ -24,6 +26,7 @@ impl PathKind {
             PathKind::SaveAs => "Save the project as",
             PathKind::Record => "Record the telemetry of every robot",
             PathKind::Replay => "Replay a recording",
+            PathKind::Compare => "Compare the project with another file",
         }
     }
 
@@ -42,6 +45,7 @@ impl PathKind {
             PathKind::SaveAs => "Save",
             PathKind::Record => "Record",
             PathKind::Replay => "Replay",
+            PathKind::Compare => "Compare",
         }
     }
 }
@@ -183,7 +187,7 @@ fn path_form(
     if r.changed() {
         *error = None;
     }
-    if kind == PathKind::Open {
+    if matches!(kind, PathKind::Open | PathKind::Compare) {
         project_list(ui, text);
     }
     if let Some(e) = error {
@@ -202,6 +206,7 @@ fn path_form(
                     PathKind::SaveAs => Action::SaveAsPath(p),
                     PathKind::Record => Action::StartRecording(p),
                     PathKind::Replay => Action::OpenRecording(p),
+                    PathKind::Compare => Action::ComparePath(p),
                 });
             }
         }

@@ -37,6 +37,24 @@ impl StudioApp {
                 initial,
             } => self.group(new_machine, meta, initial),
             Action::ApplyLayout => self.apply_layout(),
+            Action::CompareSaved => match self.doc.path().map(Path::to_path_buf) {
+                Some(p) => self.compare_with(&p, true),
+                None => self.say(
+                    Level::Error,
+                    "the project has no file yet: save it first, or compare with another file",
+                ),
+            },
+            Action::AskCompare => {
+                self.dialog = Some(Dialog::path(
+                    dialogs::PathKind::Compare,
+                    self.doc
+                        .path()
+                        .and_then(Path::parent)
+                        .map_or_else(String::new, |d| format!("{}/", d.display())),
+                ));
+            }
+            Action::ComparePath(p) => self.compare_with(&p, false),
+            Action::StopComparing => self.compare = None,
             Action::Select(s) => self.select(s),
             Action::SelectLine(s, line, column) => {
                 self.select(s);
@@ -313,6 +331,33 @@ impl StudioApp {
             dialogs::PathKind::Replay,
             last.map_or_else(String::new, |p| p.display().to_string()),
         ));
+    }
+
+    /// Open the comparison with `p` (the saved file, or another).
+    fn compare_with(&mut self, p: &Path, saved: bool) {
+        match super::compare_ui::Comparison::with_file(p, saved) {
+            Ok(mut c) => {
+                c.refresh(&self.doc);
+                self.say(
+                    Level::Info,
+                    format!("{} difference(s) from {}", c.changes.len(), c.against),
+                );
+                self.compare = Some(c);
+                self.dialog = None;
+            }
+            Err(e) => {
+                let text = format!("cannot compare with {}: {e}", p.display());
+                if saved {
+                    self.say(Level::Error, text);
+                } else {
+                    self.dialog = Some(Dialog::path_with_error(
+                        dialogs::PathKind::Compare,
+                        p.display().to_string(),
+                        text,
+                    ));
+                }
+            }
+        }
     }
 
     fn start_recording(&mut self, p: &Path) {

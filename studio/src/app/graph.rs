@@ -54,6 +54,9 @@ pub struct GraphView {
     /// (MACHINE/NAME) with one: their red dots.
     pub state_breakpoints: Vec<String>,
     pub transition_breakpoints: Vec<String>,
+    /// How states and transitions differ from a file compared with
+    /// (machine, name).
+    pub diff_marks: HashMap<(String, String), super::compare_ui::Mark>,
 }
 
 /// The transitions leaving each state of `m`, in checking order.
@@ -252,6 +255,7 @@ impl GraphView {
         let p = doc.project();
         let (breaks, transition_breaks) = self.breakpoints_of(p, m);
         let scale = fit.map_or(self.transform.scaling, |t| t.scaling);
+        let marks = std::mem::take(&mut self.diff_marks);
         let detail = scale >= DETAIL_SCALE;
         let mut viewer = Viewer {
             fit,
@@ -280,6 +284,7 @@ impl GraphView {
                 .map(|(i, s)| (s.name.as_str(), i))
                 .collect(),
             leaving: leaving(m),
+            diff_marks: &marks,
         };
         let widget = SnarlWidget::new().id(self.id(&m.name)).style(style(detail));
         let pushed = viewer.actions.len();
@@ -315,6 +320,7 @@ impl GraphView {
             self.restore = Some(self.transform);
         }
         self.commit_moves(ui, m, actions);
+        self.diff_marks = marks;
     }
 }
 
@@ -662,6 +668,8 @@ struct Viewer<'a> {
     root: bool,
     /// Every machine of the project (for new meta-states).
     machines: Vec<String>,
+    /// How states and transitions differ from a file compared with.
+    diff_marks: &'a HashMap<(String, String), super::compare_ui::Mark>,
     /// Per state: its index, and the transitions leaving it in checking
     /// order (looked up for every pin every frame: a big machine cannot
     /// afford a scan each time).
@@ -688,6 +696,17 @@ impl<'a> Viewer<'a> {
 
     fn is_meta(&self, state: &str) -> Option<&'a str> {
         self.state(state).and_then(|s| s.machine.as_deref())
+    }
+
+    /// How `name` (a state or transition here) differs from the file
+    /// compared with.
+    fn diff_mark(&self, name: &str) -> Option<super::compare_ui::Mark> {
+        if self.diff_marks.is_empty() {
+            return None;
+        }
+        self.diff_marks
+            .get(&(self.machine.name.clone(), name.to_owned()))
+            .copied()
     }
 
     /// A header seen from afar: the name alone.
@@ -770,6 +789,9 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         }
         if self.machine.initial == n.state {
             f.stroke = Stroke::new(2.0, INITIAL);
+        }
+        if let Some(mark) = self.diff_mark(&n.state) {
+            f.stroke = Stroke::new(3.0, mark.color());
         }
         if self.active.as_deref() == Some(n.state.as_str()) {
             f.stroke = Stroke::new(3.0, ACTIVE);
@@ -928,6 +950,9 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
                         .push(Action::SetTransitionBreakpoint(transition, when));
                 }
                 let mut text = RichText::new(format!("{} [{}]", t.name, t.priority));
+                if let Some(mark) = self.diff_mark(&t.name) {
+                    text = text.color(mark.color());
+                }
                 if let Some(s) = bad {
                     text = text.color(severity_color(ui, s));
                 }

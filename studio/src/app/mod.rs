@@ -16,6 +16,7 @@ pub mod behaviors;
 pub mod catalog;
 mod code_debug;
 pub mod commands;
+pub mod compare_ui;
 mod debug_ui;
 pub mod dialogs;
 mod dispatch;
@@ -329,6 +330,11 @@ pub enum Action {
     },
     /// Apply the auto-layout to the machine shown (the dialog's answer).
     ApplyLayout,
+    /// Compare the project with its saved file, or ask for another.
+    CompareSaved,
+    AskCompare,
+    ComparePath(PathBuf),
+    StopComparing,
 }
 
 const MAX_MESSAGES: usize = 200;
@@ -399,6 +405,8 @@ pub struct StudioApp {
     pub clipboard: Option<String>,
     /// Find (Ctrl+F).
     pub search: search_ui::SearchPanel,
+    /// The file the project is compared with, and the differences.
+    pub compare: Option<compare_ui::Comparison>,
 }
 
 /// The debug panel's own fields.
@@ -492,6 +500,7 @@ impl StudioApp {
             applied_theme: None,
             clipboard: None,
             search: search_ui::SearchPanel::default(),
+            compare: None,
             options,
             doc,
         };
@@ -628,6 +637,12 @@ impl StudioApp {
         self.graph.viewport()
     }
 
+    /// How `name` (a state or transition of `machine`) differs from the
+    /// file compared with, if a comparison is open.
+    pub fn diff_mark(&self, machine: &str, name: &str) -> Option<compare_ui::Mark> {
+        self.compare.as_ref().and_then(|c| c.mark(machine, name))
+    }
+
     /// Where the graph drew `state`'s node last frame, on screen.
     pub fn node_rect(&self, state: &str) -> Option<egui::Rect> {
         self.graph.node_rect(state)
@@ -686,6 +701,7 @@ impl StudioApp {
             replaying: self.replay.is_some(),
             paused: self.robots.simulations.paused(),
             simulated: self.robots.simulations.count(),
+            comparing: self.compare.is_some(),
         };
         egui::Panel::top("menu").show(ui, |ui| {
             commands::menu_bar(ui, &self.doc, menu, &mut actions);
@@ -717,6 +733,14 @@ impl StudioApp {
             });
         }
         self.share_breakpoints();
+        if let Some(c) = &mut self.compare {
+            c.refresh(&self.doc);
+        }
+        self.graph.diff_marks = self
+            .compare
+            .as_ref()
+            .map(|c| c.marks.clone())
+            .unwrap_or_default();
         match self.persisted.view {
             View::Hfsm => self.hfsm_view(ui, &findings, &mut actions),
             View::Behaviors => self.behaviors_view(ui, &mut actions),
@@ -724,6 +748,9 @@ impl StudioApp {
         }
         if self.persisted.view == View::Hfsm {
             self.search.show(&ctx, &self.doc, &mut actions);
+            if let Some(c) = &mut self.compare {
+                c.show(&ctx, &mut actions);
+            }
         }
         if let Some(d) = self.dialog.as_mut() {
             d.show(&ctx, &mut actions);
