@@ -6,8 +6,10 @@ use egui::{Key, KeyboardShortcut, Modifiers};
 use super::{Action, Document, View};
 use crate::services::simulation::SimKind;
 
-/// What the menus need to know beyond the document.
+/// What the menus need to know beyond the document (flags of the window's
+/// state, read once a frame).
 #[derive(Debug, Clone, Copy)]
+#[allow(clippy::struct_excessive_bools)]
 pub struct MenuState {
     pub theme: super::Theme,
     pub view: View,
@@ -202,6 +204,61 @@ fn simulation_menu(ui: &mut egui::Ui, state: MenuState, actions: &mut Vec<Action
     }
 }
 
+/// The Edit menu: undo, redo and, in the HFSM view, the selection's commands.
+fn edit_menu(ui: &mut egui::Ui, doc: &Document, state: MenuState, actions: &mut Vec<Action>) {
+    let undo = doc
+        .undo_label()
+        .map_or_else(|| "Undo".to_owned(), |l| format!("Undo {l}"));
+    UiCommand::Undo.button(ui, doc.can_undo(), undo, actions);
+    let redo = doc
+        .redo_label()
+        .map_or_else(|| "Redo".to_owned(), |l| format!("Redo {l}"));
+    UiCommand::Redo.button(ui, doc.can_redo(), redo, actions);
+    if state.view == View::Hfsm {
+        ui.separator();
+        for c in [
+            UiCommand::SelectAll,
+            UiCommand::Copy,
+            UiCommand::Cut,
+            UiCommand::Paste,
+            UiCommand::Duplicate,
+            UiCommand::Delete,
+            UiCommand::Rename,
+        ] {
+            c.button(ui, true, c.label().to_owned(), actions);
+        }
+        ui.separator();
+        for c in [UiCommand::Group, UiCommand::Inline, UiCommand::Layout] {
+            c.button(ui, true, c.label().to_owned(), actions);
+        }
+        ui.separator();
+        for c in [UiCommand::Find, UiCommand::QuickOpen] {
+            c.button(ui, true, c.label().to_owned(), actions);
+        }
+    }
+}
+
+/// The Project menu: generate, push, compare.
+fn project_menu(ui: &mut egui::Ui, state: MenuState, actions: &mut Vec<Action>) {
+    for c in [UiCommand::Generate, UiCommand::Push] {
+        c.button(ui, true, c.label().to_owned(), actions);
+    }
+    ui.separator();
+    for (text, action) in [
+        ("Compare with saved file", Action::CompareSaved),
+        ("Compare with another file…", Action::AskCompare),
+    ] {
+        if ui.button(text).clicked() {
+            actions.push(action);
+            ui.close();
+        }
+    }
+    if state.comparing && ui.button("Stop comparing").clicked() {
+        actions.push(Action::StopComparing);
+        ui.close();
+    }
+}
+
 pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, state: MenuState, actions: &mut Vec<Action>) {
     egui::MenuBar::new().ui(ui, |ui| {
         ui.menu_button("File", |ui| {
@@ -234,57 +291,8 @@ pub fn menu_bar(ui: &mut egui::Ui, doc: &Document, state: MenuState, actions: &m
             ui.separator();
             UiCommand::Quit.button(ui, true, UiCommand::Quit.label().to_owned(), actions);
         });
-        ui.menu_button("Edit", |ui| {
-            let undo = doc
-                .undo_label()
-                .map_or_else(|| "Undo".to_owned(), |l| format!("Undo {l}"));
-            UiCommand::Undo.button(ui, doc.can_undo(), undo, actions);
-            let redo = doc
-                .redo_label()
-                .map_or_else(|| "Redo".to_owned(), |l| format!("Redo {l}"));
-            UiCommand::Redo.button(ui, doc.can_redo(), redo, actions);
-            if state.view == View::Hfsm {
-                ui.separator();
-                for c in [
-                    UiCommand::SelectAll,
-                    UiCommand::Copy,
-                    UiCommand::Cut,
-                    UiCommand::Paste,
-                    UiCommand::Duplicate,
-                    UiCommand::Delete,
-                    UiCommand::Rename,
-                ] {
-                    c.button(ui, true, c.label().to_owned(), actions);
-                }
-                ui.separator();
-                for c in [UiCommand::Group, UiCommand::Inline, UiCommand::Layout] {
-                    c.button(ui, true, c.label().to_owned(), actions);
-                }
-                ui.separator();
-                for c in [UiCommand::Find, UiCommand::QuickOpen] {
-                    c.button(ui, true, c.label().to_owned(), actions);
-                }
-            }
-        });
-        ui.menu_button("Project", |ui| {
-            for c in [UiCommand::Generate, UiCommand::Push] {
-                c.button(ui, true, c.label().to_owned(), actions);
-            }
-            ui.separator();
-            for (text, action) in [
-                ("Compare with saved file", Action::CompareSaved),
-                ("Compare with another file…", Action::AskCompare),
-            ] {
-                if ui.button(text).clicked() {
-                    actions.push(action);
-                    ui.close();
-                }
-            }
-            if state.comparing && ui.button("Stop comparing").clicked() {
-                actions.push(Action::StopComparing);
-                ui.close();
-            }
-        });
+        ui.menu_button("Edit", |ui| edit_menu(ui, doc, state, actions));
+        ui.menu_button("Project", |ui| project_menu(ui, state, actions));
         ui.menu_button("View", |ui| {
             for (t, label) in [
                 (super::Theme::Dark, "Dark theme"),

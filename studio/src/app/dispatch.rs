@@ -30,31 +30,13 @@ impl StudioApp {
     fn apply_one(&mut self, ctx: &egui::Context, action: Action) {
         match action {
             Action::Edit(cmd) => self.edit(cmd),
-            Action::PasteText(text) => self.paste_text(&text),
-            Action::Group {
-                new_machine,
-                meta,
-                initial,
-            } => self.group(new_machine, meta, initial),
-            Action::ApplyLayout => self.apply_layout(),
-            Action::CompareSaved => match self.doc.path().map(Path::to_path_buf) {
-                Some(p) => self.compare_with(&p, true),
-                None => self.say(
-                    Level::Error,
-                    "the project has no file yet: save it first, or compare with another file",
-                ),
-            },
-            Action::AskCompare => {
-                self.dialog = Some(Dialog::path(
-                    dialogs::PathKind::Compare,
-                    self.doc
-                        .path()
-                        .and_then(Path::parent)
-                        .map_or_else(String::new, |d| format!("{}/", d.display())),
-                ));
-            }
-            Action::ComparePath(p) => self.compare_with(&p, false),
-            Action::StopComparing => self.compare = None,
+            a @ (Action::PasteText(_)
+            | Action::Group { .. }
+            | Action::ApplyLayout
+            | Action::CompareSaved
+            | Action::AskCompare
+            | Action::ComparePath(_)
+            | Action::StopComparing) => self.editing_action(a),
             Action::Select(s) => self.select(s),
             Action::SelectLine(s, line, column) => {
                 self.select(s);
@@ -334,7 +316,7 @@ impl StudioApp {
     }
 
     /// Open the comparison with `p` (the saved file, or another).
-    fn compare_with(&mut self, p: &Path, saved: bool) {
+    pub(super) fn compare_with(&mut self, p: &Path, saved: bool) {
         match super::compare_ui::Comparison::with_file(p, saved) {
             Ok(mut c) => {
                 c.refresh(&self.doc);

@@ -2,12 +2,14 @@
 //! duplicate, delete, group, inline, rename, auto-layout, find and quick
 //! open — turned into [`StudioCommand`]s (one undo step each) and dialogs.
 
+use std::path::Path;
+
 use runtime::hfsm::edit::{self, Fragment};
 
 use super::commands::UiCommand;
 use super::dialogs::Dialog;
 use super::edit_dialogs::{GroupForm, QuickOpen};
-use super::{Level, Selection, StudioApp, StudioCommand};
+use super::{Action, Level, Selection, StudioApp, StudioCommand, dialogs};
 
 /// How far a duplicate lands from its original, and a paste from the
 /// copied states when it goes into the machine they came from.
@@ -58,6 +60,39 @@ impl StudioApp {
                 self.dialog = Some(Dialog::QuickOpen(QuickOpen::new(self.doc.project())));
             }
             _ => unreachable!("run_command sends only selection commands here"),
+        }
+    }
+
+    /// The editing actions of the selection, the dialogs and the
+    /// comparison.
+    pub(super) fn editing_action(&mut self, action: Action) {
+        match action {
+            Action::PasteText(text) => self.paste_text(&text),
+            Action::Group {
+                new_machine,
+                meta,
+                initial,
+            } => self.group(new_machine, meta, initial),
+            Action::ApplyLayout => self.apply_layout(),
+            Action::CompareSaved => match self.doc.path().map(Path::to_path_buf) {
+                Some(p) => self.compare_with(&p, true),
+                None => self.say(
+                    Level::Error,
+                    "the project has no file yet: save it first, or compare with another file",
+                ),
+            },
+            Action::AskCompare => {
+                self.dialog = Some(Dialog::path(
+                    dialogs::PathKind::Compare,
+                    self.doc
+                        .path()
+                        .and_then(Path::parent)
+                        .map_or_else(String::new, |d| format!("{}/", d.display())),
+                ));
+            }
+            Action::ComparePath(p) => self.compare_with(&p, false),
+            Action::StopComparing => self.compare = None,
+            _ => unreachable!("apply_one sends only editing actions here"),
         }
     }
 
