@@ -590,3 +590,42 @@ fn compare_with_the_saved_file_lists_and_marks_the_differences() {
     );
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn a_new_project_starts_from_a_template() {
+    let ws = workspace("template");
+    let mut h = harness(&ws);
+    click(&mut h, "File");
+    h.get_by_label_contains("New project…").click();
+    h.run();
+    // The path field has the keyboard at once.
+    let file = ws.join("projects/striker.hfsm.json");
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label("Project file (.hfsm.json)")
+        .type_text(&file.display().to_string());
+    h.run();
+    click(
+        &mut h,
+        "Attacker (the paper's: face the ball, go to it, score)",
+    );
+    click(&mut h, "Create");
+    let p = h.state().doc.project().clone();
+    assert_eq!(p.name, "striker");
+    assert!(p.machine("Score").is_some(), "the attacker's machines");
+    let saved = Project::load(&file).unwrap();
+    assert_eq!(saved, p, "written at once");
+    // The empty one: a machine with one state.
+    click(&mut h, "File");
+    h.get_by_label_contains("New project…").click();
+    h.run();
+    let file = ws.join("projects/blank.hfsm.json");
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label("Project file (.hfsm.json)")
+        .type_text(&file.display().to_string());
+    h.run();
+    h.key_press(Key::Enter);
+    h.run();
+    let p = h.state().doc.project().clone();
+    assert_eq!((p.name.as_str(), p.machines.len()), ("blank", 1));
+    let _ = std::fs::remove_dir_all(&ws);
+}

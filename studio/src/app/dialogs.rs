@@ -54,7 +54,7 @@ impl PathKind {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Pending {
     Open(PathBuf),
-    New(PathBuf),
+    New(PathBuf, super::templates::Template),
     Close,
 }
 
@@ -64,6 +64,8 @@ pub enum Dialog {
         kind: PathKind,
         text: String,
         error: Option<String>,
+        /// For a new project: what it starts from.
+        template: super::templates::Template,
     },
     Unsaved {
         then: Pending,
@@ -90,6 +92,7 @@ impl Dialog {
             kind,
             text,
             error: None,
+            template: super::templates::Template::default(),
         }
     }
 
@@ -98,6 +101,7 @@ impl Dialog {
             kind,
             text,
             error: Some(error),
+            template: super::templates::Template::default(),
         }
     }
 
@@ -105,7 +109,12 @@ impl Dialog {
         let modal = egui::Modal::new(egui::Id::new("studio-dialog")).show(ctx, |ui| {
             ui.set_min_width(480.0);
             match self {
-                Dialog::Path { kind, text, error } => path_form(ui, *kind, text, error, actions),
+                Dialog::Path {
+                    kind,
+                    text,
+                    error,
+                    template,
+                } => path_form(ui, *kind, (text, template), error, actions),
                 Dialog::Unsaved { then } => {
                     ui.heading("Unsaved changes");
                     ui.label(match then {
@@ -170,7 +179,7 @@ impl Dialog {
 fn path_form(
     ui: &mut egui::Ui,
     kind: PathKind,
-    text: &mut String,
+    (text, template): (&mut String, &mut super::templates::Template),
     error: &mut Option<String>,
     actions: &mut Vec<Action>,
 ) {
@@ -184,25 +193,37 @@ fn path_form(
                 .hint_text(hint),
         )
         .labelled_by(label.id);
+    // The field has the keyboard when the dialog opens (not when Enter
+    // just left it: that is the answer).
+    let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+    if !r.lost_focus() && ui.memory(|m| m.focused().is_none()) {
+        r.request_focus();
+    }
     if r.changed() {
         *error = None;
     }
+    let mut chosen = false;
     if matches!(kind, PathKind::Open | PathKind::Compare) {
-        project_list(ui, text);
+        chosen = project_list(ui, text);
+    }
+    if kind == PathKind::New {
+        ui.label("Start from");
+        for t in super::templates::Template::ALL {
+            ui.radio_value(template, t, t.label());
+        }
     }
     if let Some(e) = error {
         ui.colored_label(ui.visuals().error_fg_color, e.as_str());
     }
-    let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
     ui.horizontal(|ui| {
-        if ui.button(kind.confirm()).clicked() || enter {
+        if ui.button(kind.confirm()).clicked() || enter || chosen {
             let p = PathBuf::from(text.trim());
             if text.trim().is_empty() {
                 *error = Some("give a file name".into());
             } else {
                 actions.push(match kind {
                     PathKind::Open => Action::OpenPath(p),
-                    PathKind::New => Action::NewPath(p),
+                    PathKind::New => Action::NewPath(p, *template),
                     PathKind::SaveAs => Action::SaveAsPath(p),
                     PathKind::Record => Action::StartRecording(p),
                     PathKind::Replay => Action::OpenRecording(p),
@@ -224,8 +245,9 @@ fn human(secs: u64) -> String {
     }
 }
 
-/// The projects beside the typed path, to pick from.
-fn project_list(ui: &mut egui::Ui, text: &mut String) {
+/// The projects beside the typed path, to pick from (a double click
+/// picks and confirms: true).
+fn project_list(ui: &mut egui::Ui, text: &mut String) -> bool {
     let typed = PathBuf::from(text.trim());
     let dir = if typed.is_dir() {
         typed
@@ -245,17 +267,21 @@ fn project_list(ui: &mut egui::Ui, text: &mut String) {
         .collect();
     files.sort();
     if files.is_empty() {
-        return;
+        return false;
     }
+    let mut chosen = false;
     ui.label(format!("Projects in {}:", dir.display()));
     egui::ScrollArea::vertical()
         .max_height(160.0)
         .show(ui, |ui| {
             for f in files {
                 let shown = f.display().to_string();
-                if ui.selectable_label(*text == shown, &shown).clicked() {
+                let r = ui.selectable_label(*text == shown, &shown);
+                if r.clicked() || r.double_clicked() {
+                    chosen |= r.double_clicked();
                     *text = shown;
                 }
             }
         });
+    chosen
 }

@@ -57,7 +57,7 @@ impl StudioApp {
             }
             Action::Command(c) => self.run_command(ctx, c),
             Action::OpenPath(p) => self.guarded(ctx, dialogs::Pending::Open(p)),
-            Action::NewPath(p) => self.guarded(ctx, dialogs::Pending::New(p)),
+            Action::NewPath(p, t) => self.guarded(ctx, dialogs::Pending::New(p, t)),
             Action::SaveAsPath(p) => self.save_as(&p),
             Action::Recover(auto) => self.recover(&auto),
             Action::DiscardRecovery(auto) => self.discard_recovery(&auto),

@@ -121,7 +121,7 @@ impl StudioApp {
                     ));
                 }
             },
-            Pending::New(p) => {
+            Pending::New(p, template) => {
                 if p.exists() {
                     self.dialog = Some(Dialog::path_with_error(
                         dialogs::PathKind::New,
@@ -138,7 +138,7 @@ impl StudioApp {
                     .map(|n| n.to_string_lossy().into_owned())
                     .unwrap_or_default();
                 let name = name.strip_suffix(".hfsm.json").unwrap_or(&name).to_owned();
-                let mut d = Document::new(Project::new(&name), None);
+                let mut d = Document::new(template.project(&name), None);
                 if let Err(e) = d.save_as(&p) {
                     self.dialog = Some(Dialog::path_with_error(
                         dialogs::PathKind::New,

@@ -33,6 +33,7 @@ mod replay_ui;
 pub mod robots;
 mod search_ui;
 mod selection_ui;
+pub mod templates;
 mod timeline_ui;
 pub mod tree;
 mod views;
@@ -268,7 +269,7 @@ pub enum Action {
     Command(UiCommand),
     /// Open this file (after the unsaved-changes guard).
     OpenPath(PathBuf),
-    NewPath(PathBuf),
+    NewPath(PathBuf, templates::Template),
     SaveAsPath(PathBuf),
     Recover(PathBuf),
     DiscardRecovery(PathBuf),
