@@ -46,6 +46,10 @@ pub struct Location {
     pub line: Option<u32>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub column: Option<u32>,
+    /// Which of the machine's states (or transitions) it is, by position,
+    /// when the name alone does not say (several share it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub index: Option<usize>,
 }
 
 impl Location {
@@ -133,6 +137,48 @@ fn duplicates<'a>(names: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
         }
     }
     dup.into_iter().collect()
+}
+
+/// Names used more than once, each with the positions that use it.
+fn shared_names<'a>(names: impl Iterator<Item = &'a str>) -> Vec<(&'a str, Vec<usize>)> {
+    let mut at: std::collections::BTreeMap<&str, Vec<usize>> = std::collections::BTreeMap::new();
+    for (i, n) in names.enumerate() {
+        at.entry(n).or_default().push(i);
+    }
+    at.into_iter().filter(|(_, v)| v.len() > 1).collect()
+}
+
+/// "1st", "2nd", "3rd", "4th"…
+fn ordinal(k: usize) -> String {
+    let suffix = match (k % 10, k % 100) {
+        (1, n) if n != 11 => "st",
+        (2, n) if n != 12 => "nd",
+        (3, n) if n != 13 => "rd",
+        _ => "th",
+    };
+    format!("{k}{suffix}")
+}
+
+/// One error at each of the elements sharing a name.
+fn report_shared(out: &mut Out, what: &str, machine: &str, names: Vec<(&str, Vec<usize>)>) {
+    for (d, at) in names {
+        for (k, &i) in at.iter().enumerate() {
+            let mut loc = if what == "state" {
+                Location::state(machine, d)
+            } else {
+                Location::transition(machine, d)
+            };
+            loc.index = Some(i);
+            out.error(
+                loc,
+                format!(
+                    "{} {what}s are called {d} in machine {machine} (this is the {}); rename all but one",
+                    at.len(),
+                    ordinal(k + 1)
+                ),
+            );
+        }
+    }
 }
 
 /// The `setBehavior("name")` calls with a literal name: (name, line, column).
@@ -393,18 +439,13 @@ fn check_machine(
 ) {
     let name = m.name.as_str();
     let states: BTreeSet<&str> = m.states.iter().map(|s| s.name.as_str()).collect();
-    for d in duplicates(m.states.iter().map(|s| s.name.as_str())) {
-        out.error(
-            Location::state(name, d),
-            format!("two states are called {d} in machine {name}; rename one"),
-        );
-    }
-    for d in duplicates(m.transitions.iter().map(|t| t.name.as_str())) {
-        out.error(
-            Location::transition(name, d),
-            format!("two transitions are called {d} in machine {name}; rename one"),
-        );
-    }
+    report_shared(out, "state", name, shared_names(m.states.iter().map(|s| s.name.as_str())));
+    report_shared(
+        out,
+        "transition",
+        name,
+        shared_names(m.transitions.iter().map(|t| t.name.as_str())),
+    );
     if !states.contains(m.initial.as_str()) {
         out.error(
             Location::machine(name),
@@ -509,7 +550,9 @@ fn check_flow(out: &mut Out, m: &Machine, is_root: bool) {
     sources.sort_unstable();
     for from in sources {
         for w in leaving[from].windows(2) {
-            if w[0].priority == w[1].priority {
+            // Two of one name are an error already (a duplicate), not a
+            // question of order.
+            if w[0].priority == w[1].priority && w[0].name != w[1].name {
                 out.warning(
                     Location::transition(name, &w[1].name),
                     format!(
@@ -533,6 +576,9 @@ fn check_flow(out: &mut Out, m: &Machine, is_root: bool) {
                 t.code.split_whitespace().collect::<Vec<_>>().join(" "),
             );
             if let Some(first) = by_key.get(&key) {
+                if *first == t.name {
+                    continue; // the same name twice: reported as a duplicate
+                }
                 out.warning(
                     Location::transition(name, &t.name),
                     format!("never fires: {first} leaves the same state with the same condition and is checked first"),
@@ -627,16 +673,12 @@ impl Finding {
         };
         let machine = &project.machines[mi];
         let element = if let Some(s) = &loc.state {
-            machine
-                .states
-                .iter()
-                .position(|x| &x.name == s)
+            loc.index
+                .or_else(|| machine.states.iter().position(|x| &x.name == s))
                 .map(|k| format!("machines[{mi}].states[{k}]"))
         } else if let Some(t) = &loc.transition {
-            machine
-                .transitions
-                .iter()
-                .position(|x| &x.name == t)
+            loc.index
+                .or_else(|| machine.transitions.iter().position(|x| &x.name == t))
                 .map(|k| format!("machines[{mi}].transitions[{k}]"))
         } else {
             None

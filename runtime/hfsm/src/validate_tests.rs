@@ -89,16 +89,48 @@ fn duplicate_names() {
     assert!(f.iter().any(
         |x| x.severity == Severity::Error && x.message.contains("two machines are called Root")
     ));
+    // Each of the states sharing a name is reported once, at its place.
     let f = findings(|v| v["machines"][1]["states"][1]["name"] = json!("X"));
+    let dup: Vec<&Finding> = f
+        .iter()
+        .filter(|x| x.message.contains("2 states are called X"))
+        .collect();
+    assert_eq!(dup.len(), 2, "{f:?}");
+    let at: BTreeSet<Option<usize>> = dup.iter().map(|x| x.location.index).collect();
+    assert_eq!(at, BTreeSet::from([Some(0), Some(1)]));
+    assert!(dup[0].message.contains("the 1st") && dup[1].message.contains("the 2nd"));
+    // Transitions likewise, and neither is said to shadow the other or to
+    // share its priority with itself.
+    let f = findings(|v| {
+        v["machines"][1]["transitions"][1] =
+            json!({ "name": "XY", "from": "X", "to": "Y", "code": "return true" });
+    });
+    let dup: Vec<&Finding> = f
+        .iter()
+        .filter(|x| x.message.contains("2 transitions are called XY"))
+        .collect();
+    assert_eq!(dup.len(), 2, "{f:?}");
     assert!(
-        f.iter()
-            .any(|x| x.message.contains("two states are called X"))
+        !f.iter()
+            .any(|x| x.message.contains("never fires") || x.message.contains("same priority")),
+        "{f:?}"
     );
-    let f = findings(|v| v["machines"][1]["transitions"][1]["name"] = json!("XY"));
-    assert!(
-        f.iter()
-            .any(|x| x.message.contains("two transitions are called XY"))
-    );
+    // The file position follows the index: the second one's own line.
+    let text = serde_json::to_string_pretty(&{
+        let mut v = base();
+        v["machines"][1]["states"][1]["name"] = json!("X");
+        v
+    })
+    .unwrap();
+    let p = Project::from_json(&text, "v.hfsm.json").unwrap();
+    let map = crate::locate::JsonMap::new(&text);
+    let f = validate(&p, &Context::default());
+    let lines: BTreeSet<usize> = f
+        .iter()
+        .filter(|x| x.message.contains("2 states are called X"))
+        .map(|x| x.file_position(&p, &map).0)
+        .collect();
+    assert_eq!(lines.len(), 2, "two lines: {lines:?}");
 }
 
 #[test]
