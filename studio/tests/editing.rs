@@ -629,3 +629,74 @@ fn a_new_project_starts_from_a_template() {
     assert_eq!((p.name.as_str(), p.machines.len()), ("blank", 1));
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn renaming_a_behavior_previews_then_renames_the_file_and_every_call() {
+    let ws = workspace("rename-behavior");
+    let mut h = harness(&ws);
+    click(&mut h, "Behaviors");
+    click(&mut h, "go2ball.lua");
+    click(&mut h, "Rename…");
+    assert!(h.query_by_label("Rename the behavior go2ball").is_some());
+    // A name taken is refused in the dialog, nothing moves.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label("New name").type_text("faceball");
+    h.run();
+    click(&mut h, "Rename");
+    assert!(h.query_by_label_contains("exists already").is_some());
+    assert!(ws.join("behaviors/go2ball.lua").is_file());
+    // The preview shows each line before and after.
+    h.get_by_label("New name").click();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label("New name").type_text("approach");
+    h.run();
+    assert!(
+        h.query_by_label_contains("project Attacker/GoToBall line")
+            .is_some()
+    );
+    assert!(
+        h.query_all_by_label_contains("+ chaos.setBehavior(\"approach\")")
+            .next()
+            .is_some()
+    );
+    click(&mut h, "Rename");
+    assert!(h.state().dialog.is_none());
+    assert!(!ws.join("behaviors/go2ball.lua").exists());
+    assert!(ws.join("behaviors/approach.lua").is_file());
+    let code = |h: &Harness<'_, StudioApp>| {
+        h.state()
+            .doc
+            .project()
+            .machine("Attacker")
+            .unwrap()
+            .state("GoToBall")
+            .unwrap()
+            .code
+            .clone()
+            .unwrap()
+    };
+    assert!(
+        code(&h).contains("setBehavior(\"approach\")"),
+        "{}",
+        code(&h)
+    );
+    assert!(!code(&h).contains("go2ball"));
+    assert_eq!(
+        h.state().behaviors.current().unwrap().name,
+        "approach",
+        "the tab follows"
+    );
+    // A behavior that runs it as a sub-behavior names it anew.
+    let clear = std::fs::read_to_string(ws.join("behaviors/gkclearb.lua")).unwrap();
+    assert!(
+        clear.contains("fuzzy.NOT(close)), \"approach\")"),
+        "{clear}"
+    );
+    // The project's part is one undo step.
+    click(&mut h, "HFSM editor");
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert!(code(&h).contains("go2ball"));
+    let _ = std::fs::remove_dir_all(&ws);
+}

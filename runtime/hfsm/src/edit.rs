@@ -504,3 +504,178 @@ pub fn inline(p: &mut Project, machine_name: &str, meta: &str) -> Result<EditRep
 
 #[cfg(test)]
 mod tests;
+
+/// One place a behavior rename changes: where, and the line before and
+/// after.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RenameSite {
+    /// `Machine/State` or `Machine/Transition`, or a behavior file's name.
+    pub place: String,
+    pub line: u32,
+    pub before: String,
+    pub after: String,
+}
+
+/// `code` with every `setBehavior("from")` (and `fuzzy.use(…, "from")`,
+/// how a behavior runs another) naming `to` instead; the lines changed.
+pub fn rename_behavior_in_code(
+    code: &str,
+    from: &str,
+    to: &str,
+) -> (String, Vec<(u32, String, String)>) {
+    let mut out = String::with_capacity(code.len());
+    let mut changed = Vec::new();
+    for (i, line) in code.split('\n').enumerate() {
+        let new = rename_in_line(line, from, to);
+        if new != line {
+            changed.push((
+                u32::try_from(i + 1).unwrap_or(u32::MAX),
+                line.trim().to_owned(),
+                new.trim().to_owned(),
+            ));
+        }
+        if i > 0 {
+            out.push('\n');
+        }
+        out.push_str(&new);
+    }
+    (out, changed)
+}
+
+/// The string literals `"from"` / `'from'` that are the behavior argument
+/// of a `setBehavior(` or `fuzzy.use(` call on `line`, renamed.
+fn rename_in_line(line: &str, from: &str, to: &str) -> String {
+    let mut out = String::new();
+    let mut rest = line;
+    loop {
+        let next = ["setBehavior", "fuzzy.use"]
+            .iter()
+            .filter_map(|f| rest.find(f).map(|k| (k, *f)))
+            .min_by_key(|(k, _)| *k);
+        let Some((k, f)) = next else {
+            out.push_str(rest);
+            return out;
+        };
+        let after = k + f.len();
+        out.push_str(&rest[..after]);
+        rest = &rest[after..];
+        // The call's argument list up to its closing parenthesis.
+        let Some(open) = rest.trim_start().strip_prefix('(') else {
+            continue;
+        };
+        let skipped = rest.len() - open.len();
+        let end = closing(open);
+        let args = &open[..end];
+        let mut renamed = args.to_owned();
+        for q in ['"', '\''] {
+            let lit = format!("{q}{from}{q}");
+            // setBehavior's only argument, fuzzy.use's last.
+            let last = args.rsplit(',').next().unwrap_or(args).trim();
+            if last == lit {
+                let at = args.rfind(&lit).unwrap_or(0);
+                renamed = format!("{}{q}{to}{q}{}", &args[..at], &args[at + lit.len()..]);
+            }
+        }
+        out.push_str(&rest[..skipped]);
+        out.push_str(&renamed);
+        rest = &open[end..];
+    }
+}
+
+/// Where the parenthesis opened before `s` closes (nesting counted,
+/// strings skipped); the end of `s` when it does not on this line.
+fn closing(s: &str) -> usize {
+    let mut depth = 0usize;
+    let mut quote: Option<char> = None;
+    for (i, c) in s.char_indices() {
+        match (quote, c) {
+            (Some(q), c) if c == q => quote = None,
+            (None, '"' | '\'') => quote = Some(c),
+            (None, '(') => depth += 1,
+            (None, ')') if depth == 0 => return i,
+            (None, ')') => depth -= 1,
+            _ => {}
+        }
+    }
+    s.len()
+}
+
+/// Rename behavior `from` to `to` in every state's and transition's code
+/// of `p`; the places changed.
+pub fn rename_behavior(p: &mut Project, from: &str, to: &str) -> Vec<RenameSite> {
+    let mut sites = Vec::new();
+    for m in &mut p.machines {
+        for s in &mut m.states {
+            if let Some(code) = &mut s.code {
+                let (new, lines) = rename_behavior_in_code(code, from, to);
+                for (line, before, after) in lines {
+                    sites.push(RenameSite {
+                        place: format!("{}/{}", m.name, s.name),
+                        line,
+                        before,
+                        after,
+                    });
+                }
+                *code = new;
+            }
+        }
+        for t in &mut m.transitions {
+            let (new, lines) = rename_behavior_in_code(&t.code, from, to);
+            for (line, before, after) in lines {
+                sites.push(RenameSite {
+                    place: format!("{}/{}", m.name, t.name),
+                    line,
+                    before,
+                    after,
+                });
+            }
+            t.code = new;
+        }
+    }
+    sites
+}
+
+#[cfg(test)]
+mod rename_tests {
+    use super::*;
+
+    #[test]
+    fn behavior_names_are_renamed_in_calls_only() {
+        let code = "if x then chaos.setBehavior(\"go2ball\") else chaos.setBehavior('go2ball') end\n-- go2ball stays in words\nlocal s = \"go2ball\"\nchaos.setBehavior(\"go2ballx\")";
+        let (new, lines) = rename_behavior_in_code(code, "go2ball", "approach");
+        assert_eq!(
+            new,
+            "if x then chaos.setBehavior(\"approach\") else chaos.setBehavior('approach') end\n-- go2ball stays in words\nlocal s = \"go2ball\"\nchaos.setBehavior(\"go2ballx\")"
+        );
+        assert_eq!(lines.len(), 1);
+        assert_eq!(lines[0].0, 1);
+        let (new, _) = rename_behavior_in_code(
+            "fuzzy.use(fuzzy.NOT(a), \"go2ball\")",
+            "go2ball",
+            "approach",
+        );
+        assert_eq!(new, "fuzzy.use(fuzzy.NOT(a), \"approach\")");
+        let (same, none) =
+            rename_behavior_in_code("fuzzy.use(fuzzy.ALWAYS, \"trackbnet1\")", "go2ball", "x");
+        assert_eq!(same, "fuzzy.use(fuzzy.ALWAYS, \"trackbnet1\")");
+        assert!(none.is_empty());
+    }
+
+    #[test]
+    fn a_project_s_calls_are_renamed_with_their_places() {
+        let text = include_str!("../../../projects/attacker.hfsm.json");
+        let mut p = Project::from_json(text, "attacker.hfsm.json").unwrap();
+        let sites = rename_behavior(&mut p, "go2ball", "approach");
+        assert!(
+            sites.iter().any(|s| s.place == "Attacker/GoToBall"),
+            "{sites:?}"
+        );
+        assert!(
+            sites
+                .iter()
+                .all(|s| s.after.contains("\"approach\"") && s.before.contains("\"go2ball\""))
+        );
+        let again = rename_behavior(&mut p, "go2ball", "approach");
+        assert!(again.is_empty(), "nothing left to rename");
+    }
+}

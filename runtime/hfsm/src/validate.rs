@@ -439,7 +439,12 @@ fn check_machine(
 ) {
     let name = m.name.as_str();
     let states: BTreeSet<&str> = m.states.iter().map(|s| s.name.as_str()).collect();
-    report_shared(out, "state", name, shared_names(m.states.iter().map(|s| s.name.as_str())));
+    report_shared(
+        out,
+        "state",
+        name,
+        shared_names(m.states.iter().map(|s| s.name.as_str())),
+    );
     report_shared(
         out,
         "transition",

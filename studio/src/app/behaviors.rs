@@ -99,6 +99,8 @@ pub enum BehaviorAction {
     RunHfsm,
     /// Set or clear a line breakpoint (the gutter was clicked).
     Breakpoint(protocol::debug::BreakpointKind),
+    /// Rename the open behavior (asks, with a preview).
+    AskRename,
 }
 
 impl BehaviorEditor {
@@ -125,6 +127,20 @@ impl BehaviorEditor {
         self.tabs.push(tab);
         self.active = self.tabs.len() - 1;
         Ok(())
+    }
+
+    /// After a rename on disk: the renamed file's tab takes its new name
+    /// and path, and open tabs of rewritten files read them again.
+    pub fn renamed(&mut self, from: &str, to: &str, path: &Path, dir: &Path) {
+        for t in &mut self.tabs {
+            if t.name == from {
+                to.clone_into(&mut t.name);
+                t.path = path.to_path_buf();
+            } else if let Ok(text) = std::fs::read_to_string(dir.join(format!("{}.lua", t.name))) {
+                t.saved.clone_from(&text);
+                t.text = text;
+            }
+        }
     }
 
     /// Put the cursor of the current tab at `line`.
@@ -415,6 +431,13 @@ fn toolbar(
             .clicked()
         {
             out.push(BehaviorAction::RunHfsm);
+        }
+        if ui
+            .button("Rename…")
+            .on_hover_text("rename the file and every call of it, with a preview")
+            .clicked()
+        {
+            out.push(BehaviorAction::AskRename);
         }
         match robot.label {
             Some(l) => ui.weak(format!(

@@ -84,6 +84,8 @@ pub enum Dialog {
     },
     /// Go to a machine or state by name (Ctrl+P).
     QuickOpen(super::edit_dialogs::QuickOpen),
+    /// Rename a behavior, with a preview of every line it changes.
+    RenameBehavior(super::rename_behavior::RenameForm),
 }
 
 impl Dialog {
@@ -146,6 +148,7 @@ impl Dialog {
                     super::edit_dialogs::layout(ui, machine, *moving, actions);
                 }
                 Dialog::QuickOpen(q) => q.show(ui, actions),
+                Dialog::RenameBehavior(f) => f.show(ui, actions),
                 Dialog::Recover { project, autosave } => {
                     ui.heading("Recover unsaved edits?");
                     let when = std::fs::metadata(&*autosave)

@@ -37,6 +37,7 @@ impl StudioApp {
             | Action::AskCompare
             | Action::ComparePath(_)
             | Action::StopComparing) => self.editing_action(a),
+            Action::RenameBehavior { from, to } => self.rename_behavior(&from, &to),
             Action::Select(s) => self.select(s),
             Action::SelectLine(s, line, column) => {
                 self.select(s);
@@ -396,6 +397,17 @@ impl StudioApp {
                 }
             }
             BehaviorAction::Close(i) => self.behaviors.close(i),
+            BehaviorAction::AskRename => match self.behaviors.current() {
+                Some(t) => {
+                    let form = super::rename_behavior::RenameForm::new(
+                        self.doc.project(),
+                        &self.behaviors_dir(),
+                        &t.name.clone(),
+                    );
+                    self.dialog = Some(Dialog::RenameBehavior(form));
+                }
+                None => self.say(Level::Error, "open the behavior to rename"),
+            },
             BehaviorAction::Breakpoint(kind) => self.debug_action(Action::ToggleBreakpoint(kind)),
             BehaviorAction::Save => match self.behaviors.save() {
                 Ok(path) => {

@@ -123,6 +123,11 @@ pub enum StudioCommand {
         machine: String,
         moves: Vec<(String, [f64; 2])>,
     },
+    /// A behavior renamed: every `setBehavior` of it in the project.
+    RenameBehavior {
+        from: String,
+        to: String,
+    },
 }
 
 impl StudioCommand {
@@ -170,6 +175,9 @@ impl StudioCommand {
             }
             StudioCommand::Inline { meta, .. } => format!("inline {meta}"),
             StudioCommand::Layout { machine, .. } => format!("auto-layout of {machine}"),
+            StudioCommand::RenameBehavior { from, to } => {
+                format!("rename behavior {from} to {to}")
+            }
         }
     }
 
@@ -298,7 +306,8 @@ pub fn apply_noted(p: &mut Project, cmd: &StudioCommand) -> Result<Vec<String>, 
         | StudioCommand::Paste { .. }
         | StudioCommand::Group { .. }
         | StudioCommand::Inline { .. }
-        | StudioCommand::Layout { .. } => return super::edits::apply(p, cmd),
+        | StudioCommand::Layout { .. }
+        | StudioCommand::RenameBehavior { .. } => return super::edits::apply(p, cmd),
         _ => {}
     }
     apply_one(p, cmd).map(|()| Vec::new())

@@ -47,6 +47,13 @@ pub(super) fn apply(p: &mut Project, cmd: &StudioCommand) -> Result<Vec<String>,
             }
             Ok(Vec::new())
         }
+        StudioCommand::RenameBehavior { from, to } => {
+            let sites = edit::rename_behavior(p, from, to);
+            Ok(vec![format!(
+                "{} setBehavior call(s) of {from} now name {to}",
+                sites.len()
+            )])
+        }
         _ => unreachable!("document::apply sends only selection edits here"),
     }
 }

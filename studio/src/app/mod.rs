@@ -29,6 +29,7 @@ pub mod graph;
 pub mod inspector;
 pub mod lua_text;
 pub mod monitor;
+mod rename_behavior;
 mod replay_ui;
 pub mod robots;
 mod search_ui;
@@ -336,6 +337,11 @@ pub enum Action {
     AskCompare,
     ComparePath(PathBuf),
     StopComparing,
+    /// Rename a behavior file and every call of it (the dialog's answer).
+    RenameBehavior {
+        from: String,
+        to: String,
+    },
 }
 
 const MAX_MESSAGES: usize = 200;

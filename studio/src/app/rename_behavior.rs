@@ -1,0 +1,224 @@
+//! Rename a behavior file from the Behaviors view: the file, every
+//! `setBehavior("…")` of the project and every `fuzzy.use(…, "…")` of the
+//! other behavior files, with a preview of each line before anything is
+//! written. The project's part is one undoable edit; the files are
+//! renamed and rewritten on disk (Undo does not move them back, and the
+//! message says so).
+
+use std::path::Path;
+
+use runtime::hfsm::edit::{rename_behavior, rename_behavior_in_code};
+
+use super::{Action, Level, StudioApp, StudioCommand};
+
+/// The dialog's state: the name asked for, and every line the rename
+/// changes (place, line, the line now).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenameForm {
+    pub from: String,
+    pub to: String,
+    pub error: Option<String>,
+    sites: Vec<(String, u32, String)>,
+    focused: bool,
+}
+
+impl RenameForm {
+    /// The places `from` is named: the project's code, the other behavior
+    /// files in `dir`.
+    pub fn new(project: &runtime::hfsm::Project, dir: &Path, from: &str) -> Self {
+        let mut probe = project.clone();
+        let mut sites: Vec<(String, u32, String)> = rename_behavior(&mut probe, from, "\u{1}")
+            .into_iter()
+            .map(|s| (format!("project {}", s.place), s.line, s.before))
+            .collect();
+        for (name, text) in behavior_files(dir) {
+            if name == from {
+                continue;
+            }
+            let (_, lines) = rename_behavior_in_code(&text, from, "\u{1}");
+            sites.extend(
+                lines
+                    .into_iter()
+                    .map(|(line, before, _)| (format!("{name}.lua"), line, before)),
+            );
+        }
+        Self {
+            from: from.to_owned(),
+            to: from.to_owned(),
+            error: None,
+            sites,
+            focused: false,
+        }
+    }
+
+    pub fn show(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        ui.heading(format!("Rename the behavior {}", self.from));
+        let l = ui.label("New name");
+        let r = ui
+            .add(egui::TextEdit::singleline(&mut self.to).desired_width(240.0))
+            .labelled_by(l.id);
+        if !self.focused {
+            r.request_focus();
+            self.focused = true;
+        }
+        if r.changed() {
+            self.error = None;
+        }
+        let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        ui.label(format!(
+            "{}.lua becomes {}.lua, and {} line(s) change:",
+            self.from,
+            self.to.trim(),
+            self.sites.len()
+        ));
+        egui::ScrollArea::vertical()
+            .max_height(260.0)
+            .show(ui, |ui| {
+                for (place, line, before) in &self.sites {
+                    let (after, _) = rename_behavior_in_code(before, &self.from, self.to.trim());
+                    ui.label(format!("{place} line {line}:"));
+                    ui.monospace(format!("- {before}"));
+                    ui.monospace(format!("+ {after}"));
+                }
+            });
+        if let Some(e) = &self.error {
+            ui.colored_label(ui.visuals().error_fg_color, e);
+        }
+        ui.horizontal(|ui| {
+            if ui.button("Rename").clicked() || enter {
+                actions.push(Action::RenameBehavior {
+                    from: self.from.clone(),
+                    to: self.to.trim().to_owned(),
+                });
+            }
+            if ui.button("Cancel").clicked() {
+                actions.push(Action::CloseDialog);
+            }
+        });
+    }
+}
+
+/// The `.lua` files of `dir` but the terms file: (name, text).
+fn behavior_files(dir: &Path) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let stem = name.strip_suffix(".lua")?.to_owned();
+            let text = std::fs::read_to_string(e.path()).ok()?;
+            Some((stem, text))
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// A behavior name: what `setBehavior` and a file name can both hold.
+fn valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+impl StudioApp {
+    /// The rename dialog's answer.
+    pub(super) fn rename_behavior(&mut self, from: &str, to: &str) {
+        match self.try_rename_behavior(from, to) {
+            Ok(text) => {
+                self.dialog = None;
+                self.say(Level::Info, text);
+            }
+            Err(e) => {
+                if let Some(super::dialogs::Dialog::RenameBehavior(f)) = &mut self.dialog {
+                    f.error = Some(e);
+                } else {
+                    self.say(Level::Error, e);
+                }
+            }
+        }
+    }
+
+    fn try_rename_behavior(&mut self, from: &str, to: &str) -> Result<String, String> {
+        if !valid_name(to) {
+            return Err(format!(
+                "'{to}' is not a behavior name: use letters, digits, '_' and '-'"
+            ));
+        }
+        if to == from {
+            return Err("that is its name already".into());
+        }
+        let dir = self.behaviors_dir();
+        let (old, new) = (
+            dir.join(format!("{from}.lua")),
+            dir.join(format!("{to}.lua")),
+        );
+        if new.exists() {
+            return Err(format!(
+                "{} exists already: choose another name",
+                new.display()
+            ));
+        }
+        let others: Vec<(String, String)> = behavior_files(&dir)
+            .into_iter()
+            .filter(|(n, t)| n != from && !rename_behavior_in_code(t, from, to).1.is_empty())
+            .collect();
+        // Nothing is written over unsaved edits.
+        let unsaved: Vec<String> = self
+            .behaviors
+            .tabs
+            .iter()
+            .filter(|t| t.dirty() && (t.name == from || others.iter().any(|(n, _)| *n == t.name)))
+            .map(|t| format!("{}.lua", t.name))
+            .collect();
+        if !unsaved.is_empty() {
+            return Err(format!(
+                "save or undo the changes to {} first",
+                unsaved.join(", ")
+            ));
+        }
+        std::fs::rename(&old, &new).map_err(|e| format!("cannot rename {}: {e}", old.display()))?;
+        let mut rewritten = Vec::new();
+        for (name, text) in &others {
+            let path = dir.join(format!("{name}.lua"));
+            let (renamed, _) = rename_behavior_in_code(text, from, to);
+            std::fs::write(&path, &renamed).map_err(|e| {
+                format!("renamed the file, but cannot write {}: {e}", path.display())
+            })?;
+            rewritten.push(format!("{name}.lua"));
+        }
+        self.behaviors.renamed(from, to, &new, &dir);
+        self.catalog.invalidate();
+        let before = self.doc.version();
+        self.edit(StudioCommand::RenameBehavior {
+            from: from.to_owned(),
+            to: to.to_owned(),
+        });
+        let project = if self.doc.version() == before {
+            String::new()
+        } else {
+            " and the project's setBehavior calls (Undo takes those back, not the files)".to_owned()
+        };
+        let files = if rewritten.is_empty() {
+            String::new()
+        } else {
+            format!(", rewrote {}", rewritten.join(", "))
+        };
+        Ok(format!("renamed {from}.lua to {to}.lua{files}{project}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::valid_name;
+
+    #[test]
+    fn behavior_names_are_file_and_call_safe() {
+        assert!(valid_name("go2ball") && valid_name("gk_clear-2"));
+        for bad in ["", "a b", "../x", "x.lua", "a\"b"] {
+            assert!(!valid_name(bad), "{bad}");
+        }
+    }
+}
