@@ -700,3 +700,40 @@ fn renaming_a_behavior_previews_then_renames_the_file_and_every_call() {
     assert!(code(&h).contains("go2ball"));
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn a_behavior_dragged_onto_the_graph_becomes_a_state_that_runs_it() {
+    let ws = workspace("drop-behavior");
+    let mut h = harness(&ws);
+    // The insert list's button (the graph's labels of the same text are
+    // in the graph's layer, to the left).
+    let from = h
+        .query_all_by_label("dokick")
+        .map(|n| n.rect().center())
+        .max_by(|a, b| a.x.total_cmp(&b.x))
+        .unwrap();
+    let all = ["FaceBall", "GoToBall", "Score"]
+        .map(|s| h.state().node_rect(s).unwrap())
+        .into_iter()
+        .reduce(egui::Rect::union)
+        .unwrap();
+    let to = all.left_bottom() + egui::vec2(10.0, 40.0);
+    drag(&mut h, from, to, Modifiers::NONE);
+    let m = h.state().doc.project().machine("Attacker").unwrap().clone();
+    let s = m
+        .state("Dokick")
+        .expect("a new state named after the behavior");
+    assert_eq!(s.code.as_deref(), Some("chaos.setBehavior(\"dokick\")"));
+    assert_eq!(
+        h.state().selection,
+        Selection::State {
+            machine: "Attacker".into(),
+            state: "Dokick".into()
+        }
+    );
+    assert_eq!(
+        h.state().doc.undo_label().as_deref(),
+        Some("add state Dokick running dokick")
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+}

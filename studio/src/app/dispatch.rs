@@ -528,7 +528,8 @@ impl StudioApp {
                     name: to.clone(),
                 };
             }
-            StudioCommand::AddState { machine, name, .. } => {
+            StudioCommand::AddState { machine, name, .. }
+            | StudioCommand::AddBehaviorState { machine, name, .. } => {
                 self.selection = Selection::State {
                     machine: machine.clone(),
                     state: name.clone(),

@@ -123,6 +123,13 @@ pub enum StudioCommand {
         machine: String,
         moves: Vec<(String, [f64; 2])>,
     },
+    /// A state that runs a behavior (one dragged onto the graph).
+    AddBehaviorState {
+        machine: String,
+        name: String,
+        pos: [f64; 2],
+        behavior: String,
+    },
     /// A behavior renamed: every `setBehavior` of it in the project.
     RenameBehavior {
         from: String,
@@ -177,6 +184,9 @@ impl StudioCommand {
             StudioCommand::Layout { machine, .. } => format!("auto-layout of {machine}"),
             StudioCommand::RenameBehavior { from, to } => {
                 format!("rename behavior {from} to {to}")
+            }
+            StudioCommand::AddBehaviorState { name, behavior, .. } => {
+                format!("add state {name} running {behavior}")
             }
         }
     }
@@ -308,6 +318,19 @@ pub fn apply_noted(p: &mut Project, cmd: &StudioCommand) -> Result<Vec<String>, 
         | StudioCommand::Inline { .. }
         | StudioCommand::Layout { .. }
         | StudioCommand::RenameBehavior { .. } => return super::edits::apply(p, cmd),
+        StudioCommand::AddBehaviorState {
+            machine,
+            name,
+            pos,
+            behavior,
+        } => {
+            let m = machine_mut(p, machine)?;
+            add_state(m, name, *pos, None)?;
+            if let Some(s) = m.states.iter_mut().find(|s| s.name == *name) {
+                s.code = Some(format!("chaos.setBehavior(\"{behavior}\")"));
+            }
+            return Ok(Vec::new());
+        }
         _ => {}
     }
     apply_one(p, cmd).map(|()| Vec::new())

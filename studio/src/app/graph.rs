@@ -18,6 +18,11 @@ use runtime::hfsm::{Finding, Machine, Project, Severity, Transition};
 use super::findings::{severity_color, worst};
 use super::{Action, Document, Selection, StudioCommand, document::fresh_name};
 
+/// A behavior dragged from the insert list (dropped on the graph: a new
+/// state that runs it).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BehaviorDrop(pub String);
+
 /// A node of the snarl: the state it shows.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct StateNode {
@@ -304,6 +309,7 @@ impl GraphView {
             self.transform = t;
         }
         self.pointer(ui, m, selection, &rects, area, acted, actions);
+        self.dropped_behavior(ui, m, area, actions);
         self.rects = rects;
         self.area = Some(area);
         self.mini_map(ui, m, selection);
@@ -376,6 +382,35 @@ impl GraphView {
             .map(str::to_owned)
             .collect();
         (breaks, transitions)
+    }
+
+    /// A behavior dropped on the graph: a state named after it, running
+    /// it, where it was dropped.
+    fn dropped_behavior(
+        &self,
+        ui: &egui::Ui,
+        m: &Machine,
+        area: egui::Rect,
+        actions: &mut Vec<Action>,
+    ) {
+        let (released, pos) = ui.input(|i| (i.pointer.any_released(), i.pointer.interact_pos()));
+        let Some(pos) = pos.filter(|p| released && area.contains(*p)) else {
+            return;
+        };
+        let Some(drop) = egui::DragAndDrop::take_payload::<BehaviorDrop>(ui.ctx()) else {
+            return;
+        };
+        let g = self.transform.inverse().mul_pos(pos);
+        let mut base: String = drop.0.clone();
+        if let Some(first) = base.get(..1) {
+            base = format!("{}{}", first.to_uppercase(), &base[1..]);
+        }
+        actions.push(Action::Edit(StudioCommand::AddBehaviorState {
+            machine: m.name.clone(),
+            name: fresh_name(|x| m.state(x).is_some(), &base),
+            pos: [f64::from(g.x).round(), f64::from(g.y).round()],
+            behavior: drop.0.clone(),
+        }));
     }
 
     /// Clicks and the box: a click on a node selects its state (with

@@ -633,25 +633,34 @@ fn library(
         .id_salt("library")
         .auto_shrink([false, false])
         .show(ui, |ui| {
+            // Behaviors can be dragged onto the graph even with no code
+            // selected to insert into.
+            egui::CollapsingHeader::new(format!("Behaviors ({})", catalog.dir().display()))
+                .id_salt("lib-behaviors")
+                .default_open(true)
+                .show(ui, |ui| {
+                    for b in catalog.behaviors() {
+                        ui.horizontal(|ui| {
+                            let mut text = RichText::new(&b.name).monospace();
+                            if b.robot_only {
+                                text = text.color(Color32::from_rgb(200, 150, 60));
+                            }
+                            let r = ui
+                                .add(egui::Button::new(text))
+                                .interact(egui::Sense::drag())
+                                .on_hover_text(format!(
+                                    "{}\n(click: insert at the cursor; drag onto the graph: a new state that runs it)",
+                                    b.doc
+                                ));
+                            r.dnd_set_drag_payload(super::graph::BehaviorDrop(b.name.clone()));
+                            if r.clicked() && has_code {
+                                editor.insert = Some(format!("chaos.setBehavior(\"{}\")", b.name));
+                            }
+                            ui.add(egui::Label::new(RichText::new(&b.doc).weak()).truncate());
+                        });
+                    }
+                });
             ui.add_enabled_ui(has_code, |ui| {
-                egui::CollapsingHeader::new(format!("Behaviors ({})", catalog.dir().display()))
-                    .id_salt("lib-behaviors")
-                    .default_open(true)
-                    .show(ui, |ui| {
-                        for b in catalog.behaviors() {
-                            ui.horizontal(|ui| {
-                                let mut text = RichText::new(&b.name).monospace();
-                                if b.robot_only {
-                                    text = text.color(Color32::from_rgb(200, 150, 60));
-                                }
-                                if ui.button(text).on_hover_text(&b.doc).clicked() {
-                                    editor.insert =
-                                        Some(format!("chaos.setBehavior(\"{}\")", b.name));
-                                }
-                                ui.add(egui::Label::new(RichText::new(&b.doc).weak()).truncate());
-                            });
-                        }
-                    });
                 egui::CollapsingHeader::new("chaos")
                     .id_salt("lib-chaos")
                     .default_open(true)
