@@ -737,3 +737,39 @@ fn a_behavior_dragged_onto_the_graph_becomes_a_state_that_runs_it() {
     );
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn a_new_transition_dropped_on_a_node_s_body_connects_there() {
+    let ws = workspace("drop-wire");
+    let mut h = harness(&ws);
+    let to_screen = h
+        .ctx
+        .layer_transform_to_global(h.state().graph_layer())
+        .expect("the graph layer is transformed");
+    let face = h.state().node_rect("FaceBall").unwrap();
+    // FaceBall's "+ transition" row; its pin sits just right of the node.
+    let plus = h
+        .query_all_by_label("+ transition")
+        .map(|n| to_screen * n.rect())
+        .find(|r| face.contains(r.center()))
+        .expect("FaceBall's + row");
+    let pin = egui::pos2(face.right() + 12.0 * to_screen.scaling, plus.center().y);
+    let body = node(&h, "Score");
+    let before = h
+        .state()
+        .doc
+        .project()
+        .machine("Attacker")
+        .unwrap()
+        .transitions
+        .len();
+    drag(&mut h, pin, body, Modifiers::NONE);
+    let m = h.state().doc.project().machine("Attacker").unwrap().clone();
+    assert_eq!(m.transitions.len(), before + 1, "a new transition");
+    let t = m.transitions.last().unwrap();
+    assert_eq!(
+        (t.from.as_str(), t.to.as_str(), t.name.as_str()),
+        ("FaceBall", "Score", "ToScore")
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+}

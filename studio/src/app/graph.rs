@@ -46,6 +46,8 @@ pub struct GraphView {
     last_pos: HashMap<NodeId, Pos2>,
     /// Where a Shift-drag box selection started (screen).
     box_start: Option<Pos2>,
+    /// A wire being dragged from this output pin (state, output).
+    wire_from: Option<(String, usize)>,
     /// Bumped to give the snarl a fresh state: its own selection, which
     /// moves nodes together, must never hold a node ours does not.
     epoch: u64,
@@ -62,6 +64,34 @@ pub struct GraphView {
     /// How states and transitions differ from a file compared with
     /// (machine, name).
     pub diff_marks: HashMap<(String, String), super::compare_ui::Mark>,
+}
+
+/// Output `output` of `src` (its transitions `out`, in checking order)
+/// wired to `dst`: the transition retargeted, or (from the "+" pin) a new
+/// one.
+fn wire_command(
+    m: &Machine,
+    out: &[&Transition],
+    src: &str,
+    output: usize,
+    dst: &str,
+) -> StudioCommand {
+    match out.get(output) {
+        Some(t) => StudioCommand::SetTransitionTarget {
+            machine: m.name.clone(),
+            name: t.name.clone(),
+            to: dst.to_owned(),
+        },
+        None => StudioCommand::AddTransition {
+            machine: m.name.clone(),
+            name: fresh_name(
+                |n| m.transitions.iter().any(|t| t.name == n),
+                &format!("To{}", dst.replace(' ', "")),
+            ),
+            from: src.to_owned(),
+            to: dst.to_owned(),
+        },
+    }
 }
 
 /// The transitions leaving each state of `m`, in checking order.
@@ -265,7 +295,9 @@ impl GraphView {
         let mut viewer = Viewer {
             fit,
             detail,
+            live: self.active_path.is_some(),
             seen: None,
+            rows: Vec::new(),
             rects: HashMap::new(),
             active,
             breaks,
@@ -301,6 +333,7 @@ impl GraphView {
         let Viewer {
             seen,
             rects,
+            rows,
             actions,
             ..
         } = viewer;
@@ -309,6 +342,7 @@ impl GraphView {
             self.transform = t;
         }
         self.pointer(ui, m, selection, &rects, area, acted, actions);
+        self.wire_onto_body(ui, m, &rows, &rects, acted, actions);
         self.dropped_behavior(ui, m, area, actions);
         self.rects = rects;
         self.area = Some(area);
@@ -382,6 +416,60 @@ impl GraphView {
             .map(str::to_owned)
             .collect();
         (breaks, transitions)
+    }
+
+    /// A wire dragged from an output pin and let go over a node's body
+    /// (not its input pin, which the snarl handles) connects to it too.
+    fn wire_onto_body(
+        &mut self,
+        ui: &egui::Ui,
+        m: &Machine,
+        rows: &[(String, usize, egui::Rect)],
+        rects: &HashMap<String, egui::Rect>,
+        acted: bool,
+        actions: &mut Vec<Action>,
+    ) {
+        let (pos, pressed, released) = ui.input(|i| {
+            (
+                i.pointer.interact_pos(),
+                i.pointer.primary_pressed(),
+                i.pointer.primary_released(),
+            )
+        });
+        let Some(pos) = pos else { return };
+        let g = self.transform.inverse().mul_pos(pos);
+        if pressed {
+            // An output pin sits just right of its row.
+            self.wire_from = rows
+                .iter()
+                .find(|(_, _, r)| {
+                    g.x >= r.right()
+                        && g.x <= r.right() + 30.0
+                        && g.y >= r.top()
+                        && g.y <= r.bottom()
+                })
+                .map(|(s, o, _)| (s.clone(), *o));
+        }
+        if !released {
+            return;
+        }
+        let Some((src, output)) = self.wire_from.take() else {
+            return;
+        };
+        let Some(dst) = rects
+            .iter()
+            .find(|(_, r)| r.contains(g))
+            .map(|(s, _)| s.clone())
+        else {
+            return;
+        };
+        // Let go over its own node: most likely a slip (a transition to
+        // itself is made on its input pin).
+        if acted || dst == src {
+            return;
+        }
+        let out = m.transitions_from(&src);
+        actions.push(Action::Edit(wire_command(m, &out, &src, output, &dst)));
     }
 
     /// A behavior dropped on the graph: a state named after it, running
@@ -687,6 +775,11 @@ struct Viewer<'a> {
     detail: bool,
     /// The view this frame, as the snarl has it.
     seen: Option<egui::emath::TSTransform>,
+    /// A robot reports where it is in the project (its badge may come).
+    live: bool,
+    /// Each output row drawn: (state, output, row extent in graph units);
+    /// its pin is just right of it.
+    rows: Vec<(String, usize, egui::Rect)>,
     /// Each node's extent in graph units (header, body and rows drawn).
     rects: HashMap<String, egui::Rect>,
     /// The states of this machine with a breakpoint on entering, and its
@@ -744,6 +837,12 @@ impl<'a> Viewer<'a> {
             .copied()
     }
 
+    /// Output `output` of `src` wired to `dst`.
+    fn wire(&mut self, src: &str, output: usize, dst: &str) {
+        let cmd = wire_command(self.machine, &self.outgoing(src), src, output, dst);
+        self.actions.push(Action::Edit(cmd));
+    }
+
     /// A header seen from afar: the name alone.
     fn header_far(&mut self, n: &StateNode, sel: &Selection, ui: &mut egui::Ui) {
         let mut title = RichText::new(self.title(n)).strong();
@@ -783,6 +882,91 @@ const INITIAL: Color32 = Color32::from_rgb(80, 190, 110);
 const SELECTED: Color32 = Color32::from_rgb(250, 200, 60);
 const ACTIVE: Color32 = Color32::from_rgb(255, 110, 70);
 const BREAKPOINT: Color32 = Color32::from_rgb(225, 50, 50);
+
+impl Viewer<'_> {
+    /// The row of output `output` of `n`, and its pin.
+    fn output_row(
+        &mut self,
+        n: &StateNode,
+        out: &[&Transition],
+        output: usize,
+        ui: &mut egui::Ui,
+    ) -> PinInfo {
+        if !self.detail {
+            // From afar a row is its pin: room for it, no text.
+            ui.allocate_space(egui::vec2(60.0, 12.0));
+            let color = out.get(output).map_or(Color32::from_gray(120), |t| {
+                WIRE_COLORS[self.index.get(t.to.as_str()).copied().unwrap_or(0) % WIRE_COLORS.len()]
+            });
+            return PinInfo::circle().with_fill(color).with_wire_color(color);
+        }
+        match out.get(output) {
+            Some(t) => {
+                let sel = Selection::Transition {
+                    machine: self.machine.name.clone(),
+                    name: t.name.clone(),
+                };
+                let bad = worst(self.findings, &sel);
+                let on = self.transition_breaks.contains(&t.name);
+                let dot = ui
+                    .add(
+                        egui::Label::new(if on {
+                            RichText::new("🔴").color(BREAKPOINT)
+                        } else {
+                            RichText::new("○").weak()
+                        })
+                        .sense(egui::Sense::click())
+                        .selectable(false),
+                    )
+                    .on_hover_text(if on {
+                        "a breakpoint on this transition: click to clear it (when: in the inspector)"
+                    } else {
+                        "click to pause the selected robot when this transition fires"
+                    });
+                if clicked_on(ui, &dot) {
+                    let transition = format!("{}/{}", self.machine.name, t.name);
+                    let when = (!on).then_some(protocol::debug::TransitionWhen::Fired);
+                    self.actions
+                        .push(Action::SetTransitionBreakpoint(transition, when));
+                }
+                let mut text = RichText::new(format!("{} [{}]", t.name, t.priority));
+                if let Some(mark) = self.diff_mark(&t.name) {
+                    text = text.color(mark.color());
+                }
+                if let Some(s) = bad {
+                    text = text.color(severity_color(ui, s));
+                }
+                if *self.selection == sel {
+                    text = text.strong().underline();
+                }
+                let r = ui.add(
+                    egui::Label::new(text)
+                        .sense(egui::Sense::click())
+                        .selectable(false),
+                );
+                if r.clicked() {
+                    self.actions.push(Action::Select(sel));
+                }
+                r.on_hover_text(format!("to {}: {}", t.to, first_line(&t.code)));
+                self.note(&n.state, ui);
+                // Wires take the colour of their target (errors stay red),
+                // so that crossing wires can be told apart.
+                let target = self.index.get(t.to.as_str()).copied().unwrap_or(0);
+                let color = match bad {
+                    Some(Severity::Error) => Color32::from_rgb(230, 80, 80),
+                    _ => WIRE_COLORS[target % WIRE_COLORS.len()],
+                };
+                PinInfo::circle().with_fill(color).with_wire_color(color)
+            }
+            None => {
+                ui.weak("+ transition")
+                    .on_hover_text("drag from here to a state to add a transition");
+                self.note(&n.state, ui);
+                PinInfo::square().with_fill(Color32::from_gray(120))
+            }
+        }
+    }
+}
 
 impl SnarlViewer<StateNode> for Viewer<'_> {
     fn current_transform(
@@ -897,9 +1081,18 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         if r.clicked() {
             self.actions.push(Action::Select(sel));
         }
+        // The badge's room is kept when the robot is elsewhere, so that a
+        // node (and its pins) does not change width as the robot comes
+        // and goes.
         if self.active.as_deref() == Some(n.state.as_str()) {
             ui.label(RichText::new("⏵ active").color(ACTIVE).small())
                 .on_hover_text("the selected robot is in this state");
+        } else if self.live {
+            ui.label(
+                RichText::new("⏵ active")
+                    .color(Color32::TRANSPARENT)
+                    .small(),
+            );
         }
         // The node's own drag area lies over the title: look at the
         // pointer rather than at the label's response.
@@ -947,79 +1140,13 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             return PinInfo::circle();
         };
         let out = self.outgoing(&n.state);
-        if !self.detail {
-            // From afar a row is its pin: room for it, no text.
-            ui.allocate_space(egui::vec2(60.0, 12.0));
-            let color = out.get(pin.id.output).map_or(Color32::from_gray(120), |t| {
-                WIRE_COLORS[self.index.get(t.to.as_str()).copied().unwrap_or(0) % WIRE_COLORS.len()]
-            });
-            return PinInfo::circle().with_fill(color).with_wire_color(color);
-        }
-        match out.get(pin.id.output) {
-            Some(t) => {
-                let sel = Selection::Transition {
-                    machine: self.machine.name.clone(),
-                    name: t.name.clone(),
-                };
-                let bad = worst(self.findings, &sel);
-                let on = self.transition_breaks.contains(&t.name);
-                let dot = ui
-                    .add(
-                        egui::Label::new(if on {
-                            RichText::new("🔴").color(BREAKPOINT)
-                        } else {
-                            RichText::new("○").weak()
-                        })
-                        .sense(egui::Sense::click())
-                        .selectable(false),
-                    )
-                    .on_hover_text(if on {
-                        "a breakpoint on this transition: click to clear it (when: in the inspector)"
-                    } else {
-                        "click to pause the selected robot when this transition fires"
-                    });
-                if clicked_on(ui, &dot) {
-                    let transition = format!("{}/{}", self.machine.name, t.name);
-                    let when = (!on).then_some(protocol::debug::TransitionWhen::Fired);
-                    self.actions
-                        .push(Action::SetTransitionBreakpoint(transition, when));
-                }
-                let mut text = RichText::new(format!("{} [{}]", t.name, t.priority));
-                if let Some(mark) = self.diff_mark(&t.name) {
-                    text = text.color(mark.color());
-                }
-                if let Some(s) = bad {
-                    text = text.color(severity_color(ui, s));
-                }
-                if *self.selection == sel {
-                    text = text.strong().underline();
-                }
-                let r = ui.add(
-                    egui::Label::new(text)
-                        .sense(egui::Sense::click())
-                        .selectable(false),
-                );
-                if r.clicked() {
-                    self.actions.push(Action::Select(sel));
-                }
-                r.on_hover_text(format!("to {}: {}", t.to, first_line(&t.code)));
-                self.note(&n.state, ui);
-                // Wires take the colour of their target (errors stay red),
-                // so that crossing wires can be told apart.
-                let target = self.index.get(t.to.as_str()).copied().unwrap_or(0);
-                let color = match bad {
-                    Some(Severity::Error) => Color32::from_rgb(230, 80, 80),
-                    _ => WIRE_COLORS[target % WIRE_COLORS.len()],
-                };
-                PinInfo::circle().with_fill(color).with_wire_color(color)
-            }
-            None => {
-                ui.weak("+ transition")
-                    .on_hover_text("drag from here to a state to add a transition");
-                self.note(&n.state, ui);
-                PinInfo::square().with_fill(Color32::from_gray(120))
-            }
-        }
+        let row_start = ui.cursor().min;
+        let output = pin.id.output;
+        let state = n.state.clone();
+        let pin_info = self.output_row(&n, &out, output, ui);
+        let row = egui::Rect::from_min_max(row_start, ui.min_rect().max);
+        self.rows.push((state, output, row));
+        pin_info
     }
 
     fn has_body(&mut self, _node: &StateNode) -> bool {
@@ -1074,25 +1201,8 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         else {
             return;
         };
-        let out = self.outgoing(&src.state);
-        let m = self.machine.name.clone();
-        self.actions
-            .push(Action::Edit(match out.get(from.id.output) {
-                Some(t) => StudioCommand::SetTransitionTarget {
-                    machine: m,
-                    name: t.name.clone(),
-                    to: dst.state.clone(),
-                },
-                None => StudioCommand::AddTransition {
-                    machine: m,
-                    name: fresh_name(
-                        |n| self.machine.transitions.iter().any(|t| t.name == n),
-                        &format!("To{}", dst.state.replace(' ', "")),
-                    ),
-                    from: src.state.clone(),
-                    to: dst.state.clone(),
-                },
-            }));
+        let (src, dst) = (src.state.clone(), dst.state.clone());
+        self.wire(&src, from.id.output, &dst);
     }
 
     // A transition always has a target: wires are only ever moved, never
