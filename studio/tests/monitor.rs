@@ -364,6 +364,15 @@ fn the_simulation_menu_starts_a_two_team_match_the_monitor_shows() {
         h.query_by_label("match 1 home 2").is_some(),
         "the monitor's heading"
     );
+    // Named by team and player, not by its id in the process.
+    assert!(
+        h.query_by_label("home player 2").is_some(),
+        "the header names the player"
+    );
+    assert!(
+        h.query_by_label_contains("connected (home player 2)").is_some(),
+        "the robot bar too"
+    );
     let _ = std::fs::remove_dir_all(&ws);
 }
 

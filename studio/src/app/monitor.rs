@@ -117,7 +117,9 @@ pub fn show(ui: &mut egui::Ui, view: &RobotView<'_>, state: &mut MonitorState) {
 fn header(ui: &mut egui::Ui, view: &RobotView<'_>, f: &TelemetryView) {
     ui.horizontal_wrapped(|ui| {
         ui.heading(view.label);
-        ui.label(format!("robot {}", f.robot));
+        ui.label(
+            super::robots::team_and_player(f).unwrap_or_else(|| format!("robot {}", f.robot)),
+        );
         chip(ui, "game", &f.game_state);
         chip(ui, "role", &f.role);
         let booking = match (f.ball_booked, f.ball_owner) {

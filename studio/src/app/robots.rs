@@ -152,6 +152,15 @@ fn selected_robot(ui: &mut egui::Ui, label: &str, s: &Status) {
     }
 }
 
+/// "home player 2": the team side and player number a frame gives (a
+/// match robot's id is not its player number).
+pub fn team_and_player(t: &protocol::telemetry::TelemetryView) -> Option<String> {
+    match (&t.side, t.player) {
+        (Some(side), Some(p)) => Some(format!("{side} player {p}")),
+        _ => None,
+    }
+}
+
 /// What a robot runs, as its last frame says: the HFSM path and the
 /// behavior ("-" for none).
 pub fn running(t: &protocol::telemetry::TelemetryView) -> (&str, &str) {
@@ -180,9 +189,10 @@ pub fn health(s: &Status) -> (egui::Color32, String) {
         (Some(h), Some(t)) if t.elapsed() < Duration::from_secs(3) => (
             GREEN,
             format!(
-                "connected (robot {} of {}), {} frame(s){dropped}, last {:.1} s ago",
-                h.robot_id,
-                h.team,
+                "connected ({}), {} frame(s){dropped}, last {:.1} s ago",
+                s.telemetry()
+                    .and_then(team_and_player)
+                    .unwrap_or_else(|| format!("robot {} of {}", h.robot_id, h.team)),
                 s.history.frames.pushed,
                 t.elapsed().as_secs_f64()
             ),
