@@ -146,12 +146,20 @@ fn a_behavior_with_a_syntax_error_is_refused_and_run_alone_switches_the_robot() 
         m.text.contains("lookball not pushed") && m.text.contains(&format!(":{broken_line}:"))
     });
     assert!(refused, "refused with the line: {:?}", h.state().messages);
-    // Fixed, it goes through and the robot says so.
-    h.state_mut().behaviors.current_mut().unwrap().text = good;
+    // Fixed, it goes through and the robot says so; Push saves first, so
+    // the file holds what the robot runs.
+    let tuned = format!("{good}-- tuned on the field\n");
+    h.state_mut().behaviors.current_mut().unwrap().text = tuned.clone();
     h.state_mut().behaviors.current_mut().unwrap().recheck();
     h.run();
     assert!(h.query_by_label("compiles").is_some());
     click(&mut h, "Push (Ctrl+Enter)");
+    assert_eq!(
+        std::fs::read_to_string(ws.join("behaviors/lookball.lua")).unwrap(),
+        tuned,
+        "saved by the push"
+    );
+    assert!(!h.state().behaviors.current().unwrap().dirty());
     wait_for(&mut h, 20, "the push was never accepted", |h| {
         h.query_by_label_contains("push accepted:").is_some()
     });

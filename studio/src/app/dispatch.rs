@@ -417,6 +417,24 @@ impl StudioApp {
                 Err(e) => self.say(Level::Error, e.to_string()),
             },
             BehaviorAction::Push => {
+                // What runs on the robot is what is on disk: save first
+                // (a file that does not compile is neither saved nor pushed).
+                if self
+                    .behaviors
+                    .current()
+                    .is_some_and(|t| t.dirty() && t.issue.is_none())
+                {
+                    match self.behaviors.save() {
+                        Ok(path) => {
+                            self.catalog.invalidate();
+                            self.say(Level::Info, format!("saved {}", path.display()));
+                        }
+                        Err(e) => {
+                            self.say(Level::Error, e.to_string());
+                            return;
+                        }
+                    }
+                }
                 let r = match self.behaviors.pushable() {
                     Ok((name, src)) => self
                         .robots
