@@ -378,7 +378,8 @@ fn the_simulation_menu_starts_a_two_team_match_the_monitor_shows() {
         "the header names the player"
     );
     assert!(
-        h.query_by_label_contains("connected (home player 2)").is_some(),
+        h.query_by_label_contains("connected (home player 2)")
+            .is_some(),
         "the robot bar too"
     );
     let _ = std::fs::remove_dir_all(&ws);

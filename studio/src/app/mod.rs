@@ -414,6 +414,9 @@ pub struct StudioApp {
     pub search: search_ui::SearchPanel,
     /// The file the project is compared with, and the differences.
     pub compare: Option<compare_ui::Comparison>,
+    /// The HFSM script names of the projects beside the open one (for its
+    /// file), which are not behaviors.
+    project_scripts: Option<(Option<PathBuf>, Vec<String>)>,
 }
 
 /// The debug panel's own fields.
@@ -508,6 +511,7 @@ impl StudioApp {
             clipboard: None,
             search: search_ui::SearchPanel::default(),
             compare: None,
+            project_scripts: None,
             options,
             doc,
         };
@@ -639,6 +643,33 @@ impl StudioApp {
         )
     }
 
+    /// The selected robot's scripts that are behaviors: not its HFSM
+    /// programs (the one it runs, the open project's, the projects beside
+    /// it), which a push puts among its scripts too.
+    fn robot_behaviors(&mut self) -> Vec<String> {
+        let here = self.doc.path().map(Path::to_path_buf);
+        if self.project_scripts.as_ref().map(|(p, _)| p) != Some(&here) {
+            let names = here.as_deref().map(project_scripts).unwrap_or_default();
+            self.project_scripts = Some((here, names));
+        }
+        let running = self
+            .robots
+            .selected()
+            .and_then(|c| c.status().hello.as_ref().and_then(|h| h.hfsm.clone()));
+        let mut projects: Vec<String> = running.into_iter().collect();
+        projects.extend(
+            self.project_scripts
+                .iter()
+                .flat_map(|(_, n)| n.iter().cloned()),
+        );
+        self.robots
+            .selected_scripts()
+            .iter()
+            .filter(|s| !projects.contains(s))
+            .cloned()
+            .collect()
+    }
+
     /// The part of the machine in the graph's view (graph units).
     pub fn graph_viewport(&self) -> egui::Rect {
         self.graph.viewport()
@@ -686,7 +717,8 @@ impl StudioApp {
             self.say(m.level, m.text);
         }
         self.notice_pauses();
-        self.catalog.refresh(self.robots.selected_scripts());
+        let robot_behaviors = self.robot_behaviors();
+        self.catalog.refresh(&robot_behaviors);
         let findings = self.findings.get(&self.doc, &self.catalog).to_vec();
         if let Some(r) = self.replay.as_mut() {
             r.tick(Instant::now());
@@ -788,6 +820,23 @@ impl eframe::App for StudioApp {
     }
 }
 
+/// The HFSM script names of `project` and of the projects beside it: a
+/// robot holds these among its scripts once they were pushed, and they
+/// are no behaviors.
+pub(super) fn project_scripts(project: &Path) -> Vec<String> {
+    let mut names = vec![runtime::runner::hfsm_script_name(project)];
+    let dir = project.parent().map(Path::to_path_buf).unwrap_or_default();
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let path = e.path();
+        if path.to_string_lossy().ends_with(".hfsm.json") {
+            names.push(runtime::runner::hfsm_script_name(&path));
+        }
+    }
+    names.sort();
+    names.dedup();
+    names
+}
+
 /// The behaviors directory for a project.
 pub(super) fn behaviors_dir(options: &StartOptions, project: Option<&Path>) -> PathBuf {
     match project {
@@ -851,6 +900,17 @@ pub fn machine_path(p: &Project, machine: &str) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_projects_beside_the_open_one_are_no_behaviors() {
+        let ws = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../projects");
+        let names = project_scripts(&ws.join("attacker.hfsm.json"));
+        for p in ["attacker", "goalie", "fieldplayer"] {
+            let script = runtime::runner::hfsm_script_name(&ws.join(format!("{p}.hfsm.json")));
+            assert!(names.contains(&script), "{script} in {names:?}");
+        }
+        assert!(!names.iter().any(|n| n == "go2ball"));
+    }
 
     #[test]
     fn machine_paths_go_through_meta_states() {
