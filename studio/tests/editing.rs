@@ -773,3 +773,56 @@ fn a_new_transition_dropped_on_a_node_s_body_connects_there() {
     );
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn the_state_inspector_picks_a_behavior_and_a_machine_gets_a_new_meta_state() {
+    let ws = workspace("picker");
+    let mut h = harness(&ws);
+    select(&mut h, "Attacker", &["GoToBall"]);
+    let combo = h.get_by_label("Runs behavior").rect();
+    h.get_by_label("Runs behavior").click();
+    h.run();
+    // The popup's entry, below the box (the insert list has one too).
+    let entry = h
+        .query_all_by_label("dokick")
+        .map(|n| n.rect())
+        .find(|r| r.top() >= combo.bottom() - 1.0 && (r.left() - combo.left()).abs() < 30.0)
+        .expect("the picker's entry");
+    click_at(&mut h, entry.center(), Modifiers::NONE);
+    let code = h
+        .state()
+        .doc
+        .project()
+        .machine("Attacker")
+        .unwrap()
+        .state("GoToBall")
+        .unwrap()
+        .code
+        .clone()
+        .unwrap();
+    assert!(
+        code.contains("setBehavior(\"dokick\")") && !code.contains("go2ball"),
+        "{code}"
+    );
+    // A new machine and the state that runs it, in one step.
+    select(&mut h, "Attacker", &[]);
+    click(&mut h, "Add meta-state of a new machine");
+    let p = h.state().doc.project().clone();
+    assert!(p.machine("Machine").is_some());
+    assert_eq!(
+        p.machine("Attacker")
+            .unwrap()
+            .state("Machine")
+            .unwrap()
+            .machine
+            .as_deref(),
+        Some("Machine")
+    );
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert!(
+        h.state().doc.project().machine("Machine").is_none(),
+        "one undo step"
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+}

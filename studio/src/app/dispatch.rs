@@ -547,7 +547,12 @@ impl StudioApp {
                 };
             }
             StudioCommand::AddState { machine, name, .. }
-            | StudioCommand::AddBehaviorState { machine, name, .. } => {
+            | StudioCommand::AddBehaviorState { machine, name, .. }
+            | StudioCommand::NewMachineState {
+                machine,
+                state: name,
+                ..
+            } => {
                 self.selection = Selection::State {
                     machine: machine.clone(),
                     state: name.clone(),

@@ -123,6 +123,14 @@ pub enum StudioCommand {
         machine: String,
         moves: Vec<(String, [f64; 2])>,
     },
+    /// A new machine, run by `state` of `machine` (made a meta-state of it,
+    /// or added at `pos` when there is no such state yet).
+    NewMachineState {
+        machine: String,
+        state: String,
+        new_machine: String,
+        pos: [f64; 2],
+    },
     /// A state that runs a behavior (one dragged onto the graph).
     AddBehaviorState {
         machine: String,
@@ -188,6 +196,9 @@ impl StudioCommand {
             StudioCommand::AddBehaviorState { name, behavior, .. } => {
                 format!("add state {name} running {behavior}")
             }
+            StudioCommand::NewMachineState {
+                state, new_machine, ..
+            } => format!("new machine {new_machine} run by {state}"),
         }
     }
 
@@ -318,6 +329,28 @@ pub fn apply_noted(p: &mut Project, cmd: &StudioCommand) -> Result<Vec<String>, 
         | StudioCommand::Inline { .. }
         | StudioCommand::Layout { .. }
         | StudioCommand::RenameBehavior { .. } => return super::edits::apply(p, cmd),
+        StudioCommand::NewMachineState {
+            machine,
+            state,
+            new_machine,
+            pos,
+        } => {
+            apply_machine(
+                p,
+                &StudioCommand::AddMachine {
+                    name: new_machine.clone(),
+                },
+            )?;
+            let m = machine_mut(p, machine)?;
+            match m.states.iter_mut().find(|s| s.name == *state) {
+                Some(s) => {
+                    s.code = None;
+                    s.machine = Some(new_machine.clone());
+                }
+                None => add_state(m, state, *pos, Some(new_machine))?,
+            }
+            return Ok(Vec::new());
+        }
         StudioCommand::AddBehaviorState {
             machine,
             name,

@@ -16,6 +16,8 @@ pub struct EditorState {
     pub goto_line: Option<(u32, u32)>,
     /// Put the keyboard in the name field (F2, a new state).
     pub focus_name: bool,
+    /// The behaviors a state can run (for its picker).
+    behaviors: Vec<String>,
     /// Text to insert at the cursor (from the library list).
     insert: Option<String>,
     /// The name being typed: for which element, its name then, the text.
@@ -78,6 +80,7 @@ pub fn show(
     actions: &mut Vec<Action>,
 ) {
     let p = doc.project();
+    editor.behaviors = catalog.behaviors().into_iter().map(|b| b.name).collect();
     egui::Panel::bottom("library")
         .resizable(true)
         .default_size(220.0)
@@ -228,6 +231,22 @@ fn machine_props(
         .map(|x| x.name.as_str())
         .filter(|n| *n != m.name)
         .collect();
+    if ui
+        .button("Add meta-state of a new machine")
+        .on_hover_text("a new machine, and a state here that runs it")
+        .clicked()
+    {
+        let new_machine = fresh_name(
+            |n| p.machine(n).is_some() || m.state(n).is_some(),
+            "Machine",
+        );
+        actions.push(Action::Edit(StudioCommand::NewMachineState {
+            machine: m.name.clone(),
+            state: new_machine.clone(),
+            new_machine,
+            pos: free_pos(m),
+        }));
+    }
     if !others.is_empty() {
         if !others.contains(&editor.meta_machine.as_str()) {
             others[0].clone_into(&mut editor.meta_machine);
@@ -318,8 +337,9 @@ fn state_props(
     match &s.machine {
         Some(sub) => meta_state(ui, p, m, s, sub, actions),
         None => {
-            ui.label("Runs every cycle while the state is active:");
             let code = s.code.clone().unwrap_or_default();
+            behavior_picker(ui, m, s, &code, &editor.behaviors, actions);
+            ui.label("Runs every cycle while the state is active:");
             if let Some(new) = code_editor(ui, p, editor, sel, &code, findings, actions) {
                 actions.push(Action::Edit(StudioCommand::SetStateCode {
                     machine: m.name.clone(),
@@ -330,6 +350,63 @@ fn state_props(
         }
     }
     other_findings(ui, findings, sel);
+}
+
+/// Which behavior the state runs, chosen from the list: the code's one
+/// `setBehavior("…")` call is pointed at it, or one is added. Code that
+/// selects among several says so and is edited in the code.
+fn behavior_picker(
+    ui: &mut egui::Ui,
+    m: &Machine,
+    s: &runtime::hfsm::State,
+    code: &str,
+    behaviors: &[String],
+    actions: &mut Vec<Action>,
+) {
+    let mut calls: Vec<String> = runtime::hfsm::validate::behavior_calls(code)
+        .into_iter()
+        .map(|(b, _, _)| b)
+        .collect();
+    calls.dedup();
+    ui.horizontal(|ui| {
+        let label = ui.label("Runs behavior");
+        if calls.len() > 1 {
+            ui.weak(format!("{} (chosen in the code)", calls.join(", ")));
+            return;
+        }
+        let now = calls.first().cloned().unwrap_or_default();
+        let mut chosen = now.clone();
+        egui::ComboBox::from_id_salt(("behavior-picker", &m.name, &s.name))
+            .selected_text(if now.is_empty() {
+                "(none)"
+            } else {
+                now.as_str()
+            })
+            .show_ui(ui, |ui| {
+                for b in behaviors {
+                    ui.selectable_value(&mut chosen, b.clone(), b);
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        if chosen != now {
+            let code = if now.is_empty() {
+                let sep = if code.is_empty() || code.ends_with('\n') {
+                    ""
+                } else {
+                    "\n"
+                };
+                format!("{code}{sep}chaos.setBehavior(\"{chosen}\")")
+            } else {
+                runtime::hfsm::edit::rename_behavior_in_code(code, &now, &chosen).0
+            };
+            actions.push(Action::Edit(StudioCommand::SetStateCode {
+                machine: m.name.clone(),
+                state: s.name.clone(),
+                code,
+            }));
+        }
+    });
 }
 
 /// A state's outgoing transitions, and adding one to a chosen target.
@@ -402,6 +479,15 @@ fn meta_state(
             .show_ui(ui, |ui| {
                 for x in p.machines.iter().filter(|x| x.name != m.name) {
                     ui.selectable_value(&mut to, x.name.clone(), &x.name);
+                }
+                if ui.selectable_label(false, "New machine…").clicked() {
+                    let new_machine = fresh_name(|n| p.machine(n).is_some(), &s.name);
+                    actions.push(Action::Edit(StudioCommand::NewMachineState {
+                        machine: m.name.clone(),
+                        state: s.name.clone(),
+                        new_machine,
+                        pos: s.pos.unwrap_or_default(),
+                    }));
                 }
             });
     });
