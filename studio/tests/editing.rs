@@ -826,3 +826,29 @@ fn the_state_inspector_picks_a_behavior_and_a_machine_gets_a_new_meta_state() {
     );
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn the_behaviors_view_creates_a_behavior_file() {
+    let ws = workspace("new-behavior");
+    let mut h = harness(&ws);
+    click(&mut h, "Behaviors");
+    click(&mut h, "+ New");
+    h.get_by_label("Behavior name").type_text("dribble");
+    h.run();
+    click(&mut h, "Create");
+    let file = ws.join("behaviors/dribble.lua");
+    assert!(file.is_file());
+    assert_eq!(
+        h.state().behaviors.current().unwrap().name,
+        "dribble",
+        "opened"
+    );
+    assert!(h.query_by_label("compiles").is_some());
+    // Again: the name is taken.
+    click(&mut h, "+ New");
+    h.get_by_label("Behavior name").type_text("dribble");
+    h.run();
+    click(&mut h, "Create");
+    assert!(h.query_by_label_contains("exists already").is_some());
+    let _ = std::fs::remove_dir_all(&ws);
+}

@@ -101,6 +101,8 @@ pub enum BehaviorAction {
     Breakpoint(protocol::debug::BreakpointKind),
     /// Rename the open behavior (asks, with a preview).
     AskRename,
+    /// Create a behavior file (asks for its name).
+    AskNew,
 }
 
 impl BehaviorEditor {
@@ -273,7 +275,16 @@ fn file_list(
         .resizable(true)
         .default_size(200.0)
         .show(ui, |ui| {
-            ui.strong("Behaviors");
+            ui.horizontal(|ui| {
+                ui.strong("Behaviors");
+                if ui
+                    .small_button("+ New")
+                    .on_hover_text("a new behavior file, from a skeleton")
+                    .clicked()
+                {
+                    out.push(BehaviorAction::AskNew);
+                }
+            });
             egui::ScrollArea::vertical()
                 .id_salt("behavior-file-list")
                 .show(ui, |ui| {

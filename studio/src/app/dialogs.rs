@@ -86,6 +86,8 @@ pub enum Dialog {
     QuickOpen(super::edit_dialogs::QuickOpen),
     /// Rename a behavior, with a preview of every line it changes.
     RenameBehavior(super::rename_behavior::RenameForm),
+    /// Name a new behavior file.
+    NewBehavior(super::rename_behavior::NewBehaviorForm),
 }
 
 impl Dialog {
@@ -149,6 +151,7 @@ impl Dialog {
                 }
                 Dialog::QuickOpen(q) => q.show(ui, actions),
                 Dialog::RenameBehavior(f) => f.show(ui, actions),
+                Dialog::NewBehavior(f) => f.show(ui, actions),
                 Dialog::Recover { project, autosave } => {
                     ui.heading("Recover unsaved edits?");
                     let when = std::fs::metadata(&*autosave)

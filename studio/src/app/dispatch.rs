@@ -38,6 +38,7 @@ impl StudioApp {
             | Action::ComparePath(_)
             | Action::StopComparing) => self.editing_action(a),
             Action::RenameBehavior { from, to } => self.rename_behavior(&from, &to),
+            Action::NewBehavior(name) => self.new_behavior(&name),
             Action::Select(s) => self.select(s),
             Action::SelectLine(s, line, column) => {
                 self.select(s);
@@ -397,6 +398,11 @@ impl StudioApp {
                 }
             }
             BehaviorAction::Close(i) => self.behaviors.close(i),
+            BehaviorAction::AskNew => {
+                self.dialog = Some(Dialog::NewBehavior(
+                    super::rename_behavior::NewBehaviorForm::default(),
+                ));
+            }
             BehaviorAction::AskRename => match self.behaviors.current() {
                 Some(t) => {
                     let form = super::rename_behavior::RenameForm::new(

@@ -337,6 +337,8 @@ pub enum Action {
     AskCompare,
     ComparePath(PathBuf),
     StopComparing,
+    /// Create this behavior file (the dialog's answer).
+    NewBehavior(String),
     /// Rename a behavior file and every call of it (the dialog's answer).
     RenameBehavior {
         from: String,

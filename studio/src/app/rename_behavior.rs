@@ -98,6 +98,63 @@ impl RenameForm {
     }
 }
 
+/// The name of a behavior file to create.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NewBehaviorForm {
+    pub name: String,
+    pub error: Option<String>,
+    focused: bool,
+}
+
+impl NewBehaviorForm {
+    pub fn show(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        ui.heading("New behavior");
+        ui.label("A file in the behaviors folder, with a rule to start from.");
+        let l = ui.label("Behavior name");
+        let r = ui
+            .add(
+                egui::TextEdit::singleline(&mut self.name)
+                    .hint_text("e.g. dribble")
+                    .desired_width(240.0),
+            )
+            .labelled_by(l.id);
+        if !self.focused {
+            r.request_focus();
+            self.focused = true;
+        }
+        if r.changed() {
+            self.error = None;
+        }
+        let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if let Some(e) = &self.error {
+            ui.colored_label(ui.visuals().error_fg_color, e);
+        }
+        ui.horizontal(|ui| {
+            if ui.button("Create").clicked() || enter {
+                actions.push(Action::NewBehavior(self.name.trim().to_owned()));
+            }
+            if ui.button("Cancel").clicked() {
+                actions.push(Action::CloseDialog);
+            }
+        });
+    }
+}
+
+/// What a new behavior file starts with: a comment (the insert list's
+/// description) and rules that compile and run.
+fn skeleton(name: &str) -> String {
+    format!(
+        "-- {name}: what this behavior does (this first comment is its description).\n\
+         local ball = chaos.lps_getLpo(BALL)\n\
+         local known = fuzzy.up(ball.anchoring, 0.1, 0.4)\n\
+         \n\
+         fuzzy.rule(known, TURN, \"none\")\n\
+         fuzzy.rule(fuzzy.ALWAYS, GO, \"stop\")\n\
+         fuzzy.rule(fuzzy.ALWAYS, STRAFE, \"none\")\n\
+         fuzzy.need(fuzzy.ALWAYS, BALL)\n"
+    )
+}
+
 /// The `.lua` files of `dir` but the terms file: (name, text).
 fn behavior_files(dir: &Path) -> Vec<(String, String)> {
     let mut out: Vec<(String, String)> = std::fs::read_dir(dir)
@@ -124,6 +181,38 @@ fn valid_name(name: &str) -> bool {
 }
 
 impl StudioApp {
+    /// The new-behavior dialog's answer: the file written, and opened.
+    pub(super) fn new_behavior(&mut self, name: &str) {
+        let dir = self.behaviors_dir();
+        let path = dir.join(format!("{name}.lua"));
+        let refused = if !valid_name(name) {
+            Some(format!(
+                "'{name}' is not a behavior name: use letters, digits, '_' and '-'"
+            ))
+        } else if path.exists() {
+            Some(format!(
+                "{} exists already: open it, or choose another name",
+                path.display()
+            ))
+        } else {
+            std::fs::write(&path, skeleton(name))
+                .err()
+                .map(|e| format!("cannot write {}: {e}", path.display()))
+        };
+        if let Some(e) = refused {
+            if let Some(super::dialogs::Dialog::NewBehavior(f)) = &mut self.dialog {
+                f.error = Some(e);
+            }
+            return;
+        }
+        self.dialog = None;
+        self.catalog.invalidate();
+        match self.behaviors.open(&dir, name) {
+            Ok(()) => self.say(Level::Info, format!("created {}", path.display())),
+            Err(e) => self.say(Level::Error, e.to_string()),
+        }
+    }
+
     /// The rename dialog's answer.
     pub(super) fn rename_behavior(&mut self, from: &str, to: &str) {
         match self.try_rename_behavior(from, to) {
@@ -212,7 +301,14 @@ impl StudioApp {
 
 #[cfg(test)]
 mod tests {
-    use super::valid_name;
+    use super::{skeleton, valid_name};
+
+    #[test]
+    fn a_new_behavior_s_skeleton_compiles() {
+        let src = skeleton("dribble");
+        assert!(src.starts_with("-- dribble: "));
+        assert!(runtime::lua::syntax::check_source(&src).is_ok(), "{src}");
+    }
 
     #[test]
     fn behavior_names_are_file_and_call_safe() {
