@@ -119,7 +119,8 @@ impl Comparison {
         egui::Window::new("Differences")
             .open(&mut open)
             .default_width(520.0)
-            .default_pos(ctx.content_rect().right_top() + egui::vec2(-560.0, 80.0))
+            // Over the graph's lower left, clear of the inspector.
+            .default_pos(ctx.content_rect().left_bottom() + egui::vec2(230.0, -520.0))
             .show(ctx, |ui| self.contents(ui, actions));
         self.open = open;
         if !open {
