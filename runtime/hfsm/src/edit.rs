@@ -604,32 +604,24 @@ fn closing(s: &str) -> usize {
 /// of `p`; the places changed.
 pub fn rename_behavior(p: &mut Project, from: &str, to: &str) -> Vec<RenameSite> {
     let mut sites = Vec::new();
+    let mut rename = |place: String, code: &mut String| {
+        let (new, lines) = rename_behavior_in_code(code, from, to);
+        sites.extend(lines.into_iter().map(|(line, before, after)| RenameSite {
+            place: place.clone(),
+            line,
+            before,
+            after,
+        }));
+        *code = new;
+    };
     for m in &mut p.machines {
         for s in &mut m.states {
             if let Some(code) = &mut s.code {
-                let (new, lines) = rename_behavior_in_code(code, from, to);
-                for (line, before, after) in lines {
-                    sites.push(RenameSite {
-                        place: format!("{}/{}", m.name, s.name),
-                        line,
-                        before,
-                        after,
-                    });
-                }
-                *code = new;
+                rename(format!("{}/{}", m.name, s.name), code);
             }
         }
         for t in &mut m.transitions {
-            let (new, lines) = rename_behavior_in_code(&t.code, from, to);
-            for (line, before, after) in lines {
-                sites.push(RenameSite {
-                    place: format!("{}/{}", m.name, t.name),
-                    line,
-                    before,
-                    after,
-                });
-            }
-            t.code = new;
+            rename(format!("{}/{}", m.name, t.name), &mut t.code);
         }
     }
     sites

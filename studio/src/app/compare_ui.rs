@@ -151,14 +151,7 @@ impl Comparison {
 
 /// One difference: its words as a link to the element, its fields below.
 fn change_row(ui: &mut egui::Ui, i: usize, c: &Change, actions: &mut Vec<Action>) {
-    let place = c
-        .machine
-        .as_ref()
-        .map_or_else(String::new, |m| format!("{m}/"));
-    let head = match (c.kind.as_str(), &c.was) {
-        ("renamed", Some(was)) => format!("{} {place}{was} renamed to {}", c.item, c.name),
-        (kind, _) => format!("{} {place}{} {kind}", c.item, c.name),
-    };
+    let head = c.headline();
     let color = Mark::of(&c.kind).map_or(ui.visuals().error_fg_color, Mark::color);
     let target = match (c.item.as_str(), &c.machine) {
         _ if c.kind == "removed" => None,

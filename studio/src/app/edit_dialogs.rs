@@ -6,6 +6,31 @@ use runtime::hfsm::Project;
 
 use super::{Action, Selection};
 
+/// A labelled one-line field of a dialog, given the keyboard the first
+/// time it is shown (`focused` remembers that); whether Enter left it.
+pub fn dialog_field(
+    ui: &mut egui::Ui,
+    label: &str,
+    text: &mut String,
+    hint: &str,
+    focused: &mut bool,
+) -> (egui::Response, bool) {
+    let l = ui.label(label);
+    let r = ui
+        .add(
+            egui::TextEdit::singleline(text)
+                .hint_text(hint)
+                .desired_width(240.0),
+        )
+        .labelled_by(l.id);
+    if !*focused {
+        r.request_focus();
+        *focused = true;
+    }
+    let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+    (r, enter)
+}
+
 /// The names a group gets, asked before grouping.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GroupForm {
@@ -60,15 +85,7 @@ impl GroupForm {
         );
         let mut enter = false;
         egui::Grid::new("group-form").num_columns(2).show(ui, |ui| {
-            let l = ui.label("Meta-state name");
-            let r = ui
-                .add(egui::TextEdit::singleline(&mut self.meta).desired_width(240.0))
-                .labelled_by(l.id);
-            if !self.focused {
-                r.request_focus();
-                self.focused = true;
-            }
-            enter |= r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            enter |= dialog_field(ui, "Meta-state name", &mut self.meta, "", &mut self.focused).1;
             ui.end_row();
             let l = ui.label("New machine name");
             let r = ui

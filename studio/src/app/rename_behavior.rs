@@ -9,6 +9,7 @@ use std::path::Path;
 
 use runtime::hfsm::edit::{rename_behavior, rename_behavior_in_code};
 
+use super::edit_dialogs::dialog_field;
 use super::{Action, Level, StudioApp, StudioCommand};
 
 /// The dialog's state: the name asked for, and every line the rename
@@ -53,18 +54,10 @@ impl RenameForm {
 
     pub fn show(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         ui.heading(format!("Rename the behavior {}", self.from));
-        let l = ui.label("New name");
-        let r = ui
-            .add(egui::TextEdit::singleline(&mut self.to).desired_width(240.0))
-            .labelled_by(l.id);
-        if !self.focused {
-            r.request_focus();
-            self.focused = true;
-        }
+        let (r, enter) = dialog_field(ui, "New name", &mut self.to, "", &mut self.focused);
         if r.changed() {
             self.error = None;
         }
-        let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
         ui.label(format!(
             "{}.lua becomes {}.lua, and {} line(s) change:",
             self.from,
@@ -110,22 +103,16 @@ impl NewBehaviorForm {
     pub fn show(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         ui.heading("New behavior");
         ui.label("A file in the behaviors folder, with a rule to start from.");
-        let l = ui.label("Behavior name");
-        let r = ui
-            .add(
-                egui::TextEdit::singleline(&mut self.name)
-                    .hint_text("e.g. dribble")
-                    .desired_width(240.0),
-            )
-            .labelled_by(l.id);
-        if !self.focused {
-            r.request_focus();
-            self.focused = true;
-        }
+        let (r, enter) = dialog_field(
+            ui,
+            "Behavior name",
+            &mut self.name,
+            "e.g. dribble",
+            &mut self.focused,
+        );
         if r.changed() {
             self.error = None;
         }
-        let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
         if let Some(e) = &self.error {
             ui.colored_label(ui.visuals().error_fg_color, e);
         }

@@ -401,19 +401,28 @@ pub fn diff(a: &Project, b: &Project, options: DiffOptions) -> Vec<Change> {
     out
 }
 
+impl Change {
+    /// The change in words: `state Attacker/FaceBall renamed to LookAtBall`,
+    /// `transition Attacker/BallFar changed`.
+    pub fn headline(&self) -> String {
+        let place = self
+            .machine
+            .as_ref()
+            .map_or_else(String::new, |m| format!("{m}/"));
+        match (self.kind.as_str(), &self.was) {
+            ("renamed", Some(was)) => {
+                format!("{} {place}{was} renamed to {}", self.item, self.name)
+            }
+            (kind, _) => format!("{} {place}{} {kind}", self.item, self.name),
+        }
+    }
+}
+
 /// The changes in words, one per line (code diffs indented below).
 pub fn render(changes: &[Change]) -> String {
     let mut out = String::new();
     for c in changes {
-        let place = c
-            .machine
-            .as_ref()
-            .map_or_else(String::new, |m| format!("{m}/"));
-        let head = match (c.kind.as_str(), &c.was) {
-            ("renamed", Some(was)) => format!("{} {place}{was} renamed to {}", c.item, c.name),
-            (kind, _) => format!("{} {place}{} {kind}", c.item, c.name),
-        };
-        out.push_str(&head);
+        out.push_str(&c.headline());
         out.push('\n');
         for f in &c.fields {
             match (&f.old, &f.new) {
