@@ -852,3 +852,30 @@ fn the_behaviors_view_creates_a_behavior_file() {
     assert!(h.query_by_label_contains("exists already").is_some());
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn a_right_click_on_a_node_opens_its_menu() {
+    let ws = workspace("node-menu");
+    let mut h = harness(&ws);
+    let at = node(&h, "GoToBall");
+    h.event(Event::PointerMoved(at));
+    for pressed in [true, false] {
+        h.event(Event::PointerButton {
+            pos: at,
+            button: PointerButton::Secondary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+    }
+    h.run();
+    assert!(
+        h.query_by_label("Make initial").is_some(),
+        "the node's menu"
+    );
+    click(&mut h, "Make initial");
+    assert_eq!(
+        h.state().doc.project().machine("Attacker").unwrap().initial,
+        "GoToBall"
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+}

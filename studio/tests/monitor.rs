@@ -239,6 +239,17 @@ fn a_recorded_moment_replays_exactly_as_recorded() {
     click(&mut h, "File");
     click(&mut h, "Stop recording");
     assert!(!h.state().robots.recording.is_recording());
+    // Open recording… offers the one just made, among the folder's.
+    click(&mut h, "File");
+    click(&mut h, "Open recording…");
+    match &h.state().dialog {
+        Some(studio::app::dialogs::Dialog::Path { text, .. }) => {
+            assert_eq!(*text, file.display().to_string(), "prefilled");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(h.query_by_label_contains("Recordings in").is_some());
+    click(&mut h, "Cancel");
     // Read the file independently of the studio's reader.
     let bytes = std::fs::read(&file).unwrap();
     let recorded: Vec<(u64, TelemetryView)> = mcap::MessageStream::new(&bytes)

@@ -32,10 +32,14 @@ impl PathKind {
 
     fn what(self) -> (&'static str, &'static str) {
         match self {
-            PathKind::Record | PathKind::Replay => {
-                ("Recording file (.mcap)", "recordings/session.mcap")
-            }
-            _ => ("Project file (.hfsm.json)", "projects/name.hfsm.json"),
+            PathKind::Record | PathKind::Replay => (
+                "Recording file (.mcap)",
+                "type a path, e.g. recordings/session.mcap",
+            ),
+            _ => (
+                "Project file (.hfsm.json)",
+                "type a path, e.g. projects/name.hfsm.json",
+            ),
         }
     }
     fn confirm(self) -> &'static str {
@@ -208,10 +212,11 @@ fn path_form(
     if r.changed() {
         *error = None;
     }
-    let mut chosen = false;
-    if matches!(kind, PathKind::Open | PathKind::Compare) {
-        chosen = project_list(ui, text);
-    }
+    let chosen = match kind {
+        PathKind::Open | PathKind::Compare => file_list(ui, text, ".hfsm.json", "Projects"),
+        PathKind::Replay => file_list(ui, text, ".mcap", "Recordings"),
+        _ => false,
+    };
     if kind == PathKind::New {
         ui.label("Start from");
         for t in super::templates::Template::ALL {
@@ -251,9 +256,10 @@ fn human(secs: u64) -> String {
     }
 }
 
-/// The projects beside the typed path, to pick from (a double click
-/// picks and confirms: true).
-fn project_list(ui: &mut egui::Ui, text: &mut String) -> bool {
+/// The files ending in `suffix` beside the typed path (or in the
+/// `recordings` folder for recordings), to pick from (a double click picks
+/// and confirms: true).
+fn file_list(ui: &mut egui::Ui, text: &mut String, suffix: &str, what: &str) -> bool {
     let typed = PathBuf::from(text.trim());
     let dir = if typed.is_dir() {
         typed
@@ -262,21 +268,28 @@ fn project_list(ui: &mut egui::Ui, text: &mut String) -> bool {
             .parent()
             .map(std::path::Path::to_path_buf)
             .filter(|p| p.is_dir())
-            .unwrap_or_else(|| PathBuf::from("."))
+            .unwrap_or_else(|| {
+                let recordings = PathBuf::from("recordings");
+                if suffix == ".mcap" && recordings.is_dir() {
+                    recordings
+                } else {
+                    PathBuf::from(".")
+                }
+            })
     };
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .into_iter()
         .flatten()
         .flatten()
         .map(|e| e.path())
-        .filter(|p| p.to_string_lossy().ends_with(".hfsm.json"))
+        .filter(|p| p.to_string_lossy().ends_with(suffix))
         .collect();
     files.sort();
     if files.is_empty() {
         return false;
     }
     let mut chosen = false;
-    ui.label(format!("Projects in {}:", dir.display()));
+    ui.label(format!("{what} in {}:", dir.display()));
     egui::ScrollArea::vertical()
         .max_height(160.0)
         .show(ui, |ui| {

@@ -104,10 +104,7 @@ impl StudioApp {
             Action::AskRecord => self.ask_record(),
             Action::AskReplay => self.ask_replay(),
             Action::StartRecording(p) => self.start_recording(&p),
-            Action::StopRecording => {
-                let r = self.robots.recording.stop();
-                self.report(r);
-            }
+            Action::StopRecording => self.stop_recording(),
             Action::OpenRecording(p) => self.open_recording(&p),
             Action::CloseReplay => {
                 self.clear_what_if();
@@ -310,6 +307,7 @@ impl StudioApp {
             .recording
             .status()
             .map(|s| s.path)
+            .or_else(|| self.last_recording.clone())
             .or_else(|| self.replay.as_ref().map(|r| r.rec.path.clone()));
         self.dialog = Some(Dialog::path(
             dialogs::PathKind::Replay,
@@ -342,6 +340,15 @@ impl StudioApp {
                 }
             }
         }
+    }
+
+    fn stop_recording(&mut self) {
+        let r = self.robots.recording.stop();
+        if let Ok(done) = &r {
+            // Open recording… offers it next.
+            self.last_recording = Some(done.path.clone());
+        }
+        self.report(r);
     }
 
     fn start_recording(&mut self, p: &Path) {

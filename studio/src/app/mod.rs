@@ -416,6 +416,8 @@ pub struct StudioApp {
     pub search: search_ui::SearchPanel,
     /// The file the project is compared with, and the differences.
     pub compare: Option<compare_ui::Comparison>,
+    /// The recording this window made last (Open recording… offers it).
+    last_recording: Option<PathBuf>,
     /// The HFSM script names of the projects beside the open one (for its
     /// file), which are not behaviors.
     project_scripts: Option<(Option<PathBuf>, Vec<String>)>,
@@ -514,6 +516,7 @@ impl StudioApp {
             search: search_ui::SearchPanel::default(),
             compare: None,
             project_scripts: None,
+            last_recording: None,
             options,
             doc,
         };
