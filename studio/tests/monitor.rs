@@ -847,3 +847,61 @@ fn replay_with_my_edits_adds_a_lane_marks_divergences_and_fork_starts_two_arms()
     );
     let _ = std::fs::remove_dir_all(ws);
 }
+
+#[test]
+fn a_paused_simulation_s_plots_stand_still_and_the_robot_bar_stays_one_line() {
+    let ws = workspace("pause-plots");
+    let mut h = harness(&ws);
+    h.run();
+    click(&mut h, "Monitor");
+    wait_for(&mut h, 20, "no telemetry", |h| latest(h).is_some());
+    let moving = h.state().monitor.plotted_until_ms;
+    std::thread::sleep(Duration::from_millis(300));
+    h.run();
+    assert!(
+        h.state().monitor.plotted_until_ms > moving,
+        "live, the plots follow the clock"
+    );
+    h.state_mut()
+        .queue(studio::app::Action::PauseSimulation(true));
+    h.run();
+    std::thread::sleep(Duration::from_millis(300));
+    h.run();
+    let held = h.state().monitor.plotted_until_ms;
+    std::thread::sleep(Duration::from_millis(400));
+    h.run();
+    assert_eq!(
+        h.state().monitor.plotted_until_ms,
+        held,
+        "paused, they stand still"
+    );
+    h.state_mut()
+        .queue(studio::app::Action::PauseSimulation(false));
+    h.run();
+    // Many robots with long names: the bar keeps one line, nothing below
+    // moves (the editor's tree, under it).
+    click(&mut h, "HFSM editor");
+    let below = h
+        .query_all_by_label("Project attacker")
+        .next()
+        .unwrap()
+        .rect()
+        .top();
+    for port in 1..=12 {
+        h.state_mut().queue(studio::app::Action::AddRobot(format!(
+            "127.0.0.1:{}",
+            40000 + port
+        )));
+    }
+    h.run();
+    assert_eq!(
+        h.query_all_by_label("Project attacker")
+            .next()
+            .unwrap()
+            .rect()
+            .top(),
+        below,
+        "the layout did not shift"
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+}

@@ -52,6 +52,9 @@ pub struct MonitorState {
     pub errors_only: bool,
     /// Show only this robot's log lines (its label).
     pub log_robot: Option<String>,
+    /// The "now" the plots ended at last frame (ms; it stands still while
+    /// the robot is paused).
+    pub plotted_until_ms: u64,
 }
 
 impl Default for MonitorState {
@@ -62,6 +65,7 @@ impl Default for MonitorState {
             log_filter: String::new(),
             errors_only: false,
             log_robot: None,
+            plotted_until_ms: 0,
         }
     }
 }

@@ -50,7 +50,24 @@ pub fn bar(
     actions: &mut Vec<Action>,
 ) {
     let (add_text, bookmark_name) = texts;
-    ui.horizontal_wrapped(|ui| {
+    // One line whatever its text: a long one scrolls sideways rather than
+    // wrapping and pushing every panel down.
+    egui::ScrollArea::horizontal()
+        .id_salt("robot-bar")
+        .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::VisibleWhenNeeded)
+        .show(ui, |ui| {
+            bar_line(ui, fleet, add_text, bookmark_name, actions)
+        });
+}
+
+fn bar_line(
+    ui: &mut egui::Ui,
+    fleet: &Fleet,
+    add_text: &mut String,
+    bookmark_name: &mut String,
+    actions: &mut Vec<Action>,
+) {
+    ui.horizontal(|ui| {
         ui.strong("Robots");
         for c in &fleet.connections {
             let (dot, health) = health(c.status());

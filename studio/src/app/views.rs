@@ -144,6 +144,13 @@ impl StudioApp {
                 let frame = std::sync::Arc::clone(&other.status().history.latest()?.frame);
                 Some(frame)
             });
+            // The simulation's pause holds only its own robots.
+            let sim_paused = self.robots.simulations.paused()
+                && self
+                    .robots
+                    .selected
+                    .as_ref()
+                    .is_some_and(|l| self.robots.simulations.labels().contains(l));
             let Some(c) = self.robots.selected_mut() else {
                 ui.heading("No robot");
                 ui.label("Add a robot in the bar above, or start a simulated one from the Simulation menu.");
@@ -151,6 +158,13 @@ impl StudioApp {
             };
             let label = c.label.clone();
             let (s, frames) = c.status_and_frames();
+            // A paused robot's plots stand still: their "now" is its last
+            // frame, not the wall clock.
+            let paused = sim_paused || s.debug.as_ref().is_some_and(|d| d.paused);
+            let now = match s.history.latest() {
+                Some(l) if paused => l.received_ms,
+                _ => now,
+            };
             let rate_hz = s.history.rate_hz(now, 2000);
             let latency_ms = s.history.latency_ms(30);
             if let Some(latest) = s.history.latest() {
@@ -162,6 +176,7 @@ impl StudioApp {
                     now,
                 );
             }
+            monitor.plotted_until_ms = now;
             let view = monitor::RobotView {
                 label: &label,
                 frames,
