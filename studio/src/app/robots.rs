@@ -56,7 +56,7 @@ pub fn bar(
         .id_salt("robot-bar")
         .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::VisibleWhenNeeded)
         .show(ui, |ui| {
-            bar_line(ui, fleet, add_text, bookmark_name, actions)
+            bar_line(ui, fleet, add_text, bookmark_name, actions);
         });
 }
 
