@@ -393,6 +393,19 @@ fn the_simulation_menu_starts_a_two_team_match_the_monitor_shows() {
             .is_some(),
         "the robot bar too"
     );
+    // The match view: every robot of the match by team, player and role;
+    // a click selects one.
+    click(&mut h, "Match 1 view");
+    assert!(h.query_by_label("Match 1").is_some(), "its window");
+    for who in ["home 1 · goalkeeper", "away 1 · goalkeeper"] {
+        assert!(h.query_by_label(who).is_some(), "{who} listed");
+    }
+    h.query_all_by_label_contains("away 2 ·")
+        .next()
+        .expect("away 2 listed")
+        .click();
+    h.run();
+    assert_eq!(h.state().robots.selected.as_deref(), Some("match 1 away 2"));
     let _ = std::fs::remove_dir_all(&ws);
 }
 

@@ -39,6 +39,7 @@ impl StudioApp {
             | Action::StopComparing) => self.editing_action(a),
             Action::RenameBehavior { from, to } => self.rename_behavior(&from, &to),
             Action::NewBehavior(name) => self.new_behavior(&name),
+            Action::MatchView(m) => self.match_view = m,
             Action::Select(s) => self.select(s),
             Action::SelectLine(s, line, column) => {
                 self.select(s);

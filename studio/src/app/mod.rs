@@ -28,6 +28,7 @@ pub mod findings;
 pub mod graph;
 pub mod inspector;
 pub mod lua_text;
+mod match_ui;
 pub mod monitor;
 mod rename_behavior;
 mod replay_ui;
@@ -339,6 +340,8 @@ pub enum Action {
     StopComparing,
     /// Create this behavior file (the dialog's answer).
     NewBehavior(String),
+    /// Show the whole field of this match (or close it: None).
+    MatchView(Option<usize>),
     /// Rename a behavior file and every call of it (the dialog's answer).
     RenameBehavior {
         from: String,
@@ -416,6 +419,8 @@ pub struct StudioApp {
     pub search: search_ui::SearchPanel,
     /// The file the project is compared with, and the differences.
     pub compare: Option<compare_ui::Comparison>,
+    /// The match whose whole field is shown (its number).
+    pub match_view: Option<usize>,
     /// The recording this window made last (Open recording… offers it).
     last_recording: Option<PathBuf>,
     /// The HFSM script names of the projects beside the open one (for its
@@ -517,6 +522,7 @@ impl StudioApp {
             compare: None,
             project_scripts: None,
             last_recording: None,
+            match_view: None,
             options,
             doc,
         };
@@ -675,6 +681,49 @@ impl StudioApp {
             .collect()
     }
 
+    /// The match view's window, when one is open and its match runs.
+    fn show_match_view(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        let Some(number) = self.match_view else {
+            return;
+        };
+        let Some(m) = self
+            .robots
+            .simulations
+            .matches
+            .iter()
+            .find(|m| m.number == number)
+        else {
+            self.match_view = None;
+            return;
+        };
+        let robots: Vec<match_ui::MatchRobot<'_>> = m
+            .labels
+            .iter()
+            .map(|label| match_ui::MatchRobot {
+                label,
+                frame: self
+                    .robots
+                    .connections
+                    .iter()
+                    .find(|c| c.label == *label)
+                    .and_then(|c| c.status().telemetry()),
+                selected: self.robots.selected.as_deref() == Some(label.as_str()),
+            })
+            .collect();
+        let mut open = true;
+        match_ui::window(
+            ctx,
+            number,
+            &robots,
+            &mut self.monitor.show_truth,
+            &mut open,
+            actions,
+        );
+        if !open {
+            actions.push(Action::MatchView(None));
+        }
+    }
+
     /// The part of the machine in the graph's view (graph units).
     pub fn graph_viewport(&self) -> egui::Rect {
         self.graph.viewport()
@@ -796,6 +845,7 @@ impl StudioApp {
                 c.show(&ctx, &mut actions);
             }
         }
+        self.show_match_view(&ctx, &mut actions);
         if let Some(d) = self.dialog.as_mut() {
             d.show(&ctx, &mut actions);
         }

@@ -342,6 +342,15 @@ impl StudioApp {
             return;
         }
         robots_list(ui, &self.robots, now, actions);
+        for m in &self.robots.simulations.matches {
+            if ui
+                .button(format!("Match {} view", m.number))
+                .on_hover_text("the whole field with every robot of the match")
+                .clicked()
+            {
+                actions.push(Action::MatchView(Some(m.number)));
+            }
+        }
         ui.separator();
         let empty = std::collections::BTreeMap::new();
         let status = self
