@@ -33,6 +33,17 @@ fn team_color(f: &TelemetryView) -> Color32 {
     }
 }
 
+/// A robot's frame is its own team's (its goal at negative x): the away
+/// team's positions and headings turned half round into the home frame
+/// the view draws in.
+fn home_frame(f: &TelemetryView, x: f64, y: f64, theta_deg: f64) -> (f64, f64, f64) {
+    if f.side.as_deref() == Some("away") {
+        (-x, -y, theta_deg + 180.0)
+    } else {
+        (x, y, theta_deg)
+    }
+}
+
 /// `home 2 · attacker`, or the label until the robot has spoken.
 fn name(r: &MatchRobot<'_>) -> String {
     match r.frame {
@@ -63,10 +74,11 @@ pub fn window(
                 ui.label(RichText::new("■ away").color(AWAY));
                 ui.weak("click a robot to select it");
             });
-            ui.columns(2, |cols| {
-                field(&mut cols[0], robots, *truth, actions);
-                list(&mut cols[1], robots, actions);
-            });
+            egui::Panel::right("match-robots")
+                .resizable(false)
+                .default_size(190.0)
+                .show(ui, |ui| list(ui, robots, actions));
+            egui::CentralPanel::default().show(ui, |ui| field(ui, robots, *truth, actions));
         });
 }
 
@@ -105,8 +117,8 @@ fn field(ui: &mut egui::Ui, robots: &[MatchRobot<'_>], truth: bool, actions: &mu
             for r in robots {
                 let Some(f) = r.frame else { continue };
                 let color = team_color(f);
-                let a = f.pose.theta.to_radians();
-                let (x, y) = (f.pose.x, f.pose.y);
+                let (x, y, theta) = home_frame(f, f.pose.x, f.pose.y, f.pose.theta);
+                let a = theta.to_radians();
                 p.arrows(
                     Arrows::new(
                         name(r),
@@ -129,24 +141,26 @@ fn field(ui: &mut egui::Ui, robots: &[MatchRobot<'_>], truth: bool, actions: &mu
                     [x, y + 260.0].into(),
                     RichText::new(tag).color(color),
                 ));
-                let [bx, by] = f.global_ball;
+                let (bx, by, _) = home_frame(f, f.global_ball[0], f.global_ball[1], 0.0);
                 p.points(
                     Points::new("ball estimates", vec![[bx, by]])
                         .radius(3.0)
                         .color(BALL.gamma_multiply(f.global_ball_quality.clamp(0.3, 1.0) as f32)),
                 );
                 if truth && let Some(t) = &f.truth {
-                    let a = t.theta.to_radians();
+                    let (tx, ty, theta) = home_frame(f, t.x, t.y, t.theta);
+                    let (tbx, tby, _) = home_frame(f, t.ball_x, t.ball_y, 0.0);
+                    let a = theta.to_radians();
                     p.arrows(
                         Arrows::new(
                             "truth",
-                            vec![[t.x, t.y]],
-                            vec![[t.x + 300.0 * a.cos(), t.y + 300.0 * a.sin()]],
+                            vec![[tx, ty]],
+                            vec![[tx + 300.0 * a.cos(), ty + 300.0 * a.sin()]],
                         )
                         .color(TRUTH),
                     );
                     p.points(
-                        Points::new("truth: ball", vec![[t.ball_x, t.ball_y]])
+                        Points::new("truth: ball", vec![[tbx, tby]])
                             .radius(6.0)
                             .filled(false)
                             .color(TRUTH),
@@ -170,7 +184,8 @@ fn nearest<'a>(robots: &[MatchRobot<'a>], x: f64, y: f64) -> Option<&'a str> {
         .iter()
         .filter_map(|r| {
             let f = r.frame?;
-            Some(((f.pose.x - x).hypot(f.pose.y - y), r.label))
+            let (px, py, _) = home_frame(f, f.pose.x, f.pose.y, 0.0);
+            Some(((px - x).hypot(py - y), r.label))
         })
         .filter(|(d, _)| *d <= PICK_MM)
         .min_by(|a, b| a.0.total_cmp(&b.0))
@@ -212,5 +227,15 @@ mod tests {
         assert_eq!(nearest(&robots, 100.0, 50.0), Some("a"));
         assert_eq!(nearest(&robots, 900.0, -100.0), Some("b"));
         assert_eq!(nearest(&robots, 500.0, 2000.0), None, "too far from both");
+        // An away robot's own frame is turned half round.
+        let mut away = frame(-2000.0, 500.0);
+        away.side = Some("away".into());
+        let robots = [MatchRobot {
+            label: "keeper",
+            frame: Some(&away),
+            selected: false,
+        }];
+        assert_eq!(nearest(&robots, 2000.0, -500.0), Some("keeper"));
+        assert_eq!(nearest(&robots, -2000.0, 500.0), None);
     }
 }
