@@ -163,6 +163,10 @@ fn a_behavior_with_a_syntax_error_is_refused_and_run_alone_switches_the_robot() 
     wait_for(&mut h, 20, "the push was never accepted", |h| {
         h.query_by_label_contains("push accepted:").is_some()
     });
+    // The toolbar says the robot now holds the editor's version.
+    wait_for(&mut h, 20, "the robot's version was never shown", |h| {
+        h.query_by_label("the robot has this version").is_some()
+    });
     // Run alone: the robot runs lookball without its HFSM...
     click(&mut h, "Run alone");
     wait_for(&mut h, 20, "the robot never ran lookball alone", |h| {

@@ -217,6 +217,32 @@ pub struct RobotSide<'a> {
     pub errors: Vec<&'a LogEntry>,
     /// Line breakpoints, and where the robot's script is paused.
     pub debug: &'a super::code_debug::CodeDebug,
+    /// The open behavior's content hash on the robot, if it has it.
+    pub robot_hash: Option<&'a str>,
+}
+
+/// Whether the robot runs the editor's version of a behavior: the same
+/// content hash as the text (16 hex digits of FNV-1a, as the robot says).
+pub fn version_note(robot_hash: Option<&str>, text: &str, saved: &str) -> (Color32, String) {
+    let hash = |s: &str| format!("{:016x}", runtime::lua::syntax::content_hash(s));
+    match robot_hash {
+        None => (
+            Color32::from_rgb(230, 170, 50),
+            "not on the robot: Push sends it".to_owned(),
+        ),
+        Some(h) if h == hash(text) => (
+            Color32::from_rgb(80, 190, 110),
+            "the robot has this version".to_owned(),
+        ),
+        Some(h) if h == hash(saved) => (
+            Color32::from_rgb(230, 170, 50),
+            "the robot has the saved version, not your edits: Push sends them".to_owned(),
+        ),
+        Some(_) => (
+            Color32::from_rgb(230, 170, 50),
+            "the robot has another version of this file: Push sends the editor's".to_owned(),
+        ),
+    }
 }
 
 fn state_line(ui: &mut egui::Ui, what: &str, s: &PushState) {
@@ -450,6 +476,10 @@ fn toolbar(
         {
             out.push(BehaviorAction::AskRename);
         }
+        if let (Some(_), Some(t)) = (robot.label, ed.current()) {
+            let (color, note) = version_note(robot.robot_hash, &t.text, &t.saved);
+            ui.colored_label(color, note);
+        }
         match robot.label {
             Some(l) => ui.weak(format!(
                 "to {l}: running {}{}",
@@ -548,5 +578,38 @@ fn code(
                 format!("{:.1} s: {}", e.line.t_ms as f64 / 1000.0, e.line.text),
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_robot_s_version_is_told_by_its_content_hash() {
+        let h = |s: &str| format!("{:016x}", runtime::lua::syntax::content_hash(s));
+        let (saved, edited) = (
+            "fuzzy.rule(a, GO, \"stop\")\n",
+            "fuzzy.rule(b, GO, \"stop\")\n",
+        );
+        assert_eq!(
+            version_note(Some(&h(edited)), edited, saved).1,
+            "the robot has this version"
+        );
+        assert!(
+            version_note(Some(&h(saved)), edited, saved)
+                .1
+                .contains("not your edits")
+        );
+        assert!(
+            version_note(Some("0000000000000000"), edited, saved)
+                .1
+                .contains("another version")
+        );
+        assert!(
+            version_note(None, edited, saved)
+                .1
+                .starts_with("not on the robot")
+        );
     }
 }

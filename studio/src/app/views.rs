@@ -86,6 +86,10 @@ impl StudioApp {
                 .map(|s| s.history.logs.iter().collect())
                 .unwrap_or_default(),
             debug: &self.editor.code_debug,
+            robot_hash: status
+                .zip(name.as_ref())
+                .and_then(|(s, n)| s.script_hashes.get(n))
+                .map(String::as_str),
         };
         let mut out = Vec::new();
         let files = behaviors::Files {

@@ -53,6 +53,9 @@ pub struct Status {
     /// Telemetry and log lines, bounded.
     pub history: History,
     pub scripts: Vec<String>,
+    /// Each script's content hash on the robot (16 hex digits), to tell
+    /// whether it runs what the editor holds.
+    pub script_hashes: std::collections::BTreeMap<String, String>,
     /// The last HFSM push.
     pub push: Option<PushState>,
     /// The last push of each behavior file.
@@ -70,6 +73,15 @@ pub struct Status {
 }
 
 impl Status {
+    /// The robot's scripts, their names and content hashes.
+    fn set_scripts(&mut self, list: &[protocol::robot_to_studio::ScriptInfo]) {
+        self.scripts = list.iter().map(|i| i.name.clone()).collect();
+        self.script_hashes = list
+            .iter()
+            .map(|i| (i.name.clone(), i.hash.clone()))
+            .collect();
+    }
+
     /// The latest telemetry frame.
     pub fn telemetry(&self) -> Option<&TelemetryView> {
         self.history.latest().map(|s| s.frame.as_ref())
@@ -101,7 +113,7 @@ enum Job {
 enum Update {
     Hello(RobotHello),
     Error(Option<String>),
-    Scripts(Vec<String>),
+    Scripts(Vec<protocol::robot_to_studio::ScriptInfo>),
     Push(PushState),
     BehaviorPush(String, PushState),
     Run(PushState),
@@ -249,11 +261,11 @@ impl Connection {
         for u in self.updates.try_iter() {
             match u {
                 Update::Hello(h) => {
-                    s.scripts = h.scripts.iter().map(|i| i.name.clone()).collect();
+                    s.set_scripts(&h.scripts);
                     s.hello = Some(h);
                 }
                 Update::Error(e) => s.error = e,
-                Update::Scripts(names) => s.scripts = names,
+                Update::Scripts(list) => s.set_scripts(&list),
                 Update::Push(p) => s.push = Some(p),
                 Update::BehaviorPush(name, p) => {
                     s.behavior_push.insert(name, p);
@@ -577,7 +589,7 @@ impl Worker {
             ),
         };
         match client.list(Duration::from_secs(2)) {
-            Ok(l) => self.update(Update::Scripts(l.into_iter().map(|s| s.name).collect())),
+            Ok(l) => self.update(Update::Scripts(l)),
             Err(e) => self.update(Update::Say(Message::error(format!(
                 "{}: cannot refresh the script list after the push: {e}",
                 self.label
