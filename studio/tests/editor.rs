@@ -473,3 +473,23 @@ fn the_monitor_view_shows_the_studio_s_messages() {
     assert!(h.query_by_label("back to live telemetry").is_some());
     let _ = std::fs::remove_dir_all(ws);
 }
+
+#[test]
+fn the_editor_says_when_the_robot_runs_another_project() {
+    let ws = workspace("other-project");
+    let project = ws.join("projects/goalie.hfsm.json");
+    let mut h = harness(options(&ws, &project, true));
+    // The embedded robot plays the attacker; the goalkeeper is open.
+    let started = Instant::now();
+    let note = "the selected robot runs attacker, not this project";
+    while h.query_by_label_contains(note).is_none() {
+        assert!(
+            started.elapsed() < Duration::from_secs(20),
+            "never said; messages: {:?}",
+            h.state().messages
+        );
+        h.run();
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let _ = std::fs::remove_dir_all(&ws);
+}

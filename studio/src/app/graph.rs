@@ -61,6 +61,8 @@ pub struct GraphView {
     /// (MACHINE/NAME) with one: their red dots.
     pub state_breakpoints: Vec<String>,
     pub transition_breakpoints: Vec<String>,
+    /// Said above the graph when the selected robot runs another project.
+    pub robot_note: Option<String>,
     /// How states and transitions differ from a file compared with
     /// (machine, name).
     pub diff_marks: HashMap<(String, String), super::compare_ui::Mark>,
@@ -264,7 +266,7 @@ impl GraphView {
         findings: &[Finding],
         actions: &mut Vec<Action>,
     ) {
-        if breadcrumbs(ui, path, actions)
+        if breadcrumbs(ui, path, self.robot_note.as_deref(), actions)
             && let Some(m) = path.last()
         {
             self.refit(m);
@@ -717,7 +719,12 @@ impl GraphView {
 }
 
 /// The path of machines shown, and a button to fit the view (true when clicked).
-fn breadcrumbs(ui: &mut egui::Ui, path: &[String], actions: &mut Vec<Action>) -> bool {
+fn breadcrumbs(
+    ui: &mut egui::Ui,
+    path: &[String],
+    note: Option<&str>,
+    actions: &mut Vec<Action>,
+) -> bool {
     ui.horizontal(|ui| {
         let fit = ui
             .button("Fit")
@@ -741,7 +748,14 @@ fn breadcrumbs(ui: &mut egui::Ui, path: &[String], actions: &mut Vec<Action>) ->
                 actions.push(Action::Breadcrumb(i));
             }
         }
-        ui.weak("  ·  drag a pin to a state to add or retarget a transition, right-click for menus, double-click a meta-state to open it");
+        match note {
+            Some(n) => {
+                ui.colored_label(Color32::from_rgb(230, 170, 50), format!("  ·  {n}"));
+            }
+            None => {
+                ui.weak("  ·  drag a pin to a state to add or retarget a transition, right-click for menus, double-click a meta-state to open it");
+            }
+        }
         fit
     })
     .inner

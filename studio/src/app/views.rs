@@ -20,6 +20,19 @@ impl StudioApp {
             .robots
             .selected()
             .and_then(|c| c.status().telemetry().and_then(|t| t.hfsm_path.clone()));
+        // The selected robot may run another project than the one open
+        // (after a relaunch, or another studio's push): say so.
+        let running = self
+            .robots
+            .selected()
+            .and_then(|c| c.status().hello.as_ref().and_then(|h| h.hfsm.clone()));
+        let here = self.doc.path().map(runtime::runner::hfsm_script_name);
+        self.graph.robot_note = match (running, here) {
+            (Some(r), Some(h)) if r != h => Some(format!(
+                "the selected robot runs {r}, not this project: Push (Ctrl+Enter) runs it"
+            )),
+            _ => None,
+        };
         let Self {
             doc,
             selection,
