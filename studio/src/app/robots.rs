@@ -50,14 +50,10 @@ pub fn bar(
     actions: &mut Vec<Action>,
 ) {
     let (add_text, bookmark_name) = texts;
-    // One line whatever its text: a long one scrolls sideways rather than
-    // wrapping and pushing every panel down.
-    egui::ScrollArea::horizontal()
-        .id_salt("robot-bar")
-        .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::VisibleWhenNeeded)
-        .show(ui, |ui| {
-            bar_line(ui, fleet, add_text, bookmark_name, actions);
-        });
+    // One line whatever its text: the selected robot's status, last,
+    // is cut to the room left (in full on hover) rather than wrapping and
+    // pushing every panel down.
+    bar_line(ui, fleet, add_text, bookmark_name, actions);
 }
 
 fn bar_line(
@@ -148,12 +144,6 @@ fn bar_line(
 }
 
 fn selected_robot(ui: &mut egui::Ui, label: &str, s: &Status) {
-    let (_, health) = health(s);
-    ui.label(format!("{label}: {health}"));
-    if let Some(t) = s.telemetry() {
-        let (path, behavior) = running(t);
-        ui.label(format!("HFSM {path} · behavior {behavior}"));
-    }
     match &s.push {
         Some(PushState::Busy(m)) => {
             ui.spinner();
@@ -167,6 +157,16 @@ fn selected_robot(ui: &mut egui::Ui, label: &str, s: &Status) {
         }
         None => {}
     }
+    let (_, health) = health(s);
+    let text = match s.telemetry() {
+        Some(t) => {
+            let (path, behavior) = running(t);
+            format!("{label}: {health}  ·  HFSM {path} · behavior {behavior}")
+        }
+        None => format!("{label}: {health}"),
+    };
+    ui.add(egui::Label::new(text.clone()).truncate())
+        .on_hover_text(text);
 }
 
 /// "home player 2": the team side and player number a frame gives (a

@@ -219,11 +219,24 @@ impl StudioApp {
                 .keys()
                 .map(|id| format!("robot {id}"))
                 .collect(),
+            // A robot known by its address is named by its team and
+            // player too, once its telemetry says them.
             None => self
                 .robots
                 .connections
                 .iter()
-                .map(|c| c.label.clone())
+                .map(|c| {
+                    match c
+                        .status()
+                        .telemetry()
+                        .and_then(super::robots::team_and_player)
+                    {
+                        Some(who) if !c.label.contains(who.split(' ').next().unwrap_or("")) => {
+                            format!("{} ({who})", c.label)
+                        }
+                        _ => c.label.clone(),
+                    }
+                })
                 .collect(),
         };
         let mut logs: Vec<(&str, &LogEntry)> = Vec::new();
@@ -237,14 +250,8 @@ impl StudioApp {
                 (label, e)
             }));
         } else {
-            for c in &self.robots.connections {
-                logs.extend(
-                    c.status()
-                        .history
-                        .logs
-                        .iter()
-                        .map(|e| (c.label.as_str(), e)),
-                );
+            for (c, name) in self.robots.connections.iter().zip(&robot_labels) {
+                logs.extend(c.status().history.logs.iter().map(|e| (name.as_str(), e)));
             }
             logs.sort_by_key(|(_, e)| e.received_ms);
         }
