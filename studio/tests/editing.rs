@@ -879,3 +879,79 @@ fn a_right_click_on_a_node_opens_its_menu() {
     );
     let _ = std::fs::remove_dir_all(&ws);
 }
+
+#[test]
+fn the_window_s_breakpoints_follow_renames() {
+    use protocol::debug::{BreakpointKind, TransitionWhen};
+    use studio::app::StudioCommand;
+    let ws = workspace("rename-breakpoints");
+    let mut h = harness(&ws);
+    for kind in [
+        BreakpointKind::State {
+            path: "Attacker/GoToBall".into(),
+        },
+        BreakpointKind::State {
+            path: "Attacker/Score/Align".into(),
+        },
+        BreakpointKind::Transition {
+            transition: "Score/Aligned".into(),
+            when: TransitionWhen::Fired,
+        },
+        BreakpointKind::Transition {
+            transition: "Attacker/BallFar".into(),
+            when: TransitionWhen::Fired,
+        },
+    ] {
+        h.state_mut().queue(Action::ToggleBreakpoint(kind));
+    }
+    h.run();
+    for cmd in [
+        StudioCommand::RenameState {
+            machine: "Attacker".into(),
+            from: "GoToBall".into(),
+            to: "Chase".into(),
+        },
+        StudioCommand::RenameState {
+            machine: "Attacker".into(),
+            from: "Score".into(),
+            to: "Scoring".into(),
+        },
+        StudioCommand::RenameMachine {
+            from: "Score".into(),
+            to: "Kicking".into(),
+        },
+        StudioCommand::RenameTransition {
+            machine: "Attacker".into(),
+            from: "BallFar".into(),
+            to: "BallGone".into(),
+        },
+        StudioCommand::RenameMachine {
+            from: "Attacker".into(),
+            to: "Striker".into(),
+        },
+    ] {
+        h.state_mut().queue(Action::Edit(cmd));
+        h.run();
+    }
+    let mut now: Vec<String> = h
+        .state()
+        .breakpoints
+        .iter()
+        .map(|b| match &b.kind {
+            BreakpointKind::State { path } => path.clone(),
+            BreakpointKind::Transition { transition, .. } => transition.clone(),
+            other => format!("{other:?}"),
+        })
+        .collect();
+    now.sort();
+    assert_eq!(
+        now,
+        [
+            "Kicking/Aligned",
+            "Striker/BallGone",
+            "Striker/Chase",
+            "Striker/Scoring/Align"
+        ]
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+}

@@ -120,6 +120,7 @@ impl StudioApp {
             | Action::ToggleBreakpoint(_)
             | Action::SetTransitionBreakpoint(..)
             | Action::AdoptRobotBreakpoints
+            | Action::AdoptWindowBreakpoints
             | Action::AddConditionalBreakpoint(_)
             | Action::RemoveBreakpoint(_)
             | Action::EnableBreakpoint(..)
@@ -190,6 +191,7 @@ impl StudioApp {
                 }
                 Send::Breakpoints
             }
+            Action::AdoptWindowBreakpoints => Send::Breakpoints,
             Action::AdoptRobotBreakpoints => {
                 let Some(theirs) = self
                     .robots
@@ -266,10 +268,14 @@ impl StudioApp {
 
     pub(super) fn edit(&mut self, cmd: StudioCommand) {
         let follow = cmd.clone();
+        let renamed = self.renamed_paths(&cmd, true);
         match self.doc.apply(cmd) {
             Ok(notes) => {
                 self.changed_at = Instant::now();
                 self.follow_edit(&follow);
+                if let (Some(old), Some(new)) = (renamed, self.renamed_paths(&follow, false)) {
+                    self.breakpoints_follow(&old, &new);
+                }
                 for n in notes {
                     self.say(Level::Info, n);
                 }
@@ -314,6 +320,71 @@ impl StudioApp {
             dialogs::PathKind::Replay,
             last.map_or_else(String::new, |p| p.display().to_string()),
         ));
+    }
+
+    /// For a rename: the HFSM path (a state's, or the root's) and the
+    /// transition prefix it changes, before (`before`: the old names) or
+    /// after the edit.
+    fn renamed_paths(&self, cmd: &StudioCommand, before: bool) -> Option<(Option<String>, String)> {
+        let p = self.doc.project();
+        let pick = |from: &String, to: &String| if before { from.clone() } else { to.clone() };
+        match cmd {
+            StudioCommand::RenameState { machine, from, to } => Some((
+                super::state_path(p, machine, &pick(from, to)),
+                String::new(),
+            )),
+            StudioCommand::RenameMachine { from, to } => {
+                let name = pick(from, to);
+                let root = (p.root == name).then(|| name.clone());
+                Some((root, format!("{name}/")))
+            }
+            StudioCommand::RenameTransition { machine, from, to } => {
+                Some((None, format!("{machine}/{}", pick(from, to))))
+            }
+            _ => None,
+        }
+    }
+
+    /// The window's breakpoints follow a rename: state paths through the
+    /// renamed state or root, transitions of the renamed machine or the
+    /// renamed transition. They go to the robot again when any changed.
+    fn breakpoints_follow(
+        &mut self,
+        old: &(Option<String>, String),
+        new: &(Option<String>, String),
+    ) {
+        use protocol::debug::BreakpointKind;
+        let swap = |text: &str, from: &str, to: &str, whole: bool| -> Option<String> {
+            if from.is_empty() || from == to {
+                return None;
+            }
+            if text == from {
+                return Some(to.to_owned());
+            }
+            let rest = text.strip_prefix(from)?;
+            (whole || rest.starts_with('/')).then(|| format!("{to}{rest}"))
+        };
+        let mut changed = false;
+        for b in &mut self.breakpoints {
+            let moved = match &mut b.kind {
+                BreakpointKind::State { path }
+                | BreakpointKind::When {
+                    state: Some(path), ..
+                } => match (&old.0, &new.0) {
+                    (Some(o), Some(n)) => swap(path, o, n, false).map(|x| *path = x),
+                    _ => None,
+                },
+                BreakpointKind::Transition { transition, .. } => {
+                    // "M/" renames every transition of M; "M/T" one.
+                    swap(transition, &old.1, &new.1, old.1.ends_with('/')).map(|x| *transition = x)
+                }
+                _ => None,
+            };
+            changed |= moved.is_some();
+        }
+        if changed && self.robots.selected().is_some() {
+            self.debug_action(Action::AdoptWindowBreakpoints);
+        }
     }
 
     /// Open the comparison with `p` (the saved file, or another).

@@ -312,6 +312,9 @@ pub enum Action {
     /// Take the selected robot's own breakpoints (set from elsewhere, a
     /// terminal) as the window's.
     AdoptRobotBreakpoints,
+    /// Send the window's breakpoints to the selected robot again (after a
+    /// rename moved some).
+    AdoptWindowBreakpoints,
     /// Open a script's code at a line: a behavior file, or the state or
     /// transition of the open project a generated line belongs to.
     ShowScriptLine(String, u32),
