@@ -1024,7 +1024,10 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             f.stroke = Stroke::new(2.0, INITIAL);
         }
         if let Some(mark) = self.diff_mark(&n.state) {
+            // A tint as well as the outline: the selection's outline may
+            // cover the latter.
             f.stroke = Stroke::new(3.0, mark.color());
+            f.fill = f.fill.lerp_to_gamma(mark.color(), 0.25);
         }
         if self.active.as_deref() == Some(n.state.as_str()) {
             f.stroke = Stroke::new(3.0, ACTIVE);

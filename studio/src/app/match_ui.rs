@@ -5,7 +5,7 @@
 //! list) selects it.
 
 use egui::{Color32, RichText};
-use egui_plot::{Arrows, Line, Plot, Points, Text};
+use egui_plot::{Arrows, Plot, Points, Text};
 use protocol::telemetry::TelemetryView;
 use runtime::field::FieldConfig;
 
@@ -107,13 +107,7 @@ fn field(ui: &mut egui::Ui, robots: &[MatchRobot<'_>], truth: bool, actions: &mu
         .allow_scroll(false)
         .show_axes(false)
         .show(ui, |p| {
-            for l in field.lines() {
-                p.line(
-                    Line::new("", vec![[l.from.x, l.from.y], [l.to.x, l.to.y]])
-                        .color(Color32::from_gray(150))
-                        .width(1.0),
-                );
-            }
+            super::monitor::field_lines(p, &field);
             for r in robots {
                 let Some(f) = r.frame else { continue };
                 let color = team_color(f);

@@ -362,13 +362,7 @@ pub fn field_plot(
         .y_axis_label("y (mm)")
         .allow_scroll(false)
         .show(ui, |p| {
-            for l in field.lines() {
-                p.line(
-                    Line::new("", vec![[l.from.x, l.from.y], [l.to.x, l.to.y]])
-                        .color(Color32::from_gray(150))
-                        .width(1.0),
-                );
-            }
+            field_lines(p, &field);
             let track: Vec<[f64; 2]> = frames
                 .iter()
                 .map(|s| [s.frame.pose.x, s.frame.pose.y])
@@ -436,6 +430,17 @@ pub fn field_plot(
                 ghost_layer(p, name, g);
             }
         });
+}
+
+/// The field's lines (grey), in millimetres.
+pub fn field_lines(p: &mut egui_plot::PlotUi<'_>, field: &FieldConfig) {
+    for l in field.lines() {
+        p.line(
+            Line::new("", vec![[l.from.x, l.from.y], [l.to.x, l.to.y]])
+                .color(Color32::from_gray(150))
+                .width(1.0),
+        );
+    }
 }
 
 /// Another robot, faint: where it really is (its estimate when there is
