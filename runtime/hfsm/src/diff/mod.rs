@@ -203,6 +203,25 @@ struct Pairs<'a, T> {
     added: Vec<&'a T>,
 }
 
+impl<T> Pairs<'_, T> {
+    /// The `item`s only in A (removed) and only in B (added), named by
+    /// `name`, in `machine`.
+    fn one_sided(
+        &self,
+        item: &str,
+        machine: Option<&str>,
+        name: impl Fn(&T) -> &str,
+        out: &mut Vec<Change>,
+    ) {
+        for x in &self.removed {
+            out.push(change(item, "removed", machine, name(x)));
+        }
+        for x in &self.added {
+            out.push(change(item, "added", machine, name(x)));
+        }
+    }
+}
+
 fn pair<'a, T>(
     a: &'a [T],
     b: &'a [T],
@@ -308,12 +327,7 @@ fn machine_changes(
         ));
         out.push(c);
     }
-    for s in &states.removed {
-        out.push(change("state", "removed", m, &s.name));
-    }
-    for s in &states.added {
-        out.push(change("state", "added", m, &s.name));
-    }
+    states.one_sided("state", m, |s| &s.name, out);
     for (x, y, renamed) in &states.both {
         let mut fields = state_fields(x, y, options);
         // A meta-state whose machine was renamed follows it.
@@ -333,12 +347,7 @@ fn machine_changes(
             && x.priority == y.priority
     };
     let ts = pair(&a.transitions, &b.transitions, |t| &t.name, same_transition);
-    for t in &ts.removed {
-        out.push(change("transition", "removed", m, &t.name));
-    }
-    for t in &ts.added {
-        out.push(change("transition", "added", m, &t.name));
-    }
+    ts.one_sided("transition", m, |t| &t.name, out);
     for (x, y, renamed) in &ts.both {
         let fields = transition_fields(x, y, &renames);
         out.extend(paired("transition", m, &x.name, &y.name, *renamed, fields));
@@ -384,12 +393,7 @@ pub fn diff(a: &Project, b: &Project, options: DiffOptions) -> Vec<Change> {
     if !top.fields.is_empty() {
         out.push(top);
     }
-    for m in &machines.removed {
-        out.push(change("machine", "removed", None, &m.name));
-    }
-    for m in &machines.added {
-        out.push(change("machine", "added", None, &m.name));
-    }
+    machines.one_sided("machine", None, |m| &m.name, &mut out);
     for (x, y, renamed) in &machines.both {
         if *renamed {
             let mut c = change("machine", "renamed", None, &y.name);
