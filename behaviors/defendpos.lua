@@ -1,5 +1,8 @@
 -- defendpos: stand between the ball and the own net, a third of the way
--- from the net, facing the ball (fuzzy rules on the target point).
+-- from the net, facing the ball (fuzzy rules on the target point). The
+-- target stays out of the own goal area (x < -2050, |y| < 650), with a
+-- margin for the body and the pose error: a field player inside it is an
+-- illegal defender.
 
 local pos = chaos.gsGetMyPos()
 local gb = chaos.getGlobalBall()
@@ -9,6 +12,7 @@ local ball = chaos.lps_getLpo(BALL)
 local tx = -2700 + (gb.x + 2700) / 3
 local ty = gb.y / 3
 if tx > -600 then tx = -600 end
+if tx < -1800 and math.abs(ty) < 900 then tx = -1800 end
 local h = math.rad(pos.theta)
 local c, s = math.cos(h), math.sin(h)
 local dx, dy = tx - pos.x, ty - pos.y

@@ -10,8 +10,16 @@ local lost = fuzzy.NOT(known)
 
 local function clamp(v, lo, hi) return math.max(lo, math.min(hi, v)) end
 
--- Unit vector from the ball to the net, robot frame.
-local gx, gy = net.x - ball.x, net.y - ball.y
+-- The aim: NET1's centre, or AIM_Y mm beside it along the goal line (a
+-- global the attacker sets: the keeper and a defender stand on the line
+-- from the ball to the centre, so a shot at the centre hits them).
+local pos = chaos.gsGetMyPos()
+local aimY = chaos.getGlobal("AIM_Y") or 0
+local h = math.rad(pos.theta)
+local ax, ay = net.x + math.sin(h) * aimY, net.y + math.cos(h) * aimY
+
+-- Unit vector from the ball to the aim, robot frame.
+local gx, gy = ax - ball.x, ay - ball.y
 local gd = math.sqrt(gx * gx + gy * gy)
 if gd < 1 then gx, gy, gd = 1, 0, 1 end
 local ux, uy = gx / gd, gy / gd
@@ -33,11 +41,25 @@ local around = fuzzy.up(off, 45, 90)
 local side = (rx * uy - ry * ux) >= 0 and 1 or -1
 tx = (1 - around) * tx + around * (ball.x - 200 * ux - side * 300 * uy)
 ty = (1 - around) * ty + around * (ball.y - 200 * uy + side * 300 * ux)
+-- Never beyond a field line (a robot whose centre leaves the field is
+-- penalised): the target is clamped inside them, in the field frame.
+local c, s = math.cos(h), math.sin(h)
+local fx, fy = pos.x + c * tx - s * ty, pos.y + s * tx + c * ty
+local lx, ly = math.max(-2600, math.min(2600, fx)), math.max(-1700, math.min(1700, fy))
+if lx ~= fx or ly ~= fy then
+  local dx, dy = lx - pos.x, ly - pos.y
+  tx, ty = c * dx + s * dy, -s * dx + c * dy
+end
+-- The ball close to a line: the robot may not get behind it; any kick
+-- that sends it towards the aim side does.
+local gb = chaos.getGlobalBall()
+local nearLine = fuzzy.OR(fuzzy.up(math.abs(gb.y), 1400, 1550), fuzzy.up(math.abs(gb.x), 2300, 2450))
 
 -- Kick when the ball is in the zone and the robot faces along the line.
 local inZone = fuzzy.AND(fuzzy.down(ball.rho, 240, 290), fuzzy.down(math.abs(ball.theta), 10, 18))
 local facing = fuzzy.down(math.abs(heading), 12, 25)
-fuzzy.kick(fuzzy.AND(known, inZone, facing, onLine), KICK_FORWARD)
+local roughly = fuzzy.down(math.abs(heading), 50, 70)
+fuzzy.kick(fuzzy.AND(known, inZone, fuzzy.OR(fuzzy.AND(facing, onLine), fuzzy.AND(nearLine, roughly))), KICK_FORWARD)
 
 -- Forward / backward on the target's x (a fuzzy partition).
 fuzzy.rule(fuzzy.AND(known, fuzzy.up(tx, 400, 800), fuzzy.down(math.abs(ball.theta), 20, 40)), GO, "fast")

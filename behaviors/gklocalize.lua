@@ -2,7 +2,7 @@
 -- out of the net if inside it, otherwise hold the home spot.
 
 local pos = chaos.gsGetMyPos()
-local inNet = fuzzy.down(pos.x, -2680, -2580)
+local inNet = fuzzy.down(pos.x, -2660, -2560)
 
 fuzzy.use(fuzzy.ALWAYS, "gktracklms")
 fuzzy.use(inNet, "gkkeepout")

@@ -14,8 +14,10 @@ local threat = fuzzy.OR(fuzzy.down(ball.rho, 1500, 2500), fuzzy.AND(fuzzy.up(-ve
 
 fuzzy.use(fuzzy.NOT(known), "gkscanobj")
 fuzzy.use(fuzzy.AND(poseBad, fuzzy.OR(fuzzy.NOT(threat), fuzzy.NOT(known))), "gklocalize")
-fuzzy.use(known, "gkclearb")
--- Inside the own net (pushed, or lost): get out first.
-fuzzy.use(fuzzy.down(pos.x, -2680, -2580), "gkkeepout")
+-- Inside the own net or behind the goal line (pushed, or lost): get out
+-- first (a keeper whose centre is beyond the line is leaving the field).
+local out = fuzzy.down(pos.x, -2660, -2560)
+fuzzy.use(fuzzy.AND(known, fuzzy.NOT(out)), "gkclearb")
+fuzzy.use(out, "gkkeepout")
 -- Watch the ball; less when it is far and still, so landmarks get a look.
 fuzzy.need(fuzzy.OR(0.6, threat, fuzzy.NOT(known)), BALL)

@@ -6,13 +6,19 @@ local ball = chaos.lps_getLpo(BALL)
 local gb = chaos.getGlobalBall()
 local pos = chaos.gsGetMyPos()
 
--- The spot to walk to, robot frame.
-local tx, ty = ball.x, ball.y
-if gb.source == "none" then
-  local h = math.rad(pos.theta)
-  local c, s = math.cos(h), math.sin(h)
-  tx, ty = c * (0 - pos.x) + s * (0 - pos.y), -s * (0 - pos.x) + c * (0 - pos.y)
-end
+-- The spot to walk to, field frame.
+local h = math.rad(pos.theta)
+local c, s = math.cos(h), math.sin(h)
+local fx, fy = pos.x + c * ball.x - s * ball.y, pos.y + s * ball.x + c * ball.y
+if gb.source == "none" then fx, fy = 0, 0 end
+-- Not beyond the field lines (the ball was put back in, and a robot
+-- whose centre leaves the field is penalised) nor into the own goal area.
+local lx = math.max(-2450, math.min(2450, fx))
+local ly = math.max(-1550, math.min(1550, fy))
+if lx < -1800 and math.abs(ly) < 900 then lx = -1800 end
+-- The spot, robot frame.
+local dx, dy = lx - pos.x, ly - pos.y
+local tx, ty = c * dx + s * dy, -s * dx + c * dy
 local dist = math.sqrt(tx * tx + ty * ty)
 local bearing = math.deg(math.atan(ty, tx))
 local there = fuzzy.down(dist, 400, 700)

@@ -7,6 +7,10 @@ local ball = chaos.lps_getLpo(BALL)
 
 local side = gb.y > 0 and -1 or 1
 local tx, ty = gb.x - 900, gb.y + side * 700
+-- Inside the field lines and out of the own goal area (penalties).
+tx = math.max(-2400, math.min(2400, tx))
+ty = math.max(-1500, math.min(1500, ty))
+if tx < -1800 and math.abs(ty) < 900 then tx = -1800 end
 local h = math.rad(pos.theta)
 local c, s = math.cos(h), math.sin(h)
 local dx, dy = tx - pos.x, ty - pos.y

@@ -189,15 +189,31 @@ struct MatchArgs {
     /// Lose this share of the team messages (0..1, seeded).
     #[arg(long, default_value_t = 0.0)]
     loss: f64,
-    /// The built-in referee calls penalties: illegal defender (a field
-    /// player in its own goal area) and leaving the field, each a 30 s
-    /// removal.
-    #[arg(long)]
-    penalties: bool,
+    #[command(flatten)]
+    penalties: PenaltyArgs,
     /// Record the match to this MCAP file (every robot's telemetry and
     /// tapes, the simulator's truth, the Foxglove scene, the scripts).
     #[arg(long, value_name = "FILE.mcap")]
     record: Option<PathBuf>,
+}
+
+/// Whether the built-in referee calls penalties; the last flag given wins.
+#[derive(clap::Args)]
+struct PenaltyArgs {
+    /// The built-in referee calls penalties (the default): illegal
+    /// defender (a field player in its own goal area) and leaving the
+    /// field, each a 30 s removal.
+    #[arg(long, overrides_with = "no_penalties")]
+    penalties: bool,
+    /// The referee calls no penalties.
+    #[arg(long, overrides_with = "penalties")]
+    no_penalties: bool,
+}
+
+impl PenaltyArgs {
+    fn called(&self) -> bool {
+        !self.no_penalties
+    }
 }
 
 #[derive(clap::Args)]
@@ -219,9 +235,8 @@ struct TournamentArgs {
     /// Matches played at once (default: one per core).
     #[arg(long)]
     jobs: Option<usize>,
-    /// The built-in referee calls penalties (see `robot match --penalties`).
-    #[arg(long)]
-    penalties: bool,
+    #[command(flatten)]
+    penalties: PenaltyArgs,
     /// Print the summary as one JSON line.
     #[arg(long)]
     json: bool,
@@ -596,7 +611,7 @@ fn match_cmd(args: MatchArgs) -> anyhow::Result<ExitCode> {
     config.realtime = realtime;
     config.listen_base = listen_base;
     config.loss = loss;
-    config.penalties = penalties;
+    config.penalties = penalties.called();
     let mut m = runtime::matchplay::Match::new(config).context("cannot start the match")?;
     if let Some(r) = &record {
         m.record_to(r)?;
@@ -639,7 +654,7 @@ fn tournament(args: &TournamentArgs) -> anyhow::Result<ExitCode> {
             seeds: t::parse_seeds(&args.seeds).map_err(anyhow::Error::msg)?,
             minutes: args.minutes,
             players: args.players,
-            penalties: args.penalties,
+            penalties: args.penalties.called(),
             jobs: args
                 .jobs
                 .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))

@@ -69,6 +69,9 @@ pub struct MatchResult {
     pub referee_penalties: bool,
     pub score: PerTeam<u32>,
     pub shots: PerTeam<u64>,
+    /// Shots on target per side.
+    #[serde(default)]
+    pub on_target: PerTeam<u64>,
     /// Penalties called per side.
     #[serde(default)]
     pub penalties: PerTeam<u64>,
@@ -84,6 +87,7 @@ impl From<&MatchSummary> for MatchResult {
             referee_penalties: s.referee_penalties,
             score: s.score,
             shots: s.shots,
+            on_target: s.on_target,
             penalties: s.penalties,
         }
     }
@@ -102,6 +106,10 @@ pub struct TournamentSummary {
     pub goals: PerTeam<u64>,
     /// Penalties called per side, over all matches.
     pub penalties: PerTeam<u64>,
+    /// Shots (kicks that touched the ball) and shots on target per side,
+    /// over all matches.
+    pub shots: PerTeam<u64>,
+    pub on_target: PerTeam<u64>,
     /// Home goals minus away goals per match: the mean, and its 95 %
     /// confidence interval (Student's t; none for a single match).
     pub goal_difference_mean: f64,
@@ -355,6 +363,14 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
             home: results.iter().map(|r| r.penalties.home).sum(),
             away: results.iter().map(|r| r.penalties.away).sum(),
         },
+        shots: PerTeam {
+            home: results.iter().map(|r| r.shots.home).sum(),
+            away: results.iter().map(|r| r.shots.away).sum(),
+        },
+        on_target: PerTeam {
+            home: results.iter().map(|r| r.on_target.home).sum(),
+            away: results.iter().map(|r| r.on_target.away).sum(),
+        },
         goal_difference_mean: mean,
         goal_difference_ci95: ci,
         results,
@@ -431,7 +447,11 @@ pub fn plan(config: &TournamentConfig, robot: &Path) -> Vec<String> {
                 quote(&away),
                 config.minutes,
                 config.players,
-                if config.penalties { " --penalties" } else { "" }
+                if config.penalties {
+                    ""
+                } else {
+                    " --no-penalties"
+                }
             )
         })
         .collect()
@@ -502,16 +522,23 @@ pub fn report(s: &TournamentSummary) -> String {
         s.penalties.home as f64 / n,
         s.penalties.away as f64 / n
     );
-    let _ = writeln!(out, "seed  score  shots  penalties");
+    let _ = writeln!(
+        out,
+        "shots {}:{}, on target {}:{}",
+        s.shots.home, s.shots.away, s.on_target.home, s.on_target.away
+    );
+    let _ = writeln!(out, "seed  score  shots  on target  penalties");
     for r in &s.results {
         let _ = writeln!(
             out,
-            "{:<5} {:>2}:{:<2}  {:>2}:{:<2}  {}:{}",
+            "{:<5} {:>2}:{:<2}  {:>2}:{:<2}  {:>2}:{:<2}      {}:{}",
             r.seed,
             r.score.home,
             r.score.away,
             r.shots.home,
             r.shots.away,
+            r.on_target.home,
+            r.on_target.away,
             r.penalties.home,
             r.penalties.away
         );
@@ -536,6 +563,7 @@ mod tests {
             referee_penalties: false,
             score: PerTeam { home, away },
             shots: PerTeam { home: 5, away: 3 },
+            on_target: PerTeam { home: 2, away: 1 },
             penalties: PerTeam { home: 1, away: 0 },
         }
     }
@@ -609,8 +637,21 @@ mod tests {
         let lines = plan(&config, Path::new("/bin/robot"));
         assert_eq!(
             lines[0],
-            "'/bin/robot' match --home-team '/tmp/it'\\''s a team' --away-team '/b' --seed 3 --minutes 2 --players 2"
+            "'/bin/robot' match --home-team '/tmp/it'\\''s a team' --away-team '/b' --seed 3 --minutes 2 --players 2 --no-penalties"
         );
         assert_eq!(lines.len(), 2);
+        // Penalties are the match's default: no flag.
+        let called = plan(
+            &TournamentConfig {
+                penalties: true,
+                ..config
+            },
+            Path::new("/bin/robot"),
+        );
+        assert!(
+            called[1].ends_with("--seed 4 --minutes 2 --players 2"),
+            "{}",
+            called[1]
+        );
     }
 }

@@ -26,6 +26,9 @@ struct Kidnap {
     /// kidnap): the share of cycles with a quality under 0.3.
     low_quality_share_when_lost: f64,
     lost_cycles: usize,
+    /// After the kidnap, cycle by cycle: pose quality, HFSM state path,
+    /// and the forward and sideways set-points.
+    cycles: Vec<(f64, String, f64, f64)>,
 }
 
 fn kidnap(seed: u64) -> Kidnap {
@@ -70,9 +73,16 @@ fn kidnap(seed: u64) -> Kidnap {
     runner.world_mut().robots[0].pose = to;
     let (mut found_for, mut found_after_s) = (0, None);
     let (mut lost, mut lost_low) = (0usize, 0usize);
+    let mut cycles = Vec::new();
     for k in 1..=300 {
         let (rec, truth) = runner.step().unwrap();
         let err = (rec.gs.x - truth.robot.x).hypot(rec.gs.y - truth.robot.y);
+        cycles.push((
+            rec.gs.quality,
+            rec.hfsm_path.clone().unwrap_or_default(),
+            rec.setpoints.vlin,
+            rec.setpoints.vlat,
+        ));
         if err < FOUND_MM {
             found_for += 1;
             if found_for == 10 && found_after_s.is_none() {
@@ -96,7 +106,54 @@ fn kidnap(seed: u64) -> Kidnap {
             lost_low as f64 / lost as f64
         },
         lost_cycles: lost,
+        cycles,
     }
+}
+
+/// A field player whose pose quality stays under 0.2 for 3 s stops and
+/// looks for landmarks (`relocalise`) instead of playing blind, and goes
+/// back to its role once it knows where it is (quality over 0.4) or after
+/// 4 s of looking.
+#[test]
+fn a_robot_whose_pose_stays_poor_stops_to_relocalise_then_plays_on() {
+    let mut entries = 0;
+    for seed in 1..=16 {
+        let k = kidnap(seed);
+        let mut poor_run = 0;
+        let mut inside: Option<usize> = None;
+        for (i, (quality, path, vlin, vlat)) in k.cycles.iter().enumerate() {
+            // The GM's quality of a cycle is what its HFSM step sees.
+            poor_run = if *quality < 0.2 { poor_run + 1 } else { 0 };
+            let relocalising = path == "FieldPlayer/Relocalise";
+            if relocalising {
+                if inside.is_none() {
+                    entries += 1;
+                    assert!(
+                        poor_run >= 30,
+                        "seed {seed}, cycle {i}: relocalising after only {poor_run} poor cycles"
+                    );
+                    inside = Some(i);
+                }
+                assert!(
+                    vlin.abs() < 1.0 && vlat.abs() < 1.0,
+                    "seed {seed}, cycle {i}: walks ({vlin}, {vlat}) while relocalising"
+                );
+            } else if let Some(from) = inside.take() {
+                assert!(
+                    *quality > 0.4 || i - from >= 40,
+                    "seed {seed}, cycle {i}: left relocalise after {} cycles at quality {quality}",
+                    i - from
+                );
+            }
+            if let Some(from) = inside {
+                assert!(i - from <= 42, "seed {seed}: relocalising for over 4 s");
+            }
+        }
+    }
+    assert!(
+        entries > 0,
+        "no kidnap left the pose poor for 3 s: the relocalise switch was not exercised"
+    );
 }
 
 #[test]

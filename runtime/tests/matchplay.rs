@@ -154,20 +154,12 @@ fn with_a_fifth_of_the_messages_lost_the_ball_is_never_held_twice_for_long() {
     }
 }
 
-/// With `--penalties` the built-in referee calls them: the summary counts
+/// By default the built-in referee calls penalties: the summary counts
 /// them per side, per rule and per robot, and they add up (a call itself
 /// is tested in `matchplay::tests`, with a robot held in its goal area).
 #[test]
 fn the_referee_s_penalties_are_counted_per_side_rule_and_robot() {
-    let s = play(&[
-        "--players",
-        "4",
-        "--minutes",
-        "2",
-        "--seed",
-        "1",
-        "--penalties",
-    ]);
+    let s = play(&["--players", "4", "--minutes", "2", "--seed", "1"]);
     assert_eq!(s["referee_penalties"], true);
     for side in ["home", "away"] {
         let n = s["penalties"][side].as_u64().unwrap();
@@ -183,8 +175,17 @@ fn the_referee_s_penalties_are_counted_per_side_rule_and_robot() {
             .sum();
         assert_eq!(n, robots, "{side}");
     }
-    // Without the flag nobody is called.
-    let quiet = play(&["--players", "4", "--minutes", "2", "--seed", "1"]);
+    // With --no-penalties nobody is called (and --penalties, kept for old
+    // command lines, changes nothing).
+    let quiet = play(&[
+        "--players",
+        "4",
+        "--minutes",
+        "2",
+        "--seed",
+        "1",
+        "--no-penalties",
+    ]);
     assert_eq!(quiet["referee_penalties"], false);
     assert_eq!(quiet["penalties"]["home"].as_u64(), Some(0));
     assert_eq!(quiet["penalties"]["away"].as_u64(), Some(0));

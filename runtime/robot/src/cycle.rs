@@ -586,6 +586,10 @@ impl Controller {
         let sense = body.sense();
         let now = sense.time_ms;
         if let Some(r) = self.referee_override.or(sense.referee) {
+            if self.referee.penalized && !r.penalized {
+                // Back from a penalty: the referee placed it by hand.
+                self.gm.reenter();
+            }
             self.referee = r;
         }
         // 2. PAM.

@@ -31,6 +31,25 @@ impl Default for BallConfig {
     }
 }
 
+impl BallConfig {
+    /// How far a ball rolling at `speed` (mm/s) goes before it stops,
+    /// unhindered (mm): the integral of v / (friction + damping v) dv.
+    pub fn rolling_distance(&self, speed: f64) -> f64 {
+        let (a, k) = (self.friction, self.damping);
+        let speed = speed.max(0.0);
+        if k == 0.0 {
+            if a <= 0.0 {
+                return f64::INFINITY;
+            }
+            return speed * speed / (2.0 * a);
+        }
+        if a <= 0.0 {
+            return speed / k;
+        }
+        speed / k - a / (k * k) * ((a + k * speed) / a).ln()
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Ball {
     pub position: Point<WorldFrame>,
@@ -158,6 +177,31 @@ mod tests {
         let walls = goal_walls(&f);
         for _ in 0..(seconds * 100.0) as usize {
             ball.step(&c, &f, &walls, 0.01);
+        }
+    }
+
+    #[test]
+    fn rolling_distance_is_where_the_stepped_ball_stops() {
+        let config = BallConfig::default();
+        // Room enough for the longest roll (no bounce off the carpet edge).
+        let field = FieldConfig {
+            border_x: 5000.0,
+            ..FieldConfig::default()
+        };
+        for speed in [300.0, 1500.0, 2800.0] {
+            let mut ball = Ball {
+                position: Point::new(-2000.0, 0.0),
+                velocity: Vector::new(speed, 0.0),
+            };
+            for _ in 0..20_000 {
+                ball.step(&config, &field, &[], 0.001);
+            }
+            let rolled = ball.position.x + 2000.0;
+            let want = config.rolling_distance(speed);
+            assert!(
+                (rolled - want).abs() < 0.01 * want,
+                "{speed}: {rolled} against {want}"
+            );
         }
     }
 

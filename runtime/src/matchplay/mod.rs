@@ -336,6 +336,7 @@ pub struct Match {
     playing_cycles: u64,
     possession: PerTeam<u64>,
     shots: PerTeam<u64>,
+    on_target: PerTeam<u64>,
     /// Zero or two attackers; two holders of the ball.
     attackers: PerTeam<Conflicts>,
     holders: PerTeam<Conflicts>,
@@ -459,6 +460,7 @@ impl Match {
             playing_cycles: 0,
             possession: PerTeam::default(),
             shots: PerTeam::default(),
+            on_target: PerTeam::default(),
             attackers: PerTeam::default(),
             holders: PerTeam::default(),
             booked: PerTeam::default(),
@@ -619,7 +621,11 @@ impl Match {
                     robot, hit: true, ..
                 } => {
                     if let Some(w) = self.world.robots.get(robot as usize) {
-                        *self.shots.get_mut(w.team) += 1;
+                        let team = w.team;
+                        *self.shots.get_mut(team) += 1;
+                        if self.heads_for_goal(team) {
+                            *self.on_target.get_mut(team) += 1;
+                        }
                     }
                 }
                 WorldEvent::KickOff { kicking, .. } => self.place_for_kick_off(kicking),
@@ -682,6 +688,22 @@ impl Match {
         }
     }
 
+    /// Whether the ball, as it leaves a kick of `team`, rolls into the
+    /// opponent's goal mouth if nothing stops it: heading between the
+    /// posts, fast enough to reach the line.
+    fn heads_for_goal(&self, team: Team) -> bool {
+        let at = self.world.ball_in_team_frame(team);
+        let v = team.frame().vector(self.world.ball.velocity);
+        let f = &self.world.config.field;
+        let to_line = f.half_length() - at.x;
+        if v.x <= 0.0 || to_line < 0.0 {
+            return false;
+        }
+        let y = at.y + v.y * to_line / v.x;
+        let path = to_line.hypot(y - at.y);
+        y.abs() < f.goal_width / 2.0 && self.world.config.ball.rolling_distance(v.norm()) >= path
+    }
+
     fn ball_in_team_frame(&self, team: Team) -> crate::geometry::Point<crate::geometry::Field> {
         self.world.ball_in_team_frame(team)
     }
@@ -689,6 +711,9 @@ impl Match {
     /// Localisation and the global ball against the truth, robot by robot.
     fn account_gm(&mut self) {
         for i in 0..self.players.len() {
+            if self.penalties.is_out(i) {
+                continue; // waiting off the field
+            }
             let team = self.players[i].team;
             let truth = self.world.pose_in_team_frame(self.players[i].world_index);
             let ball = self.ball_in_team_frame(team);
@@ -923,6 +948,7 @@ impl Match {
             },
             possession: self.possession.map(|&c| c as f64 / total),
             shots: self.shots,
+            on_target: self.on_target,
             role_switches,
             defender_supporter_switches: back_line_switches,
             attacker_conflicts: self.attackers.map(|c| c.cycles as f64 / playing),
@@ -956,6 +982,45 @@ mod tests {
 
     fn root() -> PathBuf {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+    }
+
+    #[test]
+    fn a_shot_on_target_heads_between_the_posts_fast_enough_to_reach_the_line() {
+        let team = TeamScripts::folder(&root());
+        let mut config = MatchConfig::of_teams(team.clone(), team);
+        config.players = 1;
+        config.thinkers = Some(0);
+        let mut m = Match::new(config).unwrap();
+        let mut shot = |team: Team, x: f64, y: f64, vx: f64, vy: f64| {
+            // Given in the kicking team's frame.
+            let frame = team.frame();
+            m.world.ball.position = frame.point_to_world(crate::geometry::Point::new(x, y));
+            m.world.ball.velocity = frame.vector_to_world(crate::geometry::Vector::new(vx, vy));
+            m.heads_for_goal(team)
+        };
+        // 1.5 m out, straight at the centre, firm: on target, for either side.
+        assert!(shot(Team::Home, 1200.0, 0.0, 2500.0, 0.0));
+        assert!(shot(Team::Away, 1200.0, 0.0, 2500.0, 0.0));
+        // Towards the post side, inside it; and just wide of it.
+        assert!(shot(
+            Team::Home,
+            1200.0,
+            0.0,
+            2500.0,
+            2500.0 * 350.0 / 1500.0
+        ));
+        assert!(!shot(
+            Team::Home,
+            1200.0,
+            0.0,
+            2500.0,
+            2500.0 * 420.0 / 1500.0
+        ));
+        // Too slow to get there (it stops about 0.67 m on), or going back.
+        assert!(!shot(Team::Home, 1200.0, 0.0, 800.0, 0.0));
+        assert!(!shot(Team::Home, 1200.0, 0.0, -2500.0, 0.0));
+        // Towards the own net is not a shot on target.
+        assert!(!shot(Team::Away, -1200.0, 0.0, -2500.0, 0.0));
     }
 
     #[test]
@@ -1010,10 +1075,27 @@ mod tests {
             (back.y.abs() - (field.half_width() - 50.0)).abs() < 100.0,
             "{back:?}"
         );
-        for _ in 0..10 {
+        let mut told = 0;
+        while m.players[k].controller().referee().penalized {
             m.step();
+            told += 1;
+            assert!(
+                told <= 10,
+                "still PENALIZED {told} cycles after coming back"
+            );
         }
-        assert!(!m.players[k].controller().referee().penalized);
+        // Its GM starts again from the two spots on the half-way line (it
+        // was put there by hand): right from the start it knows where it is.
+        for cycle in 0..20 {
+            m.step();
+            let truth = m.world.pose_in_team_frame(index);
+            let gm = m.players[k].controller().gm().state().pose.pose;
+            let err = gm.position().distance(truth.position());
+            assert!(
+                err < 120.0,
+                "GM pose {err:.0} mm off {cycle} cycles after coming back"
+            );
+        }
         let s = m.summary();
         assert_eq!(s.penalties.home, 1);
         assert_eq!(s.illegal_defender.home, 1);

@@ -98,6 +98,9 @@ pub struct MatchSummary {
     pub possession: PerTeam<f64>,
     /// Kicks that touched the ball.
     pub shots: PerTeam<u64>,
+    /// Of those, kicks that sent the ball into the opponent's goal mouth
+    /// fast enough to reach the line, had nothing been in the way.
+    pub on_target: PerTeam<u64>,
     pub role_switches: PerTeam<u64>,
     /// Of those, between defender and supporter.
     pub defender_supporter_switches: PerTeam<u64>,

@@ -46,16 +46,8 @@ pub struct KeeperFigures {
 /// The initial speed that makes the ball arrive `distance` mm away at
 /// `residual` mm/s (constant friction plus linear damping).
 fn launch_speed(config: &BallConfig, distance: f64, residual: f64) -> f64 {
-    let (a, k) = (config.friction, config.damping);
-    // Distance rolled while slowing from v0 to vr: ∫ v / (a + k v) dv.
-    let rolled = |v0: f64| {
-        if k == 0.0 {
-            (v0 * v0 - residual * residual) / (2.0 * a)
-        } else {
-            let f = |v: f64| v / k - a / (k * k) * (a + k * v).ln();
-            f(v0) - f(residual)
-        }
-    };
+    // Distance rolled while slowing from v0 to the residual speed.
+    let rolled = |v0: f64| config.rolling_distance(v0) - config.rolling_distance(residual);
     let (mut lo, mut hi) = (residual, 10_000.0);
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);

@@ -141,17 +141,30 @@ impl Mcl {
     /// rad): particles drawn around it (a robot started at a recorded
     /// moment keeps what it knew of its pose then).
     pub fn seed_around(&mut self, pose: Pose, sx: f64, sy: f64, stheta: f64) {
+        self.seed_among(&[pose], sx, sy, stheta);
+    }
+
+    /// Believe the robot is about one of `poses`, each as likely (a
+    /// penalised robot comes back at one of two spots): particles drawn
+    /// around them in turn. Nothing changes when `poses` is empty.
+    pub fn seed_among(&mut self, poses: &[Pose], sx: f64, sy: f64, stheta: f64) {
+        if poses.is_empty() {
+            return;
+        }
         let n = self.config.particles.max(1);
         let clamp = |sd: f64, lo: f64| if sd.is_finite() { sd.max(lo) } else { lo };
         let (sx, sy, st) = (clamp(sx, 20.0), clamp(sy, 20.0), clamp(stheta, 0.05));
         self.particles = (0..n)
-            .map(|_| Particle {
-                pose: Pose::new(
-                    self.rng.normal(pose.x, sx),
-                    self.rng.normal(pose.y, sy),
-                    self.rng.normal(pose.theta, st),
-                ),
-                weight: 1.0 / n as f64,
+            .map(|i| {
+                let pose = poses[i % poses.len()];
+                Particle {
+                    pose: Pose::new(
+                        self.rng.normal(pose.x, sx),
+                        self.rng.normal(pose.y, sy),
+                        self.rng.normal(pose.theta, st),
+                    ),
+                    weight: 1.0 / n as f64,
+                }
             })
             .collect();
         self.refresh_estimate();

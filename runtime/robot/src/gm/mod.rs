@@ -167,6 +167,24 @@ impl GlobalMap {
         self.far_cycles = 0;
     }
 
+    /// The robot is back from a penalty: the referee put it on the
+    /// half-way line, inside its own half, at one of the touch lines,
+    /// facing into the field. The filter starts again from those two
+    /// spots (landmarks then tell which); what it believed while it waited
+    /// off the field is forgotten.
+    pub fn reenter(&mut self) {
+        let y = self.field.half_width() - 50.0;
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        let spots = [
+            Pose::new(-150.0, y, -half_pi),
+            Pose::new(-150.0, -y, half_pi),
+        ];
+        self.mcl.seed_among(&spots, 150.0, 150.0, 0.25);
+        self.state.pose = self.mcl.estimate();
+        self.smoothed = None;
+        self.far_cycles = 0;
+    }
+
     pub fn mcl(&self) -> &Mcl {
         &self.mcl
     }

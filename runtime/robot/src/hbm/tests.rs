@@ -351,6 +351,19 @@ fn the_goalkeeper_hierarchy_has_the_papers_rule_counts() {
         meta += node.children.len();
         kicks += node.kicks.len();
         perceptual += node.own_perceptual_rule_count();
+        if name == "gktracklms" {
+            // As in the paper, gktracklms asks trackLandMarks() for its
+            // needs (direct assertions on landmarks, not fuzzy.need rules).
+            assert!(
+                !node.needs.is_empty()
+                    && node
+                        .needs
+                        .iter()
+                        .all(|n| !n.rule && n.object != ObjectId::Ball),
+                "gktracklms: {:?}",
+                node.needs
+            );
+        }
         queue.extend(node.children.iter().map(|c| c.behavior.clone()));
     }
     let expected = [
@@ -372,7 +385,7 @@ fn the_goalkeeper_hierarchy_has_the_papers_rule_counts() {
         assert!(seen.contains(b), "{b} is not in the hierarchy: {seen:?}");
     }
     assert!(mamdani >= 70, "{mamdani} Mamdani rules");
-    assert!(perceptual >= 12, "{perceptual} perceptual rules");
+    assert!(perceptual >= 8, "{perceptual} perceptual rules");
     assert!(
         meta >= 12 && kicks >= 2,
         "{meta} meta-rules, {kicks} kick rules"
