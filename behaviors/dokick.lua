@@ -31,9 +31,14 @@ local off = math.deg(math.acos(clamp(-(rx * ux + ry * uy) / rd, -1, 1)))
 local heading = math.deg(math.atan(uy, ux))
 
 local onLine = fuzzy.down(off, 15, 50)
--- Target: right behind the ball when on the line, further out and to the
--- side while walking round it.
-local back = 150 + 250 * (1 - onLine)
+-- In the opponent half and far from the aim: dribble (walk through the
+-- ball along the line) rather than shoot from afar, where field players
+-- stop most shots; shoot from about 2 m.
+local gb = chaos.getGlobalBall()
+local dribble = fuzzy.AND(fuzzy.up(gb.x, -200, 200), fuzzy.up(gd, 1800, 2400))
+-- Target: right behind the ball when on the line (beyond it, to push it,
+-- when dribbling), further out and to the side while walking round it.
+local back = 150 + 250 * (1 - onLine) - 450 * fuzzy.AND(dribble, onLine)
 local tx, ty = ball.x - back * ux, ball.y - back * uy
 -- Far round the wrong side: aim beside the ball instead (blended in, so the
 -- target moves continuously).
@@ -52,14 +57,14 @@ if lx ~= fx or ly ~= fy then
 end
 -- The ball close to a line: the robot may not get behind it; any kick
 -- that sends it towards the aim side does.
-local gb = chaos.getGlobalBall()
 local nearLine = fuzzy.OR(fuzzy.up(math.abs(gb.y), 1400, 1550), fuzzy.up(math.abs(gb.x), 2300, 2450))
 
 -- Kick when the ball is in the zone and the robot faces along the line.
 local inZone = fuzzy.AND(fuzzy.down(ball.rho, 240, 290), fuzzy.down(math.abs(ball.theta), 10, 18))
 local facing = fuzzy.down(math.abs(heading), 12, 25)
 local roughly = fuzzy.down(math.abs(heading), 50, 70)
-fuzzy.kick(fuzzy.AND(known, inZone, fuzzy.OR(fuzzy.AND(facing, onLine), fuzzy.AND(nearLine, roughly))), KICK_FORWARD)
+local shoot = fuzzy.AND(facing, onLine, fuzzy.NOT(dribble))
+fuzzy.kick(fuzzy.AND(known, inZone, fuzzy.OR(shoot, fuzzy.AND(nearLine, roughly))), KICK_FORWARD)
 
 -- Forward / backward on the target's x (a fuzzy partition).
 fuzzy.rule(fuzzy.AND(known, fuzzy.up(tx, 400, 800), fuzzy.down(math.abs(ball.theta), 20, 40)), GO, "fast")
