@@ -35,7 +35,7 @@ local onLine = fuzzy.down(off, 15, 50)
 -- ball along the line) rather than shoot from afar, where field players
 -- stop most shots; shoot from about 2 m.
 local gb = chaos.getGlobalBall()
-local dribble = fuzzy.AND(fuzzy.up(gb.x, -200, 200), fuzzy.up(gd, 1800, 2400))
+local dribble = fuzzy.AND(fuzzy.up(gb.x, -200, 200), fuzzy.up(gd, 1300, 1900))
 -- Target: right behind the ball when on the line (beyond it, to push it,
 -- when dribbling), further out and to the side while walking round it.
 local back = 150 + 250 * (1 - onLine) - 450 * fuzzy.AND(dribble, onLine)
