@@ -32,6 +32,12 @@ struct Kidnap {
 }
 
 fn kidnap(seed: u64) -> Kidnap {
+    carried(seed, 0)
+}
+
+/// A kidnap, after which the robot is carried on to a new random spot
+/// every cycle for `carry` more cycles (it cannot know where it is).
+fn carried(seed: u64, carry: u32) -> Kidnap {
     let ws = workspace();
     let mut rng = Rng::new(seed);
     let start = Pose::new(
@@ -55,9 +61,18 @@ fn kidnap(seed: u64) -> Kidnap {
         ..SimRunConfig::default()
     })
     .unwrap();
-    // Settle for 20 s, then carry the robot at least 2 m away.
-    for _ in 0..200 {
-        runner.step().unwrap();
+    // Settle for 20 s (and, for a robot to be carried about, into play:
+    // only a playing robot relocalises), then carry the robot at least 2 m
+    // away.
+    let mut settled = 0;
+    loop {
+        let (rec, _) = runner.step().unwrap();
+        settled += 1;
+        let playing = rec.game_state == runtime::game::RobotState::Playing;
+        if settled >= 200 && (carry == 0 || playing) {
+            break;
+        }
+        assert!(settled < 600, "seed {seed}: not playing after 60 s");
     }
     let here = runner.world().robots[0].pose;
     let to = loop {
@@ -75,6 +90,13 @@ fn kidnap(seed: u64) -> Kidnap {
     let (mut lost, mut lost_low) = (0usize, 0usize);
     let mut cycles = Vec::new();
     for k in 1..=300 {
+        if k <= carry {
+            runner.world_mut().robots[0].pose = Pose::in_world(
+                rng.uniform(-2200.0, 2200.0),
+                rng.uniform(-1400.0, 1400.0),
+                rng.uniform(-3.1, 3.1),
+            );
+        }
         let (rec, truth) = runner.step().unwrap();
         let err = (rec.gs.x - truth.robot.x).hypot(rec.gs.y - truth.robot.y);
         cycles.push((
@@ -116,9 +138,10 @@ fn kidnap(seed: u64) -> Kidnap {
 /// 4 s of looking.
 #[test]
 fn a_robot_whose_pose_stays_poor_stops_to_relocalise_then_plays_on() {
-    let mut entries = 0;
-    for seed in 1..=16 {
-        let k = kidnap(seed);
+    for seed in 1..=8 {
+        // Carried about for 4 s: its pose stays poor.
+        let k = carried(seed, 40);
+        let mut entries = 0;
         let mut poor_run = 0;
         let mut inside: Option<usize> = None;
         for (i, (quality, path, vlin, vlat)) in k.cycles.iter().enumerate() {
@@ -149,11 +172,16 @@ fn a_robot_whose_pose_stays_poor_stops_to_relocalise_then_plays_on() {
                 assert!(i - from <= 42, "seed {seed}: relocalising for over 4 s");
             }
         }
+        eprintln!("seed {seed}: relocalised {entries} times");
+        assert!(
+            entries > 0,
+            "seed {seed}: never relocalised while carried about"
+        );
+        assert!(
+            inside.is_none(),
+            "seed {seed}: still relocalising at the end"
+        );
     }
-    assert!(
-        entries > 0,
-        "no kidnap left the pose poor for 3 s: the relocalise switch was not exercised"
-    );
 }
 
 #[test]
