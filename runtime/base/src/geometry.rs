@@ -309,7 +309,12 @@ impl<F> Pose<F> {
 
     /// This pose moved by a displacement given in its own robot frame.
     pub fn compose(self, m: Motion) -> Self {
-        let (s, c) = self.theta.sin_cos();
+        self.compose_turned(m, self.theta.sin_cos())
+    }
+
+    /// [`Pose::compose`] given the sine and cosine of this pose's heading
+    /// (a caller that keeps them spares computing them again).
+    pub fn compose_turned(self, m: Motion, (s, c): (f64, f64)) -> Self {
         Self::framed(
             self.x + c * m.dx - s * m.dy,
             self.y + s * m.dx + c * m.dy,

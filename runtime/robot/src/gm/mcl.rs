@@ -75,6 +75,19 @@ impl Default for MclConfig {
 struct Particle {
     pose: Pose,
     weight: f64,
+    /// `pose.theta.sin_cos()`, kept with the pose: the motion, the
+    /// observation and the estimate all need it every cycle.
+    heading: (f64, f64),
+}
+
+impl Particle {
+    fn new(pose: Pose, weight: f64) -> Self {
+        Self {
+            pose,
+            weight,
+            heading: pose.theta.sin_cos(),
+        }
+    }
 }
 
 /// The filter's summary: estimate, standard deviations, quality.
@@ -129,10 +142,7 @@ impl Mcl {
     pub fn spread_uniformly(&mut self) {
         let n = self.config.particles.max(1);
         self.particles = (0..n)
-            .map(|_| Particle {
-                pose: self.random_pose(),
-                weight: 1.0 / n as f64,
-            })
+            .map(|_| Particle::new(self.random_pose(), 1.0 / n as f64))
             .collect();
         self.refresh_estimate();
     }
@@ -157,14 +167,14 @@ impl Mcl {
         self.particles = (0..n)
             .map(|i| {
                 let pose = poses[i % poses.len()];
-                Particle {
-                    pose: Pose::new(
+                Particle::new(
+                    Pose::new(
                         self.rng.normal(pose.x, sx),
                         self.rng.normal(pose.y, sy),
                         self.rng.normal(pose.theta, st),
                     ),
-                    weight: 1.0 / n as f64,
-                }
+                    1.0 / n as f64,
+                )
             })
             .collect();
         self.refresh_estimate();
@@ -225,7 +235,8 @@ impl Mcl {
                     self.rng.normal(0.0, c.rot_sd_abs_deg.to_radians() / 4.0),
                 )
             };
-            p.pose = p.pose.compose(noisy);
+            p.pose = p.pose.compose_turned(noisy, p.heading);
+            p.heading = p.pose.theta.sin_cos();
             // The carpet ends at a wall: a robot pushing against it stays
             // there whatever its legs report.
             p.pose.x = p.pose.x.clamp(-wx, wx);
@@ -258,7 +269,7 @@ impl Mcl {
             // The hot loop: one sin/cos per particle, no atan2: the bearing
             // error enters as the chord 2(1 − cos Δ), which is Δ² for the
             // small errors that matter and grows monotonically to 4.
-            let (s, c) = p.pose.theta.sin_cos();
+            let (s, c) = p.heading;
             for (((det, at), sd), (ds, dc)) in marks.iter().zip(&sds).zip(&seen_dirs) {
                 let (dx, dy) = (at.x - p.pose.x, at.y - p.pose.y);
                 let (rx, ry) = (c * dx + s * dy, -s * dx + c * dy);
@@ -328,10 +339,7 @@ impl Mcl {
         for _ in 0..n {
             if self.rng.chance(inject) {
                 let (det, at) = marks[self.rng.index(marks.len())];
-                next.push(Particle {
-                    pose: self.pose_from_observation(det, at),
-                    weight: step,
-                });
+                next.push(Particle::new(self.pose_from_observation(det, at), step));
                 continue;
             }
             while u > c && i + 1 < n_old {
@@ -339,12 +347,13 @@ impl Mcl {
                 c += self.particles[i].weight;
             }
             u += step;
-            let mut pose = self.particles[i].pose;
+            let mut p = self.particles[i];
+            p.weight = step;
             if self.rng.chance(self.config.local_reset) {
                 let (det, at) = marks[self.rng.index(marks.len())];
-                pose = self.pose_corrected_by(pose, det, at);
+                p = Particle::new(self.pose_corrected_by(p.pose, det, at), step);
             }
-            next.push(Particle { pose, weight: step });
+            next.push(p);
         }
         self.particles = next;
     }
@@ -389,12 +398,7 @@ impl Mcl {
     }
 
     fn refresh_estimate(&mut self) {
-        // Headings as unit vectors, once: the means below are circular.
-        let headings: Vec<(f64, f64)> = self
-            .particles
-            .iter()
-            .map(|p| p.pose.theta.sin_cos())
-            .collect();
+        // The means below are circular: headings as unit vectors.
         let mean_of = |near: &mut dyn FnMut(usize) -> bool| {
             let (mut w, mut x, mut y, mut s, mut c) = (0.0, 0.0, 0.0, 0.0, 0.0);
             for (i, p) in self.particles.iter().enumerate() {
@@ -404,8 +408,8 @@ impl Mcl {
                 w += p.weight;
                 x += p.weight * p.pose.x;
                 y += p.weight * p.pose.y;
-                s += p.weight * headings[i].0;
-                c += p.weight * headings[i].1;
+                s += p.weight * p.heading.0;
+                c += p.weight * p.heading.1;
             }
             if w <= 0.0 {
                 return None;
@@ -552,6 +556,45 @@ mod tests {
             );
             assert!(err.quality > 0.5, "seed {seed}: quality {}", err.quality);
         }
+    }
+
+    /// Every particle's kept heading is the sine and cosine of its pose's
+    /// heading, through motion, observation, resampling (with sensor
+    /// resetting), a uniform spread and a re-seed.
+    #[test]
+    fn every_particle_keeps_the_sine_and_cosine_of_its_heading() {
+        let field = FieldConfig::default();
+        let cam = CameraConfig::default();
+        let mut rng = Rng::new(3);
+        let mut mcl = Mcl::new(MclConfig::default(), field.clone(), 3);
+        let check = |mcl: &Mcl, when: &str| {
+            for p in &mcl.particles {
+                assert_eq!(p.heading, p.pose.theta.sin_cos(), "{when}: {p:?}");
+            }
+        };
+        check(&mcl, "spread");
+        let mut pose = Pose::new(800.0, -400.0, 2.0);
+        let step = Motion::new(30.0, 5.0, 7f64.to_radians());
+        let objects: Vec<_> = ObjectId::LANDMARKS
+            .iter()
+            .map(|&o| (o, field.landmark_position(o).unwrap()))
+            .collect();
+        for k in 0..60 {
+            pose = pose.compose(step);
+            mcl.predict(step);
+            check(&mcl, "after the motion");
+            // A kidnap halfway: the observations disagree, and resampling
+            // puts particles on the observations' rings.
+            let seen = if k < 30 {
+                pose
+            } else {
+                Pose::new(-pose.x, pose.y, 0.3)
+            };
+            mcl.observe(&cam.detect(&mut rng, seen, 0.0, &objects));
+            check(&mcl, "after the observation");
+        }
+        mcl.seed_among(&[pose, Pose::new(0.0, 0.0, -1.0)], 100.0, 100.0, 0.2);
+        check(&mcl, "re-seeded");
     }
 
     #[test]

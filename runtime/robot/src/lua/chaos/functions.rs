@@ -282,11 +282,16 @@ pub(super) fn beyond_the_paper(lua: &Lua, functions: &mut Registry) -> mlua::Res
             })
         })?,
     ));
+    // The field names, made once (a step reports every transition it
+    // tested, and a key made from a Rust string is hashed each time).
+    let [level, machine, name, from, to, result] =
+        ["level", "machine", "name", "from", "to", "result"].map(|k| lua.create_string(k));
+    let (level, machine, name, from, to, result) = (level?, machine?, name?, from?, to?, result?);
     functions.push((
         "setHfsmTransitions",
-        lua.create_function(|lua, list: Table| {
+        lua.create_function(move |lua, list: Table| {
             let mut tests = Vec::new();
-            let text = |t: &Table, k: &str| -> mlua::Result<String> {
+            let text = |t: &Table, k: &mlua::LuaString| -> mlua::Result<String> {
                 Ok(match t.get::<Value>(k)? {
                     Value::String(s) => {
                         let b = s.as_bytes();
@@ -301,12 +306,12 @@ pub(super) fn beyond_the_paper(lua: &Lua, functions: &mut Registry) -> mlua::Res
             for t in list.sequence_values::<Table>().take(TRANSITIONS_PER_STEP) {
                 let t = t?;
                 tests.push(TransitionTest {
-                    level: t.get::<Option<u32>>("level")?.unwrap_or(0),
-                    machine: text(&t, "machine")?,
-                    name: text(&t, "name")?,
-                    from: text(&t, "from")?,
-                    to: text(&t, "to")?,
-                    result: t.get::<Option<bool>>("result")?.unwrap_or(false),
+                    level: t.get::<Option<u32>>(&level)?.unwrap_or(0),
+                    machine: text(&t, &machine)?,
+                    name: text(&t, &name)?,
+                    from: text(&t, &from)?,
+                    to: text(&t, &to)?,
+                    result: t.get::<Option<bool>>(&result)?.unwrap_or(false),
                 });
             }
             with_state(lua, |s| s.outputs.hfsm_transitions = tests)
