@@ -50,7 +50,7 @@ impl TcmConfig {
             period_ms: 500,
             min_gap_ms: 100,
             mate_timeout_ms: 3000,
-            role_hysteresis_mm: 400.0,
+            role_hysteresis_mm: 800.0,
             defender_hysteresis_mm: 1200.0,
             tie_ms: 50,
         }

@@ -420,3 +420,47 @@ fn the_defender_keeps_its_role_unless_another_is_far_further_back() {
     assert_eq!(t.role(), Role::Supporter);
     assert_eq!(t.stats.defender_supporter_switches, 1);
 }
+
+#[test]
+fn the_attacker_keeps_its_role_unless_another_is_nearer_by_the_margin() {
+    let margin = TcmConfig::new(5, 2).role_hysteresis_mm;
+    let mut t = TeamState::new(TcmConfig::new(5, 2));
+    let mut own = OwnState {
+        ball_distance: Some(1000.0),
+        x: 0.0,
+        ..OwnState::default()
+    };
+    t.receive(mate(3, Role::Supporter, 1500, -500), 0);
+    t.receive(mate(4, Role::Defender, 2500, -2000), 0);
+    t.told = Some(own);
+    t.update(0, &own);
+    assert_eq!(t.role(), Role::Attacker, "nearest the ball");
+    // The supporter closes in and falls back, up to just inside the
+    // margin nearer than we are: we keep attacking all along.
+    let inside = 1000.0 - margin + 50.0;
+    let mut switches = 0;
+    for k in 1..100u64 {
+        let d = if k % 2 == 0 { inside } else { 1300.0 };
+        t.told = Some(own);
+        t.receive(mate(3, Role::Supporter, d as u16, -500), k * CYCLE);
+        t.receive(mate(4, Role::Defender, 2500, -2000), k * CYCLE);
+        let before = t.role();
+        t.update(k * CYCLE, &own);
+        switches += u32::from(t.role() != before);
+    }
+    assert_eq!(switches, 0, "inside the margin of {margin} mm");
+    assert_eq!(t.role(), Role::Attacker);
+    // Nearer by more than the margin: the supporter takes over, and we
+    // keep the role it left.
+    let beyond = 1000.0 - margin - 50.0;
+    t.receive(mate(3, Role::Supporter, beyond as u16, -500), 10_000);
+    t.update(10_000, &own);
+    assert_eq!(t.role(), Role::Supporter);
+    // And the new attacker keeps it in turn: we come back a little
+    // nearer than it is, but not by the margin.
+    own.ball_distance = Some(beyond - margin + 50.0);
+    t.told = Some(own);
+    t.receive(mate(3, Role::Attacker, beyond as u16, -500), 10_100);
+    t.update(10_100, &own);
+    assert_eq!(t.role(), Role::Supporter);
+}
