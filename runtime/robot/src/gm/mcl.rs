@@ -515,6 +515,14 @@ mod tests {
     use super::*;
     use crate::sim::camera::CameraConfig;
 
+    /// The landmarks and where they stand, for the camera.
+    fn landmarks(field: &FieldConfig) -> Vec<(ObjectId, Point<crate::geometry::Field>)> {
+        ObjectId::LANDMARKS
+            .iter()
+            .map(|&o| (o, field.landmark_position(o).unwrap()))
+            .collect()
+    }
+
     /// Feed the filter perfect odometry and simulated observations from a
     /// robot turning on the spot at `truth`.
     fn localise(truth: Pose, cycles: usize, seed: u64) -> PoseEstimate {
@@ -527,10 +535,7 @@ mod tests {
         for _ in 0..cycles {
             pose = pose.compose(turn);
             mcl.predict(turn);
-            let objects: Vec<_> = ObjectId::LANDMARKS
-                .iter()
-                .map(|&o| (o, field.landmark_position(o).unwrap()))
-                .collect();
+            let objects = landmarks(&field);
             let dets = cam.detect(&mut rng, pose, 0.0, &objects);
             mcl.observe(&dets);
         }
@@ -575,10 +580,7 @@ mod tests {
         check(&mcl, "spread");
         let mut pose = Pose::new(800.0, -400.0, 2.0);
         let step = Motion::new(30.0, 5.0, 7f64.to_radians());
-        let objects: Vec<_> = ObjectId::LANDMARKS
-            .iter()
-            .map(|&o| (o, field.landmark_position(o).unwrap()))
-            .collect();
+        let objects = landmarks(&field);
         for k in 0..60 {
             pose = pose.compose(step);
             mcl.predict(step);
@@ -610,10 +612,7 @@ mod tests {
         let cam = CameraConfig::default();
         let mut rng = Rng::new(4);
         let mut mcl = Mcl::new(MclConfig::default(), field.clone(), 4);
-        let objects: Vec<_> = ObjectId::LANDMARKS
-            .iter()
-            .map(|&o| (o, field.landmark_position(o).unwrap()))
-            .collect();
+        let objects = landmarks(&field);
         let turn = Motion::new(0.0, 0.0, 12f64.to_radians());
         let mut pose = Pose::new(1000.0, -500.0, 0.0);
         for _ in 0..100 {
