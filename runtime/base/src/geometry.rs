@@ -426,7 +426,9 @@ impl Motion {
 
 /// An angle normalised to (-π, π].
 pub fn normalize_angle(a: f64) -> f64 {
-    let mut r = a % TAU;
+    // The remainder is `a` itself when |a| < 2π (it is exact), and it is a
+    // slow software routine: the common case goes without it, to the bit.
+    let mut r = if a.abs() < TAU { a } else { a % TAU };
     if r <= -PI {
         r += TAU;
     } else if r > PI {
@@ -455,6 +457,54 @@ mod tests {
         assert!(close(normalize_angle(-PI), PI));
         assert!(close(normalize_angle(-3.0 * PI / 2.0), PI / 2.0));
         assert!(close(to_degrees_normalized(-PI), 180.0));
+    }
+
+    /// The shortcut for |a| < 2π gives what the plain remainder gives, to
+    /// the bit: at the edges, for tiny, huge and odd values, and for a
+    /// sweep of angles.
+    #[test]
+    fn normalize_angle_equals_the_plain_remainder_to_the_bit() {
+        let plain = |a: f64| {
+            let mut r = a % TAU;
+            if r <= -PI {
+                r += TAU;
+            } else if r > PI {
+                r -= TAU;
+            }
+            r
+        };
+        let below = |x: f64| f64::from_bits(x.to_bits() - 1);
+        let mut values = vec![
+            0.0,
+            -0.0,
+            PI,
+            -PI,
+            TAU,
+            -TAU,
+            below(TAU),
+            -below(TAU),
+            below(PI),
+            -below(PI),
+            3.0 * PI,
+            -3.0 * PI,
+            1e-300,
+            -1e-300,
+            f64::MIN_POSITIVE,
+            5e-324,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        values.extend((-20_000..=20_000).map(|k| f64::from(k) * 0.001_7));
+        for a in values {
+            let (got, want) = (normalize_angle(a), plain(a));
+            assert!(
+                got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                "{a}: {got} vs {want}"
+            );
+        }
     }
 
     #[test]
