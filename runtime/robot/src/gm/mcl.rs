@@ -447,14 +447,26 @@ impl Mcl {
             centre = Some(m);
         }
         let in_cluster = |p: &Particle| centre.is_none_or(|m| close(p, m));
+        // One pass: the spread of the cluster, and (reported below) that of
+        // the whole belief around the estimate, so a split belief shows as
+        // large uncertainty.
         let (mut w, mut vx, mut vy, mut vt) = (0.0, 0.0, 0.0, 0.0);
-        for p in self.particles.iter().filter(|p| in_cluster(p)) {
-            w += p.weight;
-            vx += p.weight * (p.pose.x - mean.x).powi(2);
-            vy += p.weight * (p.pose.y - mean.y).powi(2);
-            vt += p.weight * normalize_angle(p.pose.theta - mean.theta).powi(2);
+        let (mut total, mut ax, mut ay, mut at) = (-0.0, 0.0, 0.0, 0.0);
+        for p in &self.particles {
+            let ex = p.weight * (p.pose.x - mean.x).powi(2);
+            let ey = p.weight * (p.pose.y - mean.y).powi(2);
+            let et = p.weight * normalize_angle(p.pose.theta - mean.theta).powi(2);
+            if in_cluster(p) {
+                w += p.weight;
+                vx += ex;
+                vy += ey;
+                vt += et;
+            }
+            total += p.weight;
+            ax += ex;
+            ay += ey;
+            at += et;
         }
-        let total: f64 = self.particles.iter().map(|p| p.weight).sum();
         let cluster_spread = if w > 0.0 {
             ((vx + vy) / w).sqrt()
         } else {
@@ -465,14 +477,6 @@ impl Mcl {
         } else {
             std::f64::consts::PI
         };
-        // The reported deviations are those of the whole belief around the
-        // estimate, so a split belief shows as large uncertainty.
-        let (mut ax, mut ay, mut at) = (0.0, 0.0, 0.0);
-        for p in &self.particles {
-            ax += p.weight * (p.pose.x - mean.x).powi(2);
-            ay += p.weight * (p.pose.y - mean.y).powi(2);
-            at += p.weight * normalize_angle(p.pose.theta - mean.theta).powi(2);
-        }
         let (sx, sy, st) = if total > 0.0 {
             (
                 (ax / total).sqrt(),
