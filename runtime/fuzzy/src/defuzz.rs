@@ -123,28 +123,39 @@ fn centroid_exact_in(s: &mut Scratch, terms: &[Clipped], lo: f64, hi: f64) -> Op
     }
     for (i, &(a_from, a_to)) in ranges.iter().enumerate() {
         for &(b_from, b_to) in &ranges[i + 1..] {
-            for &(a0, ay0, a1, ay1) in &all[a_from..a_to] {
-                for &(b0, by0, b1, by1) in &all[b_from..b_to] {
-                    let (s0, s1) = (a0.max(b0), a1.min(b1));
-                    if s1 <= s0 {
-                        continue;
-                    }
-                    let sa = (ay1 - ay0) / (a1 - a0);
-                    let sb = (by1 - by0) / (b1 - b0);
-                    if sa == sb {
-                        continue;
-                    }
-                    // ay0 + sa (x - a0) = by0 + sb (x - b0)
-                    let x = (by0 - ay0 + sa * a0 - sb * b0) / (sa - sb);
-                    if x > s0 && x < s1 {
-                        breaks.push(x);
-                    }
+            for &a in &all[a_from..a_to] {
+                for &b in &all[b_from..b_to] {
+                    breaks.extend(crossing(a, b));
                 }
             }
         }
     }
     breaks.sort_unstable_by(f64::total_cmp);
     breaks.dedup();
+    integrate(active, breaks)
+}
+
+/// Where two pieces cross strictly inside the span they share, if they do.
+fn crossing(a: Piece, b: Piece) -> Option<f64> {
+    let ((a0, ay0, a1, ay1), (b0, by0, b1, by1)) = (a, b);
+    let (s0, s1) = (a0.max(b0), a1.min(b1));
+    if s1 <= s0 {
+        return None;
+    }
+    let sa = (ay1 - ay0) / (a1 - a0);
+    let sb = (by1 - by0) / (b1 - b0);
+    if sa == sb {
+        return None;
+    }
+    // ay0 + sa (x - a0) = by0 + sb (x - b0)
+    let x = (by0 - ay0 + sa * a0 - sb * b0) / (sa - sb);
+    (x > s0 && x < s1).then_some(x)
+}
+
+/// Centroid of the aggregate of `active` from its sorted, distinct
+/// breakpoints: between two of them it is linear, so each interval's area
+/// and first moment follow from its midpoint value and slope.
+fn integrate(active: &[Clipped], breaks: &[f64]) -> Option<f64> {
     let (mut area, mut moment) = (0.0, 0.0);
     for w in breaks.windows(2) {
         let (x0, x1) = (w[0], w[1]);
@@ -181,7 +192,9 @@ mod tests {
     use super::*;
 
     /// The first, allocating version of [`centroid_exact`], kept as the
-    /// reference the buffered one must equal bit for bit.
+    /// reference the buffered one must equal bit for bit: how it collects
+    /// the pieces and breakpoints (a vector each, a stable sort) is what
+    /// differs; the crossings and the integration are shared.
     fn reference(terms: &[Clipped], lo: f64, hi: f64) -> Option<f64> {
         let pieces = |shape: &Shape| -> Vec<Piece> {
             let mut xs: Vec<f64> = shape.vertices();
@@ -222,38 +235,14 @@ mod tests {
         }
         for (i, pa) in all.iter().enumerate() {
             for pb in &all[i + 1..] {
-                for &(a0, ay0, a1, ay1) in pa {
-                    for &(b0, by0, b1, by1) in pb {
-                        let (s0, s1) = (a0.max(b0), a1.min(b1));
-                        let (sa, sb) = ((ay1 - ay0) / (a1 - a0), (by1 - by0) / (b1 - b0));
-                        if s1 <= s0 || sa == sb {
-                            continue;
-                        }
-                        let x = (by0 - ay0 + sa * a0 - sb * b0) / (sa - sb);
-                        if x > s0 && x < s1 {
-                            breaks.push(x);
-                        }
-                    }
+                for &a in pa {
+                    breaks.extend(pb.iter().filter_map(|&b| crossing(a, b)));
                 }
             }
         }
         breaks.sort_by(f64::total_cmp);
         breaks.dedup();
-        let (mut area, mut moment) = (0.0, 0.0);
-        for w in breaks.windows(2) {
-            let (x0, x1) = (w[0], w[1]);
-            let width = x1 - x0;
-            if width <= 0.0 {
-                continue;
-            }
-            let m = 0.5 * (x0 + x1);
-            let (q1, q3) = (x0 + 0.25 * width, x0 + 0.75 * width);
-            let ym = aggregate(&active, m);
-            let slope = (aggregate(&active, q3) - aggregate(&active, q1)) / (q3 - q1);
-            area += width * ym;
-            moment += width * m * ym + slope * 2.0 * (0.5 * width).powi(3) / 3.0;
-        }
-        (area > 0.0).then(|| moment / area)
+        integrate(&active, &breaks)
     }
 
     #[test]

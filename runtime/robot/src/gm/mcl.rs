@@ -519,6 +519,13 @@ mod tests {
     use super::*;
     use crate::sim::camera::CameraConfig;
 
+    /// A default field, camera and filter, and the camera's noise, for `seed`.
+    fn rig(seed: u64) -> (FieldConfig, CameraConfig, Rng, Mcl) {
+        let field = FieldConfig::default();
+        let mcl = Mcl::new(MclConfig::default(), field.clone(), seed);
+        (field, CameraConfig::default(), Rng::new(seed), mcl)
+    }
+
     /// The landmarks and where they stand, for the camera.
     fn landmarks(field: &FieldConfig) -> Vec<(ObjectId, Point<crate::geometry::Field>)> {
         ObjectId::LANDMARKS
@@ -530,10 +537,7 @@ mod tests {
     /// Feed the filter perfect odometry and simulated observations from a
     /// robot turning on the spot at `truth`.
     fn localise(truth: Pose, cycles: usize, seed: u64) -> PoseEstimate {
-        let field = FieldConfig::default();
-        let cam = CameraConfig::default();
-        let mut rng = Rng::new(seed);
-        let mut mcl = Mcl::new(MclConfig::default(), field.clone(), seed);
+        let (field, cam, mut rng, mut mcl) = rig(seed);
         let mut pose = truth;
         let turn = Motion::new(0.0, 0.0, 12f64.to_radians());
         for _ in 0..cycles {
@@ -572,10 +576,7 @@ mod tests {
     /// resetting), a uniform spread and a re-seed.
     #[test]
     fn every_particle_keeps_the_sine_and_cosine_of_its_heading() {
-        let field = FieldConfig::default();
-        let cam = CameraConfig::default();
-        let mut rng = Rng::new(3);
-        let mut mcl = Mcl::new(MclConfig::default(), field.clone(), 3);
+        let (field, cam, mut rng, mut mcl) = rig(3);
         let check = |mcl: &Mcl, when: &str| {
             for p in &mcl.particles {
                 assert_eq!(p.heading, p.pose.theta.sin_cos(), "{when}: {p:?}");
@@ -612,10 +613,7 @@ mod tests {
 
     #[test]
     fn recovers_after_being_kidnapped() {
-        let field = FieldConfig::default();
-        let cam = CameraConfig::default();
-        let mut rng = Rng::new(4);
-        let mut mcl = Mcl::new(MclConfig::default(), field.clone(), 4);
+        let (field, cam, mut rng, mut mcl) = rig(4);
         let objects = landmarks(&field);
         let turn = Motion::new(0.0, 0.0, 12f64.to_radians());
         let mut pose = Pose::new(1000.0, -500.0, 0.0);
