@@ -313,7 +313,10 @@ impl Controller {
 
     /// Play in a team: roles and ball booking come from team messages.
     pub fn enable_team(&mut self, config: TcmConfig) {
-        self.team = Some(TeamState::new(config));
+        let team = TeamState::new(config);
+        // The scripts see the team's starting role from the first cycle.
+        self.role = team.role();
+        self.team = Some(team);
     }
 
     pub fn team(&self) -> Option<&TeamState> {

@@ -16,6 +16,9 @@
 //! nearer by the hysteresis margin; the one furthest back defends, except
 //! that the robot that already defends keeps it unless another is further
 //! back by the (wider) defender margin; the rest support. Every robot computes this from the same shared data.
+//! Until it has heard a teammate, a robot keeps the role its number gives
+//! (2 defends, 3 supports, the others attack), for at most the mate
+//! timeout: a team that starts together starts with one attacker.
 
 use std::collections::BTreeMap;
 
@@ -128,6 +131,9 @@ pub struct TeamState {
     told: Option<OwnState>,
     /// The `GameController`'s last count (to notice a new one).
     gc_budget: Option<u32>,
+    /// When this robot first updated its team view: until a teammate is
+    /// heard (or the mate timeout has passed) it keeps its starting role.
+    started_ms: Option<u64>,
     pub stats: TcmStats,
 }
 
@@ -143,11 +149,12 @@ impl TeamState {
             repeat_at: None,
             booking: BookingState::Idle,
             stamp: 0,
-            role: Role::for_player(config.player),
+            role: starting_role(config.player),
             role_since_ms: 0,
             budget: None,
             told: None,
             gc_budget: None,
+            started_ms: None,
             stats: TcmStats::default(),
         }
     }
@@ -325,6 +332,12 @@ impl TeamState {
     }
 
     fn update_role(&mut self, now_ms: u64, own: &OwnState) {
+        let started = *self.started_ms.get_or_insert(now_ms);
+        // Before anyone is heard, every robot would count itself alone and
+        // attack: the team starts from its numbers' roles instead.
+        if self.mates.is_empty() && now_ms < started + self.config.mate_timeout_ms {
+            return;
+        }
         let role = self.allocate(now_ms, own);
         if role != self.role {
             if role == Role::Attacker || self.role == Role::Attacker {
@@ -503,6 +516,19 @@ impl TeamState {
             booking: self.booking,
             booking_stamp: self.stamp as u32,
         })
+    }
+}
+
+/// The role a robot plays until it has heard its team: player 1 keeps
+/// goal, 2 defends, 3 supports, the others attack (the usual numbering,
+/// and the kick-off spots follow the roles), so a team that starts
+/// together starts with one attacker.
+fn starting_role(player: u8) -> Role {
+    match player {
+        1 => Role::Goalkeeper,
+        2 => Role::Defender,
+        3 => Role::Supporter,
+        _ => Role::Attacker,
     }
 }
 

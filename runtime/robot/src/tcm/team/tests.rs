@@ -398,6 +398,8 @@ fn the_defender_keeps_its_role_unless_another_is_far_further_back() {
     t.receive(mate(4, Role::Supporter, 2100, -1400), 0);
     t.update(0, &own);
     assert_eq!(t.role(), Role::Defender, "furthest back");
+    // (Player 3 starts as the supporter: taking the defender is a switch.)
+    assert_eq!(t.stats.defender_supporter_switches, 1);
     // The supporter drops a metre behind us and comes back, again and
     // again: the back line stays as it is (a 400 mm margin swapped here).
     let mut switches = 0;
@@ -411,14 +413,14 @@ fn the_defender_keeps_its_role_unless_another_is_far_further_back() {
         switches += u32::from(t.role() != before);
     }
     assert_eq!(switches, 0);
-    assert_eq!(t.stats.defender_supporter_switches, 0);
+    assert_eq!(t.stats.defender_supporter_switches, 1);
     // Further back by more than the defender's margin: it defends.
     own.x = -1000.0;
     t.told = Some(own);
     t.receive(mate(4, Role::Supporter, 2100, -2300), 10_000);
     t.update(10_000, &own);
     assert_eq!(t.role(), Role::Supporter);
-    assert_eq!(t.stats.defender_supporter_switches, 1);
+    assert_eq!(t.stats.defender_supporter_switches, 2);
 }
 
 #[test]
@@ -463,4 +465,50 @@ fn the_attacker_keeps_its_role_unless_another_is_nearer_by_the_margin() {
     t.receive(mate(3, Role::Attacker, beyond as u16, -500), 10_100);
     t.update(10_100, &own);
     assert_eq!(t.role(), Role::Supporter);
+}
+
+#[test]
+fn a_team_starts_from_its_numbers_roles_with_one_attacker_from_the_first_cycle() {
+    let mut net = Net::new(&[1, 2, 3, 4], 0.0, 1);
+    // Player 4 nearest the ball, player 2 furthest back: the allocation
+    // agrees with the starting roles.
+    for (own, p) in net.own.iter_mut().zip(1..=4u8) {
+        own.x = -1000.0 * f64::from(6 - p);
+        own.ball_distance = Some(1000.0 * f64::from(6 - p));
+    }
+    for k in 0..50 {
+        net.cycle();
+        assert_eq!(net.attackers(), 1, "cycle {k}");
+        let roles: Vec<Role> = net.robots.iter().map(TeamState::role).collect();
+        assert_eq!(
+            roles,
+            [
+                Role::Goalkeeper,
+                Role::Defender,
+                Role::Supporter,
+                Role::Attacker
+            ],
+            "cycle {k}"
+        );
+    }
+    let switches: u64 = net.robots.iter().map(|r| r.stats.role_switches).sum();
+    assert_eq!(switches, 0, "starting roles are not switches");
+}
+
+#[test]
+fn a_robot_that_never_hears_its_team_attacks_once_the_mates_would_have_timed_out() {
+    let config = TcmConfig::new(5, 2);
+    let mut t = TeamState::new(config);
+    let own = OwnState {
+        ball_distance: Some(1500.0),
+        ..OwnState::default()
+    };
+    let start = 7_000;
+    t.update(start, &own);
+    assert_eq!(t.role(), Role::Defender, "player 2 starts as the defender");
+    t.update(start + config.mate_timeout_ms - CYCLE, &own);
+    assert_eq!(t.role(), Role::Defender, "still waiting for the team");
+    t.update(start + config.mate_timeout_ms, &own);
+    assert_eq!(t.role(), Role::Attacker, "alone: it attacks");
+    assert_eq!(t.stats.role_switches, 1);
 }
