@@ -114,6 +114,11 @@ pub struct TournamentSummary {
     /// confidence interval (Student's t; none for a single match).
     pub goal_difference_mean: f64,
     pub goal_difference_ci95: Option<[f64; 2]>,
+    /// The shares of matches the home side and the away side won, each
+    /// with its 95 % confidence interval (Wilson's score interval): how
+    /// far the record of these seeds says about the teams in general.
+    pub home_win_share_ci95: [f64; 2],
+    pub away_win_share_ci95: [f64; 2],
     /// Every match, by seed.
     pub results: Vec<MatchResult>,
 }
@@ -373,6 +378,8 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
         },
         goal_difference_mean: mean,
         goal_difference_ci95: ci,
+        home_win_share_ci95: wilson_ci95(home_wins, results.len() as u64),
+        away_win_share_ci95: wilson_ci95(away_wins, results.len() as u64),
         results,
     })
 }
@@ -395,6 +402,22 @@ pub fn mean_and_ci95(x: &[f64]) -> (f64, Option<[f64; 2]>) {
     let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
     let half = t_975(n - 1) * (var / n as f64).sqrt();
     (mean, Some([mean - half, mean + half]))
+}
+
+/// Wilson's 95 % score interval for a share of `k` in `n` (it stays inside
+/// [0, 1] and is sound near 0 and 1, where the normal approximation is
+/// not); [0, 1] for no trials.
+pub fn wilson_ci95(k: u64, n: u64) -> [f64; 2] {
+    const Z: f64 = 1.959_964;
+    if n == 0 {
+        return [0.0, 1.0];
+    }
+    let (k, n) = (k.min(n) as f64, n as f64);
+    let p = k / n;
+    let z2 = Z * Z;
+    let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+    let half = Z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / (1.0 + z2 / n);
+    [(centre - half).max(0.0), (centre + half).min(1.0)]
 }
 
 /// The 97.5 % quantile of Student's t with `df` degrees of freedom: the
@@ -498,6 +521,16 @@ pub fn report(s: &TournamentSummary) -> String {
         s.away_wins,
         pct(s.away_wins)
     );
+    let [hl, hh] = s.home_win_share_ci95;
+    let [al, ah] = s.away_win_share_ci95;
+    let _ = writeln!(
+        out,
+        "95 % confidence intervals of the win shares: home {:.0}–{:.0} %, away {:.0}–{:.0} %",
+        hl * 100.0,
+        hh * 100.0,
+        al * 100.0,
+        ah * 100.0
+    );
     let _ = writeln!(
         out,
         "goals {}:{} ({:.2}:{:.2} a match)",
@@ -587,6 +620,31 @@ mod tests {
                 .unwrap()
                 .goal_difference_ci95
                 .is_none()
+        );
+    }
+
+    #[test]
+    fn the_win_shares_carry_wilson_s_interval() {
+        // Reference values from the closed form, computed apart:
+        // 27 of 40 -> [0.52018, 0.79915]; 0 of 10 -> [0, 0.27753];
+        // 10 of 10 -> [0.72247, 1].
+        let close = |got: [f64; 2], want: [f64; 2]| {
+            assert!(
+                (got[0] - want[0]).abs() < 5e-5 && (got[1] - want[1]).abs() < 5e-5,
+                "{got:?} against {want:?}"
+            );
+        };
+        close(wilson_ci95(27, 40), [0.52018, 0.79915]);
+        close(wilson_ci95(0, 10), [0.0, 0.27753]);
+        close(wilson_ci95(10, 10), [0.72247, 1.0]);
+        assert_eq!(wilson_ci95(0, 0), [0.0, 1.0]);
+        let s = summarize(vec![result(3, 0, 1), result(1, 2, 0), result(2, 1, 1)]).unwrap();
+        close(s.home_win_share_ci95, wilson_ci95(1, 3));
+        close(s.away_win_share_ci95, wilson_ci95(1, 3));
+        let text = report(&s);
+        assert!(
+            text.contains("win shares: home 6–79 %, away 6–79 %"),
+            "{text}"
         );
     }
 
