@@ -333,8 +333,13 @@ fn a_match_waits_as_a_whole_while_one_robot_is_paused() {
     // Stepping the paused robot steps the whole match.
     let stepped = first.debug(DebugCommand::Step { cycles: 2 }, T).unwrap();
     assert_eq!(stepped.cycle, paused.cycle + 2);
-    let other_after = other.debug(DebugCommand::Status, T).unwrap();
-    assert_eq!(other_after.cycle, other_before.cycle + 2);
+    // The other robot's two cycles may be counted a moment after the
+    // paused robot's answer: wait for them, then check that no more come.
+    let end = Instant::now() + T;
+    while other.debug(DebugCommand::Status, T).unwrap().cycle != other_before.cycle + 2 {
+        assert!(Instant::now() < end, "the other robot did not step twice");
+        std::thread::sleep(Duration::from_millis(5));
+    }
     let end = Instant::now() + T;
     while *clock.lock().unwrap() != held + 200 {
         assert!(Instant::now() < end, "the match did not step 200 ms");
@@ -342,6 +347,12 @@ fn a_match_waits_as_a_whole_while_one_robot_is_paused() {
     }
     std::thread::sleep(Duration::from_millis(200));
     assert_eq!(*clock.lock().unwrap(), held + 200, "the match ran on");
+    let other_after = other.debug(DebugCommand::Status, T).unwrap();
+    assert_eq!(
+        other_after.cycle,
+        other_before.cycle + 2,
+        "the other robot ran on"
+    );
     first.debug(DebugCommand::Continue, T).unwrap();
     drop(m);
 }
