@@ -264,6 +264,83 @@ fn unknown_terms_and_variables_are_errors_listing_what_exists() {
     );
 }
 
+/// Every recording function refuses bad arguments with a message naming
+/// the function and what it wants, at the script's line, and a `pcall`
+/// that catches one leaves the library working for the rest of the run.
+#[test]
+fn the_recording_functions_name_the_bad_argument_at_the_scripts_line() {
+    let long = "x".repeat(65);
+    let cases = [
+        (
+            "fuzzy.rule(1, 9, 'left')".to_owned(),
+            "fuzzy.rule: unknown control variable 9 (use GO, STRAFE or TURN)",
+        ),
+        (
+            "fuzzy.rule(1, 'GO', 'left')".to_owned(),
+            "fuzzy.rule: unknown control variable (a string) (use GO, STRAFE or TURN)",
+        ),
+        (
+            "fuzzy.rule(1, TURN, 7)".to_owned(),
+            "fuzzy.rule: the term must be a name, got number",
+        ),
+        (
+            format!("fuzzy.rule(1, TURN, '{long}')"),
+            "fuzzy.rule: a term name is at most 64 characters",
+        ),
+        (
+            "fuzzy.rule({}, TURN, 'left')".to_owned(),
+            "fuzzy.rule: the truth must be a number in [0, 1], got table",
+        ),
+        (
+            "fuzzy.use(1, 'no such')".to_owned(),
+            "fuzzy.use: 'no such' is not a behavior name",
+        ),
+        (
+            "fuzzy.use(1, nil)".to_owned(),
+            "fuzzy.use: expected a behavior name, got nil",
+        ),
+        (
+            "fuzzy.need(1, 99)".to_owned(),
+            "fuzzy.need: unknown object 99 (use BALL, NET1, NET2, LM1, LM2, LM3 or LM4)",
+        ),
+        (
+            "fuzzy.need(1, 1.5)".to_owned(),
+            "fuzzy.need: unknown object 1.5 (use BALL",
+        ),
+        (
+            "fuzzy.kick(1, 0)".to_owned(),
+            "fuzzy.kick: unknown kick (use KICK_FORWARD",
+        ),
+        (
+            "chaos.lps_getLpo('ball')".to_owned(),
+            "lps_getLpo: unknown object (a string) (use BALL",
+        ),
+    ];
+    for (call, message) in &cases {
+        let code = format!("local x = 1\n{call}\n");
+        let mut r = rig(&[("b.lua", &code)], "b");
+        let rec = r.cycle();
+        let e = rec
+            .errors
+            .first()
+            .unwrap_or_else(|| panic!("{call}: no error"));
+        assert!(e.message.starts_with(message), "{call}: {}", e.message);
+        assert_eq!(e.line, Some(2), "{call}: {}", e.message);
+    }
+    let code = "local ok, e = pcall(fuzzy.rule, 1, TURN, 'sideways')\n\
+                chaos.log(ok, e:match('no term') ~= nil)\n\
+                fuzzy.rule(1, GO, 'slow')\n\
+                fuzzy.need(0.25, BALL)\n\
+                local b = chaos.lps_getLpo(BALL)\n\
+                chaos.log(math.type(b.age), type(b.seen), type(chaos.getGlobalBall().source))";
+    let mut r = rig(&[("b.lua", code)], "b");
+    let rec = r.cycle();
+    assert!(rec.errors.is_empty(), "{:?}", rec.errors);
+    assert_eq!(rec.log, ["false\ttrue", "integer\tboolean\tstring"]);
+    assert!(close(rec.setpoints.vlin, 100.0), "{}", rec.setpoints.vlin);
+    assert_eq!(rec.hbm.unwrap().rules.len(), 1);
+}
+
 #[test]
 fn membership_helpers_from_lua() {
     let code = "chaos.log(fuzzy.tri(5, 0, 10, 20), fuzzy.trap(15, 0, 5, 10, 20), fuzzy.up(3, 2, 4), fuzzy.down(3, 2, 4), fuzzy.AND(0.2, 0.9), fuzzy.OR(0.2, 0.9), fuzzy.NOT(0.25), fuzzy.ALWAYS)";

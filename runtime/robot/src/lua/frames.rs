@@ -4,7 +4,7 @@
 //! mlua has no safe reader for locals and upvalues, and the sandbox does
 //! not load Lua's `debug` library (scripts must not have it), so this
 //! module reads them with the C API's `lua_getstack`, `lua_getlocal` and
-//! `lua_getupvalue` — the only unsafe code of the robot. It runs inside
+//! `lua_getupvalue` (with `lua/cfn`, the robot's only unsafe code). It runs inside
 //! the debug hook on the script thread, on the coroutine the hook fired
 //! in, and leaves that coroutine's stack as it found it: every value
 //! pushed is popped at once. What it reads is bounded: [`MAX_FRAMES`]

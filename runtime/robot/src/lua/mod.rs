@@ -3,6 +3,7 @@
 //! limit, the three loading strategies with hot replacement, and typed
 //! persistent globals.
 
+mod cfn;
 pub mod chaos;
 pub mod error;
 pub mod eval;

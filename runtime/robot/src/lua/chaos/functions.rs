@@ -13,45 +13,11 @@ use crate::lua::globals::{GlobalType, GlobalValue};
 use crate::objects::ObjectId;
 use crate::role::Role;
 
-/// Data access. The four functions scripts call most return their
-/// numbers as several values here; Lua wrappers ([`super::TABLES_LUA`])
-/// make the tables, which costs far less than filling a table from Rust.
-/// Their errors are reported two frames up, past the wrapper.
+/// Data access. The four functions scripts call most are C functions
+/// ([`crate::lua::cfn::data`]) that return their numbers as several
+/// values; Lua wrappers ([`super::TABLES_LUA`]) make the tables.
 pub(super) fn data_access(lua: &Lua, functions: &mut Registry) -> mlua::Result<()> {
-    functions.push((
-        "lps_getLpo",
-        lua.create_function(|lua, index: Value| {
-            let object = as_integer(&index)
-                .and_then(ObjectId::from_lua_index)
-                .ok_or_else(|| {
-                    super::error_at(
-                        lua,
-                        2,
-                        format!("lps_getLpo: unknown object {index:?} (use BALL, NET1, NET2, LM1, LM2, LM3 or LM4)"),
-                    )
-                })?;
-            let v = with_state(lua, |s| s.inputs.lps[object.index()])?;
-            Ok((v.rho, v.theta, v.anchoring, v.seen, v.age, v.x, v.y))
-        })?,
-    ));
-    functions.push((
-        "gsGetMyPos",
-        lua.create_function(|lua, ()| {
-            let g = with_state(lua, |s| s.inputs.gs)?;
-            Ok((g.x, g.y, g.theta, g.quality, g.sx, g.sy, g.stheta))
-        })?,
-    ));
-    functions.push((
-        "getGlobalBall",
-        lua.create_function(|lua, ()| {
-            let b = with_state(lua, |s| s.inputs.ball)?;
-            Ok((b.x, b.y, b.quality, b.source))
-        })?,
-    ));
-    functions.push((
-        "getBallVel",
-        lua.create_function(|lua, ()| with_state(lua, |s| s.inputs.ball_vel))?,
-    ));
+    functions.extend(crate::lua::cfn::data::functions(lua)?);
     functions.push((
         "getMates",
         lua.create_function(|lua, ()| {

@@ -249,15 +249,6 @@ impl ChaosState {
 /// The library's functions, by name.
 type Registry = Vec<(&'static str, mlua::Function)>;
 
-/// The line of the Lua code calling the current library function.
-// The closure is needed: the method path is not general over the lifetime.
-#[allow(clippy::redundant_closure_for_method_calls)]
-pub(crate) fn caller_line(lua: &Lua) -> Option<u32> {
-    lua.inspect_stack(1, |d| d.current_line())
-        .flatten()
-        .and_then(|l| u32::try_from(l).ok())
-}
-
 /// An error raised by a library function, located at the calling line.
 pub(crate) fn api_error(lua: &Lua, msg: impl Into<String>) -> mlua::Error {
     error_at(lua, 1, msg)
