@@ -16,6 +16,7 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
+use crate::game::Team;
 use crate::matchplay::{Match, MatchConfig, MatchSummary, PerTeam, TeamError, TeamScripts};
 use crate::runner::RunError;
 
@@ -75,6 +76,12 @@ pub struct MatchResult {
     /// Penalties called per side.
     #[serde(default)]
     pub penalties: PerTeam<u64>,
+    /// Role changes per side, and the share of playing time a side had
+    /// zero or two or more attackers (absent from older results: 0).
+    #[serde(default)]
+    pub role_switches: PerTeam<u64>,
+    #[serde(default)]
+    pub attacker_conflicts: PerTeam<f64>,
 }
 
 impl From<&MatchSummary> for MatchResult {
@@ -89,6 +96,8 @@ impl From<&MatchSummary> for MatchResult {
             shots: s.shots,
             on_target: s.on_target,
             penalties: s.penalties,
+            role_switches: s.role_switches,
+            attacker_conflicts: s.attacker_conflicts,
         }
     }
 }
@@ -119,6 +128,13 @@ pub struct TournamentSummary {
     /// far the record of these seeds says about the teams in general.
     pub home_win_share_ci95: [f64; 2],
     pub away_win_share_ci95: [f64; 2],
+    /// How calm each side's roles were: role switches a match (median
+    /// and most) and the share of playing time with zero or two or more
+    /// attackers (median and most), over the matches.
+    pub role_switches_median: PerTeam<f64>,
+    pub role_switches_max: PerTeam<u64>,
+    pub attacker_conflicts_median: PerTeam<f64>,
+    pub attacker_conflicts_max: PerTeam<f64>,
     /// Every match, by seed.
     pub results: Vec<MatchResult>,
 }
@@ -380,8 +396,47 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
         goal_difference_ci95: ci,
         home_win_share_ci95: wilson_ci95(home_wins, results.len() as u64),
         away_win_share_ci95: wilson_ci95(away_wins, results.len() as u64),
+        role_switches_median: per_team(|t| {
+            median(results.iter().map(|r| *r.role_switches.get(t) as f64))
+        }),
+        role_switches_max: per_team(|t| {
+            results
+                .iter()
+                .map(|r| *r.role_switches.get(t))
+                .max()
+                .unwrap_or(0)
+        }),
+        attacker_conflicts_median: per_team(|t| {
+            median(results.iter().map(|r| *r.attacker_conflicts.get(t)))
+        }),
+        attacker_conflicts_max: per_team(|t| {
+            results
+                .iter()
+                .map(|r| *r.attacker_conflicts.get(t))
+                .fold(0.0, f64::max)
+        }),
         results,
     })
+}
+
+/// A figure for each side.
+fn per_team<T>(f: impl Fn(Team) -> T) -> PerTeam<T> {
+    PerTeam {
+        home: f(Team::Home),
+        away: f(Team::Away),
+    }
+}
+
+/// The median of `x` (the mean of the middle two for an even count; 0
+/// for none).
+fn median(x: impl Iterator<Item = f64>) -> f64 {
+    let mut v: Vec<f64> = x.collect();
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => 0.0,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
 }
 
 fn score(r: &MatchResult) -> String {
@@ -560,11 +615,30 @@ pub fn report(s: &TournamentSummary) -> String {
         "shots {}:{}, on target {}:{}",
         s.shots.home, s.shots.away, s.on_target.home, s.on_target.away
     );
-    let _ = writeln!(out, "seed  score  shots  on target  penalties");
+    let _ = writeln!(
+        out,
+        "role switches a match: home median {:.1} (most {}), away median {:.1} (most {})",
+        s.role_switches_median.home,
+        s.role_switches_max.home,
+        s.role_switches_median.away,
+        s.role_switches_max.away
+    );
+    let _ = writeln!(
+        out,
+        "attacker conflicts (share of playing time): home median {:.2} % (most {:.2} %), away median {:.2} % (most {:.2} %)",
+        100.0 * s.attacker_conflicts_median.home,
+        100.0 * s.attacker_conflicts_max.home,
+        100.0 * s.attacker_conflicts_median.away,
+        100.0 * s.attacker_conflicts_max.away
+    );
+    let _ = writeln!(
+        out,
+        "seed  score  shots  on target  penalties  role switches  conflicts %"
+    );
     for r in &s.results {
         let _ = writeln!(
             out,
-            "{:<5} {:>2}:{:<2}  {:>2}:{:<2}  {:>2}:{:<2}      {}:{}",
+            "{:<5} {:>2}:{:<2}  {:>2}:{:<2}  {:>2}:{:<2}      {:>2}:{:<2}      {:>3}:{:<3}      {:.2}:{:.2}",
             r.seed,
             r.score.home,
             r.score.away,
@@ -573,7 +647,11 @@ pub fn report(s: &TournamentSummary) -> String {
             r.on_target.home,
             r.on_target.away,
             r.penalties.home,
-            r.penalties.away
+            r.penalties.away,
+            r.role_switches.home,
+            r.role_switches.away,
+            100.0 * r.attacker_conflicts.home,
+            100.0 * r.attacker_conflicts.away
         );
     }
     out
@@ -598,7 +676,50 @@ mod tests {
             shots: PerTeam { home: 5, away: 3 },
             on_target: PerTeam { home: 2, away: 1 },
             penalties: PerTeam { home: 1, away: 0 },
+            role_switches: PerTeam {
+                home: seed * 10,
+                away: 7,
+            },
+            attacker_conflicts: PerTeam {
+                home: 0.001 * seed as f64,
+                away: 0.0,
+            },
         }
+    }
+
+    #[test]
+    fn the_summary_reports_how_calm_each_side_s_roles_were() {
+        let s = summarize(vec![
+            result(3, 0, 1),
+            result(1, 2, 0),
+            result(2, 1, 1),
+            result(4, 0, 0),
+        ])
+        .unwrap();
+        // Home switches 10, 20, 30, 40; conflicts 0.1 … 0.4 %.
+        assert_eq!(s.role_switches_median.home, 25.0);
+        assert_eq!(s.role_switches_max.home, 40);
+        assert_eq!(
+            (s.role_switches_median.away, s.role_switches_max.away),
+            (7.0, 7)
+        );
+        assert!((s.attacker_conflicts_median.home - 0.0025).abs() < 1e-12);
+        assert!((s.attacker_conflicts_max.home - 0.004).abs() < 1e-12);
+        let text = report(&s);
+        assert!(
+            text.contains(
+                "role switches a match: home median 25.0 (most 40), away median 7.0 (most 7)"
+            ),
+            "{text}"
+        );
+        assert!(text.contains("home median 0.25 % (most 0.40 %)"), "{text}");
+        // A result line of an older robot has no role figures: 0.
+        let old = parse_results(
+            r#"{"seed":1,"teams":{"home":"a","away":"b"},"minutes":10.0,"players":4,"score":{"home":1,"away":0},"shots":{"home":1,"away":0}}"#,
+            "old.jsonl",
+        )
+        .unwrap();
+        assert_eq!(old[0].role_switches, PerTeam::default());
     }
 
     #[test]

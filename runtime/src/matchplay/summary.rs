@@ -11,6 +11,13 @@ pub struct PerTeam<T> {
 }
 
 impl<T> PerTeam<T> {
+    pub fn get(&self, t: Team) -> &T {
+        match t {
+            Team::Home => &self.home,
+            Team::Away => &self.away,
+        }
+    }
+
     pub fn get_mut(&mut self, t: Team) -> &mut T {
         match t {
             Team::Home => &mut self.home,
