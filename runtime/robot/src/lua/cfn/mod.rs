@@ -4,7 +4,9 @@
 //! times a run: the membership functions and connectives ([`numbers`]),
 //! `fuzzy.rule`, `fuzzy.use`, `fuzzy.need`, `fuzzy.kick` ([`rules`]) and
 //! the raw readers behind `chaos.lps_getLpo`, `gsGetMyPos`,
-//! `getGlobalBall`, `getBallVel` ([`data`]). Through mlua's callback
+//! `getGlobalBall`, `getBallVel` ([`data`]); and the charging wrappers
+//! of the standard library's costly functions ([`charged`]). Through
+//! mlua's callback
 //! machinery each call cost about 0.4 µs (argument conversion, the
 //! protected call set up around the Rust closure, reference bookkeeping);
 //! as C functions they cost about what `math.abs` costs (the `hbm`
@@ -39,6 +41,7 @@ use mlua::{Lua, ffi};
 
 use crate::lua::chaos::{ChaosState, clamp_truth};
 
+pub mod charged;
 pub mod data;
 pub mod numbers;
 pub mod rules;
@@ -243,12 +246,19 @@ fn push_number(state: State, v: f64) {
 
 /// Run `f` on the library state of the Lua state that calls.
 fn with_chaos<R>(state: State, f: impl FnOnce(&mut ChaosState) -> R) -> Result<R, Fail> {
+    with_data(state, f)
+}
+
+/// Run `f` on the app data `T` of the Lua state that calls.
+fn with_data<T: 'static, R>(state: State, f: impl FnOnce(&mut T) -> R) -> Result<R, Fail> {
     // SAFETY: `state` belongs to a `Lua` made by mlua (the host's), which
     // outlives every call into it; the reference is used only here.
     let lua: &Lua = unsafe { Lua::get_or_init_from_ptr(state) };
-    match lua.try_app_data_mut::<ChaosState>() {
+    match lua.try_app_data_mut::<T>() {
         Ok(Some(mut s)) => Ok(f(&mut s)),
-        _ => Err(Message::of(format_args!("chaos: library state missing"))),
+        _ => Err(Message::of(format_args!(
+            "the robot's library state is missing"
+        ))),
     }
 }
 

@@ -284,3 +284,96 @@ fn costly_c_functions_are_charged_before_they_run() {
         );
     }
 }
+
+/// The charged library functions answer exactly as Lua's own: the same
+/// results (every one of them, in order) and the same error messages.
+#[test]
+fn charged_functions_give_lua_s_own_results_and_errors() {
+    let lua = state();
+    let stock = mlua::Lua::new();
+    let calls = [
+        "string.format('%5.2f|%q|%s', 3.14159, 'a\\n', nil)",
+        "string.rep('ab', 3, ',')",
+        "string.rep('x', 0)",
+        "('hello'):sub(-3)",
+        "string.byte('abc', 1, -1)",
+        "string.upper('MiXed'), string.reverse('abc')",
+        "string.char(72, 105)",
+        "string.unpack('<i4', string.pack('<i4', 7))",
+        "table.concat({1, 2.5, 'x'}, '-')",
+        "table.concat({1, 2, 3}, ', ', 2, 3)",
+        "table.unpack({1, nil, 3}, 1, 3)",
+        "select('#', 1, nil, 3, nil)",
+        "select(-2, 'a', 'b', 'c')",
+        "select(2, 'a', 'b', 'c')",
+        "tostring(nil), tostring(1.5), tostring(10)",
+        "tonumber('0x10'), tonumber('z', 36), tonumber('nope')",
+        "utf8.char(72, 228, 8364), utf8.len('häh'), utf8.codepoint('hä', 1, -1)",
+        "(function() local t = {3, 1, 2} table.sort(t) table.insert(t, 1, 0) table.remove(t) return table.unpack(t) end)()",
+        "table.move({1, 2, 3}, 1, 3, 2)[3]",
+        "table.pack(1, nil, 3).n",
+        "pcall(string.rep)",
+        "pcall(table.concat, {{}})",
+        "pcall(string.format, '%d', 1.5)",
+        "pcall(select, 0, 'a')",
+        "pcall(utf8.char, -1)",
+        "pcall(table.insert, {}, 1, 2, 3)",
+    ];
+    for call in calls {
+        let code = format!(
+            "local r = table.pack({call}) local out = {{}} for i = 1, r.n do out[i] = tostring(r[i]) end return r.n .. ':' .. table.concat(out, '|')"
+        );
+        reset(&lua);
+        let got: String = lua
+            .load(&code)
+            .eval()
+            .unwrap_or_else(|e| panic!("{call}: {e}"));
+        let want: String = stock.load(&code).eval().unwrap();
+        assert_eq!(got, want, "{call}");
+    }
+    // Called from a script, a bad argument is an error at its line that
+    // names the function.
+    reset(&lua);
+    let e = lua
+        .load("local x = 1\nlocal s = string.rep()")
+        .set_name("@b.lua")
+        .exec()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("b.lua:2: bad argument #1 to 'string.rep' (string expected, got no value)"),
+        "{e}"
+    );
+}
+
+/// A table whose `__len` claims a huge length is charged for it before
+/// the C function walks it (its `__index` is a table: no Lua code would
+/// run, so the count hook would not see the walk).
+#[test]
+fn a_proxy_s_length_is_charged_before_the_walk() {
+    let lua = state();
+    for code in [
+        "local p = setmetatable({}, { __len = function() return 1e9 end, __index = { 'x' } }) local s = table.concat(p)",
+        "local p = setmetatable({}, { __len = function() return 1e7 end, __index = { 1 } }) local a = table.unpack(p)",
+    ] {
+        reset(&lua);
+        let started = std::time::Instant::now();
+        let err = lua.load(code).exec().unwrap_err();
+        assert_eq!(
+            tripped_kind(&lua),
+            Some(ScriptErrorKind::Budget),
+            "{code}: {err}"
+        );
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(5),
+            "{code}: it ran"
+        );
+    }
+    // An odd `__len` counts nothing here and fails in the function itself.
+    reset(&lua);
+    let msg: String = eval(
+        &lua,
+        "local p = setmetatable({}, { __len = function() return 'x' end }) local ok, e = pcall(table.concat, p) return e",
+    );
+    assert!(msg.contains("integer"), "{msg}");
+}
