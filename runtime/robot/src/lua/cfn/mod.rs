@@ -277,6 +277,18 @@ fn caller_line(state: State) -> Option<u32> {
     }
 }
 
+/// Put each C function of `functions` into `table` under its name.
+fn install(
+    lua: &Lua,
+    table: &mlua::Table,
+    functions: &[(&str, ffi::lua_CFunction)],
+) -> mlua::Result<()> {
+    for &(name, f) in functions {
+        table.set(name, function(lua, f)?)?;
+    }
+    Ok(())
+}
+
 /// Make a Lua function of the C function `f`.
 fn function(lua: &Lua, f: ffi::lua_CFunction) -> mlua::Result<mlua::Function> {
     // SAFETY: every function of this module keeps the contract of the

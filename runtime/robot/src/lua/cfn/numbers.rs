@@ -8,7 +8,7 @@ use std::ffi::c_int;
 use mlua::{Lua, ffi};
 use tc_fuzzy::membership;
 
-use super::{Fail, Message, State, entry, function, number, push_number, truth, type_name};
+use super::{Fail, Message, State, entry, number, push_number, truth, type_name};
 use crate::lua::chaos::clamp_truth;
 
 /// The `N` number arguments of a membership function, or its error.
@@ -161,10 +161,7 @@ const FUNCTIONS: [(&str, ffi::lua_CFunction); 8] = [
 
 /// Put the functions into `fuzzy`.
 pub fn install(lua: &Lua, fuzzy: &mlua::Table) -> mlua::Result<()> {
-    for (name, f) in FUNCTIONS {
-        fuzzy.set(name, function(lua, f)?)?;
-    }
-    Ok(())
+    super::install(lua, fuzzy, &FUNCTIONS)
 }
 
 #[cfg(test)]

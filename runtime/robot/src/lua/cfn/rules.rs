@@ -7,9 +7,7 @@ use std::fmt::Write;
 
 use mlua::{Lua, ffi};
 
-use super::{
-    Fail, Message, State, caller_line, entry, function, integer, shown, string, truth, with_chaos,
-};
+use super::{Fail, Message, State, caller_line, entry, integer, shown, string, truth, with_chaos};
 use crate::body::Kick;
 use crate::lua::chaos::{ChaosState, RuleFire, UseCall};
 use crate::lua::fuzzy_api::{MAX_RULES, MAX_USES};
@@ -18,6 +16,29 @@ use tc_fuzzy::terms::ControlVar;
 
 /// The longest term or behavior name a rule may give.
 const NAME_BYTES: usize = 64;
+
+/// Argument `i`: a string of at most [`NAME_BYTES`] bytes; else the error
+/// `"{func}: {wanted}, got TYPE"` or `"{func}: {what} is at most … characters"`.
+fn name_arg<'a>(
+    state: State,
+    i: c_int,
+    func: &str,
+    wanted: &str,
+    what: &str,
+) -> Result<&'a [u8], Fail> {
+    let Some(name) = string(state, i) else {
+        return Err(Message::of(format_args!(
+            "{func}: {wanted}, got {}",
+            super::type_name(state, i)
+        )));
+    };
+    if name.len() > NAME_BYTES {
+        return Err(Message::of(format_args!(
+            "{func}: {what} is at most {NAME_BYTES} characters"
+        )));
+    }
+    Ok(name)
+}
 
 /// `fuzzy.rule(truth, VAR, "term")`.
 fn rule(state: State) -> Result<c_int, Fail> {
@@ -28,17 +49,13 @@ fn rule(state: State) -> Result<c_int, Fail> {
         let _ = write!(m, " (use GO, STRAFE or TURN)");
         return Err(m);
     };
-    let Some(term) = string(state, 3) else {
-        return Err(Message::of(format_args!(
-            "fuzzy.rule: the term must be a name, got {}",
-            super::type_name(state, 3)
-        )));
-    };
-    if term.len() > NAME_BYTES {
-        return Err(Message::of(format_args!(
-            "fuzzy.rule: a term name is at most {NAME_BYTES} characters"
-        )));
-    }
+    let term = name_arg(
+        state,
+        3,
+        "fuzzy.rule",
+        "the term must be a name",
+        "a term name",
+    )?;
     // Looked up by its bytes and recorded in one visit of the state: a
     // rule allocates nothing (but for the frame's list, now and then).
     with_chaos(state, |s: &mut ChaosState| {
@@ -76,17 +93,13 @@ fn rule(state: State) -> Result<c_int, Fail> {
 /// `fuzzy.use(truth, "behavior")`.
 fn use_behavior(state: State) -> Result<c_int, Fail> {
     let truth = truth(state, "fuzzy.use", 1)?;
-    let Some(name) = string(state, 2) else {
-        return Err(Message::of(format_args!(
-            "fuzzy.use: expected a behavior name, got {}",
-            super::type_name(state, 2)
-        )));
-    };
-    if name.len() > NAME_BYTES {
-        return Err(Message::of(format_args!(
-            "fuzzy.use: a behavior name is at most {NAME_BYTES} characters"
-        )));
-    }
+    let name = name_arg(
+        state,
+        2,
+        "fuzzy.use",
+        "expected a behavior name",
+        "a behavior name",
+    )?;
     let name = String::from_utf8_lossy(name);
     if !crate::lua::scripts::valid_name(&name) {
         return Err(Message::of(format_args!(
@@ -157,8 +170,5 @@ const FUNCTIONS: [(&str, ffi::lua_CFunction); 4] = [
 
 /// Put the functions into `fuzzy`.
 pub fn install(lua: &Lua, fuzzy: &mlua::Table) -> mlua::Result<()> {
-    for (name, f) in FUNCTIONS {
-        fuzzy.set(name, function(lua, f)?)?;
-    }
-    Ok(())
+    super::install(lua, fuzzy, &FUNCTIONS)
 }
