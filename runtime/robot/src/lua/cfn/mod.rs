@@ -6,11 +6,10 @@
 //! the raw readers behind `chaos.lps_getLpo`, `gsGetMyPos`,
 //! `getGlobalBall`, `getBallVel` ([`data`]); and the charging wrappers
 //! of the standard library's costly functions ([`charged`]). Through
-//! mlua's callback
-//! machinery each call cost about 0.4 µs (argument conversion, the
-//! protected call set up around the Rust closure, reference bookkeeping);
-//! as C functions they cost about what `math.abs` costs (the `hbm`
-//! bench has the figures).
+//! mlua's callback machinery each call cost about 0.4 µs (argument
+//! conversion, the protected call set up around the Rust closure,
+//! reference bookkeeping); as C functions they cost about what
+//! `math.abs` costs (the `hbm` bench has the figures).
 //!
 //! Written in Lua instead, they would be slower than mlua's callbacks: the
 //! count hook makes every Lua instruction stop in `luaG_traceexec`, and
@@ -31,6 +30,10 @@
 //! dropping everything it owned — before [`entry`] raises; the message is
 //! carried in a fixed buffer ([`Message`]) that needs no drop, and a
 //! panic is caught inside [`entry`], never unwound into Lua's C code.
+//! The charged closures also call Lua functions (the wrapped original, a
+//! table's `__len`), always in protected mode; the original's error is
+//! raised again from the closure's own frame once its charge is done,
+//! when that frame owns nothing.
 #![allow(unsafe_code)]
 
 use std::ffi::{CStr, c_int};
