@@ -195,6 +195,10 @@ struct MatchArgs {
     /// tapes, the simulator's truth, the Foxglove scene, the scripts).
     #[arg(long, value_name = "FILE.mcap")]
     record: Option<PathBuf>,
+    /// Write every robot's role changes to this file, one JSON line each
+    /// (time, team, player, from, to, game state, the ball and its speed).
+    #[arg(long, value_name = "FILE.jsonl")]
+    roles_log: Option<PathBuf>,
 }
 
 /// Whether the built-in referee calls penalties; the last flag given wins.
@@ -577,6 +581,7 @@ fn match_cmd(args: MatchArgs) -> anyhow::Result<ExitCode> {
         loss,
         penalties,
         record,
+        roles_log,
     } = args;
     anyhow::ensure!(
         minutes > 0.0 && minutes.is_finite(),
@@ -612,6 +617,16 @@ fn match_cmd(args: MatchArgs) -> anyhow::Result<ExitCode> {
     config.listen_base = listen_base;
     config.loss = loss;
     config.penalties = penalties.called();
+    // The log's file is made before the match, so that a bad path costs
+    // no match.
+    let mut log = roles_log
+        .as_ref()
+        .map(|f| {
+            std::fs::File::create(f)
+                .map(std::io::BufWriter::new)
+                .with_context(|| format!("cannot write the roles log {}", f.display()))
+        })
+        .transpose()?;
     let mut m = runtime::matchplay::Match::new(config).context("cannot start the match")?;
     if let Some(r) = &record {
         m.record_to(r)?;
@@ -621,6 +636,16 @@ fn match_cmd(args: MatchArgs) -> anyhow::Result<ExitCode> {
     }
     let summary = m.run();
     m.finish_recording()?;
+    if let (Some(out), Some(file)) = (&mut log, &roles_log) {
+        let mut write = || -> std::io::Result<()> {
+            for change in m.role_changes() {
+                serde_json::to_writer(&mut *out, change)?;
+                std::io::Write::write_all(out, b"\n")?;
+            }
+            std::io::Write::flush(out)
+        };
+        write().with_context(|| format!("cannot write the roles log {}", file.display()))?;
+    }
     println!("{}", serde_json::to_string(&summary)?);
     Ok(exit_code())
 }

@@ -88,7 +88,40 @@ fn a_short_match_plays_within_the_rules_and_reports_its_summary() {
 /// used when a robot does not see the ball itself).
 #[test]
 fn a_4v4_match_keeps_one_attacker_localises_and_shares_the_ball() {
-    let s = play(&["--players", "4", "--minutes", "3", "--seed", "2"]);
+    let log = std::env::temp_dir().join(format!("tcs-roles-{}.jsonl", std::process::id()));
+    let s = play(&[
+        "--players",
+        "4",
+        "--minutes",
+        "3",
+        "--seed",
+        "2",
+        "--roles-log",
+        log.to_str().unwrap(),
+    ]);
+    // The roles log has every change the summary counts, in time order,
+    // each a real change of a field player.
+    let text = std::fs::read_to_string(&log).unwrap();
+    let _ = std::fs::remove_file(&log);
+    let changes: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    for side in ["home", "away"] {
+        let logged = changes.iter().filter(|c| c["team"] == side).count() as u64;
+        assert_eq!(Some(logged), s["role_switches"][side].as_u64(), "{side}");
+    }
+    assert!(!changes.is_empty(), "no role changed in three minutes");
+    assert!(
+        changes
+            .windows(2)
+            .all(|w| w[0]["time_ms"].as_u64() <= w[1]["time_ms"].as_u64())
+    );
+    for c in &changes {
+        assert_ne!(c["from"], c["to"], "{c}");
+        assert_ne!(c["player"], 1, "the keeper keeps its role: {c}");
+        assert!(c["ball_speed"].as_f64().unwrap() >= 0.0, "{c}");
+    }
     for side in ["home", "away"] {
         let conflicts = s["attacker_conflicts"][side].as_f64().unwrap();
         assert!(

@@ -351,7 +351,35 @@ pub struct Match {
     /// write error ends it.
     recorder: Option<crate::recording::harness::HarnessRecorder>,
     record_error: Option<crate::recording::harness::HarnessRecordError>,
+    /// Each robot's TCM role in the last cycle, and every change seen.
+    roles: Vec<Option<Role>>,
+    role_changes: Vec<RoleChange>,
 }
+
+/// One robot's change of role, as the match saw it at the end of a
+/// cycle: when, who, from what to what, and where the ball was.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RoleChange {
+    /// Match time (simulated), ms from the start.
+    pub time_ms: u64,
+    pub team: Team,
+    pub player: u8,
+    pub from: Role,
+    pub to: Role,
+    /// The game state then (`PLAYING`, `READY` …), and whether the robot
+    /// was out serving a penalty.
+    pub state: &'static str,
+    pub penalized: bool,
+    /// The ball on the field (mm, the home team attacks +x) and its
+    /// speed (mm/s).
+    pub ball_x: f64,
+    pub ball_y: f64,
+    pub ball_speed: f64,
+}
+
+/// Role changes kept a match (a bound for a team that changes roles every
+/// cycle: eight robots for an hour at 10 Hz would be 288 000).
+pub const MAX_ROLE_CHANGES: usize = 100_000;
 
 const PERIOD_MS: u64 = 100;
 /// The `GameController` sends twice a second.
@@ -449,6 +477,12 @@ impl Match {
             .collect::<std::io::Result<Vec<_>>>()
             .map_err(RunError::Thread)?;
         let players_count = players.len();
+        // The roles the robots start with: a change in the first cycle is
+        // a change too.
+        let roles = players
+            .iter()
+            .map(|p| p.controller().team().map(crate::tcm::TeamState::role))
+            .collect();
         Ok(Match {
             config,
             world,
@@ -471,7 +505,46 @@ impl Match {
             started: Instant::now(),
             recorder: None,
             record_error: None,
+            roles,
+            role_changes: Vec::new(),
         })
+    }
+
+    /// Every robot's change of role so far, in time order (at most
+    /// [`MAX_ROLE_CHANGES`]).
+    pub fn role_changes(&self) -> &[RoleChange] {
+        &self.role_changes
+    }
+
+    /// Note the robots whose TCM role changed this cycle.
+    fn note_role_changes(&mut self) {
+        let time_ms = self.cycles * PERIOD_MS;
+        let ball = self.world.ball;
+        let state = self.world.referee.state.name();
+        for (k, p) in self.players.iter().enumerate() {
+            let now = p.controller().team().map(crate::tcm::TeamState::role);
+            let Some(slot) = self.roles.get_mut(k) else {
+                continue;
+            };
+            let before = std::mem::replace(slot, now);
+            if let (Some(from), Some(to)) = (before, now)
+                && from != to
+                && self.role_changes.len() < MAX_ROLE_CHANGES
+            {
+                self.role_changes.push(RoleChange {
+                    time_ms,
+                    team: p.team,
+                    player: p.controller().config.player,
+                    from,
+                    to,
+                    state,
+                    penalized: self.penalties.is_out(k),
+                    ball_x: ball.position.x,
+                    ball_y: ball.position.y,
+                    ball_speed: ball.velocity.x.hypot(ball.velocity.y),
+                });
+            }
+        }
     }
 
     /// Record every robot's cycles (telemetry, tapes, log lines) and the
@@ -802,6 +875,7 @@ impl Match {
 
     /// Possession, attackers and booking holders of this cycle.
     fn account(&mut self) {
+        self.note_role_changes();
         let ball = self.world.ball.position;
         let nearest = self
             .world
