@@ -28,6 +28,13 @@ fn play(args: &[&str]) -> serde_json::Value {
     serde_json::from_str(String::from_utf8_lossy(&out.stdout).trim()).unwrap()
 }
 
+/// A 4 v 4 match of `minutes` on `seed`, with `extra` options.
+fn four_a_side(minutes: &str, seed: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["--players", "4", "--minutes", minutes, "--seed", seed];
+    args.extend_from_slice(extra);
+    play(&args)
+}
+
 #[test]
 fn a_short_match_plays_within_the_rules_and_reports_its_summary() {
     let s = play(&["--players", "3", "--minutes", "1", "--seed", "4"]);
@@ -89,16 +96,7 @@ fn a_short_match_plays_within_the_rules_and_reports_its_summary() {
 #[test]
 fn a_4v4_match_keeps_one_attacker_localises_and_shares_the_ball() {
     let log = std::env::temp_dir().join(format!("tcs-roles-{}.jsonl", std::process::id()));
-    let s = play(&[
-        "--players",
-        "4",
-        "--minutes",
-        "3",
-        "--seed",
-        "2",
-        "--roles-log",
-        log.to_str().unwrap(),
-    ]);
+    let s = four_a_side("3", "2", &["--roles-log", log.to_str().unwrap()]);
     // The roles log has every change the summary counts, in time order,
     // each a real change of a field player.
     let text = std::fs::read_to_string(&log).unwrap();
@@ -157,16 +155,7 @@ fn a_4v4_match_keeps_one_attacker_localises_and_shares_the_ball() {
 /// message period (500 ms: a 3-minute match leaves the budget unstretched).
 #[test]
 fn with_a_fifth_of_the_messages_lost_the_ball_is_never_held_twice_for_long() {
-    let s = play(&[
-        "--players",
-        "4",
-        "--minutes",
-        "3",
-        "--seed",
-        "5",
-        "--loss",
-        "0.2",
-    ]);
+    let s = four_a_side("3", "5", &["--loss", "0.2"]);
     for side in ["home", "away"] {
         let booked = s["booked_cycles"][side].as_u64().unwrap();
         assert!(
@@ -192,7 +181,7 @@ fn with_a_fifth_of_the_messages_lost_the_ball_is_never_held_twice_for_long() {
 /// is tested in `matchplay::tests`, with a robot held in its goal area).
 #[test]
 fn the_referee_s_penalties_are_counted_per_side_rule_and_robot() {
-    let s = play(&["--players", "4", "--minutes", "2", "--seed", "1"]);
+    let s = four_a_side("2", "1", &[]);
     assert_eq!(s["referee_penalties"], true);
     for side in ["home", "away"] {
         let n = s["penalties"][side].as_u64().unwrap();
@@ -210,15 +199,7 @@ fn the_referee_s_penalties_are_counted_per_side_rule_and_robot() {
     }
     // With --no-penalties nobody is called (and --penalties, kept for old
     // command lines, changes nothing).
-    let quiet = play(&[
-        "--players",
-        "4",
-        "--minutes",
-        "2",
-        "--seed",
-        "1",
-        "--no-penalties",
-    ]);
+    let quiet = four_a_side("2", "1", &["--no-penalties"]);
     assert_eq!(quiet["referee_penalties"], false);
     assert_eq!(quiet["penalties"]["home"].as_u64(), Some(0));
     assert_eq!(quiet["penalties"]["away"].as_u64(), Some(0));

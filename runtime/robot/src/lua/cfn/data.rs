@@ -5,11 +5,10 @@
 //! outside). Their errors are located two frames up, past the wrapper.
 
 use std::ffi::c_int;
-use std::fmt::Write;
 
 use mlua::{Lua, ffi};
 
-use super::{Fail, Message, State, entry, function, integer, push_number, shown, with_chaos};
+use super::{Fail, State, entry, function, integer, push_number, with_chaos};
 use crate::objects::ObjectId;
 
 fn push_bool(state: State, b: bool) {
@@ -28,11 +27,14 @@ fn push_count(state: State, n: u64) {
 /// `rho, theta, anchoring, seen, age, x, y` of LPS object `i`.
 fn lpo(state: State) -> Result<c_int, Fail> {
     let Some(object) = integer(state, 1).and_then(ObjectId::from_lua_index) else {
-        let mut m = Message::at(2);
-        let _ = write!(m, "lps_getLpo: unknown object ");
-        shown(state, 1, &mut m);
-        let _ = write!(m, " (use BALL, NET1, NET2, LM1, LM2, LM3 or LM4)");
-        return Err(m);
+        // Two frames up: past the Lua wrapper that builds the table.
+        return Err(super::unknown(
+            state,
+            1,
+            "lps_getLpo: unknown object",
+            super::rules::OBJECTS,
+            2,
+        ));
     };
     let v = with_chaos(state, |s| s.inputs.lps[object.index()])?;
     for n in [v.rho, v.theta, v.anchoring] {

@@ -216,6 +216,16 @@ fn shown(state: State, i: c_int, out: &mut Message) {
     }
 }
 
+/// `"{head} ARG {tail}"`, ARG being argument `i` as [`shown`]: the
+/// error for a value that names nothing the function knows.
+fn unknown(state: State, i: c_int, head: &str, tail: &str, level: c_int) -> Fail {
+    let mut m = Message::at(level);
+    let _ = write!(m, "{head} ");
+    shown(state, i, &mut m);
+    let _ = write!(m, " {tail}");
+    m
+}
+
 /// Argument `i` as a truth: a boolean is 1 or 0, a number is clamped to
 /// [0, 1] (NaN is 0).
 fn truth(state: State, func: &str, i: c_int) -> Result<f64, Fail> {

@@ -7,12 +7,15 @@ use std::fmt::Write;
 
 use mlua::{Lua, ffi};
 
-use super::{Fail, Message, State, caller_line, entry, integer, shown, string, truth, with_chaos};
+use super::{Fail, Message, State, caller_line, entry, integer, string, truth, with_chaos};
 use crate::body::Kick;
 use crate::lua::chaos::{ChaosState, RuleFire, UseCall};
 use crate::lua::fuzzy_api::{MAX_RULES, MAX_USES};
 use crate::objects::ObjectId;
 use tc_fuzzy::terms::ControlVar;
+
+/// What an unknown object's error offers instead.
+pub(super) const OBJECTS: &str = "(use BALL, NET1, NET2, LM1, LM2, LM3 or LM4)";
 
 /// The longest term or behavior name a rule may give.
 const NAME_BYTES: usize = 64;
@@ -44,10 +47,13 @@ fn name_arg<'a>(
 fn rule(state: State) -> Result<c_int, Fail> {
     let truth = truth(state, "fuzzy.rule", 1)?;
     let Some(var) = integer(state, 2).and_then(ControlVar::from_lua) else {
-        let mut m = Message::of(format_args!("fuzzy.rule: unknown control variable "));
-        shown(state, 2, &mut m);
-        let _ = write!(m, " (use GO, STRAFE or TURN)");
-        return Err(m);
+        return Err(super::unknown(
+            state,
+            2,
+            "fuzzy.rule: unknown control variable",
+            "(use GO, STRAFE or TURN)",
+            1,
+        ));
     };
     let term = name_arg(
         state,
@@ -126,10 +132,13 @@ fn use_behavior(state: State) -> Result<c_int, Fail> {
 fn need(state: State) -> Result<c_int, Fail> {
     let truth = truth(state, "fuzzy.need", 1)?;
     let Some(object) = integer(state, 2).and_then(ObjectId::from_lua_index) else {
-        let mut m = Message::of(format_args!("fuzzy.need: unknown object "));
-        shown(state, 2, &mut m);
-        let _ = write!(m, " (use BALL, NET1, NET2, LM1, LM2, LM3 or LM4)");
-        return Err(m);
+        return Err(super::unknown(
+            state,
+            2,
+            "fuzzy.need: unknown object",
+            OBJECTS,
+            1,
+        ));
     };
     with_chaos(state, |s| s.need(object, truth, true))?;
     Ok(0)
