@@ -6,9 +6,13 @@ local ball = chaos.lps_getLpo(BALL)
 local net = chaos.lps_getLpo(NET1)
 local gb = chaos.getGlobalBall()
 
--- Own penalty area (x from -2700 to -2050, |y| < 650) with a margin.
-local inArea = fuzzy.AND(fuzzy.down(gb.x, -2100, -1700), fuzzy.down(math.abs(gb.y), 650, 1000))
-local near = fuzzy.down(ball.rho, 500, 900)
+-- The keeper's zone: its penalty area (x from -2700 to -2050, |y| < 650)
+-- and the strip in front of it, where the keeper stands (gkkeepbarea), so
+-- a ball that reaches it there is cleared rather than cut off until it
+-- slips past. Near: within about half a metre (a still ball further out
+-- is left alone, so a shot from it finds the keeper in place).
+local inArea = fuzzy.AND(fuzzy.down(gb.x, -1800, -1500), fuzzy.down(math.abs(gb.y), 650, 1000))
+local near = fuzzy.down(ball.rho, 400, 700)
 -- Not when the ball sits on the goal line: the keeper cannot get behind it.
 local offLine = fuzzy.up(gb.x, -2600, -2450)
 -- Nor while it rolls towards the own net: cut it off first.

@@ -1,9 +1,15 @@
--- gkkeepbarea: keep to the goal area's depth while cutting the ball: come
--- back when too far out, step forward when too deep. Its GO rules cover
--- every position (stop inside the band), so its output changes smoothly.
+-- gkkeepbarea: keep to the keeper's depth (the front line of the own
+-- penalty area) while cutting the ball: come back when too far out, step
+-- forward when too deep. Its GO rules cover every position (stop inside
+-- the band), so its output changes smoothly.
 
 local pos = chaos.gsGetMyPos()
-local DEPTH = -2450                  -- band centre (x), mm
+-- Band centre (x), mm: the front line of the own penalty area, 650 mm
+-- out. Standing on the line from the ball to the net, a keeper further out
+-- narrows the angle: a shot at a corner passes closer to it, so it needs a
+-- shorter step sideways, and that outweighs the shorter time it has.
+-- `robot scenario shots`, seeds 6-105: 86 % saved 250 mm out, 90 % here.
+local DEPTH = -2050
 
 -- Correction in the field frame, then along the robot's heading.
 local cx = DEPTH - pos.x

@@ -1,6 +1,7 @@
 //! `cdb`: smooth switching. The keeper runs `gkclearb` while a scripted
-//! ball creeps (100 mm/s) from outside the penalty area to near the
-//! keeper, so the meta-rules hand over from cutting the ball off
+//! ball creeps (100 mm/s) from about a metre in front of the keeper,
+//! standing at its depth, to a quarter of a metre in front, so the
+//! meta-rules hand over from cutting the ball off
 //! (`gkcutb`, `gkkeepbarea`) to attacking it (`go2ball`, `alignbnet1`,
 //! `dokick`). During the hand-over the largest change of the requested
 //! set-points between consecutive cycles is measured, once with
@@ -12,7 +13,7 @@ use std::path::Path;
 
 use crate::body::WalkLimits;
 use crate::cycle::{ControllerConfig, CycleRecord};
-use crate::geometry::{Field, Point, Pose};
+use crate::geometry::{Point, Pose};
 use crate::hbm::{BlendMode, HbmConfig};
 use crate::lua::LoadStrategy;
 use crate::rng::Rng;
@@ -30,12 +31,10 @@ pub struct Jumps {
     pub cycles: usize,
 }
 
-fn run_mode(
-    seed: u64,
-    rng_start: (Point<Field>, Point<Field>),
-    dir: &Path,
-    blend: BlendMode,
-) -> Result<Jumps, ScenarioError> {
+/// Where the ball creeps from and to: (mm ahead of the keeper, y), each.
+type Creep = ((f64, f64), (f64, f64));
+
+fn run_mode(seed: u64, creep: Creep, dir: &Path, blend: BlendMode) -> Result<Jumps, ScenarioError> {
     let mut sim = SimConfig::default();
     sim.camera.rho_sd_base = 0.0;
     sim.camera.rho_sd_rel = 0.0;
@@ -48,7 +47,7 @@ fn run_mode(
     sim.odometry.rotation_sd = 0.0;
     sim.odometry.drift_deg_per_m = 0.0;
     sim.odometry.max_bias = 0.0;
-    let (from, to) = rng_start;
+    let ((from_ahead, from_y), (to_ahead, to_y)) = creep;
     let mut runner = SimRunner::new(SimRunConfig {
         seconds: 0.0,
         seed,
@@ -63,7 +62,7 @@ fn run_mode(
         },
         sim,
         robot_start: Pose::new(-2450.0, 0.0, 0.0),
-        ball_start: from,
+        ball_start: Point::new(-2050.0 + from_ahead, from_y),
         ..SimRunConfig::default()
     })?;
     // Settle: localise first, then take position against the still ball.
@@ -72,6 +71,15 @@ fn run_mode(
         runner.step()?;
     }
     runner.controller_mut().set_behavior("gkclearb");
+    for _ in 0..60 {
+        runner.step()?;
+    }
+    // The creep starts from where the keeper stands now, after it has cut
+    // the ball off there for a while.
+    let keeper_x = runner.world().robots[runner.robot_index()].pose.x;
+    let from = Point::new(keeper_x + from_ahead, from_y);
+    let to = Point::new(keeper_x + to_ahead, to_y);
+    runner.place_ball(from);
     for _ in 0..30 {
         runner.step()?;
     }
@@ -108,8 +116,8 @@ fn run_mode(
 }
 
 pub fn cdb(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
-    let from = Point::new(rng.uniform(-1500.0, -1300.0), rng.uniform(-400.0, 400.0));
-    let to = Point::new(rng.uniform(-2250.0, -2150.0), rng.uniform(-150.0, 150.0));
+    let from = (rng.uniform(950.0, 1150.0), rng.uniform(-400.0, 400.0));
+    let to = (rng.uniform(200.0, 300.0), rng.uniform(-150.0, 150.0));
     let smooth = run_mode(seed, (from, to), dir, BlendMode::Cdb)?;
     let crisp = run_mode(seed, (from, to), dir, BlendMode::Crisp)?;
     // What the walking engine can follow in one 100 ms cycle.

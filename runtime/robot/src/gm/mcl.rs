@@ -177,6 +177,10 @@ impl Mcl {
                 )
             })
             .collect();
+        // The likelihood averages belong to the belief just replaced: kept,
+        // a drop against them would scatter the new cloud at once.
+        self.w_slow = 0.0;
+        self.w_fast = 0.0;
         self.refresh_estimate();
     }
 
@@ -602,6 +606,58 @@ mod tests {
         }
         mcl.seed_among(&[pose, Pose::new(0.0, 0.0, -1.0)], 100.0, 100.0, 0.2);
         check(&mcl, "re-seeded");
+    }
+
+    /// A robot put back by hand (`seed_among`) starts a new belief: the
+    /// likelihoods its old belief earned (falling, while it was carried
+    /// off) must not make the first sightings look like a kidnap and
+    /// scatter the new cloud on the landmarks' rings.
+    #[test]
+    fn a_re_seeded_cloud_is_not_scattered_by_the_old_belief() {
+        for seed in 1..=10 {
+            let (field, cam, mut rng, mut mcl) = rig(seed);
+            let objects = landmarks(&field);
+            let turn = Motion::new(0.0, 0.0, 12f64.to_radians());
+            let mut pose = Pose::new(1000.0, -500.0, 0.0);
+            for _ in 0..100 {
+                pose = pose.compose(turn);
+                mcl.predict(turn);
+                mcl.observe(&cam.detect(&mut rng, pose, 0.0, &objects));
+            }
+            // Carried off the field: what it sees there fits its belief
+            // badly, so the recent likelihood falls well below the long one.
+            let off = Pose::new(-150.0, -2300.0, std::f64::consts::FRAC_PI_2);
+            for _ in 0..10 {
+                mcl.predict(Motion::ZERO);
+                mcl.observe(&cam.detect(&mut rng, off, 0.0, &objects));
+            }
+            let half_pi = std::f64::consts::FRAC_PI_2;
+            let spots = [
+                Pose::new(-150.0, -1750.0, half_pi),
+                Pose::new(-150.0, 1750.0, -half_pi),
+            ];
+            mcl.seed_among(&spots, 150.0, 150.0, 0.25);
+            for _ in 0..3 {
+                mcl.predict(Motion::ZERO);
+                mcl.observe(&cam.detect(&mut rng, spots[0], 0.0, &objects));
+            }
+            let far = mcl
+                .particles
+                .iter()
+                .filter(|p| {
+                    spots
+                        .iter()
+                        .all(|s| p.pose.position().distance(s.position()) > 1000.0)
+                })
+                .count();
+            // Local resets on a far landmark's wide ring leave a few; a
+            // reset against the old likelihoods moves up to half the cloud.
+            let n = mcl.particles.len();
+            assert!(
+                far * 100 <= 3 * n,
+                "seed {seed}: {far} of {n} particles scattered"
+            );
+        }
     }
 
     #[test]
