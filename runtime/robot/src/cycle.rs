@@ -487,6 +487,10 @@ impl Controller {
                 None
             },
             penalized: self.referee.penalized,
+            stopped: matches!(
+                self.referee.state,
+                crate::game::GameState::Ready | crate::game::GameState::Set
+            ),
         }
     }
 

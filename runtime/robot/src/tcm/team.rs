@@ -12,10 +12,16 @@
 //!
 //! **Roles**: player 1 keeps goal. Of the other players that are alive and
 //! not penalised, the attacker is the one nearest the ball, except that
-//! the robot that already claims the attacker keeps it unless another is
-//! nearer by the hysteresis margin; the one furthest back defends, except
-//! that the robot that already defends keeps it unless another is further
-//! back by the (wider) defender margin; the rest support. Every robot computes this from the same shared data.
+//! the robot that already claims the attacker keeps it unless another has
+//! been nearer by the hysteresis margin for the takeover time; the one
+//! furthest back defends, except that the robot that already defends keeps
+//! it unless another is further back by the (wider) defender margin; the
+//! rest support. Every robot computes this from the same shared data, and
+//! on what it told the team of itself: when its own figures have moved by
+//! more than the margin since, it tells the team before it changes role
+//! (a robot that decided on stale figures took a role and handed it back
+//! a cycle later). The roles hold while the game stands for a kick-off
+//! (READY, SET): the robots walk to their spots by role.
 //! Until it has heard a teammate, a robot keeps the role its number gives
 //! (2 defends, 3 supports, the others attack), for at most the mate
 //! timeout: a team that starts together starts with one attacker.
@@ -43,6 +49,9 @@ pub struct TcmConfig {
     pub defender_hysteresis_mm: f64,
     /// Two requests within this are a tie (broken by player number).
     pub tie_ms: u64,
+    /// How long another robot must stay nearer by the margin before it
+    /// takes the attacker over (ms).
+    pub takeover_ms: u64,
 }
 
 impl TcmConfig {
@@ -56,6 +65,7 @@ impl TcmConfig {
             role_hysteresis_mm: 800.0,
             defender_hysteresis_mm: 1200.0,
             tie_ms: 50,
+            takeover_ms: 1000,
         }
     }
 }
@@ -74,6 +84,9 @@ pub struct OwnState {
     /// Distance to the ball, mm (None: unknown).
     pub ball_distance: Option<f64>,
     pub penalized: bool,
+    /// The game stands for a kick-off (READY, SET): the robots walk to
+    /// their kick-off spots by role, so the roles hold.
+    pub stopped: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,6 +147,9 @@ pub struct TeamState {
     /// When this robot first updated its team view: until a teammate is
     /// heard (or the mate timeout has passed) it keeps its starting role.
     started_ms: Option<u64>,
+    /// The robot the allocation would make attacker instead of the one
+    /// that claims it, and since when (see `takeover_ms`).
+    challenger: Option<(u8, u64)>,
     pub stats: TcmStats,
 }
 
@@ -155,6 +171,7 @@ impl TeamState {
             told: None,
             gc_budget: None,
             started_ms: None,
+            challenger: None,
             stats: TcmStats::default(),
         }
     }
@@ -338,6 +355,17 @@ impl TeamState {
         if self.mates.is_empty() && now_ms < started + self.config.mate_timeout_ms {
             return;
         }
+        if own.stopped {
+            return;
+        }
+        // What the team was told of us is out of date by more than a margin
+        // (a kick sent the ball away): tell them first, and decide on what
+        // they will all know, or the robot takes a role on stale figures
+        // and hands it back a cycle later.
+        if !own.penalized && self.told_is_stale(own) {
+            self.changed = true;
+            return;
+        }
         let role = self.allocate(now_ms, own);
         if role != self.role {
             if role == Role::Attacker || self.role == Role::Attacker {
@@ -354,7 +382,18 @@ impl TeamState {
         }
     }
 
-    fn allocate(&self, now_ms: u64, fresh: &OwnState) -> Role {
+    fn told_is_stale(&self, fresh: &OwnState) -> bool {
+        let Some(told) = self.told else {
+            return false;
+        };
+        match (told.ball_distance, fresh.ball_distance) {
+            (Some(a), Some(b)) => (a - b).abs() > self.config.role_hysteresis_mm,
+            (None, None) => false,
+            _ => true,
+        }
+    }
+
+    fn allocate(&mut self, now_ms: u64, fresh: &OwnState) -> Role {
         type Entry = (u8, f64, f64, bool, bool);
         const FAR: f64 = 1.0e6;
         if self.config.player == 1 {
@@ -403,13 +442,25 @@ impl TeamState {
         let Some(best) = field.iter().min_by(by_cost) else {
             return self.role;
         };
-        let attacker = field
-            .iter()
-            .filter(|f| f.3)
-            .min_by(by_cost)
+        let claimant = field.iter().filter(|f| f.3).min_by(by_cost);
+        let mut attacker = claimant
             .filter(|c| c.1 <= best.1 + self.config.role_hysteresis_mm)
             .unwrap_or(best)
             .0;
+        // A challenger must stay ahead for a while before it takes over.
+        match claimant {
+            Some(c) if c.0 != attacker => {
+                let since = match self.challenger {
+                    Some((p, t)) if p == attacker => t,
+                    _ => now_ms,
+                };
+                self.challenger = Some((attacker, since));
+                if now_ms < since + self.config.takeover_ms {
+                    attacker = c.0;
+                }
+            }
+            _ => self.challenger = None,
+        }
         if attacker == self.config.player {
             return Role::Attacker;
         }

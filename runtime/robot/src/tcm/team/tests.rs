@@ -333,8 +333,9 @@ fn gaining_or_losing_the_attacker_goes_out_at_once_and_twice() {
         t.update(k * CYCLE, &own);
         t.outgoing(k * CYCLE, &own);
     }
-    // Now we are far nearer the ball: once the team has been told, we
-    // attack, and say so at once, and again.
+    // Now we are far nearer the ball: once the team has been told, and
+    // the takeover time has passed, we attack, and say so at once, and
+    // again.
     own.ball_distance = Some(300.0);
     let mut sent = Vec::new();
     for k in 50..150u64 {
@@ -348,9 +349,13 @@ fn gaining_or_losing_the_attacker_goes_out_at_once_and_twice() {
     }
     assert_eq!(t.role(), Role::Attacker);
     let gaps: Vec<u64> = sent.windows(2).map(|w| w[1] - w[0]).collect();
-    // The regular message that tells the distance; the change 100 ms
-    // later; its repeat 300 ms after that; then the budget's period.
-    assert_eq!(gaps[..2], [100, 300], "sent at {sent:?}");
+    // The message that tells the new distance, early (our figures moved by
+    // more than the margin: half the budget's period after the last); the
+    // change once the team has known it for the takeover time; its repeat
+    // 300 ms after that; then the budget's period.
+    let takeover = t.config.takeover_ms;
+    assert!(sent[0] <= 50 * CYCLE + 2000, "sent at {sent:?}");
+    assert_eq!(gaps[..2], [takeover + CYCLE, 300], "sent at {sent:?}");
     assert!(gaps[2] >= 2000, "sent at {sent:?}");
 }
 
@@ -452,18 +457,104 @@ fn the_attacker_keeps_its_role_unless_another_is_nearer_by_the_margin() {
     }
     assert_eq!(switches, 0, "inside the margin of {margin} mm");
     assert_eq!(t.role(), Role::Attacker);
-    // Nearer by more than the margin: the supporter takes over, and we
-    // keep the role it left.
+    // Nearer by more than the margin, but not for the takeover time (it
+    // falls back inside the margin once): we keep attacking.
+    let takeover = t.config.takeover_ms;
     let beyond = 1000.0 - margin - 50.0;
-    t.receive(mate(3, Role::Supporter, beyond as u16, -500), 10_000);
-    t.update(10_000, &own);
-    assert_eq!(t.role(), Role::Supporter);
+    let mut now = 10_000;
+    let at = |t: &mut TeamState, now: u64, d: f64| {
+        t.receive(mate(3, Role::Supporter, d as u16, -500), now);
+        t.receive(mate(4, Role::Defender, 2500, -2000), now);
+        t.update(now, &own);
+        t.role()
+    };
+    while now < 10_000 + takeover - CYCLE {
+        assert_eq!(at(&mut t, now, beyond), Role::Attacker, "at {now} ms");
+        now += CYCLE;
+    }
+    assert_eq!(at(&mut t, now, inside), Role::Attacker);
+    now += CYCLE;
+    // Then nearer by more than the margin for the takeover time: the
+    // supporter takes over, and we keep the role it left.
+    let from = now;
+    while now < from + takeover {
+        assert_eq!(at(&mut t, now, beyond), Role::Attacker, "at {now} ms");
+        now += CYCLE;
+    }
+    assert_eq!(at(&mut t, now, beyond), Role::Supporter, "at {now} ms");
     // And the new attacker keeps it in turn: we come back a little
     // nearer than it is, but not by the margin.
     own.ball_distance = Some(beyond - margin + 50.0);
     t.told = Some(own);
-    t.receive(mate(3, Role::Attacker, beyond as u16, -500), 10_100);
-    t.update(10_100, &own);
+    now += CYCLE;
+    t.receive(mate(3, Role::Attacker, beyond as u16, -500), now);
+    t.update(now, &own);
+    assert_eq!(t.role(), Role::Supporter);
+}
+
+#[test]
+fn a_robot_whose_figures_moved_tells_the_team_before_it_changes_role() {
+    // We tell the team we are 300 mm from the ball, then the ball is
+    // kicked 3 m away. On what we told, we would take the attacker over
+    // once the takeover time is up — and hand it back as soon as our next
+    // message said 3 m. Messages are sparse: one every 4 s by the budget.
+    let mut t = TeamState::new(TcmConfig::new(5, 2));
+    t.set_budget(1200, 1200);
+    let near = OwnState {
+        ball_distance: Some(300.0),
+        ..OwnState::default()
+    };
+    let far = OwnState {
+        ball_distance: Some(3300.0),
+        ..near
+    };
+    t.receive(mate(3, Role::Attacker, 2000, 0), 0);
+    t.receive(mate(4, Role::Supporter, 2500, 0), 0);
+    t.update(0, &near);
+    assert!(t.outgoing(0, &near).is_some());
+    let mut told_far = None;
+    for k in 1..60u64 {
+        let now = k * CYCLE;
+        t.receive(mate(3, Role::Attacker, 2000, 0), now);
+        t.receive(mate(4, Role::Supporter, 2500, 0), now);
+        t.update(now, &far);
+        assert_ne!(t.role(), Role::Attacker, "at {now} ms");
+        if let Some(m) = t.outgoing(now, &far)
+            && told_far.is_none()
+        {
+            assert_eq!(m.ball_distance, 3300);
+            told_far = Some(now);
+        }
+    }
+    assert_eq!(t.stats.role_switches, 0);
+    // Early: half the budget's period, not the whole of it.
+    assert!(told_far.is_some_and(|at| at <= 2000), "{told_far:?}");
+}
+
+#[test]
+fn the_roles_hold_while_the_game_stands_for_a_kick_off() {
+    let mut t = TeamState::new(TcmConfig::new(5, 2));
+    let mut own = OwnState {
+        ball_distance: Some(3000.0),
+        x: -1000.0,
+        stopped: true,
+        ..OwnState::default()
+    };
+    t.told = Some(own);
+    // Player 2 defends from the start; in READY the others say it is
+    // furthest from the ball and not the furthest back.
+    for k in 0..50u64 {
+        t.receive(mate(3, Role::Supporter, 500, -2500), k * CYCLE);
+        t.receive(mate(4, Role::Attacker, 400, 0), k * CYCLE);
+        t.update(k * CYCLE, &own);
+        assert_eq!(t.role(), Role::Defender, "{k}");
+    }
+    assert_eq!(t.stats.role_switches, 0);
+    // Play: the roles follow the allocation again.
+    own.stopped = false;
+    t.receive(mate(3, Role::Supporter, 500, -2500), 5_000);
+    t.receive(mate(4, Role::Attacker, 400, 0), 5_000);
+    t.update(5_000, &own);
     assert_eq!(t.role(), Role::Supporter);
 }
 
