@@ -538,6 +538,24 @@ mod tests {
             .collect()
     }
 
+    type Landmarks = Vec<(ObjectId, Point<crate::geometry::Field>)>;
+
+    /// A filter that has watched 100 cycles of a robot turning on the spot
+    /// at (1000, −500), 12° a cycle: the camera, its noise, the filter,
+    /// the landmarks and the robot's pose now.
+    fn settled(seed: u64) -> (CameraConfig, Rng, Mcl, Landmarks, Pose) {
+        let (field, cam, mut rng, mut mcl) = rig(seed);
+        let objects = landmarks(&field);
+        let turn = Motion::new(0.0, 0.0, 12f64.to_radians());
+        let mut pose = Pose::new(1000.0, -500.0, 0.0);
+        for _ in 0..100 {
+            pose = pose.compose(turn);
+            mcl.predict(turn);
+            mcl.observe(&cam.detect(&mut rng, pose, 0.0, &objects));
+        }
+        (cam, rng, mcl, objects, pose)
+    }
+
     /// Feed the filter perfect odometry and simulated observations from a
     /// robot turning on the spot at `truth`.
     fn localise(truth: Pose, cycles: usize, seed: u64) -> PoseEstimate {
@@ -615,15 +633,7 @@ mod tests {
     #[test]
     fn a_re_seeded_cloud_is_not_scattered_by_the_old_belief() {
         for seed in 1..=10 {
-            let (field, cam, mut rng, mut mcl) = rig(seed);
-            let objects = landmarks(&field);
-            let turn = Motion::new(0.0, 0.0, 12f64.to_radians());
-            let mut pose = Pose::new(1000.0, -500.0, 0.0);
-            for _ in 0..100 {
-                pose = pose.compose(turn);
-                mcl.predict(turn);
-                mcl.observe(&cam.detect(&mut rng, pose, 0.0, &objects));
-            }
+            let (cam, mut rng, mut mcl, objects, _) = settled(seed);
             // Carried off the field: what it sees there fits its belief
             // badly, so the recent likelihood falls well below the long one.
             let off = Pose::new(-150.0, -2300.0, std::f64::consts::FRAC_PI_2);
@@ -669,17 +679,10 @@ mod tests {
 
     #[test]
     fn recovers_after_being_kidnapped() {
-        let (field, cam, mut rng, mut mcl) = rig(4);
-        let objects = landmarks(&field);
+        let (cam, mut rng, mut mcl, objects, _) = settled(4);
         let turn = Motion::new(0.0, 0.0, 12f64.to_radians());
-        let mut pose = Pose::new(1000.0, -500.0, 0.0);
-        for _ in 0..100 {
-            pose = pose.compose(turn);
-            mcl.predict(turn);
-            mcl.observe(&cam.detect(&mut rng, pose, 0.0, &objects));
-        }
         // Carried to the other half without odometry.
-        pose = Pose::new(-1500.0, 800.0, 2.0);
+        let mut pose = Pose::new(-1500.0, 800.0, 2.0);
         for _ in 0..250 {
             pose = pose.compose(turn);
             mcl.predict(turn);
