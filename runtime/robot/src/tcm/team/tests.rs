@@ -314,19 +314,32 @@ fn mate(player: u8, role: Role, ball_distance: u16, x: i16) -> TeamMessage {
     }
 }
 
+/// Player 2 of a team whose budget allows one message every 4 s each
+/// (1200 messages over 1200 s for 4 robots), having heard player 3
+/// attack 2 m from the ball and player 4 support 2.5 m from it, and sent
+/// its first message as `own`.
+fn sparse_team(own: &OwnState) -> TeamState {
+    let mut t = TeamState::new(TcmConfig::new(5, 2));
+    t.set_budget(1200, 1200);
+    hear_the_others(&mut t, 0);
+    t.update(0, own);
+    assert!(t.outgoing(0, own).is_some());
+    t
+}
+
+/// Players 3 and 4 of `sparse_team` say the same again at `now`.
+fn hear_the_others(t: &mut TeamState, now: u64) {
+    t.receive(mate(3, Role::Attacker, 2000, 0), now);
+    t.receive(mate(4, Role::Supporter, 2500, 0), now);
+}
+
 #[test]
 fn gaining_or_losing_the_attacker_goes_out_at_once_and_twice() {
-    let mut t = TeamState::new(TcmConfig::new(5, 2));
     let mut own = OwnState {
         ball_distance: Some(3000.0),
         ..OwnState::default()
     };
-    // 1200 messages over 1200 s for 4 robots: one every 4 s each.
-    t.set_budget(1200, 1200);
-    t.receive(mate(3, Role::Attacker, 2000, 0), 0);
-    t.receive(mate(4, Role::Supporter, 2500, 0), 0);
-    t.update(0, &own);
-    assert!(t.outgoing(0, &own).is_some());
+    let mut t = sparse_team(&own);
     assert_ne!(t.role(), Role::Attacker);
     // Settle: regular messages only.
     for k in 1..50u64 {
@@ -340,8 +353,7 @@ fn gaining_or_losing_the_attacker_goes_out_at_once_and_twice() {
     let mut sent = Vec::new();
     for k in 50..150u64 {
         let now = k * CYCLE;
-        t.receive(mate(3, Role::Attacker, 2000, 0), now);
-        t.receive(mate(4, Role::Supporter, 2500, 0), now);
+        hear_the_others(&mut t, now);
         t.update(now, &own);
         if t.outgoing(now, &own).is_some() {
             sent.push(now);
@@ -498,8 +510,6 @@ fn a_robot_whose_figures_moved_tells_the_team_before_it_changes_role() {
     // kicked 3 m away. On what we told, we would take the attacker over
     // once the takeover time is up — and hand it back as soon as our next
     // message said 3 m. Messages are sparse: one every 4 s by the budget.
-    let mut t = TeamState::new(TcmConfig::new(5, 2));
-    t.set_budget(1200, 1200);
     let near = OwnState {
         ball_distance: Some(300.0),
         ..OwnState::default()
@@ -508,15 +518,11 @@ fn a_robot_whose_figures_moved_tells_the_team_before_it_changes_role() {
         ball_distance: Some(3300.0),
         ..near
     };
-    t.receive(mate(3, Role::Attacker, 2000, 0), 0);
-    t.receive(mate(4, Role::Supporter, 2500, 0), 0);
-    t.update(0, &near);
-    assert!(t.outgoing(0, &near).is_some());
+    let mut t = sparse_team(&near);
     let mut told_far = None;
     for k in 1..60u64 {
         let now = k * CYCLE;
-        t.receive(mate(3, Role::Attacker, 2000, 0), now);
-        t.receive(mate(4, Role::Supporter, 2500, 0), now);
+        hear_the_others(&mut t, now);
         t.update(now, &far);
         assert_ne!(t.role(), Role::Attacker, "at {now} ms");
         if let Some(m) = t.outgoing(now, &far)
