@@ -119,6 +119,18 @@ fn a_4v4_match_keeps_one_attacker_localises_and_shares_the_ball() {
         assert_ne!(c["from"], c["to"], "{c}");
         assert_ne!(c["player"], 1, "the keeper keeps its role: {c}");
         assert!(c["ball_speed"].as_f64().unwrap() >= 0.0, "{c}");
+        // The whole team at that moment: four robots, the one that
+        // changed already in its new role, each on the carpet.
+        let team = c["team_now"].as_array().unwrap();
+        let players: Vec<u64> = team.iter().map(|m| m["player"].as_u64().unwrap()).collect();
+        assert_eq!(players, [1, 2, 3, 4], "{c}");
+        let me = &team[c["player"].as_u64().unwrap() as usize - 1];
+        assert_eq!(me["role"], c["to"], "{c}");
+        assert_eq!(team[0]["role"], "goalkeeper", "{c}");
+        for m in team {
+            assert!(m["x"].as_f64().unwrap().abs() < 3500.0, "{c}");
+            assert!(m["y"].as_f64().unwrap().abs() < 2500.0, "{c}");
+        }
     }
     for side in ["home", "away"] {
         let conflicts = s["attacker_conflicts"][side].as_f64().unwrap();

@@ -375,6 +375,20 @@ pub struct RoleChange {
     pub ball_x: f64,
     pub ball_y: f64,
     pub ball_speed: f64,
+    /// The whole team then (the robot itself included): what each thought
+    /// its role was and where it truly stood.
+    pub team_now: Vec<TeammateNow>,
+}
+
+/// One robot of the team at a role change.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TeammateNow {
+    pub player: u8,
+    pub role: Option<Role>,
+    /// True pose on the field (mm).
+    pub x: f64,
+    pub y: f64,
+    pub penalized: bool,
 }
 
 /// Role changes kept a match (a bound for a team that changes roles every
@@ -521,6 +535,7 @@ impl Match {
         let time_ms = self.cycles * PERIOD_MS;
         let ball = self.world.ball;
         let state = self.world.referee.state.name();
+        let mut changes = Vec::new();
         for (k, p) in self.players.iter().enumerate() {
             let now = p.controller().team().map(crate::tcm::TeamState::role);
             let Some(slot) = self.roles.get_mut(k) else {
@@ -529,9 +544,9 @@ impl Match {
             let before = std::mem::replace(slot, now);
             if let (Some(from), Some(to)) = (before, now)
                 && from != to
-                && self.role_changes.len() < MAX_ROLE_CHANGES
+                && self.role_changes.len() + changes.len() < MAX_ROLE_CHANGES
             {
-                self.role_changes.push(RoleChange {
+                changes.push(RoleChange {
                     time_ms,
                     team: p.team,
                     player: p.controller().config.player,
@@ -542,8 +557,28 @@ impl Match {
                     ball_x: ball.position.x,
                     ball_y: ball.position.y,
                     ball_speed: ball.velocity.x.hypot(ball.velocity.y),
+                    team_now: Vec::new(),
                 });
             }
+        }
+        for mut change in changes {
+            change.team_now = self
+                .players
+                .iter()
+                .enumerate()
+                .filter(|(_, q)| q.team == change.team)
+                .map(|(k, q)| {
+                    let pose = self.world.robots[q.world_index].pose;
+                    TeammateNow {
+                        player: q.controller().config.player,
+                        role: self.roles.get(k).copied().flatten(),
+                        x: pose.x,
+                        y: pose.y,
+                        penalized: self.penalties.is_out(k),
+                    }
+                })
+                .collect();
+            self.role_changes.push(change);
         }
     }
 

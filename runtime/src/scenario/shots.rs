@@ -92,6 +92,26 @@ fn static_world(sim: &SimConfig, seed: u64, keeper: Option<Pose<WorldFrame>>) ->
     w
 }
 
+/// Where the keeper truly stands as a shot is struck, how far off its own
+/// pose estimate is, and how long since it last saw the ball (it was placed
+/// at the shooter's spot when the settling began).
+fn keeper_when_struck(keeper: &SimRunner) -> serde_json::Value {
+    let truth = keeper.world().robots[0].pose;
+    let believed = keeper.controller().gm().state().pose;
+    let error = believed
+        .pose
+        .position()
+        .distance(Point::new(truth.x, truth.y));
+    serde_json::json!({
+        "x": truth.x.round(),
+        "y": truth.y.round(),
+        "theta_deg": truth.theta.to_degrees().round(),
+        "pose_error_mm": error.round(),
+        "pose_quality": (believed.quality * 100.0).round() / 100.0,
+        "ball_unseen_ms": keeper.controller().lps().age_ms(crate::objects::ObjectId::Ball),
+    })
+}
+
 pub fn shots(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, ScenarioError> {
     let sim = SimConfig::default();
     let shots: Vec<Shot> = (0..SHOTS).map(|_| draw_shot(rng, &sim)).collect();
@@ -126,6 +146,9 @@ pub fn shots(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scenar
     let (mut on_target, mut ours, mut base) =
         (0_usize, KeeperFigures::default(), KeeperFigures::default());
     let mut script_errors = 0;
+    // The shots that beat our keeper, with where it stood when the ball
+    // was struck and how far its own pose estimate was off.
+    let mut conceded = Vec::new();
     for shot in &shots {
         let in_empty = roll(&mut empty, *shot);
         let in_base = roll(&mut baseline, *shot);
@@ -137,6 +160,7 @@ pub fn shots(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scenar
         let w = keeper.world_mut();
         w.referee = Referee::new(w.config.referee);
         w.ball.velocity = shot.velocity;
+        let keeper_at = keeper_when_struck(&keeper);
         for _ in 0..cycles(WATCH_S) {
             script_errors += keeper.step()?.0.errors.len();
         }
@@ -151,6 +175,11 @@ pub fn shots(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scenar
             }
             if in_ours {
                 ours.goals += 1;
+                conceded.push(serde_json::json!({
+                    "from": [shot.from.x.round(), shot.from.y.round()],
+                    "velocity": [shot.velocity.x.round(), shot.velocity.y.round()],
+                    "keeper": keeper_at,
+                }));
             } else {
                 ours.saves += 1;
             }
@@ -177,6 +206,7 @@ pub fn shots(seed: u64, rng: &mut Rng, dir: &Path) -> Result<ScenarioRun, Scenar
             "save_rate": ours.save_rate,
             "baseline": base,
             "script_errors": script_errors,
+            "conceded": conceded,
         }),
     })
 }
@@ -203,6 +233,22 @@ mod tests {
                 d["on_target"].as_u64().unwrap() < 100,
                 "some shots are wide"
             );
+            // Every goal is listed, with a shot that heads for the net
+            // from the keeper's half and the keeper on the carpet.
+            let conceded = d["conceded"].as_array().unwrap();
+            assert_eq!(Some(conceded.len() as u64), d["goals"].as_u64(), "{d}");
+            for g in conceded {
+                let (from, v) = (&g["from"], &g["velocity"]);
+                assert!(from[0].as_f64().unwrap() < 0.0, "{g}");
+                assert!(v[0].as_f64().unwrap() < 0.0, "{g}");
+                let k = &g["keeper"];
+                assert!(k["x"].as_f64().unwrap() < -1000.0, "{g}");
+                assert!(k["pose_error_mm"].as_f64().unwrap() >= 0.0, "{g}");
+                let q = k["pose_quality"].as_f64().unwrap();
+                assert!((0.0..=1.0).contains(&q), "{g}");
+                let unseen = k["ball_unseen_ms"].as_u64().unwrap();
+                assert!(unseen < 1_000_000, "{g}");
+            }
             saves += d["saves"].as_u64().unwrap();
             on_target += d["on_target"].as_u64().unwrap();
             assert!(r.success, "seed {seed}: {d}");
