@@ -80,6 +80,9 @@ pub struct MatchResult {
     /// zero or two or more attackers (absent from older results: 0).
     #[serde(default)]
     pub role_switches: PerTeam<u64>,
+    /// Of those, the switches between defender and supporter.
+    #[serde(default)]
+    pub defender_supporter_switches: PerTeam<u64>,
     #[serde(default)]
     pub attacker_conflicts: PerTeam<f64>,
 }
@@ -97,6 +100,7 @@ impl From<&MatchSummary> for MatchResult {
             on_target: s.on_target,
             penalties: s.penalties,
             role_switches: s.role_switches,
+            defender_supporter_switches: s.defender_supporter_switches,
             attacker_conflicts: s.attacker_conflicts,
         }
     }
@@ -133,6 +137,10 @@ pub struct TournamentSummary {
     /// attackers (median and most), over the matches.
     pub role_switches_median: PerTeam<f64>,
     pub role_switches_max: PerTeam<u64>,
+    /// Of the role switches, those between defender and supporter (the
+    /// others gain or lose the attacker): median and most.
+    pub defender_supporter_switches_median: PerTeam<f64>,
+    pub defender_supporter_switches_max: PerTeam<u64>,
     pub attacker_conflicts_median: PerTeam<f64>,
     pub attacker_conflicts_max: PerTeam<f64>,
     /// Every match, by seed.
@@ -406,6 +414,20 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
                 .max()
                 .unwrap_or(0)
         }),
+        defender_supporter_switches_median: per_team(|t| {
+            median(
+                results
+                    .iter()
+                    .map(|r| *r.defender_supporter_switches.get(t) as f64),
+            )
+        }),
+        defender_supporter_switches_max: per_team(|t| {
+            results
+                .iter()
+                .map(|r| *r.defender_supporter_switches.get(t))
+                .max()
+                .unwrap_or(0)
+        }),
         attacker_conflicts_median: per_team(|t| {
             median(results.iter().map(|r| *r.attacker_conflicts.get(t)))
         }),
@@ -625,6 +647,14 @@ pub fn report(s: &TournamentSummary) -> String {
     );
     let _ = writeln!(
         out,
+        "  of them between defender and supporter: home median {:.1} (most {}), away median {:.1} (most {})",
+        s.defender_supporter_switches_median.home,
+        s.defender_supporter_switches_max.home,
+        s.defender_supporter_switches_median.away,
+        s.defender_supporter_switches_max.away
+    );
+    let _ = writeln!(
+        out,
         "attacker conflicts (share of playing time): home median {:.2} % (most {:.2} %), away median {:.2} % (most {:.2} %)",
         100.0 * s.attacker_conflicts_median.home,
         100.0 * s.attacker_conflicts_max.home,
@@ -680,6 +710,10 @@ mod tests {
                 home: seed * 10,
                 away: 7,
             },
+            defender_supporter_switches: PerTeam {
+                home: seed * 2,
+                away: 3,
+            },
             attacker_conflicts: PerTeam {
                 home: 0.001 * seed as f64,
                 away: 0.0,
@@ -703,6 +737,10 @@ mod tests {
             (s.role_switches_median.away, s.role_switches_max.away),
             (7.0, 7)
         );
+        // Of them between defender and supporter: 2, 4, 6, 8 and 3.
+        assert_eq!(s.defender_supporter_switches_median.home, 5.0);
+        assert_eq!(s.defender_supporter_switches_max.home, 8);
+        assert_eq!(s.defender_supporter_switches_median.away, 3.0);
         assert!((s.attacker_conflicts_median.home - 0.0025).abs() < 1e-12);
         assert!((s.attacker_conflicts_max.home - 0.004).abs() < 1e-12);
         let text = report(&s);
@@ -713,6 +751,12 @@ mod tests {
             "{text}"
         );
         assert!(text.contains("home median 0.25 % (most 0.40 %)"), "{text}");
+        assert!(
+            text.contains(
+                "of them between defender and supporter: home median 5.0 (most 8), away median 3.0 (most 3)"
+            ),
+            "{text}"
+        );
         // A result line of an older robot has no role figures: 0.
         let old = parse_results(
             r#"{"seed":1,"teams":{"home":"a","away":"b"},"minutes":10.0,"players":4,"score":{"home":1,"away":0},"shots":{"home":1,"away":0}}"#,
@@ -720,6 +764,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(old[0].role_switches, PerTeam::default());
+        assert_eq!(old[0].defender_supporter_switches, PerTeam::default());
     }
 
     #[test]
