@@ -388,45 +388,20 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
             home: results.iter().map(|r| u64::from(r.score.home)).sum(),
             away: results.iter().map(|r| u64::from(r.score.away)).sum(),
         },
-        penalties: PerTeam {
-            home: results.iter().map(|r| r.penalties.home).sum(),
-            away: results.iter().map(|r| r.penalties.away).sum(),
-        },
-        shots: PerTeam {
-            home: results.iter().map(|r| r.shots.home).sum(),
-            away: results.iter().map(|r| r.shots.away).sum(),
-        },
-        on_target: PerTeam {
-            home: results.iter().map(|r| r.on_target.home).sum(),
-            away: results.iter().map(|r| r.on_target.away).sum(),
-        },
+        penalties: total(&results, |r| &r.penalties),
+        shots: total(&results, |r| &r.shots),
+        on_target: total(&results, |r| &r.on_target),
         goal_difference_mean: mean,
         goal_difference_ci95: ci,
         home_win_share_ci95: wilson_ci95(home_wins, results.len() as u64),
         away_win_share_ci95: wilson_ci95(away_wins, results.len() as u64),
-        role_switches_median: per_team(|t| {
-            median(results.iter().map(|r| *r.role_switches.get(t) as f64))
-        }),
-        role_switches_max: per_team(|t| {
-            results
-                .iter()
-                .map(|r| *r.role_switches.get(t))
-                .max()
-                .unwrap_or(0)
-        }),
+        role_switches_median: per_team(|t| median_of(&results, |r| *r.role_switches.get(t))),
+        role_switches_max: per_team(|t| most_of(&results, |r| *r.role_switches.get(t))),
         defender_supporter_switches_median: per_team(|t| {
-            median(
-                results
-                    .iter()
-                    .map(|r| *r.defender_supporter_switches.get(t) as f64),
-            )
+            median_of(&results, |r| *r.defender_supporter_switches.get(t))
         }),
         defender_supporter_switches_max: per_team(|t| {
-            results
-                .iter()
-                .map(|r| *r.defender_supporter_switches.get(t))
-                .max()
-                .unwrap_or(0)
+            most_of(&results, |r| *r.defender_supporter_switches.get(t))
         }),
         attacker_conflicts_median: per_team(|t| {
             median(results.iter().map(|r| *r.attacker_conflicts.get(t)))
@@ -439,6 +414,21 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
         }),
         results,
     })
+}
+
+/// A count summed over the matches, per side.
+fn total(results: &[MatchResult], count: impl Fn(&MatchResult) -> &PerTeam<u64>) -> PerTeam<u64> {
+    per_team(|t| results.iter().map(|r| *count(r).get(t)).sum())
+}
+
+/// The median of a count over the matches.
+fn median_of(results: &[MatchResult], count: impl Fn(&MatchResult) -> u64) -> f64 {
+    median(results.iter().map(|r| count(r) as f64))
+}
+
+/// The most of a count over the matches.
+fn most_of(results: &[MatchResult], count: impl Fn(&MatchResult) -> u64) -> u64 {
+    results.iter().map(count).max().unwrap_or(0)
 }
 
 /// A figure for each side.
@@ -608,14 +598,17 @@ pub fn report(s: &TournamentSummary) -> String {
         al * 100.0,
         ah * 100.0
     );
-    let _ = writeln!(
-        out,
-        "goals {}:{} ({:.2}:{:.2} a match)",
-        s.goals.home,
-        s.goals.away,
-        s.goals.home as f64 / n,
-        s.goals.away as f64 / n
-    );
+    let per_match = |out: &mut String, what: &str, t: &PerTeam<u64>| {
+        let _ = writeln!(
+            out,
+            "{what} {}:{} ({:.2}:{:.2} a match)",
+            t.home,
+            t.away,
+            t.home as f64 / n,
+            t.away as f64 / n
+        );
+    };
+    per_match(&mut out, "goals", &s.goals);
     let _ = match s.goal_difference_ci95 {
         Some([lo, hi]) => writeln!(
             out,
@@ -624,35 +617,30 @@ pub fn report(s: &TournamentSummary) -> String {
         ),
         None => writeln!(out, "goal difference {:+.2}", s.goal_difference_mean),
     };
-    let _ = writeln!(
-        out,
-        "penalties {}:{} ({:.2}:{:.2} a match)",
-        s.penalties.home,
-        s.penalties.away,
-        s.penalties.home as f64 / n,
-        s.penalties.away as f64 / n
-    );
+    per_match(&mut out, "penalties", &s.penalties);
     let _ = writeln!(
         out,
         "shots {}:{}, on target {}:{}",
         s.shots.home, s.shots.away, s.on_target.home, s.on_target.away
     );
-    let _ = writeln!(
-        out,
-        "role switches a match: home median {:.1} (most {}), away median {:.1} (most {})",
-        s.role_switches_median.home,
-        s.role_switches_max.home,
-        s.role_switches_median.away,
-        s.role_switches_max.away
-    );
-    let _ = writeln!(
-        out,
-        "  of them between defender and supporter: home median {:.1} (most {}), away median {:.1} (most {})",
-        s.defender_supporter_switches_median.home,
-        s.defender_supporter_switches_max.home,
-        s.defender_supporter_switches_median.away,
-        s.defender_supporter_switches_max.away
-    );
+    for (what, median, most) in [
+        (
+            "role switches a match",
+            &s.role_switches_median,
+            &s.role_switches_max,
+        ),
+        (
+            "  of them between defender and supporter",
+            &s.defender_supporter_switches_median,
+            &s.defender_supporter_switches_max,
+        ),
+    ] {
+        let _ = writeln!(
+            out,
+            "{what}: home median {:.1} (most {}), away median {:.1} (most {})",
+            median.home, most.home, median.away, most.away
+        );
+    }
     let _ = writeln!(
         out,
         "attacker conflicts (share of playing time): home median {:.2} % (most {:.2} %), away median {:.2} % (most {:.2} %)",
@@ -661,11 +649,19 @@ pub fn report(s: &TournamentSummary) -> String {
         100.0 * s.attacker_conflicts_median.away,
         100.0 * s.attacker_conflicts_max.away
     );
+    results_table(&mut out, &s.results);
+    out
+}
+
+/// One line a match: score, shots, on target, penalties, role switches and
+/// attacker conflicts of each side.
+fn results_table(out: &mut String, results: &[MatchResult]) {
+    use std::fmt::Write as _;
     let _ = writeln!(
         out,
         "seed  score  shots  on target  penalties  role switches  conflicts %"
     );
-    for r in &s.results {
+    for r in results {
         let _ = writeln!(
             out,
             "{:<5} {:>2}:{:<2}  {:>2}:{:<2}  {:>2}:{:<2}      {:>2}:{:<2}      {:>3}:{:<3}      {:.2}:{:.2}",
@@ -684,7 +680,6 @@ pub fn report(s: &TournamentSummary) -> String {
             100.0 * r.attacker_conflicts.away
         );
     }
-    out
 }
 
 #[cfg(test)]
