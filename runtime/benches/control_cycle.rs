@@ -1,7 +1,8 @@
 //! One full control cycle (sense, PAM, GM, behavior, camera control, CM)
 //! of a robot running `go2ball` on the simulated field: the controller's
 //! cycle alone, the goalkeeper's whole cycle under its HFSM
-//! (`projects/goalie.hfsm.json`), and the robot's whole tick without and with the debugger
+//! (`projects/goalie.hfsm.json`) with its scripts on their own thread (a
+//! robot) and on the calling thread (a match's robots), and the robot's whole tick without and with the debugger
 //! at work (one conditional breakpoint, whose expression runs after every
 //! cycle and never holds). The physics between cycles is not timed.
 
@@ -16,6 +17,7 @@ use runtime::lua::{LoadStrategy, ScriptStore};
 use runtime::robot::Robot;
 use runtime::scenario::default_behaviors_dir;
 use runtime::sim::{SimConfig, World};
+use runtime::watchdog::ThinkOn;
 
 fn world() -> World {
     let mut world = World::new(SimConfig::default(), 1);
@@ -67,7 +69,13 @@ fn bench(c: &mut Criterion) {
     }
     // The goalkeeper's whole cycle: its HFSM (projects/goalie.hfsm.json)
     // choosing among the keeper's behaviors, the HBM below it.
-    {
+    for (bench_name, think_on) in [
+        ("control_cycle/goalie_hfsm", ThinkOn::ScriptThread),
+        (
+            "control_cycle/goalie_hfsm_calling_thread",
+            ThinkOn::CallingThread,
+        ),
+    ] {
         let mut w = World::new(SimConfig::default(), 1);
         w.add_robot(Team::Home, 1, Pose::in_world(-2600.0, 0.0, 0.0));
         w.place_ball(Point::new(-1200.0, 300.0));
@@ -79,6 +87,7 @@ fn bench(c: &mut Criterion) {
             behavior: String::new(),
             high_level: Some(name),
             player: 1,
+            think_on,
             ..ControllerConfig::default()
         };
         let mut ctl = Controller::new(config, store).expect("controller");
@@ -87,7 +96,7 @@ fn bench(c: &mut Criterion) {
         // (its start moving across the field from one attack to the next),
         // so the keeper tracks, cuts off and clears it.
         let mut k = 0u64;
-        c.bench_function("control_cycle/goalie_hfsm", |b| {
+        c.bench_function(bench_name, |b| {
             b.iter_custom(|iters| {
                 let mut total = Duration::ZERO;
                 for _ in 0..iters {

@@ -36,8 +36,8 @@ pub struct TournamentConfig {
 }
 
 impl TournamentConfig {
-    /// The match of `seed`. With several jobs each match thinks on its
-    /// own thread alone (the jobs take the cores).
+    /// The match of `seed`. With several jobs each match thinks on one
+    /// thread (the jobs take the cores).
     pub fn match_config(&self, seed: u64) -> MatchConfig {
         let mut c = MatchConfig::of_teams(
             TeamScripts::folder(&self.home),
@@ -48,7 +48,7 @@ impl TournamentConfig {
         c.players = self.players;
         c.penalties = self.penalties;
         if self.jobs > 1 {
-            c.thinkers = Some(0);
+            c.thinkers = Some(1);
         }
         c
     }

@@ -26,7 +26,7 @@ use crate::pam::{
 use crate::role::Role;
 use crate::tcm::{BookingState, OwnState, TcmConfig, TeamMessage, TeamState};
 use crate::think::ThinkJob;
-use crate::watchdog::{Thinking, Watchdog};
+use crate::watchdog::{ThinkOn, Thinking, Watchdog};
 
 /// Everything that configures one robot's control software.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -57,6 +57,9 @@ pub struct ControllerConfig {
     /// The behavior that stands in for a disabled script (none: stand
     /// still).
     pub fallback: Option<String>,
+    /// Where the scripts run: their own thread (a robot), or the thread
+    /// that runs the cycle (a harness whose world waits for it).
+    pub think_on: ThinkOn,
 }
 
 impl Default for ControllerConfig {
@@ -78,6 +81,7 @@ impl Default for ControllerConfig {
             lua: LuaLimits::default(),
             hbm: HbmConfig::default(),
             fallback: Some("stand".into()),
+            think_on: ThinkOn::ScriptThread,
         }
     }
 }
@@ -206,7 +210,8 @@ struct Suspended {
 impl Controller {
     pub fn new(config: ControllerConfig, mut store: ScriptStore) -> Result<Self, HostError> {
         store.set_max_bytes(config.lua.script_bytes);
-        let lua = Watchdog::new(store, config.lua, config.id)?;
+        let mut lua = Watchdog::new(store, config.lua, config.id)?;
+        lua.set_think_on(config.think_on);
         Ok(Self {
             lps: Lps::new(config.lps),
             gm: GlobalMap::new(config.gm, config.field.clone(), config.seed),

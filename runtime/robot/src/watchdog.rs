@@ -20,6 +20,11 @@
 //! most one abandoned thread is kept waiting; while it still runs, no
 //! second one is abandoned and the robot stands — so the memory of the
 //! scripts is bounded by twice [`LuaLimits::memory_bytes`].
+//!
+//! A harness whose world waits for its robots (a simulated match nobody
+//! debugs, a tournament) may run the scripts on the calling thread
+//! instead ([`ThinkOn::CallingThread`]): two thread crossings a cycle
+//! saved, the same limits. See [`ThinkOn`] for what that gives up.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -88,8 +93,33 @@ struct Worker {
 }
 
 /// Script threads get a large stack: Lua's C recursion and the pattern
-/// matcher's run on it.
-const STACK_BYTES: usize = 16 << 20;
+/// matcher's run on it. A thread that runs scripts itself
+/// ([`ThinkOn::CallingThread`]) must have as much.
+pub const STACK_BYTES: usize = 16 << 20;
+
+/// Where a robot's scripts run each cycle.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ThinkOn {
+    /// On the robot's own script thread: the control loop waits for them
+    /// at most Lua's share of the cycle and goes on without them, even
+    /// while a script is stuck where no hook reaches it. A robot, the
+    /// studio's simulated robots, a match a studio can attach to.
+    #[default]
+    ScriptThread,
+    /// On the thread that runs the cycle, which must have a stack of
+    /// [`STACK_BYTES`]. For a harness whose world waits for its robots
+    /// anyway: a simulated match without studio links, a tournament. The
+    /// limits are the same — the count hook stops a script at its
+    /// instruction, memory and wall-time budgets, at the same deadline,
+    /// and offences disable it as before — and so are the results. What
+    /// is given up is the last line of defence: a C function that never
+    /// returned would hold the harness instead of being abandoned (none of
+    /// the sandbox's does: the costly ones are charged before they run,
+    /// patterns run on a budgeted matcher). While the debugger wants line
+    /// events, the scripts run on the script thread, so a breakpoint still
+    /// pauses them.
+    CallingThread,
+}
 
 /// How long the control thread polls for the scripts' answer before it
 /// sleeps on the channel, and how long a script thread polls for the next
@@ -294,6 +324,10 @@ pub struct WatchdogStats {
     pub fresh_states: u64,
     /// Scripts disabled.
     pub disabled: u64,
+    /// Cycles whose scripts ran on the calling thread
+    /// ([`ThinkOn::CallingThread`]).
+    #[serde(default)]
+    pub calling_thread_cycles: u64,
 }
 
 /// A disabled script.
@@ -329,6 +363,7 @@ pub struct Watchdog {
     lines: Arc<LineDebug>,
     /// The job whose script is paused at a line (its host is away).
     paused: Option<u64>,
+    think_on: ThinkOn,
     pub stats: WatchdogStats,
 }
 
@@ -391,12 +426,27 @@ impl Watchdog {
             late_errors: terms_error.into_iter().collect(),
             lines,
             paused: None,
+            think_on: ThinkOn::default(),
             stats: WatchdogStats::default(),
         })
     }
 
     pub fn limits(&self) -> LuaLimits {
         self.limits
+    }
+
+    /// Where the scripts run from the next cycle on.
+    pub fn set_think_on(&mut self, on: ThinkOn) {
+        self.think_on = on;
+    }
+
+    pub fn think_on(&self) -> ThinkOn {
+        self.think_on
+    }
+
+    /// Whether this cycle's scripts run on the calling thread.
+    fn here(&self) -> bool {
+        self.think_on == ThinkOn::CallingThread && !self.lines.wants_lines()
     }
 
     /// The Lua state, when it is home (not out on a late cycle or being
@@ -604,7 +654,7 @@ impl Watchdog {
     /// that it is spinning when the job comes (waking a thread costs more
     /// than the work before the job). Only while polling pays.
     pub fn prepare(&self) {
-        if self.host.is_some() && may_poll() {
+        if self.host.is_some() && !self.here() && may_poll() {
             self.worker.requests.nudge();
         }
     }
@@ -655,6 +705,9 @@ impl Watchdog {
             return Thinking::Done(self.without_lua(now_ms));
         };
         job.deadline = start + Duration::from_millis(self.limits.wall_ms_per_cycle);
+        if self.here() {
+            return Thinking::Done(self.think_here(host, job, now_ms));
+        }
         let id = self.next_job;
         self.next_job += 1;
         if let Err(Request::Think(_, host, _)) =
@@ -694,13 +747,7 @@ impl Watchdog {
                     if got != id {
                         continue; // a stale one (cannot happen: one job at a time)
                     }
-                    let mut thought = *thought;
-                    if self.account(&thought.pass.errors, &thought.events, now_ms) {
-                        let old = self.host.take();
-                        self.rebuild(old);
-                    }
-                    thought.pass.errors.append(&mut self.late_errors);
-                    return Thinking::Done(thought);
+                    return Thinking::Done(self.thought_home(*thought, now_ms));
                 }
                 Ok(Reply::Paused(got)) if got == id => {
                     self.paused = Some(id);
@@ -711,6 +758,48 @@ impl Watchdog {
             }
         }
         Thinking::Done(self.overrun(id, start, now_ms))
+    }
+
+    /// The cycle's thought, with the state home: offences counted (a
+    /// disabling replaces the state), earlier late errors added.
+    fn thought_home(&mut self, mut thought: Thought, now_ms: u64) -> Thought {
+        if self.account(&thought.pass.errors, &thought.events, now_ms) {
+            let old = self.host.take();
+            self.rebuild(old);
+        }
+        thought.pass.errors.append(&mut self.late_errors);
+        thought
+    }
+
+    /// Run the cycle's scripts on this thread ([`ThinkOn::CallingThread`]).
+    /// A panic in the host loses the state, not the harness: a fresh one
+    /// is built as after a disabling.
+    fn think_here(&mut self, mut host: Box<LuaHost>, job: ThinkJob, now_ms: u64) -> Thought {
+        self.stats.calling_thread_cycles += 1;
+        let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| think(&mut host, job)));
+        match ran {
+            Ok(thought) => {
+                self.host = Some(host);
+                self.thought_home(thought, now_ms)
+            }
+            Err(panic) => {
+                drop(host);
+                self.rebuild(None);
+                let why = panic
+                    .downcast_ref::<&str>()
+                    .map(|s| (*s).to_owned())
+                    .or_else(|| panic.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "a panic".to_owned());
+                let mut errors = std::mem::take(&mut self.late_errors);
+                errors.push(ScriptError::new(
+                    ScriptErrorKind::Runtime,
+                    "lua",
+                    None,
+                    format!("the scripts' host failed ({why}); a fresh Lua state is being built"),
+                ));
+                Thought::failed(errors)
+            }
+        }
     }
 
     /// The scripts are late: the loop goes on without them.

@@ -24,6 +24,7 @@ use crate::sim::referee::RefereeConfig;
 use crate::sim::world::{SimConfig, World, WorldEvent};
 use crate::tcm::udp::TeamSocket;
 use crate::tcm::{BookingState, TcmConfig};
+use crate::watchdog::{self, ThinkOn};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatchConfig {
@@ -35,9 +36,10 @@ pub struct MatchConfig {
     pub minutes: f64,
     pub seed: u64,
     pub realtime: bool,
-    /// Threads that think besides the match's own (`None`: one per
-    /// further core, at most 3). A tournament running matches side by
-    /// side gives each match none.
+    /// Threads that think (`None`: one per core; at least one, at most
+    /// one per team): the robots' cycles run on them, a team on each,
+    /// while the match's own thread senses and acts. A tournament running
+    /// matches side by side gives each match one.
     pub thinkers: Option<usize>,
     /// Studio links on `127.0.0.1:<base + k>` for robot k (0-based); a
     /// base of 0 gives every robot a free port (see `Match::link_addrs`).
@@ -218,6 +220,14 @@ fn start_player(
             seed: config.seed.wrapping_add(1000 * world_index as u64),
             field: sim.field.clone(),
             half_fov_deg: sim.camera.fov_deg / 2.0,
+            // The world waits for the robots: without studio links (and
+            // so without the debugger) the scripts run on the thinking
+            // thread itself, sparing two thread crossings a cycle.
+            think_on: if config.listen_base.is_none() {
+                ThinkOn::CallingThread
+            } else {
+                ThinkOn::ScriptThread
+            },
             ..ControllerConfig::default()
         },
         store,
@@ -293,6 +303,7 @@ type Job = Vec<(Player, Sensation, GroundTruth)>;
 
 /// A thread that thinks for a share of the robots, kept for the whole
 /// match (a thread spawned every cycle cost as much as a robot's cycle).
+/// Its stack is a script thread's: the robots' scripts may run on it.
 struct Thinker {
     jobs: mpsc::Sender<Job>,
     done: mpsc::Receiver<Vec<(Player, Actuation)>>,
@@ -304,6 +315,7 @@ impl Thinker {
         let (done_tx, done) = mpsc::channel();
         std::thread::Builder::new()
             .name(format!("match-thinker-{k}"))
+            .stack_size(watchdog::STACK_BYTES)
             .spawn(move || {
                 // Ends when the match (the sender) is dropped.
                 while let Ok(job) = job_rx.recv() {
@@ -478,15 +490,12 @@ impl Match {
             addr: "0.0.0.0:0 (built-in GameController)".into(),
             source,
         })?;
-        // One thinking thread per further core (at most 3): this thread
-        // thinks too.
-        let extra = config.thinkers.unwrap_or_else(|| {
-            std::thread::available_parallelism()
-                .map_or(1, usize::from)
-                .clamp(1, 4)
-                - 1
-        });
-        let thinkers = (0..extra)
+        // One thinking thread per core, at most one per team.
+        let count = config
+            .thinkers
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
+            .clamp(1, 2);
+        let thinkers = (0..count)
             .map(Thinker::start)
             .collect::<std::io::Result<Vec<_>>>()
             .map_err(RunError::Thread)?;
@@ -839,42 +848,50 @@ impl Match {
         }
     }
 
-    /// Every robot's cycle: a share of them on each thinking thread, the
-    /// first share on this one; robots come back in their order.
+    /// Every robot's cycle, a team on each thinking thread (robots come
+    /// back in their order). A team's robots think one after the other, in
+    /// their order, on one thread: a teammate's message of this cycle is
+    /// then heard, or not yet, the same way in every run. Split across
+    /// threads, that would be a race, and the same seed could play a
+    /// different match.
     fn think_all(&mut self, sensed: Vec<Sensation>, truth: Vec<[f64; 5]>) -> Vec<Actuation> {
         let n = self.players.len();
-        let chunk = n.div_ceil(self.thinkers.len() + 1).max(1);
-        let mut inputs: Vec<(Sensation, [f64; 5])> = sensed.into_iter().zip(truth).collect();
-        let mut rest_players = self.players.split_off(chunk.min(n));
-        let mut rest_inputs = inputs.split_off(chunk.min(n));
-        let mut busy = 0;
-        for t in &self.thinkers {
-            if rest_players.is_empty() {
-                break;
-            }
-            let k = chunk.min(rest_players.len());
-            let job: Vec<(Player, Sensation, [f64; 5])> = rest_players
-                .drain(..k)
-                .zip(rest_inputs.drain(..k))
-                .map(|(p, (s, tr))| (p, s, tr))
-                .collect();
-            t.jobs
-                .send(job)
-                .expect("a thinking thread of the match died");
-            busy += 1;
-        }
-        let mut actions: Vec<Actuation> = self
-            .players
-            .iter_mut()
+        let threads = self.thinkers.len();
+        let mut jobs: Vec<Job> = (0..threads).map(|_| Vec::new()).collect();
+        let mut order: Vec<Vec<usize>> = vec![Vec::new(); threads];
+        let inputs = sensed.into_iter().zip(truth);
+        for (k, (p, (s, tr))) in std::mem::take(&mut self.players)
+            .into_iter()
             .zip(inputs)
-            .map(|(p, (s, tr))| p.think(s, tr))
-            .collect();
-        for t in self.thinkers.iter().take(busy) {
-            let done = t.done.recv().expect("a thinking thread of the match died");
-            for (p, a) in done {
-                self.players.push(p);
-                actions.push(a);
+            .enumerate()
+        {
+            let t = match p.team {
+                Team::Home => 0,
+                Team::Away => 1,
+            } % threads;
+            jobs[t].push((p, s, tr));
+            order[t].push(k);
+        }
+        let mut busy = Vec::new();
+        for ((t, job), order) in self.thinkers.iter().zip(jobs).zip(order) {
+            if !job.is_empty() {
+                t.jobs
+                    .send(job)
+                    .expect("a thinking thread of the match died");
+                busy.push((t, order));
             }
+        }
+        let mut back: Vec<Option<(Player, Actuation)>> = (0..n).map(|_| None).collect();
+        for (t, order) in busy {
+            let done = t.done.recv().expect("a thinking thread of the match died");
+            for (k, pa) in order.into_iter().zip(done) {
+                back[k] = Some(pa);
+            }
+        }
+        let mut actions = Vec::with_capacity(n);
+        for (p, a) in back.into_iter().flatten() {
+            self.players.push(p);
+            actions.push(a);
         }
         actions
     }
@@ -1093,12 +1110,62 @@ mod tests {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
     }
 
+    /// Timings out of a summary, recursively.
+    fn without_timings(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                m.retain(|k, _| !k.contains("wall") && !k.contains("cycle_us"));
+                m.values_mut().for_each(without_timings);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(without_timings),
+            _ => {}
+        }
+    }
+
+    /// One seed's match, its summary without timings and its role changes,
+    /// on `thinkers` threads, with studio links (the scripts on their own
+    /// threads) or without (on the thinking threads).
+    fn played(thinkers: usize, links: bool) -> (serde_json::Value, Vec<RoleChange>) {
+        let home = TeamScripts::folder(&root());
+        let away = TeamScripts::folder(&root().join("teams/baseline"));
+        let mut config = MatchConfig::of_teams(home, away);
+        config.minutes = 1.0;
+        config.seed = 5;
+        config.thinkers = Some(thinkers);
+        if links {
+            config.listen_base = Some(0);
+        }
+        let mut m = Match::new(config).unwrap();
+        let summary = m.run();
+        for p in &m.players {
+            let stats = p.controller().watchdog().stats;
+            assert_eq!(stats.calling_thread_cycles > 0, !links, "{stats:?}");
+        }
+        let mut v = serde_json::to_value(&summary).unwrap();
+        without_timings(&mut v);
+        (v, m.role_changes().to_vec())
+    }
+
+    #[test]
+    fn the_same_seed_plays_the_same_match_on_one_thread_on_two_and_on_the_script_threads() {
+        let one = played(1, false);
+        assert_eq!(
+            one.0["robots"].as_array().map(Vec::len),
+            Some(8),
+            "{}",
+            one.0
+        );
+        assert!(!one.1.is_empty(), "roles changed in a minute");
+        assert_eq!(played(2, false), one, "a team on each of two threads");
+        assert_eq!(played(2, true), one, "the scripts on their own threads");
+    }
+
     #[test]
     fn a_shot_on_target_heads_between_the_posts_fast_enough_to_reach_the_line() {
         let team = TeamScripts::folder(&root());
         let mut config = MatchConfig::of_teams(team.clone(), team);
         config.players = 1;
-        config.thinkers = Some(0);
+        config.thinkers = Some(1);
         let mut m = Match::new(config).unwrap();
         let mut shot = |team: Team, x: f64, y: f64, vx: f64, vy: f64| {
             // Given in the kicking team's frame.
@@ -1138,7 +1205,7 @@ mod tests {
         let mut config = MatchConfig::of_teams(team.clone(), team);
         config.players = 2;
         config.minutes = 4.0;
-        config.thinkers = Some(0);
+        config.thinkers = Some(1);
         config.penalties = true;
         let mut m = Match::new(config).unwrap();
         while m.world.referee.state != GameState::Playing {

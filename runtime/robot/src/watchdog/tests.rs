@@ -3,13 +3,15 @@
 //! thread). For every one the loop holds its period, the scripts' memory
 //! stays within its bound, the offender is reported, and the robot goes
 //! on: the offender disabled with the fallback standing in, and a new
-//! version running normally.
+//! version running normally. The suite runs twice: with the scripts on
+//! their own thread, and on the calling thread (as in a match).
 
 use std::time::{Duration, Instant};
 
 use crate::cycle::{ControllerConfig, CycleRecord};
 use crate::lua::{LuaLimits, ScriptErrorKind};
 use crate::testutil::{Rig, RigOptions};
+use crate::watchdog::{STACK_BYTES, ThinkOn};
 
 /// Hostile from the third cycle on (before: it walks).
 fn hostile(body: &str) -> String {
@@ -125,7 +127,7 @@ fn limits() -> LuaLimits {
     }
 }
 
-fn rig(script: &str) -> Rig {
+fn rig_on(script: &str, think_on: ThinkOn) -> Rig {
     Rig::new(RigOptions {
         files: &[
             ("b.lua", script),
@@ -134,6 +136,7 @@ fn rig(script: &str) -> Rig {
         ],
         config: ControllerConfig {
             lua: limits(),
+            think_on,
             ..ControllerConfig::default()
         },
         ..RigOptions::default()
@@ -162,9 +165,27 @@ const PACE: Duration = Duration::from_millis(5);
 
 #[test]
 fn no_hostile_script_stalls_starves_or_kills_the_loop() {
+    survive_every_attack(ThinkOn::ScriptThread);
+}
+
+/// The same attacks with the scripts on the thread that runs the cycle
+/// (a match's thinking thread, with a script thread's stack): the count
+/// hook alone must stop every one within the cycle.
+#[test]
+fn no_hostile_script_stalls_starves_or_kills_the_loop_on_the_calling_thread() {
+    let t = std::thread::Builder::new()
+        .stack_size(STACK_BYTES)
+        .spawn(|| survive_every_attack(ThinkOn::CallingThread))
+        .expect("a thread");
+    if let Err(panic) = t.join() {
+        std::panic::resume_unwind(panic);
+    }
+}
+
+fn survive_every_attack(think_on: ThinkOn) {
     let mut worst = 0u64;
     for (name, body) in ATTACKS {
-        let mut r = rig(&hostile(body));
+        let mut r = rig_on(&hostile(body), think_on);
         let period = r.ctl.config.period_ms;
         let recs = r.cycles(12);
         assert_period(name, &recs, period);
@@ -196,6 +217,14 @@ fn no_hostile_script_stalls_starves_or_kills_the_loop() {
         assert_eq!(last.applied.vlin, 0.0, "{name}: {:?}", last.errors);
         let watchdog = r.ctl.watchdog();
         let offended = watchdog.stats.disabled > 0;
+        if think_on == ThinkOn::CallingThread {
+            // Every cycle ran here, and none was late: the hook stopped
+            // each attack within the cycle.
+            assert_eq!(watchdog.stats.calling_thread_cycles, 12, "{name}");
+            assert_eq!(watchdog.stats.overruns, 0, "{name}: {:?}", watchdog.stats);
+        } else {
+            assert_eq!(watchdog.stats.calling_thread_cycles, 0, "{name}");
+        }
         eprintln!(
             "{name:16} first: {:?} {:.60} | max cycle {} µs | {:?}",
             first.errors[0].kind,
@@ -263,7 +292,102 @@ fn no_hostile_script_stalls_starves_or_kills_the_loop() {
         assert!(rec.errors.is_empty(), "{name}: {:?}", rec.errors);
         assert_eq!(rec.setpoints.vlin, 150.0, "{name}");
     }
-    eprintln!("worst cycle across the hostile suite: {worst} µs");
+    eprintln!("worst cycle across the hostile suite ({think_on:?}): {worst} µs");
+}
+
+/// The goalkeeper's project for `cycles` cycles with its scripts on
+/// `think_on`: the records, timings cleared.
+fn goalie_records(think_on: ThinkOn, cycles: usize) -> Vec<CycleRecord> {
+    let dir = crate::testutil::behaviors_dir();
+    let files = crate::testutil::lua_files(&dir);
+    let files: Vec<(&str, &str)> = files
+        .iter()
+        .map(|(n, t)| (n.as_str(), t.as_str()))
+        .collect();
+    let project = std::fs::read_to_string(dir.join("../projects/goalie.hfsm.json"))
+        .expect("the goalie project");
+    let mut r = Rig::new(RigOptions {
+        files: &files,
+        behavior: "stand",
+        player_one: true,
+        robot: crate::geometry::Pose::new(-2400.0, 200.0, 0.3),
+        ball: crate::geometry::Point::new(-1200.0, -400.0),
+        hfsm: Some(("goalie.hfsm.json", &project)),
+        config: ControllerConfig {
+            think_on,
+            ..ControllerConfig::default()
+        },
+        ..RigOptions::default()
+    });
+    let mut recs = r.cycles(cycles);
+    for c in &mut recs {
+        c.cycle_us = 0;
+    }
+    assert_eq!(
+        r.ctl.watchdog().stats.calling_thread_cycles,
+        if think_on == ThinkOn::CallingThread {
+            cycles as u64
+        } else {
+            0
+        }
+    );
+    recs
+}
+
+#[test]
+fn scripts_on_the_calling_thread_give_the_same_cycles_as_on_their_own() {
+    let own = goalie_records(ThinkOn::ScriptThread, 60);
+    let here = std::thread::Builder::new()
+        .stack_size(STACK_BYTES)
+        .spawn(|| goalie_records(ThinkOn::CallingThread, 60))
+        .expect("a thread")
+        .join()
+        .expect("the goalie ran");
+    // The keeper did things worth comparing: behaviors ran, it moved.
+    assert!(
+        own.iter().all(|c| c.errors.is_empty()),
+        "{:?}",
+        own[0].errors
+    );
+    assert!(
+        own.iter()
+            .any(|c| c.applied.vlin.abs() + c.applied.vlat.abs() > 0.0)
+    );
+    assert!(own.iter().all(|c| c.lua_instructions > 0));
+    for (a, b) in own.iter().zip(&here) {
+        assert_eq!(a, b, "cycle {}", a.cycle);
+    }
+}
+
+#[test]
+fn a_line_breakpoint_pauses_scripts_that_run_on_the_calling_thread() {
+    use crate::lua::line_debug::Resume;
+    let mut r = Rig::new(RigOptions {
+        files: &[("b.lua", "local a = 1\nchaos.setVlin(80)\n")],
+        config: ControllerConfig {
+            think_on: ThinkOn::CallingThread,
+            ..ControllerConfig::default()
+        },
+        ..RigOptions::default()
+    });
+    assert_eq!(r.cycle().setpoints.vlin, 80.0);
+    assert_eq!(r.ctl.watchdog().stats.calling_thread_cycles, 1);
+    // A breakpoint: this cycle's scripts go to the script thread, which
+    // can wait at the line while the control loop goes on.
+    r.ctl.set_line_breakpoints(vec![("b".to_owned(), 2)]);
+    let mut body = r.world.body(0);
+    assert!(r.ctl.cycle_or_pause(&mut body).is_none(), "paused");
+    assert_eq!(r.ctl.line_pause().map(|p| p.line), Some(2));
+    r.ctl.set_line_breakpoints(Vec::new());
+    let rec = r
+        .ctl
+        .resume_cycle(&mut body, Resume::Continue)
+        .expect("the cycle ends");
+    assert_eq!(rec.setpoints.vlin, 80.0);
+    assert_eq!(r.ctl.watchdog().stats.calling_thread_cycles, 1);
+    // No breakpoint left: back on the calling thread.
+    assert_eq!(r.cycle().setpoints.vlin, 80.0);
+    assert_eq!(r.ctl.watchdog().stats.calling_thread_cycles, 2);
 }
 
 #[test]
