@@ -26,7 +26,8 @@ fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// A private copy of the workspace's behaviors (pushes write into it).
+/// A private copy of the workspace's behaviors (pushes write into it);
+/// the rig that uses it removes it when it is done.
 fn behaviors(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("e2e-debug-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -49,13 +50,16 @@ struct Rig {
     addr: SocketAddr,
     seen: Receiver<Seen>,
     stop: Arc<AtomicBool>,
+    thread: Option<std::thread::JoinHandle<()>>,
+    dir: PathBuf,
 }
 
 impl Rig {
     fn start(tag: &str) -> Rig {
+        let dir = behaviors(tag);
         let mut runner = SimRunner::new(SimRunConfig {
             seconds: f64::INFINITY,
-            behaviors_dir: behaviors(tag),
+            behaviors_dir: dir.clone(),
             strategy: LoadStrategy::Bytecode,
             watch: false,
             controller: ControllerConfig::default(),
@@ -68,7 +72,7 @@ impl Rig {
         let (tx, seen) = channel();
         let stop = Arc::new(AtomicBool::new(false));
         let s = Arc::clone(&stop);
-        std::thread::spawn(move || {
+        let thread = std::thread::spawn(move || {
             while !s.load(Ordering::Relaxed) {
                 runner.try_step().unwrap();
                 let w = runner.world();
@@ -83,7 +87,13 @@ impl Rig {
                 std::thread::sleep(Duration::from_millis(20));
             }
         });
-        Rig { addr, seen, stop }
+        Rig {
+            addr,
+            seen,
+            stop,
+            thread: Some(thread),
+            dir,
+        }
     }
 
     /// The latest pass, after draining the older ones.
@@ -117,6 +127,10 @@ impl Rig {
 impl Drop for Rig {
     fn drop(&mut self) {
         self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+        let _ = std::fs::remove_dir_all(&self.dir);
     }
 }
 
@@ -149,15 +163,17 @@ struct MatchRig {
     clock: Arc<Mutex<u64>>,
     stop: Arc<AtomicBool>,
     thread: Option<std::thread::JoinHandle<()>>,
+    dir: PathBuf,
 }
 
 impl MatchRig {
     fn start(tag: &str) -> MatchRig {
+        let dir = behaviors(tag);
         let mut config = MatchConfig::new(
             workspace().join("projects/fieldplayer.hfsm.json"),
             workspace().join("projects/fieldplayer.hfsm.json"),
             workspace().join("projects/goalie.hfsm.json"),
-            behaviors(tag),
+            dir.clone(),
         );
         config.players = 2;
         config.listen_base = Some(0);
@@ -178,6 +194,7 @@ impl MatchRig {
             clock,
             stop,
             thread: Some(thread),
+            dir,
         }
     }
 
@@ -195,6 +212,7 @@ impl Drop for MatchRig {
         if let Some(t) = self.thread.take() {
             t.join().unwrap();
         }
+        let _ = std::fs::remove_dir_all(&self.dir);
     }
 }
 
