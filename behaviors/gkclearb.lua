@@ -2,6 +2,22 @@
 -- away or outside the penalty area; go for it and clear it when it is
 -- close and inside the area (align with NET1, then kick).
 
+-- The ball out of sight: believed beyond the camera's reach and unseen
+-- for a second, and no teammate reporting a ball within a metre of it
+-- (alone, or the ball was moved: look for it instead of at it).
+local function outOfSight(ball, pos)
+  local unseen = fuzzy.AND(fuzzy.up(ball.age, 900, 1000), fuzzy.up(ball.rho, 2900, 3000))
+  if unseen == 0 then return 0 end
+  local h = math.rad(pos.theta)
+  local c, s = math.cos(h), math.sin(h)
+  local bx, by = pos.x + c * ball.x - s * ball.y, pos.y + s * ball.x + c * ball.y
+  for _, m in ipairs(chaos.getMates()) do
+    local dx, dy = m.ballX - bx, m.ballY - by
+    if m.age < 1000 and dx * dx + dy * dy < 1000 * 1000 then return 0 end
+  end
+  return unseen
+end
+
 local ball = chaos.lps_getLpo(BALL)
 local net = chaos.lps_getLpo(NET1)
 local gb = chaos.getGlobalBall()
@@ -30,4 +46,4 @@ fuzzy.use(fuzzy.NOT(attack), "gkkeepbarea")
 fuzzy.use(fuzzy.AND(attack, fuzzy.NOT(close)), "go2ball")
 fuzzy.use(fuzzy.AND(attack, close, fuzzy.NOT(aligned)), "alignbnet1")
 fuzzy.use(fuzzy.AND(attack, close, aligned), "dokick")
-fuzzy.need(fuzzy.ALWAYS, BALL)
+fuzzy.need(fuzzy.NOT(outOfSight(ball, chaos.gsGetMyPos())), BALL)

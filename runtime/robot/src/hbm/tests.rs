@@ -472,3 +472,74 @@ fn the_goalkeeper_hierarchy_has_the_papers_rule_counts() {
         seen.len()
     );
 }
+
+/// The keeper's ball need for one HBM step of the shipped `goalkeeper`:
+/// at (−2450, 0) facing the far goal, the ball last seen 1.5 s ago at
+/// `rho` mm straight ahead (10° left), with `mates` reporting.
+fn keeper_ball_need(rho: f64, mates: Vec<crate::lua::chaos::MateView>) -> f64 {
+    use crate::lua::chaos::ChaosInputs;
+    use crate::lua::{LoadStrategy, LuaHost, LuaLimits, ScriptStore};
+    use crate::pam::LpoView;
+    let store = ScriptStore::new(crate::testutil::behaviors_dir(), LoadStrategy::Bytecode);
+    let mut host = LuaHost::new(store, LuaLimits::default()).unwrap();
+    let mut inputs = ChaosInputs {
+        now_ms: 20_000,
+        mates,
+        ..ChaosInputs::default()
+    };
+    let (s, c) = 10f64.to_radians().sin_cos();
+    inputs.lps[ObjectId::Ball.index()] = LpoView {
+        rho,
+        theta: 10.0,
+        anchoring: 0.5,
+        seen: false,
+        age: 1500,
+        x: rho * c,
+        y: rho * s,
+    };
+    inputs.expected = [true; ObjectId::COUNT];
+    inputs.gs.x = -2450.0;
+    inputs.gs.quality = 0.9;
+    host.begin_cycle(inputs);
+    let mut events = Vec::new();
+    crate::hbm::step::run(
+        &mut host,
+        "goalkeeper",
+        crate::hbm::HbmConfig::default(),
+        &mut events,
+    )
+    .unwrap();
+    host.take_outputs().needs.get(ObjectId::Ball)
+}
+
+fn mate_seeing_the_ball_at(x: f64, y: f64) -> crate::lua::chaos::MateView {
+    crate::lua::chaos::MateView {
+        id: 2,
+        x: 0.0,
+        y: 0.0,
+        theta: 0.0,
+        role: 2,
+        ball_x: x,
+        ball_y: y,
+        age: 300,
+    }
+}
+
+#[test]
+fn the_keeper_looks_for_a_ball_beyond_its_camera_that_no_teammate_vouches_for() {
+    // 3.5 m ahead, 10° left: about (997, 608) on the field.
+    let far = 3500.0;
+    assert_eq!(keeper_ball_need(far, Vec::new()), 0.0, "alone: look for it");
+    assert_eq!(
+        keeper_ball_need(far, vec![mate_seeing_the_ball_at(-500.0, -1200.0)]),
+        0.0,
+        "a teammate sees the ball elsewhere: look for it"
+    );
+    assert!(
+        keeper_ball_need(far, vec![mate_seeing_the_ball_at(1300.0, 400.0)]) > 0.5,
+        "a teammate sees it there: keep watching"
+    );
+    // Within the camera's reach the keeper keeps looking where it was
+    // (the LPS's negative evidence tells soon enough if it is gone).
+    assert!(keeper_ball_need(2000.0, Vec::new()) > 0.5);
+}
