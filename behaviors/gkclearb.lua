@@ -2,22 +2,6 @@
 -- away or outside the penalty area; go for it and clear it when it is
 -- close and inside the area (align with NET1, then kick).
 
--- The ball out of sight: believed beyond the camera's reach and unseen
--- for a second, and no teammate reporting a ball within a metre of it
--- (alone, or the ball was moved: look for it instead of at it).
-local function outOfSight(ball, pos)
-  local unseen = fuzzy.AND(fuzzy.up(ball.age, 900, 1000), fuzzy.up(ball.rho, 2900, 3000))
-  if unseen == 0 then return 0 end
-  local h = math.rad(pos.theta)
-  local c, s = math.cos(h), math.sin(h)
-  local bx, by = pos.x + c * ball.x - s * ball.y, pos.y + s * ball.x + c * ball.y
-  for _, m in ipairs(chaos.getMates()) do
-    local dx, dy = m.ballX - bx, m.ballY - by
-    if m.age < 1000 and dx * dx + dy * dy < 1000 * 1000 then return 0 end
-  end
-  return unseen
-end
-
 local ball = chaos.lps_getLpo(BALL)
 local net = chaos.lps_getLpo(NET1)
 local gb = chaos.getGlobalBall()
@@ -37,6 +21,21 @@ local rollingIn = fuzzy.up(-vel.vx, 150, 350)
 local attack = fuzzy.AND(inArea, near, offLine, fuzzy.NOT(rollingIn))
 local close = fuzzy.down(ball.rho, 350, 550)
 
+-- The ball out of sight: believed beyond the camera's reach and unseen
+-- for a second, and no teammate reporting a ball within a metre of it
+-- (alone, or the ball was moved: look for it instead of at it).
+local outOfSight = fuzzy.AND(fuzzy.up(ball.age, 900, 1000), fuzzy.up(ball.rho, 2900, 3000))
+if outOfSight > 0 then
+  local p = chaos.gsGetMyPos()
+  local h = math.rad(p.theta)
+  local c, s = math.cos(h), math.sin(h)
+  local bx, by = p.x + c * ball.x - s * ball.y, p.y + s * ball.x + c * ball.y
+  for _, m in ipairs(chaos.getMates()) do
+    local dx, dy = m.ballX - bx, m.ballY - by
+    if m.age < 1000 and dx * dx + dy * dy < 1000 * 1000 then outOfSight = 0 end
+  end
+end
+
 local diff = net.theta - ball.theta
 if diff > 180 then diff = diff - 360 elseif diff < -180 then diff = diff + 360 end
 local aligned = fuzzy.down(math.abs(diff), 15, 60)
@@ -46,4 +45,4 @@ fuzzy.use(fuzzy.NOT(attack), "gkkeepbarea")
 fuzzy.use(fuzzy.AND(attack, fuzzy.NOT(close)), "go2ball")
 fuzzy.use(fuzzy.AND(attack, close, fuzzy.NOT(aligned)), "alignbnet1")
 fuzzy.use(fuzzy.AND(attack, close, aligned), "dokick")
-fuzzy.need(fuzzy.NOT(outOfSight(ball, chaos.gsGetMyPos())), BALL)
+fuzzy.need(fuzzy.NOT(outOfSight), BALL)

@@ -4,25 +4,24 @@
 -- rules, go = 0, and a kick with both arms when the ball is close and
 -- clearing it is safe (the keeper faces away from its own net).
 
--- The ball out of sight: believed beyond the camera's reach and unseen
--- for a second, and no teammate reporting a ball within a metre of it
--- (alone, or the ball was moved: look for it instead of at it).
-local function outOfSight(ball, pos)
-  local unseen = fuzzy.AND(fuzzy.up(ball.age, 900, 1000), fuzzy.up(ball.rho, 2900, 3000))
-  if unseen == 0 then return 0 end
-  local h = math.rad(pos.theta)
-  local c, s = math.cos(h), math.sin(h)
-  local bx, by = pos.x + c * ball.x - s * ball.y, pos.y + s * ball.x + c * ball.y
-  for _, m in ipairs(chaos.getMates()) do
-    local dx, dy = m.ballX - bx, m.ballY - by
-    if m.age < 1000 and dx * dx + dy * dy < 1000 * 1000 then return 0 end
-  end
-  return unseen
-end
-
 local ball = chaos.lps_getLpo(BALL)
 local pos = chaos.gsGetMyPos()
 local vel = chaos.getBallVel()
+
+-- The ball out of sight: believed beyond the camera's reach and unseen
+-- for a second, and no teammate reporting a ball within a metre of it
+-- (alone, or the ball was moved: look for it instead of at it).
+local outOfSight = fuzzy.AND(fuzzy.up(ball.age, 900, 1000), fuzzy.up(ball.rho, 2900, 3000))
+if outOfSight > 0 then
+  local p = pos
+  local h = math.rad(p.theta)
+  local c, s = math.cos(h), math.sin(h)
+  local bx, by = p.x + c * ball.x - s * ball.y, p.y + s * ball.x + c * ball.y
+  for _, m in ipairs(chaos.getMates()) do
+    local dx, dy = m.ballX - bx, m.ballY - by
+    if m.age < 1000 and dx * dx + dy * dy < 1000 * 1000 then outOfSight = 0 end
+  end
+end
 
 local h = math.rad(pos.theta)
 local c, s = math.cos(h), math.sin(h)
@@ -67,4 +66,4 @@ local close = fuzzy.AND(fuzzy.down(ball.rho, 250, 320), fuzzy.down(math.abs(th),
 local safe = fuzzy.AND(fuzzy.down(math.abs(pos.theta), 50, 80), fuzzy.down(speed, 150, 300))
 fuzzy.kick(fuzzy.AND(close, safe), KICK_ARMS)
 
-fuzzy.need(fuzzy.NOT(outOfSight(ball, pos)), BALL)
+fuzzy.need(fuzzy.NOT(outOfSight), BALL)
