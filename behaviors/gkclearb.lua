@@ -21,20 +21,10 @@ local rollingIn = fuzzy.up(-vel.vx, 150, 350)
 local attack = fuzzy.AND(inArea, near, offLine, fuzzy.NOT(rollingIn))
 local close = fuzzy.down(ball.rho, 350, 550)
 
--- The ball out of sight: believed beyond the camera's reach and unseen
--- for a second, and no teammate reporting a ball within a metre of it
--- (alone, or the ball was moved: look for it instead of at it).
-local outOfSight = fuzzy.AND(fuzzy.up(ball.age, 900, 1000), fuzzy.up(ball.rho, 2900, 3000))
-if outOfSight > 0 then
-  local p = chaos.gsGetMyPos()
-  local h = math.rad(p.theta)
-  local c, s = math.cos(h), math.sin(h)
-  local bx, by = p.x + c * ball.x - s * ball.y, p.y + s * ball.x + c * ball.y
-  for _, m in ipairs(chaos.getMates()) do
-    local dx, dy = m.ballX - bx, m.ballY - by
-    if m.age < 1000 and dx * dx + dy * dy < 1000 * 1000 then outOfSight = 0 end
-  end
-end
+-- The ball out of sight (beyond the camera's reach, unseen for a
+-- second, vouched for by no teammate): set by `goalkeeper`, which runs
+-- this behavior.
+local outOfSight = chaos.getGlobal("BALL_OUT_OF_SIGHT") or 0
 
 local diff = net.theta - ball.theta
 if diff > 180 then diff = diff - 360 elseif diff < -180 then diff = diff + 360 end

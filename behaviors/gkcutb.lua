@@ -8,20 +8,10 @@ local ball = chaos.lps_getLpo(BALL)
 local pos = chaos.gsGetMyPos()
 local vel = chaos.getBallVel()
 
--- The ball out of sight: believed beyond the camera's reach and unseen
--- for a second, and no teammate reporting a ball within a metre of it
--- (alone, or the ball was moved: look for it instead of at it).
-local outOfSight = fuzzy.AND(fuzzy.up(ball.age, 900, 1000), fuzzy.up(ball.rho, 2900, 3000))
-if outOfSight > 0 then
-  local p = pos
-  local h = math.rad(p.theta)
-  local c, s = math.cos(h), math.sin(h)
-  local bx, by = p.x + c * ball.x - s * ball.y, p.y + s * ball.x + c * ball.y
-  for _, m in ipairs(chaos.getMates()) do
-    local dx, dy = m.ballX - bx, m.ballY - by
-    if m.age < 1000 and dx * dx + dy * dy < 1000 * 1000 then outOfSight = 0 end
-  end
-end
+-- The ball out of sight (beyond the camera's reach, unseen for a
+-- second, vouched for by no teammate): set by `goalkeeper`, which runs
+-- this behavior through `gkclearb`.
+local outOfSight = chaos.getGlobal("BALL_OUT_OF_SIGHT") or 0
 
 local h = math.rad(pos.theta)
 local c, s = math.cos(h), math.sin(h)

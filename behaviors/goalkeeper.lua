@@ -20,6 +20,8 @@ if outOfSight > 0 then
     if m.age < 1000 and dx * dx + dy * dy < 1000 * 1000 then outOfSight = 0 end
   end
 end
+-- For the sub-behaviors that need the ball too (gkclearb, gkcutb).
+chaos.setGlobal("BALL_OUT_OF_SIGHT", FLOAT, outOfSight)
 
 local known = fuzzy.up(ball.anchoring, 0.05, 0.3)
 local poseBad = fuzzy.down(pos.quality, 0.25, 0.5)

@@ -143,6 +143,14 @@ pub fn behaviors_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../behaviors")
 }
 
+/// `files` as the (name, content) pairs [`RigOptions::files`] takes.
+pub fn borrowed(files: &[(String, String)]) -> Vec<(&str, &str)> {
+    files
+        .iter()
+        .map(|(name, text)| (name.as_str(), text.as_str()))
+        .collect()
+}
+
 /// Every `.lua` file of `dir`: its file name and content.
 pub fn lua_files(dir: &Path) -> Vec<(String, String)> {
     let mut files: Vec<(String, String)> = std::fs::read_dir(dir)

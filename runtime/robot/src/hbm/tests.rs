@@ -404,10 +404,7 @@ fn the_terms_file_is_hot_reloaded() {
 fn the_goalkeeper_hierarchy_has_the_papers_rule_counts() {
     let dir = crate::testutil::behaviors_dir();
     let files = crate::testutil::lua_files(&dir);
-    let files: Vec<(&str, &str)> = files
-        .iter()
-        .map(|(a, b)| (a.as_str(), b.as_str()))
-        .collect();
+    let files = crate::testutil::borrowed(&files);
     let mut queue = vec!["goalkeeper".to_owned()];
     let mut seen = std::collections::BTreeSet::new();
     let (mut mamdani, mut meta, mut kicks, mut perceptual) = (0, 0, 0, 0);

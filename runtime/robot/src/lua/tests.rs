@@ -694,10 +694,7 @@ fn every_shipped_behavior_runs_without_errors() {
     assert!(names.len() >= 5, "{names:?}");
     // Every file, so sub-behaviors and the terms file are there too.
     let files = crate::testutil::lua_files(&dir);
-    let files: Vec<(&str, &str)> = files
-        .iter()
-        .map(|(a, b)| (a.as_str(), b.as_str()))
-        .collect();
+    let files = crate::testutil::borrowed(&files);
     for name in names {
         let mut r = Rig::new(RigOptions {
             files: &files,

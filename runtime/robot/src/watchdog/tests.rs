@@ -300,10 +300,7 @@ fn survive_every_attack(think_on: ThinkOn) {
 fn goalie_records(think_on: ThinkOn, cycles: usize) -> Vec<CycleRecord> {
     let dir = crate::testutil::behaviors_dir();
     let files = crate::testutil::lua_files(&dir);
-    let files: Vec<(&str, &str)> = files
-        .iter()
-        .map(|(n, t)| (n.as_str(), t.as_str()))
-        .collect();
+    let files = crate::testutil::borrowed(&files);
     let project = std::fs::read_to_string(dir.join("../projects/goalie.hfsm.json"))
         .expect("the goalie project");
     let mut r = Rig::new(RigOptions {
