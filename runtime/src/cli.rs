@@ -199,6 +199,21 @@ struct MatchArgs {
     /// (time, team, player, from, to, game state, the ball and its speed).
     #[arg(long, value_name = "FILE.jsonl")]
     roles_log: Option<PathBuf>,
+    /// Stop the match as void once it has taken this many seconds of wall
+    /// time (default: 30 a simulated minute, at least 60; 0: no limit; a
+    /// match in real time has none).
+    #[arg(long, value_name = "SECS")]
+    time_limit: Option<u64>,
+}
+
+/// The wall-clock limit of a simulated match: the one given (0: none),
+/// else the default for its length.
+fn time_limit(given: Option<u64>, minutes: f64) -> Option<std::time::Duration> {
+    match given {
+        Some(0) => None,
+        Some(s) => Some(std::time::Duration::from_secs(s)),
+        None => Some(runtime::tournament::default_time_limit(minutes)),
+    }
 }
 
 /// Whether the built-in referee calls penalties; the last flag given wins.
@@ -252,6 +267,11 @@ struct TournamentArgs {
     /// input) instead of playing.
     #[arg(long, value_name = "RESULTS.jsonl")]
     merge: Option<PathBuf>,
+    /// A match that takes longer than this many seconds of wall time is
+    /// stopped and void (default: 30 a simulated minute, at least 60; 0:
+    /// no limit).
+    #[arg(long, value_name = "SECS")]
+    time_limit: Option<u64>,
 }
 
 #[derive(Subcommand)]
@@ -582,6 +602,7 @@ fn match_cmd(args: MatchArgs) -> anyhow::Result<ExitCode> {
         penalties,
         record,
         roles_log,
+        time_limit: limit,
     } = args;
     anyhow::ensure!(
         minutes > 0.0 && minutes.is_finite(),
@@ -617,6 +638,11 @@ fn match_cmd(args: MatchArgs) -> anyhow::Result<ExitCode> {
     config.listen_base = listen_base;
     config.loss = loss;
     config.penalties = penalties.called();
+    config.time_limit = if realtime {
+        None
+    } else {
+        time_limit(limit, minutes)
+    };
     // The log's file is made before the match, so that a bad path costs
     // no match.
     let mut log = roles_log
@@ -684,6 +710,7 @@ fn tournament(args: &TournamentArgs) -> anyhow::Result<ExitCode> {
                 .jobs
                 .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
                 .max(1),
+            time_limit: time_limit(args.time_limit, args.minutes),
         };
         if args.plan {
             t::check_teams(&TeamScripts::folder(home), &TeamScripts::folder(away))?;

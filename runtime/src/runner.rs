@@ -181,6 +181,13 @@ pub struct Summary {
     /// Team communication, when the robot talks to teammates.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub team: Option<TeamSummary>,
+    /// Whether the run was a function of its inputs alone (the same
+    /// options, scripts and seed give the same summary, wall-clock
+    /// fields aside); if not, why not, robot by robot.
+    #[serde(default)]
+    pub reproducible: bool,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub not_reproducible: Vec<String>,
 }
 
 /// The robot's team at the end of a run.
@@ -213,6 +220,9 @@ struct InStep {
 pub struct SimRunner {
     pub config: SimRunConfig,
     world: World,
+    /// The network inside this process for the robots' team messages in
+    /// a run that is not paced ([`SimRunner::team_port`]).
+    net: tc_base::datagram::LocalNet,
     /// The robot this run is about (its trace, summary and studio link).
     robot: Robot,
     robot_index: usize,
@@ -245,6 +255,8 @@ impl SimRunner {
         }
         let mut world = World::new(config.sim.clone(), config.seed);
         config.controller.seed = config.seed;
+        // Not paced: the deterministic budgets alone bound the scripts.
+        config.controller.pacing = pacing(config.realtime);
         config.controller.field = config.sim.field.clone();
         config.controller.half_fov_deg = config.sim.camera.fov_deg / 2.0;
         config.controller.camera.pan_limit_deg = config.sim.camera.pan_limit_deg;
@@ -288,6 +300,7 @@ impl SimRunner {
         let mut runner = Self {
             config,
             world,
+            net: tc_base::datagram::LocalNet::new(),
             robot,
             robot_index,
             trace: None,
@@ -387,6 +400,40 @@ impl SimRunner {
         }
     }
 
+    /// A port for a robot's team messages: on the network inside this
+    /// run when it is not paced (what is sent in a cycle is there when a
+    /// teammate reads, whatever the machine does), on loopback UDP in real
+    /// time.
+    pub fn team_port(&self) -> std::io::Result<tc_base::datagram::Port> {
+        if self.config.realtime {
+            tc_base::datagram::Port::udp(std::net::SocketAddr::from(([127, 0, 0, 1], 0)))
+        } else {
+            Ok(self.net.bind())
+        }
+    }
+
+    /// Why this run's summary is not a function of its inputs alone
+    /// (robot by robot), if it is not.
+    pub fn not_reproducible(&self) -> Vec<String> {
+        let label = |r: &Robot| {
+            let c = &r.controller().config;
+            let side = match c.team {
+                crate::game::Team::Home => "home",
+                crate::game::Team::Away => "away",
+            };
+            format!("{side} player {}", c.player)
+        };
+        std::iter::once(&self.robot)
+            .chain(self.others.iter().map(|(_, r)| r))
+            .flat_map(|r| {
+                let who = label(r);
+                r.unreproducible()
+                    .into_iter()
+                    .map(move |why| format!("{who}: {why}"))
+            })
+            .collect()
+    }
+
     /// The `GameController` receiver, if one listens.
     pub fn gamecontroller(&self) -> Option<&crate::gamecontroller::GcReceiver> {
         self.robot.gamecontroller()
@@ -417,6 +464,7 @@ impl SimRunner {
         }
         let index = self.world.add_robot(config.team, config.player, pose);
         config.id = index as u32;
+        config.pacing = pacing(self.config.realtime);
         config.seed = self.config.seed.wrapping_add(1000 * index as u64);
         config.field = self.config.sim.field.clone();
         config.half_fov_deg = self.config.sim.camera.fov_deg / 2.0;
@@ -753,6 +801,7 @@ impl SimRunner {
         let controller = self.robot.controller();
         let gs = controller.gm().state();
         let truth = self.truth();
+        let not_reproducible = self.not_reproducible();
         Summary {
             behavior: self.config.controller.behavior.clone(),
             seed: self.config.seed,
@@ -786,7 +835,18 @@ impl SimRunner {
                     booking: t.booking(),
                 }
             }),
+            reproducible: not_reproducible.is_empty(),
+            not_reproducible,
         }
+    }
+}
+
+/// The pacing of a run's robots: real time, or simulated time.
+pub fn pacing(realtime: bool) -> crate::lua::limits::Pacing {
+    if realtime {
+        crate::lua::limits::Pacing::RealTime
+    } else {
+        crate::lua::limits::Pacing::Simulated
     }
 }
 

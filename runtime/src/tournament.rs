@@ -4,9 +4,11 @@
 //! (GNU parallel over hosts, a Slurm job array), merged afterwards.
 //!
 //! A match is a pure function of the two teams, the seed, the minutes and
-//! the players: the same seed gives the same result in any process, so
-//! results of a plan run elsewhere merge into the summary an in-process
-//! tournament gives.
+//! the players: the same seed gives the same result in any process, on a
+//! quiet machine or a loaded one, so results of a plan run elsewhere merge
+//! into the summary an in-process tournament gives. A match that says it
+//! was not (the stuck guard stopped a script, it went over its time
+//! limit) is void: listed with why, counted for nothing.
 
 use std::ops::RangeInclusive;
 use std::path::{Path, PathBuf};
@@ -33,6 +35,16 @@ pub struct TournamentConfig {
     pub penalties: bool,
     /// Matches played at once (worker threads).
     pub jobs: usize,
+    /// A match that takes longer (wall clock) is stopped and void.
+    pub time_limit: Option<Duration>,
+}
+
+/// The default time limit of a tournament's match: generous for a loaded
+/// machine (a 10-minute 4 v 4 takes a few seconds on a quiet one), short
+/// enough that a team whose scripts make the simulation crawl costs its
+/// own matches, not the day.
+pub fn default_time_limit(minutes: f64) -> Duration {
+    Duration::from_secs_f64((minutes * 30.0).max(60.0))
 }
 
 impl TournamentConfig {
@@ -47,6 +59,7 @@ impl TournamentConfig {
         c.minutes = self.minutes;
         c.players = self.players;
         c.penalties = self.penalties;
+        c.time_limit = self.time_limit;
         if self.jobs > 1 {
             c.thinkers = Some(1);
         }
@@ -85,6 +98,37 @@ pub struct MatchResult {
     pub defender_supporter_switches: PerTeam<u64>,
     #[serde(default)]
     pub attacker_conflicts: PerTeam<f64>,
+    /// Why the match counts for nothing, if it does: it was stopped
+    /// before its end, or was not a function of its inputs alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub void: Option<String>,
+    /// What it was played with (absent from older results).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run_with: Option<crate::matchplay::RunWith>,
+    /// Why it was not reproducible, as `robot match` printed it (the
+    /// reasons of a void match).
+    #[serde(default, skip_serializing)]
+    not_reproducible: Vec<String>,
+    #[serde(default = "reproducible_unless_told", skip_serializing)]
+    reproducible: bool,
+}
+
+fn reproducible_unless_told() -> bool {
+    true
+}
+
+impl MatchResult {
+    /// A result of a line `robot match` printed: void when the match
+    /// says it was not reproducible.
+    fn settled(mut self) -> Self {
+        if self.void.is_none() && !self.reproducible {
+            self.void = Some(format!(
+                "not reproducible: {}",
+                self.not_reproducible.join("; ")
+            ));
+        }
+        self
+    }
 }
 
 impl From<&MatchSummary> for MatchResult {
@@ -102,8 +146,20 @@ impl From<&MatchSummary> for MatchResult {
             role_switches: s.role_switches,
             defender_supporter_switches: s.defender_supporter_switches,
             attacker_conflicts: s.attacker_conflicts,
+            void: s.void.clone(),
+            run_with: Some(s.run_with.clone()),
+            not_reproducible: s.not_reproducible.clone(),
+            reproducible: s.reproducible,
         }
+        .settled()
     }
+}
+
+/// A match that counts for nothing, and why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VoidMatch {
+    pub seed: u64,
+    pub why: String,
 }
 
 /// What `robot tournament` prints.
@@ -112,7 +168,11 @@ pub struct TournamentSummary {
     pub teams: PerTeam<String>,
     pub minutes: f64,
     pub players: u8,
+    /// Matches that count (the void ones aside).
     pub matches: u64,
+    /// Matches that count for nothing (stopped, or not reproducible),
+    /// with why: their results are in no figure below.
+    pub void: Vec<VoidMatch>,
     pub home_wins: u64,
     pub draws: u64,
     pub away_wins: u64,
@@ -336,8 +396,18 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
     results.sort_by_key(|r| r.seed);
     let first = results.first().ok_or(SummaryError::Empty)?.clone();
     let what = |r: &MatchResult| {
+        let built = r
+            .run_with
+            .as_ref()
+            .map(|w| {
+                format!(
+                    ", scripts {} vs {}, {}",
+                    w.team_hashes.home, w.team_hashes.away, w.binary
+                )
+            })
+            .unwrap_or_default();
         format!(
-            "{} vs {}, {} min, {} players{}",
+            "{} vs {}, {} min, {} players{}{built}",
             r.teams.home,
             r.teams.away,
             r.minutes,
@@ -348,6 +418,12 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
                 ""
             }
         )
+    };
+    // Results played with other scripts or another binary do not merge
+    // (older results, without `run_with`, are taken as they are).
+    let same_build = |r: &MatchResult| match (&r.run_with, &first.run_with) {
+        (Some(a), Some(b)) => a.team_hashes == b.team_hashes && a.binary == b.binary,
+        _ => true,
     };
     for pair in results.windows(2) {
         if pair[0].seed == pair[1].seed {
@@ -363,6 +439,7 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
             || r.minutes != first.minutes
             || r.players != first.players
             || r.referee_penalties != first.referee_penalties
+            || !same_build(r)
     }) {
         return Err(SummaryError::Mixed {
             seed: r.seed,
@@ -370,6 +447,15 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
             want: what(&first),
         });
     }
+    let (void, results): (Vec<MatchResult>, Vec<MatchResult>) =
+        results.into_iter().partition(|r| r.void.is_some());
+    let void = void
+        .into_iter()
+        .map(|r| VoidMatch {
+            seed: r.seed,
+            why: r.void.unwrap_or_default(),
+        })
+        .collect();
     let (home_wins, draws, away_wins) = record(&results);
     let diffs: Vec<f64> = results
         .iter()
@@ -381,6 +467,7 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
         minutes: first.minutes,
         players: first.players,
         matches: results.len() as u64,
+        void,
         home_wins,
         draws,
         away_wins,
@@ -511,11 +598,13 @@ pub fn parse_results(text: &str, file: &str) -> Result<Vec<MatchResult>, Summary
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty())
         .map(|(i, l)| {
-            serde_json::from_str::<MatchResult>(l).map_err(|e| SummaryError::Line {
-                file: file.to_owned(),
-                line: i + 1,
-                why: e.to_string(),
-            })
+            serde_json::from_str::<MatchResult>(l)
+                .map(MatchResult::settled)
+                .map_err(|e| SummaryError::Line {
+                    file: file.to_owned(),
+                    line: i + 1,
+                    why: e.to_string(),
+                })
         })
         .collect()
 }
@@ -531,7 +620,7 @@ pub fn plan(config: &TournamentConfig, robot: &Path) -> Vec<String> {
         .clone()
         .map(|seed| {
             format!(
-                "{} match --home-team {} --away-team {} --seed {seed} --minutes {} --players {}{}",
+                "{} match --home-team {} --away-team {} --seed {seed} --minutes {} --players {}{}{}",
                 quote(robot),
                 quote(&home),
                 quote(&away),
@@ -541,7 +630,11 @@ pub fn plan(config: &TournamentConfig, robot: &Path) -> Vec<String> {
                     ""
                 } else {
                     " --no-penalties"
-                }
+                },
+                config
+                    .time_limit
+                    .map(|d| format!(" --time-limit {}", d.as_secs()))
+                    .unwrap_or_default()
             )
         })
         .collect()
@@ -575,8 +668,17 @@ pub fn report(s: &TournamentSummary) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{} (home) vs {} (away): {} matches of {} min, {} robots a side",
-        s.teams.home, s.teams.away, s.matches, s.minutes, s.players
+        "{} (home) vs {} (away): {} matches of {} min, {} robots a side{}",
+        s.teams.home,
+        s.teams.away,
+        s.matches,
+        s.minutes,
+        s.players,
+        if s.void.is_empty() {
+            String::new()
+        } else {
+            format!(" ({} more void, listed at the end)", s.void.len())
+        }
     );
     let _ = writeln!(
         out,
@@ -650,6 +752,9 @@ pub fn report(s: &TournamentSummary) -> String {
         100.0 * s.attacker_conflicts_max.away
     );
     results_table(&mut out, &s.results);
+    for v in &s.void {
+        let _ = writeln!(out, "seed {} void: {}", v.seed, v.why);
+    }
     out
 }
 
@@ -713,7 +818,63 @@ mod tests {
                 home: 0.001 * seed as f64,
                 away: 0.0,
             },
+            void: None,
+            run_with: None,
+            not_reproducible: Vec::new(),
+            reproducible: true,
         }
+    }
+
+    #[test]
+    fn a_void_match_is_listed_with_why_and_counts_in_no_figure() {
+        let mut stuck = result(2, 9, 0);
+        stuck.reproducible = false;
+        stuck.not_reproducible = vec!["away player 3: go2ball.lua:1 was stuck".into()];
+        let stuck = stuck.settled();
+        let mut late = result(3, 0, 9);
+        late.void = Some("the match went over its time limit of 60 s".into());
+        let s = summarize(vec![result(1, 1, 0), stuck, late]).unwrap();
+        assert_eq!(s.matches, 1);
+        assert_eq!((s.home_wins, s.draws, s.away_wins), (1, 0, 0));
+        assert_eq!(s.goals, PerTeam { home: 1, away: 0 });
+        assert_eq!(s.results.len(), 1);
+        let void: Vec<(u64, &str)> = s.void.iter().map(|v| (v.seed, v.why.as_str())).collect();
+        assert_eq!(
+            void,
+            [
+                (
+                    2,
+                    "not reproducible: away player 3: go2ball.lua:1 was stuck"
+                ),
+                (3, "the match went over its time limit of 60 s")
+            ]
+        );
+        let text = report(&s);
+        assert!(text.contains("1 matches of 10 min, 4 robots a side (2 more void"));
+        assert!(text.contains("seed 3 void: the match went over its time limit of 60 s"));
+    }
+
+    #[test]
+    fn results_of_other_scripts_or_another_binary_do_not_merge() {
+        let with = |seed, hash: &str, binary: &str| {
+            let mut r = result(seed, 1, 1);
+            r.run_with = Some(crate::matchplay::RunWith {
+                binary: binary.into(),
+                team_hashes: PerTeam {
+                    home: hash.into(),
+                    away: "b".into(),
+                },
+                ..crate::matchplay::RunWith::default()
+            });
+            r
+        };
+        assert!(summarize(vec![with(1, "a", "robot 1"), with(2, "a", "robot 1")]).is_ok());
+        for other in [with(2, "c", "robot 1"), with(2, "a", "robot 2")] {
+            let e = summarize(vec![with(1, "a", "robot 1"), other]).unwrap_err();
+            assert!(matches!(e, SummaryError::Mixed { seed: 2, .. }), "{e}");
+        }
+        // An older result, without what it was played with, still merges.
+        assert!(summarize(vec![with(1, "a", "robot 1"), result(2, 0, 0)]).is_ok());
     }
 
     #[test]
@@ -852,6 +1013,7 @@ mod tests {
             players: 2,
             penalties: false,
             jobs: 1,
+            time_limit: None,
         };
         let lines = plan(&config, Path::new("/bin/robot"));
         assert_eq!(
@@ -863,7 +1025,7 @@ mod tests {
         let called = plan(
             &TournamentConfig {
                 penalties: true,
-                ..config
+                ..config.clone()
             },
             Path::new("/bin/robot"),
         );
@@ -872,5 +1034,14 @@ mod tests {
             "{}",
             called[1]
         );
+        // A time limit goes with every line.
+        let limited = plan(
+            &TournamentConfig {
+                time_limit: Some(Duration::from_secs(90)),
+                ..config
+            },
+            Path::new("/bin/robot"),
+        );
+        assert!(limited[0].ends_with(" --time-limit 90"), "{}", limited[0]);
     }
 }

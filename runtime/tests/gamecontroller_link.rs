@@ -3,7 +3,7 @@
 //! sides read.
 
 use std::net::SocketAddr;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use runtime::game::{GameState, Team};
 use runtime::gamecontroller::{GcConfig, GcReceiver};
@@ -36,7 +36,7 @@ fn robots_of_both_sides_read_the_built_in_referee_as_it_is() {
     referee.state = GameState::Set;
     let leaving = runtime::sim::gc_sender::PENALTY_LEAVING_THE_FIELD;
     assert_eq!(gc.send(&referee, &[(Team::Away, 3, 25, leaving)]), 2);
-    let now = Instant::now();
+    let now = 0;
     for _ in 0..200 {
         home.poll(now);
         away.poll(now);

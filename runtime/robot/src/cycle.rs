@@ -16,6 +16,7 @@ use crate::gm::{BallSource, GlobalMap, GmConfig, GsView};
 use crate::hbm::{HbmConfig, HbmNode};
 use crate::hfsm::explain::TransitionTest;
 use crate::lua::chaos::{BallView, ChaosInputs, MateView};
+use crate::lua::limits::Pacing;
 use crate::lua::line_debug::{LinePause, Resume};
 use crate::lua::{HostError, LuaHost, LuaLimits, ScriptError, ScriptEvent, ScriptStore};
 use crate::objects::ObjectId;
@@ -60,6 +61,10 @@ pub struct ControllerConfig {
     /// Where the scripts run: their own thread (a robot), or the thread
     /// that runs the cycle (a harness whose world waits for it).
     pub think_on: ThinkOn,
+    /// Real time (a robot, the studio's robots, `--realtime`) or
+    /// simulated time (a run that is not paced: the deterministic budgets
+    /// alone decide what a script may do in a cycle).
+    pub pacing: Pacing,
 }
 
 impl Default for ControllerConfig {
@@ -82,6 +87,7 @@ impl Default for ControllerConfig {
             hbm: HbmConfig::default(),
             fallback: Some("stand".into()),
             think_on: ThinkOn::ScriptThread,
+            pacing: Pacing::RealTime,
         }
     }
 }
@@ -212,6 +218,7 @@ impl Controller {
         store.set_max_bytes(config.lua.script_bytes);
         let mut lua = Watchdog::new(store, config.lua, config.id)?;
         lua.set_think_on(config.think_on);
+        lua.set_pacing(config.pacing);
         Ok(Self {
             lps: Lps::new(config.lps),
             gm: GlobalMap::new(config.gm, config.field.clone(), config.seed),
@@ -406,7 +413,7 @@ impl Controller {
             high_level: None,
             hbm: self.config.hbm,
             fallback: None,
-            deadline: Instant::now(),
+            deadline: None,
             exprs: std::sync::Arc::from(exprs),
             eval_only: true,
             tape: false,
@@ -638,7 +645,7 @@ impl Controller {
             high_level: self.config.high_level.clone(),
             hbm: self.config.hbm,
             fallback: self.config.fallback.clone(),
-            deadline: started,
+            deadline: None,
             exprs: std::sync::Arc::clone(&self.exprs),
             eval_only: false,
             tape: self.taping,

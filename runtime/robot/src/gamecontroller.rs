@@ -5,22 +5,30 @@
 //! status once a second. Packets that are malformed, or that list neither
 //! team as ours, are ignored and counted. The socket is non-blocking and
 //! read between cycles: a cycle never waits on it.
+//!
+//! Time here is the robot's own (ms, as its cycles see it): a packet is
+//! stale after five seconds of robot time, and the status goes back once
+//! a second of it. In real time that is the wall clock; in a simulated
+//! run it is simulated time, so that how fast the machine runs the
+//! simulation cannot change what the robots make of the referee.
 
 pub use tc_base::gamecontroller as packet;
 
-use std::net::{SocketAddr, UdpSocket};
-use std::time::{Duration, Instant};
+use std::net::SocketAddr;
+
+use tc_base::datagram::Port;
 
 use crate::game::{RefereeInfo, Team};
 pub use packet::{
     GAMECONTROLLER_PORT, GameControlData, GcError, PENALTY_NONE, RETURN_PORT, ReturnData,
 };
 
-/// A packet older than this no longer counts (the simulator's own
-/// referee, if any, takes over again).
-pub const STALE_AFTER: Duration = Duration::from_secs(5);
-/// How often the status goes back to the `GameController`.
-pub const STATUS_EVERY: Duration = Duration::from_secs(1);
+/// A packet older than this (robot time, ms) no longer counts (the
+/// simulator's own referee, if any, takes over again).
+pub const STALE_AFTER_MS: u64 = 5000;
+/// How often the status goes back to the `GameController` (robot time,
+/// ms).
+pub const STATUS_EVERY_MS: u64 = 1000;
 
 /// Who this robot is for the `GameController`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,10 +71,11 @@ pub struct GcStats {
 }
 
 pub struct GcReceiver {
-    socket: UdpSocket,
+    socket: Port,
     config: GcConfig,
-    latest: Option<(Instant, GameControlData, SocketAddr)>,
-    last_status: Option<Instant>,
+    /// The newest packet for our team, with the robot time it came at.
+    latest: Option<(u64, GameControlData, SocketAddr)>,
+    last_status: Option<u64>,
     pub stats: GcStats,
     buf: Vec<u8>,
 }
@@ -74,28 +83,45 @@ pub struct GcReceiver {
 impl GcReceiver {
     /// Listen on `0.0.0.0:port` (broadcasts included).
     pub fn bind(config: GcConfig) -> std::io::Result<GcReceiver> {
-        let socket = UdpSocket::bind(("0.0.0.0", config.port))?;
-        socket.set_nonblocking(true)?;
-        Ok(GcReceiver {
-            socket,
+        let socket = Port::udp(SocketAddr::from(([0, 0, 0, 0], config.port)))?;
+        Ok(GcReceiver::on(socket, config))
+    }
+
+    /// Listen on `port` (a UDP socket, or a port of a network inside the
+    /// process; `config.port` is then not used).
+    pub fn on(port: Port, config: GcConfig) -> GcReceiver {
+        GcReceiver {
+            socket: port,
             config,
             latest: None,
             last_status: None,
             stats: GcStats::default(),
             buf: vec![0; 2048],
-        })
+        }
     }
 
     pub fn local_port(&self) -> u16 {
         self.socket.local_addr().map_or(0, |a| a.port())
     }
 
+    /// Where packets are to be sent to reach this receiver.
+    pub fn local_addr(&self) -> std::io::Result<SocketAddr> {
+        self.socket.local_addr()
+    }
+
+    /// Whether packets come over a real network (not a network inside
+    /// this process).
+    pub fn is_udp(&self) -> bool {
+        matches!(self.socket, Port::Udp(_))
+    }
+
     pub fn config(&self) -> GcConfig {
         self.config
     }
 
-    /// Read every waiting datagram; keep the newest packet for our team.
-    pub fn poll(&mut self, now: Instant) {
+    /// Read every waiting datagram (robot time `now`, ms); keep the newest
+    /// packet for our team.
+    pub fn poll(&mut self, now: u64) {
         loop {
             let (n, from) = match self.socket.recv_from(&mut self.buf) {
                 Ok(x) => x,
@@ -119,17 +145,17 @@ impl GcReceiver {
     }
 
     /// The newest packet for our team, unless it is stale.
-    pub fn current(&self, now: Instant) -> Option<&GameControlData> {
+    pub fn current(&self, now: u64) -> Option<&GameControlData> {
         self.latest
             .as_ref()
-            .filter(|(at, _, _)| now.duration_since(*at) < STALE_AFTER)
+            .filter(|(at, _, _)| now.saturating_sub(*at) < STALE_AFTER_MS)
             .map(|(_, d, _)| d)
     }
 
     /// Our team's message budget and the seconds of the game left (this
     /// half's, plus a whole half in the first), from the newest packet:
     /// what the team schedule spreads.
-    pub fn budget(&self, now: Instant) -> Option<(u32, u32)> {
+    pub fn budget(&self, now: u64) -> Option<(u32, u32)> {
         let d = self.current(now)?;
         let (ours, _) = d.teams_for(self.config.team)?;
         let half = u32::try_from(d.secs_remaining.max(0)).unwrap_or(0);
@@ -142,7 +168,7 @@ impl GcReceiver {
     }
 
     /// The referee as the control cycle sees it, from the newest packet.
-    pub fn referee(&self, now: Instant, side: Team) -> Option<RefereeInfo> {
+    pub fn referee(&self, now: u64, side: Team) -> Option<RefereeInfo> {
         let d = self.current(now)?;
         let (ours, theirs) = d.teams_for(self.config.team)?;
         let penalized = ours
@@ -162,13 +188,13 @@ impl GcReceiver {
     }
 
     /// Send the status to the `GameController` we hear, once a second.
-    pub fn send_status(&mut self, now: Instant, status: &ReturnData) {
+    pub fn send_status(&mut self, now: u64, status: &ReturnData) {
         let Some((_, _, from)) = self.latest else {
             return;
         };
         if self
             .last_status
-            .is_some_and(|t| now.duration_since(t) < STATUS_EVERY)
+            .is_some_and(|t| now.saturating_sub(t) < STATUS_EVERY_MS)
         {
             return;
         }
@@ -184,6 +210,8 @@ impl GcReceiver {
 mod tests {
     use super::*;
     use crate::game::GameState;
+    use std::net::UdpSocket;
+    use std::time::Duration;
 
     fn packet(state: GameState, team: u8, penalised_player: Option<u8>) -> GameControlData {
         let mut d = GameControlData {
@@ -216,7 +244,7 @@ mod tests {
         (r, gc, status)
     }
 
-    fn settle(r: &mut GcReceiver, now: Instant) {
+    fn settle(r: &mut GcReceiver, now: u64) {
         for _ in 0..200 {
             r.poll(now);
             std::thread::sleep(Duration::from_millis(2));
@@ -230,7 +258,7 @@ mod tests {
     #[test]
     fn the_budget_is_spread_over_the_whole_game() {
         let (mut r, gc, _status) = receiver(12, 3);
-        let now = Instant::now();
+        let now = 1000;
         let mut d = packet(GameState::Playing, 12, None);
         d.teams[0].message_budget = 777;
         d.first_half = 1;
@@ -257,7 +285,7 @@ mod tests {
     #[test]
     fn our_packets_become_the_referee_and_others_are_counted() {
         let (mut r, gc, status) = receiver(12, 3);
-        let now = Instant::now();
+        let now = 1000;
         assert_eq!(r.referee(now, Team::Home), None);
         gc.send(&packet(GameState::Playing, 12, None).encode())
             .unwrap();
@@ -306,7 +334,7 @@ mod tests {
             GameState::Playing
         );
         // Stale after 5 s.
-        assert_eq!(r.referee(now + STALE_AFTER, Team::Home), None);
+        assert_eq!(r.referee(now + STALE_AFTER_MS, Team::Home), None);
         // The status goes back to the sender, at most once a second.
         let s = ReturnData {
             player_num: 3,
@@ -314,7 +342,7 @@ mod tests {
             ..ReturnData::default()
         };
         r.send_status(now, &s);
-        r.send_status(now + Duration::from_millis(300), &s);
+        r.send_status(now + 300, &s);
         assert_eq!(r.stats.status_sent, 1);
         status
             .set_read_timeout(Some(Duration::from_secs(2)))

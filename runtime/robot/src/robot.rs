@@ -20,8 +20,6 @@
 //!    and log lines to the studios — the same error every cycle at most
 //!    once a second.
 
-use std::time::Instant;
-
 use protocol::robot_to_studio::{LogLevel, Rejection};
 use protocol::telemetry::TelemetryFrame;
 
@@ -70,6 +68,11 @@ pub struct Robot {
     /// The harness records this robot's cycles (their tapes come with
     /// the records `tick` returns).
     recording: bool,
+    /// Studio commands carried out that change what the robot does
+    /// (pushes, runs, stops): inputs from outside the run.
+    outside_commands: u64,
+    /// Team messages heard over a real network.
+    udp_team_messages: u64,
 }
 
 /// Persistent globals per telemetry frame (all of them come by within
@@ -92,7 +95,63 @@ impl Robot {
             hold_head_pan: 0.0,
             globals_cursor: 0,
             recording: false,
+            outside_commands: 0,
+            udp_team_messages: 0,
         }
+    }
+
+    /// Why this robot's cycles were not a function of the run's inputs
+    /// alone, if they were not: it ran in real time, the stuck guard
+    /// stopped its scripts, or something from outside the process
+    /// changed it (a studio's commands, a `GameController` or teammates
+    /// over the network). Empty: what it did follows from the inputs.
+    pub fn unreproducible(&self) -> Vec<String> {
+        let mut why = Vec::new();
+        let watchdog = self.controller.watchdog();
+        if watchdog.pacing() == crate::lua::limits::Pacing::RealTime {
+            why.push("it ran in real time (Lua's share of a cycle is wall time)".to_owned());
+        }
+        for s in watchdog.stuck_reports() {
+            let at = match s.line {
+                Some(l) => format!("{}.lua:{l}", s.script),
+                None => format!("{}.lua", s.script),
+            };
+            why.push(format!(
+                "{at} was stuck at {:.1} s (over {} ms of CPU in one cycle): {}",
+                s.t_ms as f64 / 1000.0,
+                s.used_ms,
+                s.outcome
+            ));
+        }
+        let more = watchdog
+            .stats
+            .stuck
+            .saturating_sub(watchdog.stuck_reports().len() as u64);
+        if more > 0 {
+            why.push(format!("{more} more stuck cycles"));
+        }
+        if self.outside_commands > 0 {
+            why.push(format!(
+                "{} command(s) from a studio changed it",
+                self.outside_commands
+            ));
+        }
+        if let Some(gc) = &self.gc
+            && gc.is_udp()
+            && gc.stats.received > 0
+        {
+            why.push(format!(
+                "it heard {} GameController packet(s) over the network",
+                gc.stats.received
+            ));
+        }
+        if self.udp_team_messages > 0 {
+            why.push(format!(
+                "it heard {} team message(s) over the network",
+                self.udp_team_messages
+            ));
+        }
+        why
     }
 
     /// The harness records this robot: every record `tick` returns
@@ -205,6 +264,7 @@ impl Robot {
         let Some(link) = &mut self.link else { return };
         while let Some(cmd) = link.try_command() {
             let CommandKind::Debug(command) = cmd.kind else {
+                self.outside_commands += 1;
                 let result = apply_command(&mut self.controller, cmd.kind);
                 link.reply(cmd.ticket, result);
                 continue;
@@ -305,7 +365,9 @@ impl Robot {
 
     /// Steps 2–3 of a tick: the referee and the team messages in.
     fn begin_tick(&mut self) {
-        let now = Instant::now();
+        // The robot's own time: the wall clock in real time, simulated
+        // time in a simulation (see `gamecontroller`).
+        let now = self.controller.now_ms();
         // Tape the cycle when someone records it: the harness or a studio.
         let tape = self.recording || self.link.as_ref().is_some_and(RobotLink::wants_tape);
         self.controller.set_taping(tape);
@@ -319,7 +381,11 @@ impl Robot {
         }
         if let Some(socket) = &mut self.team {
             let t = self.controller.now_ms();
+            let udp = socket.is_udp();
             for m in socket.receive() {
+                if udp {
+                    self.udp_team_messages += 1;
+                }
                 if let Some(loss) = &mut self.loss
                     && loss.rng.chance(loss.share)
                 {
@@ -385,7 +451,7 @@ impl Robot {
             ball_age,
             ball: ball_xy,
         };
-        gc.send_status(Instant::now(), &status);
+        gc.send_status(record.t_ms, &status);
     }
 
     /// Telemetry and log lines of a cycle to the studios.

@@ -25,8 +25,9 @@ pub struct ThinkJob {
     /// Run instead of a behavior that is disabled (or in place of a
     /// disabled HFSM), if it is not disabled itself.
     pub fallback: Option<String>,
-    /// When the scripts must be done.
-    pub deadline: Instant,
+    /// When the scripts must be done, in real time (none in simulated
+    /// time: the deterministic budgets alone bound them).
+    pub deadline: Option<Instant>,
     /// Read-only expressions to evaluate after the scripts (the
     /// debugger's watches and conditions; usually none).
     pub exprs: std::sync::Arc<[String]>,

@@ -25,6 +25,17 @@
 //! debugs, a tournament) may run the scripts on the calling thread
 //! instead ([`ThinkOn::CallingThread`]): two thread crossings a cycle
 //! saved, the same limits. See [`ThinkOn`] for what that gives up.
+//!
+//! All of the above is real time ([`Pacing::RealTime`]). In simulated
+//! time ([`Pacing::Simulated`]) the wall clock decides nothing: the
+//! control thread waits for the scripts however long the machine takes
+//! to run them (the deterministic budgets bound what they may do), and
+//! only a cycle whose script thread has *worked* — CPU time, which a
+//! loaded machine or a stopped process does not inflate —
+//! [`LuaLimits::stuck_after_ms`] is stuck: its scripts are asked to stop
+//! ([`ScriptProgress::request_abort`]), the thread is abandoned if they
+//! do not, and the robot keeps a [`StuckReport`], so the run can say it is
+//! no longer reproducible.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -35,7 +46,7 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use crate::lua::globals::SharedGlobals;
-use crate::lua::limits::{LuaLimits, ScriptProgress};
+use crate::lua::limits::{LuaLimits, Pacing, ScriptProgress};
 use crate::lua::line_debug::{LineDebug, LineHook, LinePause, Resume};
 use crate::lua::{HostError, LuaHost, ScriptError, ScriptErrorKind, ScriptEvent, ScriptStore};
 use crate::think::{ThinkJob, Thought, think};
@@ -263,6 +274,7 @@ impl Worker {
             .stack_size(STACK_BYTES)
             .spawn(move || {
                 let _alive = Alive::new();
+                let _ = p.cpu.set(tc_base::thread_cpu::ThreadCpu::current());
                 loop {
                     let request = match rx.receive(spin(WORKER_POLL), None) {
                         Ok(r) => r,
@@ -310,6 +322,32 @@ struct Away {
     line: Option<u32>,
 }
 
+/// A cycle whose scripts the stuck guard stopped (simulated time): from
+/// then on the run is not a function of its inputs alone.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StuckReport {
+    /// The script that was running, and its line when known.
+    pub script: String,
+    pub line: Option<u32>,
+    /// Robot time of the cycle, ms.
+    pub t_ms: u64,
+    /// What the guard measured: CPU time (or, where it cannot be read,
+    /// wall time) of the cycle's scripts, ms.
+    pub used_ms: u64,
+    /// What became of the scripts: stopped at the next hook, or their
+    /// thread abandoned.
+    pub outcome: String,
+}
+
+/// Stuck reports kept (a run that is not reproducible says so with the
+/// first ones).
+const MAX_STUCK_REPORTS: usize = 16;
+
+/// Script threads given up on and still running, at most: each holds a
+/// Lua state of at most [`LuaLimits::lua_state_bytes`] until its call
+/// returns (asked to stop, it does at its next hook).
+pub const MAX_LOST_THREADS: usize = 4;
+
 /// What the watchdog counted.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct WatchdogStats {
@@ -328,6 +366,9 @@ pub struct WatchdogStats {
     /// ([`ThinkOn::CallingThread`]).
     #[serde(default)]
     pub calling_thread_cycles: u64,
+    /// Cycles whose scripts the stuck guard stopped (simulated time).
+    #[serde(default)]
+    pub stuck: u64,
 }
 
 /// A disabled script.
@@ -349,8 +390,9 @@ pub struct Watchdog {
     /// A script was disabled while the state was away: replace the state
     /// as soon as it is back.
     rebuild_due: bool,
-    /// A script thread given up on, still running.
-    lost: Option<Worker>,
+    /// Script threads given up on, still running (at most
+    /// [`MAX_LOST_THREADS`]).
+    lost: Vec<Worker>,
     /// How to make a fresh store (the files are the same).
     store_template: ScriptStore,
     globals: SharedGlobals,
@@ -364,6 +406,8 @@ pub struct Watchdog {
     /// The job whose script is paused at a line (its host is away).
     paused: Option<u64>,
     think_on: ThinkOn,
+    pacing: Pacing,
+    stuck: Vec<StuckReport>,
     pub stats: WatchdogStats,
 }
 
@@ -417,7 +461,7 @@ impl Watchdog {
             away: None,
             building: false,
             rebuild_due: false,
-            lost: None,
+            lost: Vec::new(),
             store_template: template,
             globals,
             next_job: 1,
@@ -427,6 +471,8 @@ impl Watchdog {
             lines,
             paused: None,
             think_on: ThinkOn::default(),
+            pacing: Pacing::default(),
+            stuck: Vec::new(),
             stats: WatchdogStats::default(),
         })
     }
@@ -442,6 +488,30 @@ impl Watchdog {
 
     pub fn think_on(&self) -> ThinkOn {
         self.think_on
+    }
+
+    /// Real time or simulated time, from the next cycle on.
+    pub fn set_pacing(&mut self, pacing: Pacing) {
+        self.pacing = pacing;
+    }
+
+    pub fn pacing(&self) -> Pacing {
+        self.pacing
+    }
+
+    /// The cycles the stuck guard stopped (the first
+    /// [`MAX_STUCK_REPORTS`]; `stats.stuck` counts them all). None at
+    /// all: in simulated time, the run was decided by its inputs alone.
+    pub fn stuck_reports(&self) -> &[StuckReport] {
+        &self.stuck
+    }
+
+    /// Where the scripts of the current state say they are: a harness
+    /// that runs them on its own thread ([`ThinkOn::CallingThread`])
+    /// stops them with [`ScriptProgress::request_abort`] when that thread
+    /// is stuck.
+    pub fn progress(&self) -> Arc<ScriptProgress> {
+        Arc::clone(&self.worker.progress)
     }
 
     /// Whether this cycle's scripts run on the calling thread.
@@ -504,11 +574,7 @@ impl Watchdog {
     /// Take the host back if it returned, give up on it if it is gone too
     /// long, collect a fresh state.
     fn collect(&mut self, now: Instant, now_ms: u64) {
-        if let Some(lost) = &self.lost
-            && lost.thread.is_finished()
-        {
-            self.lost = None;
-        }
+        self.lost.retain(|w| !w.thread.is_finished());
         while let Ok(reply) = self.worker.replies.try_recv() {
             self.take_reply(reply, now_ms);
         }
@@ -518,26 +584,37 @@ impl Watchdog {
         if now.duration_since(away.since) < Duration::from_millis(self.limits.abandon_after_ms) {
             return;
         }
-        if self.lost.is_some() {
-            return; // one abandoned thread at a time: the memory bound
-        }
-        // Give up on this thread; a fresh state on a new one takes over.
-        let Ok(fresh) = Worker::start(self.robot) else {
-            return;
-        };
-        let old = std::mem::replace(&mut self.worker, fresh);
-        old.progress.abandoned.store(true, Ordering::Release);
-        self.lost = Some(old);
-        self.stats.abandoned += 1;
-        self.away = None;
         let reason = format!(
             "its script thread hung ({}) and was abandoned after {} ms",
             describe(&away.script, away.line),
             self.limits.abandon_after_ms
         );
-        self.disable(&away.script, reason);
+        self.abandon(&away.script, reason);
+    }
+
+    /// Give up on the script thread (its state out on a late cycle); a
+    /// fresh state on a new one takes over. The abandoned thread is asked
+    /// to stop, and ends at its next hook; at most [`MAX_LOST_THREADS`]
+    /// are kept waiting (the memory bound): beyond that the robot stands
+    /// until one ends. False when it could not be abandoned now.
+    fn abandon(&mut self, script: &str, reason: String) -> bool {
+        self.lost.retain(|w| !w.thread.is_finished());
+        if self.lost.len() >= MAX_LOST_THREADS {
+            return false;
+        }
+        let Ok(fresh) = Worker::start(self.robot) else {
+            return false;
+        };
+        let old = std::mem::replace(&mut self.worker, fresh);
+        old.progress.abandoned.store(true, Ordering::Release);
+        old.progress.request_abort();
+        self.lost.push(old);
+        self.stats.abandoned += 1;
+        self.away = None;
+        self.disable(script, reason);
         self.rebuild_due = false;
         self.rebuild(None);
+        true
     }
 
     /// A reply of the script thread outside a cycle's wait.
@@ -704,7 +781,10 @@ impl Watchdog {
         let Some(host) = self.host.take() else {
             return Thinking::Done(self.without_lua(now_ms));
         };
-        job.deadline = start + Duration::from_millis(self.limits.wall_ms_per_cycle);
+        job.deadline = match self.pacing {
+            Pacing::RealTime => Some(start + Duration::from_millis(self.limits.wall_ms_per_cycle)),
+            Pacing::Simulated => None,
+        };
         if self.here() {
             return Thinking::Done(self.think_here(host, job, now_ms));
         }
@@ -732,8 +812,12 @@ impl Watchdog {
     }
 
     /// Wait for job `id`'s answer, from `start` at most Lua's share of
-    /// the cycle and the grace.
+    /// the cycle and the grace (in simulated time: until it comes, or the
+    /// stuck guard fires).
     fn await_thought(&mut self, id: u64, start: Instant, now_ms: u64) -> Thinking {
+        if self.pacing == Pacing::Simulated {
+            return self.await_simulated(id, start, now_ms);
+        }
         let wait_until =
             start + Duration::from_millis(self.limits.wall_ms_per_cycle + self.limits.grace_ms);
         loop {
@@ -760,9 +844,127 @@ impl Watchdog {
         Thinking::Done(self.overrun(id, start, now_ms))
     }
 
+    /// In simulated time: wait for job `id`'s answer as long as the
+    /// script thread works on it, until it has used the stuck guard's CPU
+    /// time; then ask the scripts to stop and, if they do not within as
+    /// long again, abandon the thread.
+    fn await_simulated(&mut self, id: u64, start: Instant, now_ms: u64) -> Thinking {
+        const LOOK_EVERY: Duration = Duration::from_millis(25);
+        let cpu = self.worker.progress.cpu.get().cloned();
+        let worked = move || cpu.as_ref().and_then(tc_base::thread_cpu::ThreadCpu::used);
+        let from = worked();
+        let limit = Duration::from_millis(self.limits.stuck_after_ms);
+        let used = |from: Option<Duration>| match (from, worked()) {
+            (Some(a), Some(b)) => b.saturating_sub(a),
+            _ => start.elapsed(),
+        };
+        let mut asked: Option<(Instant, Duration)> = None;
+        loop {
+            match self
+                .worker
+                .replies
+                .receive(spin(CONTROL_POLL), Some(Instant::now() + LOOK_EVERY))
+            {
+                Ok(Reply::Thought(got, host, thought)) => {
+                    self.host = Some(host);
+                    if got != id {
+                        continue;
+                    }
+                    return Thinking::Done(self.thought_home(*thought, now_ms));
+                }
+                Ok(Reply::Paused(got)) if got == id => {
+                    self.paused = Some(id);
+                    return Thinking::Paused;
+                }
+                Ok(reply) => {
+                    self.take_reply(reply, now_ms);
+                    continue;
+                }
+                Err(Nothing::Closed) => break,
+                Err(_) => {}
+            }
+            if self.lines.paused().is_some() {
+                continue; // the debugger's pause is not work
+            }
+            let spent = used(from);
+            match asked {
+                None if spent >= limit => {
+                    self.worker.progress.request_abort();
+                    asked = Some((Instant::now(), spent));
+                }
+                Some((at, spent_then)) if at.elapsed() >= limit => {
+                    let (script, line) = self.worker.progress.location();
+                    let script = if script.is_empty() {
+                        "lua".to_owned()
+                    } else {
+                        script
+                    };
+                    self.note_stuck(StuckReport {
+                        script: script.clone(),
+                        line,
+                        t_ms: now_ms,
+                        used_ms: spent_then.as_millis() as u64,
+                        outcome: "its script thread did not stop when asked and was abandoned"
+                            .into(),
+                    });
+                    self.away = Some(Away {
+                        since: start,
+                        script: script.clone(),
+                        line,
+                    });
+                    let reason = format!(
+                        "it was stuck ({}) for over {} ms of CPU and its thread was abandoned",
+                        describe(&script, line),
+                        self.limits.stuck_after_ms
+                    );
+                    self.stats.overruns += 1;
+                    self.abandon(&script, reason);
+                    let mut error = ScriptError::new(
+                        ScriptErrorKind::Stuck,
+                        &script,
+                        None,
+                        format!(
+                            "stuck for over {} ms of CPU in one cycle; its thread was abandoned (this run is no longer reproducible)",
+                            self.limits.stuck_after_ms
+                        ),
+                    );
+                    error.line = line;
+                    let mut errors = std::mem::take(&mut self.late_errors);
+                    errors.push(error);
+                    return Thinking::Done(Thought::failed(errors));
+                }
+                _ => {}
+            }
+        }
+        Thinking::Done(self.without_lua(now_ms))
+    }
+
+    /// Keep a stuck cycle's report.
+    fn note_stuck(&mut self, report: StuckReport) {
+        self.stats.stuck += 1;
+        if self.stuck.len() < MAX_STUCK_REPORTS {
+            self.stuck.push(report);
+        }
+    }
+
     /// The cycle's thought, with the state home: offences counted (a
     /// disabling replaces the state), earlier late errors added.
     fn thought_home(&mut self, mut thought: Thought, now_ms: u64) -> Thought {
+        if let Some(e) = thought
+            .pass
+            .errors
+            .iter()
+            .find(|e| e.kind == ScriptErrorKind::Stuck)
+        {
+            let report = StuckReport {
+                script: e.behavior.clone(),
+                line: e.line,
+                t_ms: now_ms,
+                used_ms: self.limits.stuck_after_ms,
+                outcome: "stopped at its next hook".into(),
+            };
+            self.note_stuck(report);
+        }
         if self.account(&thought.pass.errors, &thought.events, now_ms) {
             let old = self.host.take();
             self.rebuild(old);
@@ -776,7 +978,12 @@ impl Watchdog {
     /// is built as after a disabling.
     fn think_here(&mut self, mut host: Box<LuaHost>, job: ThinkJob, now_ms: u64) -> Thought {
         self.stats.calling_thread_cycles += 1;
+        let id = self.next_job;
+        self.next_job += 1;
+        let progress = Arc::clone(&self.worker.progress);
+        progress.job.store(id, Ordering::Release);
         let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| think(&mut host, job)));
+        progress.job.store(0, Ordering::Release);
         match ran {
             Ok(thought) => {
                 self.host = Some(host);
@@ -861,7 +1068,7 @@ impl Watchdog {
                 describe(&a.script, a.line),
                 a.since.elapsed().as_millis()
             ),
-            (None, None) if self.lost.is_some() && !self.building => {
+            (None, None) if !self.lost.is_empty() && !self.building => {
                 "Lua is off until an abandoned script thread ends; the robot stands".into()
             }
             (None, None) => "a fresh Lua state is being built; the robot stands".into(),

@@ -1,10 +1,13 @@
 //! The built-in referee's `GameController`: it turns the simulator's
-//! referee into real `RGme` v18 packets sent over UDP, so simulated
-//! matches take the same code path as a real game (the `RoboCup` SPL `GameController` protocol).
+//! referee into real `RGme` v18 packets sent over UDP (or, in a match
+//! nobody attaches to, a network inside the process), so simulated
+//! matches take the same code path as a real game (the `RoboCup` SPL
+//! `GameController` protocol).
 
-use std::net::{SocketAddr, UdpSocket};
+use std::net::SocketAddr;
 
 use crate::referee::Referee;
+use tc_base::datagram::Port;
 use tc_base::game::Team;
 use tc_base::gamecontroller::{GameControlData, MAX_PLAYERS, RobotInfo, TeamInfo};
 
@@ -31,7 +34,7 @@ pub const PENALTY_ILLEGAL_POSITION: u8 = 5;
 pub const PENALTY_LEAVING_THE_FIELD: u8 = 6;
 
 pub struct GcSender {
-    socket: UdpSocket,
+    socket: Port,
     targets: Vec<SocketAddr>,
     sides: Sides,
     packet_number: u8,
@@ -44,16 +47,21 @@ impl GcSender {
     /// Send to every address in `targets` (the robots' `GameController`
     /// ports; a broadcast address works too).
     pub fn new(targets: Vec<SocketAddr>, sides: Sides) -> std::io::Result<GcSender> {
-        let socket = UdpSocket::bind("0.0.0.0:0")?;
-        socket.set_broadcast(true)?;
-        Ok(GcSender {
-            socket,
+        let socket = Port::udp(SocketAddr::from(([0, 0, 0, 0], 0)))?;
+        Ok(GcSender::on(socket, targets, sides))
+    }
+
+    /// Send through `port` (a UDP socket, or a port on a network inside
+    /// the process).
+    pub fn on(port: Port, targets: Vec<SocketAddr>, sides: Sides) -> GcSender {
+        GcSender {
+            socket: port,
             targets,
             sides,
             packet_number: 0,
             sent: 0,
             budgets: [SPL_MESSAGE_BUDGET; 2],
-        })
+        }
     }
 
     /// The packet for the referee's state now. Team 0 is home.
@@ -116,7 +124,7 @@ impl GcSender {
         let n = self
             .targets
             .iter()
-            .filter(|t| self.socket.send_to(&bytes, t).is_ok())
+            .filter(|t| self.socket.send_to(&bytes, **t).is_ok())
             .count();
         self.sent += n as u64;
         n

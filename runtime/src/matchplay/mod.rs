@@ -2,11 +2,20 @@
 //! controller and Lua state, its own team socket, `GameController`
 //! receiver and (with a listen base) studio link — in one simulated
 //! world, refereed by the built-in referee through real `GameController`
-//! packets over loopback.
+//! packets.
+//!
+//! A match that is not paced in real time is a function of its inputs —
+//! the teams' scripts, the seed and the options —, whatever the machine
+//! is doing: the scripts run in simulated time (the deterministic budgets
+//! alone bound them), team messages and `GameController` packets cross a
+//! network inside the process that delivers them as they are sent, and
+//! each team thinks on one thread in a fixed order. What could still make
+//! it otherwise (the stuck guard stopping a script, a studio's command, a
+//! time limit) is in its summary: `reproducible` and `not_reproducible`.
 
 use std::net::SocketAddr;
 use std::path::PathBuf;
-use std::sync::mpsc;
+use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
 use crate::body::{Actuation, Body, Sensation};
@@ -15,6 +24,7 @@ use crate::game::{GameState, Team};
 use crate::gamecontroller::{GcConfig, GcReceiver};
 use crate::geometry::{Pose, WorldFrame};
 use crate::link::{LinkConfig, RobotLink};
+use crate::lua::limits::ScriptProgress;
 use crate::lua::{LoadStrategy, ScriptStore};
 use crate::robot::{GroundTruth, Robot};
 use crate::role::Role;
@@ -25,6 +35,8 @@ use crate::sim::world::{SimConfig, World, WorldEvent};
 use crate::tcm::udp::TeamSocket;
 use crate::tcm::{BookingState, TcmConfig};
 use crate::watchdog::{self, ThinkOn};
+use tc_base::datagram::LocalNet;
+use tc_base::thread_cpu::ThreadCpu;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatchConfig {
@@ -53,6 +65,10 @@ pub struct MatchConfig {
     /// The built-in referee calls penalties (illegal defender, leaving
     /// the field; see [`penalties`]).
     pub penalties: bool,
+    /// Stop the match as void once it has taken this long (wall clock):
+    /// a team whose scripts make the simulation crawl costs its own match,
+    /// not the machine's day.
+    pub time_limit: Option<Duration>,
 }
 
 impl MatchConfig {
@@ -87,6 +103,7 @@ impl MatchConfig {
             away_team: 2,
             loss: 0.0,
             penalties: false,
+            time_limit: None,
         }
     }
 
@@ -131,6 +148,8 @@ struct Player {
     team_ball_cycles: u64,
     /// The last cycle's record, kept while the match records.
     last: Option<crate::cycle::CycleRecord>,
+    /// Lua instructions its scripts used over the match.
+    lua_instructions: u64,
 }
 
 /// A body that is a cycle's sensation in and its actuation out: robots
@@ -159,6 +178,7 @@ impl Player {
         };
         if let Some(record) = self.robot.tick(&mut body, Some(truth)) {
             self.cycle_us.push(record.cycle_us);
+            self.lua_instructions += record.lua_instructions;
             if record.tape.is_some() {
                 self.last = Some(record);
             }
@@ -176,7 +196,7 @@ mod summary;
 pub mod team;
 
 use summary::{Conflicts, median};
-pub use summary::{MatchSummary, PerTeam, RobotSummary};
+pub use summary::{MatchSummary, PerTeam, RobotSummary, RunWith};
 pub use team::{TeamError, TeamScripts};
 
 /// Where the robots start, in the world: the goalkeeper in its goal, the
@@ -199,6 +219,7 @@ fn start_player(
     config: &MatchConfig,
     world: &mut World,
     sim: &SimConfig,
+    net: Option<&LocalNet>,
     team: Team,
     number: u8,
     k: u16,
@@ -228,6 +249,7 @@ fn start_player(
             } else {
                 ThinkOn::ScriptThread
             },
+            pacing: crate::runner::pacing(config.realtime),
             ..ControllerConfig::default()
         },
         store,
@@ -236,20 +258,30 @@ fn start_player(
         Team::Home => config.home_team,
         Team::Away => config.away_team,
     };
-    let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
-    let tcm = TeamSocket::bind(loopback, Vec::new()).map_err(|source| RunError::Listen {
-        addr: "127.0.0.1:0 (team socket)".into(),
-        source,
-    })?;
-    let gc = GcReceiver::bind(GcConfig {
+    let gc_config = GcConfig {
         port: 0,
         half_secs: (config.minutes * 30.0).round() as u32,
         ..GcConfig::new(spl_team, number)
-    })
-    .map_err(|source| RunError::Listen {
-        addr: "0.0.0.0:0 (GameController)".into(),
-        source,
-    })?;
+    };
+    let (tcm, gc) = match net {
+        Some(net) => (
+            TeamSocket::on(net.bind(), Vec::new()),
+            GcReceiver::on(net.bind(), gc_config),
+        ),
+        None => {
+            let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
+            let tcm =
+                TeamSocket::bind(loopback, Vec::new()).map_err(|source| RunError::Listen {
+                    addr: "127.0.0.1:0 (team socket)".into(),
+                    source,
+                })?;
+            let gc = GcReceiver::bind(gc_config).map_err(|source| RunError::Listen {
+                addr: "0.0.0.0:0 (GameController)".into(),
+                source,
+            })?;
+            (tcm, gc)
+        }
+    };
     let link = match config.listen_base {
         Some(base) => {
             let port = if base == 0 { 0 } else { base + k };
@@ -295,6 +327,7 @@ fn start_player(
         ball_error_mm: Vec::new(),
         team_ball_cycles: 0,
         last: None,
+        lua_instructions: 0,
     })
 }
 
@@ -307,16 +340,20 @@ type Job = Vec<(Player, Sensation, GroundTruth)>;
 struct Thinker {
     jobs: mpsc::Sender<Job>,
     done: mpsc::Receiver<Vec<(Player, Actuation)>>,
+    /// The thread's CPU clock (for the stuck guard).
+    cpu: ThreadCpu,
 }
 
 impl Thinker {
     fn start(k: usize) -> std::io::Result<Thinker> {
         let (jobs, job_rx) = mpsc::channel::<Job>();
         let (done_tx, done) = mpsc::channel();
+        let (cpu_tx, cpu_rx) = mpsc::channel();
         std::thread::Builder::new()
             .name(format!("match-thinker-{k}"))
             .stack_size(watchdog::STACK_BYTES)
             .spawn(move || {
+                let _ = cpu_tx.send(ThreadCpu::current());
                 // Ends when the match (the sender) is dropped.
                 while let Ok(job) = job_rx.recv() {
                     let out: Vec<(Player, Actuation)> = job
@@ -331,7 +368,8 @@ impl Thinker {
                     }
                 }
             })?;
-        Ok(Thinker { jobs, done })
+        let cpu = cpu_rx.recv().unwrap_or_else(|_| ThreadCpu::none());
+        Ok(Thinker { jobs, done, cpu })
     }
 }
 
@@ -366,6 +404,12 @@ pub struct Match {
     /// Each robot's TCM role in the last cycle, and every change seen.
     roles: Vec<Option<Role>>,
     role_changes: Vec<RoleChange>,
+    /// Why the match ended before its time, if it did (a time limit, a
+    /// thinking thread that did not come back): it counts for nothing.
+    void: Option<String>,
+    /// The network inside the process the robots talk over (a match not
+    /// paced in real time); kept for the match's life.
+    _net: Option<LocalNet>,
 }
 
 /// One robot's change of role, as the match saw it at the end of a
@@ -401,6 +445,52 @@ pub struct TeammateNow {
     pub x: f64,
     pub y: f64,
     pub penalized: bool,
+}
+
+/// Wait for a thinking thread's robots: as long as it works on them,
+/// until it has used `limit` of CPU time in this step (a loaded machine or
+/// a stopped process does not count); then its running robot's scripts
+/// are asked to stop, and a thread that still does not come back within
+/// as long again is given up on (the match is void).
+fn wait_for(
+    t: &Thinker,
+    robots: &[Arc<ScriptProgress>],
+    limit: Duration,
+) -> Result<Vec<(Player, Actuation)>, String> {
+    const LOOK_EVERY: Duration = Duration::from_millis(25);
+    let start = Instant::now();
+    let from = t.cpu.used();
+    let mut asked: Option<Instant> = None;
+    loop {
+        match t.done.recv_timeout(LOOK_EVERY) {
+            Ok(done) => return Ok(done),
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                return Err("a thinking thread of the match died".into());
+            }
+            Err(mpsc::RecvTimeoutError::Timeout) => {}
+        }
+        let spent = match (from, t.cpu.used()) {
+            (Some(a), Some(b)) => b.saturating_sub(a),
+            _ => start.elapsed(),
+        };
+        match asked {
+            None if spent >= limit => {
+                for r in robots {
+                    if r.job.load(std::sync::atomic::Ordering::Acquire) != 0 {
+                        r.request_abort();
+                    }
+                }
+                asked = Some(Instant::now());
+            }
+            Some(at) if at.elapsed() >= limit => {
+                return Err(format!(
+                    "a thinking thread was stuck for over {} ms of CPU in one cycle and did not stop when asked",
+                    limit.as_millis()
+                ));
+            }
+            _ => {}
+        }
+    }
 }
 
 /// Role changes kept a match (a bound for a team that changes roles every
@@ -464,11 +554,21 @@ impl Match {
         };
         let mut world = World::new(sim.clone(), config.seed);
         world.place_ball(crate::geometry::Point::new(0.0, 0.0));
+        // Not paced: the robots talk over a network inside the process.
+        let net = (!config.realtime).then(LocalNet::new);
         let mut players = Vec::new();
         let mut k = 0u16;
         for team in [Team::Home, Team::Away] {
             for number in 1..=config.players {
-                players.push(start_player(&config, &mut world, &sim, team, number, k)?);
+                players.push(start_player(
+                    &config,
+                    &mut world,
+                    &sim,
+                    net.as_ref(),
+                    team,
+                    number,
+                    k,
+                )?);
                 k += 1;
             }
         }
@@ -476,20 +576,25 @@ impl Match {
         let targets = players
             .iter()
             .filter_map(|p| p.robot.gamecontroller())
-            .map(|gc| SocketAddr::from(([127, 0, 0, 1], gc.local_port())))
+            .filter_map(|gc| {
+                let a = gc.local_addr().ok()?;
+                // A UDP receiver listens on every interface: reach it on
+                // loopback.
+                Some(SocketAddr::from(([127, 0, 0, 1], a.port())))
+            })
             .collect();
-        let gc = GcSender::new(
-            targets,
-            Sides {
-                home_team: config.home_team,
-                away_team: config.away_team,
-                players_per_team: config.players,
-            },
-        )
-        .map_err(|source| RunError::Listen {
-            addr: "0.0.0.0:0 (built-in GameController)".into(),
-            source,
-        })?;
+        let sides = Sides {
+            home_team: config.home_team,
+            away_team: config.away_team,
+            players_per_team: config.players,
+        };
+        let gc = match &net {
+            Some(net) => GcSender::on(net.bind(), targets, sides),
+            None => GcSender::new(targets, sides).map_err(|source| RunError::Listen {
+                addr: "0.0.0.0:0 (built-in GameController)".into(),
+                source,
+            })?,
+        };
         // One thinking thread per core, at most one per team.
         let count = config
             .thinkers
@@ -530,6 +635,8 @@ impl Match {
             record_error: None,
             roles,
             role_changes: Vec::new(),
+            void: None,
+            _net: net,
         })
     }
 
@@ -875,17 +982,30 @@ impl Match {
         let mut busy = Vec::new();
         for ((t, job), order) in self.thinkers.iter().zip(jobs).zip(order) {
             if !job.is_empty() {
+                let robots: Vec<Arc<ScriptProgress>> = job
+                    .iter()
+                    .map(|(p, _, _)| p.controller().watchdog().progress())
+                    .collect();
+                let limit = job
+                    .iter()
+                    .map(|(p, _, _)| p.controller().config.lua.stuck_after_ms)
+                    .max()
+                    .unwrap_or(0);
                 t.jobs
                     .send(job)
                     .expect("a thinking thread of the match died");
-                busy.push((t, order));
+                busy.push((t, order, robots, Duration::from_millis(limit)));
             }
         }
         let mut back: Vec<Option<(Player, Actuation)>> = (0..n).map(|_| None).collect();
-        for (t, order) in busy {
-            let done = t.done.recv().expect("a thinking thread of the match died");
-            for (k, pa) in order.into_iter().zip(done) {
-                back[k] = Some(pa);
+        for (t, order, robots, limit) in busy {
+            match wait_for(t, &robots, limit) {
+                Ok(done) => {
+                    for (k, pa) in order.into_iter().zip(done) {
+                        back[k] = Some(pa);
+                    }
+                }
+                Err(why) => self.void = Some(why),
             }
         }
         let mut actions = Vec::with_capacity(n);
@@ -894,6 +1014,45 @@ impl Match {
             actions.push(a);
         }
         actions
+    }
+
+    /// Whether the match was stopped before its end and counts for
+    /// nothing, and why.
+    pub fn void(&self) -> Option<&str> {
+        self.void.as_deref()
+    }
+
+    /// The over-limit message: when, and which team's scripts did the
+    /// most work (Lua instructions, robot by robot).
+    fn over_time_limit(&self, limit: Duration) -> String {
+        let mut most: Option<(&Player, u64)> = None;
+        let mut per_team = PerTeam::<u64>::default();
+        for p in &self.players {
+            *per_team.get_mut(p.team) += p.lua_instructions;
+            if most.is_none_or(|(_, n)| p.lua_instructions > n) {
+                most = Some((p, p.lua_instructions));
+            }
+        }
+        let played = self.playing_cycles as f64 * PERIOD_MS as f64 / 60_000.0;
+        let mut why = format!(
+            "the match went over its time limit of {} s with {played:.1} of {} minutes played; Lua instructions: home {}, away {}",
+            limit.as_secs(),
+            self.config.minutes,
+            per_team.home,
+            per_team.away
+        );
+        if let Some((p, n)) = most {
+            let side = match p.team {
+                Team::Home => "home",
+                Team::Away => "away",
+            };
+            why.push_str(&format!(
+                "; the most: {side} player {} ({n}, running {})",
+                p.controller().config.player,
+                self.config.team(p.team).describe()
+            ));
+        }
+        why
     }
 
     /// At SET the referee places the robots that are not in a legal
@@ -985,6 +1144,15 @@ impl Match {
         let mut next = Instant::now();
         let mut k = 0u64;
         while !self.world.referee.over && k < cap && !crate::interrupt::requested() {
+            if self.void.is_some() {
+                break;
+            }
+            if let Some(limit) = self.config.time_limit
+                && self.started.elapsed() > limit
+            {
+                self.void = Some(self.over_time_limit(limit));
+                break;
+            }
             if !self.step() {
                 // Held by the debugger: time runs, the match does not.
                 std::thread::sleep(Duration::from_millis(2));
@@ -1003,6 +1171,7 @@ impl Match {
     }
 
     pub fn summary(&self) -> MatchSummary {
+        let not_reproducible = self.not_reproducible();
         let total = self.cycles.max(1) as f64;
         let playing = self.playing_cycles.max(1) as f64;
         let mut messages = PerTeam::default();
@@ -1097,7 +1266,42 @@ impl Match {
                 / all_pose.len().max(1) as f64,
             ball_error_mm_median: median(&all_ball).round(),
             robots,
+            reproducible: not_reproducible.is_empty() && self.void.is_none(),
+            not_reproducible,
+            void: self.void.clone(),
+            run_with: RunWith {
+                binary: summary::binary(),
+                team_hashes: PerTeam {
+                    home: self.config.home.content_hash(),
+                    away: self.config.away.content_hash(),
+                },
+                loss: self.config.loss,
+                time_limit_s: self.config.time_limit.map(|d| d.as_secs()),
+            },
         }
+    }
+
+    /// Why the match is not a function of its inputs alone, robot by
+    /// robot (empty: it is).
+    pub fn not_reproducible(&self) -> Vec<String> {
+        let mut why = Vec::new();
+        for p in &self.players {
+            let side = match p.team {
+                Team::Home => "home",
+                Team::Away => "away",
+            };
+            let who = format!("{side} player {}", p.controller().config.player);
+            why.extend(
+                p.robot
+                    .unreproducible()
+                    .into_iter()
+                    .map(|w| format!("{who}: {w}")),
+            );
+        }
+        if let Some(v) = &self.void {
+            why.push(format!("void: {v}"));
+        }
+        why
     }
 }
 

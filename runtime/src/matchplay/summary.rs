@@ -86,6 +86,30 @@ pub(super) fn median(v: &[f32]) -> f64 {
     v.get(v.len() / 2).map_or(0.0, |&x| f64::from(x))
 }
 
+/// What a run was played with, besides the seed and the options printed
+/// beside it: enough to compare two results and explain a difference.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+pub struct RunWith {
+    /// The binary: its version and the commit it was built from.
+    pub binary: String,
+    /// Each side's scripts as one hash ([`super::TeamScripts::content_hash`]).
+    pub team_hashes: PerTeam<String>,
+    /// Share of team messages lost (seeded), and the wall-clock time
+    /// limit (s), if any.
+    pub loss: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_limit_s: Option<u64>,
+}
+
+/// The binary that runs: its version and the commit it was built from.
+pub fn binary() -> String {
+    format!(
+        "robot {} ({})",
+        env!("CARGO_PKG_VERSION"),
+        env!("TC_BUILD_COMMIT")
+    )
+}
+
 /// What `robot match` prints.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct MatchSummary {
@@ -144,4 +168,15 @@ pub struct MatchSummary {
     pub lost_share: f64,
     pub ball_error_mm_median: f64,
     pub robots: Vec<RobotSummary>,
+    /// Whether the match was a function of its inputs alone (the same
+    /// teams, seed and options give the same summary, wall-clock fields
+    /// aside); if not, why not, robot by robot.
+    pub reproducible: bool,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub not_reproducible: Vec<String>,
+    /// Why the match was stopped before its end, if it was: it counts
+    /// for nothing (a tournament reports it as void).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub void: Option<String>,
+    pub run_with: RunWith,
 }

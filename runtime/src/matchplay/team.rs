@@ -79,6 +79,45 @@ impl TeamScripts {
             .to_string()
     }
 
+    /// What the team's scripts are, as one hash: SHA-256 over every
+    /// `.lua` file of its behaviors folder (by name, in name order) and
+    /// its two projects — two results with the same hash were played by
+    /// the same scripts. Files that cannot be read count by their name.
+    pub fn content_hash(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let mut h = Sha256::new();
+        let mut files: Vec<PathBuf> = std::fs::read_dir(&self.behaviors)
+            .map(|d| {
+                d.filter_map(Result::ok)
+                    .map(|e| e.path())
+                    .filter(|p| p.extension().is_some_and(|x| x == "lua"))
+                    .collect()
+            })
+            .unwrap_or_default();
+        files.sort();
+        let named = files
+            .iter()
+            .map(|p| (p.file_name().map(|n| n.to_string_lossy().into_owned()), p))
+            .chain([
+                (Some("field player project".to_owned()), &self.field_player),
+                (Some("goalkeeper project".to_owned()), &self.goalie),
+            ]);
+        for (name, path) in named {
+            let name = name.unwrap_or_default();
+            let bytes = std::fs::read(path).unwrap_or_default();
+            h.update((name.len() as u64).to_le_bytes());
+            h.update(name.as_bytes());
+            h.update((bytes.len() as u64).to_le_bytes());
+            h.update(&bytes);
+        }
+        let digest = h.finalize();
+        digest.iter().take(8).fold(String::new(), |mut s, b| {
+            use std::fmt::Write;
+            let _ = write!(s, "{b:02x}");
+            s
+        })
+    }
+
     /// Check that the team can play: the behaviors folder exists, every
     /// `.lua` file in it compiles, and both projects load and have no
     /// errors (an unknown behavior is one). The first problem found.

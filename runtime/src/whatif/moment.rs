@@ -323,9 +323,10 @@ fn connect_teams(runner: &mut SimRunner) -> Result<(), MomentError> {
         }
         let mut sockets = Vec::new();
         for _ in &members {
-            let s = TeamSocket::bind(loopback, Vec::new())
+            let port = runner
+                .team_port()
                 .map_err(|e| MomentError::Start(format!("cannot open a team socket: {e}")))?;
-            sockets.push(s);
+            sockets.push(TeamSocket::on(port, Vec::new()));
         }
         let addrs: Vec<SocketAddr> = sockets
             .iter()

@@ -232,8 +232,8 @@ impl Replayer {
             high_level,
             hbm,
             fallback: tape.job.fallback.clone(),
-            deadline: Instant::now()
-                + std::time::Duration::from_millis(self.host.limits().wall_ms_per_cycle),
+            // A replay is simulated time: the budgets alone decide.
+            deadline: None,
             exprs: std::sync::Arc::from(Vec::new()),
             eval_only: false,
             tape: false,

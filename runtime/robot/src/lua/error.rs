@@ -29,6 +29,10 @@ pub enum ScriptErrorKind {
     /// The scripts did not finish within Lua's share of the cycle; the
     /// control loop went on without them.
     Overrun,
+    /// In simulated time: the scripts used more CPU time in one cycle
+    /// than a stuck call may ([`crate::lua::LuaLimits::stuck_after_ms`])
+    /// and were stopped; the run is no longer reproducible.
+    Stuck,
 }
 
 impl ScriptErrorKind {
@@ -41,6 +45,7 @@ impl ScriptErrorKind {
                 | ScriptErrorKind::WallTime
                 | ScriptErrorKind::Memory
                 | ScriptErrorKind::Overrun
+                | ScriptErrorKind::Stuck
         )
     }
 }

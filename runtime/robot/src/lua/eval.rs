@@ -7,9 +7,9 @@
 //! library (`math`, `string`, `tostring`, …) — nothing that changes the
 //! robot: a setter is "not available in a read-only expression", an
 //! assignment to a global is refused, and a statement does not compile.
-//! Each evaluation has a budget of its own (instructions and wall time),
-//! so a runaway expression costs the cycle little and is never counted
-//! against the robot's scripts.
+//! Each evaluation has a budget of its own (instructions and, in real
+//! time, wall time), so a runaway expression costs the cycle little and
+//! is never counted against the robot's scripts.
 
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
@@ -141,7 +141,8 @@ impl ReadOnly {
                 .instructions_per_cycle
                 .saturating_sub(EVAL_INSTRUCTIONS);
             b.tripped = None;
-            b.deadline = Some(Instant::now() + EVAL_WALL);
+            // In simulated time the instructions alone bound it.
+            b.deadline = b.realtime.then(|| Instant::now() + EVAL_WALL);
         }
         let result = f.call::<Value>(());
         // The scripts' own accounting is as it was.

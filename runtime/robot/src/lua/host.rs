@@ -216,11 +216,12 @@ impl LuaHost {
     pub fn begin_cycle(&mut self, inputs: ChaosInputs) {
         let deadline =
             Instant::now() + std::time::Duration::from_millis(self.limits.wall_ms_per_cycle);
-        self.begin_cycle_until(inputs, deadline);
+        self.begin_cycle_until(inputs, Some(deadline));
     }
 
-    /// Start a cycle whose scripts must be done by `deadline`.
-    pub fn begin_cycle_until(&mut self, inputs: ChaosInputs, deadline: Instant) {
+    /// Start a cycle whose scripts must be done by `deadline` (none: in
+    /// simulated time, only the deterministic budgets bound them).
+    pub fn begin_cycle_until(&mut self, inputs: ChaosInputs, deadline: Option<Instant>) {
         self.cycle += 1;
         self.now_ms = inputs.now_ms;
         if let Some(mut s) = self.lua.app_data_mut::<ChaosState>() {

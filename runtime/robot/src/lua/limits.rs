@@ -9,6 +9,17 @@
 //!
 //! The limits here bound the Lua work; the watchdog (one layer up) bounds what
 //! the control loop waits for it, whatever the Lua work does.
+//!
+//! How long a cycle's scripts may take depends on the [`Pacing`]: in real
+//! time (a robot on the field, `--realtime`, the studio's robots) Lua's
+//! share of the cycle is wall time; in simulated time (every run that is
+//! not paced: `robot sim`, matches, tournaments, scenarios, forks,
+//! replays) only the deterministic budgets decide — instructions and the
+//! charges for C work, memory, log lines — so that a run is a function of
+//! its inputs whatever the machine is doing. There a wall-clock guard is
+//! kept for one thing only: a call that is really stuck (it has used
+//! [`LuaLimits::stuck_after_ms`] of CPU time in one cycle); when it fires,
+//! the run says it is no longer reproducible.
 
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
@@ -56,6 +67,25 @@ pub struct LuaLimits {
     /// A script thread not back after this long is abandoned and a fresh
     /// Lua state takes over, ms.
     pub abandon_after_ms: u64,
+    /// In simulated time: CPU time one cycle's scripts may use before they
+    /// count as stuck and are stopped (a call the budgets cannot price;
+    /// the run is then no longer reproducible), ms.
+    pub stuck_after_ms: u64,
+}
+
+/// What bounds the time a cycle's scripts take.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Pacing {
+    /// The robot runs in real time: Lua's share of a cycle is wall time
+    /// ([`LuaLimits::wall_ms_per_cycle`]), and the control loop goes on
+    /// without scripts that are late.
+    #[default]
+    RealTime,
+    /// A simulated run, not paced: only the deterministic budgets bound a
+    /// cycle's scripts, and the control loop waits for them (a stuck call
+    /// aside, see [`LuaLimits::stuck_after_ms`]).
+    Simulated,
 }
 
 impl Default for LuaLimits {
@@ -75,6 +105,7 @@ impl Default for LuaLimits {
             offences_to_disable: 3,
             offence_window_ms: 10_000,
             abandon_after_ms: 1000,
+            stuck_after_ms: 2000,
         }
     }
 }
@@ -129,6 +160,10 @@ impl LuaLimits {
                 self.abandon_after_ms >= self.wall_ms_per_cycle,
                 "abandon_after_ms must be at least wall_ms_per_cycle",
             ),
+            (
+                self.stuck_after_ms >= 100,
+                "stuck_after_ms must be at least 100",
+            ),
         ];
         match checks.iter().find(|(ok, _)| !ok) {
             Some((_, rule)) => Err(LimitsError(rule)),
@@ -157,6 +192,12 @@ pub struct ScriptProgress {
     pub line: AtomicU32,
     /// The thread was given up on: it drops its state when done.
     pub abandoned: AtomicBool,
+    /// Stop the running scripts at once (the stuck guard fired): the
+    /// count hook and every charge fail until the next cycle.
+    pub abort: AtomicBool,
+    /// The CPU clock of the thread that runs the scripts (a script
+    /// thread sets it when it starts).
+    pub cpu: std::sync::OnceLock<tc_base::thread_cpu::ThreadCpu>,
 }
 
 impl ScriptProgress {
@@ -165,6 +206,15 @@ impl ScriptProgress {
         let script = self.script.lock().map(|s| s.clone()).unwrap_or_default();
         let line = self.line.load(Ordering::Relaxed);
         (script, (line > 0).then_some(line))
+    }
+
+    /// Ask the running scripts to stop (from any thread).
+    pub fn request_abort(&self) {
+        self.abort.store(true, Ordering::Release);
+    }
+
+    fn aborting(&self) -> bool {
+        self.abort.load(Ordering::Acquire)
     }
 
     /// A script starts running.
@@ -180,6 +230,10 @@ impl ScriptProgress {
 /// How long into a cycle's scripts the count hook starts to record the
 /// running line for the watchdog (an overrun is tens of milliseconds).
 const TRACK_LINE_AFTER: Duration = Duration::from_millis(1);
+/// In simulated time (no deadline): the instructions after which the
+/// hook records the line (only a stuck call is reported there, long
+/// after).
+const TRACK_LINE_AFTER_INSTRUCTIONS: u64 = 100_000;
 
 /// The budget of the running cycle, kept in the Lua state's app data.
 #[derive(Debug, Clone)]
@@ -187,6 +241,8 @@ pub struct CycleBudget {
     pub limits: LuaLimits,
     pub used: u64,
     pub deadline: Option<Instant>,
+    /// The last cycle ran in real time (it had a deadline).
+    pub realtime: bool,
     pub tripped: Option<ScriptErrorKind>,
     /// Told where the scripts are, when a watchdog listens.
     pub progress: Option<Arc<ScriptProgress>>,
@@ -198,6 +254,7 @@ impl CycleBudget {
             limits,
             used: 0,
             deadline: None,
+            realtime: true,
             tripped: None,
             progress: None,
         }
@@ -205,14 +262,21 @@ impl CycleBudget {
 
     /// Start a new cycle: full budget, Lua's share of wall time from now.
     pub fn reset(&mut self) {
-        self.reset_until(Instant::now() + Duration::from_millis(self.limits.wall_ms_per_cycle));
+        self.reset_until(Some(
+            Instant::now() + Duration::from_millis(self.limits.wall_ms_per_cycle),
+        ));
     }
 
-    /// Start a new cycle with the given wall-time deadline.
-    pub fn reset_until(&mut self, deadline: Instant) {
+    /// Start a new cycle with the given wall-time deadline (none: in
+    /// simulated time, the deterministic budgets alone).
+    pub fn reset_until(&mut self, deadline: Option<Instant>) {
         self.used = 0;
         self.tripped = None;
-        self.deadline = Some(deadline);
+        self.deadline = deadline;
+        self.realtime = deadline.is_some();
+        if let Some(p) = &self.progress {
+            p.abort.store(false, Ordering::Release);
+        }
     }
 
     /// Count `n` instructions (or equivalents); returns the limit that is
@@ -231,7 +295,9 @@ impl CycleBudget {
             return self.tripped;
         }
         self.used = self.used.saturating_add(n);
-        if self.used > self.limits.instructions_per_cycle {
+        if self.progress.as_ref().is_some_and(|p| p.aborting()) {
+            self.tripped = Some(ScriptErrorKind::Stuck);
+        } else if self.used > self.limits.instructions_per_cycle {
             self.tripped = Some(ScriptErrorKind::Budget);
         } else if let (Some(d), Some(now)) = (self.deadline, now)
             && now > d
@@ -250,7 +316,7 @@ impl CycleBudget {
                 let budget = Duration::from_millis(self.limits.wall_ms_per_cycle);
                 now + budget >= d + TRACK_LINE_AFTER
             }
-            _ => true,
+            _ => self.used >= TRACK_LINE_AFTER_INSTRUCTIONS,
         }
     }
 
@@ -275,6 +341,10 @@ impl CycleBudget {
             ScriptErrorKind::Memory => format!(
                 "script aborted: out of memory (the scripts' limit is {} MiB)",
                 self.limits.memory_bytes >> 20
+            ),
+            ScriptErrorKind::Stuck => format!(
+                "script stopped: it used over {} ms of CPU in one cycle (a call the budgets cannot price); this run is no longer reproducible",
+                self.limits.stuck_after_ms
             ),
             _ => format!(
                 "script aborted: instruction budget of {} per cycle exceeded (runaway loop?)",
@@ -375,11 +445,11 @@ mod tests {
     #[test]
     fn a_passed_deadline_trips_as_wall_time() {
         let mut b = CycleBudget::new(LuaLimits::default());
-        b.reset_until(
+        b.reset_until(Some(
             Instant::now()
                 .checked_sub(Duration::from_millis(1))
                 .unwrap(),
-        );
+        ));
         assert_eq!(b.charge(1), Some(ScriptErrorKind::WallTime));
     }
 

@@ -1,13 +1,16 @@
 //! The team messages' transport: one UDP socket per robot, unicast to each
-//! teammate's address (or one broadcast address). Non-blocking: a cycle
-//! never waits for the network.
+//! teammate's address (or one broadcast address), or a port on a network
+//! inside the process ([`tc_base::datagram::LocalNet`], a simulated match's).
+//! Non-blocking: a cycle never waits for the network.
 
-use std::net::{SocketAddr, UdpSocket};
+use std::net::SocketAddr;
+
+use tc_base::datagram::Port;
 
 use super::message::{MAX_SIZE, TeamMessage};
 
 pub struct TeamSocket {
-    socket: UdpSocket,
+    socket: Port,
     peers: Vec<SocketAddr>,
     /// Datagrams that were not team messages.
     pub malformed: u64,
@@ -20,16 +23,24 @@ impl TeamSocket {
     /// `peers` (set later with [`TeamSocket::set_peers`] when their ports
     /// are not known yet).
     pub fn bind(listen: SocketAddr, peers: Vec<SocketAddr>) -> std::io::Result<TeamSocket> {
-        let socket = UdpSocket::bind(listen)?;
-        socket.set_nonblocking(true)?;
-        socket.set_broadcast(true)?;
-        Ok(TeamSocket {
-            socket,
+        Ok(TeamSocket::on(Port::udp(listen)?, peers))
+    }
+
+    /// Team messages through `port` (a UDP socket or a local one).
+    pub fn on(port: Port, peers: Vec<SocketAddr>) -> TeamSocket {
+        TeamSocket {
+            socket: port,
             peers,
             malformed: 0,
             sent: 0,
             buf: [0; MAX_SIZE * 4],
-        })
+        }
+    }
+
+    /// Whether the messages cross a real network (not a network inside
+    /// this process).
+    pub fn is_udp(&self) -> bool {
+        matches!(self.socket, Port::Udp(_))
     }
 
     pub fn local_addr(&self) -> std::io::Result<SocketAddr> {
@@ -61,7 +72,7 @@ impl TeamSocket {
         let n = self
             .peers
             .iter()
-            .filter(|p| self.socket.send_to(&bytes, p).is_ok())
+            .filter(|p| self.socket.send_to(&bytes, **p).is_ok())
             .count();
         self.sent += n as u64;
         n

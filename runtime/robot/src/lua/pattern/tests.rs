@@ -52,7 +52,7 @@ impl Pair {
             instructions_per_cycle: u64::MAX / 4,
             ..LuaLimits::default()
         });
-        budget.reset_until(std::time::Instant::now() + std::time::Duration::from_secs(3600));
+        budget.reset_until(None);
         ours.set_app_data(budget);
         Self { stock, ours }
     }
@@ -242,7 +242,7 @@ fn robot_state() -> Lua {
     let lua = crate::lua::sandbox::new_state(limits).unwrap();
     if let Some(mut b) = lua.app_data_mut::<CycleBudget>() {
         // Far away: a loaded machine must not trip the wall clock first.
-        b.reset_until(std::time::Instant::now() + std::time::Duration::from_secs(600));
+        b.reset_until(None);
     }
     lua
 }

@@ -13,16 +13,17 @@ fn state() -> Lua {
     lua
 }
 
-/// A new cycle whose wall-time deadline is far away: these tests are
-/// about the other limits, and a loaded machine must not trip this one.
 /// The value of a chunk that must run.
 fn eval<T: mlua::FromLuaMulti>(lua: &Lua, code: &str) -> T {
     lua.load(code).eval().unwrap()
 }
 
+/// A new cycle in simulated time (no wall-time deadline): these tests
+/// are about the other limits, and a loaded machine must not trip that
+/// one.
 fn reset(lua: &Lua) {
     if let Some(mut b) = lua.app_data_mut::<CycleBudget>() {
-        b.reset_until(std::time::Instant::now() + std::time::Duration::from_secs(600));
+        b.reset_until(None);
     }
 }
 
