@@ -1,4 +1,5 @@
-//! Build stock Lua 5.4 from the official sources (the `lua-src` crate)
+//! Build stock Lua 5.4 from the official sources (the `lua-src` crate,
+//! its stock flavour)
 //! with a small driver of our own (`src/driver.c`) into one executable:
 //! `stocklua lua FILE [ARGS]` and `stocklua luac -p FILE...`.
 
@@ -7,7 +8,8 @@ use std::path::PathBuf;
 fn main() {
     println!("cargo:rerun-if-changed=src/driver.c");
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("OUT_DIR"));
-    let lua = lua_src::Build::new().build(lua_src::Lua54);
+    // The official sources untouched (not the robots' flavour).
+    let lua = lua_src::Build::new().stock(true).build(lua_src::Lua54);
     let exe = out.join(if cfg!(windows) {
         "stocklua.exe"
     } else {

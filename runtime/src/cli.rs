@@ -559,18 +559,7 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
     );
     let mut runner = SimRunner::new(config).context("cannot start the simulated robot")?;
     if team_port.is_some() || !mates.is_empty() {
-        let port = team_port
-            .flatten()
-            .unwrap_or(TEAM_PORT_BASE + u16::from(team));
-        let listen = std::net::SocketAddr::from(([0, 0, 0, 0], port));
-        let peers = if mates.is_empty() {
-            vec![std::net::SocketAddr::from(([255, 255, 255, 255], port))]
-        } else {
-            mates
-        };
-        let socket = TeamSocket::bind(listen, peers).with_context(|| {
-            format!("cannot listen for teammates on UDP port {port} (pass --team-port PORT)")
-        })?;
+        let socket = mates_socket(team_port.flatten(), team, mates)?;
         runner.enable_team(None, TcmConfig::new(team, player), socket);
     }
     if let Some(t) = &trace {
@@ -579,9 +568,30 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
     if let Some(r) = &record {
         runner.record_to(r)?;
     }
-    let summary = runner.run(|_, _| {})?;
+    let summary = runner.run(|_, _| {});
+    runtime::interrupt::loop_ended();
+    let summary = summary?;
     println!("{}", serde_json::to_string(&summary)?);
     Ok(exit_code())
+}
+
+/// `robot sim --team-port/--mate`: the team socket, on the SPL port of the
+/// team unless given, sending to the mates (or broadcasting).
+fn mates_socket(
+    port: Option<u16>,
+    team: u8,
+    mates: Vec<std::net::SocketAddr>,
+) -> anyhow::Result<TeamSocket> {
+    let port = port.unwrap_or(TEAM_PORT_BASE + u16::from(team));
+    let listen = std::net::SocketAddr::from(([0, 0, 0, 0], port));
+    let peers = if mates.is_empty() {
+        vec![std::net::SocketAddr::from(([255, 255, 255, 255], port))]
+    } else {
+        mates
+    };
+    TeamSocket::bind(listen, peers).with_context(|| {
+        format!("cannot listen for teammates on UDP port {port} (pass --team-port PORT)")
+    })
 }
 
 /// `robot match`: one match of two teams, its JSON summary.
@@ -661,6 +671,7 @@ fn match_cmd(args: MatchArgs) -> anyhow::Result<ExitCode> {
         eprintln!("robot {k} serves studios on {a}");
     }
     let summary = m.run();
+    runtime::interrupt::loop_ended();
     m.finish_recording()?;
     if let (Some(out), Some(file)) = (&mut log, &roles_log) {
         let mut write = || -> std::io::Result<()> {
@@ -726,7 +737,9 @@ fn tournament(args: &TournamentArgs) -> anyhow::Result<ExitCode> {
             config.matches(),
             config.jobs
         );
-        t::run(&config, |p| eprintln!("{}", p.line()))?
+        let played = t::run(&config, |p| eprintln!("{}", p.line()));
+        runtime::interrupt::loop_ended();
+        played?
     };
     if args.json {
         println!("{}", serde_json::to_string(&summary)?);

@@ -1,8 +1,10 @@
 //! Ctrl+C (SIGINT) and SIGTERM as a request to stop: the control loop ends
 //! at the next cycle boundary (the robot commands nothing more), the run's
 //! summary and trace are written, and the process exits with 130. A second
-//! signal exits at once. Since scripts run under the watchdog, a script
-//! that hangs never keeps the loop from seeing the request.
+//! signal exits at once. A cycle's scripts are bounded by their budgets, so
+//! the loop sees the request within a cycle; should it still not have
+//! ended a second after the signal ([`loop_ended`] not called), the
+//! process exits then, without its summary, and says so.
 //!
 //! Only binaries install the handler ([`install`]); library users (tests,
 //! the studio's embedded robots) are never interrupted by it.
@@ -10,6 +12,16 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 static REQUESTED: AtomicBool = AtomicBool::new(false);
+static LOOP_ENDED: AtomicBool = AtomicBool::new(false);
+
+/// How long after a signal the run's loop may take to end.
+pub const GRACE: std::time::Duration = std::time::Duration::from_secs(1);
+
+/// The run's loop has ended: what is left is writing its summary and
+/// files, which the grace after a signal no longer cuts short.
+pub fn loop_ended() {
+    LOOP_ENDED.store(true, Ordering::Relaxed);
+}
 
 /// Whether a stop was requested.
 pub fn requested() -> bool {
@@ -39,6 +51,18 @@ pub fn install() -> std::io::Result<()> {
                 signals.next().await;
                 request();
                 eprintln!("interrupted: finishing cleanly (press Ctrl+C again to quit at once)");
+                let _ = std::thread::Builder::new()
+                    .name("interrupt-grace".into())
+                    .spawn(|| {
+                        std::thread::sleep(GRACE);
+                        if !LOOP_ENDED.load(Ordering::Relaxed) {
+                            eprintln!(
+                                "interrupted: the run did not stop within {} s; quitting without its summary",
+                                GRACE.as_secs()
+                            );
+                            std::process::exit(i32::from(EXIT_CODE));
+                        }
+                    });
                 signals.next().await;
                 std::process::exit(i32::from(EXIT_CODE));
             });

@@ -395,58 +395,7 @@ fn record(results: &[MatchResult]) -> (u64, u64, u64) {
 pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, SummaryError> {
     results.sort_by_key(|r| r.seed);
     let first = results.first().ok_or(SummaryError::Empty)?.clone();
-    let what = |r: &MatchResult| {
-        let built = r
-            .run_with
-            .as_ref()
-            .map(|w| {
-                format!(
-                    ", scripts {} vs {}, {}",
-                    w.team_hashes.home, w.team_hashes.away, w.binary
-                )
-            })
-            .unwrap_or_default();
-        format!(
-            "{} vs {}, {} min, {} players{}{built}",
-            r.teams.home,
-            r.teams.away,
-            r.minutes,
-            r.players,
-            if r.referee_penalties {
-                ", penalties called"
-            } else {
-                ""
-            }
-        )
-    };
-    // Results played with other scripts or another binary do not merge
-    // (older results, without `run_with`, are taken as they are).
-    let same_build = |r: &MatchResult| match (&r.run_with, &first.run_with) {
-        (Some(a), Some(b)) => a.team_hashes == b.team_hashes && a.binary == b.binary,
-        _ => true,
-    };
-    for pair in results.windows(2) {
-        if pair[0].seed == pair[1].seed {
-            return Err(SummaryError::Duplicate {
-                seed: pair[0].seed,
-                first: score(&pair[0]),
-                second: score(&pair[1]),
-            });
-        }
-    }
-    if let Some(r) = results.iter().find(|r| {
-        r.teams != first.teams
-            || r.minutes != first.minutes
-            || r.players != first.players
-            || r.referee_penalties != first.referee_penalties
-            || !same_build(r)
-    }) {
-        return Err(SummaryError::Mixed {
-            seed: r.seed,
-            got: what(r),
-            want: what(&first),
-        });
-    }
+    one_tournament(&results, &first)?;
     let (void, results): (Vec<MatchResult>, Vec<MatchResult>) =
         results.into_iter().partition(|r| r.void.is_some());
     let void = void
@@ -501,6 +450,64 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
         }),
         results,
     })
+}
+
+/// Check that `results` (sorted by seed) are of one tournament: each seed
+/// once, the same teams, options, scripts and binary as `first`.
+fn one_tournament(results: &[MatchResult], first: &MatchResult) -> Result<(), SummaryError> {
+    let what = |r: &MatchResult| {
+        let built = r
+            .run_with
+            .as_ref()
+            .map(|w| {
+                format!(
+                    ", scripts {} vs {}, {}",
+                    w.team_hashes.home, w.team_hashes.away, w.binary
+                )
+            })
+            .unwrap_or_default();
+        format!(
+            "{} vs {}, {} min, {} players{}{built}",
+            r.teams.home,
+            r.teams.away,
+            r.minutes,
+            r.players,
+            if r.referee_penalties {
+                ", penalties called"
+            } else {
+                ""
+            }
+        )
+    };
+    // Results played with other scripts or another binary do not merge
+    // (older results, without `run_with`, are taken as they are).
+    let same_build = |r: &MatchResult| match (&r.run_with, &first.run_with) {
+        (Some(a), Some(b)) => a.team_hashes == b.team_hashes && a.binary == b.binary,
+        _ => true,
+    };
+    for pair in results.windows(2) {
+        if pair[0].seed == pair[1].seed {
+            return Err(SummaryError::Duplicate {
+                seed: pair[0].seed,
+                first: score(&pair[0]),
+                second: score(&pair[1]),
+            });
+        }
+    }
+    if let Some(r) = results.iter().find(|r| {
+        r.teams != first.teams
+            || r.minutes != first.minutes
+            || r.players != first.players
+            || r.referee_penalties != first.referee_penalties
+            || !same_build(r)
+    }) {
+        return Err(SummaryError::Mixed {
+            seed: r.seed,
+            got: what(r),
+            want: what(first),
+        });
+    }
+    Ok(())
 }
 
 /// A count summed over the matches, per side.

@@ -103,6 +103,6 @@ mod tests {
         }
         // This thread slept: its clock hardly moved.
         let after = clock.used().unwrap_or(before);
-        assert!(after - before < Duration::from_millis(100));
+        assert!(after.saturating_sub(before) < Duration::from_millis(100));
     }
 }

@@ -263,25 +263,7 @@ fn start_player(
         half_secs: (config.minutes * 30.0).round() as u32,
         ..GcConfig::new(spl_team, number)
     };
-    let (tcm, gc) = match net {
-        Some(net) => (
-            TeamSocket::on(net.bind(), Vec::new()),
-            GcReceiver::on(net.bind(), gc_config),
-        ),
-        None => {
-            let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
-            let tcm =
-                TeamSocket::bind(loopback, Vec::new()).map_err(|source| RunError::Listen {
-                    addr: "127.0.0.1:0 (team socket)".into(),
-                    source,
-                })?;
-            let gc = GcReceiver::bind(gc_config).map_err(|source| RunError::Listen {
-                addr: "0.0.0.0:0 (GameController)".into(),
-                source,
-            })?;
-            (tcm, gc)
-        }
-    };
+    let (tcm, gc) = player_ports(net, gc_config)?;
     let link = match config.listen_base {
         Some(base) => {
             let port = if base == 0 { 0 } else { base + k };
@@ -308,7 +290,13 @@ fn start_player(
         None => None,
     };
     let mut robot = Robot::new(controller);
-    robot.set_team(TcmConfig::new(spl_team, number), tcm);
+    robot.set_team(
+        TcmConfig {
+            players: config.players,
+            ..TcmConfig::new(spl_team, number)
+        },
+        tcm,
+    );
     robot.set_team_loss(
         config.loss,
         crate::rng::Rng::fork(config.seed, &format!("tcm-loss-{world_index}")),
@@ -329,6 +317,30 @@ fn start_player(
         last: None,
         lua_instructions: 0,
     })
+}
+
+/// A robot's team socket and `GameController` receiver: on the match's
+/// network inside the process, or on loopback UDP.
+fn player_ports(
+    net: Option<&LocalNet>,
+    gc_config: GcConfig,
+) -> Result<(TeamSocket, GcReceiver), RunError> {
+    if let Some(net) = net {
+        return Ok((
+            TeamSocket::on(net.bind(), Vec::new()),
+            GcReceiver::on(net.bind(), gc_config),
+        ));
+    }
+    let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
+    let tcm = TeamSocket::bind(loopback, Vec::new()).map_err(|source| RunError::Listen {
+        addr: "127.0.0.1:0 (team socket)".into(),
+        source,
+    })?;
+    let gc = GcReceiver::bind(gc_config).map_err(|source| RunError::Listen {
+        addr: "0.0.0.0:0 (GameController)".into(),
+        source,
+    })?;
+    Ok((tcm, gc))
 }
 
 /// A cycle's work for one thread: robots with their sensation and truth.
@@ -1025,6 +1037,7 @@ impl Match {
     /// The over-limit message: when, and which team's scripts did the
     /// most work (Lua instructions, robot by robot).
     fn over_time_limit(&self, limit: Duration) -> String {
+        use std::fmt::Write as _;
         let mut most: Option<(&Player, u64)> = None;
         let mut per_team = PerTeam::<u64>::default();
         for p in &self.players {
@@ -1046,11 +1059,12 @@ impl Match {
                 Team::Home => "home",
                 Team::Away => "away",
             };
-            why.push_str(&format!(
+            let _ = write!(
+                why,
                 "; the most: {side} player {} ({n}, running {})",
                 p.controller().config.player,
                 self.config.team(p.team).describe()
-            ));
+            );
         }
         why
     }
@@ -1269,15 +1283,20 @@ impl Match {
             reproducible: not_reproducible.is_empty() && self.void.is_none(),
             not_reproducible,
             void: self.void.clone(),
-            run_with: RunWith {
-                binary: summary::binary(),
-                team_hashes: PerTeam {
-                    home: self.config.home.content_hash(),
-                    away: self.config.away.content_hash(),
-                },
-                loss: self.config.loss,
-                time_limit_s: self.config.time_limit.map(|d| d.as_secs()),
+            run_with: self.run_with(),
+        }
+    }
+
+    /// What the match is played with, besides its seed and options.
+    pub fn run_with(&self) -> RunWith {
+        RunWith {
+            binary: summary::binary(),
+            team_hashes: PerTeam {
+                home: self.config.home.content_hash(),
+                away: self.config.away.content_hash(),
             },
+            loss: self.config.loss,
+            time_limit_s: self.config.time_limit.map(|d| d.as_secs()),
         }
     }
 

@@ -216,11 +216,30 @@ pub struct Scripts {
 }
 
 impl Scripts {
-    fn project_of(&self, robot: &MomentRobot, subject: bool) -> Option<PathBuf> {
+    /// The project `robot` runs: the one given for the subject, else the
+    /// file the moment names, in `projects` — a file name only: a moment
+    /// comes from a recording or a scenario file, and what it names must
+    /// not reach outside the projects folder.
+    fn project_of(
+        &self,
+        robot: &MomentRobot,
+        subject: bool,
+    ) -> Result<Option<PathBuf>, MomentError> {
         if subject && let Some(p) = &self.project {
-            return Some(p.clone());
+            return Ok(Some(p.clone()));
         }
-        robot.project.as_ref().map(|p| self.projects.join(p))
+        let Some(name) = &robot.project else {
+            return Ok(None);
+        };
+        let mut parts = Path::new(name).components();
+        match (parts.next(), parts.next()) {
+            (Some(std::path::Component::Normal(_)), None) => Ok(Some(self.projects.join(name))),
+            _ => Err(MomentError::Start(format!(
+                "robot {} runs the project {name:?}: a project is named by its file name alone, found in {} (no folders, no '..')",
+                robot.name,
+                self.projects.display()
+            ))),
+        }
     }
 }
 
@@ -239,7 +258,7 @@ pub fn start(
         .iter()
         .find(|r| r.name == moment.subject)
         .ok_or_else(|| MomentError::Start(format!("the moment has no robot {}", moment.subject)))?;
-    let hfsm = subject_scripts.project_of(subject, true);
+    let hfsm = subject_scripts.project_of(subject, true)?;
     let sim = SimConfig {
         referee: crate::sim::referee::RefereeConfig {
             start_state: moment.world.referee.state,
@@ -280,7 +299,7 @@ pub fn start(
                 ..ControllerConfig::default()
             },
             pose,
-            scripts.project_of(r, false),
+            scripts.project_of(r, false)?,
             &scripts.behaviors,
         )?;
         indices.push(index);
@@ -361,4 +380,53 @@ pub fn open(path: &Path) -> Result<TapeFile, MomentError> {
 pub fn open_at(path: &Path, at_s: f64) -> Result<TapeFile, MomentError> {
     TapeFile::open_window(path, at_s - 6.0, at_s + 1.0)
         .map_err(|e| MomentError::Recording(e.to_string()))
+}
+
+#[cfg(test)]
+mod confinement_tests {
+    use super::*;
+
+    fn robot(project: &str) -> MomentRobot {
+        MomentRobot {
+            name: "home 2".into(),
+            side: Team::Home,
+            player: 2,
+            project: Some(project.into()),
+            behavior: String::new(),
+            resume: ResumePoint {
+                estimate: [0.0; 7],
+                role: None,
+                role_since_ms: 0,
+                seed: protocol::tape::TapeSeed::default(),
+            },
+        }
+    }
+
+    #[test]
+    fn a_moment_names_a_project_by_file_name_inside_the_projects_folder() {
+        let scripts = Scripts {
+            behaviors: "/b".into(),
+            projects: "/team/projects".into(),
+            project: None,
+        };
+        assert_eq!(
+            scripts
+                .project_of(&robot("attacker.hfsm.json"), false)
+                .unwrap(),
+            Some(PathBuf::from("/team/projects/attacker.hfsm.json"))
+        );
+        for outside in [
+            "../../etc/passwd",
+            "/etc/passwd",
+            "sub/x.hfsm.json",
+            "..",
+            "",
+        ] {
+            let e = scripts.project_of(&robot(outside), false).unwrap_err();
+            assert!(
+                e.to_string().contains("by its file name alone"),
+                "{outside}: {e}"
+            );
+        }
+    }
 }

@@ -50,6 +50,13 @@ impl ScriptErrorKind {
     }
 }
 
+/// The longest message a script error carries, bytes (a longer one is cut
+/// and says how much, as a log line is: a script's `error()` may raise a
+/// string of megabytes every cycle).
+pub const MAX_MESSAGE_BYTES: usize = 1024;
+/// The longest traceback kept, bytes.
+pub const MAX_TRACEBACK_BYTES: usize = 4096;
+
 /// A script error, reported with file, line, message and traceback.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
 pub struct ScriptError {
@@ -91,7 +98,7 @@ impl ScriptError {
             file,
             line: None,
             column: None,
-            message: message.into(),
+            message: crate::lua::chaos::truncate(&message.into(), MAX_MESSAGE_BYTES),
             traceback: None,
         }
     }
@@ -119,8 +126,8 @@ impl ScriptError {
             file,
             line,
             column: None,
-            message,
-            traceback,
+            message: crate::lua::chaos::truncate(&message, MAX_MESSAGE_BYTES),
+            traceback: traceback.map(|t| crate::lua::chaos::truncate(&t, MAX_TRACEBACK_BYTES)),
         }
     }
 }
@@ -196,6 +203,27 @@ mod tests {
     fn finds_the_line_in_a_traceback() {
         let tb = "stack traceback:\n\t[C]: in ?\n\tgo2ball.lua:7: in main chunk";
         assert_eq!(first_line_in(tb, "go2ball.lua"), Some(7));
+    }
+
+    #[test]
+    fn a_huge_message_and_traceback_are_cut_and_say_how_much() {
+        let huge = format!("b.lua:3: {}", "E".repeat(1 << 20));
+        let e = ScriptError::from_lua(
+            &mlua::Error::RuntimeError(format!(
+                "{huge}\nstack traceback:\n{}",
+                "x".repeat(1 << 16)
+            )),
+            None,
+            "b",
+            None,
+            "b.lua",
+        );
+        assert_eq!(e.line, Some(3));
+        assert!(e.message.len() <= MAX_MESSAGE_BYTES, "{}", e.message.len());
+        assert!(e.message.ends_with(" bytes cut]"), "{}", &e.message[1000..]);
+        assert!(e.traceback.as_ref().unwrap().len() <= MAX_TRACEBACK_BYTES);
+        let made = ScriptError::new(ScriptErrorKind::Runtime, "b", None, "é".repeat(4000));
+        assert!(made.message.len() <= MAX_MESSAGE_BYTES);
     }
 
     #[test]

@@ -12,12 +12,12 @@
 //! is never counted against the robot's scripts.
 
 use std::collections::HashMap;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use mlua::{Function, Lua, Table, Value};
 use serde_json::Value as Json;
 
-use crate::lua::limits::CycleBudget;
+use crate::lua::limits::with_own_budget;
 
 /// The longest expression, bytes.
 pub const MAX_EXPR: usize = 1024;
@@ -132,28 +132,11 @@ impl ReadOnly {
     /// Evaluate `expr` with a budget of its own; its value as JSON.
     pub fn eval(&mut self, lua: &Lua, expr: &str) -> Result<Json, String> {
         let f = self.compiled(lua, expr)?;
-        let saved = lua
-            .app_data_ref::<CycleBudget>()
-            .map(|b| (b.used, b.deadline, b.tripped));
-        if let Some(mut b) = lua.app_data_mut::<CycleBudget>() {
-            b.used = b
-                .limits
-                .instructions_per_cycle
-                .saturating_sub(EVAL_INSTRUCTIONS);
-            b.tripped = None;
-            // In simulated time the instructions alone bound it.
-            b.deadline = b.realtime.then(|| Instant::now() + EVAL_WALL);
-        }
-        let result = f.call::<Value>(());
-        // The scripts' own accounting is as it was.
-        let tripped = lua.app_data_ref::<CycleBudget>().and_then(|b| b.tripped);
-        if let (Some(mut b), Some((used, deadline, was))) =
-            (lua.app_data_mut::<CycleBudget>(), saved)
-        {
-            b.used = used;
-            b.deadline = deadline;
-            b.tripped = was;
-        }
+        // A budget of its own (in simulated time the instructions alone
+        // bound it); the scripts' own accounting is as it was after.
+        let (result, tripped) = with_own_budget(lua, EVAL_INSTRUCTIONS, Some(EVAL_WALL), || {
+            f.call::<Value>(())
+        });
         match result {
             Ok(v) => Ok(to_json(&v, DEPTH)),
             Err(_) if tripped.is_some() => Err(format!(
@@ -198,25 +181,50 @@ fn first_line(s: &str) -> String {
     s.lines().next().unwrap_or_default().to_owned()
 }
 
-/// A Lua value as JSON, tables to `depth` levels and [`ENTRIES`] entries.
+/// The bytes of text one value shown may carry in all (its strings and
+/// keys; a longer string is cut and says how much): what a studio is sent
+/// fits one reply, however long the strings a script holds.
+pub const MAX_VALUE_TEXT: usize = 16 << 10;
+
+/// A Lua value as JSON, tables to `depth` levels and [`ENTRIES`] entries,
+/// at most [`MAX_VALUE_TEXT`] bytes of text.
 pub fn to_json(v: &Value, depth: usize) -> Json {
+    let mut room = MAX_VALUE_TEXT;
+    to_json_within(v, depth, &mut room)
+}
+
+/// `s` as it is shown: cut to the text `room` has left.
+fn shown_text(s: &str, room: &mut usize) -> String {
+    let keep = s.len().min(*room);
+    *room -= keep;
+    if keep == s.len() {
+        return s.to_owned();
+    }
+    crate::lua::chaos::truncate(s, keep.max(32))
+}
+
+fn to_json_within(v: &Value, depth: usize, room: &mut usize) -> Json {
     match v {
         Value::Nil => Json::Null,
         Value::Boolean(b) => Json::Bool(*b),
         Value::Integer(i) => Json::from(*i),
         Value::Number(n) => serde_json::Number::from_f64(*n)
             .map_or_else(|| Json::String(n.to_string()), Json::Number),
-        Value::String(s) => Json::String(s.to_string_lossy()),
+        Value::String(s) => Json::String(shown_text(&s.to_string_lossy(), room)),
         Value::Table(t) if depth == 0 => Json::String(format!("table ({} entries)", t.raw_len())),
         Value::Table(t) => {
             let mut object = serde_json::Map::new();
             for pair in t.clone().pairs::<Value, Value>().take(ENTRIES) {
                 let Ok((k, v)) = pair else { break };
+                if *room == 0 {
+                    object.insert("…".into(), Json::String("(more not shown)".into()));
+                    break;
+                }
                 let key = match &k {
-                    Value::String(s) => s.to_string_lossy(),
+                    Value::String(s) => shown_text(&s.to_string_lossy(), room),
                     other => other.to_string().unwrap_or_default(),
                 };
-                object.insert(key, to_json(&v, depth - 1));
+                object.insert(key, to_json_within(&v, depth - 1, room));
             }
             Json::Object(object)
         }
@@ -256,6 +264,24 @@ mod tests {
         assert_eq!(v[2], Ok(serde_json::json!(3)));
         assert!(v[3].as_ref().unwrap().is_boolean());
         assert_eq!(v[4], Ok(serde_json::json!({"a": 1, "b": {"c": "x"}})));
+    }
+
+    #[test]
+    fn a_huge_value_is_cut_to_what_a_reply_carries() {
+        let v = values(&[
+            "('x'):rep(1024):rep(1024)",
+            "(function() local t = {} for i = 1, 32 do t[i] = {('y'):rep(64):rep(128), ('z'):rep(64):rep(128)} end return t end)()",
+        ]);
+        for value in &v {
+            let text = serde_json::to_string(value.as_ref().unwrap()).unwrap();
+            assert!(
+                text.len() < 2 * super::MAX_VALUE_TEXT,
+                "{} bytes",
+                text.len()
+            );
+        }
+        let s = v[0].as_ref().unwrap().as_str().unwrap();
+        assert!(s.ends_with("bytes cut]"), "{}", &s[s.len() - 40..]);
     }
 
     #[test]

@@ -89,8 +89,9 @@ impl LuaHost {
         chaos::install(&lua, globals, limits)?;
         fuzzy_api::install(&lua)?;
         sandbox::seal(&lua)?;
-        let default_terms = parse_terms(&lua, DEFAULT_TERMS_SOURCE, "fuzzy_terms.lua (built in)")
-            .map_err(HostError::Terms)?;
+        let default_terms =
+            evaluate_terms(DEFAULT_TERMS_SOURCE, "fuzzy_terms.lua (built in)", limits)
+                .map_err(HostError::Terms)?;
         let mut host = Self {
             lua,
             store,
@@ -162,9 +163,7 @@ impl LuaHost {
 
     /// Has a limit tripped this cycle?
     pub fn tripped(&self) -> Option<ScriptErrorKind> {
-        self.lua
-            .app_data_ref::<CycleBudget>()
-            .and_then(|b| b.tripped)
+        crate::lua::limits::settle(&self.lua)
     }
 
     pub fn lua(&self) -> &Lua {
@@ -194,19 +193,21 @@ impl LuaHost {
         }
     }
 
-    /// Read the terms file of the behaviors directory (through the store,
-    /// so its loading strategy and hot replacement apply).
+    /// Read the terms file of the behaviors directory: its text through
+    /// the store (so its loading strategy and hot replacement apply), run
+    /// in a state of its own ([`evaluate_terms`]).
     fn reload_terms(&mut self) -> Result<(), ScriptError> {
-        if let Some(mut b) = self.lua.app_data_mut::<CycleBudget>() {
-            b.reset();
-        }
-        let (function, _) = self.store.chunk(&self.lua, TERMS_FILE)?;
-        let file = Some(self.store.path_of(TERMS_FILE).display().to_string());
-        let table: mlua::Table = function.call(()).map_err(|e| {
-            ScriptError::from_lua(&e, None, TERMS_FILE, file.clone(), &chunk_name(TERMS_FILE))
+        self.store.chunk(&self.lua, TERMS_FILE)?;
+        let source = self.store.source_of(TERMS_FILE).ok_or_else(|| {
+            ScriptError::new(
+                ScriptErrorKind::Io,
+                TERMS_FILE,
+                None,
+                "the terms file is not loaded",
+            )
         })?;
-        self.terms = crate::lua::terms_table::term_set(&table)
-            .map_err(|m| ScriptError::new(ScriptErrorKind::Runtime, TERMS_FILE, file, m))?;
+        let label = self.store.path_of(TERMS_FILE).display().to_string();
+        self.terms = evaluate_terms(&source, &label, self.limits)?;
         self.share_terms();
         Ok(())
     }
@@ -228,9 +229,7 @@ impl LuaHost {
             s.inputs = inputs;
             s.outputs = ChaosOutputs::default();
         }
-        if let Some(mut b) = self.lua.app_data_mut::<CycleBudget>() {
-            b.reset_until(deadline);
-        }
+        crate::lua::limits::begin(&self.lua, deadline);
     }
 
     /// `getBehaviorInfo()` for `name` this cycle: a behavior that did not
@@ -339,12 +338,18 @@ impl LuaHost {
             s.frame = Frame::new(chain);
         }
         let result = function.call::<()>(()).map_err(|e| {
-            let tripped = self
-                .lua
-                .app_data_ref::<CycleBudget>()
-                .and_then(|b| b.tripped);
+            let tripped = crate::lua::limits::settle(&self.lua);
             let file = Some(self.store.path_of(name).display().to_string());
             let mut error = ScriptError::from_lua(&e, tripped, name, file, &chunk_name(name));
+            if let Some(kind) = tripped
+                && error.message.contains(crate::lua::work::SPENT)
+            {
+                // A table function or the compiler stopped by the spent
+                // budget: the budget's own words.
+                if let Some(b) = self.lua.app_data_ref::<CycleBudget>() {
+                    error.message = b.message(kind);
+                }
+            }
             self.store.place_error(name, &mut error);
             error
         });
@@ -406,11 +411,8 @@ impl LuaHost {
     /// version changes nothing, on disk or in memory.
     pub fn replace(&mut self, name: &str, source: &str) -> Result<u32, ScriptError> {
         if name == TERMS_FILE {
-            if let Some(mut b) = self.lua.app_data_mut::<CycleBudget>() {
-                b.reset();
-            }
             let label = self.store.path_of(TERMS_FILE).display().to_string();
-            let terms = parse_terms(&self.lua, source, &label)?;
+            let terms = evaluate_terms(source, &label, self.limits)?;
             let version = self.store.replace(&self.lua, name, source)?;
             self.terms = terms;
             self.share_terms();
@@ -597,13 +599,47 @@ impl LuaHost {
     }
 }
 
-/// Evaluate a terms chunk given as source.
+/// Evaluate a terms file's `source` (named `label` in errors) in a
+/// sandboxed Lua state of its own, dropped afterwards, under one cycle's
+/// budget in simulated time (instructions, Lua's own count of work,
+/// memory; no wall clock): the table it returns as terms. Whatever the
+/// file does — loop, allocate, reach for the API — it does to that state,
+/// never to a robot's, and a rejected file leaves nothing behind.
+pub fn evaluate_terms(
+    source: &str,
+    label: &str,
+    limits: LuaLimits,
+) -> Result<TermSet, ScriptError> {
+    let failed = |e: mlua::Error| {
+        ScriptError::new(
+            ScriptErrorKind::Runtime,
+            TERMS_FILE,
+            Some(label.to_owned()),
+            format!("cannot make a Lua state for the terms file: {e}"),
+        )
+    };
+    let lua = sandbox::new_state(limits).map_err(failed)?;
+    sandbox::seal(&lua).map_err(failed)?;
+    crate::lua::limits::begin(&lua, None);
+    parse_terms(&lua, source, label)
+}
+
+/// Evaluate a terms chunk given as source (text only).
 fn parse_terms(lua: &Lua, source: &str, label: &str) -> Result<TermSet, ScriptError> {
     let table: mlua::Table = lua
         .load(source)
         .set_name(format!("={label}"))
+        .set_mode(mlua::chunk::ChunkMode::Text)
         .eval()
-        .map_err(|e| ScriptError::from_lua(&e, None, TERMS_FILE, Some(label.to_owned()), label))?;
+        .map_err(|e| {
+            let tripped = crate::lua::limits::settle(lua);
+            let mut error =
+                ScriptError::from_lua(&e, tripped, TERMS_FILE, Some(label.to_owned()), label);
+            if let (Some(kind), Some(b)) = (tripped, lua.app_data_ref::<CycleBudget>()) {
+                error.message = b.message(kind);
+            }
+            error
+        })?;
     crate::lua::terms_table::term_set(&table).map_err(|m| {
         ScriptError::new(
             ScriptErrorKind::Runtime,

@@ -320,6 +320,16 @@ impl CycleBudget {
         }
     }
 
+    /// The work Lua may still count before the count hook must run at
+    /// once (none once a limit has tripped).
+    pub fn work_left(&self) -> u64 {
+        if self.tripped.is_some() {
+            0
+        } else {
+            self.limits.instructions_per_cycle.saturating_sub(self.used)
+        }
+    }
+
     /// Would charging `n` more trip the instruction budget?
     pub fn would_exceed(&self, n: u64) -> bool {
         self.used.saturating_add(n) > self.limits.instructions_per_cycle
@@ -382,7 +392,15 @@ pub fn install_hook(
                 p.line
                     .store(u32::try_from(line).unwrap_or(0), Ordering::Relaxed);
             }
-            b.charge_at_time(n, now).map(|k| b.message(k))
+            // The work Lua counted since (see `work`) is part of the charge.
+            let mut verdict = None;
+            crate::lua::work::settle_with(lua, |done| {
+                verdict = b
+                    .charge_at_time(n.saturating_add(done), now)
+                    .map(|k| b.message(k));
+                b.work_left()
+            });
+            verdict
         });
         match verdict {
             Some(msg) => {
@@ -407,13 +425,99 @@ pub fn charge(lua: &mlua::Lua, n: u64) -> mlua::Result<()> {
 
 /// [`charge`] for a function called through `level - 1` wrappers.
 pub fn charge_at(lua: &mlua::Lua, n: u64, level: usize) -> mlua::Result<()> {
-    let verdict = lua
-        .app_data_mut::<CycleBudget>()
-        .and_then(|mut b| b.charge(n).map(|k| b.message(k)));
+    let verdict = lua.app_data_mut::<CycleBudget>().and_then(|mut b| {
+        let mut verdict = None;
+        crate::lua::work::settle_with(lua, |done| {
+            verdict = b.charge(n.saturating_add(done)).map(|k| b.message(k));
+            b.work_left()
+        });
+        verdict
+    });
     match verdict {
         Some(msg) => Err(crate::lua::chaos::error_at(lua, level, msg)),
         None => Ok(()),
     }
+}
+
+/// Add the work Lua counted so far to the cycle's budget: the limit that
+/// has tripped, if one has. (A table function stopped by a spent budget
+/// raises before the count hook could see it: this is how the host and
+/// `pcall` know.)
+pub fn settle(lua: &mlua::Lua) -> Option<ScriptErrorKind> {
+    let mut b = lua.app_data_mut::<CycleBudget>()?;
+    crate::lua::work::settle_with(lua, |done| {
+        b.charge(done);
+        b.work_left()
+    });
+    b.tripped
+}
+
+/// Start a cycle on `lua`: a full budget (with `deadline` in real time),
+/// and Lua's count of work started again with the whole budget ahead.
+pub fn begin(lua: &mlua::Lua, deadline: Option<Instant>) {
+    if let Some(mut b) = lua.app_data_mut::<CycleBudget>() {
+        b.reset_until(deadline);
+        let left = b.work_left();
+        crate::lua::work::settle_with(lua, |_| left);
+    }
+}
+
+/// Run `f` — the host's own work on the state (compiling a script, an
+/// expression of the debugger) — with a budget of its own: `work`
+/// instruction equivalents, no wall-clock limit in simulated time (in real
+/// time, `wall` if given). The cycle's budget is as it was afterwards:
+/// what `f` cost is not the scripts', nor the other way round. The result
+/// of `f`, and the limit that tripped in it, if one did.
+pub fn with_own_budget<R>(
+    lua: &mlua::Lua,
+    work: u64,
+    wall: Option<Duration>,
+    f: impl FnOnce() -> R,
+) -> (R, Option<ScriptErrorKind>) {
+    // What the scripts did so far is theirs.
+    let saved = lua.app_data_mut::<CycleBudget>().map(|mut b| {
+        crate::lua::work::settle_with(lua, |done| {
+            b.used = b.used.saturating_add(done);
+            b.work_left()
+        });
+        let saved = (
+            b.used,
+            b.deadline,
+            b.tripped,
+            b.limits.instructions_per_cycle,
+        );
+        b.used = 0;
+        b.limits.instructions_per_cycle = work;
+        b.tripped = None;
+        b.deadline = match wall {
+            Some(w) if b.realtime => Some(Instant::now() + w),
+            _ => None,
+        };
+        let left = b.work_left();
+        crate::lua::work::settle_with(lua, |_| left);
+        saved
+    });
+    let result = f();
+    let tripped = lua.app_data_mut::<CycleBudget>().and_then(|mut b| {
+        let mut tripped = b.tripped;
+        crate::lua::work::settle_with(lua, |done| {
+            b.used = b.used.saturating_add(done);
+            if tripped.is_none() && b.used > b.limits.instructions_per_cycle {
+                tripped = Some(ScriptErrorKind::Budget);
+            }
+            0
+        });
+        if let Some((used, deadline, was, instructions)) = saved {
+            b.used = used;
+            b.deadline = deadline;
+            b.tripped = was;
+            b.limits.instructions_per_cycle = instructions;
+        }
+        let left = b.work_left();
+        crate::lua::work::settle_with(lua, |_| left);
+        tripped
+    });
+    (result, tripped)
 }
 
 /// Charge for `bytes` built or moved by a C function, plus `items` steps.

@@ -20,6 +20,7 @@ pub mod stdlib;
 pub use tc_hfsm::syntax;
 pub mod terms_table;
 pub mod watch;
+pub mod work;
 
 #[cfg(test)]
 mod tests;

@@ -8,11 +8,14 @@
 //! by design rather than patched case by case:
 //! * **Work the count hook cannot see is paid for.** Costly C functions
 //!   are charged before they run ([`crate::lua::stdlib`]), patterns run on
-//!   a budgeted matcher ([`crate::lua::pattern`]), compiling and
-//!   collecting are charged, and no script code can run with the hook off:
-//!   finalizers (`__gc`) are refused by `setmetatable`, and `xpcall`'s
-//!   message handler runs after the stack has unwound, like any other
-//!   code.
+//!   a budgeted matcher ([`crate::lua::pattern`]), Lua itself counts the
+//!   work of single instructions and library loops that grows with their
+//!   operands ([`crate::lua::work`]), compiling and collecting are
+//!   charged, no script code can run with the hook off — finalizers
+//!   (`__gc`) are refused by `setmetatable`, and `xpcall`'s message
+//!   handler runs after the stack has unwound, like any other code — and
+//!   weak tables, whose collection can cost the square of their size in
+//!   one step, are refused.
 //! * **A tripped limit is final for the cycle**: `pcall` and `xpcall`
 //!   cannot swallow it, nor a memory error.
 //! * **The API is shared and read-only.** The global table holds only the
@@ -20,7 +23,8 @@
 //!   constants are read through it from a base no script can reach, and
 //!   the library tables themselves are read-only views. `rawset` refuses
 //!   them, their metatables (and the string metatable and the global
-//!   table's) are locked, so no behavior can change the API for another.
+//!   table's) are locked, `pairs` walks them without handing the real
+//!   table out, so no behavior can change the API for another.
 //!   A script's own globals work as the paper's behaviors use them.
 
 use mlua::{Lua, LuaOptions, StdLib};
@@ -108,18 +112,23 @@ collectgarbage = function(opt, ...)
   raw_error("collectgarbage(\"" .. tostring(opt) .. "\") is not allowed on the robot", 2)
 end
 
--- No finalizers and no to-be-closed values: Lua runs `__gc` with the
--- hook off, and a `__close` that runs while a tripped budget unwinds runs
--- with the hook off too. An object is marked for finalization only if its
--- metatable has `__gc` when it is set; `__close` is looked up when the
--- variable closes, so a metatable in use is guarded: neither key can be
+-- No finalizers, no to-be-closed values and no weak tables: Lua runs
+-- `__gc` with the hook off, a `__close` that runs while a tripped budget
+-- unwinds runs with the hook off too, and the collector's work on weak
+-- keys (ephemerons) can grow with the square of a table's size inside one
+-- step nobody can stop. An object is marked for finalization only if its
+-- metatable has `__gc` when it is set; `__close` and `__mode` are looked
+-- up later, so a metatable in use is guarded: none of the keys can be
 -- added to it later, by assignment or by `rawset`.
 local raw_rawset, raw_getmetatable = rawset, getmetatable
 local GUARDED = raw_setmetatable({}, { __mode = "k" })
 local function forbidden(k)
-  return k == "__gc" or k == "__close"
+  return k == "__gc" or k == "__close" or k == "__mode"
 end
 local function refuse(k, level)
+  if k == "__mode" then
+    raw_error("setmetatable: weak tables (__mode) are not allowed in robot scripts (the collector's work on them is outside the cycle's budget)", level)
+  end
   raw_error("setmetatable: " .. k .. " metamethods are not allowed in robot scripts (they would run outside the cycle's budget)", level)
 end
 local GUARD = {
@@ -133,6 +142,7 @@ setmetatable = function(t, mt)
   if raw_type(mt) == "table" and not GUARDED[mt] then
     if raw_rawget(mt, "__gc") ~= nil then refuse("__gc", 2) end
     if raw_rawget(mt, "__close") ~= nil then refuse("__close", 2) end
+    if raw_rawget(mt, "__mode") ~= nil then refuse("__mode", 2) end
     if raw_getmetatable(mt) ~= nil then
       raw_error("setmetatable: a table with a metatable of its own cannot be a metatable on the robot", 2)
     end
@@ -162,15 +172,19 @@ local BASE, PROTECTED = {}, {}
 for k, v in raw_next, G do BASE[k] = v end
 for k in raw_next, BASE do raw_rawset(G, k, nil) end
 
--- A read-only view of a library table.
+-- A read-only view of a library table. Nothing hands out the real
+-- table: `pairs` walks it with an iterator of the view's own (Lua's own
+-- `__pairs` would return the table as its state), `next` and `rawget`
+-- see the empty view.
 local function freeze(real, name)
   local view = {}
+  local function walk(_, k) return raw_next(real, k) end
   raw_setmetatable(view, {
     __index = real,
     __newindex = function(_, k)
       raw_error(name .. "." .. raw_tostring(k) .. " is read-only on the robot (the API is shared by every behavior)", 2)
     end,
-    __pairs = function() return raw_next, real, nil end,
+    __pairs = function(v) return walk, v, nil end,
     __len = function() return #real end,
     __metatable = LOCKED,
   })
@@ -234,6 +248,7 @@ pub fn new_state(limits: LuaLimits) -> mlua::Result<Lua> {
         limits.script_bytes,
     ))?;
     lua.set_memory_limit(limits.lua_state_bytes())?;
+    crate::lua::work::init(&lua)?;
     lua.set_app_data(CycleBudget::new(limits));
     lua.set_app_data(RawSetmetatable(raw_setmetatable));
     install_hook(&lua, limits.hook_interval, None)?;
@@ -245,8 +260,7 @@ struct RawSetmetatable(mlua::Function);
 
 /// Has the cycle's budget tripped (or is the state out of memory)?
 pub fn is_tripped(lua: &Lua) -> bool {
-    lua.app_data_ref::<CycleBudget>()
-        .is_some_and(|b| b.tripped.is_some())
+    crate::lua::limits::settle(lua).is_some()
 }
 
 /// Lock the API: call once `chaos`, `fuzzy` and the constants are in.

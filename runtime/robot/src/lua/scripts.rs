@@ -229,6 +229,12 @@ pub(crate) fn check_name(name: &str) -> Result<(), ScriptError> {
 }
 
 /// The chunk name used in error messages for `name`.
+/// The compiler's own work one script may cost, in instruction
+/// equivalents (see [`crate::lua::work`]): ordinary code of a megabyte
+/// costs a small part of it; only long jump lists and many gotos in one
+/// function count.
+pub const COMPILE_WORK: u64 = 16_000_000;
+
 pub fn chunk_name(name: &str) -> String {
     format!("{name}.lua")
 }
@@ -350,20 +356,32 @@ impl ScriptStore {
         source: &str,
     ) -> Result<mlua::Function, ScriptError> {
         let chunk = chunk_name(name);
-        // As `lua` reads a file: no byte-order mark, no shebang line.
-        lua.load(crate::lua::syntax::file_text(source))
-            .set_name(format!("@{chunk}"))
-            .set_mode(ChunkMode::Text)
-            .into_function()
-            .map_err(|e| {
-                ScriptError::from_lua(
-                    &e,
-                    Some(ScriptErrorKind::Syntax),
-                    name,
-                    Some(self.file_label(name)),
-                    &chunk,
-                )
-            })
+        // As `lua` reads a file: no byte-order mark, no shebang line. The
+        // compiler's work is bounded by a budget of its own (not the
+        // cycle's: a version is never refused for when it came).
+        let (compiled, tripped) =
+            crate::lua::limits::with_own_budget(lua, COMPILE_WORK, None, || {
+                lua.load(crate::lua::syntax::file_text(source))
+                    .set_name(format!("@{chunk}"))
+                    .set_mode(ChunkMode::Text)
+                    .into_function()
+            });
+        compiled.map_err(|e| {
+            let mut error = ScriptError::from_lua(
+                &e,
+                Some(ScriptErrorKind::Syntax),
+                name,
+                Some(self.file_label(name)),
+                &chunk,
+            );
+            if tripped.is_some() {
+                error.line = None;
+                error.message = format!(
+                    "too costly to compile (more than {COMPILE_WORK} steps of the compiler's own work: thousands of elseif branches, `and`/`or` terms or gotos in one function?); split the code into functions"
+                );
+            }
+            error
+        })
     }
 
     fn read(&mut self, name: &str) -> Result<Script, ScriptError> {
@@ -551,6 +569,21 @@ impl ScriptStore {
                 None,
                 project.json.len() as u64,
                 self.max_bytes,
+            ));
+        }
+        let behavior = self.dir.join(format!("{name}.lua"));
+        if !self.is_project(name) && behavior.is_file() {
+            // It would stand in for the behavior (every `fuzzy.use` and
+            // `setBehavior` of it), and the behavior could not be pushed
+            // back until the robot restarted.
+            return Err(ScriptError::new(
+                ScriptErrorKind::Io,
+                name,
+                Some(format!("{name}.hfsm.json")),
+                format!(
+                    "a project cannot be named {name}: this robot has a behavior of that name ({}); rename the project file",
+                    behavior.display()
+                ),
             ));
         }
         self.compile(lua, name, source)?;

@@ -7,8 +7,12 @@
 //! calling line, instead of running for seconds. Lua's own functions do
 //! the work (same results, same error messages); only the patterns are
 //! reimplemented ([`crate::lua::pattern`]), because their cost cannot be
-//! known in advance. The wrappers are C closures
-//! ([`crate::lua::cfn::charged`]); this module says what each call costs.
+//! known in advance. The table library's loops are counted by Lua itself
+//! as they go ([`crate::lua::work`]): what they visit depends on a
+//! `__len` and `__index` that may answer differently each time, so no
+//! charge computed before the call could hold. The wrappers are C
+//! closures ([`crate::lua::cfn::charged`]); this module says what each
+//! call costs.
 
 use mlua::{Lua, Table, Value};
 
@@ -26,30 +30,18 @@ pub enum Charge {
     Byte,
     WholeString,
     ArgsStrings,
-    Concat,
-    Shift,
-    Remove,
-    Move,
-    Sort,
-    Unpack,
     Utf8Range,
     Count,
 }
 
 impl Charge {
-    pub const ALL: [Charge; 14] = [
+    pub const ALL: [Charge; 8] = [
         Charge::Rep,
         Charge::Format,
         Charge::Sub,
         Charge::Byte,
         Charge::WholeString,
         Charge::ArgsStrings,
-        Charge::Concat,
-        Charge::Shift,
-        Charge::Remove,
-        Charge::Move,
-        Charge::Sort,
-        Charge::Unpack,
         Charge::Utf8Range,
         Charge::Count,
     ];
@@ -63,12 +55,6 @@ impl Charge {
             Charge::Byte => byte_cost(a),
             Charge::WholeString => whole_string_cost(a),
             Charge::ArgsStrings => args_strings_cost(a),
-            Charge::Concat => concat_cost(a),
-            Charge::Shift => shift_cost(a),
-            Charge::Remove => remove_cost(a),
-            Charge::Move => move_cost(a),
-            Charge::Sort => sort_cost(a),
-            Charge::Unpack => unpack_cost(a),
             Charge::Utf8Range => utf8_range_cost(a),
             Charge::Count => count_cost(a),
         }
@@ -133,52 +119,6 @@ fn args_strings_cost(a: &Args<'_>) -> u64 {
     a.len() as u64 + bytes(strings_len(a))
 }
 
-fn concat_cost(a: &Args<'_>) -> u64 {
-    let n = a.table_len(0);
-    let i = a.int_of(2).unwrap_or(1);
-    let j = a.int_of(3).unwrap_or(n as i64);
-    let count = (j.saturating_sub(i).saturating_add(1)).max(0) as u64;
-    let sep = a.len_of(1);
-    count.saturating_add(bytes(count.saturating_mul(sep)))
-}
-
-fn shift_cost(a: &Args<'_>) -> u64 {
-    // insert(t, pos, v) / remove(t, pos) shift the elements after pos.
-    let n = a.table_len(0);
-    let pos = if a.len() >= 3 { a.int_of(1) } else { None };
-    let moved = pos.map_or(1, |p| (n as i64).saturating_sub(p).max(0) as u64 + 1);
-    1 + moved
-}
-
-fn remove_cost(a: &Args<'_>) -> u64 {
-    let n = a.table_len(0);
-    let moved = a
-        .int_of(1)
-        .map_or(1, |p| (n as i64).saturating_sub(p).max(0) as u64 + 1);
-    1 + moved
-}
-
-fn move_cost(a: &Args<'_>) -> u64 {
-    let f = a.int_of(1).unwrap_or(1);
-    let e = a.int_of(2).unwrap_or(0);
-    1 + (e.saturating_sub(f).saturating_add(1)).max(0) as u64
-}
-
-fn sort_cost(a: &Args<'_>) -> u64 {
-    let n = a.table_len(0);
-    let log = 64 - u64::from(n.max(1).leading_zeros());
-    1 + n.saturating_mul(log)
-}
-
-fn unpack_cost(a: &Args<'_>) -> u64 {
-    let i = a.int_of(1).unwrap_or(1);
-    let j = match a.int_of(2) {
-        Some(j) => j,
-        None => a.table_len(0) as i64,
-    };
-    1 + (j.saturating_sub(i).saturating_add(1)).max(0) as u64
-}
-
 fn utf8_range_cost(a: &Args<'_>) -> u64 {
     1 + a.len_of(0)
 }
@@ -216,14 +156,15 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
         )?;
     }
     crate::lua::pattern::install(lua, &string)?;
+    // The table library counts its own loops as it goes (element by
+    // element, with the `__len` it read once: see `crate::lua::work`);
+    // the closures name its errors and make a memory error final.
     let table: Table = globals.get("table")?;
-    wrap(lua, &table, "concat", "table.concat", Charge::Concat)?;
-    wrap(lua, &table, "insert", "table.insert", Charge::Shift)?;
-    wrap(lua, &table, "remove", "table.remove", Charge::Remove)?;
-    wrap(lua, &table, "move", "table.move", Charge::Move)?;
-    wrap(lua, &table, "sort", "table.sort", Charge::Sort)?;
-    wrap(lua, &table, "unpack", "table.unpack", Charge::Unpack)?;
-    wrap(lua, &table, "pack", "table.pack", Charge::Count)?;
+    for name in [
+        "concat", "insert", "remove", "move", "sort", "unpack", "pack",
+    ] {
+        wrap(lua, &table, name, &format!("table.{name}"), Charge::Count)?;
+    }
     let utf8: Table = globals.get("utf8")?;
     for name in ["codepoint", "len", "offset"] {
         wrap(lua, &utf8, name, &format!("utf8.{name}"), Charge::Utf8Range)?;

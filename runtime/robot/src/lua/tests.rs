@@ -481,6 +481,34 @@ fn an_api_replacement_is_compiled_first_and_applied_atomically() {
     );
 }
 
+/// A project may not take a behavior's name: it would stand in for the
+/// behavior everywhere, and the behavior could not be pushed back.
+#[test]
+fn a_project_named_as_a_behavior_is_refused_and_the_behavior_stays() {
+    let mut r = rig(&[("go2ball.lua", "chaos.setVlin(100)")], "go2ball");
+    r.cycle();
+    let script = crate::lua::scripts::Script::lua("chaos.setVlin(0)");
+    let project = crate::lua::scripts::PushedProject {
+        json: "{}".into(),
+        map: std::sync::Arc::new(crate::hfsm::locate::SourceMap::default()),
+    };
+    let err = r
+        .ctl
+        .replace_project("go2ball", &script.lua, &project)
+        .unwrap_err();
+    assert!(
+        err.message.contains("a project cannot be named go2ball"),
+        "{err}"
+    );
+    assert!(!r.dir.path().join("go2ball.hfsm.json").exists());
+    assert_eq!(r.cycle().setpoints.vlin, 100.0);
+    // The behavior itself can still be pushed.
+    r.ctl
+        .replace_script("go2ball", "chaos.setVlin(150)")
+        .unwrap();
+    assert_eq!(r.cycle().setpoints.vlin, 150.0);
+}
+
 #[test]
 fn typed_globals_and_lua_globals_survive_a_reload() {
     let mut r = rig(

@@ -52,6 +52,10 @@ pub struct TcmConfig {
     /// How long another robot must stay nearer by the margin before it
     /// takes the attacker over (ms).
     pub takeover_ms: u64,
+    /// The team's player numbers are 1 to this: a message claiming any
+    /// other is not a teammate's (a match sets its team size; the SPL
+    /// `GameController` knows at most 20).
+    pub players: u8,
 }
 
 impl TcmConfig {
@@ -66,6 +70,7 @@ impl TcmConfig {
             defender_hysteresis_mm: 1200.0,
             tie_ms: 50,
             takeover_ms: 1000,
+            players: crate::gamecontroller::packet::MAX_PLAYERS as u8,
         }
     }
 }
@@ -178,7 +183,10 @@ impl TeamState {
 
     /// A teammate's message, arrived at `now_ms` (our clock).
     pub fn receive(&mut self, msg: TeamMessage, now_ms: u64) {
-        if msg.team != self.config.team || msg.player == self.config.player {
+        if msg.team != self.config.team
+            || msg.player == self.config.player
+            || !(1..=self.config.players).contains(&msg.player)
+        {
             self.stats.ignored += 1;
             return;
         }

@@ -42,12 +42,6 @@ impl Args<'_> {
         (i < self.count).then_some(i + 1)
     }
 
-    fn kind(&self, i: usize) -> Option<c_int> {
-        // SAFETY: the index is an argument of the running call.
-        self.index(i)
-            .map(|k| unsafe { ffi::lua_type(self.state, k) })
-    }
-
     /// Argument `i` as an integer: an integer, or a finite float cut to
     /// one.
     pub fn int_of(&self, i: usize) -> Option<i64> {
@@ -86,37 +80,6 @@ impl Args<'_> {
                     len as u64
                 }
                 _ => 0,
-            }
-        }
-    }
-
-    /// The length of a table argument (`#t`, its `__len` included; a
-    /// failing or odd `__len` counts 0 here and fails in the function).
-    pub fn table_len(&self, i: usize) -> u64 {
-        if self.kind(i) != Some(ffi::LUA_TTABLE) {
-            return 0;
-        }
-        let Some(k) = self.index(i) else { return 0 };
-        // SAFETY: `luaL_getmetafield` pushes the metamethod when there is
-        // one; it is called in protected mode with the table (pushed
-        // again) and leaves one result or the error, popped. Without one
-        // the raw length is read in place. Two slots are checked first.
-        unsafe {
-            if ffi::lua_checkstack(self.state, 2) == 0 {
-                return 0;
-            }
-            if ffi::luaL_getmetafield(self.state, k, c"__len".as_ptr()) == ffi::LUA_TNIL {
-                return ffi::lua_rawlen(self.state, k) as u64;
-            }
-            ffi::lua_pushvalue(self.state, k);
-            let status = ffi::lua_pcall(self.state, 1, 1, 0);
-            let mut ok = 0;
-            let n = ffi::lua_tointegerx(self.state, -1, &raw mut ok);
-            ffi::lua_settop(self.state, -2);
-            if status == ffi::LUA_OK && ok != 0 {
-                u64::try_from(n).unwrap_or(0)
-            } else {
-                0
             }
         }
     }

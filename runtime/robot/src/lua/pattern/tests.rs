@@ -240,10 +240,8 @@ fn the_same_results_as_lua_on_seeded_random_patterns() {
 fn robot_state() -> Lua {
     let limits = LuaLimits::default();
     let lua = crate::lua::sandbox::new_state(limits).unwrap();
-    if let Some(mut b) = lua.app_data_mut::<CycleBudget>() {
-        // Far away: a loaded machine must not trip the wall clock first.
-        b.reset_until(None);
-    }
+    // Simulated time: a loaded machine must not trip the wall clock.
+    crate::lua::limits::begin(&lua, None);
     lua
 }
 

@@ -22,13 +22,11 @@ fn eval<T: mlua::FromLuaMulti>(lua: &Lua, code: &str) -> T {
 /// are about the other limits, and a loaded machine must not trip that
 /// one.
 fn reset(lua: &Lua) {
-    if let Some(mut b) = lua.app_data_mut::<CycleBudget>() {
-        b.reset_until(None);
-    }
+    crate::lua::limits::begin(lua, None);
 }
 
 fn tripped_kind(lua: &Lua) -> Option<ScriptErrorKind> {
-    lua.app_data_ref::<CycleBudget>().and_then(|b| b.tripped)
+    crate::lua::limits::settle(lua)
 }
 
 #[test]
@@ -347,27 +345,35 @@ fn charged_functions_give_lua_s_own_results_and_errors() {
     );
 }
 
-/// A table whose `__len` claims a huge length is charged for it before
-/// the C function walks it (its `__index` is a table: no Lua code would
-/// run, so the count hook would not see the walk).
+/// A table whose `__len` claims a huge length, or answers differently
+/// each time it is asked, and whose `__index` and `__newindex` are C
+/// functions (no Lua code runs, so the count hook would not see the
+/// walk): the table library counts each element it visits and stops at
+/// the budget — whatever the length said before.
 #[test]
-fn a_proxy_s_length_is_charged_before_the_walk() {
+fn a_proxy_s_walk_is_counted_element_by_element() {
     let lua = state();
-    for code in [
-        "local p = setmetatable({}, { __len = function() return 1e9 end, __index = { 'x' } }) local s = table.concat(p)",
-        "local p = setmetatable({}, { __len = function() return 1e7 end, __index = { 1 } }) local a = table.unpack(p)",
+    let proxy = "local n = 0 local p = setmetatable({}, { __len = function() n = n + 1 if n == 1 then return 1 end return (1 << 31) - 2 end, __index = rawlen, __newindex = rawset })";
+    for tail in [
+        "local s = table.concat(p) s = table.concat(p)",
+        "table.insert(p, 1, 'x') table.insert(p, 1, 'y')",
+        "table.remove(p, 1) table.remove(p, 1)",
+        "local m = table.move(p, 1, (1 << 31), 2)",
+        "table.sort(p) table.sort(p)",
+        "local a = table.unpack(p) local b = table.unpack(p)",
     ] {
+        let code = format!("{proxy} {tail}");
         reset(&lua);
-        let started = std::time::Instant::now();
-        let err = lua.load(code).exec().unwrap_err();
-        assert_eq!(
-            tripped_kind(&lua),
-            Some(ScriptErrorKind::Budget),
-            "{code}: {err}"
-        );
+        let err = lua
+            .load(&code)
+            .exec()
+            .expect_err(&format!("{tail}: it ran to the end"));
+        let kind = tripped_kind(&lua);
+        // Stopped by the budget (unpack's huge answer by the stack's own
+        // bound, as in stock Lua).
         assert!(
-            started.elapsed() < std::time::Duration::from_secs(5),
-            "{code}: it ran"
+            kind == Some(ScriptErrorKind::Budget) || err.to_string().contains("too many results"),
+            "{tail}: {kind:?} {err}"
         );
     }
     // An odd `__len` counts nothing here and fails in the function itself.

@@ -609,3 +609,23 @@ fn a_robot_that_never_hears_its_team_attacks_once_the_mates_would_have_timed_out
     assert_eq!(t.role(), Role::Attacker, "alone: it attacks");
     assert_eq!(t.stats.role_switches, 1);
 }
+
+/// A message that claims a player number the team does not have (0, a
+/// number past the team's size, our own) is no teammate's.
+#[test]
+fn messages_only_count_from_the_team_s_own_player_numbers() {
+    let mut t = TeamState::new(TcmConfig {
+        players: 4,
+        ..TcmConfig::new(5, 2)
+    });
+    for forged in [0u8, 2, 5, 200] {
+        t.receive(mate(forged, Role::Attacker, 500, 0), 0);
+    }
+    assert_eq!(t.mates(0).count(), 0);
+    assert_eq!(t.stats.ignored, 4);
+    for real in [1u8, 3, 4] {
+        t.receive(mate(real, Role::Supporter, 1500, 0), 0);
+    }
+    let heard: Vec<u8> = t.mates(0).map(|m| m.msg.player).collect();
+    assert_eq!(heard, [1, 3, 4]);
+}
