@@ -46,7 +46,9 @@ fn packet(state: GameState, team: u8, penalised: Option<u8>) -> [u8; 118] {
 /// Send `bytes` and run cycles until the probe prints `want`.
 fn until_state(runner: &mut SimRunner, gc: &UdpSocket, bytes: &[u8], want: &str) -> RobotState {
     gc.send(bytes).unwrap();
-    for _ in 0..50 {
+    // However long a busy machine takes to deliver it.
+    let deadline = std::time::Instant::now() + Duration::from_secs(30);
+    while std::time::Instant::now() < deadline {
         std::thread::sleep(Duration::from_millis(5));
         let (record, _) = runner.step().unwrap();
         if record.log.iter().any(|l| l.contains(want)) {

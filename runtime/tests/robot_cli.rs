@@ -30,6 +30,14 @@ fn json_line(out: &[u8]) -> serde_json::Value {
     serde_json::from_str(line).unwrap_or_else(|e| panic!("not JSON ({e}): {text}"))
 }
 
+/// Send `signal` (`-TERM`, `-STOP` …) to process `pid`.
+fn robot_kill(pid: u32, signal: &str) -> bool {
+    Command::new("kill")
+        .args([signal, &pid.to_string()])
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("robot-cli-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -519,9 +527,22 @@ fn sim_takes_its_game_state_from_the_gamecontroller_port_and_team_given() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--player"));
 }
 
+/// The last `n` records of a trace being written (fewer while it is
+/// short; a line being written is skipped).
+fn last_records(trace: &Path, n: usize) -> Vec<serde_json::Value> {
+    let text = std::fs::read_to_string(trace).unwrap_or_default();
+    let records: Vec<serde_json::Value> = text
+        .lines()
+        .filter_map(|l| serde_json::from_str(l).ok())
+        .collect();
+    records[records.len().saturating_sub(n)..].to_vec()
+}
+
 /// Two `robot sim` processes of one team talk over UDP: each hears the
 /// other, they agree on one attacker, and a taken team port is refused by
-/// number.
+/// number. Real time between two processes: the test waits for the
+/// agreement however long a busy machine takes to reach it (not a fixed
+/// number of seconds), then stops both.
 #[test]
 fn two_sim_processes_play_as_a_team_over_udp() {
     let free = || {
@@ -532,15 +553,19 @@ fn two_sim_processes_play_as_a_team_over_udp() {
             .port()
     };
     let (pa, pb) = (free(), free());
-    // Player 2 walks to its ball, player 3 stands: by the end 2 is
-    // nearer, and both must know it.
-    let start = |player: &str, port: u16, mate: u16, behavior: &str| {
+    let dir = temp("team-udp");
+    let (ta, tb) = (dir.join("a.jsonl"), dir.join("b.jsonl"));
+    // Player 2 walks to its ball, player 3 stands: 2 gets nearer, and
+    // both must know it.
+    let start = |player: &str, port: u16, mate: u16, behavior: &str, trace: &Path| {
         robot()
-            .args(["sim", "--realtime", "--seconds", "4", "--quiet"])
+            .args(["sim", "--realtime", "--seconds", "600", "--quiet"])
             .args(["--behavior", behavior])
             .args(["--no-gamecontroller", "--team", "7", "--player", player])
             .args(["--team-port", &port.to_string()])
             .args(["--mate", &format!("127.0.0.1:{mate}")])
+            .arg("--trace")
+            .arg(trace)
             .arg("--behaviors")
             .arg(behaviors())
             .stdout(std::process::Stdio::piped())
@@ -548,13 +573,47 @@ fn two_sim_processes_play_as_a_team_over_udp() {
             .spawn()
             .unwrap()
     };
-    let a = start("2", pa, pb, "go2ball");
-    let b = start("3", pb, pa, "stand");
+    let a = start("2", pa, pb, "go2ball", &ta);
+    let b = start("3", pb, pa, "stand", &tb);
+    let heard =
+        |r: &serde_json::Value| r["team"]["mates"].as_array().is_some_and(|m| !m.is_empty());
+    // Agreed for 3 s of cycles on end (a few team messages each way).
+    let agreed_for = 30;
+    let agree = |ra: &[serde_json::Value], rb: &[serde_json::Value]| {
+        ra.len() == agreed_for
+            && rb.len() == agreed_for
+            && ra.iter().all(|r| r["role"] == "attacker" && heard(r))
+            && rb.iter().all(|r| r["role"] == "defender" && heard(r))
+    };
+    let until = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    let mut agreed = false;
+    while !agreed && std::time::Instant::now() < until {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        agreed = agree(
+            &last_records(&ta, agreed_for),
+            &last_records(&tb, agreed_for),
+        );
+    }
+    for c in [&a, &b] {
+        let _ = robot_kill(c.id(), "-TERM");
+    }
     let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+    assert!(
+        agreed,
+        "no agreement within 2 minutes: {:?} / {:?}",
+        last_records(&ta, 1)
+            .first()
+            .map(|r| (&r["role"], &r["team"])),
+        last_records(&tb, 1)
+            .first()
+            .map(|r| (&r["role"], &r["team"]))
+    );
     let mut roles = Vec::new();
     for (out, mate) in [(&a, 3), (&b, 2)] {
-        assert!(
-            out.status.success(),
+        // Stopped by the signal: 130, with the summary written.
+        assert_eq!(
+            out.status.code(),
+            Some(130),
             "{}",
             String::from_utf8_lossy(&out.stderr)
         );
@@ -565,6 +624,7 @@ fn two_sim_processes_play_as_a_team_over_udp() {
         roles.push(t["role"].as_str().unwrap().to_owned());
     }
     assert_eq!(roles, ["attacker", "defender"]);
+    std::fs::remove_dir_all(&dir).unwrap();
     // A team port in use: the robot says which and how to change it.
     let taken = std::net::UdpSocket::bind("0.0.0.0:0").unwrap();
     let port = taken.local_addr().unwrap().port().to_string();

@@ -115,8 +115,10 @@ impl Recording {
         }
     }
 
-    /// Read a recording; errors name the file and what is wrong with it.
-    pub fn open(path: &Path) -> Result<Recording, OpenError> {
+    /// A recording's bytes, once they are MCAP and decompressing them
+    /// costs what such a file may (see
+    /// [`runtime::recording::read::check_decompression`]).
+    fn read_checked(path: &Path) -> Result<Vec<u8>, OpenError> {
         let bytes = std::fs::read(path).map_err(|source| OpenError::Read {
             path: path.to_path_buf(),
             source,
@@ -127,6 +129,18 @@ impl Recording {
                 why: "it does not start with the MCAP magic".into(),
             });
         }
+        runtime::recording::read::check_decompression(&bytes).map_err(|why| {
+            OpenError::Damaged {
+                path: path.to_path_buf(),
+                why,
+            }
+        })?;
+        Ok(bytes)
+    }
+
+    /// Read a recording; errors name the file and what is wrong with it.
+    pub fn open(path: &Path) -> Result<Recording, OpenError> {
+        let bytes = Self::read_checked(path)?;
         let stream = mcap::MessageStream::new(&bytes).map_err(|e| OpenError::NotMcap {
             path: path.to_path_buf(),
             why: e.to_string(),

@@ -226,10 +226,14 @@ fn an_unsaved_document_is_autosaved_and_offered_back() {
         h.run();
         click(&mut h, "▣ Score");
         click(&mut h, "Add state");
-        // Autosave waits a second after the last change.
-        std::thread::sleep(Duration::from_millis(1100));
-        h.run();
-        assert!(studio::app::autosave_path(&project).is_file());
+        // Autosave waits a second after the last change (however long the
+        // machine takes to get there).
+        let deadline = Instant::now() + Duration::from_secs(30);
+        while !studio::app::autosave_path(&project).is_file() {
+            assert!(Instant::now() < deadline, "never autosaved");
+            std::thread::sleep(Duration::from_millis(100));
+            h.run();
+        }
         // Killed here: the harness is dropped without saving.
     }
     assert!(

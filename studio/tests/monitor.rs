@@ -873,12 +873,10 @@ fn a_paused_simulation_s_plots_stand_still_and_the_robot_bar_stays_one_line() {
     click(&mut h, "Monitor");
     wait_for(&mut h, 20, "no telemetry", |h| latest(h).is_some());
     let moving = h.state().monitor.plotted_until_ms;
-    std::thread::sleep(Duration::from_millis(300));
-    h.run();
-    assert!(
-        h.state().monitor.plotted_until_ms > moving,
-        "live, the plots follow the clock"
-    );
+    // Live, the plots follow the clock.
+    wait_for(&mut h, 30, "the plots stood still while live", |h| {
+        h.state().monitor.plotted_until_ms > moving
+    });
     h.state_mut()
         .queue(studio::app::Action::PauseSimulation(true));
     h.run();

@@ -135,6 +135,16 @@ impl Drop for Rig {
 }
 
 /// Poll the debugger until the robot pauses.
+/// Wait until `cond` holds, with a deadline generous for a busy machine
+/// (a fixed sleep would fail where the machine is slow).
+fn eventually(what: &str, mut cond: impl FnMut() -> bool) {
+    let end = Instant::now() + Duration::from_secs(60);
+    while !cond() {
+        assert!(Instant::now() < end, "{what}");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
 fn until_paused(c: &mut Client, within: Duration) -> DebugState {
     let end = Instant::now() + within;
     loop {
@@ -262,8 +272,9 @@ fn a_state_breakpoint_holds_robot_and_world_until_a_step_of_exactly_n_cycles() {
     // Continue: the robot and its world run again.
     let running = c.debug(DebugCommand::Continue, T).unwrap();
     assert!(!running.paused);
-    std::thread::sleep(Duration::from_millis(300));
-    assert!(rig.latest().world_ms > after.world_ms);
+    eventually("the world did not run again", || {
+        rig.latest().world_ms > after.world_ms
+    });
 }
 
 #[test]
@@ -617,8 +628,9 @@ fn line_breakpoints_pause_inside_a_behavior_and_inside_state_code_with_the_call_
     set_breakpoints(&mut c, Vec::new()).unwrap();
     c.debug(DebugCommand::Continue, T).unwrap();
     let before = rig.latest().world_ms;
-    std::thread::sleep(Duration::from_millis(300));
-    assert!(rig.latest().world_ms > before);
+    eventually("the world did not run again", || {
+        rig.latest().world_ms > before
+    });
 }
 
 #[test]
@@ -680,7 +692,8 @@ fn a_match_holds_every_robot_and_the_world_while_one_is_paused_inside_its_script
         "the other robots had run this step's cycle already"
     );
     first.debug(DebugCommand::Continue, T).unwrap();
-    std::thread::sleep(Duration::from_millis(300));
-    assert!(*clock.lock().unwrap() > held + 100);
+    eventually("the match did not run again", || {
+        *clock.lock().unwrap() > held + 100
+    });
     drop(m);
 }

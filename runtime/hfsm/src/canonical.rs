@@ -229,13 +229,24 @@ fn emit_array(out: &mut String, items: &[Value], kind: Kind, tree: Option<&KeyTr
         return;
     }
     let trees: &[KeyTree] = tree.map_or(&[], |t| t.items.as_slice());
+    // Objects of the format are matched by name (the first of a name, as
+    // a search would find it), anything else by place; looked up, not
+    // searched, so a machine of 100 000 states formats in linear time.
+    let mut by_name: std::collections::HashMap<&str, &KeyTree> =
+        std::collections::HashMap::with_capacity(trees.len());
+    if !matches!(kind, Kind::Other) {
+        for t in trees {
+            if let Some(n) = t.name.as_deref() {
+                by_name.entry(n).or_insert(t);
+            }
+        }
+    }
     out.push_str("[\n");
     for (i, item) in items.iter().enumerate() {
         indent(out, level + 1);
-        // Objects of the format are matched by name, anything else by place.
         let t = match (kind, item.get("name").and_then(Value::as_str)) {
             (Kind::Other, _) | (_, None) => trees.get(i),
-            (_, Some(name)) => trees.iter().find(|t| t.name.as_deref() == Some(name)),
+            (_, Some(name)) => by_name.get(name).copied(),
         };
         emit(out, item, kind, t, level + 1);
         if i + 1 < items.len() {

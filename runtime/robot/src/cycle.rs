@@ -310,6 +310,30 @@ impl Controller {
         Ok((version, path.display().to_string()))
     }
 
+    /// Put a studio's push in place with the next cycle's scripts (on
+    /// their thread, never this one); its outcome comes back through
+    /// [`Controller::take_pushed`].
+    pub fn queue_push(&mut self, push: crate::think::Push) {
+        self.lua.queue_push(push);
+    }
+
+    /// What became of queued pushes since the last call.
+    pub fn take_pushed(&mut self) -> Vec<crate::think::PushOutcome> {
+        self.lua.take_pushed()
+    }
+
+    /// Put the queued pushes in place without a cycle (a robot the
+    /// debugger holds), and collect what the script thread sent back.
+    pub fn apply_pushes_now(&mut self) {
+        self.lua.poll(self.last_now_ms);
+        self.lua.apply_pushes(self.last_now_ms);
+    }
+
+    /// Pushes queued and not answered yet.
+    pub fn pushes_pending(&self) -> bool {
+        self.lua.pushes_pending()
+    }
+
     /// The watchdog over the scripts.
     pub fn watchdog(&self) -> &Watchdog {
         &self.lua
@@ -417,6 +441,7 @@ impl Controller {
             exprs: std::sync::Arc::from(exprs),
             eval_only: true,
             tape: false,
+            pushes: Vec::new(),
         };
         let n = job.exprs.len();
         let thought = self.lua.think(job, self.last_now_ms);
@@ -649,6 +674,7 @@ impl Controller {
             exprs: std::sync::Arc::clone(&self.exprs),
             eval_only: false,
             tape: self.taping,
+            pushes: Vec::new(),
         };
         let suspended = Suspended {
             started,

@@ -54,6 +54,9 @@ pub struct Debugger {
     in_script: Option<LinePause>,
     /// How the paused script is to go on (taken by the robot's next tick).
     resume: Option<Resume>,
+    /// What the debugger did on its own and must tell the studios (a
+    /// condition removed because it ran out of its budget).
+    notices: Vec<String>,
 }
 
 impl Default for Debugger {
@@ -66,6 +69,7 @@ impl Default for Debugger {
             watch_values: Vec::new(),
             in_script: None,
             resume: None,
+            notices: Vec::new(),
         }
     }
 }
@@ -287,7 +291,9 @@ impl Debugger {
         let hit = if self.breakpoints.is_empty() {
             None
         } else {
-            self.check(record, entered)
+            let hit = self.check(record, entered);
+            self.drop_spent_conditions(record);
+            hit
         };
         if self.previous_path.as_deref() != path {
             self.previous_path = path.map(str::to_owned);
@@ -319,6 +325,35 @@ impl Debugger {
             }
         }
         false
+    }
+
+    /// What the debugger did on its own since the last call, for the
+    /// studios.
+    pub fn take_notices(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.notices)
+    }
+
+    /// Conditions that ran out of their budget this cycle are removed (a
+    /// condition costly enough to hit its limit every cycle would cost
+    /// every cycle, and never be true), with a notice.
+    fn drop_spent_conditions(&mut self, record: &CycleRecord) {
+        let mut condition = self.watch.len();
+        let mut spent = Vec::new();
+        for (i, b) in self.breakpoints.iter().enumerate() {
+            let BreakpointKind::When { expr, .. } = &b.breakpoint.kind else {
+                continue;
+            };
+            condition += 1;
+            if let Some(Err(e)) = record.values.get(condition - 1)
+                && e.starts_with(crate::lua::eval::OUT_OF_BUDGET)
+            {
+                spent.push((i, format!("breakpoint when {expr} removed: {e}")));
+            }
+        }
+        for (i, notice) in spent.into_iter().rev() {
+            self.breakpoints.remove(i);
+            self.notices.push(notice);
+        }
     }
 
     /// The first enabled breakpoint this cycle hits, counted.
@@ -589,5 +624,41 @@ mod tests {
             d.command(DebugCommand::SetBreakpoints { breakpoints: many })
                 .is_err()
         );
+    }
+
+    /// A condition that runs out of its budget is dropped with a notice
+    /// (it would cost every cycle and never hold); one that merely failed
+    /// (an error in it) stays.
+    #[test]
+    fn a_condition_out_of_its_budget_is_removed_and_says_so() {
+        let mut d = Debugger::default();
+        let when = |expr: &str| {
+            Breakpoint::new(BreakpointKind::When {
+                expr: expr.into(),
+                state: None,
+            })
+        };
+        d.command(DebugCommand::SetBreakpoints {
+            breakpoints: vec![when("costly()"), when("broken()")],
+        })
+        .unwrap();
+        let mut r = record(1, "A");
+        r.values = vec![
+            Err(format!(
+                "{} of 100000 instructions",
+                crate::lua::eval::OUT_OF_BUDGET
+            )),
+            Err("attempt to call a nil value".into()),
+        ];
+        assert!(!d.after_cycle(&r));
+        assert_eq!(d.breakpoints().len(), 1);
+        assert_eq!(d.expressions(), ["broken()"]);
+        let notices = d.take_notices();
+        assert_eq!(notices.len(), 1);
+        assert!(
+            notices[0].starts_with("breakpoint when costly() removed: the expression ran out"),
+            "{notices:?}"
+        );
+        assert!(d.take_notices().is_empty());
     }
 }

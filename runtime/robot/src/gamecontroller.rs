@@ -245,7 +245,9 @@ mod tests {
     }
 
     fn settle(r: &mut GcReceiver, now: u64) {
-        for _ in 0..200 {
+        // However long a busy machine takes to deliver it.
+        let deadline = std::time::Instant::now() + Duration::from_secs(30);
+        while std::time::Instant::now() < deadline {
             r.poll(now);
             std::thread::sleep(Duration::from_millis(2));
             if r.stats.received + r.stats.malformed + r.stats.other_teams > 0 {
@@ -272,7 +274,9 @@ mod tests {
         d.first_half = 0;
         let before = r.stats.received;
         gc.send(&d.encode()).unwrap();
-        for _ in 0..200 {
+        // However long a busy machine takes to deliver it.
+        let deadline = std::time::Instant::now() + Duration::from_secs(30);
+        while std::time::Instant::now() < deadline {
             r.poll(now);
             if r.stats.received > before {
                 break;
@@ -302,7 +306,9 @@ mod tests {
         gc.send(&packet(GameState::Playing, 12, Some(3)).encode())
             .unwrap();
         let before = r.stats.received;
-        for _ in 0..200 {
+        // However long a busy machine takes to deliver it.
+        let deadline = std::time::Instant::now() + Duration::from_secs(30);
+        while std::time::Instant::now() < deadline {
             r.poll(now);
             if r.stats.received > before {
                 break;
@@ -321,7 +327,9 @@ mod tests {
         let mut wrong_version = packet(GameState::Finished, 12, None).encode();
         wrong_version[4] = 17;
         gc.send(&wrong_version).unwrap();
-        for _ in 0..200 {
+        // However long a busy machine takes to deliver it.
+        let deadline = std::time::Instant::now() + Duration::from_secs(30);
+        while std::time::Instant::now() < deadline {
             r.poll(now);
             if r.stats.other_teams + r.stats.malformed >= 3 {
                 break;

@@ -73,6 +73,15 @@ pub struct Robot {
     outside_commands: u64,
     /// Team messages heard over a real network.
     udp_team_messages: u64,
+    /// Pushes handed to the scripts' thread, by their number: the ticket
+    /// to answer and the script's source (for the column of a syntax
+    /// error).
+    pushes: Vec<(u64, Ticket, String)>,
+    next_push: u64,
+    /// Commands that came after a push still being put in place: carried
+    /// out in their order once it is (a run of what was just pushed finds
+    /// it).
+    deferred: std::collections::VecDeque<crate::link::Command>,
 }
 
 /// Persistent globals per telemetry frame (all of them come by within
@@ -97,6 +106,9 @@ impl Robot {
             recording: false,
             outside_commands: 0,
             udp_team_messages: 0,
+            pushes: Vec::new(),
+            next_push: 1,
+            deferred: std::collections::VecDeque::new(),
         }
     }
 
@@ -203,6 +215,11 @@ impl Robot {
         if !self.is_paused() {
             return false;
         }
+        if !self.pushes.is_empty() {
+            // No cycle carries them while the robot is held.
+            self.controller.apply_pushes_now();
+            self.answer_pushes();
+        }
         body.actuate(&self.hold);
         if let (Some(link), Some(frame)) = (&self.link, &self.last_frame) {
             let mut f = frame.clone();
@@ -261,55 +278,162 @@ impl Robot {
     /// Carry out the studios' commands (at a cycle boundary; also called
     /// between cycles by a robot that waits for its next period).
     pub fn serve_commands(&mut self) {
+        self.answer_pushes();
         let Some(link) = &mut self.link else { return };
+        let mut commands = Vec::new();
         while let Some(cmd) = link.try_command() {
-            let CommandKind::Debug(command) = cmd.kind else {
-                self.outside_commands += 1;
-                let result = apply_command(&mut self.controller, cmd.kind);
-                link.reply(cmd.ticket, result);
-                continue;
-            };
-            if let protocol::debug::DebugCommand::Eval { expr } = command {
-                let result = eval_once(&mut self.controller, expr).map(|value| {
-                    let mut state = self.debugger.state(self.last_frame.as_ref());
-                    state.eval = Some(value);
-                    state
-                });
-                link.reply_debug(cmd.ticket, result);
-                continue;
+            commands.push(cmd);
+        }
+        for cmd in commands {
+            match cmd.kind {
+                CommandKind::Debug(command) => self.serve_debug(cmd.ticket, command),
+                kind => {
+                    self.outside_commands += 1;
+                    let cmd = crate::link::Command {
+                        ticket: cmd.ticket,
+                        kind,
+                    };
+                    if self.pushes.is_empty() {
+                        self.serve_command(cmd);
+                    } else {
+                        // After a push still being put in place.
+                        self.deferred.push_back(cmd);
+                    }
+                }
             }
-            let was_stepping = self.debugger.is_stepping();
-            let outcome = self.debugger.command(command);
-            self.controller.set_expressions(self.debugger.expressions());
-            self.controller
-                .set_line_breakpoints(self.debugger.line_breaks());
-            match outcome {
-                Ok(Answer::AfterStep) => {
-                    // A step that replaces a step answers the first one now.
-                    if let Some(t) = self.owed_step.replace(cmd.ticket) {
-                        link.reply_debug(t, Ok(self.debugger.state(self.last_frame.as_ref())));
-                    }
+        }
+    }
+
+    /// A push goes to the scripts' thread; anything else is carried out now.
+    fn serve_command(&mut self, cmd: crate::link::Command) {
+        match cmd.kind {
+            CommandKind::Push {
+                name,
+                source,
+                project,
+                ..
+            } => self.hand_push(cmd.ticket, name, source, project),
+            kind => {
+                let result = apply_command(&mut self.controller, kind);
+                if let Some(link) = &self.link {
+                    link.reply(cmd.ticket, result);
                 }
-                Ok(Answer::Now) => {
-                    let state = self.debugger.state(self.last_frame.as_ref());
-                    if was_stepping
-                        && !self.debugger.is_stepping()
-                        && let Some(t) = self.owed_step.take()
-                    {
-                        link.reply_debug(t, Ok(state.clone()));
-                    }
-                    link.reply_debug(cmd.ticket, Ok(state));
-                }
-                Err(message) => link.reply_debug(
-                    cmd.ticket,
+            }
+        }
+    }
+
+    /// Hand a push to the scripts' thread: compiled (and the terms file
+    /// evaluated) there, under the compiler's budget, never on this one;
+    /// answered once its outcome is back ([`Robot::answer_pushes`]).
+    fn hand_push(
+        &mut self,
+        ticket: Ticket,
+        name: String,
+        source: String,
+        project: Option<crate::lua::scripts::PushedProject>,
+    ) {
+        if let Some(p) = self.controller.line_pause() {
+            let message = format!(
+                "the scripts are paused at {}.lua:{} by the debugger; continue (or step out of the cycle) and push again",
+                p.script, p.line
+            );
+            if let Some(link) = &self.link {
+                link.reply(
+                    ticket,
                     Err(Rejection {
                         file: None,
                         line: None,
                         column: None,
                         message,
                     }),
-                ),
+                );
             }
+            return;
+        }
+        let id = self.next_push;
+        self.next_push += 1;
+        let kept = if project.is_some() {
+            String::new()
+        } else {
+            source.clone()
+        };
+        self.pushes.push((id, ticket, kept));
+        self.controller.queue_push(crate::think::Push {
+            id,
+            name,
+            source,
+            project,
+        });
+        if self.debugger.is_paused() {
+            // No cycle runs while the debugger holds the robot.
+            self.controller.apply_pushes_now();
+            self.answer_pushes();
+        }
+    }
+
+    /// Answer the pushes whose outcome came back, then carry out the
+    /// commands that waited for them.
+    fn answer_pushes(&mut self) {
+        for outcome in self.controller.take_pushed() {
+            let Some(k) = self.pushes.iter().position(|(id, _, _)| *id == outcome.id) else {
+                continue;
+            };
+            let (_, ticket, source) = self.pushes.remove(k);
+            let reply = push_reply(&outcome, &source);
+            if let Some(link) = &self.link {
+                link.reply(ticket, reply);
+            }
+        }
+        while self.pushes.is_empty()
+            && let Some(cmd) = self.deferred.pop_front()
+        {
+            self.serve_command(cmd);
+        }
+    }
+
+    /// A debugger command from a studio.
+    fn serve_debug(&mut self, ticket: Ticket, command: protocol::debug::DebugCommand) {
+        let Some(link) = &self.link else { return };
+        if let protocol::debug::DebugCommand::Eval { expr } = command {
+            let result = eval_once(&mut self.controller, expr).map(|value| {
+                let mut state = self.debugger.state(self.last_frame.as_ref());
+                state.eval = Some(value);
+                state
+            });
+            link.reply_debug(ticket, result);
+            return;
+        }
+        let was_stepping = self.debugger.is_stepping();
+        let outcome = self.debugger.command(command);
+        self.controller.set_expressions(self.debugger.expressions());
+        self.controller
+            .set_line_breakpoints(self.debugger.line_breaks());
+        match outcome {
+            Ok(Answer::AfterStep) => {
+                // A step that replaces a step answers the first one now.
+                if let Some(t) = self.owed_step.replace(ticket) {
+                    link.reply_debug(t, Ok(self.debugger.state(self.last_frame.as_ref())));
+                }
+            }
+            Ok(Answer::Now) => {
+                let state = self.debugger.state(self.last_frame.as_ref());
+                if was_stepping
+                    && !self.debugger.is_stepping()
+                    && let Some(t) = self.owed_step.take()
+                {
+                    link.reply_debug(t, Ok(state.clone()));
+                }
+                link.reply_debug(ticket, Ok(state));
+            }
+            Err(message) => link.reply_debug(
+                ticket,
+                Err(Rejection {
+                    file: None,
+                    line: None,
+                    column: None,
+                    message,
+                }),
+            ),
         }
     }
 
@@ -404,13 +528,32 @@ impl Robot {
         truth: Option<GroundTruth>,
     ) -> CycleRecord {
         self.hold_head_pan = record.head_pan.to_radians();
+        self.answer_pushes();
         self.report_to_gamecontroller(&record);
         if let Some(socket) = &mut self.team
             && let Some(m) = self.controller.team_outgoing(record.t_ms)
         {
             socket.send(&m);
         }
-        if self.debugger.after_cycle(&record) {
+        let paused = self.debugger.after_cycle(&record);
+        let notices = self.debugger.take_notices();
+        if !notices.is_empty() {
+            self.sync_debugger();
+            if let Some(link) = &self.link {
+                link.log(
+                    notices
+                        .into_iter()
+                        .map(|text| protocol::robot_to_studio::LogLine {
+                            t_ms: record.t_ms,
+                            level: LogLevel::Error,
+                            behavior: None,
+                            text,
+                        })
+                        .collect(),
+                );
+            }
+        }
+        if paused {
             // Stop now: zero walk, no kick, before anything else moves.
             self.hold = Actuation {
                 head_pan: record.head_pan.to_radians(),
@@ -540,6 +683,42 @@ fn eval_once(controller: &mut Controller, expr: String) -> Result<serde_json::Va
         Some(Ok(v)) => Ok(v),
         Some(Err(e)) => Err(refuse(e)),
         None => Err(refuse("Lua is not available on the robot right now".into())),
+    }
+}
+
+/// The answer to a push: the version in place, or why not (a syntax
+/// error located at its column).
+fn push_reply(outcome: &crate::think::PushOutcome, source: &str) -> Result<String, Rejection> {
+    let name = &outcome.name;
+    match (&outcome.result, source.is_empty()) {
+        (Ok((version, Some(path))), _) => Ok(format!(
+            "{name} v{version} in place (project validated and generated, saved as {})",
+            path.display()
+        )),
+        (Ok((version, None)), _) => Ok(format!(
+            "{name} v{version} in place (compiled, saved as {name}.lua)"
+        )),
+        (Err(e), true) => Err(Rejection {
+            file: Some(format!("{name}.hfsm.json")),
+            line: e.line,
+            column: e.column,
+            message: e.message.clone(),
+        }),
+        (Err(e), false) => {
+            let column = if e.kind == crate::lua::ScriptErrorKind::Syntax {
+                crate::lua::syntax::check_source(source)
+                    .err()
+                    .map(|s| s.column)
+            } else {
+                None
+            };
+            Err(Rejection {
+                file: Some(format!("{name}.lua")),
+                line: e.line,
+                column,
+                message: e.message.clone(),
+            })
+        }
     }
 }
 

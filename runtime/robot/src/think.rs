@@ -36,6 +36,46 @@ pub struct ThinkJob {
     pub eval_only: bool,
     /// Take the scripts' state before they run, for the cycle's tape.
     pub tape: bool,
+    /// Studios' pushes to put in place first (compiled, and written to
+    /// disk when accepted), on the thread that runs the scripts.
+    pub pushes: Vec<Push>,
+}
+
+/// A studio's push: a behavior (or the terms file), or a project with the
+/// Lua generated from it.
+#[derive(Debug, Clone)]
+pub struct Push {
+    /// The caller's number for it (what its outcome comes back with).
+    pub id: u64,
+    pub name: String,
+    pub source: String,
+    pub project: Option<crate::lua::scripts::PushedProject>,
+}
+
+/// What became of a push: the version in place and, for a project, the
+/// file it was saved as; or why it was refused.
+#[derive(Debug, Clone)]
+pub struct PushOutcome {
+    pub id: u64,
+    pub name: String,
+    pub result: Result<(u32, Option<std::path::PathBuf>), ScriptError>,
+}
+
+impl Push {
+    /// Put it in place on `host`.
+    fn apply(self, host: &mut LuaHost) -> PushOutcome {
+        let result = match &self.project {
+            Some(project) => host
+                .replace_project(&self.name, &self.source, project)
+                .map(|(v, path)| (v, Some(path))),
+            None => host.replace(&self.name, &self.source).map(|v| (v, None)),
+        };
+        PushOutcome {
+            id: self.id,
+            name: self.name,
+            result,
+        }
+    }
 }
 
 /// The outcome of the behavior steps of one cycle.
@@ -72,6 +112,8 @@ pub struct Thought {
     pub values: Vec<Result<serde_json::Value, String>>,
     /// The scripts' state before the cycle (with [`ThinkJob::tape`]).
     pub seed: Option<protocol::tape::TapeSeed>,
+    /// What became of the job's pushes, in their order.
+    pub pushed: Vec<PushOutcome>,
 }
 
 impl Thought {
@@ -89,11 +131,16 @@ impl Thought {
     }
 }
 
-/// Run the scripts of one cycle on `host`.
-pub fn think(host: &mut LuaHost, job: ThinkJob) -> Thought {
+/// Run the scripts of one cycle on `host` (its pushes first).
+pub fn think(host: &mut LuaHost, mut job: ThinkJob) -> Thought {
+    let pushed: Vec<PushOutcome> = std::mem::take(&mut job.pushes)
+        .into_iter()
+        .map(|p| p.apply(host))
+        .collect();
     if job.eval_only {
         return Thought {
             values: job.exprs.iter().map(|e| host.eval(e)).collect(),
+            pushed,
             ..Thought::default()
         };
     }
@@ -144,6 +191,7 @@ pub fn think(host: &mut LuaHost, job: ThinkJob) -> Thought {
         memory: host.used_memory(),
         values,
         seed,
+        pushed,
     }
 }
 

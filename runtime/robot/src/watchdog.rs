@@ -49,7 +49,7 @@ use crate::lua::globals::SharedGlobals;
 use crate::lua::limits::{LuaLimits, Pacing, ScriptProgress};
 use crate::lua::line_debug::{LineDebug, LineHook, LinePause, Resume};
 use crate::lua::{HostError, LuaHost, ScriptError, ScriptErrorKind, ScriptEvent, ScriptStore};
-use crate::think::{ThinkJob, Thought, think};
+use crate::think::{Push, PushOutcome, ThinkJob, Thought, think};
 
 use mailbox::{Nothing, Receiver, Sender, mailbox};
 
@@ -408,6 +408,12 @@ pub struct Watchdog {
     think_on: ThinkOn,
     pacing: Pacing,
     stuck: Vec<StuckReport>,
+    /// Studios' pushes waiting for the next job (they are compiled where
+    /// the scripts run, never on the control thread), those out with a
+    /// job, and what became of them.
+    pushes: Vec<Push>,
+    in_flight: Vec<(u64, String)>,
+    pushed: Vec<PushOutcome>,
     pub stats: WatchdogStats,
 }
 
@@ -473,6 +479,9 @@ impl Watchdog {
             think_on: ThinkOn::default(),
             pacing: Pacing::default(),
             stuck: Vec::new(),
+            pushes: Vec::new(),
+            in_flight: Vec::new(),
+            pushed: Vec::new(),
             stats: WatchdogStats::default(),
         })
     }
@@ -488,6 +497,84 @@ impl Watchdog {
 
     pub fn think_on(&self) -> ThinkOn {
         self.think_on
+    }
+
+    /// Put `push` in place with the next job the scripts get (a cycle's,
+    /// or [`Watchdog::apply_pushes`]): on the thread that runs them, under
+    /// the compiler's own budget.
+    pub fn queue_push(&mut self, push: Push) {
+        self.pushes.push(push);
+    }
+
+    /// Pushes queued or out with a job, not yet answered.
+    pub fn pushes_pending(&self) -> bool {
+        !self.pushes.is_empty() || !self.in_flight.is_empty()
+    }
+
+    /// What became of pushes since the last call.
+    pub fn take_pushed(&mut self) -> Vec<PushOutcome> {
+        std::mem::take(&mut self.pushed)
+    }
+
+    /// Put the queued pushes in place now, without running a cycle (a
+    /// robot the debugger holds): a job of its own on the script thread,
+    /// waited for as a cycle is.
+    pub fn apply_pushes(&mut self, now_ms: u64) {
+        if self.pushes.is_empty() || self.host.is_none() || self.paused.is_some() {
+            return;
+        }
+        let job = ThinkJob {
+            inputs: crate::lua::chaos::ChaosInputs::default(),
+            behavior: String::new(),
+            high_level: None,
+            hbm: crate::hbm::HbmConfig::default(),
+            fallback: None,
+            deadline: None,
+            exprs: Arc::from(Vec::new()),
+            eval_only: true,
+            tape: false,
+            pushes: Vec::new(),
+        };
+        let _ = self.think(job, now_ms);
+    }
+
+    /// Collect what the script thread sent back meanwhile (a late cycle's
+    /// answer, a fresh state): for a robot that runs no cycle.
+    pub fn poll(&mut self, now_ms: u64) {
+        self.collect(Instant::now(), now_ms);
+    }
+
+    /// The outcomes of a job's pushes are home: a script that was
+    /// disabled runs again from its new version, a project is known to
+    /// the states to come.
+    fn pushes_home(&mut self, thought: &mut Thought) {
+        self.in_flight.clear();
+        for outcome in std::mem::take(&mut thought.pushed) {
+            if let Ok((_, path)) = &outcome.result {
+                if let Some(path) = path {
+                    self.store_template
+                        .register_external(&outcome.name, path.clone());
+                }
+                self.lift(&outcome.name);
+            }
+            self.pushed.push(outcome);
+        }
+    }
+
+    /// A job's pushes are lost with its thread.
+    fn pushes_lost(&mut self) {
+        for (id, name) in std::mem::take(&mut self.in_flight) {
+            self.pushed.push(PushOutcome {
+                id,
+                name: name.clone(),
+                result: Err(ScriptError::new(
+                    ScriptErrorKind::Overrun,
+                    &name,
+                    None,
+                    "the robot's script thread hung while putting it in place and was replaced; push again",
+                )),
+            });
+        }
     }
 
     /// Real time or simulated time, from the next cycle on.
@@ -609,6 +696,7 @@ impl Watchdog {
         old.progress.abandoned.store(true, Ordering::Release);
         old.progress.request_abort();
         self.lost.push(old);
+        self.pushes_lost();
         self.stats.abandoned += 1;
         self.away = None;
         self.disable(script, reason);
@@ -620,11 +708,12 @@ impl Watchdog {
     /// A reply of the script thread outside a cycle's wait.
     fn take_reply(&mut self, reply: Reply, now_ms: u64) {
         match reply {
-            Reply::Thought(_, host, thought) => {
+            Reply::Thought(_, host, mut thought) => {
                 // A late cycle's answer: its outputs are stale, its
-                // errors are news.
+                // errors (and its pushes' outcomes) are news.
                 self.host = Some(host);
                 self.away = None;
+                self.pushes_home(&mut thought);
                 let errors: Vec<ScriptError> = thought.pass.errors;
                 if self.account(&errors, &thought.events, now_ms)
                     || std::mem::take(&mut self.rebuild_due)
@@ -691,7 +780,12 @@ impl Watchdog {
     }
 
     fn disable(&mut self, script: &str, reason: String) {
-        if script.is_empty() || self.disabled.contains_key(script) {
+        // The debugger's expressions are no script to disable (the
+        // debugger drops a condition that runs out of its budget).
+        if script.is_empty()
+            || script == crate::lua::eval::EXPRESSIONS
+            || self.disabled.contains_key(script)
+        {
             return;
         }
         self.disabled.insert(script.to_owned(), Disabled { reason });
@@ -785,17 +879,21 @@ impl Watchdog {
             Pacing::RealTime => Some(start + Duration::from_millis(self.limits.wall_ms_per_cycle)),
             Pacing::Simulated => None,
         };
+        job.pushes = std::mem::take(&mut self.pushes);
+        self.in_flight = job.pushes.iter().map(|p| (p.id, p.name.clone())).collect();
         if self.here() {
             return Thinking::Done(self.think_here(host, job, now_ms));
         }
         let id = self.next_job;
         self.next_job += 1;
-        if let Err(Request::Think(_, host, _)) =
+        if let Err(Request::Think(_, host, job)) =
             self.worker
                 .requests
                 .send(Request::Think(id, host, Box::new(job)))
         {
             self.host = Some(host);
+            self.pushes = job.pushes;
+            self.in_flight.clear();
             return Thinking::Done(self.without_lua(now_ms));
         }
         self.await_thought(id, start, now_ms)
@@ -950,6 +1048,7 @@ impl Watchdog {
     /// The cycle's thought, with the state home: offences counted (a
     /// disabling replaces the state), earlier late errors added.
     fn thought_home(&mut self, mut thought: Thought, now_ms: u64) -> Thought {
+        self.pushes_home(&mut thought);
         if let Some(e) = thought
             .pass
             .errors
@@ -991,6 +1090,7 @@ impl Watchdog {
             }
             Err(panic) => {
                 drop(host);
+                self.pushes_lost();
                 self.rebuild(None);
                 let why = panic
                     .downcast_ref::<&str>()

@@ -55,6 +55,54 @@ pub enum ReadError {
     },
     #[error("{} is not an MCAP recording ({why})", path.display())]
     NotMcap { path: PathBuf, why: String },
+    #[error("{} is refused: {why}", path.display())]
+    TooCostly { path: PathBuf, why: String },
+}
+
+/// The most a chunk of a recording may say it holds uncompressed (the
+/// recorder closes its chunks at 1 MiB).
+pub const MAX_CHUNK_BYTES: u64 = 64 << 20;
+/// The most all chunks of a recording may hold uncompressed, as a
+/// multiple of the file's size (JSON telemetry compresses about tenfold),
+/// beyond a floor of [`MAX_CHUNK_BYTES`].
+pub const MAX_EXPANSION: u64 = 200;
+
+/// Check what decompressing `bytes` (an MCAP file) would cost before any
+/// of it is decompressed: every chunk's declared size within
+/// [`MAX_CHUNK_BYTES`], all of them within [`MAX_EXPANSION`] times the
+/// file. A recording comes from anywhere; a chunk of a few kilobytes can
+/// declare gigabytes of zeros. Why not, if not.
+pub fn check_decompression(bytes: &[u8]) -> Result<(), String> {
+    let Ok(reader) = LinearReader::new_with_options(bytes, Options::IgnoreEndMagic.into()) else {
+        return Ok(()); // not MCAP: the reader says so
+    };
+    let budget = (bytes.len() as u64)
+        .saturating_mul(MAX_EXPANSION)
+        .max(MAX_CHUNK_BYTES);
+    let mut total = 0u64;
+    for (k, record) in reader.enumerate() {
+        let Ok(Record::Chunk { header, .. }) = record else {
+            if record.is_err() {
+                break; // damaged: the reader keeps what comes before
+            }
+            continue;
+        };
+        if header.uncompressed_size > MAX_CHUNK_BYTES {
+            return Err(format!(
+                "its record {} is a chunk that says it holds {} bytes uncompressed (at most {MAX_CHUNK_BYTES}): a damaged or hostile file",
+                k + 1,
+                header.uncompressed_size
+            ));
+        }
+        total = total.saturating_add(header.uncompressed_size);
+        if total > budget {
+            return Err(format!(
+                "its chunks say they hold over {budget} bytes uncompressed, more than {MAX_EXPANSION} times the file's {} bytes: a damaged or hostile file",
+                bytes.len()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The robot of a tape topic `/robot/<name>/tape`.
@@ -108,6 +156,10 @@ impl TapeFile {
                 why: "it does not start with the MCAP magic".into(),
             });
         }
+        check_decompression(bytes).map_err(|why| ReadError::TooCostly {
+            path: path.to_path_buf(),
+            why,
+        })?;
         let mut file = TapeFile {
             path: path.to_path_buf(),
             start_ms: u64::MAX,

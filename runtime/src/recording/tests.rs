@@ -218,3 +218,47 @@ fn a_robot_entity_sits_where_the_robot_is_in_the_home_frame() {
     );
     assert!(last.contains_key("robot/0") && last.contains_key("ball/0"));
 }
+
+/// A recording whose chunk says it holds gigabytes (a few kilobytes of
+/// file: zeros compress to nothing) is refused before anything is
+/// decompressed; a real recording passes.
+#[test]
+fn a_chunk_that_claims_gigabytes_is_refused_before_it_is_decompressed() {
+    let mut buf = std::io::Cursor::new(Vec::new());
+    {
+        let mut w = crate::recording::write_options().create(&mut buf).unwrap();
+        let channel = w.add_channel(0, "/x", "json", &BTreeMap::new()).unwrap();
+        w.write_to_known_channel(
+            &mcap::records::MessageHeader {
+                channel_id: channel,
+                sequence: 0,
+                log_time: 0,
+                publish_time: 0,
+            },
+            b"{}",
+        )
+        .unwrap();
+        w.finish().unwrap();
+    }
+    let mut bytes = buf.into_inner();
+    assert!(crate::recording::read::check_decompression(&bytes).is_ok());
+    // The first record after the magic and the header is the chunk:
+    // opcode, length, start and end time, then the uncompressed size.
+    let header_len = u64::from_le_bytes(bytes[9..17].try_into().unwrap()) as usize;
+    let chunk = 8 + 1 + 8 + header_len;
+    assert_eq!(bytes[chunk], 0x06, "a chunk");
+    let size = chunk + 1 + 8 + 8 + 8;
+    bytes[size..size + 8].copy_from_slice(&(3u64 << 29).to_le_bytes());
+    let why = crate::recording::read::check_decompression(&bytes).unwrap_err();
+    assert!(why.contains("1610612736 bytes uncompressed"), "{why}");
+    let dir = std::env::temp_dir().join(format!("tc-rec-bomb-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bomb.mcap");
+    std::fs::write(&path, &bytes).unwrap();
+    let e = crate::recording::read::TapeFile::open(&path, |_| true).unwrap_err();
+    assert!(e.to_string().contains("is refused"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+    // A recording of the simulator passes.
+    let real = std::fs::read(recording("bomb-real")).unwrap();
+    assert!(crate::recording::read::check_decompression(&real).is_ok());
+}

@@ -237,6 +237,7 @@ impl Replayer {
             exprs: std::sync::Arc::from(Vec::new()),
             eval_only: false,
             tape: false,
+            pushes: Vec::new(),
         };
         let thought = crate::think::think(&mut self.host, job);
         Ok(crate::tape::decision(&thought.pass, &thought.events))

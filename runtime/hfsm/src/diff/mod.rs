@@ -222,47 +222,95 @@ impl<T> Pairs<'_, T> {
     }
 }
 
-fn pair<'a, T>(
+/// Pair the items of `a` with those of `b`: by name, then an item only
+/// in A with the first item only in B that is the same under another
+/// name (`same_a(x) == same_b(y)`: a rename). Items are looked up by
+/// hashing, so two machines of 100 000 states pair in linear time.
+fn pair<'a, T, K: std::hash::Hash + Eq>(
     a: &'a [T],
     b: &'a [T],
-    name: impl Fn(&T) -> &str,
-    same: impl Fn(&T, &T) -> bool,
+    name: impl Fn(&'a T) -> &'a str,
+    same_a: impl Fn(&'a T) -> K,
+    same_b: impl Fn(&'a T) -> K,
 ) -> Pairs<'a, T> {
-    let mut both = Vec::new();
+    use std::collections::{HashMap, HashSet, VecDeque};
+    // The first of a name, as a search would find it.
+    let mut in_b: HashMap<&str, usize> = HashMap::with_capacity(b.len());
+    for (k, y) in b.iter().enumerate() {
+        in_b.entry(name(y)).or_insert(k);
+    }
+    let in_a: HashSet<&str> = a.iter().map(&name).collect();
+    let mut both: Vec<(usize, (&T, &T, bool))> = Vec::new();
     let mut removed: Vec<&T> = Vec::new();
     for x in a {
-        match b.iter().find(|y| name(y) == name(x)) {
-            Some(y) => both.push((x, y, false)),
+        match in_b.get(name(x)) {
+            Some(&k) => both.push((k, (x, &b[k], false))),
             None => removed.push(x),
         }
     }
-    let mut added: Vec<&T> = b
-        .iter()
-        .filter(|y| !a.iter().any(|x| name(x) == name(y)))
+    let added_at: Vec<usize> = (0..b.len())
+        .filter(|&k| !in_a.contains(name(&b[k])))
         .collect();
-    removed.retain(|x| match added.iter().position(|y| same(x, y)) {
-        Some(k) => {
-            both.push((*x, added.remove(k), true));
-            false
-        }
-        None => true,
-    });
+    let mut same: HashMap<K, VecDeque<usize>> = HashMap::new();
+    for &k in &added_at {
+        same.entry(same_b(&b[k])).or_default().push_back(k);
+    }
+    let mut taken: HashSet<usize> = HashSet::new();
+    removed.retain(
+        |x| match same.get_mut(&same_a(x)).and_then(VecDeque::pop_front) {
+            Some(k) => {
+                taken.insert(k);
+                both.push((k, (*x, &b[k], true)));
+                false
+            }
+            None => true,
+        },
+    );
+    let added = added_at
+        .into_iter()
+        .filter(|k| !taken.contains(k))
+        .map(|k| &b[k])
+        .collect();
     // In B's order.
-    let at = |y: &T| {
-        b.iter()
-            .position(|z| std::ptr::eq(z, y))
-            .unwrap_or(usize::MAX)
-    };
-    both.sort_by_key(|(_, y, _)| at(y));
+    both.sort_by_key(|(k, _)| *k);
     Pairs {
-        both,
+        both: both.into_iter().map(|(_, p)| p).collect(),
         removed,
         added,
     }
 }
 
-fn same_state(a: &State, b: &State) -> bool {
-    a.code == b.code && a.machine == b.machine
+/// What a machine is under any name: its states and transitions, in
+/// order.
+type MachineKey<'a> = (
+    Vec<(&'a str, (Option<&'a str>, Option<&'a str>))>,
+    Vec<(&'a str, &'a str, &'a str, &'a str)>,
+);
+
+fn same_machine(m: &Machine) -> MachineKey<'_> {
+    let states = m
+        .states
+        .iter()
+        .map(|s| (s.name.as_str(), same_state(s)))
+        .collect();
+    let transitions = m
+        .transitions
+        .iter()
+        .map(|t| {
+            (
+                t.name.as_str(),
+                t.code.as_str(),
+                t.from.as_str(),
+                t.to.as_str(),
+            )
+        })
+        .collect();
+    (states, transitions)
+}
+
+/// What a state is under any name: its code and the machine it runs.
+fn same_state(s: &State) -> (Option<&str>, Option<&str>) {
+    (s.code.as_deref(), s.machine.as_deref())
 }
 
 fn change(item: &str, kind: &str, machine: Option<&str>, name: &str) -> Change {
@@ -310,7 +358,7 @@ fn machine_changes(
     out: &mut Vec<Change>,
 ) {
     let m = Some(b.name.as_str());
-    let states = pair(&a.states, &b.states, |s| &s.name, same_state);
+    let states = pair(&a.states, &b.states, |s| &s.name, same_state, same_state);
     let renames: BTreeMap<String, String> = states
         .both
         .iter()
@@ -340,13 +388,15 @@ fn machine_changes(
         });
         out.extend(paired("state", m, &x.name, &y.name, *renamed, fields));
     }
-    let same_transition = |x: &Transition, y: &Transition| {
-        follow(&x.from) == y.from
-            && follow(&x.to) == y.to
-            && x.code == y.code
-            && x.priority == y.priority
-    };
-    let ts = pair(&a.transitions, &b.transitions, |t| &t.name, same_transition);
+    // A transition under any name: its ends (A's after the renames),
+    // code and priority.
+    let ts = pair(
+        &a.transitions,
+        &b.transitions,
+        |t| &t.name,
+        |x| (follow(&x.from), follow(&x.to), x.code.clone(), x.priority),
+        |y| (y.from.clone(), y.to.clone(), y.code.clone(), y.priority),
+    );
     ts.one_sided("transition", m, |t| &t.name, out);
     for (x, y, renamed) in &ts.both {
         let fields = transition_fields(x, y, &renames);
@@ -360,18 +410,13 @@ pub fn diff(a: &Project, b: &Project, options: DiffOptions) -> Vec<Change> {
     let mut top = change("project", "changed", None, &b.name);
     top.fields
         .extend(value_change("name", a.name.clone(), b.name.clone()));
-    let same_machine = |x: &Machine, y: &Machine| {
-        x.states.len() == y.states.len()
-            && x.states
-                .iter()
-                .zip(&y.states)
-                .all(|(s, t)| s.name == t.name && same_state(s, t))
-            && x.transitions.len() == y.transitions.len()
-            && x.transitions.iter().zip(&y.transitions).all(|(s, t)| {
-                s.name == t.name && s.code == t.code && s.from == t.from && s.to == t.to
-            })
-    };
-    let machines = pair(&a.machines, &b.machines, |m| &m.name, same_machine);
+    let machines = pair(
+        &a.machines,
+        &b.machines,
+        |m| &m.name,
+        same_machine,
+        same_machine,
+    );
     let machine_renames: BTreeMap<String, String> = machines
         .both
         .iter()

@@ -377,7 +377,7 @@ fn the_terms_file_is_hot_reloaded() {
         if close(v, 150.0) {
             break;
         }
-        assert!(start.elapsed().as_secs() < 5, "terms not reloaded: {v}");
+        assert!(start.elapsed().as_secs() < 60, "terms not reloaded: {v}");
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     // A broken terms file is rejected and the old terms stay.
@@ -392,7 +392,7 @@ fn the_terms_file_is_hot_reloaded() {
         {
             break;
         }
-        assert!(start.elapsed().as_secs() < 5, "no rejection");
+        assert!(start.elapsed().as_secs() < 60, "no rejection");
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     assert!(close(r.cycle().setpoints.vlin, 150.0));

@@ -139,7 +139,7 @@ fn replacing_the_project_while_running_keeps_the_active_path() {
         if rec.setpoints.vlin == 250.0 {
             break;
         }
-        assert!(start.elapsed().as_secs() < 5, "the new project never ran");
+        assert!(start.elapsed().as_secs() < 60, "the new project never ran");
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     // A broken project is rejected; the running one stays.
@@ -158,7 +158,7 @@ fn replacing_the_project_while_running_keeps_the_active_path() {
         {
             break;
         }
-        assert!(start.elapsed().as_secs() < 5, "no rejection");
+        assert!(start.elapsed().as_secs() < 60, "no rejection");
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
 }

@@ -25,6 +25,13 @@ pub const MAX_EXPR: usize = 1024;
 pub const EVAL_INSTRUCTIONS: u64 = 100_000;
 /// Wall time one evaluation may use.
 pub const EVAL_WALL: Duration = Duration::from_millis(2);
+/// How an expression that ran out of its budget is answered (the start
+/// of the message).
+pub const OUT_OF_BUDGET: &str = "the expression ran out of its budget";
+/// What the watchdog calls the debugger's expressions when they are the
+/// ones running: a stuck or late expression is blamed on them, never on
+/// the behavior that ran before.
+pub const EXPRESSIONS: &str = "(debugger expressions)";
 /// How deep tables are shown.
 const DEPTH: usize = 3;
 /// How many entries of a table are shown.
@@ -131,6 +138,11 @@ impl ReadOnly {
 
     /// Evaluate `expr` with a budget of its own; its value as JSON.
     pub fn eval(&mut self, lua: &Lua, expr: &str) -> Result<Json, String> {
+        if let Some(b) = lua.app_data_ref::<crate::lua::limits::CycleBudget>()
+            && let Some(p) = &b.progress
+        {
+            p.enter(EXPRESSIONS);
+        }
         let f = self.compiled(lua, expr)?;
         // A budget of its own (in simulated time the instructions alone
         // bound it); the scripts' own accounting is as it was after.
@@ -139,9 +151,12 @@ impl ReadOnly {
         });
         match result {
             Ok(v) => Ok(to_json(&v, DEPTH)),
-            Err(_) if tripped.is_some() => Err(format!(
-                "the expression ran out of its budget ({EVAL_INSTRUCTIONS} instructions, {} ms)",
+            Err(_) if tripped == Some(crate::lua::ScriptErrorKind::WallTime) => Err(format!(
+                "the expression took over {} ms (a busy machine, or much work)",
                 EVAL_WALL.as_millis()
+            )),
+            Err(_) if tripped.is_some() => Err(format!(
+                "{OUT_OF_BUDGET} of {EVAL_INSTRUCTIONS} instructions"
             )),
             Err(e) => Err(first_line(&e.to_string())),
         }
@@ -328,9 +343,16 @@ mod tests {
 
     #[test]
     fn a_runaway_expression_stops_at_its_own_budget_and_the_robot_goes_on() {
+        // Simulated time: the instructions alone stop it, however busy the
+        // machine (in real time a loaded machine may stop it first at its
+        // 2 ms).
         let mut r = Rig::new(RigOptions {
             files: &[("stand.lua", STAND)],
             behavior: "stand",
+            config: crate::cycle::ControllerConfig {
+                pacing: crate::lua::limits::Pacing::Simulated,
+                ..crate::cycle::ControllerConfig::default()
+            },
             ..RigOptions::default()
         });
         r.ctl.set_expressions(vec![

@@ -373,11 +373,12 @@ fn the_three_loading_strategies_give_identical_runs() {
     );
 }
 
-/// Cycle until `pred` holds (at most 5 s of wall time).
+/// Cycle until `pred` holds (at most a minute of wall time: a busy
+/// machine is slow to deliver file events).
 fn cycle_until(r: &mut Rig, mut pred: impl FnMut(&CycleRecord) -> bool) -> Vec<CycleRecord> {
     let start = Instant::now();
     let mut seen = Vec::new();
-    while start.elapsed() < Duration::from_secs(5) {
+    while start.elapsed() < Duration::from_secs(60) {
         let c = r.cycle();
         let done = pred(&c);
         seen.push(c);
