@@ -98,6 +98,9 @@ pub struct MatchResult {
     pub defender_supporter_switches: PerTeam<u64>,
     #[serde(default)]
     pub attacker_conflicts: PerTeam<f64>,
+    /// Script errors per side (absent from older results: 0).
+    #[serde(default)]
+    pub script_errors: PerTeam<u64>,
     /// Why the match counts for nothing, if it does: it was stopped
     /// before its end, or was not a function of its inputs alone.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -146,6 +149,7 @@ impl From<&MatchSummary> for MatchResult {
             role_switches: s.role_switches,
             defender_supporter_switches: s.defender_supporter_switches,
             attacker_conflicts: s.attacker_conflicts,
+            script_errors: s.script_errors,
             void: s.void.clone(),
             run_with: Some(s.run_with.clone()),
             not_reproducible: s.not_reproducible.clone(),
@@ -179,6 +183,9 @@ pub struct TournamentSummary {
     pub goals: PerTeam<u64>,
     /// Penalties called per side, over all matches.
     pub penalties: PerTeam<u64>,
+    /// Script errors per side, over all matches: a side whose scripts
+    /// offend (a hostile or broken team) shows it here.
+    pub script_errors: PerTeam<u64>,
     /// Shots (kicks that touched the ball) and shots on target per side,
     /// over all matches.
     pub shots: PerTeam<u64>,
@@ -425,6 +432,7 @@ pub fn summarize(mut results: Vec<MatchResult>) -> Result<TournamentSummary, Sum
             away: results.iter().map(|r| u64::from(r.score.away)).sum(),
         },
         penalties: total(&results, |r| &r.penalties),
+        script_errors: total(&results, |r| &r.script_errors),
         shots: total(&results, |r| &r.shots),
         on_target: total(&results, |r| &r.on_target),
         goal_difference_mean: mean,
@@ -727,6 +735,9 @@ pub fn report(s: &TournamentSummary) -> String {
         None => writeln!(out, "goal difference {:+.2}", s.goal_difference_mean),
     };
     per_match(&mut out, "penalties", &s.penalties);
+    if s.script_errors.home + s.script_errors.away > 0 {
+        per_match(&mut out, "script errors", &s.script_errors);
+    }
     let _ = writeln!(
         out,
         "shots {}:{}, on target {}:{}",
@@ -825,6 +836,7 @@ mod tests {
                 home: 0.001 * seed as f64,
                 away: 0.0,
             },
+            script_errors: PerTeam::default(),
             void: None,
             run_with: None,
             not_reproducible: Vec::new(),

@@ -241,3 +241,64 @@ fn a_plan_run_all_at_once_beside_busy_threads_merges_into_the_in_process_tournam
     let merged = finish(merge);
     assert_eq!(merged, in_process);
 }
+
+/// A match recorded while the machine is oversubscribed and the recording
+/// process is stopped and continued re-runs exactly: replaying every
+/// robot's recorded inputs with the same scripts decides as recorded,
+/// cycle for cycle.
+#[test]
+fn a_match_recorded_under_load_replays_with_no_divergent_cycle() {
+    let dir = std::env::temp_dir().join(format!("tc-determinism-rec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rec = dir.join("loaded.mcap");
+    let r = root();
+    let args: Vec<String> = [
+        "match",
+        "--home-team",
+        r.to_str().unwrap(),
+        "--away-team",
+        r.to_str().unwrap(),
+        "--players",
+        "2",
+        "--minutes",
+        "0.5",
+        "--seed",
+        "9",
+        "--record",
+        rec.to_str().unwrap(),
+    ]
+    .iter()
+    .map(|s| (*s).to_owned())
+    .collect();
+    let summary = {
+        let _busy = Busy::start(3 * cores());
+        let mut child = [spawn(&args)];
+        stop_and_continue(&mut child, 40);
+        let [child] = child;
+        finish(child)
+    };
+    assert_eq!(summary["reproducible"], serde_json::Value::Bool(true));
+    let file = runtime::recording::read::TapeFile::open(&rec, |_| true).unwrap();
+    assert_eq!(file.infos.len(), 4);
+    for info in &file.infos {
+        let project = r.join("projects").join(info.project.as_deref().unwrap());
+        let report = runtime::whatif::replay::replay_diff(
+            &file,
+            &runtime::whatif::replay::ReplayOptions {
+                hfsm: Some(project),
+                behaviors: r.join("behaviors"),
+                robot: Some(info.name.clone()),
+                ..runtime::whatif::replay::ReplayOptions::default()
+            },
+            |_| {},
+        )
+        .unwrap();
+        assert!(report.cycles > 300, "{report:?}");
+        assert_eq!(
+            report.diverged_cycles, 0,
+            "robot {} ({} player {}): {report:?}",
+            info.name, info.side, info.player
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1189,6 +1189,7 @@ impl Match {
         let total = self.cycles.max(1) as f64;
         let playing = self.playing_cycles.max(1) as f64;
         let mut messages = PerTeam::default();
+        let mut script_errors = PerTeam::default();
         let mut role_switches = PerTeam::default();
         let mut back_line_switches = PerTeam::default();
         let mut calls = PerTeam::default();
@@ -1206,6 +1207,7 @@ impl Match {
             .map(|(k, p)| {
                 let stats = p.controller().team().map(|t| t.stats).unwrap_or_default();
                 *messages.get_mut(p.team) += stats.sent;
+                *script_errors.get_mut(p.team) += p.controller().script_errors();
                 *role_switches.get_mut(p.team) += stats.role_switches;
                 *back_line_switches.get_mut(p.team) += stats.defender_supporter_switches;
                 let mut c = p.cycle_us.clone();
@@ -1267,6 +1269,7 @@ impl Match {
             booked_cycles: self.booked,
             budget_used: messages.map(|&m| budget(m)),
             messages,
+            script_errors,
             gamecontroller_packets: self.gc.sent,
             kick_offs: self.kick_offs,
             placements: self.placements,

@@ -145,6 +145,9 @@ pub struct MatchSummary {
     pub booking_overlap_max_ms: PerTeam<u64>,
     /// Cycles in which a robot of the side held the ball.
     pub booked_cycles: PerTeam<u64>,
+    /// Script errors of each side's robots (a team whose scripts offend
+    /// pays for it in its own play, and it shows here).
+    pub script_errors: PerTeam<u64>,
     /// Team messages sent, and the share of the SPL budget (1200) used.
     pub messages: PerTeam<u64>,
     pub budget_used: PerTeam<f64>,

@@ -4,9 +4,10 @@
 //! loads its scripts from that side's folder.
 //!
 //! A folder is checked whole before a match starts ([`TeamScripts::check`]):
-//! every behavior compiles, both projects load and validate without
-//! errors against the folder's behaviors. What is wrong names the file,
-//! its line and column.
+//! every behavior compiles, its terms file (if any) gives terms within a
+//! cycle's budget, both projects load and validate without errors against
+//! the folder's behaviors. What is wrong names the file, its line and
+//! column.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -129,6 +130,7 @@ impl TeamScripts {
             ));
         }
         let names = check_behaviors(&self.behaviors)?;
+        check_terms(&self.behaviors)?;
         for project in [&self.field_player, &self.goalie] {
             check_project(project, &names)?;
         }
@@ -183,6 +185,27 @@ fn check_behaviors(dir: &Path) -> Result<BTreeSet<String>, TeamError> {
         }
     }
     Ok(names)
+}
+
+/// The folder's terms file, if it has one, evaluated as a robot would
+/// (a state of its own, a cycle's budget): a file that loops, runs out of
+/// memory or gives no terms is the team's to fix, before any match.
+fn check_terms(dir: &Path) -> Result<(), TeamError> {
+    let path = dir.join(format!("{}.lua", crate::lua::TERMS_FILE_NAME));
+    if !path.is_file() {
+        return Ok(());
+    }
+    let source = std::fs::read_to_string(&path)
+        .map_err(|e| TeamError::at_file(&path, format!("cannot read: {e}")))?;
+    let label = path.display().to_string();
+    tc_robot::lua::host::evaluate_terms(&source, &label, crate::lua::LuaLimits::default())
+        .map(|_| ())
+        .map_err(|e| TeamError {
+            file: label,
+            line: e.line.map_or(1, |l| l as usize),
+            column: e.column.map_or(1, |c| c as usize),
+            message: e.message,
+        })
 }
 
 /// Load and validate a project against the team's behaviors.

@@ -653,3 +653,96 @@ fn pushes_wait_for_a_paused_script_and_say_so() {
     );
     assert!(r.ctl.replace_script("b", "chaos.setVlin(1)").is_ok());
 }
+
+/// Calls that never return — a C function no budget reaches (here the
+/// test's own, put into each state in turn) — one after another: each
+/// script thread is abandoned in its turn and a fresh state takes over, so
+/// a second and a third stuck call leave the robot with Lua as the first
+/// did; once the calls return, their threads end and a new version runs.
+#[test]
+fn a_second_and_a_third_stuck_call_each_get_a_fresh_state() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let release = Arc::new(AtomicBool::new(false));
+    let mut r = Rig::new(RigOptions {
+        files: &[
+            ("b.lua", "chaos.setVlin(100)"),
+            ("stand.lua", STAND),
+            ("fuzzy_terms.lua", crate::hbm::terms::DEFAULT_TERMS_SOURCE),
+        ],
+        config: ControllerConfig {
+            lua: LuaLimits {
+                abandon_after_ms: 200,
+                ..limits()
+            },
+            ..ControllerConfig::default()
+        },
+        ..RigOptions::default()
+    });
+    let deadline = || Instant::now() + Duration::from_secs(60);
+    for round in 1..=3u64 {
+        // A state at home, given the call that never returns, and a
+        // version of `b` that makes it.
+        let until = deadline();
+        while r.ctl.host().is_none() {
+            assert!(
+                Instant::now() < until,
+                "round {round}: no Lua state came back"
+            );
+            std::thread::sleep(PACE);
+            r.cycle();
+        }
+        let host = r.ctl.host_mut().unwrap_or_else(|| unreachable!());
+        let lua = host.lua();
+        let wait = Arc::clone(&release);
+        let hang = lua
+            .create_function(move |_, ()| {
+                while !wait.load(Ordering::Relaxed) {
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+        lua.globals()
+            .raw_set("hang", hang)
+            .unwrap_or_else(|e| panic!("{e}"));
+        r.ctl
+            .replace_script("b", &format!("hang() chaos.setVlin({round})"))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let until = deadline();
+        while r.ctl.watchdog().stats.abandoned < round {
+            assert!(Instant::now() < until, "round {round}: never abandoned");
+            std::thread::sleep(PACE);
+            let rec = r.cycle();
+            assert_eq!(rec.applied.vlin, 0.0, "round {round}: it stands meanwhile");
+        }
+    }
+    assert_eq!(r.ctl.watchdog().stats.abandoned, 3);
+    // The robot has Lua: a state at home, running the fallback for the
+    // disabled `b`.
+    let until = deadline();
+    let mut last = r.cycle();
+    while last.behavior != "stand" {
+        assert!(Instant::now() < until, "no fallback: {:?}", last.errors);
+        std::thread::sleep(PACE);
+        last = r.cycle();
+    }
+    // The stuck calls return; a new version runs normally.
+    release.store(true, Ordering::Relaxed);
+    r.ctl
+        .replace_script("b", "chaos.setVlin(150)")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let until = deadline();
+    loop {
+        let rec = r.cycle();
+        if rec.setpoints.vlin == 150.0 && rec.errors.is_empty() {
+            break;
+        }
+        assert!(
+            Instant::now() < until,
+            "the fix never ran: {:?}",
+            rec.errors
+        );
+        std::thread::sleep(PACE);
+    }
+}
