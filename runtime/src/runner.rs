@@ -188,6 +188,9 @@ pub struct Summary {
     pub reproducible: bool,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub not_reproducible: Vec<String>,
+    /// The binary that ran: its version and the commit it was built from.
+    #[serde(default)]
+    pub binary: String,
 }
 
 /// The robot's team at the end of a run.
@@ -837,6 +840,7 @@ impl SimRunner {
             }),
             reproducible: not_reproducible.is_empty(),
             not_reproducible,
+            binary: crate::matchplay::summary_binary(),
         }
     }
 }

@@ -396,3 +396,63 @@ fn a_dual_stack_listener_without_a_key_takes_ipv4_loopback_studios() {
     assert!(hello.scripts.iter().any(|s| s.name == "lookball"));
     c.run_behavior("faceball", T).unwrap();
 }
+
+/// Hostile scripts pushed over the link: each is taken (it compiles),
+/// runs, is stopped by its budget and disabled with the fallback standing
+/// in, the robot cycles on at its period, and a fixed version pushed after
+/// runs normally — the push compiled on the scripts' thread, answered
+/// once it was in place.
+#[test]
+fn hostile_pushes_cost_only_the_script_and_a_fix_runs() {
+    let robot = RobotThread::start("hostile", "lookball", None);
+    let mut c = Client::new(robot.addr, None).unwrap();
+    c.hello(T).unwrap();
+    for (what, attack) in [
+        (
+            "sort",
+            r#"local z = ("\0"):rep(1024):rep(1024) local t = {} for i = 1, 64 do t[i] = z end table.sort(t)"#,
+        ),
+        (
+            "compare",
+            r#"local a = ("\0"):rep(1 << 22) for i = 1, 1e6 do local c = a < a .. "" end"#,
+        ),
+        (
+            "poison",
+            "local _, m = pairs(math) m.floor = nil chaos.setVrot(1)",
+        ),
+        ("error", r#"error(("E"):rep(1024):rep(1024), 0)"#),
+    ] {
+        let ack = c.push(ScriptKind::Behavior, "lookball", attack, T).unwrap();
+        assert!(ack.contains("in place"), "{what}: {ack}");
+        // Its errors come as log lines, cut to a line's length.
+        let end = Instant::now() + Duration::from_secs(30);
+        let mut errors = 0;
+        let mut renew: Option<Instant> = None;
+        while errors < 3 {
+            assert!(Instant::now() < end, "{what}: no errors reported");
+            if renew.is_none_or(|r| r.elapsed() > Duration::from_secs(2)) {
+                c.subscribe(10.0, Include::default()).unwrap();
+                renew = Some(Instant::now());
+            }
+            if let Some(Event::Log(lines)) = c.next_event(Duration::from_millis(100)).unwrap() {
+                for l in lines.iter().filter(|l| l.level == LogLevel::Error) {
+                    assert!(l.text.len() < 4096, "{what}: {} bytes", l.text.len());
+                    errors += 1;
+                }
+            }
+        }
+        // The robot cycles on, standing (the fallback or a stopped cycle).
+        let f = until_frame(&mut c, Duration::from_secs(30), |f| f.sp[0] == 0.0);
+        assert_eq!(f.sp[0], 0.0, "{what}");
+    }
+    // The API is intact and a fix runs.
+    let fix = "chaos.setVrot(math.floor(21.7))";
+    let ack = c.push(ScriptKind::Behavior, "lookball", fix, T).unwrap();
+    assert!(ack.contains("in place"), "{ack}");
+    until_frame(&mut c, Duration::from_secs(30), |f| f.sp[2] == 21.0);
+    let worst = robot
+        .stats()
+        .worst_gap_us
+        .load(std::sync::atomic::Ordering::Relaxed);
+    assert!(worst < 1_000_000, "a gap of {worst} µs between cycles");
+}

@@ -196,7 +196,7 @@ mod summary;
 pub mod team;
 
 use summary::{Conflicts, median};
-pub use summary::{MatchSummary, PerTeam, RobotSummary, RunWith};
+pub use summary::{MatchSummary, PerTeam, RobotSummary, RunWith, binary as summary_binary};
 pub use team::{TeamError, TeamScripts};
 
 /// Where the robots start, in the world: the goalkeeper in its goal, the
@@ -1210,25 +1210,7 @@ impl Match {
                 *script_errors.get_mut(p.team) += p.controller().script_errors();
                 *role_switches.get_mut(p.team) += stats.role_switches;
                 *back_line_switches.get_mut(p.team) += stats.defender_supporter_switches;
-                let mut c = p.cycle_us.clone();
-                c.sort_unstable();
-                RobotSummary {
-                    team: match p.team {
-                        Team::Home => "home",
-                        Team::Away => "away",
-                    },
-                    player: p.controller().config.player,
-                    cycle_us_median: c.get(c.len() / 2).copied().unwrap_or(0),
-                    cycle_us_max: c.last().copied().unwrap_or(0),
-                    role_switches: stats.role_switches,
-                    messages_sent: stats.sent,
-                    script_errors: p.controller().script_errors(),
-                    penalties: self.penalties.of_robot(k),
-                    pose_error_mm_median: median(&p.pose_error_mm).round(),
-                    pose_quality_median: (median(&p.pose_quality) * 100.0).round() / 100.0,
-                    ball_error_mm_median: median(&p.ball_error_mm).round(),
-                    team_ball_share: p.team_ball_cycles as f64 / playing,
-                }
+                self.robot_summary(k, p, playing)
             })
             .collect();
         let budget = |m: u64| m as f64 / f64::from(SPL_MESSAGE_BUDGET);
@@ -1300,6 +1282,30 @@ impl Match {
             },
             loss: self.config.loss,
             time_limit_s: self.config.time_limit.map(|d| d.as_secs()),
+        }
+    }
+
+    /// Robot `k`'s line of the summary (`playing`: the playing cycles).
+    fn robot_summary(&self, k: usize, p: &Player, playing: f64) -> RobotSummary {
+        let stats = p.controller().team().map(|t| t.stats).unwrap_or_default();
+        let mut c = p.cycle_us.clone();
+        c.sort_unstable();
+        RobotSummary {
+            team: match p.team {
+                Team::Home => "home",
+                Team::Away => "away",
+            },
+            player: p.controller().config.player,
+            cycle_us_median: c.get(c.len() / 2).copied().unwrap_or(0),
+            cycle_us_max: c.last().copied().unwrap_or(0),
+            role_switches: stats.role_switches,
+            messages_sent: stats.sent,
+            script_errors: p.controller().script_errors(),
+            penalties: self.penalties.of_robot(k),
+            pose_error_mm_median: median(&p.pose_error_mm).round(),
+            pose_quality_median: (median(&p.pose_quality) * 100.0).round() / 100.0,
+            ball_error_mm_median: median(&p.ball_error_mm).round(),
+            team_ball_share: p.team_ball_cycles as f64 / playing,
         }
     }
 
