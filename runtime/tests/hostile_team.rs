@@ -9,35 +9,17 @@
 
 #![allow(clippy::unwrap_used)] // test set-up: a failure is the test failing
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn robot(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_robot"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::{robot, root};
 
 /// A copy of the repository's team in a fresh folder.
 fn team(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tc-hostile-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    for sub in ["behaviors", "projects"] {
-        std::fs::create_dir_all(dir.join(sub)).unwrap();
-        for e in std::fs::read_dir(root().join(sub)).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_file() {
-                std::fs::copy(&p, dir.join(sub).join(p.file_name().unwrap())).unwrap();
-            }
-        }
-    }
-    dir
+    common::team_copy("hostile", tag)
 }
 
 /// The attacks, each opening one behavior the field players or the

@@ -6,19 +6,12 @@
 
 #![allow(clippy::unwrap_used)] // test set-up: a failure is the test failing
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn robot(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_robot"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::robot;
 
 fn ok(out: &Output) -> String {
     assert!(
@@ -29,21 +22,9 @@ fn ok(out: &Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-/// A copy of the repository's team (behaviors and projects) in a fresh
-/// folder under the temporary directory.
+/// A copy of the repository's team in a fresh folder.
 fn team(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tc-tournament-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    for sub in ["behaviors", "projects"] {
-        std::fs::create_dir_all(dir.join(sub)).unwrap();
-        for e in std::fs::read_dir(root().join(sub)).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_file() {
-                std::fs::copy(&p, dir.join(sub).join(p.file_name().unwrap())).unwrap();
-            }
-        }
-    }
-    dir
+    common::team_copy("tournament", tag)
 }
 
 /// A team whose every behavior stands still: same files, other scripts.

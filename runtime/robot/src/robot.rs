@@ -723,7 +723,9 @@ fn push_reply(outcome: &crate::think::PushOutcome, source: &str) -> Result<Strin
 }
 
 /// Carry out a studio's command on a robot's controller (at a cycle
-/// boundary): push, run alone, run an HFSM, stop.
+/// boundary): push, run alone, run an HFSM, stop. A push is put in place
+/// here, on the calling thread (for a harness without a robot loop; a
+/// [`Robot`] hands pushes to its scripts' thread instead).
 pub fn apply_command(controller: &mut Controller, cmd: CommandKind) -> Result<String, Rejection> {
     let refuse = |message: String| Rejection {
         file: None,
@@ -736,39 +738,23 @@ pub fn apply_command(controller: &mut Controller, cmd: CommandKind) -> Result<St
         CommandKind::Push {
             name,
             source,
-            project: Some(project),
+            project,
             ..
-        } => match controller.replace_project(&name, &source, &project) {
-            Ok((version, path)) => Ok(format!(
-                "{name} v{version} in place (project validated and generated, saved as {path})"
-            )),
-            Err(e) => Err(Rejection {
-                file: Some(format!("{name}.hfsm.json")),
-                line: e.line,
-                column: e.column,
-                message: e.message,
-            }),
-        },
-        CommandKind::Push { name, source, .. } => match controller.replace_script(&name, &source) {
-            Ok(version) => Ok(format!(
-                "{name} v{version} in place (compiled, saved as {name}.lua)"
-            )),
-            Err(e) => {
-                let column = if e.kind == crate::lua::ScriptErrorKind::Syntax {
-                    crate::lua::syntax::check_source(&source)
-                        .err()
-                        .map(|s| s.column)
-                } else {
-                    None
-                };
-                Err(Rejection {
-                    file: Some(format!("{name}.lua")),
-                    line: e.line,
-                    column,
-                    message: e.message,
-                })
-            }
-        },
+        } => {
+            let result = match &project {
+                Some(project) => controller
+                    .replace_project(&name, &source, project)
+                    .map(|(v, path)| (v, Some(std::path::PathBuf::from(path)))),
+                None => controller.replace_script(&name, &source).map(|v| (v, None)),
+            };
+            let outcome = crate::think::PushOutcome {
+                id: 0,
+                name,
+                result,
+            };
+            let kept = if project.is_some() { "" } else { &source };
+            push_reply(&outcome, kept)
+        }
         CommandKind::RunBehavior(name) => {
             if !exists(controller, &name) {
                 return Err(refuse(format!("this robot has no behavior {name}")));
