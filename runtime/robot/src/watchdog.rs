@@ -861,15 +861,19 @@ impl Watchdog {
         let wait_until =
             start + Duration::from_millis(self.limits.wall_ms_per_cycle + self.limits.grace_ms);
         self.collect(start, now_ms);
-        if self.host.is_none() && self.building {
-            // A fresh state takes milliseconds: wait for it rather than
-            // stand a cycle.
-            if let Ok(reply) = self
-                .worker
-                .replies
-                .receive(Duration::ZERO, Some(wait_until))
-            {
-                self.take_reply(reply, now_ms);
+        // A fresh state takes milliseconds: wait for it rather than stand
+        // a cycle — in real time at most Lua's share, in simulated time
+        // until it is there (however long a busy machine takes to build
+        // it: standing would make the run depend on the machine).
+        let until = match self.pacing {
+            Pacing::RealTime => Some(wait_until),
+            Pacing::Simulated => None,
+        };
+        while self.host.is_none() && self.building {
+            match self.worker.replies.receive(Duration::ZERO, until) {
+                Ok(reply) => self.take_reply(reply, now_ms),
+                Err(Nothing::Nudged) => {}
+                Err(_) => break,
             }
         }
         let Some(host) = self.host.take() else {
