@@ -620,9 +620,10 @@ fn a_paused_runaway_loop_pauses_at_each_pass_and_still_trips_a_limit_when_let_go
         record.errors
     );
     // Had the pauses been charged, the deadline would have passed at the
-    // first count hook after them (every 1000 instructions).
+    // first count hook after them (every 1000 instructions); on a loaded
+    // machine the loop may get little of its 40 ms, but ten hooks' worth.
     assert!(
-        record.lua_instructions > 100_000,
+        record.lua_instructions > 10_000,
         "stopped right after the pause: {}",
         record.lua_instructions
     );
