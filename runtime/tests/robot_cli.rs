@@ -692,6 +692,42 @@ fn a_hostile_script_in_real_time_leaves_the_robot_cycling_at_its_period() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Attacks on work the count hook cannot see, run by `robot sim` in
+/// simulated time: stopped by the budgets alone, so two runs print the
+/// same summary (wall-clock fields aside), it says it is reproducible, and
+/// the robot ends on its fallback.
+#[test]
+fn hostile_scripts_in_simulated_time_are_stopped_by_the_budget_alike_every_run() {
+    let attacks = [
+        r#"local z = ("\0"):rep(1024):rep(1024) local t = {} for i = 1, 64 do t[i] = z end table.sort(t)"#,
+        "local n = 0 local p = setmetatable({}, { __len = function() n = n + 1 if n == 1 then return 1 end return (1 << 31) - 2 end, __index = rawlen, __newindex = rawset }) table.insert(p, 1, 'x') table.insert(p, 1, 'y')",
+        r#"local a = ("\0"):rep(1 << 22) for i = 1, 1e6 do local c = a < a .. "" end"#,
+        r#"local c = {} for i = 1, 30000 do c[i] = "::l" .. i .. ":: goto l" .. i end local f = load(table.concat(c, " "))"#,
+    ];
+    for (k, attack) in attacks.iter().enumerate() {
+        let dir = hostile_dir(
+            &format!("hostile-sim-{k}"),
+            &format!(
+                "if chaos.getBehaviorInfo().timer >= 100 then {attack} end\nchaos.setVlin(100)\n"
+            ),
+        );
+        let run = || {
+            let out = sim_hostile(&dir, &["--seconds", "3", "--quiet", "--no-gamecontroller"]);
+            assert_ok(&out);
+            let mut s = json_line(&out.stdout);
+            let m = s.as_object_mut().unwrap();
+            m.retain(|key, _| !key.starts_with("wall_") && key != "cycle_us");
+            s
+        };
+        let first = run();
+        assert_eq!(first, run(), "attack {k}");
+        assert_eq!(first["reproducible"], true, "attack {k}: {first}");
+        assert!(first["script_errors"].as_u64().unwrap() >= 3, "attack {k}");
+        assert_eq!(first["cycles"], 30, "attack {k}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
 /// `robot sim` of the behavior `hostile` in `dir` with more arguments.
 fn sim_hostile(dir: &Path, args: &[&str]) -> std::process::Output {
     robot()
