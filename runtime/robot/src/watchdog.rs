@@ -121,14 +121,16 @@ pub enum ThinkOn {
     /// [`STACK_BYTES`]. For a harness whose world waits for its robots
     /// anyway: a simulated match without studio links, a tournament. The
     /// limits are the same — the count hook stops a script at its
-    /// instruction, memory and wall-time budgets, at the same deadline,
-    /// and offences disable it as before — and so are the results. What
-    /// is given up is the last line of defence: a C function that never
-    /// returned would hold the harness instead of being abandoned (none of
-    /// the sandbox's does: the costly ones are charged before they run,
-    /// patterns run on a budgeted matcher). While the debugger wants line
-    /// events, the scripts run on the script thread, so a breakpoint still
-    /// pauses them.
+    /// budgets, and offences disable it as before — and so are the
+    /// results. What is given up is abandoning the thread: a C function
+    /// that never returned would hold the harness's thread (none of the
+    /// sandbox's does: the costly ones are charged before they run, Lua
+    /// counts the work of the others as it goes, patterns run on a
+    /// budgeted matcher); a match watches its thinking threads' CPU time
+    /// and asks a stuck robot's scripts to stop, and gives the match up as
+    /// void if they do not. While the debugger wants line events, the
+    /// scripts run on the script thread, so a breakpoint still pauses
+    /// them.
     CallingThread,
 }
 
