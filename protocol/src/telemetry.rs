@@ -108,6 +108,25 @@ pub struct TelemetryFrame {
     /// Ground truth, simulator only: robot x, y, theta and ball x, y.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub truth: Option<[f64; 5]>,
+    /// The condition of a real body's inputs (a ROS 2 robot's topics);
+    /// a simulated body has none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<BodyReport>,
+}
+
+/// What a body reports of its inputs: whether it stands because they are
+/// stale, and the input messages it dropped.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct BodyReport {
+    /// Why the robot stands still (its inputs are stale), if it does.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub halted: Option<String>,
+    /// Input messages dropped since start.
+    #[serde(default)]
+    pub dropped: u64,
+    /// Why the newest of them was dropped.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_dropped: Option<String>,
 }
 
 #[allow(clippy::trivially_copy_pass_by_ref)] // serde's skip_serializing_if passes a reference
@@ -323,6 +342,9 @@ pub struct TelemetryView {
     /// Ground truth (simulated robots only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub truth: Option<TruthView>,
+    /// A real body's inputs: stale or not, messages dropped.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<BodyReport>,
 }
 
 /// The simulator's ground truth when the cycle sensed.
@@ -446,6 +468,7 @@ impl From<&TelemetryFrame> for TelemetryView {
                 ball_x: t[3],
                 ball_y: t[4],
             }),
+            body: f.body.clone(),
         }
     }
 }

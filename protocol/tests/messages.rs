@@ -51,6 +51,7 @@ fn frame() -> TelemetryFrame {
         who: Some(("home".into(), 2)),
         drops: 0,
         truth: None,
+        body: None,
     }
 }
 

@@ -1,7 +1,8 @@
 //! The `robot` command line: parses the arguments and runs the harness's
-//! library (the single-robot runner, the match, the scenarios, the fuzzy
-//! tools). Part of the binary, so errors are `anyhow` here and typed in
-//! the library below.
+//! library (the single-robot runner, the ROS 2 robot, the match, the
+//! scenarios, the fuzzy tools). The binary's own code, in the library
+//! only so that a test can run the very command line in a child process
+//! of its own: errors are `anyhow` here and typed everywhere else.
 
 // The doc comments are the CLI help text, shown verbatim: no Markdown.
 #![allow(clippy::doc_markdown)]
@@ -12,14 +13,14 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 
-use runtime::cycle::ControllerConfig;
-use runtime::gamecontroller;
-use runtime::lua::LoadStrategy;
-use runtime::matchplay::TeamScripts;
-use runtime::runner::{SimRunConfig, SimRunner};
-use runtime::scenario;
-use runtime::tcm::TcmConfig;
-use runtime::tcm::udp::TeamSocket;
+use crate::cycle::ControllerConfig;
+use crate::gamecontroller;
+use crate::lua::LoadStrategy;
+use crate::matchplay::TeamScripts;
+use crate::runner::{SimRunConfig, SimRunner};
+use crate::scenario;
+use crate::tcm::TcmConfig;
+use crate::tcm::udp::TeamSocket;
 
 #[derive(Parser)]
 #[command(
@@ -32,8 +33,10 @@ struct Cli {
     command: Command,
 }
 
+/// What every robot harness takes: the scripts, the studio link, the
+/// referee, the team and the scripts' limits.
 #[derive(clap::Args)]
-struct SimArgs {
+struct RobotArgs {
     /// The low-level behavior to run (a file BEHAVIOR.lua in the behaviors
     /// directory); with --hfsm, the one run while the HFSM selects none.
     #[arg(long)]
@@ -45,9 +48,6 @@ struct SimArgs {
     /// The behaviors directory (default: ./behaviors, else the workspace's).
     #[arg(long)]
     behaviors: Option<PathBuf>,
-    /// Simulated seconds to run (default 30; with --listen, until stopped).
-    #[arg(long)]
-    seconds: Option<f64>,
     /// Serve studios on this UDP address (e.g. 127.0.0.1:7700).
     #[arg(long)]
     listen: Option<std::net::SocketAddr>,
@@ -66,7 +66,7 @@ struct SimArgs {
     /// game state and penalties; the status goes back to port 3939).
     #[arg(long, default_value_t = gamecontroller::GAMECONTROLLER_PORT)]
     gamecontroller_port: u16,
-    /// Do not listen to a GameController (the simulator referees).
+    /// Do not listen to a GameController.
     #[arg(long)]
     no_gamecontroller: bool,
     /// Talk to teammates (roles, ball booking, team ball) over UDP on this
@@ -80,22 +80,9 @@ struct SimArgs {
     /// to each instead of the broadcast address.
     #[arg(long = "mate")]
     mates: Vec<std::net::SocketAddr>,
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Run in real time instead of as fast as possible.
-    #[arg(long)]
-    realtime: bool,
     /// How behavior scripts are loaded (paper §3.2).
     #[arg(long, default_value_t = LoadStrategy::Bytecode)]
     script_cache: LoadStrategy,
-    /// Write one JSON object per cycle to this file.
-    #[arg(long)]
-    trace: Option<PathBuf>,
-    /// Record the run to this MCAP file: telemetry, the cycles' tapes
-    /// (for studio replay-diff), the simulator's truth (for robot fork),
-    /// the Foxglove scene, and the scripts.
-    #[arg(long, value_name = "FILE.mcap")]
-    record: Option<PathBuf>,
     /// Do not echo Lua prints and script errors to stderr.
     #[arg(long)]
     quiet: bool,
@@ -109,12 +96,122 @@ struct SimArgs {
     fallback: String,
 }
 
+/// A harness's robot, as its flags say.
+struct RobotSetup {
+    dir: PathBuf,
+    controller: ControllerConfig,
+    key: Option<protocol::TeamKey>,
+    gamecontroller: Option<gamecontroller::GcConfig>,
+    /// Team communication: its config and socket, when asked for.
+    team: Option<(TcmConfig, TeamSocket)>,
+}
+
+impl RobotArgs {
+    /// Check the flags and build what they describe; `default_behavior`
+    /// runs without --behavior and --hfsm.
+    fn setup(&self, default_behavior: &str) -> anyhow::Result<RobotSetup> {
+        let lua = match &self.lua_limits {
+            Some(path) => read_limits(path)?,
+            None => crate::lua::LuaLimits::default(),
+        };
+        let key = protocol::TeamKey::from_file_or_env(self.key_file.as_deref())?;
+        let dir = self
+            .behaviors
+            .clone()
+            .unwrap_or_else(scenario::default_behaviors_dir);
+        let behavior = self.behavior.clone().unwrap_or_else(|| {
+            if self.hfsm.is_some() {
+                String::new()
+            } else {
+                default_behavior.to_owned()
+            }
+        });
+        let path = dir.join(format!("{behavior}.lua"));
+        anyhow::ensure!(
+            behavior.is_empty() || path.is_file(),
+            "behavior '{behavior}' not found: {} does not exist",
+            path.display()
+        );
+        let team = if self.team_port.is_some() || !self.mates.is_empty() {
+            let socket = mates_socket(self.team_port.flatten(), self.team, self.mates.clone())?;
+            Some((TcmConfig::new(self.team, self.player), socket))
+        } else {
+            None
+        };
+        Ok(RobotSetup {
+            controller: ControllerConfig {
+                behavior,
+                player: self.player,
+                lua,
+                fallback: (!self.fallback.is_empty()).then(|| self.fallback.clone()),
+                ..ControllerConfig::default()
+            },
+            dir,
+            key,
+            gamecontroller: (!self.no_gamecontroller).then(|| gamecontroller::GcConfig {
+                port: self.gamecontroller_port,
+                ..gamecontroller::GcConfig::new(self.team, self.player)
+            }),
+            team,
+        })
+    }
+}
+
+#[derive(clap::Args)]
+struct SimArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Simulated seconds to run (default 30; with --listen, until stopped).
+    #[arg(long)]
+    seconds: Option<f64>,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Run in real time instead of as fast as possible.
+    #[arg(long)]
+    realtime: bool,
+    /// Write one JSON object per cycle to this file.
+    #[arg(long)]
+    trace: Option<PathBuf>,
+    /// Record the run to this MCAP file: telemetry, the cycles' tapes
+    /// (for studio replay-diff), the simulator's truth (for robot fork),
+    /// the Foxglove scene, and the scripts.
+    #[arg(long, value_name = "FILE.mcap")]
+    record: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct Ros2Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// The body's configuration (TOML): topic names, frames, class ids,
+    /// timeouts, interfaces; see the README's "On a real robot".
+    #[arg(long, value_name = "ros2.toml")]
+    config: Option<PathBuf>,
+    /// The node's namespace (overrides the file's), e.g. /robot1.
+    #[arg(long, value_name = "/NAME")]
+    namespace: Option<String>,
+    /// The DDS domain (overrides the file's; else ROS_DOMAIN_ID, else 0).
+    #[arg(long)]
+    domain_id: Option<u16>,
+    /// Use only the network interface with this address for DDS
+    /// (repeatable; overrides the file's `interfaces`), e.g. 127.0.0.1.
+    #[arg(long = "interface", value_name = "ADDR")]
+    interfaces: Vec<std::net::IpAddr>,
+    /// Stand in INITIAL until a GameController packet arrives, as at a
+    /// competition (without it the robot plays until one does).
+    #[arg(long)]
+    wait_for_gamecontroller: bool,
+    /// Seconds to run (default: until stopped).
+    #[arg(long)]
+    seconds: Option<f64>,
+}
+
 /// Read and check a `--lua-limits` file.
-fn read_limits(path: &std::path::Path) -> anyhow::Result<runtime::lua::LuaLimits> {
+fn read_limits(path: &std::path::Path) -> anyhow::Result<crate::lua::LuaLimits> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read --lua-limits {}", path.display()))?;
     let mut de = serde_json::Deserializer::from_str(&text);
-    let limits: runtime::lua::LuaLimits = serde_path_to_error::deserialize(&mut de)
+    let limits: crate::lua::LuaLimits = serde_path_to_error::deserialize(&mut de)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     de.end()
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
@@ -212,7 +309,7 @@ fn time_limit(given: Option<u64>, minutes: f64) -> Option<std::time::Duration> {
     match given {
         Some(0) => None,
         Some(s) => Some(std::time::Duration::from_secs(s)),
-        None => Some(runtime::tournament::default_time_limit(minutes)),
+        None => Some(crate::tournament::default_time_limit(minutes)),
     }
 }
 
@@ -278,6 +375,11 @@ struct TournamentArgs {
 enum Command {
     /// Run one simulated robot headless and print a JSON summary line.
     Sim(Box<SimArgs>),
+    /// Run one robot on a ROS 2 body (any robot that walks on a Twist and
+    /// publishes odometry and detections), in real time until stopped,
+    /// with the studio link, the GameController, team communication and
+    /// hot reload. Prints a JSON summary line at the end.
+    Ros2(Box<Ros2Args>),
     /// Play a simulated match: two teams of robot runtimes in one world,
     /// refereed through real GameController packets; prints a JSON summary.
     Match(Box<MatchArgs>),
@@ -347,7 +449,7 @@ enum FuzzyCommand {
 fn fuzzy_eval(file: &std::path::Path, inputs: &[String], exact: bool) -> anyhow::Result<String> {
     let text =
         std::fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
-    let engine = runtime::hbm::fll::parse(&text).map_err(|e| match e.line {
+    let engine = crate::hbm::fll::parse(&text).map_err(|e| match e.line {
         0 => anyhow::anyhow!("{}: {}", file.display(), e.message),
         line => anyhow::anyhow!("{}:{line}: {}", file.display(), e.message),
     })?;
@@ -390,7 +492,7 @@ fn fork_cmd(args: &ForkArgs) -> anyhow::Result<ExitCode> {
         "{} does not exist",
         recording.display()
     );
-    let options = runtime::whatif::fork::ForkOptions {
+    let options = crate::whatif::fork::ForkOptions {
         at_s: *at,
         robot: robot.clone(),
         seconds: *seconds,
@@ -398,7 +500,7 @@ fn fork_cmd(args: &ForkArgs) -> anyhow::Result<ExitCode> {
         behaviors: behaviors.clone(),
         seed: *seed,
     };
-    let report = runtime::whatif::fork::fork(recording, &options)?;
+    let report = crate::whatif::fork::fork(recording, &options)?;
     if *json {
         println!("{}", serde_json::to_string(&report)?);
     } else {
@@ -408,8 +510,8 @@ fn fork_cmd(args: &ForkArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// A fork's report in words.
-fn fork_words(r: &runtime::whatif::fork::ForkReport) -> String {
-    let arm = |name: &str, a: &runtime::whatif::fork::ArmSummary| {
+fn fork_words(r: &crate::whatif::fork::ForkReport) -> String {
+    let arm = |name: &str, a: &crate::whatif::fork::ArmSummary| {
         format!(
             "{name:>5}: goals {}:{}, ball seen {} cycles, first kick {}, {} script error(s), ends in {}",
             a.goals.home,
@@ -449,7 +551,7 @@ fn fork_words(r: &runtime::whatif::fork::ForkReport) -> String {
 }
 
 /// Run the `robot` command line with `args` (the first is the program name).
-pub(crate) fn main_with<I, T>(args: I) -> ExitCode
+pub fn main_with<I, T>(args: I) -> ExitCode
 where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
@@ -464,7 +566,7 @@ where
     match run(cli) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("robot: {}", runtime::error_chain(e.as_ref()));
+            eprintln!("robot: {}", crate::error_chain(e.as_ref()));
             ExitCode::from(2)
         }
     }
@@ -472,8 +574,8 @@ where
 
 /// Success, or 130 when Ctrl+C ended the run early.
 fn exit_code() -> ExitCode {
-    if runtime::interrupt::requested() {
-        ExitCode::from(runtime::interrupt::EXIT_CODE)
+    if crate::interrupt::requested() {
+        ExitCode::from(crate::interrupt::EXIT_CODE)
     } else {
         ExitCode::SUCCESS
     }
@@ -484,32 +586,14 @@ const TEAM_PORT_BASE: u16 = 10_000;
 
 fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
     let SimArgs {
-        behavior,
-        hfsm,
-        behaviors,
+        robot,
         seconds,
-        listen,
-        key_file,
-        team,
-        player,
-        gamecontroller_port,
-        no_gamecontroller,
-        team_port,
-        mates,
         seed,
         realtime,
-        script_cache,
         trace,
         record,
-        quiet,
-        lua_limits,
-        fallback,
     } = args;
-    let lua = match &lua_limits {
-        Some(path) => read_limits(path)?,
-        None => runtime::lua::LuaLimits::default(),
-    };
-    let seconds = seconds.unwrap_or(if listen.is_some() {
+    let seconds = seconds.unwrap_or(if robot.listen.is_some() {
         f64::INFINITY
     } else {
         30.0
@@ -518,49 +602,25 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
         seconds > 0.0 && !seconds.is_nan(),
         "--seconds must be a positive number"
     );
-    let key = protocol::TeamKey::from_file_or_env(key_file.as_deref())?;
-    let dir = behaviors.unwrap_or_else(scenario::default_behaviors_dir);
-    let behavior = behavior.unwrap_or_else(|| {
-        if hfsm.is_some() {
-            String::new()
-        } else {
-            "go2ball".to_owned()
-        }
-    });
+    let setup = robot.setup("go2ball")?;
     let config = SimRunConfig {
         seconds,
         seed,
         realtime,
-        behaviors_dir: dir.clone(),
-        strategy: script_cache,
+        behaviors_dir: setup.dir.clone(),
+        strategy: robot.script_cache,
         watch: true,
-        controller: ControllerConfig {
-            behavior: behavior.clone(),
-            player,
-            lua,
-            fallback: (!fallback.is_empty()).then_some(fallback),
-            ..ControllerConfig::default()
-        },
-        echo_log: !quiet,
-        hfsm,
-        listen,
-        gamecontroller: (!no_gamecontroller).then(|| gamecontroller::GcConfig {
-            port: gamecontroller_port,
-            ..gamecontroller::GcConfig::new(team, player)
-        }),
-        key,
+        controller: setup.controller,
+        echo_log: !robot.quiet,
+        hfsm: robot.hfsm.clone(),
+        listen: robot.listen,
+        gamecontroller: setup.gamecontroller,
+        key: setup.key,
         ..SimRunConfig::default()
     };
-    let path = dir.join(format!("{behavior}.lua"));
-    anyhow::ensure!(
-        behavior.is_empty() || path.is_file(),
-        "behavior '{behavior}' not found: {} does not exist",
-        path.display()
-    );
     let mut runner = SimRunner::new(config).context("cannot start the simulated robot")?;
-    if team_port.is_some() || !mates.is_empty() {
-        let socket = mates_socket(team_port.flatten(), team, mates)?;
-        runner.enable_team(None, TcmConfig::new(team, player), socket);
+    if let Some((tcm, socket)) = setup.team {
+        runner.enable_team(None, tcm, socket);
     }
     if let Some(t) = &trace {
         runner.trace_to(t)?;
@@ -569,8 +629,88 @@ fn sim(args: SimArgs) -> anyhow::Result<ExitCode> {
         runner.record_to(r)?;
     }
     let summary = runner.run(|_, _| {});
-    runtime::interrupt::loop_ended();
+    crate::interrupt::loop_ended();
     let summary = summary?;
+    println!("{}", serde_json::to_string(&summary)?);
+    Ok(exit_code())
+}
+
+/// `robot ros2`: one robot on a ROS 2 body until stopped.
+fn ros2(args: Ros2Args) -> anyhow::Result<ExitCode> {
+    let Ros2Args {
+        robot,
+        config,
+        namespace,
+        domain_id,
+        interfaces,
+        wait_for_gamecontroller,
+        seconds,
+    } = args;
+    let seconds = seconds.unwrap_or(f64::INFINITY);
+    anyhow::ensure!(
+        seconds > 0.0 && !seconds.is_nan(),
+        "--seconds must be a positive number"
+    );
+    let mut ros2 = match &config {
+        Some(path) => tc_ros2::Ros2Config::read(path)?,
+        None => tc_ros2::Ros2Config::default(),
+    };
+    if let Some(ns) = namespace {
+        ros2.namespace = ns;
+    }
+    match domain_id {
+        Some(d) => ros2.domain_id = d,
+        None if config.is_none() => {
+            if let Ok(v) = std::env::var("ROS_DOMAIN_ID") {
+                ros2.domain_id = v
+                    .trim()
+                    .parse()
+                    .with_context(|| format!("ROS_DOMAIN_ID={v} is not a domain id (0..=232)"))?;
+            }
+        }
+        None => {}
+    }
+    if !interfaces.is_empty() {
+        ros2.interfaces = interfaces;
+    }
+    ros2.validate().map_err(|e| {
+        anyhow::anyhow!(
+            "{}: {e}",
+            config.as_ref().map_or_else(
+                || "the command line".to_owned(),
+                |p| p.display().to_string()
+            )
+        )
+    })?;
+    let setup = robot.setup("go2ball")?;
+    let run = tc_ros2::Ros2RunConfig {
+        ros2,
+        behaviors_dir: setup.dir,
+        strategy: robot.script_cache,
+        controller: setup.controller,
+        hfsm: robot.hfsm.clone(),
+        listen: robot.listen,
+        key: setup.key,
+        gamecontroller: setup.gamecontroller,
+        wait_for_gamecontroller,
+        echo_log: !robot.quiet,
+        seconds,
+    };
+    let mut runner = tc_ros2::Ros2Runner::new(run).context("cannot start the ROS 2 robot")?;
+    if let Some((tcm, socket)) = setup.team {
+        runner.set_team(tcm, socket);
+    }
+    eprintln!(
+        "robot ros2: node {} on DDS domain {}{}",
+        runner.body().node_name(),
+        runner.body().config().domain_id,
+        runner
+            .link_addr()
+            .map(|a| format!(", studios on {a}"))
+            .unwrap_or_default()
+    );
+    let summary = runner.run(crate::interrupt::requested);
+    crate::interrupt::loop_ended();
     println!("{}", serde_json::to_string(&summary)?);
     Ok(exit_code())
 }
@@ -639,8 +779,8 @@ fn match_cmd(args: MatchArgs) -> anyhow::Result<ExitCode> {
         };
     let home = side(home_team, home, "home")?;
     let away = side(away_team, away, "away")?;
-    runtime::tournament::check_teams(&home, &away)?;
-    let mut config = runtime::matchplay::MatchConfig::of_teams(home, away);
+    crate::tournament::check_teams(&home, &away)?;
+    let mut config = crate::matchplay::MatchConfig::of_teams(home, away);
     config.players = players;
     config.minutes = minutes;
     config.seed = seed;
@@ -663,7 +803,7 @@ fn match_cmd(args: MatchArgs) -> anyhow::Result<ExitCode> {
                 .with_context(|| format!("cannot write the roles log {}", f.display()))
         })
         .transpose()?;
-    let mut m = runtime::matchplay::Match::new(config).context("cannot start the match")?;
+    let mut m = crate::matchplay::Match::new(config).context("cannot start the match")?;
     if let Some(r) = &record {
         m.record_to(r)?;
     }
@@ -671,7 +811,7 @@ fn match_cmd(args: MatchArgs) -> anyhow::Result<ExitCode> {
         eprintln!("robot {k} serves studios on {a}");
     }
     let summary = m.run();
-    runtime::interrupt::loop_ended();
+    crate::interrupt::loop_ended();
     m.finish_recording()?;
     if let (Some(out), Some(file)) = (&mut log, &roles_log) {
         let mut write = || -> std::io::Result<()> {
@@ -689,7 +829,7 @@ fn match_cmd(args: MatchArgs) -> anyhow::Result<ExitCode> {
 
 /// `robot tournament`: play, plan or merge.
 fn tournament(args: &TournamentArgs) -> anyhow::Result<ExitCode> {
-    use runtime::tournament as t;
+    use crate::tournament as t;
     let summary = if let Some(file) = &args.merge {
         let (text, name) = if file.as_os_str() == "-" {
             let mut s = String::new();
@@ -738,7 +878,7 @@ fn tournament(args: &TournamentArgs) -> anyhow::Result<ExitCode> {
             config.jobs
         );
         let played = t::run(&config, |p| eprintln!("{}", p.line()));
-        runtime::interrupt::loop_ended();
+        crate::interrupt::loop_ended();
         played?
     };
     if args.json {
@@ -752,6 +892,7 @@ fn tournament(args: &TournamentArgs) -> anyhow::Result<ExitCode> {
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Sim(args) => sim(*args),
+        Command::Ros2(args) => ros2(*args),
         Command::Match(args) => match_cmd(*args),
         Command::Tournament(args) => tournament(&args),
         Command::Fork(args) => fork_cmd(&args),
@@ -780,7 +921,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             let report = if scenario::file::is_file_name(&name) {
                 let path = PathBuf::from(&name);
                 let file = scenario::file::ScenarioFile::load(&path)?;
-                let scripts = runtime::whatif::moment::Scripts {
+                let scripts = crate::whatif::moment::Scripts {
                     behaviors: dir,
                     projects: projects.unwrap_or_else(scenario::default_projects_dir),
                     project: hfsm,

@@ -1,8 +1,8 @@
 //! `ThinkingCap` robot runtime: the harness that runs the robot's control
 //! software ([`tc_robot`]) on the simulated field ([`tc_sim`]) — the single
 //! robot runner, simulated matches, the robots embedded in the studio,
-//! the scenarios (the `robot` binary's command line is in `src/cli.rs`,
-//! part of the binary).
+//! the scenarios, and the `robot` command line itself ([`cli`]: the
+//! binary is one call to it, and tests run it in a child process).
 //!
 //! The modules of the crates below are re-exported under their old paths
 //! (`runtime::cycle`, `runtime::sim`, …). Never depends on egui.
@@ -13,6 +13,7 @@ pub use tc_robot::{
 };
 pub use tc_sim as sim;
 
+pub mod cli;
 pub mod embedded;
 pub mod interrupt;
 pub mod matchplay;

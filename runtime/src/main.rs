@@ -1,11 +1,9 @@
 //! `robot` — the `ThinkingCap` robot runtime on the simulated field.
 
-mod cli;
-
 fn main() -> std::process::ExitCode {
     // Ctrl+C ends the run at a cycle boundary, with its summary.
     if let Err(e) = runtime::interrupt::install() {
         eprintln!("robot: cannot catch Ctrl+C ({e}); it will kill the robot at once");
     }
-    cli::main_with(std::env::args_os())
+    runtime::cli::main_with(std::env::args_os())
 }

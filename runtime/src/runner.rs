@@ -234,7 +234,7 @@ pub struct SimRunner {
     kicks: u64,
     kicks_hit: u64,
     started: Instant,
-    last_echoed_error: Option<String>,
+    echo: tc_robot::echo::Echo,
     last_hfsm_path: Option<String>,
     /// More robots in the world (a scenario's opponent, a test's
     /// teammate), each a robot of its own, ticked the same way.
@@ -311,7 +311,7 @@ impl SimRunner {
             kicks: 0,
             kicks_hit: 0,
             started: Instant::now(),
-            last_echoed_error: None,
+            echo: tc_robot::echo::Echo::default(),
             last_hfsm_path: None,
             others: Vec::new(),
             in_step: None,
@@ -700,7 +700,7 @@ impl SimRunner {
             self.last_hfsm_path.clone_from(&record.hfsm_path);
         }
         if self.config.echo_log {
-            self.echo(&record);
+            self.echo.record(&record);
         }
         if let Some((label, w)) = &mut self.trace {
             let line = TraceLine {
@@ -728,33 +728,6 @@ impl SimRunner {
         }
         self.others_last = step.others_done.into_iter().flatten().collect();
         Ok(Some((record, truth)))
-    }
-
-    fn echo(&mut self, record: &CycleRecord) {
-        let t = record.t_ms as f64 / 1000.0;
-        for line in &record.log {
-            eprintln!("[{t:8.1}s {}] {line}", record.behavior);
-        }
-        for ev in &record.script_events {
-            match ev {
-                crate::lua::ScriptEvent::Replaced { name, version } => {
-                    eprintln!("[{t:8.1}s] {name} v{version} in place");
-                }
-                crate::lua::ScriptEvent::Rejected { error } => {
-                    eprintln!("[{t:8.1}s] rejected new version: {error}");
-                }
-                crate::lua::ScriptEvent::Removed { name } => {
-                    eprintln!("[{t:8.1}s] {name}.lua removed; the loaded version keeps running");
-                }
-            }
-        }
-        for e in &record.errors {
-            let text = e.to_string();
-            if self.last_echoed_error.as_deref() != Some(&text) {
-                eprintln!("[{t:8.1}s {}] script error: {text}", record.behavior);
-                self.last_echoed_error = Some(text);
-            }
-        }
     }
 
     /// Run for the configured time, calling `observe` after every cycle

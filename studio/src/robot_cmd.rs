@@ -138,8 +138,19 @@ pub fn hfsm(
 /// One line of `watch` output for a frame.
 pub fn summary_line(v: &TelemetryView, latency_ms: i64) -> String {
     let b = &v.lps[0];
+    let body = match &v.body {
+        Some(r) => {
+            let halted = r
+                .halted
+                .as_deref()
+                .map(|why| format!(" HALTED ({})", terminal::line(why)))
+                .unwrap_or_default();
+            format!("{halted} dropped={}", r.dropped)
+        }
+        None => String::new(),
+    };
     format!(
-        "t={:.1}s {} {} {} sp=({:.0},{:.0},{:.0}) ball rho={:.0} theta={:.0} anch={:.2} pose=({:.0},{:.0},{:.0}) q={:.2} cycle={}us errors={}{} latency={}ms",
+        "t={:.1}s {} {} {} sp=({:.0},{:.0},{:.0}) ball rho={:.0} theta={:.0} anch={:.2} pose=({:.0},{:.0},{:.0}) q={:.2} cycle={}us errors={}{}{body} latency={}ms",
         v.t_ms as f64 / 1000.0,
         if v.behavior.is_empty() {
             "-"

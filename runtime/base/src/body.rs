@@ -77,9 +77,27 @@ pub struct Sensation {
     pub head_pan: f64,
     /// The kick in progress, if any (walking is suspended meanwhile).
     pub kicking: Option<Kick>,
-    /// The simulator's own referee. A real body returns `None`; the
-    /// `GameController` then supplies the game state.
+    /// The body's referee: the simulator's own, or a real body's stand-in
+    /// until the `GameController` is heard (which overrides it).
     pub referee: Option<RefereeInfo>,
+    /// A body that reads its inputs from elsewhere (a real robot's
+    /// topics) says here whether they can be trusted; the simulator's are
+    /// always fresh and it reports `None`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub status: Option<BodyStatus>,
+}
+
+/// The condition of a body's inputs this cycle.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct BodyStatus {
+    /// Why the robot must not walk now (its inputs are stale: no odometry,
+    /// no perception), if so. The commander halts while this is set.
+    pub halted: Option<String>,
+    /// Input messages dropped since the body started (NaN, a wrong frame,
+    /// an unknown object, out of order).
+    pub dropped: u64,
+    /// Why the newest of them was dropped.
+    pub last_dropped: Option<String>,
 }
 
 /// Commands for one cycle, already clamped by the commander.

@@ -154,6 +154,9 @@ pub struct CycleRecord {
     /// The team view, when team communication runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub team: Option<TeamEntry>,
+    /// The body's condition, when it reports one (a real robot's inputs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<crate::body::BodyStatus>,
     /// The cycle's tape, while the controller tapes
     /// ([`Controller::set_taping`]).
     #[serde(skip)]
@@ -209,6 +212,8 @@ struct Suspended {
     now: u64,
     head_pan: f64,
     kicking: bool,
+    /// The body's condition when it sensed.
+    body: Option<crate::body::BodyStatus>,
     /// The job and inputs, for the tape.
     tape: Option<Box<(protocol::tape::TapeJob, protocol::tape::TapeInputs)>>,
 }
@@ -681,6 +686,7 @@ impl Controller {
             now,
             head_pan: sense.head_pan,
             kicking: sense.kicking.is_some(),
+            body: sense.status.clone(),
             tape: self.taping.then(|| {
                 let mut taped = crate::tape::job_to_tape(&job);
                 taped.side = match self.config.team {
@@ -712,6 +718,7 @@ impl Controller {
             now,
             head_pan,
             kicking,
+            body: body_status,
             tape,
         } = suspended;
         let pass = &thought.pass;
@@ -740,9 +747,11 @@ impl Controller {
         }
         // 6. Camera control.
         let head = self.camera.decide(&pass.needs, &self.lps, head_pan);
-        // 7. CM: a failed cycle stops the robot walking for that cycle.
+        // 7. CM: a failed cycle stops the robot walking for that cycle, and
+        // so does a body whose inputs cannot be trusted.
         let period_s = self.config.period_ms as f64 / 1000.0;
-        let actuation = if pass.ok && !self.stopped {
+        let halted = body_status.as_ref().is_some_and(|b| b.halted.is_some());
+        let actuation = if pass.ok && !self.stopped && !halted {
             self.cm.command(
                 &pass.setpoints,
                 &self.referee,
@@ -769,6 +778,7 @@ impl Controller {
         });
         let mut record = self.record(now, head_pan, head, thought, started);
         record.tape = tape;
+        record.body = body_status;
         record
     }
 
@@ -848,6 +858,7 @@ impl Controller {
                     })
                     .collect(),
             }),
+            body: None,
             tape: None,
         }
     }
@@ -889,6 +900,7 @@ pub(crate) mod tests_support {
             values: Vec::new(),
             cycle_us: 0,
             team: None,
+            body: None,
             tape: None,
         }
     }

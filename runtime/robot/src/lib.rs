@@ -16,6 +16,7 @@ pub use tc_base::{body, field, fsutil, game, geometry, objects, rng, role};
 pub mod cm;
 pub mod cycle;
 pub mod debug;
+pub mod echo;
 pub mod gamecontroller;
 pub mod gm;
 pub mod hbm;

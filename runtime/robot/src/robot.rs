@@ -53,6 +53,8 @@ pub struct Robot {
     loss: Option<Loss>,
     /// The error line last sent to the studios, and when (robot ms).
     last_logged_error: Option<(String, u64)>,
+    /// The body's halt the studios were last told of.
+    last_halted: Option<String>,
     debugger: Debugger,
     /// A step command answered once its cycles have run.
     owed_step: Option<Ticket>,
@@ -97,6 +99,7 @@ impl Robot {
             team: None,
             loss: None,
             last_logged_error: None,
+            last_halted: None,
             debugger: Debugger::default(),
             owed_step: None,
             last_frame: None,
@@ -651,6 +654,19 @@ impl Robot {
             link.publish_tape(tape.clone());
         }
         let mut lines = crate::link::frame::log_lines(record);
+        if let Some(text) = crate::echo::halted_change(&mut self.last_halted, record) {
+            let level = if self.last_halted.is_some() {
+                LogLevel::Error
+            } else {
+                LogLevel::Info
+            };
+            lines.push(protocol::robot_to_studio::LogLine {
+                t_ms: record.t_ms,
+                level,
+                behavior: None,
+                text,
+            });
+        }
         // The same error every cycle is sent once a second.
         lines.retain(|l| {
             if l.level != LogLevel::Error {

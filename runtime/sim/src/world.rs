@@ -431,6 +431,7 @@ impl Body for SimBody<'_> {
             head_pan: walker.head.pan,
             kicking: walker.kick.map(|k| k.kick),
             referee: Some(w.referee.info()),
+            status: None,
         }
     }
 

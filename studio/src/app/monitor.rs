@@ -153,11 +153,28 @@ fn header(ui: &mut egui::Ui, view: &RobotView<'_>, f: &TelemetryView) {
         if f.stopped {
             ui.colored_label(super::robots::AMBER, "STOPPED");
         }
+        if let Some(b) = &f.body {
+            body_report(ui, b);
+        }
         if f.paused.is_some() {
             ui.colored_label(super::robots::AMBER, "PAUSED: commanding zero walk, no kick")
                 .on_hover_text("the set-points below are the last cycle's; the body is held still");
         }
     });
+}
+
+/// A real body's inputs: halted on stale input, messages dropped.
+fn body_report(ui: &mut egui::Ui, b: &protocol::telemetry::BodyReport) {
+    if let Some(why) = &b.halted {
+        ui.colored_label(ui.visuals().error_fg_color, format!("BODY HALTED: {why}"))
+            .on_hover_text(
+                "the robot's inputs are stale: it commands zero walk until they come back",
+            );
+    }
+    let dropped = chip(ui, "inputs dropped", &b.dropped.to_string());
+    if let Some(last) = &b.last_dropped {
+        dropped.on_hover_text(format!("the newest: {last}"));
+    }
 }
 
 fn chip(ui: &mut egui::Ui, name: &str, value: &str) -> egui::Response {

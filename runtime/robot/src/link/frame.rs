@@ -132,6 +132,14 @@ pub fn frame(
         paused: None,
         drops: 0,
         truth: None,
+        body: record
+            .body
+            .as_ref()
+            .map(|b| protocol::telemetry::BodyReport {
+                halted: b.halted.clone(),
+                dropped: b.dropped,
+                last_dropped: b.last_dropped.clone(),
+            }),
     }
 }
 
