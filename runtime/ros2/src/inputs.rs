@@ -281,9 +281,10 @@ impl Inputs {
         ] {
             match at {
                 None => why.push(format!("no {what} yet on {topic}")),
+                // The words stay the same while it lasts (they are said
+                // once, when it starts).
                 Some(at) if now_ms.saturating_sub(at) > limit => why.push(format!(
-                    "no {what} on {topic} for {:.1} s (limit {:.1} s)",
-                    now_ms.saturating_sub(at) as f64 / 1000.0,
+                    "no {what} on {topic} for more than {:.1} s",
                     limit as f64 / 1000.0
                 )),
                 Some(_) => {}
@@ -484,7 +485,10 @@ mod tests {
         i.detections(&array(1, vec![]), 0);
         assert_eq!(i.halted(300), None);
         let why = i.halted(301).unwrap();
-        assert!(why.contains("no odometry on odom for 0.3 s"), "{why}");
+        assert!(
+            why.contains("no odometry on odom for more than 0.3 s"),
+            "{why}"
+        );
         assert!(!why.contains("detections"), "{why}");
         i.odometry(&odom(0.0, 0.0, 0.0, 2), 301);
         let why = i.halted(1001).unwrap();
