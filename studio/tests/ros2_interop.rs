@@ -15,6 +15,8 @@
 //! them the test says what is missing and passes, unless
 //! `TCS_REQUIRE_ROS2_INTEROP=1` (set by `.ci/run`) makes that a failure.
 
+#![allow(clippy::unwrap_used)] // test set-up: a failure is the test failing
+
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
@@ -85,11 +87,7 @@ fn robot_process() {
     let args: Vec<String> = serde_json::from_str(&args).expect("robot args");
     runtime::interrupt::install().expect("Ctrl+C handler");
     let code = runtime::cli::main_with(std::iter::once("robot".to_owned()).chain(args));
-    std::process::exit(if code == std::process::ExitCode::SUCCESS {
-        0
-    } else {
-        1
-    });
+    std::process::exit(i32::from(code != std::process::ExitCode::SUCCESS));
 }
 
 fn is_root() -> bool {
@@ -284,7 +282,7 @@ fn inside() {
         .stdout(Stdio::piped())
         .spawn()
         .expect("python3");
-    let mut to_python = python.stdin.take().expect("stdin");
+    let to_python = python.stdin.take().expect("stdin");
     let out = python.stdout.take().expect("stdout");
     let _python = Guard(python);
     let reports = Reports::default();
@@ -327,238 +325,296 @@ fn inside() {
         .stdout(Stdio::piped())
         .spawn()
         .expect("the robot");
-    let mut robot = Guard(robot);
-
-    // 1. go2ball walks the Python robot to the ball. A wrong sign turns
-    // it away, a wrong unit sends it off the field.
-    reports.wait(0, 40.0, "go2ball reaches the ball", |v| {
-        v["ev"] == "state" && {
-            let (x, y) = (
-                v["x"].as_f64().unwrap_or(9.0),
-                v["y"].as_f64().unwrap_or(9.0),
-            );
-            let b = &v["ball"];
-            (x - b[0].as_f64().unwrap_or(0.0)).hypot(y - b[1].as_f64().unwrap_or(0.0)) < 0.3
-        }
-    });
-    // In m/s: within the walk limits (350 and 250 mm/s), and walking.
-    let twists = reports.twists(0);
-    let fastest = |k: &str| {
-        twists
-            .iter()
-            .filter_map(|t| t[k].as_f64())
-            .fold(0.0_f64, |m, v| m.max(v.abs()))
+    let mut run = Run {
+        reports,
+        to_python,
+        addr,
+        robot: Guard(robot),
+        ws,
+        tmp: tmp.clone(),
+        behaviors,
     };
-    assert!(
-        fastest("vx") <= 0.35 + 1e-9,
-        "vx up to {} m/s",
-        fastest("vx")
-    );
-    assert!(
-        fastest("vy") <= 0.25 + 1e-9,
-        "vy up to {} m/s",
-        fastest("vy")
-    );
-    assert!(fastest("vx") > 0.1, "it walked: vx up to {}", fastest("vx"));
-    let s = reports.last_state();
-    let (x, y, th) = (
-        s["x"].as_f64().unwrap(),
-        s["y"].as_f64().unwrap(),
-        s["theta"].as_f64().unwrap(),
-    );
-    // What the viewers get: the pose estimate in the field frame (metres,
-    // radians) and the LPS ball in the robot's frame.
-    let est = &s["est"];
-    assert_eq!(est[3], "field", "{s}");
-    assert!(
-        (est[0].as_f64().unwrap() - x).hypot(est[1].as_f64().unwrap() - y) < 0.5,
-        "pose estimate {est} against the truth {x:.2}, {y:.2}"
-    );
-    assert!((est[2].as_f64().unwrap() - th).abs() < 0.5, "{est} vs {th}");
-    let marker = &s["ball_marker"];
-    assert_eq!(marker[2], "base_link", "{s}");
-    let true_range = (0.0 - x).hypot(0.0 - y);
-    let range = marker[0]
-        .as_f64()
-        .unwrap()
-        .hypot(marker[1].as_f64().unwrap());
-    assert!(
-        (range - true_range).abs() < 0.15,
-        "{marker} vs {true_range}"
-    );
-
-    // 2. dokick kicks it: the kick arrives.
-    let from = reports.len();
-    studio(&["run", "--robot", &addr, "dokick"]);
-    let kick = reports.wait(from, 30.0, "dokick kicks", |v| v["ev"] == "kick");
-    assert!(
-        kick["kick"].as_str().unwrap().starts_with("KICK_"),
-        "{kick}"
-    );
-
-    // 3. A changed behavior pushed while it runs takes effect: 30 °/s is
-    // 0.5236 rad/s on the wire.
-    let changed = tmp.join("push").join("go2ball.lua");
-    std::fs::create_dir_all(changed.parent().unwrap()).unwrap();
-    std::fs::write(
-        &changed,
-        "chaos.setVlin(0)\nchaos.setVlat(0)\nchaos.setVrot(30)\nchaos.setNeeded(BALL, 1.0)\n",
-    )
-    .unwrap();
-    studio(&["push", "--robot", &addr, &changed.display().to_string()]);
-    let from = reports.len();
-    studio(&["run", "--robot", &addr, "go2ball"]);
-    reports.wait(from, 5.0, "the pushed go2ball turns at 30°/s", spinning);
-
-    // 4. An HFSM project pushed with `studio hfsm` runs: its path is on
-    // the hfsm_path topic.
-    let from = reports.len();
-    studio(&[
-        "hfsm",
-        "--robot",
-        &addr,
-        &ws.join("projects/attacker.hfsm.json").display().to_string(),
-        "--behaviors",
-        &behaviors.display().to_string(),
-    ]);
-    reports.wait(from, 5.0, "the attacker's path on hfsm_path", |v| {
-        v["ev"] == "string"
-            && v["topic"] == "hfsm_path"
-            && v["data"]
-                .as_str()
-                .is_some_and(|p| p.starts_with("Attacker/"))
-    });
-
-    // 5. `studio stop`: a zero Twist within one cycle (at most the one
-    // already on its way), and zero from then on while it keeps cycling.
-    let from = reports.len();
-    studio(&["run", "--robot", &addr, "go2ball"]);
-    reports.wait(from, 5.0, "spinning again", spinning);
-    studio(&["stop", "--robot", &addr]);
-    let after_stop = reports.len();
-    std::thread::sleep(Duration::from_millis(1000));
-    let twists = reports.twists(after_stop);
-    assert!(twists.len() >= 5, "the robot cycles on: {twists:?}");
-    let moving = twists.iter().take_while(|t| !is_zero_twist(t)).count();
-    assert!(moving <= 1, "moving twists after the stop: {twists:?}");
-    assert!(twists[moving..].iter().all(is_zero_twist), "{twists:?}");
-
-    // 6. Odometry stops: the robot stands within its 300 ms (3 cycles,
-    // and the one on its way), says why, and walks on when it is back.
-    let from = reports.len();
-    studio(&["run", "--robot", &addr, "go2ball"]);
-    reports.wait(from, 5.0, "spinning again", spinning);
-    let from = reports.len();
-    order(&mut to_python, "pause odom");
-    reports.wait(from, 5.0, "odometry paused", |v| v["ev"] == "paused");
-    let halted = reports.wait(from, 5.0, "the robot stands", |v| {
-        v["ev"] == "twist" && is_zero_twist(v)
-    });
-    let moving = reports
-        .twists(from)
-        .iter()
-        .take_while(|t| !is_zero_twist(t))
-        .count();
-    assert!(
-        moving <= 4,
-        "{moving} moving twists after odometry stopped ({halted})"
-    );
-    let f = telemetry(&addr);
-    let why = f["body"]["halted"].as_str().unwrap_or_default().to_owned();
-    assert!(
-        why.contains("no odometry on odom"),
-        "telemetry: {}",
-        f["body"]
-    );
-    let from = reports.len();
-    order(&mut to_python, "resume odom");
-    reports.wait(from, 5.0, "walking again after odometry", spinning);
-
-    // 7. Detections stop: standing within 1 s (10 cycles and one).
-    let from = reports.len();
-    order(&mut to_python, "pause detections");
-    reports.wait(from, 5.0, "the robot stands", |v| {
-        v["ev"] == "twist" && is_zero_twist(v)
-    });
-    let moving = reports
-        .twists(from)
-        .iter()
-        .take_while(|t| !is_zero_twist(t))
-        .count();
-    assert!(
-        moving <= 11,
-        "{moving} moving twists after detections stopped"
-    );
-    let f = telemetry(&addr);
-    let why = f["body"]["halted"].as_str().unwrap_or_default().to_owned();
-    assert!(
-        why.contains("no detections on detections"),
-        "telemetry: {}",
-        f["body"]
-    );
-    let from = reports.len();
-    order(&mut to_python, "resume detections");
-    reports.wait(from, 5.0, "walking again after detections", spinning);
-
-    // 8. Bad messages are dropped and counted; the robot walks on.
-    let from = reports.len();
-    order(&mut to_python, "bad");
-    reports.wait(from, 5.0, "bad messages sent", |v| v["ev"] == "bad");
-    std::thread::sleep(Duration::from_millis(500));
-    let f = telemetry(&addr);
-    let body = &f["body"];
-    assert!(body["dropped"].as_u64().unwrap_or(0) >= 4, "{body}");
-    assert!(body["halted"].is_null(), "{body}");
-    assert!(
-        reports.twists(from).iter().any(spinning),
-        "it walks on through bad messages"
-    );
-
-    // 9. `studio debug --break-when` pauses it: zero Twist while paused;
-    // `continue` lets it walk on.
-    studio(&[
-        "debug",
-        "--robot",
-        &addr,
-        "--break-when",
-        "chaos.lps_getLpo(BALL).anchoring >= 0",
-        "--once",
-        "--timeout",
-        "10",
-    ]);
-    let paused = reports.len();
-    std::thread::sleep(Duration::from_millis(1000));
-    let twists = reports.twists(paused);
-    assert!(
-        twists.len() >= 5,
-        "held, the robot still commands: {twists:?}"
-    );
-    let moving = twists.iter().take_while(|t| !is_zero_twist(t)).count();
-    assert!(moving <= 1, "moving while paused: {twists:?}");
-    assert!(twists[moving..].iter().all(is_zero_twist), "{twists:?}");
-    let from = reports.len();
-    studio(&["continue", "--robot", &addr]);
-    reports.wait(from, 5.0, "walking again after continue", spinning);
-
-    // 10. Ctrl+C: the robot ends with its summary and a last zero Twist.
-    let from = reports.len();
-    let pid = robot.0.id().to_string();
-    let killed = Command::new("kill").args(["-INT", &pid]).status().unwrap();
-    assert!(killed.success());
-    let mut out = String::new();
-    std::io::Read::read_to_string(robot.0.stdout.as_mut().unwrap(), &mut out).unwrap();
-    let summary: Value = out
-        .lines()
-        .find(|l| l.starts_with('{'))
-        .map(|l| serde_json::from_str(l).expect("summary JSON"))
-        .unwrap_or_else(|| panic!("no summary in {out}"));
-    assert!(summary["dropped"].as_u64().unwrap() >= 4, "{summary}");
-    assert!(summary["halted_cycles"].as_u64().unwrap() >= 3, "{summary}");
-    assert_eq!(summary["script_errors"], 0, "{summary}");
-    assert_eq!(summary["publish_errors"], 0, "{summary}");
-    reports.wait(from, 5.0, "a last zero Twist", |v| {
-        v["ev"] == "twist" && is_zero_twist(v)
-    });
-    order(&mut to_python, "quit");
+    run.go2ball_walks_to_the_ball();
+    run.dokick_kicks();
+    run.pushes_take_effect();
+    run.stop_stands_within_a_cycle();
+    run.stale_inputs_stand();
+    run.bad_messages_are_counted();
+    run.the_debugger_holds_it();
+    run.ctrl_c_ends_with_a_summary();
     let _ = std::fs::remove_dir_all(&tmp);
+}
+
+/// The two participants of a run and what the test knows of them.
+struct Run {
+    reports: Reports,
+    to_python: ChildStdin,
+    addr: String,
+    robot: Guard,
+    ws: PathBuf,
+    tmp: PathBuf,
+    behaviors: PathBuf,
+}
+
+impl Run {
+    fn go2ball_walks_to_the_ball(&mut self) {
+        let reports = &self.reports;
+        // 1. go2ball walks the Python robot to the ball. A wrong sign turns
+        // it away, a wrong unit sends it off the field.
+        reports.wait(0, 40.0, "go2ball reaches the ball", |v| {
+            v["ev"] == "state" && {
+                let (x, y) = (
+                    v["x"].as_f64().unwrap_or(9.0),
+                    v["y"].as_f64().unwrap_or(9.0),
+                );
+                let b = &v["ball"];
+                (x - b[0].as_f64().unwrap_or(0.0)).hypot(y - b[1].as_f64().unwrap_or(0.0)) < 0.3
+            }
+        });
+        // In m/s: within the walk limits (350 and 250 mm/s), and walking.
+        let twists = reports.twists(0);
+        let fastest = |k: &str| {
+            twists
+                .iter()
+                .filter_map(|t| t[k].as_f64())
+                .fold(0.0_f64, |m, v| m.max(v.abs()))
+        };
+        assert!(
+            fastest("vx") <= 0.35 + 1e-9,
+            "vx up to {} m/s",
+            fastest("vx")
+        );
+        assert!(
+            fastest("vy") <= 0.25 + 1e-9,
+            "vy up to {} m/s",
+            fastest("vy")
+        );
+        assert!(fastest("vx") > 0.1, "it walked: vx up to {}", fastest("vx"));
+        let s = reports.last_state();
+        let (x, y, th) = (
+            s["x"].as_f64().unwrap(),
+            s["y"].as_f64().unwrap(),
+            s["theta"].as_f64().unwrap(),
+        );
+        // What the viewers get: the pose estimate in the field frame (metres,
+        // radians) and the LPS ball in the robot's frame.
+        let est = &s["est"];
+        assert_eq!(est[3], "field", "{s}");
+        assert!(
+            (est[0].as_f64().unwrap() - x).hypot(est[1].as_f64().unwrap() - y) < 0.5,
+            "pose estimate {est} against the truth {x:.2}, {y:.2}"
+        );
+        assert!((est[2].as_f64().unwrap() - th).abs() < 0.5, "{est} vs {th}");
+        let marker = &s["ball_marker"];
+        assert_eq!(marker[2], "base_link", "{s}");
+        let true_range = (0.0 - x).hypot(0.0 - y);
+        let range = marker[0]
+            .as_f64()
+            .unwrap()
+            .hypot(marker[1].as_f64().unwrap());
+        assert!(
+            (range - true_range).abs() < 0.15,
+            "{marker} vs {true_range}"
+        );
+    }
+
+    fn dokick_kicks(&mut self) {
+        let (reports, addr) = (&self.reports, &self.addr);
+        // 2. dokick kicks it: the kick arrives.
+        let from = reports.len();
+        studio(&["run", "--robot", addr, "dokick"]);
+        let kick = reports.wait(from, 30.0, "dokick kicks", |v| v["ev"] == "kick");
+        assert!(
+            kick["kick"].as_str().unwrap().starts_with("KICK_"),
+            "{kick}"
+        );
+    }
+
+    fn pushes_take_effect(&mut self) {
+        let (reports, addr, tmp, ws, behaviors) = (
+            &self.reports,
+            &self.addr,
+            &self.tmp,
+            &self.ws,
+            &self.behaviors,
+        );
+        // 3. A changed behavior pushed while it runs takes effect: 30 °/s is
+        // 0.5236 rad/s on the wire.
+        let changed = tmp.join("push").join("go2ball.lua");
+        std::fs::create_dir_all(changed.parent().unwrap()).unwrap();
+        std::fs::write(
+            &changed,
+            "chaos.setVlin(0)\nchaos.setVlat(0)\nchaos.setVrot(30)\nchaos.setNeeded(BALL, 1.0)\n",
+        )
+        .unwrap();
+        studio(&["push", "--robot", addr, &changed.display().to_string()]);
+        let from = reports.len();
+        studio(&["run", "--robot", addr, "go2ball"]);
+        reports.wait(from, 5.0, "the pushed go2ball turns at 30°/s", spinning);
+
+        // 4. An HFSM project pushed with `studio hfsm` runs: its path is on
+        // the hfsm_path topic.
+        let from = reports.len();
+        studio(&[
+            "hfsm",
+            "--robot",
+            addr,
+            &ws.join("projects/attacker.hfsm.json").display().to_string(),
+            "--behaviors",
+            &behaviors.display().to_string(),
+        ]);
+        reports.wait(from, 5.0, "the attacker's path on hfsm_path", |v| {
+            v["ev"] == "string"
+                && v["topic"] == "hfsm_path"
+                && v["data"]
+                    .as_str()
+                    .is_some_and(|p| p.starts_with("Attacker/"))
+        });
+    }
+
+    fn stop_stands_within_a_cycle(&mut self) {
+        let (reports, addr) = (&self.reports, &self.addr);
+        // 5. `studio stop`: a zero Twist within one cycle (at most the one
+        // already on its way), and zero from then on while it keeps cycling.
+        let from = reports.len();
+        studio(&["run", "--robot", addr, "go2ball"]);
+        reports.wait(from, 5.0, "spinning again", spinning);
+        studio(&["stop", "--robot", addr]);
+        let after_stop = reports.len();
+        std::thread::sleep(Duration::from_secs(1));
+        let twists = reports.twists(after_stop);
+        assert!(twists.len() >= 5, "the robot cycles on: {twists:?}");
+        let moving = twists.iter().take_while(|t| !is_zero_twist(t)).count();
+        assert!(moving <= 1, "moving twists after the stop: {twists:?}");
+        assert!(twists[moving..].iter().all(is_zero_twist), "{twists:?}");
+    }
+
+    fn stale_inputs_stand(&mut self) {
+        let (reports, addr, to_python) = (&self.reports, &self.addr, &mut self.to_python);
+        // 6. Odometry stops: the robot stands within its 300 ms (3 cycles,
+        // and the one on its way), says why, and walks on when it is back.
+        let from = reports.len();
+        studio(&["run", "--robot", addr, "go2ball"]);
+        reports.wait(from, 5.0, "spinning again", spinning);
+        let from = reports.len();
+        order(to_python, "pause odom");
+        reports.wait(from, 5.0, "odometry paused", |v| v["ev"] == "paused");
+        let halted = reports.wait(from, 5.0, "the robot stands", |v| {
+            v["ev"] == "twist" && is_zero_twist(v)
+        });
+        let moving = reports
+            .twists(from)
+            .iter()
+            .take_while(|t| !is_zero_twist(t))
+            .count();
+        assert!(
+            moving <= 4,
+            "{moving} moving twists after odometry stopped ({halted})"
+        );
+        let f = telemetry(addr);
+        let why = f["body"]["halted"].as_str().unwrap_or_default().to_owned();
+        assert!(
+            why.contains("no odometry on odom"),
+            "telemetry: {}",
+            f["body"]
+        );
+        let from = reports.len();
+        order(to_python, "resume odom");
+        reports.wait(from, 5.0, "walking again after odometry", spinning);
+
+        // 7. Detections stop: standing within 1 s (10 cycles and one).
+        let from = reports.len();
+        order(to_python, "pause detections");
+        reports.wait(from, 5.0, "the robot stands", |v| {
+            v["ev"] == "twist" && is_zero_twist(v)
+        });
+        let moving = reports
+            .twists(from)
+            .iter()
+            .take_while(|t| !is_zero_twist(t))
+            .count();
+        assert!(
+            moving <= 11,
+            "{moving} moving twists after detections stopped"
+        );
+        let f = telemetry(addr);
+        let why = f["body"]["halted"].as_str().unwrap_or_default().to_owned();
+        assert!(
+            why.contains("no detections on detections"),
+            "telemetry: {}",
+            f["body"]
+        );
+        let from = reports.len();
+        order(to_python, "resume detections");
+        reports.wait(from, 5.0, "walking again after detections", spinning);
+    }
+
+    fn bad_messages_are_counted(&mut self) {
+        let (reports, addr, to_python) = (&self.reports, &self.addr, &mut self.to_python);
+        // 8. Bad messages are dropped and counted; the robot walks on.
+        let from = reports.len();
+        order(to_python, "bad");
+        reports.wait(from, 5.0, "bad messages sent", |v| v["ev"] == "bad");
+        std::thread::sleep(Duration::from_millis(500));
+        let f = telemetry(addr);
+        let body = &f["body"];
+        assert!(body["dropped"].as_u64().unwrap_or(0) >= 4, "{body}");
+        assert!(body["halted"].is_null(), "{body}");
+        assert!(
+            reports.twists(from).iter().any(spinning),
+            "it walks on through bad messages"
+        );
+    }
+
+    fn the_debugger_holds_it(&mut self) {
+        let (reports, addr) = (&self.reports, &self.addr);
+        // 9. `studio debug --break-when` pauses it: zero Twist while paused;
+        // `continue` lets it walk on.
+        studio(&[
+            "debug",
+            "--robot",
+            addr,
+            "--break-when",
+            "chaos.lps_getLpo(BALL).anchoring >= 0",
+            "--once",
+            "--timeout",
+            "10",
+        ]);
+        let paused = reports.len();
+        std::thread::sleep(Duration::from_secs(1));
+        let twists = reports.twists(paused);
+        assert!(
+            twists.len() >= 5,
+            "held, the robot still commands: {twists:?}"
+        );
+        let moving = twists.iter().take_while(|t| !is_zero_twist(t)).count();
+        assert!(moving <= 1, "moving while paused: {twists:?}");
+        assert!(twists[moving..].iter().all(is_zero_twist), "{twists:?}");
+        let from = reports.len();
+        studio(&["continue", "--robot", addr]);
+        reports.wait(from, 5.0, "walking again after continue", spinning);
+    }
+
+    fn ctrl_c_ends_with_a_summary(&mut self) {
+        let (reports, robot, to_python) = (&self.reports, &mut self.robot, &mut self.to_python);
+        // 10. Ctrl+C: the robot ends with its summary and a last zero Twist.
+        let from = reports.len();
+        let pid = robot.0.id().to_string();
+        let killed = Command::new("kill").args(["-INT", &pid]).status().unwrap();
+        assert!(killed.success());
+        let mut out = String::new();
+        std::io::Read::read_to_string(robot.0.stdout.as_mut().unwrap(), &mut out).unwrap();
+        let summary: Value = out.lines().find(|l| l.starts_with('{')).map_or_else(
+            || panic!("no summary in {out}"),
+            |l| serde_json::from_str(l).expect("summary JSON"),
+        );
+        assert!(summary["dropped"].as_u64().unwrap() >= 4, "{summary}");
+        assert!(summary["halted_cycles"].as_u64().unwrap() >= 3, "{summary}");
+        assert_eq!(summary["script_errors"], 0, "{summary}");
+        assert_eq!(summary["publish_errors"], 0, "{summary}");
+        reports.wait(from, 5.0, "a last zero Twist", |v| {
+            v["ev"] == "twist" && is_zero_twist(v)
+        });
+        order(to_python, "quit");
+    }
 }

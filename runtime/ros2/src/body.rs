@@ -4,7 +4,7 @@
 //! standard viewers show). [`Body::sense`] drains what arrived since the
 //! previous cycle; [`Body::actuate`] publishes the cycle's commands.
 //!
-//! QoS, as ROS 2 drivers expect: the inputs are read best effort, keep
+//! `QoS`, as ROS 2 drivers expect: the inputs are read best effort, keep
 //! last 5 (ROS's sensor-data profile, which also matches reliable
 //! publishers); the commands and the state are published reliable, keep
 //! last 10 (ROS's default profile), which best-effort and reliable
@@ -174,8 +174,8 @@ impl Ros2Body {
         self.actuate(&a);
     }
 
-    fn count_publish<T>(&mut self, r: Result<(), T>) {
-        if r.is_err() {
+    fn count_publish(&mut self, published: bool) {
+        if !published {
             self.publish_errors += 1;
         }
     }
@@ -258,11 +258,11 @@ impl Body for Ros2Body {
     fn actuate(&mut self, a: &Actuation) {
         let halted = self.status.halted.is_some();
         let r = self.cmd_vel.publish(twist(a, halted));
-        self.count_publish(r);
+        self.count_publish(r.is_ok());
         self.head_target = a.head_pan;
         let joint = self.config().head_joint.clone();
         let r = self.head.publish(head_command(a, &joint));
-        self.count_publish(r);
+        self.count_publish(r.is_ok());
         let now = self.now_ms();
         if let Some(k) = a.kick
             && !halted
@@ -277,7 +277,7 @@ impl Body for Ros2Body {
                 let r = self.kick.publish(StringMsg {
                     data: k.name().to_owned(),
                 });
-                self.count_publish(r);
+                self.count_publish(r.is_ok());
                 self.kick_sent = Some((now, k));
             }
         }

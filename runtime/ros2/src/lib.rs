@@ -1,6 +1,6 @@
 //! The ROS 2 body: the robot's control software ([`tc_robot`]) on any
 //! robot that speaks ROS 2, over DDS with `ros2-client` (pure Rust, on
-//! RustDDS), so nothing of ROS needs to be installed.
+//! `RustDDS`), so nothing of ROS needs to be installed.
 //!
 //! - [`msg`]: the standard messages, field by field (CDR via serde);
 //! - [`config`]: namespace, domain, topic names, frames, class ids,

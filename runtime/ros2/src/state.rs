@@ -1,4 +1,4 @@
-//! What a cycle's record shows to ROS's own viewers (RViz, Foxglove) with
+//! What a cycle's record shows to ROS's own viewers (`RViz`, Foxglove) with
 //! no plugin: the GM's pose with its covariance, the LPS and the global
 //! ball as markers, the active HFSM path and behavior as strings.
 
