@@ -11,6 +11,9 @@ radians, x forward, y left, z up).
 Commands on stdin, one per line:
   pause odom | resume odom | pause detections | resume detections
   bad     publish one of each bad message (NaN, wrong frame, unknown class)
+  latency N   N times: hide the ball, wait until the robot stands, show
+          the ball in one detections message, and time the first Twist
+          that turns (for a behavior that turns while it sees the ball)
   quit
 Reports on stdout, one JSON object per line:
   {"ev": "ready"}
@@ -21,11 +24,13 @@ Reports on stdout, one JSON object per line:
    "est": [x, y, yaw, frame] (the robot's pose topic),
    "ball_marker": [x, y, frame] (its LPS ball marker)}
   {"ev": "paused", "what": "odom", "last_t": s}  (its last message's time)
+  {"ev": "latency", "ms": [...]}  (detection published -> Twist received)
 """
 
 import argparse
 import json
 import math
+import random
 import select
 import sys
 import time
@@ -293,6 +298,8 @@ def main():
     seen_strings = {}
     est = None
     ball_marker = None
+    # The latency probe: samples to go, its phase, when the ball was shown.
+    probe = {"left": 0, "phase": "", "shown": 0.0, "quiet": 0, "ms": []}
     t0 = time.monotonic()
     last = t0
     next_det = t0
@@ -309,6 +316,15 @@ def main():
             cmd = s
             seq += 1
             say(ev="twist", seq=seq, t=t, vx=s.linear.x, vy=s.linear.y, wz=s.angular.z)
+            if probe["phase"] == "quiet":
+                probe["quiet"] = probe["quiet"] + 1 if s.angular.z == 0.0 else 0
+            elif probe["phase"] == "turn" and s.angular.z > 0.0:
+                probe["ms"].append((time.monotonic() - probe["shown"]) * 1000.0)
+                probe["left"] -= 1
+                probe["phase"], probe["quiet"] = "quiet", 0
+                if probe["left"] == 0:
+                    probe["phase"] = ""
+                    say(ev="latency", ms=probe["ms"])
         for s in take(head_r, JointState):
             if "head_pan" in s.name:
                 head_target = s.position[s.name.index("head_pan")]
@@ -356,16 +372,28 @@ def main():
                 pose=PoseWithCovariance(pose=Pose(position=Point(x=x, y=y), orientation=yaw_quaternion(th)))))
             last_pub["odom"] = t
         joint_w.write(JointState(header=header(""), name=["head_pan"], position=[head]))
-        if now >= next_det:
+        show = False
+        # The probe shows the ball at a moment drawn uniformly within a
+        # cycle (the robot's cycles do not wait for it).
+        if probe["phase"] == "quiet" and probe["quiet"] >= 3 and "at" not in probe:
+            probe["at"] = now + random.uniform(0.0, 0.1)
+        probe_due = "at" in probe and now >= probe["at"]
+        if now >= next_det or probe_due:
             next_det = now + 0.05
+            show = probe_due
             if not paused["detections"]:
                 dets = []
-                for cls, (ox, oy) in [("ball", (bx, by))] + sorted(landmarks.items()):
+                objects = sorted(landmarks.items())
+                if not probe["phase"] or show:
+                    objects = [("ball", (bx, by))] + objects
+                for cls, (ox, oy) in objects:
                     dx, dy = ox - x, oy - y
                     rx = math.cos(-th) * dx - math.sin(-th) * dy
                     ry = math.sin(-th) * dx + math.cos(-th) * dy
                     bearing = math.atan2(ry, rx)
-                    if math.hypot(rx, ry) <= args.range and abs(wrap(bearing - head)) <= args.half_fov:
+                    in_view = abs(wrap(bearing - head)) <= args.half_fov
+                    # The probe's ball is seen wherever the head looks.
+                    if math.hypot(rx, ry) <= args.range and (in_view or (show and cls == "ball")):
                         dets.append(Detection3D(
                             header=header("base_link"),
                             results=[ObjectHypothesisWithPose(
@@ -373,6 +401,9 @@ def main():
                                 pose=PoseWithCovariance(pose=Pose(position=Point(x=rx, y=ry))))]))
                 det_w.write(Detection3DArray(header=header("base_link"), detections=dets))
                 last_pub["detections"] = t
+                if show:
+                    del probe["at"]
+                    probe["shown"], probe["phase"] = time.monotonic(), "turn"
         if now >= next_state:
             next_state = now + 0.1
             say(ev="state", t=t, x=x, y=y, theta=th, ball=[bx, by], est=est, ball_marker=ball_marker)
@@ -388,6 +419,8 @@ def main():
                     say(ev="paused", what=words[1], last_t=last_pub[words[1]])
                 else:
                     say(ev="resumed", what=words[1], t=t)
+            elif len(words) == 2 and words[0] == "latency":
+                probe.update(left=int(words[1]), phase="quiet", quiet=0, ms=[])
             elif words == ["bad"]:
                 nan = float("nan")
                 odom_w.write(Odometry(header=header("odom"), child_frame_id="base_link",
@@ -400,7 +433,8 @@ def main():
                 det_w.write(Detection3DArray(header=header("base_link"), detections=[unknown]))
                 det_w.write(Detection3DArray(header=header("camera_link"), detections=[]))
                 say(ev="bad", count=4)
-        time.sleep(0.02)
+        # Finer while timing the robot's answer.
+        time.sleep(0.001 if probe["phase"] == "turn" or "at" in probe else 0.02)
 
 
 if __name__ == "__main__":

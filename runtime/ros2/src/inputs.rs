@@ -40,7 +40,8 @@ pub struct Inputs {
     odom_at_sense: Option<Pose2>,
     odom_latest: Option<Pose2>,
     odom_at_ms: Option<u64>,
-    /// The newest detections message since the previous cycle.
+    /// Each object's newest sighting since the previous cycle (none: no
+    /// detections message came).
     detections: Option<Vec<Detection>>,
     detections_at_ms: Option<u64>,
     head_pan: Option<f64>,
@@ -226,7 +227,16 @@ impl Inputs {
                 theta: at.y.atan2(at.x),
             });
         }
-        self.detections = Some(seen);
+        // A detector faster than the cycle sends several arrays per cycle:
+        // the cycle gets each object's newest sighting since the last one
+        // (an object seen in an earlier array stays seen).
+        let cycle = self.detections.get_or_insert_with(Vec::new);
+        for d in seen {
+            match cycle.iter_mut().find(|c| c.object == d.object) {
+                Some(c) => *c = d,
+                None => cycle.push(d),
+            }
+        }
         self.detections_at_ms = Some(now_ms);
     }
 
@@ -443,6 +453,14 @@ mod tests {
         assert!(s.detections[1].theta < 0.0, "y right is a negative bearing");
         // The next cycle without a message sees nothing.
         assert!(i.sense(100, 0.0).detections.is_empty());
+        // Three arrays in one cycle: the ball seen in the first stays
+        // seen, at its newest place; an empty array takes nothing away.
+        i.detections(&array(2, vec![seen("ball", 1.0, 0.0)]), 150);
+        i.detections(&array(3, vec![seen("ball", 2.0, 0.0), seen("net1", 3.0, 0.0)]), 170);
+        i.detections(&array(4, vec![]), 190);
+        let s = i.sense(200, 0.0);
+        assert_eq!(s.detections.len(), 2, "{:?}", s.detections);
+        assert!((s.detections[0].rho - 2000.0).abs() < 1e-9);
     }
 
     #[test]
@@ -470,7 +488,7 @@ mod tests {
         i.detections(&cam, 0);
         assert_eq!(i.dropped, 5);
         let s = i.sense(0, 0.0);
-        assert_eq!(s.detections.len(), 1, "the array before the dropped one");
+        assert_eq!(s.detections.len(), 1, "the ball of the good array");
         let st = s.status.unwrap();
         assert_eq!(st.dropped, 5);
         // The good odometry at t = 5 s was kept.
