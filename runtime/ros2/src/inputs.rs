@@ -456,7 +456,10 @@ mod tests {
         // Three arrays in one cycle: the ball seen in the first stays
         // seen, at its newest place; an empty array takes nothing away.
         i.detections(&array(2, vec![seen("ball", 1.0, 0.0)]), 150);
-        i.detections(&array(3, vec![seen("ball", 2.0, 0.0), seen("net1", 3.0, 0.0)]), 170);
+        i.detections(
+            &array(3, vec![seen("ball", 2.0, 0.0), seen("net1", 3.0, 0.0)]),
+            170,
+        );
         i.detections(&array(4, vec![]), 190);
         let s = i.sense(200, 0.0);
         assert_eq!(s.detections.len(), 2, "{:?}", s.detections);

@@ -733,6 +733,31 @@ pub fn log_console(
 #[cfg(test)]
 mod tests {
     use super::lua_instructions;
+    use egui_kittest::kittest::Queryable;
+
+    #[test]
+    fn a_halted_body_and_its_dropped_inputs_show_in_the_robot_bar() {
+        let report = protocol::telemetry::BodyReport {
+            halted: Some("no odometry on odom for more than 0.3 s".into()),
+            dropped: 4,
+            last_dropped: Some("detections: unknown class id \"goalpost\"".into()),
+        };
+        let h = egui_kittest::Harness::new_ui(|ui| {
+            ui.horizontal(|ui| super::body_report(ui, &report));
+        });
+        assert!(
+            h.query_by_label("BODY HALTED: no odometry on odom for more than 0.3 s")
+                .is_some()
+        );
+        assert!(h.query_by_label("inputs dropped").is_some());
+        assert!(h.query_by_label("4").is_some());
+        let fresh = protocol::telemetry::BodyReport::default();
+        let h = egui_kittest::Harness::new_ui(|ui| {
+            ui.horizontal(|ui| super::body_report(ui, &fresh));
+        });
+        assert!(h.query_by_label_contains("BODY HALTED").is_none());
+        assert!(h.query_by_label("0").is_some());
+    }
 
     #[test]
     fn the_hook_counted_instructions_read_as_what_they_are() {
