@@ -32,17 +32,12 @@ pub fn script_name(file_name: &str) -> Result<(ScriptKind, String), String> {
             "{file_name}: only behaviors (*.lua) and HFSM projects (*.hfsm.json) can be pushed"
         ));
     };
-    let valid = !stem.is_empty()
-        && stem.len() <= 64
-        && stem
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-    if !valid {
-        return Err(format!(
-            "{file_name}: a script's name is its file name without the extension, in letters, digits, '_' and '-' (at most 64): rename the file"
-        ));
+    match tc_base::names::ScriptName::new(stem) {
+        Ok(name) => Ok((kind, name.into_string())),
+        Err(e) => Err(format!(
+            "{file_name}: {e}; a script's name is its file name without the extension: rename the file"
+        )),
     }
-    Ok((kind, stem.to_owned()))
 }
 
 /// What a telemetry subscription includes beyond the always-present core.

@@ -7,7 +7,7 @@
 //! The modules of the crates below are re-exported under their old paths
 //! (`runtime::cycle`, `runtime::sim`, …). Never depends on egui.
 
-pub use tc_base::{body, field, fsutil, game, geometry, objects, rng, role};
+pub use tc_base::{body, field, fsutil, game, geometry, names, objects, rng, role};
 pub use tc_robot::{
     cm, cycle, gamecontroller, gm, hbm, hfsm, link, lua, pam, robot, tape, tcm, think, watchdog,
 };

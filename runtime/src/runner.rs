@@ -337,10 +337,7 @@ impl SimRunner {
             listen,
             key,
             robot_id: c.id,
-            team: match c.team {
-                crate::game::Team::Home => "home".into(),
-                crate::game::Team::Away => "away".into(),
-            },
+            team: c.team.as_str().into(),
             player: c.player,
             script_cache: self.config.strategy.name().into(),
             behaviors_dir: self.config.behaviors_dir.clone(),
@@ -420,10 +417,7 @@ impl SimRunner {
     pub fn not_reproducible(&self) -> Vec<String> {
         let label = |r: &Robot| {
             let c = &r.controller().config;
-            let side = match c.team {
-                crate::game::Team::Home => "home",
-                crate::game::Team::Away => "away",
-            };
+            let side = c.team.as_str();
             format!("{side} player {}", c.player)
         };
         std::iter::once(&self.robot)
@@ -606,18 +600,7 @@ impl SimRunner {
     /// Between cycles in real time: wait for the next cycle, carrying out
     /// studio commands as they arrive (still between two cycles).
     pub fn idle_until(&mut self, deadline: Instant) {
-        loop {
-            self.robot.serve_commands();
-            let Some(left) = deadline.checked_duration_since(Instant::now()) else {
-                return;
-            };
-            let nap = if self.robot.link().is_some() {
-                left.min(Duration::from_millis(2))
-            } else {
-                left
-            };
-            std::thread::sleep(nap);
-        }
+        self.robot.idle_until(deadline);
     }
 
     /// One control cycle, then physics for one period. Returns the cycle's

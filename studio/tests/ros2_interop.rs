@@ -496,57 +496,35 @@ impl Run {
         let from = reports.len();
         studio(&["run", "--robot", addr, "go2ball"]);
         reports.wait(from, 5.0, "spinning again", spinning);
-        let from = reports.len();
-        order(to_python, "pause odom");
-        reports.wait(from, 5.0, "odometry paused", |v| v["ev"] == "paused");
-        let halted = reports.wait(from, 5.0, "the robot stands", |v| {
-            v["ev"] == "twist" && is_zero_twist(v)
-        });
-        let moving = reports
-            .twists(from)
-            .iter()
-            .take_while(|t| !is_zero_twist(t))
-            .count();
-        assert!(
-            moving <= 4,
-            "{moving} moving twists after odometry stopped ({halted})"
-        );
-        let f = telemetry(addr);
-        let why = f["body"]["halted"].as_str().unwrap_or_default().to_owned();
-        assert!(
-            why.contains("no odometry on odom"),
-            "telemetry: {}",
-            f["body"]
-        );
-        let from = reports.len();
-        order(to_python, "resume odom");
-        reports.wait(from, 5.0, "walking again after odometry", spinning);
-
         // 7. Detections stop: standing within 1 s (10 cycles and one).
-        let from = reports.len();
-        order(to_python, "pause detections");
-        reports.wait(from, 5.0, "the robot stands", |v| {
-            v["ev"] == "twist" && is_zero_twist(v)
-        });
-        let moving = reports
-            .twists(from)
-            .iter()
-            .take_while(|t| !is_zero_twist(t))
-            .count();
-        assert!(
-            moving <= 11,
-            "{moving} moving twists after detections stopped"
-        );
-        let f = telemetry(addr);
-        let why = f["body"]["halted"].as_str().unwrap_or_default().to_owned();
-        assert!(
-            why.contains("no detections on detections"),
-            "telemetry: {}",
-            f["body"]
-        );
-        let from = reports.len();
-        order(to_python, "resume detections");
-        reports.wait(from, 5.0, "walking again after detections", spinning);
+        for (topic, cycles) in [("odom", 4), ("detections", 11)] {
+            let what = if topic == "odom" { "odometry" } else { topic };
+            let from = reports.len();
+            order(to_python, &format!("pause {topic}"));
+            reports.wait(from, 5.0, "the input paused", |v| v["ev"] == "paused");
+            reports.wait(from, 5.0, "the robot stands", |v| {
+                v["ev"] == "twist" && is_zero_twist(v)
+            });
+            let moving = reports
+                .twists(from)
+                .iter()
+                .take_while(|t| !is_zero_twist(t))
+                .count();
+            assert!(
+                moving <= cycles,
+                "{moving} moving twists after {what} stopped"
+            );
+            let f = telemetry(addr);
+            let why = f["body"]["halted"].as_str().unwrap_or_default().to_owned();
+            assert!(
+                why.contains(&format!("no {what} on {topic}")),
+                "telemetry: {}",
+                f["body"]
+            );
+            let from = reports.len();
+            order(to_python, &format!("resume {topic}"));
+            reports.wait(from, 5.0, "walking again", spinning);
+        }
     }
 
     fn bad_messages_are_counted(&mut self) {

@@ -91,6 +91,14 @@ pub enum Team {
 }
 
 impl Team {
+    /// The side's name on every wire and in every file: `home`, `away`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Team::Home => "home",
+            Team::Away => "away",
+        }
+    }
+
     /// Where this team's field frame sits in the simulator's world.
     pub fn frame(self) -> crate::geometry::TeamFrame {
         match self {

@@ -17,6 +17,7 @@ pub mod fsutil;
 pub mod game;
 pub mod gamecontroller;
 pub mod geometry;
+pub mod names;
 pub mod objects;
 pub mod rng;
 pub mod role;

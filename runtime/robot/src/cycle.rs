@@ -689,10 +689,7 @@ impl Controller {
             body: sense.status.clone(),
             tape: self.taping.then(|| {
                 let mut taped = crate::tape::job_to_tape(&job);
-                taped.side = match self.config.team {
-                    Team::Home => "home".into(),
-                    Team::Away => "away".into(),
-                };
+                taped.side = self.config.team.as_str().into();
                 taped.player = self.config.player;
                 Box::new((taped, crate::tape::inputs_to_tape(&job.inputs)))
             }),

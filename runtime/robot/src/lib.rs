@@ -11,7 +11,7 @@
 //! Never depends on the simulator (`.ci/run` checks it): a body is
 //! anything that implements [`body::Body`].
 
-pub use tc_base::{body, field, fsutil, game, geometry, objects, rng, role};
+pub use tc_base::{body, field, fsutil, game, geometry, names, objects, rng, role};
 
 pub mod cm;
 pub mod cycle;

@@ -278,6 +278,23 @@ impl Robot {
         self.team.as_mut()
     }
 
+    /// Between cycles in real time: wait until `deadline`, carrying out
+    /// the studios' commands as they arrive (every 2 ms while linked).
+    pub fn idle_until(&mut self, deadline: std::time::Instant) {
+        loop {
+            self.serve_commands();
+            let Some(left) = deadline.checked_duration_since(std::time::Instant::now()) else {
+                return;
+            };
+            let nap = if self.link.is_some() {
+                left.min(std::time::Duration::from_millis(2))
+            } else {
+                left
+            };
+            std::thread::sleep(nap);
+        }
+    }
+
     /// Carry out the studios' commands (at a cycle boundary; also called
     /// between cycles by a robot that waits for its next period).
     pub fn serve_commands(&mut self) {
@@ -619,10 +636,7 @@ impl Robot {
         frame.paused = self.debugger.pause_detail().map(str::to_owned);
         frame.watch = self.debugger.watch_values();
         let config = &self.controller.config;
-        let side = match config.team {
-            crate::game::Team::Home => "home",
-            crate::game::Team::Away => "away",
-        };
+        let side = config.team.as_str();
         frame.who = Some((side.to_owned(), config.player));
         if let Ok(globals) = self.controller.watchdog().globals().lock() {
             frame.globals = globals.window(self.globals_cursor, GLOBALS_PER_FRAME);

@@ -210,13 +210,17 @@ fn take<M: RosMessage>(sub: &Subscription<M>, inputs: &mut Inputs, topic: &str) 
     }
 }
 
-fn publisher<M: RosMessage>(
+/// The topic `name` of `M` on `node`, for a `what` (publisher or
+/// subscription), which `make` then creates.
+fn endpoint<M: RosMessage, E, T: std::fmt::Debug>(
     node: &mut Node,
+    what: &'static str,
     name: &str,
     qos: &QosPolicies,
-) -> Result<Publisher<M>, Ros2Error> {
+    make: impl FnOnce(&mut Node, &ros2_client::rustdds::Topic) -> Result<E, T>,
+) -> Result<E, Ros2Error> {
     let err = |message: String| Ros2Error::Topic {
-        what: "publisher",
+        what,
         topic: name.to_owned(),
         message,
     };
@@ -224,8 +228,17 @@ fn publisher<M: RosMessage>(
     let topic = node
         .create_topic(&topic_name, M::type_name(), qos)
         .map_err(|e| err(format!("{e:?}")))?;
-    node.create_publisher(&topic, None)
-        .map_err(|e| err(format!("{e:?}")))
+    make(node, &topic).map_err(|e| err(format!("{e:?}")))
+}
+
+fn publisher<M: RosMessage>(
+    node: &mut Node,
+    name: &str,
+    qos: &QosPolicies,
+) -> Result<Publisher<M>, Ros2Error> {
+    endpoint::<M, _, _>(node, "publisher", name, qos, |n, t| {
+        n.create_publisher(t, None)
+    })
 }
 
 fn subscription<M: RosMessage>(
@@ -233,17 +246,9 @@ fn subscription<M: RosMessage>(
     name: &str,
     qos: &QosPolicies,
 ) -> Result<Subscription<M>, Ros2Error> {
-    let err = |message: String| Ros2Error::Topic {
-        what: "subscription",
-        topic: name.to_owned(),
-        message,
-    };
-    let topic_name = topic_name(name).map_err(err)?;
-    let topic = node
-        .create_topic(&topic_name, M::type_name(), qos)
-        .map_err(|e| err(format!("{e:?}")))?;
-    node.create_subscription(&topic, None)
-        .map_err(|e| err(format!("{e:?}")))
+    endpoint::<M, _, _>(node, "subscription", name, qos, |n, t| {
+        n.create_subscription(t, None)
+    })
 }
 
 impl Body for Ros2Body {

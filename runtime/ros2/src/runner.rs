@@ -139,10 +139,7 @@ impl Ros2Runner {
                 listen,
                 key: config.key.clone(),
                 robot_id: c.id,
-                team: match c.team {
-                    tc_robot::game::Team::Home => "home".into(),
-                    tc_robot::game::Team::Away => "away".into(),
-                },
+                team: c.team.as_str().into(),
                 player: c.player,
                 script_cache: config.strategy.name().into(),
                 behaviors_dir: config.behaviors_dir.clone(),
@@ -178,23 +175,6 @@ impl Ros2Runner {
 
     pub fn body(&self) -> &Ros2Body {
         &self.body
-    }
-
-    /// Between cycles: carry out studio commands as they arrive until
-    /// `deadline`.
-    fn idle_until(&mut self, deadline: Instant) {
-        loop {
-            self.robot.serve_commands();
-            let Some(left) = deadline.checked_duration_since(Instant::now()) else {
-                return;
-            };
-            let nap = if self.robot.link().is_some() {
-                left.min(Duration::from_millis(2))
-            } else {
-                left
-            };
-            std::thread::sleep(nap);
-        }
     }
 
     /// One tick; the record when a cycle ran (none while the debugger
@@ -255,7 +235,7 @@ impl Ros2Runner {
             if due < now {
                 due = now;
             }
-            self.idle_until(due);
+            self.robot.idle_until(due);
         }
         self.body.stand();
         self.summary()

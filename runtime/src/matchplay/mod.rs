@@ -273,10 +273,7 @@ fn start_player(
                     listen,
                     key: None,
                     robot_id: world_index as u32,
-                    team: match team {
-                        Team::Home => "home".into(),
-                        Team::Away => "away".into(),
-                    },
+                    team: team.as_str().into(),
                     player: number,
                     script_cache: LoadStrategy::Bytecode.name().into(),
                     behaviors_dir: behaviors.clone(),
@@ -1055,10 +1052,7 @@ impl Match {
             per_team.away
         );
         if let Some((p, n)) = most {
-            let side = match p.team {
-                Team::Home => "home",
-                Team::Away => "away",
-            };
+            let side = p.team.as_str();
             let _ = write!(
                 why,
                 "; the most: {side} player {} ({n}, running {})",
@@ -1291,10 +1285,7 @@ impl Match {
         let mut c = p.cycle_us.clone();
         c.sort_unstable();
         RobotSummary {
-            team: match p.team {
-                Team::Home => "home",
-                Team::Away => "away",
-            },
+            team: p.team.as_str(),
             player: p.controller().config.player,
             cycle_us_median: c.get(c.len() / 2).copied().unwrap_or(0),
             cycle_us_max: c.last().copied().unwrap_or(0),
@@ -1314,10 +1305,7 @@ impl Match {
     pub fn not_reproducible(&self) -> Vec<String> {
         let mut why = Vec::new();
         for p in &self.players {
-            let side = match p.team {
-                Team::Home => "home",
-                Team::Away => "away",
-            };
+            let side = p.team.as_str();
             let who = format!("{side} player {}", p.controller().config.player);
             why.extend(
                 p.robot

@@ -81,10 +81,7 @@ impl HarnessRecorder {
         let info = RobotInfo {
             name: config.id.to_string(),
             id: config.id,
-            side: match config.team {
-                crate::game::Team::Home => "home".into(),
-                crate::game::Team::Away => "away".into(),
-            },
+            side: config.team.as_str().into(),
             player: config.player,
             project,
             behavior: config.behavior.clone(),

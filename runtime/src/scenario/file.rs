@@ -35,24 +35,17 @@ pub enum Success {
 impl Success {
     pub fn describe(&self) -> String {
         match self {
-            Success::Goal { side } => format!("the {} side scores", side_name(*side)),
+            Success::Goal { side } => format!("the {} side scores", side.as_str()),
             Success::NoGoalAgainst { side } => {
-                format!("the {} side concedes no goal", side_name(*side))
+                format!("the {} side concedes no goal", side.as_str())
             }
             Success::BallLeavesOwnHalf { side } => {
-                format!("the ball leaves the {} side's own half", side_name(*side))
+                format!("the ball leaves the {} side's own half", side.as_str())
             }
             Success::KickWithin { seconds } => {
                 format!("the robot kicks within {seconds} s")
             }
         }
-    }
-}
-
-fn side_name(t: Team) -> &'static str {
-    match t {
-        Team::Home => "home",
-        Team::Away => "away",
     }
 }
 

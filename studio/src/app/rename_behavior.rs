@@ -159,23 +159,13 @@ fn behavior_files(dir: &Path) -> Vec<(String, String)> {
     out
 }
 
-/// A behavior name: what `setBehavior` and a file name can both hold.
-fn valid_name(name: &str) -> bool {
-    !name.is_empty()
-        && name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-}
-
 impl StudioApp {
     /// The new-behavior dialog's answer: the file written, and opened.
     pub(super) fn new_behavior(&mut self, name: &str) {
         let dir = self.behaviors_dir();
         let path = dir.join(format!("{name}.lua"));
-        let refused = if !valid_name(name) {
-            Some(format!(
-                "'{name}' is not a behavior name: use letters, digits, '_' and '-'"
-            ))
+        let refused = if let Err(e) = runtime::names::ScriptName::new(name) {
+            Some(e.to_string())
         } else if path.exists() {
             Some(format!(
                 "{} exists already: open it, or choose another name",
@@ -218,11 +208,7 @@ impl StudioApp {
     }
 
     fn try_rename_behavior(&mut self, from: &str, to: &str) -> Result<String, String> {
-        if !valid_name(to) {
-            return Err(format!(
-                "'{to}' is not a behavior name: use letters, digits, '_' and '-'"
-            ));
-        }
+        runtime::names::ScriptName::new(to).map_err(|e| e.to_string())?;
         if to == from {
             return Err("that is its name already".into());
         }
@@ -288,7 +274,13 @@ impl StudioApp {
 
 #[cfg(test)]
 mod tests {
-    use super::{skeleton, valid_name};
+    use super::skeleton;
+
+    /// A behavior name: what `setBehavior`, a file name and the robot all
+    /// take (the one rule, `ScriptName`).
+    fn valid_name(name: &str) -> bool {
+        runtime::names::ScriptName::is_valid(name)
+    }
 
     #[test]
     fn a_new_behavior_s_skeleton_compiles() {
@@ -303,5 +295,8 @@ mod tests {
         for bad in ["", "a b", "../x", "x.lua", "a\"b"] {
             assert!(!valid_name(bad), "{bad}");
         }
+        // The robot refuses names over 64 bytes: so does the dialog.
+        assert!(valid_name(&"b".repeat(64)));
+        assert!(!valid_name(&"b".repeat(65)));
     }
 }

@@ -208,24 +208,14 @@ pub fn generate_project(name: &str, file: &str, raw: &str) -> Result<Script, Scr
 
 /// Is `name` a valid behavior name (a file name, not a path)?
 pub fn valid_name(name: &str) -> bool {
-    !name.is_empty()
-        && name.len() <= 64
-        && name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    tc_base::names::ScriptName::is_valid(name)
 }
 
 /// `name` as a behavior name, or the error saying what one is.
 pub(crate) fn check_name(name: &str) -> Result<(), ScriptError> {
-    if valid_name(name) {
-        return Ok(());
-    }
-    Err(ScriptError::new(
-        ScriptErrorKind::Io,
-        name,
-        None,
-        format!("'{name}' is not a behavior name (letters, digits, '_' and '-' only)"),
-    ))
+    tc_base::names::ScriptName::new(name)
+        .map(|_| ())
+        .map_err(|e| ScriptError::new(ScriptErrorKind::Io, name, None, e.to_string()))
 }
 
 /// The chunk name used in error messages for `name`.
@@ -659,20 +649,5 @@ pub fn hfsm_script_name(path: &std::path::Path) -> String {
         .or_else(|| file.strip_suffix(".json"))
         .or_else(|| file.strip_suffix(".lua"))
         .unwrap_or(&file);
-    let stem: String = stem
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .take(64)
-        .collect();
-    if stem.is_empty() {
-        "hfsm".to_owned()
-    } else {
-        stem
-    }
+    tc_base::names::ScriptName::sanitized(stem, "hfsm").into_string()
 }
