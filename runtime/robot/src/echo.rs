@@ -3,7 +3,6 @@
 //! condition when it changes.
 
 use crate::cycle::CycleRecord;
-use crate::lua::ScriptEvent;
 
 /// Echoes cycles to stderr, remembering what it said last.
 #[derive(Debug, Default)]
@@ -19,17 +18,7 @@ impl Echo {
             eprintln!("[{t:8.1}s {}] {line}", record.behavior);
         }
         for ev in &record.script_events {
-            match ev {
-                ScriptEvent::Replaced { name, version } => {
-                    eprintln!("[{t:8.1}s] {name} v{version} in place");
-                }
-                ScriptEvent::Rejected { error } => {
-                    eprintln!("[{t:8.1}s] rejected new version: {error}");
-                }
-                ScriptEvent::Removed { name } => {
-                    eprintln!("[{t:8.1}s] {name}.lua removed; the loaded version keeps running");
-                }
-            }
+            eprintln!("[{t:8.1}s] {}", ev.text());
         }
         for e in &record.errors {
             let text = e.to_string();

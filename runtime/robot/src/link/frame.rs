@@ -5,7 +5,6 @@ use protocol::telemetry::{TelemetryFrame, TreeNode, round1, round2};
 
 use crate::cycle::CycleRecord;
 use crate::hbm::HbmNode;
-use crate::lua::ScriptEvent;
 
 fn tree(n: &HbmNode) -> TreeNode {
     TreeNode(
@@ -164,23 +163,15 @@ pub fn log_lines(record: &CycleRecord) -> Vec<LogLine> {
         });
     }
     for ev in &record.script_events {
-        let (level, text) = match ev {
-            ScriptEvent::Replaced { name, version } => {
-                (LogLevel::Info, format!("{name} v{version} in place"))
-            }
-            ScriptEvent::Rejected { error } => {
-                (LogLevel::Error, format!("new version refused: {error}"))
-            }
-            ScriptEvent::Removed { name } => (
-                LogLevel::Info,
-                format!("{name}.lua was removed; the loaded version keeps running"),
-            ),
-        };
         out.push(LogLine {
             t_ms: record.t_ms,
-            level,
+            level: if ev.is_error() {
+                LogLevel::Error
+            } else {
+                LogLevel::Info
+            },
             behavior: None,
-            text,
+            text: ev.text(),
         });
     }
     out

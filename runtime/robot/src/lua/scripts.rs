@@ -74,6 +74,24 @@ pub enum ScriptEvent {
     Removed { name: String },
 }
 
+impl ScriptEvent {
+    /// How the event is said, on stderr and in the studio alike.
+    pub fn text(&self) -> String {
+        match self {
+            ScriptEvent::Replaced { name, version } => format!("{name} v{version} in place"),
+            ScriptEvent::Rejected { error } => format!("new version refused: {error}"),
+            ScriptEvent::Removed { name } => {
+                format!("{name}.lua was removed; the loaded version keeps running")
+            }
+        }
+    }
+
+    /// Whether it is bad news (a refused version).
+    pub fn is_error(&self) -> bool {
+        matches!(self, ScriptEvent::Rejected { .. })
+    }
+}
+
 pub use tc_hfsm::syntax::content_hash;
 
 struct Entry {
