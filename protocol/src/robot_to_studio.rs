@@ -14,6 +14,30 @@ pub struct ScriptInfo {
     pub bytes: usize,
 }
 
+/// A push put in place: what its acknowledgement says, as fields.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Pushed {
+    pub name: tc_base::names::ScriptName,
+    /// The version now in place (1 for the first).
+    pub version: u32,
+    /// The file the robot keeps it in, in its behaviors folder.
+    pub saved_as: String,
+    /// An HFSM project: validated and generated on the robot.
+    pub project: bool,
+}
+
+impl Pushed {
+    /// The acknowledgement in words.
+    pub fn message(&self) -> String {
+        let (name, version, file) = (&self.name, self.version, &self.saved_as);
+        if self.project {
+            format!("{name} v{version} in place (project validated and generated, saved as {file})")
+        } else {
+            format!("{name} v{version} in place (compiled, saved as {file})")
+        }
+    }
+}
+
 /// Why a command was refused: where (for a script that does not compile)
 /// and what.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -82,6 +106,9 @@ pub enum Message {
     Ack {
         request: u64,
         message: String,
+        /// A push's outcome as fields (the message says it in words).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pushed: Option<Pushed>,
     },
     Reject {
         request: u64,

@@ -143,7 +143,7 @@ fn r2s_samples() -> Vec<(r2s::Message, String)> {
             r#"{"type":"chunk_refused","msg_id":4,"reason":"too large: 1.1 MB, limit 1 MiB"}"#.into(),
         ),
         (r2s::Message::Refused { reason: "protocol version 2".into() }, r#"{"type":"refused","reason":"protocol version 2"}"#.into()),
-        (r2s::Message::Ack { request: 3, message: "lookball v2 in place".into() }, r#"{"type":"ack","request":3,"message":"lookball v2 in place"}"#.into()),
+        (r2s::Message::Ack { request: 3, message: "lookball v2 in place".into(), pushed: None }, r#"{"type":"ack","request":3,"message":"lookball v2 in place"}"#.into()),
         (
             r2s::Message::Reject {
                 request: 3,
@@ -342,7 +342,7 @@ fn arb_r2s() -> impl Strategy<Value = r2s::Message> {
         (any::<u64>(), text)
             .prop_map(|(msg_id, reason)| r2s::Message::ChunkRefused { msg_id, reason }),
         text.prop_map(|reason| r2s::Message::Refused { reason }),
-        (any::<u64>(), text).prop_map(|(request, message)| r2s::Message::Ack { request, message }),
+        (any::<u64>(), text).prop_map(|(request, message)| r2s::Message::Ack { request, message, pushed: None }),
         (any::<u64>(), proptest::option::of(any::<u32>()), text).prop_map(
             |(request, line, message)| r2s::Message::Reject {
                 request,

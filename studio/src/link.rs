@@ -477,7 +477,8 @@ impl Client {
         }
     }
 
-    /// Push a script; the robot compiles it before it replaces the old one.
+    /// Push a script; the robot compiles it before it replaces the old
+    /// one. The acknowledgement in words (see [`Client::push_outcome`]).
     pub fn push(
         &mut self,
         kind: ScriptKind,
@@ -485,6 +486,19 @@ impl Client {
         source: &str,
         timeout: Duration,
     ) -> Result<String, LinkError> {
+        self.push_outcome(kind, name, source, timeout)
+            .map(|p| p.message())
+    }
+
+    /// Push a script: the version now in place and the file it is kept
+    /// in, as fields.
+    pub fn push_outcome(
+        &mut self,
+        kind: ScriptKind,
+        name: &str,
+        source: &str,
+        timeout: Duration,
+    ) -> Result<r2s::Pushed, LinkError> {
         let m = self.request(
             "push",
             |request| s2r::Message::PushScript {
@@ -495,7 +509,14 @@ impl Client {
             },
             timeout,
         )?;
-        Self::ack(m)
+        match m {
+            r2s::Message::Ack {
+                pushed: Some(p), ..
+            } => Ok(p),
+            other => Err(LinkError::Unexpected(format!(
+                "a push answered without its outcome: {other:?}"
+            ))),
+        }
     }
 
     pub fn pull(&mut self, name: &str, timeout: Duration) -> Result<String, LinkError> {

@@ -165,7 +165,7 @@ fn a_64_kib_push_over_a_bad_link_completes_once_and_telemetry_keeps_flowing() {
         assert!(source.len() >= 64 * 1024 - 4096, "{}", source.len());
         let before = c.list(T).unwrap().into_iter().find(|s| s.name == "big");
         let ack = c
-            .push(
+            .push_outcome(
                 ScriptKind::Behavior,
                 "big",
                 &source,
@@ -173,19 +173,13 @@ fn a_64_kib_push_over_a_bad_link_completes_once_and_telemetry_keeps_flowing() {
             )
             .unwrap();
         // Applied exactly once: the version went up by one.
-        let version: u32 = ack
-            .split(" v")
-            .nth(1)
-            .unwrap()
-            .split(' ')
-            .next()
-            .unwrap()
-            .parse()
-            .unwrap();
+        let version = ack.version;
+        assert_eq!(ack.saved_as, "big.lua");
         assert_eq!(
             version,
             if before.is_some() { seed as u32 } else { 1 },
-            "{ack}"
+            "{}",
+            ack.message()
         );
         assert_eq!(
             std::fs::read_to_string(robot.dir.join("big.lua")).unwrap(),

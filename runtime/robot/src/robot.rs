@@ -401,7 +401,7 @@ impl Robot {
             let (_, ticket, source) = self.pushes.remove(k);
             let reply = push_reply(&outcome, &source);
             if let Some(link) = &self.link {
-                link.reply(ticket, reply);
+                link.reply_pushed(ticket, reply);
             }
         }
         while self.pushes.is_empty()
@@ -718,16 +718,26 @@ fn eval_once(controller: &mut Controller, expr: String) -> Result<serde_json::Va
 
 /// The answer to a push: the version in place, or why not (a syntax
 /// error located at its column).
-fn push_reply(outcome: &crate::think::PushOutcome, source: &str) -> Result<String, Rejection> {
+fn push_reply(
+    outcome: &crate::think::PushOutcome,
+    source: &str,
+) -> Result<protocol::robot_to_studio::Pushed, Rejection> {
     let name = &outcome.name;
+    let script = tc_base::names::ScriptName::new(name)
+        .unwrap_or_else(|_| tc_base::names::ScriptName::sanitized(name, "script"));
     match (&outcome.result, source.is_empty()) {
-        (Ok((version, Some(path))), _) => Ok(format!(
-            "{name} v{version} in place (project validated and generated, saved as {})",
-            path.display()
-        )),
-        (Ok((version, None)), _) => Ok(format!(
-            "{name} v{version} in place (compiled, saved as {name}.lua)"
-        )),
+        (Ok((version, Some(path))), _) => Ok(protocol::robot_to_studio::Pushed {
+            name: script,
+            version: *version,
+            saved_as: path.display().to_string(),
+            project: true,
+        }),
+        (Ok((version, None)), _) => Ok(protocol::robot_to_studio::Pushed {
+            name: script,
+            version: *version,
+            saved_as: format!("{name}.lua"),
+            project: false,
+        }),
         (Err(e), true) => Err(Rejection {
             file: Some(format!("{name}.hfsm.json")),
             line: e.line,
@@ -783,7 +793,7 @@ pub fn apply_command(controller: &mut Controller, cmd: CommandKind) -> Result<St
                 result,
             };
             let kept = if project.is_some() { "" } else { &source };
-            push_reply(&outcome, kept)
+            push_reply(&outcome, kept).map(|p| p.message())
         }
         CommandKind::RunBehavior(name) => {
             if !exists(controller, &name) {

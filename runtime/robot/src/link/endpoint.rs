@@ -585,6 +585,12 @@ impl Endpoint {
                     Ok(super::ReplyBody::Text(message)) => r2s::Message::Ack {
                         request: ticket.request,
                         message,
+                        pushed: None,
+                    },
+                    Ok(super::ReplyBody::Pushed(pushed)) => r2s::Message::Ack {
+                        request: ticket.request,
+                        message: pushed.message(),
+                        pushed: Some(pushed),
                     },
                     Ok(super::ReplyBody::Debug(state)) => r2s::Message::DebugState {
                         request: ticket.request,

@@ -56,6 +56,8 @@ pub enum CommandKind {
 pub enum ReplyBody {
     /// An acknowledgement in words.
     Text(String),
+    /// A push in place.
+    Pushed(protocol::robot_to_studio::Pushed),
     /// The debugger's state.
     Debug(Box<protocol::debug::DebugState>),
 }
@@ -201,6 +203,15 @@ impl RobotLink {
     /// Answer a command.
     pub fn reply(&self, ticket: Ticket, result: Result<String, Rejection>) {
         self.answer(ticket, result.map(ReplyBody::Text));
+    }
+
+    /// Answer a push with its outcome.
+    pub fn reply_pushed(
+        &self,
+        ticket: Ticket,
+        result: Result<protocol::robot_to_studio::Pushed, Rejection>,
+    ) {
+        self.answer(ticket, result.map(ReplyBody::Pushed));
     }
 
     /// Answer a debug command with the debugger's state.
