@@ -10,10 +10,11 @@ use crate::envelope::ProtocolError;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ScriptKind {
-    /// A low-level behavior (`behaviors/<name>.lua`).
+    /// A Lua script: a low-level behavior (`behaviors/<name>.lua`) or a
+    /// generated HFSM file, which the robot keeps and runs alike (`hfsm`,
+    /// which older studios send for the latter, reads as this).
+    #[serde(alias = "hfsm")]
     Behavior,
-    /// A generated HFSM file.
-    Hfsm,
     /// An HFSM project (`hfsm-project/1` JSON): the robot validates it,
     /// generates its Lua and keeps the project as its file.
     Project,

@@ -164,6 +164,21 @@ fn r2s_samples() -> Vec<(r2s::Message, String)> {
 }
 
 #[test]
+fn an_older_studio_s_hfsm_kind_reads_as_a_lua_script() {
+    let m: s2r::Message = serde_json::from_str(
+        r#"{"type":"push_script","request":1,"kind":"hfsm","name":"attacker","source":"x = 1"}"#,
+    )
+    .unwrap();
+    assert!(matches!(
+        m,
+        s2r::Message::PushScript {
+            kind: ScriptKind::Behavior,
+            ..
+        }
+    ));
+}
+
+#[test]
 fn json_snapshots_studio_to_robot() {
     for (m, want) in s2r_samples() {
         assert_eq!(
@@ -299,7 +314,7 @@ fn arb_s2r() -> impl Strategy<Value = s2r::Message> {
             s2r::Message::PushScript {
                 request,
                 kind: if h {
-                    ScriptKind::Hfsm
+                    ScriptKind::Project
                 } else {
                     ScriptKind::Behavior
                 },
@@ -342,7 +357,11 @@ fn arb_r2s() -> impl Strategy<Value = r2s::Message> {
         (any::<u64>(), text)
             .prop_map(|(msg_id, reason)| r2s::Message::ChunkRefused { msg_id, reason }),
         text.prop_map(|reason| r2s::Message::Refused { reason }),
-        (any::<u64>(), text).prop_map(|(request, message)| r2s::Message::Ack { request, message, pushed: None }),
+        (any::<u64>(), text).prop_map(|(request, message)| r2s::Message::Ack {
+            request,
+            message,
+            pushed: None
+        }),
         (any::<u64>(), proptest::option::of(any::<u32>()), text).prop_map(
             |(request, line, message)| r2s::Message::Reject {
                 request,
