@@ -28,8 +28,10 @@ use crate::msg::{
 
 #[derive(Debug, thiserror::Error)]
 pub enum Ros2Error {
-    #[error("{0}")]
-    Config(String),
+    #[error(transparent)]
+    Config(#[from] crate::config::Invalid),
+    #[error("the node's name: {0}")]
+    NodeName(String),
     #[error("cannot start DDS (domain {domain}): {message}")]
     Dds { domain: u16, message: String },
     #[error("cannot create the {what} on topic {topic}: {message}")]
@@ -95,7 +97,7 @@ pub struct Ros2Body {
 impl Ros2Body {
     /// Join the DDS domain and create the node, its topics and endpoints.
     pub fn start(config: Ros2Config, wait_for_gamecontroller: bool) -> Result<Self, Ros2Error> {
-        config.validate().map_err(Ros2Error::Config)?;
+        config.validate()?;
         let domain = config.domain_id;
         let dds = |e: &dyn std::fmt::Debug| Ros2Error::Dds {
             domain,
@@ -108,7 +110,7 @@ impl Ros2Body {
         let participant = builder.build().map_err(|e| dds(&e))?;
         let context = Context::from_domain_participant(participant).map_err(|e| dds(&e))?;
         let name = NodeName::new(&config.namespace, &config.node)
-            .map_err(|e| Ros2Error::Config(format!("node name: {e:?}")))?;
+            .map_err(|e| Ros2Error::NodeName(format!("{e:?}")))?;
         let mut node = context
             .new_node(name, NodeOptions::new().enable_rosout(false))
             .map_err(|e| dds(&e))?;
@@ -132,7 +134,7 @@ impl Ros2Body {
             state,
             node,
             _context: context,
-            inputs: Inputs::new(config, wait_for_gamecontroller).map_err(Ros2Error::Config)?,
+            inputs: Inputs::new(config, wait_for_gamecontroller)?,
             started: Instant::now(),
             status: BodyStatus::default(),
             head_target: 0.0,
@@ -224,7 +226,7 @@ fn endpoint<M: RosMessage, E, T: std::fmt::Debug>(
         topic: name.to_owned(),
         message,
     };
-    let topic_name = topic_name(name).map_err(err)?;
+    let topic_name = topic_name(name).map_err(|e| err(e.to_string()))?;
     let topic = node
         .create_topic(&topic_name, M::type_name(), qos)
         .map_err(|e| err(format!("{e:?}")))?;

@@ -147,8 +147,42 @@ pub enum ConfigError {
     },
     #[error("{path}: {message}")]
     Parse { path: String, message: String },
-    #[error("{path}: {message}")]
-    Invalid { path: String, message: String },
+    #[error("{path}: {problem}")]
+    Invalid { path: String, problem: Invalid },
+}
+
+/// A value of the configuration that cannot work, with its key.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum Invalid {
+    #[error("namespace = \"{value}\": {why}")]
+    Namespace { value: String, why: NameProblem },
+    #[error("node = \"{value}\": not a ROS 2 node name ({detail})")]
+    Node { value: String, detail: String },
+    #[error("topics.{key} = \"{value}\": {why}")]
+    Topic {
+        key: &'static str,
+        value: String,
+        why: NameProblem,
+    },
+    #[error(
+        "classes.{class} = \"{object}\" is not an LPS object (one of ball, net1, net2, lm1, lm2, lm3, lm4)"
+    )]
+    Class { class: String, object: String },
+    #[error("{key} must be more than 0")]
+    ZeroTimeout { key: &'static str },
+    #[error("head_joint must name the head's pan joint")]
+    NoHeadJoint,
+}
+
+/// Why ROS 2 would refuse a name.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NameProblem {
+    #[error("a namespace starts with '/' (e.g. /robot1)")]
+    NoLeadingSlash,
+    #[error("a namespace does not end with '/'")]
+    TrailingSlash,
+    #[error("not a ROS 2 name ({0})")]
+    Refused(String),
 }
 
 impl Ros2Config {
@@ -168,15 +202,15 @@ impl Ros2Config {
             path: label.to_owned(),
             message: e.to_string(),
         })?;
-        config.validate().map_err(|message| ConfigError::Invalid {
+        config.validate().map_err(|problem| ConfigError::Invalid {
             path: label.to_owned(),
-            message,
+            problem,
         })?;
         Ok(config)
     }
 
     /// The class map as LPS objects; an unknown object name is an error.
-    pub fn class_map(&self) -> Result<BTreeMap<String, ObjectId>, String> {
+    pub fn class_map(&self) -> Result<BTreeMap<String, ObjectId>, Invalid> {
         self.classes
             .iter()
             .map(|(class, object)| {
@@ -184,10 +218,9 @@ impl Ros2Config {
                     .into_iter()
                     .find(|o| o.name().eq_ignore_ascii_case(object))
                     .map(|o| (class.clone(), o))
-                    .ok_or_else(|| {
-                        format!(
-                            "classes.{class} = \"{object}\" is not an LPS object (one of ball, net1, net2, lm1, lm2, lm3, lm4)"
-                        )
+                    .ok_or_else(|| Invalid::Class {
+                        class: class.clone(),
+                        object: object.clone(),
                     })
             })
             .collect()
@@ -195,13 +228,21 @@ impl Ros2Config {
 
     /// Every name ROS would refuse, and every value that cannot work,
     /// named with its key.
-    pub fn validate(&self) -> Result<(), String> {
-        namespace(&self.namespace)
-            .map_err(|e| format!("namespace = \"{}\": {e}", self.namespace))?;
-        ros2_client::NodeName::new(&self.namespace, &self.node)
-            .map_err(|e| format!("node = \"{}\": {e:?}", self.node))?;
+    pub fn validate(&self) -> Result<(), Invalid> {
+        namespace(&self.namespace).map_err(|why| Invalid::Namespace {
+            value: self.namespace.clone(),
+            why,
+        })?;
+        ros2_client::NodeName::new(&self.namespace, &self.node).map_err(|e| Invalid::Node {
+            value: self.node.clone(),
+            detail: format!("{e:?}"),
+        })?;
         for (key, name) in self.topics.all() {
-            topic_name(name).map_err(|e| format!("topics.{key} = \"{name}\": {e}"))?;
+            topic_name(name).map_err(|why| Invalid::Topic {
+                key,
+                value: name.to_owned(),
+                why,
+            })?;
         }
         self.class_map()?;
         for (key, ms) in [
@@ -209,35 +250,35 @@ impl Ros2Config {
             ("detections_timeout_ms", self.detections_timeout_ms),
         ] {
             if ms == 0 {
-                return Err(format!("{key} must be more than 0"));
+                return Err(Invalid::ZeroTimeout { key });
             }
         }
         if self.head_joint.is_empty() {
-            return Err("head_joint must name the head's pan joint".into());
+            return Err(Invalid::NoHeadJoint);
         }
         Ok(())
     }
 }
 
 /// A namespace as ROS 2 writes it: `/` or `/a/b`.
-pub fn namespace(ns: &str) -> Result<(), String> {
+pub fn namespace(ns: &str) -> Result<(), NameProblem> {
     if ns == "/" {
         return Ok(());
     }
     if !ns.starts_with('/') {
-        return Err("a namespace starts with '/' (e.g. /robot1)".into());
+        return Err(NameProblem::NoLeadingSlash);
     }
     if ns.ends_with('/') {
-        return Err("a namespace does not end with '/'".into());
+        return Err(NameProblem::TrailingSlash);
     }
     ros2_client::Name::new(ns, "x")
         .map(|_| ())
-        .map_err(|e| format!("not a ROS 2 name: {e:?}"))
+        .map_err(|e| NameProblem::Refused(format!("{e:?}")))
 }
 
 /// A topic name: relative (`cmd_vel`, `a/b`) or absolute (`/a/b`).
-pub fn topic_name(name: &str) -> Result<ros2_client::Name, String> {
-    ros2_client::Name::parse(name).map_err(|e| format!("not a ROS 2 topic name: {e:?}"))
+pub fn topic_name(name: &str) -> Result<ros2_client::Name, NameProblem> {
+    ros2_client::Name::parse(name).map_err(|e| NameProblem::Refused(format!("{e:?}")))
 }
 
 #[cfg(test)]

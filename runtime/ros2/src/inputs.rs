@@ -61,7 +61,10 @@ const KICK_STATUS: &str = "kick_status";
 impl Inputs {
     /// `wait_for_gamecontroller`: stand in INITIAL until a
     /// `GameController` packet says otherwise; else play.
-    pub fn new(config: Ros2Config, wait_for_gamecontroller: bool) -> Result<Self, String> {
+    pub fn new(
+        config: Ros2Config,
+        wait_for_gamecontroller: bool,
+    ) -> Result<Self, crate::config::Invalid> {
         let classes = config.class_map()?;
         Ok(Self {
             config,
