@@ -260,9 +260,7 @@ impl SimRunner {
         config.controller.seed = config.seed;
         // Not paced: the deterministic budgets alone bound the scripts.
         config.controller.pacing = pacing(config.realtime);
-        config.controller.field = config.sim.field.clone();
-        config.controller.half_fov_deg = config.sim.camera.fov_deg / 2.0;
-        config.controller.camera.pan_limit_deg = config.sim.camera.pan_limit_deg;
+        fit_to_world(&mut config.controller, &config.sim);
         let frame = config.controller.team.frame();
         let robot_index = world.add_robot(
             config.controller.team,
@@ -463,9 +461,7 @@ impl SimRunner {
         config.id = index as u32;
         config.pacing = pacing(self.config.realtime);
         config.seed = self.config.seed.wrapping_add(1000 * index as u64);
-        config.field = self.config.sim.field.clone();
-        config.half_fov_deg = self.config.sim.camera.fov_deg / 2.0;
-        config.camera.pan_limit_deg = self.config.sim.camera.pan_limit_deg;
+        fit_to_world(&mut config, &self.config.sim);
         let mut store = ScriptStore::new(behaviors_dir, self.config.strategy);
         if let Some(path) = hfsm {
             if !path.is_file() {
@@ -799,6 +795,15 @@ impl SimRunner {
             binary: crate::matchplay::summary_binary(),
         }
     }
+}
+
+/// A robot in a simulated world knows that world's field and its camera:
+/// the field's lines and landmarks, the field of view, how far the head
+/// turns. Every harness that puts a robot in a world does this.
+pub fn fit_to_world(config: &mut ControllerConfig, sim: &SimConfig) {
+    config.field = sim.field.clone();
+    config.half_fov_deg = sim.camera.fov_deg / 2.0;
+    config.camera.pan_limit_deg = sim.camera.pan_limit_deg;
 }
 
 /// The pacing of a run's robots: real time, or simulated time.

@@ -29,6 +29,10 @@ use crate::tcm::{BookingState, OwnState, TcmConfig, TeamMessage, TeamState};
 use crate::think::ThinkJob;
 use crate::watchdog::{ThinkOn, Thinking, Watchdog};
 
+/// The control cycle's period, ms (the paper's 100 ms): a controller's
+/// default, and the step of a world that waits for its robots.
+pub const CYCLE_PERIOD_MS: u64 = 100;
+
 /// Everything that configures one robot's control software.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -70,7 +74,7 @@ pub struct ControllerConfig {
 impl Default for ControllerConfig {
     fn default() -> Self {
         Self {
-            period_ms: 100,
+            period_ms: CYCLE_PERIOD_MS,
             behavior: "lookball".into(),
             high_level: None,
             id: 0,

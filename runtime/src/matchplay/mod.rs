@@ -231,29 +231,26 @@ fn start_player(
     let mut store = ScriptStore::new(behaviors, LoadStrategy::Bytecode);
     let name = hfsm_script_name(hfsm);
     store.register_external(&name, hfsm.clone());
-    let controller = Controller::new(
-        ControllerConfig {
-            behavior: String::new(),
-            high_level: Some(name),
-            id: world_index as u32,
-            team,
-            player: number,
-            seed: config.seed.wrapping_add(1000 * world_index as u64),
-            field: sim.field.clone(),
-            half_fov_deg: sim.camera.fov_deg / 2.0,
-            // The world waits for the robots: without studio links (and
-            // so without the debugger) the scripts run on the thinking
-            // thread itself, sparing two thread crossings a cycle.
-            think_on: if config.listen_base.is_none() {
-                ThinkOn::CallingThread
-            } else {
-                ThinkOn::ScriptThread
-            },
-            pacing: crate::runner::pacing(config.realtime),
-            ..ControllerConfig::default()
+    let mut controller_config = ControllerConfig {
+        behavior: String::new(),
+        high_level: Some(name),
+        id: world_index as u32,
+        team,
+        player: number,
+        seed: config.seed.wrapping_add(1000 * world_index as u64),
+        // The world waits for the robots: without studio links (and
+        // so without the debugger) the scripts run on the thinking
+        // thread itself, sparing two thread crossings a cycle.
+        think_on: if config.listen_base.is_none() {
+            ThinkOn::CallingThread
+        } else {
+            ThinkOn::ScriptThread
         },
-        store,
-    )?;
+        pacing: crate::runner::pacing(config.realtime),
+        ..ControllerConfig::default()
+    };
+    crate::runner::fit_to_world(&mut controller_config, sim);
+    let controller = Controller::new(controller_config, store)?;
     let spl_team = match team {
         Team::Home => config.home_team,
         Team::Away => config.away_team,
@@ -506,7 +503,8 @@ fn wait_for(
 /// cycle: eight robots for an hour at 10 Hz would be 288 000).
 pub const MAX_ROLE_CHANGES: usize = 100_000;
 
-const PERIOD_MS: u64 = 100;
+/// The world's step: the robots' control cycle.
+const PERIOD_MS: u64 = crate::cycle::CYCLE_PERIOD_MS;
 /// The `GameController` sends twice a second.
 const GC_EVERY: u64 = 5;
 
