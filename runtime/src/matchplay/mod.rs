@@ -987,6 +987,7 @@ impl Match {
             order[t].push(k);
         }
         let mut busy = Vec::new();
+        let mut back: Vec<Option<(Player, Actuation)>> = (0..n).map(|_| None).collect();
         for ((t, job), order) in self.thinkers.iter().zip(jobs).zip(order) {
             if !job.is_empty() {
                 let robots: Vec<Arc<ScriptProgress>> = job
@@ -998,13 +999,18 @@ impl Match {
                     .map(|(p, _, _)| p.controller().config.lua.stuck_after_ms)
                     .max()
                     .unwrap_or(0);
-                t.jobs
-                    .send(job)
-                    .expect("a thinking thread of the match died");
+                if let Err(mpsc::SendError(job)) = t.jobs.send(job) {
+                    // The thread is gone: its robots stand, and the match
+                    // is void (reported as such, the others go on).
+                    self.void = Some("a thinking thread of the match died".into());
+                    for (k, (p, _, _)) in order.into_iter().zip(job) {
+                        back[k] = Some((p, Actuation::default()));
+                    }
+                    continue;
+                }
                 busy.push((t, order, robots, Duration::from_millis(limit)));
             }
         }
-        let mut back: Vec<Option<(Player, Actuation)>> = (0..n).map(|_| None).collect();
         for (t, order, robots, limit) in busy {
             match wait_for(t, &robots, limit) {
                 Ok(done) => {
