@@ -729,7 +729,7 @@ impl Controller {
             .filter(|e| matches!(e, ScriptEvent::Rejected { .. }))
             .count();
         self.script_errors += (pass.errors.len() + rejections) as u64;
-        // 8. TCM: the team's view takes this cycle's booking calls, then
+        // 6. TCM: the team's view takes this cycle's booking calls, then
         // decides the booking and the roles (messages go out after the
         // cycle, by the transport).
         self.last_now_ms = now;
@@ -746,9 +746,9 @@ impl Controller {
                 self.role_since_ms = now;
             }
         }
-        // 6. Camera control.
+        // 7. Camera control.
         let head = self.camera.decide(&pass.needs, &self.lps, head_pan);
-        // 7. CM: a failed cycle stops the robot walking for that cycle, and
+        // 8. CM: a failed cycle stops the robot walking for that cycle, and
         // so does a body whose inputs cannot be trusted.
         let period_s = self.config.period_ms as f64 / 1000.0;
         let halted = body_status.as_ref().is_some_and(|b| b.halted.is_some());

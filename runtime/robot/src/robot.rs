@@ -617,7 +617,6 @@ impl Robot {
         gc.send_status(record.t_ms, &status);
     }
 
-    /// Telemetry and log lines of a cycle to the studios.
     /// The telemetry frame of a cycle's record (with the simulator's
     /// `truth`, if any): what the studios get, and what a harness that
     /// records the robot writes. Moves the window of globals on.
@@ -653,6 +652,7 @@ impl Robot {
         self.last_frame.as_ref()
     }
 
+    /// Telemetry and log lines of a cycle to the studios.
     fn publish(&mut self, record: &CycleRecord, truth: Option<GroundTruth>) {
         if self.link.is_none() && !self.recording {
             return;
