@@ -5,9 +5,20 @@
 //! names (what `studio watch --json` prints).
 
 use serde::{Deserialize, Serialize};
+use tc_base::objects::ObjectId;
 
-/// The LPS objects in the order of [`TelemetryFrame::lps`].
-pub const OBJECTS: [&str; 7] = ["BALL", "NET1", "NET2", "LM1", "LM2", "LM3", "LM4"];
+/// The LPS objects' names in the order of [`TelemetryFrame::lps`]: the
+/// robot's own order (`ObjectId::ALL`), taken from it when this compiles,
+/// so the two cannot drift apart.
+pub const OBJECTS: [&str; ObjectId::COUNT] = {
+    let mut names = [""; ObjectId::COUNT];
+    let mut i = 0;
+    while i < ObjectId::COUNT {
+        names[i] = ObjectId::ALL[i].name();
+        i += 1;
+    }
+    names
+};
 
 /// A node of the HBM activation tree: behavior, activation, children.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

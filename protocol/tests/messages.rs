@@ -164,6 +164,16 @@ fn r2s_samples() -> Vec<(r2s::Message, String)> {
 }
 
 #[test]
+fn the_lps_order_on_the_wire_is_the_documented_one() {
+    // docs/protocol.md and recordings name this order; the robot's
+    // ObjectId::ALL defines it.
+    assert_eq!(
+        protocol::telemetry::OBJECTS,
+        ["BALL", "NET1", "NET2", "LM1", "LM2", "LM3", "LM4"]
+    );
+}
+
+#[test]
 fn an_older_studio_s_hfsm_kind_reads_as_a_lua_script() {
     let m: s2r::Message = serde_json::from_str(
         r#"{"type":"push_script","request":1,"kind":"hfsm","name":"attacker","source":"x = 1"}"#,
