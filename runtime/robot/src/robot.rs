@@ -55,6 +55,10 @@ pub struct Robot {
     last_logged_error: Option<(String, u64)>,
     /// The body's halt the studios were last told of.
     last_halted: Option<String>,
+    /// `tick` serves the studios' commands first (a harness whose world
+    /// steps with several robots serves them between steps instead, so
+    /// that a pause never lands in the middle of a step).
+    commands_in_tick: bool,
     debugger: Debugger,
     /// A step command answered once its cycles have run.
     owed_step: Option<Ticket>,
@@ -100,6 +104,7 @@ impl Robot {
             loss: None,
             last_logged_error: None,
             last_halted: None,
+            commands_in_tick: true,
             debugger: Debugger::default(),
             owed_step: None,
             last_frame: None,
@@ -215,6 +220,11 @@ impl Robot {
     /// whether the robot is still paused.
     pub fn hold(&mut self, body: &mut dyn Body) -> bool {
         self.serve_commands();
+        self.hold_still(body)
+    }
+
+    /// While paused: keep the body still and send the last frame again.
+    fn hold_still(&mut self, body: &mut dyn Body) -> bool {
         if !self.is_paused() {
             return false;
         }
@@ -230,6 +240,15 @@ impl Robot {
             link.publish(f);
         }
         true
+    }
+
+    /// Whether `tick` serves the studios' commands first (the default).
+    /// A harness that steps a world with several robots turns it off and
+    /// calls [`Robot::serve_commands`] between its steps: a pause that came
+    /// while a step ran then waits for its end, and the whole step, the
+    /// world with it, is either done or not begun.
+    pub fn set_commands_in_tick(&mut self, on: bool) {
+        self.commands_in_tick = on;
     }
 
     /// Serve studios through `link`.
@@ -462,7 +481,10 @@ impl Robot {
     /// None when the robot is paused: it ran no cycle and held the body
     /// still (its harness holds the world too).
     pub fn tick(&mut self, body: &mut dyn Body, truth: Option<GroundTruth>) -> Option<CycleRecord> {
-        if self.hold(body) {
+        if self.commands_in_tick {
+            self.serve_commands();
+        }
+        if self.hold_still(body) {
             return None;
         }
         let record = if self.controller.is_suspended() {

@@ -284,6 +284,9 @@ fn start_player(
         None => None,
     };
     let mut robot = Robot::new(controller);
+    // The match serves the studios' commands between its steps (`step`),
+    // never from inside a robot's tick on a thinking thread.
+    robot.set_commands_in_tick(false);
     robot.set_team(
         TcmConfig {
             players: config.players,
